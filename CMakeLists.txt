@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.22)
+project(meshwave VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MESHWAVE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(MESHWAVE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MESHWAVE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 false positive on std::string concatenation at -O2 (GCC bug 105329).
+  add_compile_options(-Wno-restrict)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+if(MESHWAVE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- dependencies: Debian packages only, nothing downloaded ----------------
+find_package(Vulkan REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+find_package(glm REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+# Debian 12's SuiteSparse 5 ships no pkg-config or CMake files for UMFPACK.
+find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+add_library(meshwave_umfpack INTERFACE)
+target_include_directories(meshwave_umfpack INTERFACE ${UMFPACK_INCLUDE_DIR})
+target_link_libraries(meshwave_umfpack INTERFACE ${UMFPACK_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
+find_package(Threads REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+
+include(cmake/Meshwave.cmake)
+
+# ---- the library: one static library per pipeline stage ---------------------
+# Each module globs host/<module>/*.cpp and embeds shaders/<module>_*.comp.
+meshwave_module(common DEPS glm::glm)
+target_compile_definitions(meshwave_common PRIVATE MESHWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+meshwave_module(gpu DEPS meshwave_common Vulkan::Vulkan Threads::Threads)
+meshwave_module(plot DEPS meshwave_common)
+meshwave_module(mesh DEPS meshwave_common OpenMeshCore TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json EXTRA_DIRS gltf_io)
+meshwave_module(generate DEPS meshwave_mesh)
+meshwave_module(param DEPS meshwave_mesh meshwave_plot Eigen3::Eigen meshwave_umfpack)
+meshwave_module(proxy DEPS meshwave_param OpenMeshCore)
+meshwave_module(sampling DEPS meshwave_param meshwave_gpu meshwave_plot)
+meshwave_module(wavelet DEPS meshwave_gpu meshwave_plot)
+meshwave_module(synth DEPS meshwave_wavelet meshwave_sampling)
+meshwave_module(pipeline DEPS meshwave_synth meshwave_proxy meshwave_sampling meshwave_wavelet meshwave_generate)
+meshwave_module(render DEPS meshwave_gpu meshwave_mesh meshwave_plot)
+
+add_subdirectory(tools)
+if(MESHWAVE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,24 @@
+// The plain triangle mesh every stage exchanges. Positions are doubles (a
+// float from a file converts exactly, so writing back as float is
+// bit-identical); triangles are counter-clockwise vertex index triples.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace meshwave {
+
+struct Mesh {
+  std::vector<glm::dvec3> positions;   // one per (welded) vertex
+  std::vector<glm::uvec3> triangles;   // indices into positions, CCW
+};
+
+// A parameterized mesh: the same connectivity with a uv per vertex in [0,1]^2.
+struct UvMesh {
+  std::vector<glm::dvec2> uv;          // one per vertex of the mesh it belongs to
+};
+
+}  // namespace meshwave

@@ -1,0 +1,35 @@
+# One GoogleTest executable per tests/<module>_*_test.cpp (or <module>_test.cpp),
+# linked to meshwave_<module>; tests/cli_*_test.cpp link everything and run the
+# tool. Every test runs with the Vulkan validation layer on.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(meshwave_test_support STATIC support/test_main.cpp support/test_support.cpp)
+target_link_libraries(meshwave_test_support PUBLIC GTest::gtest meshwave_gpu meshwave_common)
+target_include_directories(meshwave_test_support PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(meshwave_test_support PUBLIC
+  MESHWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  MESHWAVE_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  MESHWAVE_TOOL="$<TARGET_FILE:meshwave>")
+
+set(MESHWAVE_TEST_ENV
+  MESHWAVE_VALIDATION=1
+  MESHWAVE_SHARED_DATA=${CMAKE_SOURCE_DIR}/../shared/data
+  MESHWAVE_GLTF_VALIDATOR=${CMAKE_SOURCE_DIR}/tools/gltf_validate.js
+  MESHWAVE_PYTHON=/usr/bin/python3)
+
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(source ${test_sources})
+  get_filename_component(test_name ${source} NAME_WE)
+  string(REGEX MATCH "^[a-z]+" module ${test_name})
+  add_executable(${test_name} ${source})
+  if(module STREQUAL "cli")
+    target_link_libraries(${test_name} PRIVATE meshwave_test_support meshwave_pipeline meshwave_render nlohmann_json::nlohmann_json)
+    add_dependencies(${test_name} meshwave)
+  else()
+    target_link_libraries(${test_name} PRIVATE meshwave_test_support meshwave_${module})
+  endif()
+  gtest_discover_tests(${test_name}
+    PROPERTIES ENVIRONMENT "${MESHWAVE_TEST_ENV}" LABELS ${module}
+    DISCOVERY_TIMEOUT 60)
+endforeach()

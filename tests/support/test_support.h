@@ -1,0 +1,67 @@
+// Shared helpers for the GoogleTest suite: the shared data folder, the GPU
+// context with validation, running the tool, the Khronos glTF validator,
+// PyWavelets, temporary folders.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "host/gpu/context.h"
+
+namespace meshwave::test {
+
+// Path of ../shared/data/<name>, or empty when the folder is absent (a user's
+// fresh clone). Use MESHWAVE_SHARED_DATA_OR_SKIP in tests.
+std::filesystem::path shared_data(const std::string& name);
+
+// Skips the test with a message naming ../shared/data when it is missing.
+#define MESHWAVE_SHARED_DATA_OR_SKIP(var, name)                                           \
+  const std::filesystem::path var = ::meshwave::test::shared_data(name);                  \
+  if (var.empty())                                                                         \
+  GTEST_SKIP() << "needs ../shared/data/" << (name)                                        \
+               << " (the shared test data beside the checkout; absent in a fresh clone)"
+
+// The process-wide GPU context (validation on under ctest). Fails the test
+// when there is no device: CI always has lavapipe.
+gpu::Context& gpu();
+
+// Fixture for every test that touches the GPU: fails the test on any
+// validation message recorded while it ran.
+class GpuTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+};
+
+// A fresh empty directory under the build tree, removed at exit unless the
+// test failed.
+std::filesystem::path temp_dir(const std::string& tag);
+
+struct ToolResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+// Runs the built `meshwave` with arguments (shell-quoted here), capturing both streams.
+ToolResult run_tool(const std::vector<std::string>& args);
+
+// Runs a shell command, capturing stdout and stderr.
+ToolResult run_shell(const std::string& command);
+
+struct ValidatorReport {
+  int errors = -1;
+  int warnings = -1;
+  int infos = -1;
+  std::string json;  // the validator's one-line JSON report
+};
+// Runs the Khronos glTF validator (node tools/gltf_validate.js) on a file.
+// Fails the test (not skips) when node or the validator is missing.
+ValidatorReport validate_gltf(const std::filesystem::path& file);
+
+// The python3 that has PyWavelets (Debian's /usr/bin/python3 by default).
+std::string python();
+
+}  // namespace meshwave::test

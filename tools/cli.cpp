@@ -1,0 +1,126 @@
+#include "tools/cli.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "host/common/errors.h"
+
+namespace meshwave::cli {
+
+namespace {
+std::map<std::string, Command>& registry() {
+  static std::map<std::string, Command> commands;
+  return commands;
+}
+}  // namespace
+
+void register_command(Command command) {
+  std::string name = command.name;
+  registry().emplace(std::move(name), std::move(command));
+}
+
+const std::map<std::string, Command>& commands() { return registry(); }
+
+Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& spec,
+           std::size_t min_positional, std::size_t max_positional) {
+  auto find = [&](const std::string& name) -> const OptionSpec* {
+    for (const OptionSpec& s : spec)
+      if (s.name == name) return &s;
+    return nullptr;
+  };
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    const std::string& arg = argv[i];
+    if (arg.size() > 2 && arg.compare(0, 2, "--") == 0) {
+      std::string name = arg.substr(2);
+      std::optional<std::string> inline_value;
+      if (const auto eq = name.find('='); eq != std::string::npos) {
+        inline_value = name.substr(eq + 1);
+        name = name.substr(0, eq);
+      }
+      const OptionSpec* s = find(name);
+      if (!s) throw UsageError("unknown option --" + name + " (see --help)");
+      if (!s->repeatable && values_.count(name)) throw UsageError("option --" + name + " given twice");
+      if (s->value_name.empty()) {
+        if (inline_value) throw UsageError("option --" + name + " takes no value");
+        values_[name].push_back("1");
+      } else if (inline_value) {
+        values_[name].push_back(*inline_value);
+      } else {
+        if (i + 1 >= argv.size()) throw UsageError("option --" + name + " needs a value " + s->value_name);
+        values_[name].push_back(argv[++i]);
+      }
+    } else if (arg == "-o") {
+      if (!find("output")) throw UsageError("unknown option -o (see --help)");
+      if (i + 1 >= argv.size()) throw UsageError("option -o needs a value");
+      if (values_.count("output")) throw UsageError("option -o given twice");
+      values_["output"].push_back(argv[++i]);
+    } else if (arg.size() > 1 && arg[0] == '-' && arg != "-") {
+      throw UsageError("unknown option " + arg + " (see --help)");
+    } else {
+      positional_.push_back(arg);
+    }
+  }
+  if (positional_.size() < min_positional)
+    throw UsageError(min_positional == 1 ? "missing input file (see --help)"
+                                         : "missing arguments (see --help)");
+  if (positional_.size() > max_positional)
+    throw UsageError("unexpected argument '" + positional_[max_positional] + "' (see --help)");
+}
+
+bool Args::flag(const std::string& name) const { return values_.count(name) > 0; }
+bool Args::has(const std::string& name) const { return values_.count(name) > 0; }
+
+std::optional<std::string> Args::value(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) return std::nullopt;
+  return it->second.back();
+}
+
+std::vector<std::string> Args::values(const std::string& name) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? std::vector<std::string>{} : it->second;
+}
+
+std::string Args::value_or(const std::string& name, const std::string& fallback) const {
+  return value(name).value_or(fallback);
+}
+
+long long Args::int_or(const std::string& name, long long fallback) const {
+  auto v = value(name);
+  if (!v) return fallback;
+  char* end = nullptr;
+  const long long result = std::strtoll(v->c_str(), &end, 10);
+  if (v->empty() || *end != '\0') throw UsageError("--" + name + " expects an integer, got '" + *v + "'");
+  return result;
+}
+
+double Args::double_or(const std::string& name, double fallback) const {
+  auto v = value(name);
+  if (!v) return fallback;
+  char* end = nullptr;
+  const double result = std::strtod(v->c_str(), &end);
+  if (v->empty() || *end != '\0') throw UsageError("--" + name + " expects a number, got '" + *v + "'");
+  return result;
+}
+
+void print_json(const std::string& text) {
+  std::fwrite(text.data(), 1, text.size(), stdout);
+  std::fputc('\n', stdout);
+  std::fflush(stdout);
+}
+
+}  // namespace meshwave::cli
+
+namespace meshwave::cli {
+namespace {
+std::map<std::string, BenchStage>& bench_registry() {
+  static std::map<std::string, BenchStage> stages;
+  return stages;
+}
+}  // namespace
+void register_bench_stage(BenchStage stage) {
+  std::string name = stage.name;
+  bench_registry().emplace(std::move(name), std::move(stage));
+}
+const std::map<std::string, BenchStage>& bench_stages() { return bench_registry(); }
+}  // namespace meshwave::cli

@@ -1,0 +1,74 @@
+// meshwave: wavelet-domain editing of glTF triangle meshes on Vulkan compute.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "host/common/errors.h"
+#include "host/common/progress.h"
+#include "tools/cli.h"
+
+namespace {
+
+void print_overview() {
+  std::printf(
+      "meshwave — edit glTF triangle meshes in the wavelet domain (Vulkan compute)\n\n"
+      "usage: meshwave <command> [options]\n\ncommands:\n");
+  for (const auto& [name, command] : meshwave::cli::commands())
+    std::printf("  %-10s %s\n", name.c_str(), command.summary.c_str());
+  std::printf(
+      "\n`meshwave <command> --help` documents every option.\n"
+      "Exit codes: 0 ok, 1 bad input, 2 usage, 3 device or internal error.\n"
+      "Environment: MESHWAVE_DEVICE=<index|name> picks the Vulkan device; MESHWAVE_VALIDATION=1\n"
+      "enables VK_LAYER_KHRONOS_validation.\n");
+}
+
+void print_command_help(const meshwave::cli::Command& command) {
+  std::printf("usage: %s\n\n%s\n", command.usage.c_str(), command.summary.c_str());
+  if (!command.description.empty()) std::printf("\n%s\n", command.description.c_str());
+  std::printf("\noptions:\n");
+  for (const auto& option : command.options) {
+    std::string left = (option.name == "output" ? "-o, --" : "--") + option.name;
+    if (!option.value_name.empty()) left += " " + option.value_name;
+    std::printf("  %-28s %s\n", left.c_str(), option.help.c_str());
+  }
+  std::printf("  %-28s %s\n", "--help", "show this help");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    print_overview();
+    return args.empty() ? meshwave::kExitUsage : meshwave::kExitOk;
+  }
+  if (args[0] == "--version") {
+    std::printf("meshwave 0.1.0\n");
+    return 0;
+  }
+  const auto& commands = meshwave::cli::commands();
+  const auto it = commands.find(args[0]);
+  if (it == commands.end()) {
+    std::fprintf(stderr, "meshwave: unknown command '%s' (see meshwave --help)\n", args[0].c_str());
+    return meshwave::kExitUsage;
+  }
+  const meshwave::cli::Command& command = it->second;
+  std::vector<std::string> rest(args.begin() + 1, args.end());
+  for (const std::string& a : rest)
+    if (a == "--help" || a == "-h") {
+      print_command_help(command);
+      return 0;
+    }
+  try {
+    meshwave::cli::Args parsed(rest, command.options, command.min_positional, command.max_positional);
+    meshwave::set_progress_enabled(!parsed.flag("quiet"));
+    return command.run(parsed);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "meshwave %s: %s\n", command.name.c_str(), error.what());
+    return meshwave::exit_code_for(error);
+  } catch (...) {
+    std::fprintf(stderr, "meshwave %s: unknown internal error\n", command.name.c_str());
+    return meshwave::kExitInternal;
+  }
+}
