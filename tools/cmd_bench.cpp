@@ -1,0 +1,48 @@
+// `meshwave bench --stage NAME`: runs one stage's benchmark. Stages register
+// themselves with a BenchRegistrar (see tools/cli.h); each prints medians over
+// repeated runs on fresh data, and one JSON object with --json.
+#include <cstdio>
+
+#include "host/common/errors.h"
+#include "tools/cli.h"
+
+namespace meshwave::cli {
+namespace {
+
+int run_bench(const Args& args) {
+  const std::string stage = args.value_or("stage", "");
+  const auto& stages = bench_stages();
+  std::string names;
+  for (const auto& [name, s] : stages) names += (names.empty() ? "" : ", ") + name;
+  if (stage.empty()) throw UsageError("--stage is required (one of: " + names + ")");
+  const auto it = stages.find(stage);
+  if (it == stages.end()) throw UsageError("unknown stage '" + stage + "' (one of: " + names + ")");
+  return it->second.run(args);
+}
+
+const CommandRegistrar registrar({
+    "bench",
+    "benchmark one stage (medians over repeated runs)",
+    "meshwave bench --stage STAGE [IN] [--resolution N] [--wavelet W] [--backend gpu|cpu] [--runs K] [--json]",
+    "Each stage reports the median of --runs timed runs after a warm-up, on fresh data.\n"
+    "Stages: see --stage with an unknown name for the list compiled in.",
+    {
+        {"stage", "STAGE", "which stage to benchmark"},
+        {"resolution", "N", "grid resolution N (N x N samples)"},
+        {"wavelet", "W", "wavelet family (haar, db2, db3, db4, cdf97)"},
+        {"mode", "MODE", "wavelet boundary mode (periodization, symmetric)"},
+        {"levels", "L", "wavelet levels (default: down to an 8x8 LL band)"},
+        {"sampling", "MODE", "sampling mode (regular, zhou, adaptive, adaptive-literal)"},
+        {"backend", "gpu|cpu", "which implementation to time (default gpu)"},
+        {"runs", "K", "timed runs (default 10, at least 10 for reported medians)"},
+        {"mesh", "I", "glTF mesh index"},
+        {"json", "", "print one JSON object"},
+        {"quiet", "", "no progress on stderr"},
+    },
+    0,
+    1,
+    run_bench,
+});
+
+}  // namespace
+}  // namespace meshwave::cli
