@@ -5,18 +5,17 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_library(meshwave_test_support STATIC support/test_main.cpp support/test_support.cpp)
-target_link_libraries(meshwave_test_support PUBLIC GTest::gtest meshwave_gpu meshwave_common)
+target_link_libraries(meshwave_test_support PUBLIC GTest::gtest meshwave_gpu meshwave_common meshwave_generate)  # generate: procedural test meshes every test may use
 target_include_directories(meshwave_test_support PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(meshwave_test_support PUBLIC
   MESHWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   MESHWAVE_BINARY_DIR="${CMAKE_BINARY_DIR}"
   MESHWAVE_TOOL="$<TARGET_FILE:meshwave>")
 
-set(MESHWAVE_TEST_ENV
-  MESHWAVE_VALIDATION=1
-  MESHWAVE_SHARED_DATA=${CMAKE_SOURCE_DIR}/../shared/data
-  MESHWAVE_GLTF_VALIDATOR=${CMAKE_SOURCE_DIR}/tools/gltf_validate.js
-  MESHWAVE_PYTHON=/usr/bin/python3)
+# Only the validation switch goes through the environment (a list here would be
+# split by gtest_discover_tests); the shared data folder, the glTF validator and
+# python3 have compiled-in defaults in tests/support (MESHWAVE_SHARED_DATA,
+# MESHWAVE_GLTF_VALIDATOR and MESHWAVE_PYTHON override them).
 
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(source ${test_sources})
@@ -30,6 +29,6 @@ foreach(source ${test_sources})
     target_link_libraries(${test_name} PRIVATE meshwave_test_support meshwave_${module})
   endif()
   gtest_discover_tests(${test_name}
-    PROPERTIES ENVIRONMENT "${MESHWAVE_TEST_ENV}" LABELS ${module}
+    PROPERTIES ENVIRONMENT MESHWAVE_VALIDATION=1 LABELS ${module}
     DISCOVERY_TIMEOUT 60)
 endforeach()

@@ -152,6 +152,11 @@ void Context::init(const ContextOptions& options) {
     vkGetPhysicalDeviceQueueFamilyProperties(device, &n, nullptr);
     std::vector<VkQueueFamilyProperties> families(n);
     vkGetPhysicalDeviceQueueFamilyProperties(device, &n, families.data());
+    // Prefer a family that can also draw (offscreen rendering, host/render);
+    // every desktop GPU and lavapipe has one. Else any compute family.
+    const VkQueueFlags both = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
+    for (uint32_t i = 0; i < n; ++i)
+      if ((families[i].queueFlags & both) == both) return static_cast<int>(i);
     for (uint32_t i = 0; i < n; ++i)
       if (families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) return static_cast<int>(i);
     return -1;
@@ -205,6 +210,7 @@ void Context::init(const ContextOptions& options) {
   vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &family_count, nullptr);
   std::vector<VkQueueFamilyProperties> families(family_count);
   vkGetPhysicalDeviceQueueFamilyProperties(physical_device_, &family_count, families.data());
+  graphics_ = (families[queue_family_].queueFlags & VK_QUEUE_GRAPHICS_BIT) != 0;
   if (families[queue_family_].timestampValidBits > 0)
     timestamp_period_ns_ = properties_.limits.timestampPeriod;
 

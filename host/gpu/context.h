@@ -66,6 +66,9 @@ class Context {
   // Nanoseconds per timestamp tick; 0 when the queue has no timestamps.
   double timestamp_period_ns() const { return timestamp_period_ns_; }
   bool validation_enabled() const { return validation_; }
+  // True when the queue also supports graphics (offscreen rendering). The
+  // queue family is chosen with GRAPHICS|COMPUTE when the device has one.
+  bool graphics_available() const { return graphics_; }
 
   // Validation messages (warnings and errors) recorded since the last take.
   std::vector<std::string> take_validation_messages();
@@ -95,6 +98,7 @@ class Context {
   VkPhysicalDeviceMemoryProperties memory_properties_{};
   bool unified_memory_ = false;
   bool validation_ = false;
+  bool graphics_ = false;
   double timestamp_period_ns_ = 0.0;
   std::mutex messages_mutex_;
   std::vector<std::string> messages_;

@@ -18,11 +18,123 @@ struct ReduceSumPush {
 static_assert(sizeof(ReduceSumPush) == 8);
 
 // ---- sampling (shaders/sampling_*.comp) --------------------------------------
+// Mirrors shaders/sampling_common.glsl.
+// A located point: triangle index (UINT32_MAX = none) and its barycentric
+// coordinates with respect to the triangle's vertices 0, 1, 2.
+struct SamplingLocation {
+  uint32_t triangle;
+  float b0, b1, b2;
+};
+static_assert(sizeof(SamplingLocation) == 16);
+
+// Push constants of sampling_locate.comp.
+struct SamplingLocatePush {
+  uint32_t count;           // number of points
+  uint32_t grid_size;       // bucket grid is grid_size x grid_size cells
+  float origin_x, origin_y; // lower-left corner of the bucket grid in uv
+  float cell_w, cell_h;     // size of one bucket cell in uv
+  uint32_t use_hint;        // 1: walk from the triangle already in the location
+  uint32_t max_walk;        // walk steps before falling back to the buckets
+  uint32_t check_state;     // 1: do nothing when the relaxation state says stopped
+  uint32_t pad0, pad1, pad2;
+};
+static_assert(sizeof(SamplingLocatePush) == 48);
+
+// Push constants of sampling_gather.comp.
+struct SamplingGatherPush {
+  uint32_t count;        // number of located points
+  uint32_t check_state;  // 1: do nothing when the relaxation state says stopped
+};
+static_assert(sizeof(SamplingGatherPush) == 8);
+
+// State of one relaxation level on the GPU (shaders/sampling_common.glsl
+// RelaxState); read back between chunks of iterations.
+struct SamplingRelaxState {
+  uint32_t status;         // 0 running, 1 stopped on the criterion, 2 stopped on the cap
+  uint32_t iterations;     // relaxation steps taken
+  uint32_t max_step_bits;  // float bits of the largest |step| of the last step (uv units)
+  uint32_t checks;         // stop-criterion evaluations so far
+  float mean_density;      // mean of the unnormalized sample density q/A_q
+  float mean_target;       // mean of the original vertex density D_M at the samples (zhou)
+  float mean_log_weight;   // mean of log(W r^beta) (geometric-mean normalization)
+  float error;             // stop criterion at the last check
+  float first_error;       // stop criterion at the first check
+  float pad[7];
+};
+static_assert(sizeof(SamplingRelaxState) == 64);
+
+// Push constants shared by sampling_density/weights/finish/relax.comp.
+struct SamplingRelaxPush {
+  uint32_t n;              // grid is n x n samples
+  uint32_t mode;           // 0 corrected (adaptive, zhou), 1 literal (paper Eq. 2/5/9)
+  uint32_t zhou_target;    // 1: target follows D_M (zhou), 0: uniform
+  uint32_t stage;          // sampling_finish.comp: 0 density means, 1 weights + stop
+  float lambda;            // step length factor
+  float beta;              // exponent of the integrating weight update
+  float p_relative;        // p / mean density
+  float epsilon;           // stop threshold of the criterion
+  float log_clip;          // |log W| bound (log 100)
+  float rho_max;           // bound of the stretch ratio rho (0: rho = 1)
+  uint32_t max_halvings;   // step halvings tried against a fold
+  uint32_t cap;            // iteration cap of this level
+  uint32_t partial_count;  // workgroup partials to reduce (finish)
+  float step_tolerance;    // literal mode: stop when the max step is below this (uv)
+  uint32_t pad0, pad1;
+};
+static_assert(sizeof(SamplingRelaxPush) == 64);
 
 // ---- wavelet (shaders/wavelet_*.comp) ----------------------------------------
+struct WaveletLevelPush {           // shaders/wavelet_common.glsl (every wavelet pass)
+  uint32_t n;                      // side of the plain band; the subbands have side n/2
+  uint32_t plain_stride;           // row stride of the plain band, in floats
+  uint32_t plain_channel_stride;   // channel stride of the plain band
+  uint32_t low_stride;             // row stride of the LL band
+  uint32_t low_channel_stride;     // channel stride of the LL band
+  uint32_t detail_stride;          // row stride of the Mallat coefficient array (N)
+  uint32_t detail_channel_stride;  // its channel stride (N * N)
+  uint32_t pad;
+};
+static_assert(sizeof(WaveletLevelPush) == 32);
+static_assert(offsetof(WaveletLevelPush, detail_channel_stride) == 24);
 
 // ---- synth (shaders/synth_*.comp) --------------------------------------------
+// shaders/synth_spectrum.comp
+struct SynthSpectrumPush {
+  uint32_t resolution;      // N
+  uint32_t levels;          // L
+  uint32_t region_count;    // regions blended per coefficient (gain tables 1..region_count)
+  uint32_t pyramid_size;    // floats of one region's mask pyramid
+  uint32_t channel_stride;  // element index = channel*channel_stride + row*row_stride + col*column_stride
+  uint32_t row_stride;
+  uint32_t column_stride;
+  uint32_t unused;
+};
+static_assert(sizeof(SynthSpectrumPush) == 32);
+static_assert(offsetof(SynthSpectrumPush, channel_stride) == 16);
+// shaders/synth_blend.comp
+struct SynthBlendPush {
+  uint32_t resolution;
+  uint32_t channel_stride;
+  uint32_t row_stride;
+  uint32_t column_stride;
+};
+static_assert(sizeof(SynthBlendPush) == 16);
 
 // ---- render (shaders/render_*) -----------------------------------------------
+// Push constants of render_mesh.vert/.frag: an orthographic camera and the
+// shading switches (host/render/rasterize.h documents every field).
+struct RenderPush {
+  float center[4];      // world point at the viewport centre (xyz), w unused
+  float right[4];       // camera right axis scaled to NDC: x_ndc = dot(p - center, right)
+  float up[4];          // camera up axis scaled to NDC: y_ndc = -dot(p - center, up)
+  float forward[4];     // view direction scaled to depth (xyz); w: depth offset
+  float light[4];       // unit direction towards the light (world), w unused
+  float wire_color[4];  // rgb of the wireframe overlay, a unused
+  uint32_t flags;       // bit 0: smooth shading, bit 1: wireframe overlay
+  float wire_width;     // wireframe line width in (supersampled) pixels
+  uint32_t pad0, pad1;
+};
+static_assert(sizeof(RenderPush) == 112);
+static_assert(offsetof(RenderPush, flags) == 96);
 
 }  // namespace meshwave::gpu

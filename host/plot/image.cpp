@@ -7,6 +7,28 @@
 #include "host/common/errors.h"
 #include "host/common/files.h"
 
+#ifdef MESHWAVE_HAVE_ZLIB
+#include <zlib.h>
+
+#include <cstdlib>
+namespace {
+// stb_image_write's built-in deflate is weak; zlib at level 9 writes PNGs
+// about 30% smaller (same pixels). Returns malloc'ed bytes stb frees.
+unsigned char* meshwave_zlib_compress(unsigned char* data, int data_len, int* out_len, int /*quality*/) {
+  uLongf size = compressBound(static_cast<uLong>(data_len));
+  auto* out = static_cast<unsigned char*>(std::malloc(size));
+  if (!out) return nullptr;
+  if (compress2(out, &size, data, static_cast<uLong>(data_len), 9) != Z_OK) {
+    std::free(out);
+    return nullptr;
+  }
+  *out_len = static_cast<int>(size);
+  return out;
+}
+}  // namespace
+#define STBIW_ZLIB_COMPRESS meshwave_zlib_compress
+#endif
+
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STBI_WRITE_NO_STDIO
 #include <stb_image_write.h>

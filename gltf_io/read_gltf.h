@@ -1,0 +1,17 @@
+// Internal: the glTF 2.0 reader behind load_asset (host/mesh/io.h).
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "host/mesh/io.h"
+
+namespace meshwave::gltf {
+
+// Parses `bytes` (the whole .gltf or .glb file at asset.path; asset.format
+// set), checks every reference, range and type, and fills asset.json,
+// asset.buffers and asset.meshes (primitives decoded, instances set, not yet
+// welded). Throws InputError / IoError with messages that start with the path.
+void read_gltf(Asset& asset, std::span<const std::uint8_t> bytes);
+
+}  // namespace meshwave::gltf

@@ -1,0 +1,631 @@
+#include "gltf_io/write.h"
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <random>
+
+#include "gltf_io/gltf_common.h"
+#include "host/common/errors.h"
+#include "host/common/files.h"
+#include "host/mesh/normals.h"
+
+namespace meshwave {
+namespace {
+
+using json = nlohmann::ordered_json;
+using namespace gltf;
+
+std::string lower_extension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// New binary data appended to the asset, as one blob of 4-byte aligned views.
+class Blob {
+ public:
+  // Appends a float array as a new bufferView (buffer index filled in later);
+  // returns the view's index in `views`.
+  std::size_t add_floats(const std::vector<float>& values, int target) {
+    while (bytes.size() % 4) bytes.push_back(0);
+    const std::size_t offset = bytes.size();
+    bytes.resize(offset + values.size() * sizeof(float));
+    if (!values.empty()) std::memcpy(bytes.data() + offset, values.data(), values.size() * sizeof(float));
+    views.push_back({offset, values.size() * sizeof(float), target});
+    return views.size() - 1;
+  }
+  std::size_t add_bytes(const void* data, std::size_t size, int target) {
+    while (bytes.size() % 4) bytes.push_back(0);
+    const std::size_t offset = bytes.size();
+    bytes.resize(offset + size);
+    if (size) std::memcpy(bytes.data() + offset, data, size);
+    views.push_back({offset, size, target});
+    return views.size() - 1;
+  }
+  struct View {
+    std::size_t offset, length;
+    int target;
+  };
+  std::vector<std::uint8_t> bytes;
+  std::vector<View> views;
+};
+
+// A pending accessor whose bufferView is an index into Blob::views.
+struct PendingAccessor {
+  std::size_t blob_view;
+  json accessor;  // everything but "bufferView"
+};
+
+json vec3_bounds(const std::vector<float>& v, bool min) {
+  float b[3] = {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::infinity(),
+                std::numeric_limits<float>::infinity()};
+  if (!min) b[0] = b[1] = b[2] = -std::numeric_limits<float>::infinity();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    float& x = b[i % 3];
+    x = min ? std::min(x, v[i]) : std::max(x, v[i]);
+  }
+  // -0.0 and +0.0 compare equal; the validator wants the exact extreme value,
+  // and either is the same number for it.
+  return json::array({b[0], b[1], b[2]});
+}
+
+std::string mime_for(const std::string& uri, const json& image) {
+  if (image.contains("mimeType") && image["mimeType"].is_string())
+    return image["mimeType"].get<std::string>();
+  const std::string ext = lower_extension(uri);
+  if (ext == ".png") return "image/png";
+  if (ext == ".jpg" || ext == ".jpeg") return "image/jpeg";
+  if (ext == ".webp") return "image/webp";
+  if (ext == ".ktx2") return "image/ktx2";
+  return "application/octet-stream";
+}
+
+std::filesystem::path resource_path(const Asset& asset, const std::string& uri) {
+  return asset.path.parent_path() / percent_decode(uri);
+}
+
+// Seam-aware angle-weighted normals for every primitive of one mesh: the
+// vertices welded into one position share a normal only where the input's
+// normals agreed (within ~1 degree), so hard edges stay split.
+std::vector<std::vector<glm::dvec3>> recompute_normals(
+    const LoadedMesh& lm, const std::vector<std::vector<glm::dvec3>>& out_positions) {
+  const double kSameNormal = 0.9998;
+  std::vector<std::vector<std::uint32_t>> group(lm.primitives.size());
+  std::vector<std::vector<std::pair<glm::dvec3, std::uint32_t>>> groups_at(lm.mesh.positions.size());
+  std::uint32_t group_count = 0;
+  for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
+    const PrimitiveInfo& info = lm.primitives[p];
+    if (!info.used) continue;
+    group[p].assign(info.positions.size(), kUnreferencedVertex);
+    for (std::size_t v = 0; v < info.positions.size(); ++v) {
+      const std::uint32_t w = lm.source.welded_of[p][v];
+      if (w == kUnreferencedVertex) continue;
+      // Vertices without an input normal (a primitive without NORMAL) join any group.
+      const glm::dvec3 n = info.normals.empty() ? glm::dvec3(0.0) : info.normals[v];
+      const double length = glm::length(n);
+      std::uint32_t g = kUnreferencedVertex;
+      for (const auto& [normal, id] : groups_at[w]) {
+        const double ln = glm::length(normal);
+        if (length == 0.0 || ln == 0.0 || glm::dot(n, normal) >= kSameNormal * length * ln) {
+          g = id;
+          break;
+        }
+      }
+      if (g == kUnreferencedVertex) {
+        g = group_count++;
+        groups_at[w].push_back({n, g});
+      }
+      group[p][v] = g;
+    }
+  }
+  std::vector<glm::dvec3> sums(group_count, glm::dvec3(0.0));
+  for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
+    const PrimitiveInfo& info = lm.primitives[p];
+    if (!info.used) continue;
+    for (const glm::uvec3& t : info.triangles) {
+      const std::uint32_t g0 = group[p][t.x], g1 = group[p][t.y], g2 = group[p][t.z];
+      if (g0 == kUnreferencedVertex || g1 == kUnreferencedVertex || g2 == kUnreferencedVertex) continue;
+      const std::uint32_t w0 = lm.source.welded_of[p][t.x], w1 = lm.source.welded_of[p][t.y],
+                          w2 = lm.source.welded_of[p][t.z];
+      if (w0 == w1 || w1 == w2 || w0 == w2) continue;  // collapsed by welding
+      add_angle_weighted_contribution(out_positions[p][t.x], out_positions[p][t.y], out_positions[p][t.z],
+                                      sums[g0], sums[g1], sums[g2]);
+    }
+  }
+  std::vector<std::vector<glm::dvec3>> normals(lm.primitives.size());
+  for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
+    const PrimitiveInfo& info = lm.primitives[p];
+    if (!info.used) continue;
+    normals[p].resize(info.positions.size());
+    for (std::size_t v = 0; v < info.positions.size(); ++v) {
+      const std::uint32_t g = group[p][v];
+      const glm::dvec3 s = g == kUnreferencedVertex ? glm::dvec3(0.0) : sums[g];
+      const double length = glm::length(s);
+      if (length > 0.0)
+        normals[p][v] = s / length;
+      else if (!info.normals.empty() && glm::length(info.normals[v]) > 0.0)
+        normals[p][v] = glm::normalize(info.normals[v]);
+      else
+        normals[p][v] = glm::dvec3(0.0, 0.0, 1.0);
+    }
+  }
+  return normals;
+}
+
+std::vector<float> to_floats(const std::vector<glm::dvec3>& v) {
+  std::vector<float> out(v.size() * 3);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k) out[3 * i + k] = static_cast<float>(v[i][k]);
+  return out;
+}
+
+std::filesystem::path temp_beside(const std::filesystem::path& path) {
+  std::random_device rd;
+  return path.parent_path() /
+         ("." + path.stem().string() + ".tmp-" + std::to_string(rd() % 1000000) + path.extension().string());
+}
+
+struct DoubleTraits : OpenMesh::DefaultTraits {
+  typedef OpenMesh::Vec3d Point;
+};
+using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
+
+void write_openmesh(const std::filesystem::path& output, const Mesh& mesh) {
+  OmMesh om;
+  std::vector<OmMesh::VertexHandle> handles;
+  handles.reserve(mesh.positions.size());
+  for (const glm::dvec3& p : mesh.positions) handles.push_back(om.add_vertex(OmMesh::Point(p.x, p.y, p.z)));
+  {
+    omerr().disable();
+    for (const glm::uvec3& t : mesh.triangles) om.add_face(handles[t.x], handles[t.y], handles[t.z]);
+    omerr().enable();
+  }
+  if (om.n_faces() != mesh.triangles.size())
+    throw InputError(output.string() + ": the mesh is not manifold, OpenMesh cannot store " +
+                     std::to_string(mesh.triangles.size() - om.n_faces()) +
+                     " of its triangles; write .glb instead");
+  const std::filesystem::path tmp = temp_beside(output);
+  bool ok;
+  {
+    omerr().disable();
+    ok = OpenMesh::IO::write_mesh(om, tmp.string(), OpenMesh::IO::Options(), 17);
+    omerr().enable();
+  }
+  std::error_code ec;
+  if (!ok || !std::filesystem::exists(tmp, ec)) {
+    std::filesystem::remove(tmp, ec);
+    throw IoError(output.string() + ": cannot write (OpenMesh writer failed)");
+  }
+  std::filesystem::rename(tmp, output, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw IoError(output.string() + ": cannot rename temporary file into place: " + ec.message());
+  }
+}
+
+void check_output(const Asset& asset, const std::filesystem::path& output, bool force) {
+  if (output.empty()) throw UsageError("no output path given");
+  if (!force && same_file(asset.path, output))
+    throw IoError(output.string() + ": is the input file; refusing to overwrite it (pass --force)");
+  std::error_code ec;
+  const std::filesystem::path dir = output.parent_path().empty() ? "." : output.parent_path();
+  if (!std::filesystem::is_directory(dir, ec))
+    throw IoError(output.string() + ": folder " + dir.string() + " does not exist");
+  if (std::filesystem::is_directory(output, ec)) throw IoError(output.string() + ": is a directory");
+}
+
+}  // namespace
+
+void write_asset(const Asset& asset, int mesh_index, const std::vector<glm::dvec3>& positions,
+                 const std::filesystem::path& output, const WriteOptions& options) {
+  write_asset(asset, std::vector<MeshPositions>{{mesh_index, positions}}, output, options);
+}
+
+void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
+                 const std::filesystem::path& output, const WriteOptions& options) {
+  const std::string out_name = output.string();
+  const std::string ext = lower_extension(output);
+  check_output(asset, output, options.force);
+  for (const MeshPositions& e : edits) {
+    if (e.mesh_index < 0 || static_cast<std::size_t>(e.mesh_index) >= asset.meshes.size())
+      throw InputError(asset.path.string() + ": mesh " + std::to_string(e.mesh_index) + " does not exist");
+    const LoadedMesh& lm = asset.meshes[e.mesh_index];
+    if (e.positions.size() != lm.mesh.positions.size())
+      throw InputError(asset.path.string() + ": mesh " + std::to_string(e.mesh_index) + ": " +
+                       std::to_string(e.positions.size()) + " new positions for " +
+                       std::to_string(lm.mesh.positions.size()) + " welded vertices");
+    for (std::size_t w = 0; w < e.positions.size(); ++w)
+      if (!std::isfinite(e.positions[w].x) || !std::isfinite(e.positions[w].y) ||
+          !std::isfinite(e.positions[w].z))
+        throw InputError(asset.path.string() + ": mesh " + std::to_string(e.mesh_index) +
+                         ": new position of vertex " + std::to_string(w) + " is not finite");
+  }
+
+  const bool mesh_format = asset.format == AssetFormat::off || asset.format == AssetFormat::obj ||
+                           asset.format == AssetFormat::ply;
+  if (mesh_format) {
+    Mesh mesh = asset.meshes.at(0).mesh;
+    for (const MeshPositions& e : edits) mesh.positions = e.positions;
+    if (ext == ".off" || ext == ".obj" || ext == ".ply") return write_openmesh(output, mesh);
+    if (ext == ".glb" || ext == ".gltf") {
+      PlainMeshOptions plain;
+      plain.name = asset.meshes[0].name;
+      return write_plain_mesh(output, mesh, plain);
+    }
+    throw UsageError(out_name + ": unknown output type '" + ext + "' (need .off, .obj, .ply, .glb or .gltf)");
+  }
+  if (ext != ".glb" && ext != ".gltf")
+    throw UsageError(out_name + ": a glTF input can only be written as .glb or .gltf (got '" + ext + "')");
+  const bool out_glb = ext == ".glb";
+
+  json j = asset.json;
+  Blob blob;
+  std::vector<PendingAccessor> pending;
+  // Accessor indices assigned in order after the existing ones.
+  const std::size_t first_accessor = j.contains("accessors") ? j["accessors"].size() : 0;
+  auto add_accessor = [&](std::size_t view, json accessor) {
+    pending.push_back({view, std::move(accessor)});
+    return static_cast<int>(first_accessor + pending.size() - 1);
+  };
+
+  for (const MeshPositions& e : edits) {
+    const LoadedMesh& lm = asset.meshes[e.mesh_index];
+    const std::string mesh_what = asset.path.string() + ": mesh " + std::to_string(e.mesh_index);
+    // New positions of every original vertex.
+    std::vector<std::vector<glm::dvec3>> out_positions(lm.primitives.size());
+    for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
+      const PrimitiveInfo& info = lm.primitives[p];
+      if (!info.used) continue;
+      out_positions[p].resize(info.positions.size());
+      for (std::size_t v = 0; v < info.positions.size(); ++v) {
+        const std::uint32_t w = lm.source.welded_of[p][v];
+        const glm::dvec3 x = info.positions[v];
+        glm::dvec3 y = x;
+        if (w != kUnreferencedVertex) {
+          const glm::dvec3 old = lm.mesh.positions[w];
+          y = (x == old) ? e.positions[w] : x + (e.positions[w] - old);
+        }
+        for (int k = 0; k < 3; ++k)
+          if (!std::isfinite(static_cast<float>(y[k])))
+            throw InputError(mesh_what + " primitive " + std::to_string(p) + ": new position of vertex " +
+                             std::to_string(v) + " overflows float");
+        // Round to what is stored, so normals match the written geometry.
+        out_positions[p][v] = glm::dvec3(glm::vec3(y));
+      }
+    }
+    const std::vector<std::vector<glm::dvec3>> normals = options.recompute_normals
+                                                             ? recompute_normals(lm, out_positions)
+                                                             : std::vector<std::vector<glm::dvec3>>{};
+
+    json& mesh_json = j["meshes"][e.mesh_index];
+    json& primitives = mesh_json["primitives"];
+    std::size_t old_target_count = 0;
+    if (options.as_morph_target) {
+      for (const json& prim : primitives)
+        old_target_count =
+            std::max<std::size_t>(old_target_count, prim.contains("targets") ? prim["targets"].size() : 0);
+      // Adding a target changes the length of animated weights; refuse rather than corrupt them.
+      if (j.contains("animations"))
+        for (std::size_t a = 0; a < j["animations"].size(); ++a)
+          for (const json& channel : j["animations"][a].value("channels", json::array()))
+            if (channel.contains("target") && channel["target"].value("path", "") == "weights" &&
+                channel["target"].contains("node")) {
+              const json& node = j["nodes"][channel["target"]["node"].get<std::size_t>()];
+              if (node.contains("mesh") && node["mesh"].get<int>() == e.mesh_index)
+                throw InputError(mesh_what +
+                                 ": cannot add a morph target: its weights are animated by animation " +
+                                 std::to_string(a));
+            }
+    }
+    for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
+      const PrimitiveInfo& info = lm.primitives[p];
+      json& prim = primitives[p];
+      if (!info.used) {
+        if (options.as_morph_target) {
+          // Every primitive of a mesh needs the same number of targets: a zero
+          // displacement (an accessor without bufferView is all zeros).
+          if (!prim.contains("attributes") || !prim["attributes"].contains("POSITION"))
+            throw InputError(mesh_what + " primitive " + std::to_string(p) +
+                             ": cannot add a morph target to a primitive without POSITION");
+          const std::size_t count =
+              j["accessors"][prim["attributes"]["POSITION"].get<std::size_t>()]["count"].get<std::size_t>();
+          json zero = {{"componentType", kFloat},
+                       {"count", count},
+                       {"type", "VEC3"},
+                       {"min", {0, 0, 0}},
+                       {"max", {0, 0, 0}}};
+          pending.push_back({SIZE_MAX, std::move(zero)});
+          if (!prim.contains("targets")) prim["targets"] = json::array();
+          prim["targets"].push_back({{"POSITION", static_cast<int>(first_accessor + pending.size() - 1)}});
+        }
+        continue;
+      }
+      std::vector<float> pos = to_floats(out_positions[p]);
+      const bool has_normal = info.normal_accessor >= 0 && options.recompute_normals;
+      if (!options.as_morph_target) {
+        const std::size_t view = blob.add_floats(pos, kArrayBuffer);
+        prim["attributes"]["POSITION"] = add_accessor(view, {{"componentType", kFloat},
+                                                             {"count", info.positions.size()},
+                                                             {"type", "VEC3"},
+                                                             {"min", vec3_bounds(pos, true)},
+                                                             {"max", vec3_bounds(pos, false)}});
+        if (has_normal) {
+          const std::size_t nview = blob.add_floats(to_floats(normals[p]), kArrayBuffer);
+          prim["attributes"]["NORMAL"] = add_accessor(
+              nview, {{"componentType", kFloat}, {"count", info.positions.size()}, {"type", "VEC3"}});
+        }
+      } else {
+        // Displacement = written position - input position, in float.
+        std::vector<float> delta(pos.size());
+        for (std::size_t v = 0; v < info.positions.size(); ++v)
+          for (int k = 0; k < 3; ++k)
+            delta[3 * v + k] = pos[3 * v + k] - static_cast<float>(info.positions[v][k]);
+        json target;
+        const std::size_t view = blob.add_floats(delta, kArrayBuffer);
+        target["POSITION"] = add_accessor(view, {{"componentType", kFloat},
+                                                 {"count", info.positions.size()},
+                                                 {"type", "VEC3"},
+                                                 {"min", vec3_bounds(delta, true)},
+                                                 {"max", vec3_bounds(delta, false)}});
+        if (has_normal) {
+          std::vector<float> ndelta = to_floats(normals[p]);
+          for (std::size_t v = 0; v < info.positions.size(); ++v)
+            for (int k = 0; k < 3; ++k) ndelta[3 * v + k] -= static_cast<float>(info.normals[v][k]);
+          const std::size_t nview = blob.add_floats(ndelta, kArrayBuffer);
+          target["NORMAL"] = add_accessor(
+              nview, {{"componentType", kFloat}, {"count", info.positions.size()}, {"type", "VEC3"}});
+        }
+        if (!prim.contains("targets")) prim["targets"] = json::array();
+        prim["targets"].push_back(std::move(target));
+      }
+    }
+    if (options.as_morph_target) {
+      if (mesh_json.contains("weights"))
+        mesh_json["weights"].push_back(1.0);
+      else {
+        json weights = json::array();
+        for (std::size_t k = 0; k < old_target_count; ++k) weights.push_back(0.0);
+        weights.push_back(1.0);
+        mesh_json["weights"] = weights;
+      }
+      if (mesh_json.contains("extras") && mesh_json["extras"].is_object() &&
+          mesh_json["extras"].contains("targetNames") && mesh_json["extras"]["targetNames"].is_array())
+        mesh_json["extras"]["targetNames"].push_back(options.morph_target_name);
+      else if (old_target_count == 0 && (!mesh_json.contains("extras") || mesh_json["extras"].is_object()))
+        mesh_json["extras"]["targetNames"] = json::array({options.morph_target_name});
+      if (j.contains("nodes"))
+        for (json& node : j["nodes"])
+          if (node.contains("mesh") && node["mesh"].get<int>() == e.mesh_index && node.contains("weights"))
+            node["weights"].push_back(1.0);
+    }
+  }
+
+  // Place the blob and external resources.
+  std::vector<std::pair<std::filesystem::path, std::vector<std::uint8_t>>> side_files;
+  if (!j.contains("buffers")) j["buffers"] = json::array();
+  if (!j.contains("bufferViews")) j["bufferViews"] = json::array();
+  std::vector<std::uint8_t> bin;
+  bool have_bin = false;
+  int blob_buffer = -1;
+  std::size_t blob_offset = 0;
+  const bool input_bin =
+      asset.format == AssetFormat::glb && !asset.buffers.empty() && !j["buffers"][0].contains("uri");
+  auto data_uri = [](const std::string& mime, std::span<const std::uint8_t> bytes) {
+    return "data:" + mime + ";base64," + base64_encode(bytes);
+  };
+  if (out_glb) {
+    have_bin = true;
+    if (input_bin) {
+      bin = asset.buffers[0];
+      while (bin.size() % 4) bin.push_back(0);
+      blob_offset = bin.size();
+      bin.insert(bin.end(), blob.bytes.begin(), blob.bytes.end());
+      blob_buffer = 0;
+    } else {
+      // A new buffer 0 holds the BIN chunk; every existing buffer moves up one.
+      bin = blob.bytes;
+      for (json& view : j["bufferViews"]) view["buffer"] = view["buffer"].get<int>() + 1;
+      j["buffers"].insert(j["buffers"].begin(), json::object());
+      blob_buffer = 0;
+    }
+    // Self-contained without URIs (the validator warns on data: URIs in a
+    // .glb): every other buffer is folded into the BIN chunk (its views
+    // repointed to buffer 0 at the shifted offset) and external images become
+    // bufferViews of it.
+    std::vector<std::size_t> base(j["buffers"].size(), 0);
+    for (std::size_t b = 1; b < j["buffers"].size(); ++b) {
+      const std::size_t src = input_bin ? b : b - 1;
+      while (bin.size() % 4) bin.push_back(0);
+      base[b] = bin.size();
+      bin.insert(bin.end(), asset.buffers[src].begin(), asset.buffers[src].end());
+    }
+    for (json& view : j["bufferViews"]) {
+      const std::size_t b = view["buffer"].get<std::size_t>();
+      if (b == 0) continue;
+      view["buffer"] = 0;
+      view["byteOffset"] = view.value("byteOffset", std::size_t{0}) + base[b];
+    }
+    j["buffers"] = json::array({j["buffers"][0]});
+    if (j.contains("images"))
+      for (json& image : j["images"])
+        if (image.contains("uri") && image["uri"].is_string()) {
+          const std::string uri = image["uri"].get<std::string>();
+          const std::vector<std::uint8_t> bytes =
+              is_data_uri(uri) ? decode_data_uri(uri) : read_file_bytes(resource_path(asset, uri));
+          while (bin.size() % 4) bin.push_back(0);
+          j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes.size()}});
+          bin.insert(bin.end(), bytes.begin(), bytes.end());
+          image["mimeType"] = mime_for(uri, image);
+          image["bufferView"] = j["bufferViews"].size() - 1;
+          image.erase("uri");
+        }
+    if (bin.empty()) bin.resize(4, 0);
+    j["buffers"][0]["byteLength"] = bin.size();
+  } else {
+    if (input_bin) j["buffers"][0]["uri"] = data_uri("application/octet-stream", asset.buffers[0]);
+    if (!blob.bytes.empty()) {
+      blob_buffer = static_cast<int>(j["buffers"].size());
+      j["buffers"].push_back(
+          {{"byteLength", blob.bytes.size()}, {"uri", data_uri("application/octet-stream", blob.bytes)}});
+    }
+    // External files the output refers to must be beside it.
+    std::error_code ec;
+    const std::filesystem::path in_dir = asset.path.parent_path().empty() ? "." : asset.path.parent_path();
+    const std::filesystem::path out_dir = output.parent_path().empty() ? "." : output.parent_path();
+    if (!std::filesystem::equivalent(in_dir, out_dir, ec)) {
+      auto copy_resource = [&](const std::string& uri) {
+        if (is_data_uri(uri)) return;
+        const std::filesystem::path target = out_dir / percent_decode(uri);
+        std::vector<std::uint8_t> bytes = read_file_bytes(resource_path(asset, uri));
+        if (std::filesystem::exists(target, ec)) {
+          if (read_file_bytes(target) == bytes) return;
+          if (!options.force)
+            throw IoError(target.string() +
+                          ": exists with other content; refusing to overwrite the resource '" + uri +
+                          "' the output needs (pass --force)");
+        }
+        side_files.push_back({target, std::move(bytes)});
+      };
+      for (const json& buffer : j["buffers"])
+        if (buffer.contains("uri")) copy_resource(buffer["uri"].get<std::string>());
+      if (j.contains("images"))
+        for (const json& image : j["images"])
+          if (image.contains("uri") && image["uri"].is_string())
+            copy_resource(image["uri"].get<std::string>());
+    }
+  }
+  // Append the new views and accessors.
+  const std::size_t first_view = j["bufferViews"].size();
+  for (const Blob::View& v : blob.views) {
+    json view = {{"buffer", blob_buffer}, {"byteOffset", blob_offset + v.offset}, {"byteLength", v.length}};
+    if (v.target) view["target"] = v.target;
+    j["bufferViews"].push_back(std::move(view));
+  }
+  if (!j.contains("accessors")) j["accessors"] = json::array();
+  for (PendingAccessor& a : pending) {
+    json accessor;
+    if (a.blob_view != SIZE_MAX) accessor["bufferView"] = first_view + a.blob_view;
+    for (auto& [key, value] : a.accessor.items()) accessor[key] = value;
+    j["accessors"].push_back(std::move(accessor));
+  }
+  if (j["bufferViews"].empty()) j.erase("bufferViews");
+  if (j["buffers"].empty()) j.erase("buffers");
+
+  for (const auto& [path, bytes] : side_files) {
+    std::error_code ec;
+    std::filesystem::create_directories(path.parent_path(), ec);
+    write_file_atomic(path, bytes);
+  }
+  if (out_glb) {
+    const std::vector<std::uint8_t> glb = build_glb(j.dump(), have_bin ? &bin : nullptr);
+    write_file_atomic(output, glb);
+  } else {
+    write_file_atomic(output, j.dump(2) + "\n");
+  }
+}
+
+void write_plain_mesh(const std::filesystem::path& output, const Mesh& mesh,
+                      const PlainMeshOptions& options) {
+  const std::string name = output.string();
+  const std::string ext = lower_extension(output);
+  if (ext != ".glb" && ext != ".gltf")
+    throw UsageError(name + ": plain meshes are written as .glb or .gltf (got '" + ext + "')");
+  if (mesh.positions.empty() || mesh.triangles.empty())
+    throw InputError(name + ": cannot write an empty mesh");
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (mesh.triangles[f][k] >= mesh.positions.size())
+        throw InputError(name + ": triangle " + std::to_string(f) + " references vertex " +
+                         std::to_string(mesh.triangles[f][k]) + " of " +
+                         std::to_string(mesh.positions.size()));
+  if (!options.uv.empty() && options.uv.size() != mesh.positions.size())
+    throw InputError(name + ": " + std::to_string(options.uv.size()) + " uv for " +
+                     std::to_string(mesh.positions.size()) + " vertices");
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(static_cast<float>(mesh.positions[v][k])))
+        throw InputError(name + ": vertex " + std::to_string(v) + " is not finite in float");
+  {
+    std::error_code ec;
+    const std::filesystem::path dir = output.parent_path().empty() ? "." : output.parent_path();
+    if (!std::filesystem::is_directory(dir, ec))
+      throw IoError(name + ": folder " + dir.string() + " does not exist");
+  }
+  Blob blob;
+  const std::vector<float> pos = to_floats(mesh.positions);
+  json accessors = json::array();
+  json attributes;
+  blob.add_floats(pos, kArrayBuffer);
+  accessors.push_back({{"bufferView", 0},
+                       {"componentType", kFloat},
+                       {"count", mesh.positions.size()},
+                       {"type", "VEC3"},
+                       {"min", vec3_bounds(pos, true)},
+                       {"max", vec3_bounds(pos, false)}});
+  attributes["POSITION"] = 0;
+  if (options.normals) {
+    Mesh rounded = mesh;
+    for (glm::dvec3& p : rounded.positions) p = glm::dvec3(glm::vec3(p));
+    blob.add_floats(to_floats(angle_weighted_normals(rounded)), kArrayBuffer);
+    attributes["NORMAL"] = accessors.size();
+    accessors.push_back({{"bufferView", blob.views.size() - 1},
+                         {"componentType", kFloat},
+                         {"count", mesh.positions.size()},
+                         {"type", "VEC3"}});
+  }
+  if (!options.uv.empty()) {
+    std::vector<float> uv(options.uv.size() * 2);
+    for (std::size_t v = 0; v < options.uv.size(); ++v) {
+      uv[2 * v] = static_cast<float>(options.uv[v].x);
+      uv[2 * v + 1] = static_cast<float>(options.uv[v].y);
+    }
+    blob.add_floats(uv, kArrayBuffer);
+    attributes["TEXCOORD_0"] = accessors.size();
+    accessors.push_back({{"bufferView", blob.views.size() - 1},
+                         {"componentType", kFloat},
+                         {"count", options.uv.size()},
+                         {"type", "VEC2"}});
+  }
+  std::vector<std::uint32_t> indices(mesh.triangles.size() * 3);
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) indices[3 * f + k] = mesh.triangles[f][k];
+  blob.add_bytes(indices.data(), indices.size() * 4, kElementArrayBuffer);
+  const std::size_t index_accessor = accessors.size();
+  accessors.push_back({{"bufferView", blob.views.size() - 1},
+                       {"componentType", kUnsignedInt},
+                       {"count", indices.size()},
+                       {"type", "SCALAR"}});
+
+  json j;
+  j["asset"] = {{"version", "2.0"}, {"generator", "meshwave"}};
+  j["scene"] = 0;
+  j["scenes"] = json::array({{{"nodes", {0}}}});
+  j["nodes"] = json::array({{{"mesh", 0}, {"name", options.name}}});
+  j["meshes"] = json::array(
+      {{{"name", options.name},
+        {"primitives",
+         json::array({{{"attributes", attributes}, {"indices", index_accessor}, {"mode", 4}}})}}});
+  j["accessors"] = accessors;
+  json views = json::array();
+  for (const Blob::View& v : blob.views)
+    views.push_back(
+        {{"buffer", 0}, {"byteOffset", v.offset}, {"byteLength", v.length}, {"target", v.target}});
+  j["bufferViews"] = views;
+  if (ext == ".glb") {
+    j["buffers"] = json::array({{{"byteLength", blob.bytes.size()}}});
+    write_file_atomic(output, build_glb(j.dump(), &blob.bytes));
+  } else {
+    j["buffers"] =
+        json::array({{{"byteLength", blob.bytes.size()},
+                      {"uri", "data:application/octet-stream;base64," + base64_encode(blob.bytes)}}});
+    write_file_atomic(output, j.dump(2) + "\n");
+  }
+}
+
+}  // namespace meshwave

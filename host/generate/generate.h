@@ -1,0 +1,48 @@
+// Procedural test meshes (discs unless said otherwise). Every engineer's tests
+// use these, so they are deterministic: the same arguments (and seed) give the
+// same Mesh, bit for bit, on every machine. Triangles are counter-clockwise seen
+// from +z (the side the surfaces bulge towards), so each result is an oriented
+// manifold disc with one boundary loop.
+#pragma once
+
+#include <cstdint>
+
+#include "host/mesh/mesh.h"
+
+namespace meshwave::generate {
+
+// Flat n x n vertex grid over [0,1]^2 at z = 0, vertex (i, j) at index j*n + i
+// with position (i/(n-1), j/(n-1), 0); each quad split along the same diagonal
+// (from (i,j) to (i+1,j+1)). n >= 2. Its mean-value map onto the square is the
+// identity (the corners are vertices 0, n-1, n*n-1, n*(n-1)).
+Mesh square_grid(uint32_t n);
+
+// Spherical cap: the part of the unit sphere within `angle` radians of the +z
+// pole (angle in (0, pi); pi*0.75 is a deep cap), meshed as `rings` rings of
+// vertices around the pole with `segments` vertices each (plus the pole).
+Mesh spherical_cap(uint32_t rings, uint32_t segments, double angle = 0.75 * 3.14159265358979323846);
+
+// Flat disc of radius 1 (`rings` x `segments` polar mesh plus a centre vertex)
+// with a tall narrow Gaussian bump at the centre: z = height * exp(-r^2 / (2 width^2)).
+Mesh bump_disc(uint32_t rings, uint32_t segments, double height = 1.0, double width = 0.1);
+
+// Long thin flat strip [0, length] x [0, 1], nx x ny vertices (nx along the
+// length), quads split along one diagonal.
+Mesh thin_strip(uint32_t nx, uint32_t ny, double length = 20.0);
+
+// Flat unit disc (polar mesh) whose interior vertices are jittered by a seeded
+// random amount, and where `slivers` randomly chosen interior vertices are moved
+// almost onto an edge of their one ring, leaving triangles with angles near 0
+// (still valid: positive area, same connectivity).
+Mesh sliver_disc(uint32_t rings, uint32_t segments, uint32_t slivers, uint64_t seed);
+
+// Flat n x n grid over [0,1]^2 graded toward the corner (0,0): vertex (i, j) at
+// ((i/(n-1))^p, (j/(n-1))^p, 0) with p = `grading` > 1 (cells near (0,0) are
+// much smaller than near (1,1)).
+Mesh corner_refined_square(uint32_t n, double grading = 3.0);
+
+// Unit polar disc with seeded random smooth bumps: z = sum of `bumps` Gaussians
+// of random centre, width and signed height (amplitude scales the heights).
+Mesh bumpy_disc(uint32_t rings, uint32_t segments, uint32_t bumps, uint64_t seed, double amplitude = 0.2);
+
+}  // namespace meshwave::generate

@@ -1,0 +1,441 @@
+#include "host/param/parameterize.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+#include <Eigen/UmfPackSupport>
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <unordered_map>
+
+#include "host/common/errors.h"
+#include "host/common/progress.h"
+#include "host/mesh/topology.h"
+
+namespace meshwave {
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+// One weight per directed interior half-edge (i -> j), accumulated from triangles.
+struct WeightedEdge {
+  uint32_t i, j;
+  double w;
+};
+
+double angle_half_tan(const glm::dvec3& e1, const glm::dvec3& e2) {
+  // tan(theta/2) = |e1 x e2| / (|e1||e2| + e1.e2), stable for every angle in (0, pi).
+  const double s = glm::length(glm::cross(e1, e2));
+  const double c = glm::length(e1) * glm::length(e2) + glm::dot(e1, e2);
+  return c > 0.0 ? s / c : std::numeric_limits<double>::infinity();
+}
+
+double cotangent(const glm::dvec3& e1, const glm::dvec3& e2) {
+  const double s = glm::length(glm::cross(e1, e2));
+  return s > 0.0 ? glm::dot(e1, e2) / s : 0.0;
+}
+
+// Directed weights w_ij (row i of the Tutte system) for every triangle corner.
+std::vector<WeightedEdge> tutte_weights(const Mesh& mesh, ParamMethod method) {
+  std::vector<WeightedEdge> out;
+  out.reserve(mesh.triangles.size() * 6);
+  for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    const glm::uvec3 tri = mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t i = tri[k], j = tri[(k + 1) % 3], l = tri[(k + 2) % 3];
+      const glm::dvec3 xi = mesh.positions[i], xj = mesh.positions[j], xl = mesh.positions[l];
+      switch (method) {
+        case ParamMethod::uniform:
+          // Each undirected interior edge is seen from two triangles: 0.5 each.
+          out.push_back({i, j, 0.5});
+          out.push_back({i, l, 0.5});
+          break;
+        case ParamMethod::cotangent: {
+          // The angle at l is opposite edge (i, j): contributes to w_ij and w_ji.
+          const double c = 0.5 * cotangent(xi - xl, xj - xl);
+          out.push_back({i, j, c});
+          out.push_back({j, i, c});
+          break;
+        }
+        case ParamMethod::mean_value:
+        case ParamMethod::stretch: {
+          // tan(angle at i / 2) contributes to w_ij and w_il, each divided by the edge length.
+          const double h = angle_half_tan(xj - xi, xl - xi);
+          const double lij = glm::length(xj - xi), lil = glm::length(xl - xi);
+          if (!(lij > 0.0) || !(lil > 0.0))
+            throw TopologyError("parameterize: triangle " + std::to_string(t) +
+                                " has a zero-length edge (duplicate vertex positions); weld the mesh first");
+          out.push_back({i, j, h / lij});
+          out.push_back({i, l, h / lil});
+          break;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// Solves the Tutte system for the interior vertices with the boundary uv fixed.
+// `vertex_scale` (may be empty) divides w_ij by vertex_scale[j] (Yoshizawa's reweighting).
+double solve_interior(const Mesh& mesh, const std::vector<WeightedEdge>& weights,
+                      const std::vector<uint8_t>& on_boundary, const std::vector<double>& vertex_scale,
+                      ParamSolver solver_kind, std::vector<glm::dvec2>& uv) {
+  const uint32_t n = uint32_t(mesh.positions.size());
+  std::vector<int> unknown(n, -1);
+  int count = 0;
+  for (uint32_t v = 0; v < n; ++v)
+    if (!on_boundary[v]) unknown[v] = count++;
+  if (count == 0) return 0.0;
+  std::vector<Eigen::Triplet<double, int>> triplets;
+  triplets.reserve(weights.size() * 2);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(count, 2);
+  for (const WeightedEdge& e : weights) {
+    const int row = unknown[e.i];
+    if (row < 0) continue;
+    const double w = vertex_scale.empty() ? e.w : e.w / vertex_scale[e.j];
+    triplets.emplace_back(row, row, w);
+    if (unknown[e.j] >= 0) {
+      triplets.emplace_back(row, unknown[e.j], -w);
+    } else {
+      rhs(row, 0) += w * uv[e.j].x;
+      rhs(row, 1) += w * uv[e.j].y;
+    }
+  }
+  SparseMatrix a(count, count);
+  a.setFromTriplets(triplets.begin(), triplets.end());
+  a.makeCompressed();
+  Eigen::MatrixXd x;
+  if (solver_kind == ParamSolver::umfpack) {
+    Eigen::UmfPackLU<SparseMatrix> lu;
+    lu.umfpackControl()(UMFPACK_ORDERING) = UMFPACK_ORDERING_AMD;
+    lu.umfpackControl()(UMFPACK_IRSTEP) = 0;
+    lu.compute(a);
+    if (lu.info() != Eigen::Success)
+      throw SolverError("parameterize: UMFPACK could not factor the " + std::to_string(count) +
+                        "-unknown Tutte system (singular: a degenerate or disconnected interior?)");
+    x = lu.solve(rhs);
+  } else {
+    Eigen::SparseLU<SparseMatrix> lu;
+    lu.compute(a);
+    if (lu.info() != Eigen::Success)
+      throw SolverError("parameterize: SparseLU could not factor the " + std::to_string(count) +
+                        "-unknown Tutte system: " + lu.lastErrorMessage());
+    x = lu.solve(rhs);
+  }
+  if (!x.allFinite()) throw SolverError("parameterize: the Tutte solve returned non-finite uv");
+  const double res = (a * x - rhs).lpNorm<Eigen::Infinity>();
+  double a_norm = 0.0;
+  {
+    Eigen::VectorXd row_sums = Eigen::VectorXd::Zero(count);
+    for (int k = 0; k < a.outerSize(); ++k)
+      for (SparseMatrix::InnerIterator it(a, k); it; ++it) row_sums[it.row()] += std::abs(it.value());
+    a_norm = row_sums.maxCoeff();
+  }
+  for (uint32_t v = 0; v < n; ++v)
+    if (unknown[v] >= 0) uv[v] = {x(unknown[v], 0), x(unknown[v], 1)};
+  return res / (a_norm * x.lpNorm<Eigen::Infinity>() + rhs.lpNorm<Eigen::Infinity>() + 1e-300);
+}
+
+// Is loop position p strictly inside the forward arc (s, e) of a loop of n positions?
+bool strictly_inside(uint32_t p, uint32_t s, uint32_t e, uint32_t n) {
+  const uint32_t len = (e + n - s) % n, off = (p + n - s) % n;
+  return off > 0 && off < len;
+}
+
+// A forward loop arc (s, e) that needs a corner strictly inside it.
+struct Arc {
+  uint32_t s, e;
+  uint32_t a, b;  // the chord's vertices
+};
+
+// Every arc of every chord: an interior edge whose two vertices are both on the boundary
+// (not consecutive on the loop, so not a boundary edge), one arc per direction.
+std::vector<Arc> chord_arcs(const Mesh& mesh, const std::vector<int>& loop_pos, uint32_t nb) {
+  std::vector<std::pair<uint32_t, uint32_t>> chords;
+  for (const glm::uvec3& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = t[k], b = t[(k + 1) % 3];
+      if (a > b || loop_pos[a] < 0 || loop_pos[b] < 0) continue;  // each undirected edge once (a < b)
+      const uint32_t pa = uint32_t(loop_pos[a]), pb = uint32_t(loop_pos[b]);
+      if ((pa + 1) % nb == pb || (pb + 1) % nb == pa) continue;  // a boundary edge
+      chords.emplace_back(a, b);
+    }
+  std::sort(chords.begin(), chords.end());
+  chords.erase(std::unique(chords.begin(), chords.end()), chords.end());
+  std::vector<Arc> arcs;
+  for (const auto& [a, b] : chords) {
+    const uint32_t pa = uint32_t(loop_pos[a]), pb = uint32_t(loop_pos[b]);
+    arcs.push_back({pa, pb, a, b});
+    arcs.push_back({pb, pa, b, a});
+  }
+  return arcs;
+}
+
+std::optional<Arc> first_unsplit_arc(const std::vector<Arc>& arcs, const std::array<uint32_t, 4>& corner_pos,
+                                     uint32_t n) {
+  for (const Arc& arc : arcs) {
+    bool has = false;
+    for (uint32_t c : corner_pos) has = has || strictly_inside(c, arc.s, arc.e, n);
+    if (!has) return arc;
+  }
+  return std::nullopt;
+}
+
+glm::dvec2 perimeter_point(int side, double t) {
+  switch (side) {
+    case 0:
+      return {t, 0.0};
+    case 1:
+      return {1.0, t};
+    case 2:
+      return {1.0 - t, 1.0};
+    default:
+      return {0.0, 1.0 - t};
+  }
+}
+
+}  // namespace
+
+ParamMethod parse_param_method(std::string_view name) {
+  if (name == "meanvalue" || name == "mean_value" || name == "mean-value") return ParamMethod::mean_value;
+  if (name == "uniform") return ParamMethod::uniform;
+  if (name == "cotangent") return ParamMethod::cotangent;
+  if (name == "stretch") return ParamMethod::stretch;
+  throw InputError("unknown parameterization method '" + std::string(name) +
+                   "' (expected meanvalue, uniform, cotangent or stretch)");
+}
+
+const char* to_string(ParamMethod method) {
+  switch (method) {
+    case ParamMethod::mean_value:
+      return "meanvalue";
+    case ParamMethod::uniform:
+      return "uniform";
+    case ParamMethod::cotangent:
+      return "cotangent";
+    case ParamMethod::stretch:
+      return "stretch";
+  }
+  return "?";
+}
+
+ParamSolver parse_param_solver(std::string_view name) {
+  if (name == "umfpack") return ParamSolver::umfpack;
+  if (name == "sparselu") return ParamSolver::eigen_sparse_lu;
+  throw InputError("unknown solver '" + std::string(name) + "' (expected umfpack or sparselu)");
+}
+
+const char* to_string(ParamSolver solver) {
+  return solver == ParamSolver::umfpack ? "umfpack" : "sparselu";
+}
+
+double signed_uv_area(std::span<const glm::dvec2> uv, const glm::uvec3& t) {
+  const glm::dvec2 a = uv[t.x], b = uv[t.y], c = uv[t.z];
+  return 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+}
+
+double sander_l2_stretch(const Mesh& mesh, std::span<const glm::dvec2> uv) {
+  double area3 = 0.0, area2 = 0.0, weighted = 0.0;
+  for (const glm::uvec3& t : mesh.triangles) {
+    const glm::dvec3 q1 = mesh.positions[t.x], q2 = mesh.positions[t.y], q3 = mesh.positions[t.z];
+    const glm::dvec2 p1 = uv[t.x], p2 = uv[t.y], p3 = uv[t.z];
+    const double a2 = signed_uv_area(uv, t);
+    if (!(a2 > 0.0)) return std::numeric_limits<double>::infinity();
+    const double a3 = 0.5 * glm::length(glm::cross(q2 - q1, q3 - q1));
+    // Sander 2001: S_s, S_t are the partial derivatives of the inverse map uv -> 3D.
+    const glm::dvec3 ss = (q1 * (p2.y - p3.y) + q2 * (p3.y - p1.y) + q3 * (p1.y - p2.y)) / (2.0 * a2);
+    const glm::dvec3 st = (q1 * (p3.x - p2.x) + q2 * (p1.x - p3.x) + q3 * (p2.x - p1.x)) / (2.0 * a2);
+    // L2(T)^2 = (a + c)/2 with a = Ss.Ss, c = St.St, weighted by the 3D area A'(T).
+    weighted += a3 * 0.5 * (glm::dot(ss, ss) + glm::dot(st, st));
+    area3 += a3;
+    area2 += a2;
+  }
+  if (!(area3 > 0.0)) return std::numeric_limits<double>::infinity();
+  // Sander: L2 = sqrt(sum A' L2(T)^2 / sum A'), normalized by sqrt(sum A / sum A') so that 1 is optimal.
+  return std::sqrt(weighted / area3) * std::sqrt(area2 / area3);
+}
+
+Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& options) {
+  Stopwatch clock;
+  const TopologyReport topo = topology(mesh);
+  require_disc(topo, "parameterize");
+  if (topo.isolated_vertices > 0)
+    throw TopologyError("parameterize: " + std::to_string(topo.isolated_vertices) +
+                        " vertices are referenced by no triangle (they would get no uv); drop them first");
+  if (topo.degenerate_faces > 0)
+    throw TopologyError("parameterize: the mesh has " + std::to_string(topo.degenerate_faces) +
+                        " degenerate triangles (repeated index or zero area); weld or clean it first");
+  const uint32_t n = uint32_t(mesh.positions.size());
+  const std::vector<uint32_t>& loop0 = topo.boundary_loop_vertices.at(0);
+  const uint32_t nb = uint32_t(loop0.size());
+  if (nb < 4)
+    throw TopologyError("parameterize: the boundary has " + std::to_string(nb) +
+                        " vertices; the square needs at least 4 (one per corner)");
+  std::vector<int> loop_pos(n, -1);
+  for (uint32_t p = 0; p < nb; ++p) loop_pos[loop0[p]] = int(p);
+
+  // Arc length along the loop (starting at loop0[0]).
+  std::vector<double> arc(nb + 1, 0.0);
+  for (uint32_t p = 0; p < nb; ++p)
+    arc[p + 1] = arc[p] + glm::length(mesh.positions[loop0[(p + 1) % nb]] - mesh.positions[loop0[p]]);
+  const double perimeter = arc[nb];
+
+  const std::vector<Arc> arcs = chord_arcs(mesh, loop_pos, nb);
+  std::array<uint32_t, 4> corner_pos{};
+  Parameterization result;
+  result.method = options.method;
+  if (options.corners) {
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t v = (*options.corners)[k];
+      if (v >= n)
+        throw InputError("parameterize: corner " + std::to_string(k) + " is vertex " + std::to_string(v) +
+                         ", but the mesh has " + std::to_string(n) + " vertices");
+      if (loop_pos[v] < 0)
+        throw InputError("parameterize: corner " + std::to_string(k) + " (vertex " + std::to_string(v) +
+                         ") is not on the boundary");
+      corner_pos[k] = uint32_t(loop_pos[v]);
+    }
+    // In boundary order: going forward from corner 0, the others come in sequence.
+    for (int k = 1; k < 4; ++k) {
+      const uint32_t prev = (corner_pos[k - 1] + nb - corner_pos[0]) % nb,
+                     cur = (corner_pos[k] + nb - corner_pos[0]) % nb;
+      if (cur <= prev)
+        throw InputError(
+            "parameterize: corners must be 4 distinct boundary vertices in counter-clockwise boundary "
+            "order; corner " +
+            std::to_string(k) + " (vertex " + std::to_string((*options.corners)[k]) + ") is out of order");
+    }
+    if (auto bad = first_unsplit_arc(arcs, corner_pos, nb))
+      throw InputError(
+          "parameterize: with these corners the interior edge (" + std::to_string(bad->a) + ", " +
+          std::to_string(bad->b) +
+          ") joins two boundary vertices on one side of the square, so the "
+          "triangles between it and the boundary would have zero uv area (an ear); make a vertex "
+          "between them a corner, or let the corners be chosen automatically");
+  } else {
+    // Four arcs of equal length from loop position 0 (the lowest-index boundary vertex).
+    corner_pos[0] = 0;
+    for (uint32_t k = 1; k < 4; ++k) {
+      const double target = perimeter * k / 4.0;
+      uint32_t best = corner_pos[k - 1] + 1;
+      for (uint32_t p = best; p + (4 - k) <= nb; ++p)
+        if (std::abs(arc[p] - target) < std::abs(arc[best] - target)) best = p;
+      corner_pos[k] = std::min(best, nb - (4 - k));
+    }
+    // Ears: move the nearest corner into every chord arc that has none strictly inside.
+    for (int round = 0; round < 16; ++round) {
+      const auto bad = first_unsplit_arc(arcs, corner_pos, nb);
+      if (!bad) break;
+      const uint32_t len = (bad->e + nb - bad->s) % nb;
+      const uint32_t target = (bad->s + len / 2) % nb;
+      int nearest = 0;
+      uint32_t nearest_dist = nb;
+      for (int k = 0; k < 4; ++k) {
+        const uint32_t d = std::min((corner_pos[k] + nb - target) % nb, (target + nb - corner_pos[k]) % nb);
+        if (d < nearest_dist) nearest_dist = d, nearest = k;
+      }
+      corner_pos[nearest] = target;
+      ++result.corners_moved;
+      std::array<uint32_t, 4> sorted = corner_pos;
+      // Keep cyclic order starting from the first corner.
+      std::sort(sorted.begin(), sorted.end());
+      corner_pos = sorted;
+    }
+    if (auto bad = first_unsplit_arc(arcs, corner_pos, nb))
+      throw TopologyError(
+          "parameterize: the interior edge (" + std::to_string(bad->a) + ", " + std::to_string(bad->b) +
+          ") joins two boundary vertices and no choice of 4 corners keeps every such edge off a "
+          "single side of the square (too many ears); give corners with --corners");
+    for (int k = 1; k < 4; ++k)
+      if (corner_pos[k] == corner_pos[k - 1])
+        throw TopologyError("parameterize: could not place 4 distinct corners on the " + std::to_string(nb) +
+                            "-vertex boundary without leaving an ear on one side");
+  }
+
+  // The loop rotated to start at corner 0.
+  result.boundary.resize(nb);
+  for (uint32_t p = 0; p < nb; ++p) result.boundary[p] = loop0[(corner_pos[0] + p) % nb];
+  for (int k = 0; k < 4; ++k) result.corners[k] = loop0[corner_pos[k]];
+
+  // Boundary uv: each side by arc length between its two corners.
+  result.uv.assign(n, glm::dvec2(0.0));
+  std::vector<uint8_t> on_boundary(n, 0);
+  for (uint32_t v : loop0) on_boundary[v] = 1;
+  for (int side = 0; side < 4; ++side) {
+    const uint32_t s = corner_pos[side], e = corner_pos[(side + 1) % 4];
+    const uint32_t len = (e + nb - s) % nb;
+    auto arc_at = [&](uint32_t off) {
+      const uint32_t p = s + off;  // unwrapped position
+      return p <= nb ? arc[p] : perimeter + arc[p - nb];
+    };
+    const double total = arc_at(len) - arc_at(0);
+    for (uint32_t off = 0; off < len; ++off) {
+      const double t = total > 0.0 ? (arc_at(off) - arc_at(0)) / total : double(off) / len;
+      result.uv[loop0[(s + off) % nb]] = perimeter_point(side, off == 0 ? 0.0 : t);
+    }
+  }
+
+  // Interior.
+  const ParamMethod base = options.method == ParamMethod::stretch ? ParamMethod::mean_value : options.method;
+  const std::vector<WeightedEdge> weights = tutte_weights(mesh, base);
+  result.residual = solve_interior(mesh, weights, on_boundary, {}, options.solver, result.uv);
+  result.stretch_l2_initial = sander_l2_stretch(mesh, result.uv);
+  result.stretch_l2 = result.stretch_l2_initial;
+
+  if (options.method == ParamMethod::stretch && std::isfinite(result.stretch_l2)) {
+    // Yoshizawa 2004: per-vertex stretch sigma(v) = sqrt(sum_T A3(T) L2(T)^2 / sum_T A3(T)) over
+    // the triangles around v; w_ij <- w_ij / sigma(v_j), cumulative; stop when L2 stops falling.
+    std::vector<double> scale(n, 1.0);
+    for (int round = 0; round < options.stretch_iterations; ++round) {
+      std::vector<double> num(n, 0.0), den(n, 0.0);
+      for (const glm::uvec3& t : mesh.triangles) {
+        const glm::dvec3 q1 = mesh.positions[t.x], q2 = mesh.positions[t.y], q3 = mesh.positions[t.z];
+        const glm::dvec2 p1 = result.uv[t.x], p2 = result.uv[t.y], p3 = result.uv[t.z];
+        const double a2 = signed_uv_area(result.uv, t);
+        const double a3 = 0.5 * glm::length(glm::cross(q2 - q1, q3 - q1));
+        const glm::dvec3 ss = (q1 * (p2.y - p3.y) + q2 * (p3.y - p1.y) + q3 * (p1.y - p2.y)) / (2.0 * a2);
+        const glm::dvec3 st = (q1 * (p3.x - p2.x) + q2 * (p1.x - p3.x) + q3 * (p2.x - p1.x)) / (2.0 * a2);
+        const double l2sq = 0.5 * (glm::dot(ss, ss) + glm::dot(st, st));
+        for (int k = 0; k < 3; ++k) num[t[k]] += a3 * l2sq, den[t[k]] += a3;
+      }
+      std::vector<double> next = scale;
+      for (uint32_t v = 0; v < n; ++v)
+        if (den[v] > 0.0) next[v] *= std::sqrt(num[v] / den[v]);
+      // Normalize (only ratios matter) to keep the numbers near 1.
+      double log_mean = 0.0;
+      for (double s : next) log_mean += std::log(s);
+      log_mean /= n;
+      for (double& s : next) s /= std::exp(log_mean);
+      std::vector<glm::dvec2> trial = result.uv;
+      const double res = solve_interior(mesh, weights, on_boundary, next, options.solver, trial);
+      const double l2 = sander_l2_stretch(mesh, trial);
+      if (!(l2 < result.stretch_l2)) break;
+      result.uv = std::move(trial);
+      result.stretch_l2 = l2;
+      result.residual = res;
+      scale = std::move(next);
+      ++result.stretch_rounds;
+    }
+  }
+
+  // Checks.
+  for (const glm::uvec3& t : mesh.triangles) {
+    const double a = signed_uv_area(result.uv, t);
+    result.uv_area_sum += a;
+    if (!(a > 0.0)) ++result.flipped;
+  }
+  for (uint32_t v : loop0) {
+    const glm::dvec2 p = result.uv[v];
+    const double d = std::min({std::abs(p.x), std::abs(p.y), std::abs(1.0 - p.x), std::abs(1.0 - p.y)});
+    const bool inside = p.x >= 0.0 && p.x <= 1.0 && p.y >= 0.0 && p.y <= 1.0;
+    result.boundary_offset =
+        std::max(result.boundary_offset, inside ? d : std::numeric_limits<double>::infinity());
+  }
+  result.ms = clock.ms();
+  return result;
+}
+
+}  // namespace meshwave

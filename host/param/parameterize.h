@@ -1,0 +1,94 @@
+// Step 1 of the pipeline (paper §2, step 1; DESIGN.md §1): a bijective map P of a
+// disc mesh onto the unit square [0,1]^2.
+//
+// Interior vertices solve the Tutte system  sum_j w_ij (u_i - u_j) = 0  (Tutte 1963)
+// with Floater's mean-value weights w_ij = (tan(a_ij/2) + tan(b_ij/2)) / |x_i - x_j|
+// (Floater 2003, Eq. 3.4; positive, so the map is a bijection onto the convex square),
+// or uniform / cotangent weights (cotangent can be negative: flips are counted, not
+// hidden). Boundary vertices go onto the perimeter by arc length, four corner vertices
+// onto the square's corners. `stretch` refines the mean-value map by Yoshizawa, Belyaev
+// & Seidel 2004 ("A fast and simple stretch-minimizing mesh parameterization", Eq. 5:
+// w_ij <- w_ij / sigma(v_j)), reporting Sander et al. 2001's L2 stretch before/after.
+//
+// Ears (DESIGN.md §1): an interior edge joining two boundary vertices that land on the
+// same side of the square encloses a zero-area region. With automatic corners a corner is
+// moved into such an edge's boundary arc (so the ear's tip becomes a corner); with given
+// corners that leave one, parameterize() throws an InputError naming the edge.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <glm/vec2.hpp>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "host/mesh/mesh.h"
+
+namespace meshwave {
+
+// Interior weights of the Tutte system.
+enum class ParamMethod {
+  mean_value,  // Floater's mean-value weights (default; never flips)
+  uniform,     // w_ij = 1 (Tutte's barycentric map; never flips)
+  cotangent,   // discrete harmonic (cot a + cot b)/2; may be negative and flip
+  stretch,     // mean-value, then Yoshizawa 2004 stretch-minimizing reweighting
+};
+// "meanvalue" | "uniform" | "cotangent" | "stretch" (InputError otherwise).
+ParamMethod parse_param_method(std::string_view name);
+const char* to_string(ParamMethod method);
+
+// Sparse direct solver for the (non-symmetric) Tutte system.
+enum class ParamSolver {
+  umfpack,          // SuiteSparse UMFPACK (AMD ordering, no iterative refinement); default
+  eigen_sparse_lu,  // Eigen's own SparseLU (COLAMD); for comparison
+};
+ParamSolver parse_param_solver(std::string_view name);  // "umfpack" | "sparselu"
+const char* to_string(ParamSolver solver);
+
+struct ParameterizeOptions {
+  // Interior weights.
+  ParamMethod method = ParamMethod::mean_value;
+  // Corner vertices (indices into Mesh::positions) mapped to (0,0), (1,0), (1,1), (0,1); they
+  // must be boundary vertices in boundary (counter-clockwise) order. Unset: automatic, the
+  // boundary cut into four arcs of equal length starting at the lowest-index boundary vertex.
+  std::optional<std::array<uint32_t, 4>> corners;
+  // Linear solver.
+  ParamSolver solver = ParamSolver::umfpack;
+  // `stretch` only: the most reweighting rounds (it stops earlier when stretch stops falling).
+  int stretch_iterations = 10;
+};
+
+struct Parameterization {
+  std::vector<glm::dvec2> uv;       // one per vertex of the mesh, in [0,1]^2
+  std::array<uint32_t, 4> corners;  // vertices at (0,0), (1,0), (1,1), (0,1)
+  std::vector<uint32_t> boundary;   // the boundary loop, counter-clockwise, from corners[0]
+  ParamMethod method = ParamMethod::mean_value;
+  // Checks of the result (every result is checked; nothing here is assumed):
+  int flipped = 0;                  // triangles with signed uv area <= 0 (degenerate included)
+  double uv_area_sum = 0.0;         // sum of signed uv triangle areas (1 for a bijection)
+  double boundary_offset = 0.0;     // largest distance of a boundary vertex from the perimeter
+  double residual = 0.0;            // relative max-norm residual of the last linear solve
+  double stretch_l2 = 0.0;          // Sander L2 stretch of the result (1 = best possible)
+  double stretch_l2_initial = 0.0;  // the same of the mean-value start (= stretch_l2 unless stretch)
+  int stretch_rounds = 0;           // reweighting rounds taken (stretch only)
+  int corners_moved = 0;            // automatic corners moved to resolve ears
+  double ms = 0.0;                  // wall time of parameterize()
+};
+
+// Parameterizes a disc mesh. Throws TopologyError when the mesh is not a disc (the message
+// says why), InputError for bad corners or fewer than four boundary vertices, SolverError
+// when the linear solve fails.
+Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& options = {});
+
+// Signed area of triangle t in uv (positive when counter-clockwise).
+double signed_uv_area(std::span<const glm::dvec2> uv, const glm::uvec3& t);
+
+// Sander et al. 2001 L2 stretch of the map mesh -> uv, normalized so that 1 is the
+// minimum (a map that is a similarity up to a global scale); infinity when a triangle is
+// degenerate or flipped in uv.
+double sander_l2_stretch(const Mesh& mesh, std::span<const glm::dvec2> uv);
+
+}  // namespace meshwave

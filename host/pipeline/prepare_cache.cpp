@@ -1,0 +1,234 @@
+#include "host/pipeline/prepare_cache.h"
+
+#include <bit>
+#include <cstring>
+#include <type_traits>
+
+#include "host/common/errors.h"
+#include "host/common/files.h"
+
+namespace meshwave {
+namespace {
+
+constexpr char kMagic[8] = {'M', 'W', 'P', 'R', 'E', 'P', '\r', '\n'};
+
+static_assert(std::endian::native == std::endian::little, "the cache format is little-endian");
+
+class Writer {
+ public:
+  template <class T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const std::size_t at = bytes.size();
+    bytes.resize(at + sizeof(T));
+    std::memcpy(bytes.data() + at, &v, sizeof(T));
+  }
+  template <class T>
+  void put_array(const std::vector<T>& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (v.empty()) return;
+    const std::size_t at = bytes.size();
+    bytes.resize(at + v.size() * sizeof(T));
+    std::memcpy(bytes.data() + at, v.data(), v.size() * sizeof(T));
+  }
+  std::vector<uint8_t> bytes;
+};
+
+class Reader {
+ public:
+  Reader(std::span<const uint8_t> bytes, const std::string& file) : bytes_(bytes), file_(file) {}
+  template <class T>
+  T get() {
+    T v;
+    need(sizeof(T));
+    std::memcpy(&v, bytes_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  template <class T>
+  void get_array(std::vector<T>& v, size_t count) {
+    need(count * sizeof(T));
+    v.resize(count);
+    std::memcpy(v.data(), bytes_.data() + pos_, count * sizeof(T));
+    pos_ += count * sizeof(T);
+  }
+  std::span<const uint8_t> take(size_t count) {
+    need(count);
+    auto s = bytes_.subspan(pos_, count);
+    pos_ += count;
+    return s;
+  }
+  size_t remaining() const { return bytes_.size() - pos_; }
+
+ private:
+  void need(size_t count) const {
+    if (count > bytes_.size() - pos_)
+      throw InputError(file_ + ": truncated prepare cache (re-run meshwave prepare)");
+  }
+  std::span<const uint8_t> bytes_;
+  size_t pos_ = 0;
+  std::string file_;
+};
+
+}  // namespace
+
+uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed) {
+  uint64_t h = seed;
+  for (uint8_t b : bytes) {
+    h ^= b;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+uint64_t PrepareCacheKey::hash() const {
+  const uint64_t h = fnv1a64(std::span(reinterpret_cast<const uint8_t*>(&input_hash), sizeof(input_hash)));
+  return fnv1a64(std::span(reinterpret_cast<const uint8_t*>(options.data()), options.size()), h);
+}
+
+uint64_t hash_input(const Asset& asset, int mesh_index) {
+  const std::vector<uint8_t> file = read_file_bytes(asset.path);
+  uint64_t h = fnv1a64(file);
+  for (const auto& buffer : asset.buffers) h = fnv1a64(buffer, h);
+  const int32_t index = mesh_index;
+  return fnv1a64(std::span(reinterpret_cast<const uint8_t*>(&index), sizeof(index)), h);
+}
+
+std::string prepare_options_text(const ParameterizeOptions& param, const ProxyOptions& proxy) {
+  std::string corners = "auto";
+  if (param.corners)
+    corners = std::to_string((*param.corners)[0]) + "," + std::to_string((*param.corners)[1]) + "," +
+              std::to_string((*param.corners)[2]) + "," + std::to_string((*param.corners)[3]);
+  std::string text = std::string("param=") + to_string(param.method) + ";corners=" + corners +
+                     ";proxy_vertices=" + std::to_string(proxy.target_vertices) +
+                     ";solver=" + to_string(param.solver);
+  if (param.method == ParamMethod::stretch)
+    text += ";stretch_iterations=" + std::to_string(param.stretch_iterations);
+  return text;
+}
+
+void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key, const Mesh& mesh,
+                         const Parameterization& param, const Proxy& proxy) {
+  Writer payload;
+  payload.put(uint32_t(mesh.positions.size()));
+  payload.put(uint32_t(mesh.triangles.size()));
+  payload.put(uint32_t(param.method));
+  payload.put_array(param.uv);
+  payload.put(param.corners);
+  payload.put(uint32_t(param.boundary.size()));
+  payload.put_array(param.boundary);
+  payload.put(int32_t(param.flipped));
+  for (double d :
+       {param.uv_area_sum, param.boundary_offset, param.residual, param.stretch_l2, param.stretch_l2_initial})
+    payload.put(d);
+  payload.put(int32_t(param.stretch_rounds));
+  payload.put(int32_t(param.corners_moved));
+  payload.put(param.ms);
+  payload.put(uint32_t(proxy.mesh.positions.size()));
+  payload.put(uint32_t(proxy.mesh.triangles.size()));
+  payload.put_array(proxy.original_vertex);
+  payload.put_array(proxy.mesh.triangles);
+  payload.put_array(proxy.uv);
+  payload.put(proxy.corners);
+  payload.put(int32_t(proxy.flipped));
+  payload.put(proxy.uv_area_sum);
+  payload.put(proxy.target_vertices);
+  payload.put(proxy.ms);
+  payload.put(proxy.located_by_fallback);
+  if (proxy.locations.size() != mesh.positions.size())
+    throw InputError("write_prepare_cache: the proxy has no location for every original vertex");
+  for (const UvLocation& l : proxy.locations) {
+    payload.put(l.triangle);
+    payload.put(l.barycentric);
+  }
+
+  Writer out;
+  out.bytes.insert(out.bytes.end(), kMagic, kMagic + 8);
+  out.put(kPrepareCacheVersion);
+  out.put(key.hash());
+  out.put(uint32_t(key.options.size()));
+  out.bytes.insert(out.bytes.end(), key.options.begin(), key.options.end());
+  out.put(uint64_t(payload.bytes.size()));
+  out.bytes.insert(out.bytes.end(), payload.bytes.begin(), payload.bytes.end());
+  out.put(fnv1a64(payload.bytes));
+  write_file_atomic(file, out.bytes);
+}
+
+PreparedData read_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& expect,
+                                const Mesh& mesh) {
+  const std::vector<uint8_t> bytes = read_file_bytes(file);
+  const std::string name = file.string();
+  Reader in(bytes, name);
+  const auto magic = in.take(8);
+  if (std::memcmp(magic.data(), kMagic, 8) != 0) throw InputError(name + ": not a meshwave prepare cache");
+  const uint32_t version = in.get<uint32_t>();
+  if (version != kPrepareCacheVersion)
+    throw InputError(name + ": prepare cache version " + std::to_string(version) +
+                     ", this build reads version " + std::to_string(kPrepareCacheVersion) +
+                     " (re-run meshwave prepare)");
+  const uint64_t key = in.get<uint64_t>();
+  const uint32_t options_size = in.get<uint32_t>();
+  const auto options_bytes = in.take(options_size);
+  const std::string options(options_bytes.begin(), options_bytes.end());
+  if (options != expect.options)
+    throw InputError(name + ": the cache was made with other options (" + options + ", wanted " +
+                     expect.options + "); re-run meshwave prepare");
+  if (key != expect.hash())
+    throw InputError(
+        name + ": the cache was made from another input (content hash differs); re-run meshwave prepare");
+  const uint64_t payload_size = in.get<uint64_t>();
+  const auto payload_bytes = in.take(payload_size);
+  const uint64_t checksum = in.get<uint64_t>();
+  if (checksum != fnv1a64(payload_bytes))
+    throw InputError(name + ": corrupt prepare cache (checksum mismatch)");
+
+  Reader p(payload_bytes, name);
+  const uint32_t n = p.get<uint32_t>(), nt = p.get<uint32_t>();
+  if (n != mesh.positions.size() || nt != mesh.triangles.size())
+    throw InputError(name + ": the cache is for a mesh of " + std::to_string(n) + " vertices / " +
+                     std::to_string(nt) + " triangles, not " + std::to_string(mesh.positions.size()) + " / " +
+                     std::to_string(mesh.triangles.size()));
+  PreparedData d;
+  const uint32_t method = p.get<uint32_t>();
+  if (method > uint32_t(ParamMethod::stretch)) throw InputError(name + ": corrupt prepare cache (method)");
+  d.param.method = ParamMethod(method);
+  p.get_array(d.param.uv, n);
+  d.param.corners = p.get<std::array<uint32_t, 4>>();
+  p.get_array(d.param.boundary, p.get<uint32_t>());
+  d.param.flipped = p.get<int32_t>();
+  d.param.uv_area_sum = p.get<double>();
+  d.param.boundary_offset = p.get<double>();
+  d.param.residual = p.get<double>();
+  d.param.stretch_l2 = p.get<double>();
+  d.param.stretch_l2_initial = p.get<double>();
+  d.param.stretch_rounds = p.get<int32_t>();
+  d.param.corners_moved = p.get<int32_t>();
+  d.param.ms = p.get<double>();
+  const uint32_t pn = p.get<uint32_t>(), pt = p.get<uint32_t>();
+  p.get_array(d.proxy.original_vertex, pn);
+  p.get_array(d.proxy.mesh.triangles, pt);
+  p.get_array(d.proxy.uv, pn);
+  d.proxy.corners = p.get<std::array<uint32_t, 4>>();
+  d.proxy.flipped = p.get<int32_t>();
+  d.proxy.uv_area_sum = p.get<double>();
+  d.proxy.target_vertices = p.get<uint32_t>();
+  d.proxy.ms = p.get<double>();
+  d.proxy.located_by_fallback = p.get<uint32_t>();
+  d.proxy.locations.resize(n);
+  for (UvLocation& l : d.proxy.locations) {
+    l.triangle = p.get<uint32_t>();
+    l.barycentric = p.get<glm::dvec3>();
+    if (l.triangle >= pt) throw InputError(name + ": corrupt prepare cache (location out of range)");
+  }
+  if (p.remaining() != 0) throw InputError(name + ": corrupt prepare cache (trailing bytes)");
+  for (uint32_t v : d.proxy.original_vertex)
+    if (v >= n) throw InputError(name + ": corrupt prepare cache (proxy vertex out of range)");
+  for (const glm::uvec3& t : d.proxy.mesh.triangles)
+    if (t.x >= pn || t.y >= pn || t.z >= pn)
+      throw InputError(name + ": corrupt prepare cache (proxy triangle)");
+  d.proxy.mesh.positions.resize(pn);
+  for (uint32_t i = 0; i < pn; ++i) d.proxy.mesh.positions[i] = mesh.positions[d.proxy.original_vertex[i]];
+  return d;
+}
+
+}  // namespace meshwave

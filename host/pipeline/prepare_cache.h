@@ -1,0 +1,67 @@
+// The cache `meshwave prepare` writes (DIR/prepare.cache) and later stages read instead of
+// recomputing steps 1-2 (DESIGN.md "Only 4-7 depend on the edit; 1, 2 ... are computed once
+// per asset and cached").
+//
+// Format (version kPrepareCacheVersion), all little-endian:
+//   magic    8 bytes  "MWPREP\r\n"
+//   version  u32
+//   key      u64      hash of the input's bytes (file + every buffer it loads) and the options
+//   options  u32 length + UTF-8: the options the key covers, canonical text (for messages)
+//   payload  u64 length + bytes, followed by u64 FNV-1a-64 of the payload:
+//     mesh:  u32 vertices, u32 triangles (of the welded input mesh, to cross-check)
+//     param: u32 method, f64 uv[vertices][2], u32 corners[4], u32 boundary count + u32[],
+//            i32 flipped, f64 uv_area_sum, boundary_offset, residual, stretch_l2,
+//            stretch_l2_initial, i32 stretch_rounds, i32 corners_moved, f64 ms
+//     proxy: u32 vertices, u32 triangles, u32 original_vertex[], u32 triangles[][3],
+//            f64 uv[][2], u32 corners[4], i32 flipped, f64 uv_area_sum, u32 target, f64 ms,
+//            u32 located_by_fallback, per original vertex: u32 triangle + f64 barycentric[3]
+// A reader refuses (InputError) a file with another magic, another version, a bad checksum,
+// or a key made from another input or with other options.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+
+#include "host/mesh/io.h"
+#include "host/param/parameterize.h"
+#include "host/proxy/proxy.h"
+
+namespace meshwave {
+
+inline constexpr uint32_t kPrepareCacheVersion = 1;
+inline constexpr const char* kPrepareCacheFile = "prepare.cache";
+
+// What a cache is made from: the input's content hash and the options.
+struct PrepareCacheKey {
+  uint64_t input_hash = 0;  // FNV-1a-64 of the input file, its loaded buffers and the mesh index
+  std::string options;      // canonical text of every option that changes the result
+  uint64_t hash() const;    // combined key written to the file
+};
+
+// FNV-1a 64-bit over bytes, continuing from `seed`.
+uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed = 0xcbf29ce484222325ull);
+
+// Hash of an input: the file's bytes, every buffer the asset loaded (external .bin included)
+// and the selected mesh index.
+uint64_t hash_input(const Asset& asset, int mesh_index);
+
+// Canonical options text: "param=meanvalue;corners=auto;proxy_vertices=0;solver=umfpack".
+std::string prepare_options_text(const ParameterizeOptions& param, const ProxyOptions& proxy);
+
+struct PreparedData {
+  Parameterization param;
+  Proxy proxy;
+};
+
+// Writes the cache atomically. Throws IoError.
+void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key, const Mesh& mesh,
+                         const Parameterization& param, const Proxy& proxy);
+
+// Reads a cache made with `expect` for `mesh`. Throws IoError (unreadable) or InputError
+// (not a cache, other version, corrupt, another input, other options, other mesh).
+PreparedData read_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& expect,
+                                const Mesh& mesh);
+
+}  // namespace meshwave

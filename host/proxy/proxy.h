@@ -1,0 +1,80 @@
+// Step 2 of the pipeline (paper §2, step 2: "M is simplified to M_i ... synchronously so
+// does P"; DESIGN.md §2): the editable proxy M_i, a decimation of M whose surviving
+// vertices keep their uv, so P_i is P restricted to the survivors.
+//
+// Decimation: halfedge collapses ordered by Garland & Heckbert 1997 quadric error (OpenMesh's
+// ModQuadricT cost; survivors keep their 3D position), either by OpenMesh's DecimaterT or by
+// our faster lazy-queue loop over the same OpenMesh mesh, plus our uv guard, which
+// rejects any collapse that would flip or degenerate a triangle in uv, never removes one of
+// the four corners, and lets a boundary vertex collapse only along a boundary edge onto a
+// vertex on the same side of the square. The proxy's uv triangulation therefore tiles the
+// square. Every original vertex is then located in it (locate.h).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <vector>
+
+#include "host/mesh/mesh.h"
+#include "host/param/parameterize.h"
+
+namespace meshwave {
+
+// Which collapse loop drives the decimation.
+enum class ProxyDriver {
+  lazy_queue,  // our loop over the OpenMesh mesh: the same quadric cost and uv guard, a lazy
+               // priority queue (stale entries skipped by a per-vertex stamp), the link
+               // condition checked with a tag array, and legality tested only for candidates
+               // cheaper than the best so far (default)
+  openmesh,    // OpenMesh DecimaterT + ModQuadricT + ModUvGuard (the reference)
+};
+
+struct ProxyOptions {
+  // Proxy vertex count to reach. 0: 1% of the mesh's vertices, at least 64 (and at most all).
+  // Must be in [4, vertices] otherwise.
+  uint32_t target_vertices = 0;
+  // A collapse is rejected when a resulting uv triangle has 2*area <= min_uv_shape * (longest
+  // uv edge)^2, i.e. a smallest angle below about min_uv_shape radians (degenerate in uv).
+  double min_uv_shape = 1e-9;
+  // Collapse driver.
+  ProxyDriver driver = ProxyDriver::lazy_queue;
+  // Reject collapses that flip/degenerate a uv triangle or leave the square (our module).
+  // false gives OpenMesh's plain quadric decimation, for benchmarks only: it may flip.
+  bool guard_uv = true;
+  // Also locate every original vertex in the proxy's uv triangulation (Proxy::locations).
+  bool locate_vertices = true;
+};
+
+// Where a uv point lies in a triangulation: the triangle that contains it and the
+// barycentric coordinates of the point in it (weights of its vertices x, y, z).
+struct UvLocation {
+  uint32_t triangle = 0;
+  glm::dvec3 barycentric{0.0};
+};
+
+struct Proxy {
+  Mesh mesh;                              // the proxy M_i (survivors' original positions)
+  std::vector<glm::dvec2> uv;             // P_i: one uv per proxy vertex (the survivor's uv)
+  std::vector<uint32_t> original_vertex;  // per proxy vertex: its index in the original mesh
+  std::array<uint32_t, 4> corners{};      // proxy vertices at (0,0), (1,0), (1,1), (0,1)
+  // Per original vertex: its uv's location in the proxy's uv triangulation (when located).
+  std::vector<UvLocation> locations;
+  uint32_t located_by_fallback = 0;  // locations found only by the nearest-triangle fallback
+  // Checks of the result:
+  int flipped = 0;               // proxy triangles with signed uv area <= 0
+  double uv_area_sum = 0.0;      // sum of signed proxy uv areas (1 when it tiles the square)
+  uint32_t target_vertices = 0;  // the target the decimation aimed at
+  double ms = 0.0;               // wall time of the decimation (without locating)
+  double locate_ms = 0.0;        // wall time of locating the original vertices
+};
+
+// Builds the proxy of `mesh` with parameterization `param` (from parameterize(mesh)).
+// Throws InputError when the target count is out of range or param does not belong to mesh.
+Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOptions& options = {});
+
+// The target a ProxyOptions::target_vertices of 0 means for a mesh of `vertices` vertices.
+uint32_t default_proxy_vertices(uint32_t vertices);
+
+}  // namespace meshwave

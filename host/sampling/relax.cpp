@@ -1,0 +1,428 @@
+#include "host/sampling/relax.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+#include <string>
+
+#include "host/common/errors.h"
+#include "host/gpu/shader_structs.h"
+#include "host/sampling/kernels.h"
+
+namespace meshwave::sampling {
+namespace {
+
+inline float cross2(glm::vec2 a, glm::vec2 b) {
+  return a.x * b.y - a.y * b.x;
+}
+
+void check_sizes(std::span<glm::vec2> u, std::span<float> log_weight, std::span<Location> locations,
+                 const SurfaceData& surface, const RelaxParameters& p) {
+  const std::size_t count = std::size_t(p.n) * p.n;
+  if (p.n < 2) throw InputError("relax: grid side " + std::to_string(p.n) + " is below 2");
+  if (u.size() != count || log_weight.size() != count || locations.size() != count)
+    throw InputError("relax: buffers of " + std::to_string(u.size()) + "/" +
+                     std::to_string(log_weight.size()) + "/" + std::to_string(locations.size()) +
+                     " samples for a " + std::to_string(p.n) + "^2 grid");
+  if (surface.vertex_values.size() != surface.index.vertex_count())
+    throw InputError("relax: " + std::to_string(surface.vertex_values.size()) + " vertex values for " +
+                     std::to_string(surface.index.vertex_count()) + " vertices");
+}
+
+float triangle_area(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+  return 0.5f * glm::length(glm::cross(b - a, c - a));
+}
+
+// Mirrors shaders/sampling_density.comp (per-sample value; sums in double).
+void density_cpu(std::vector<float>& density, const std::vector<glm::vec4>& v, const RelaxParameters& p) {
+  const int n = int(p.n);
+  auto at = [&](int x, int y) { return glm::vec3(v[std::size_t(y) * n + x]); };
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      float d;
+      if (!p.literal) {
+        float area = 0.0f, quads = 0.0f;
+        for (int cy = y - 1; cy <= y; ++cy)
+          for (int cx = x - 1; cx <= x; ++cx) {
+            if (cx < 0 || cy < 0 || cx >= n - 1 || cy >= n - 1) continue;
+            const glm::vec3 a = at(cx, cy), b = at(cx + 1, cy), c = at(cx + 1, cy + 1), e = at(cx, cy + 1);
+            area += 0.5f * glm::length(glm::cross(c - a, e - b));
+            quads += 1.0f;
+          }
+        d = quads / std::max(area, 1e-20f);
+      } else {
+        const glm::vec3 s = at(x, y);
+        float area = 0.0f, triangles = 0.0f;
+        if (x < n - 1 && y < n - 1) {
+          area += triangle_area(s, at(x + 1, y), at(x + 1, y + 1));
+          area += triangle_area(s, at(x + 1, y + 1), at(x, y + 1));
+          triangles += 2.0f;
+        }
+        if (x > 0 && y < n - 1) {
+          area += triangle_area(s, at(x, y + 1), at(x - 1, y));
+          triangles += 1.0f;
+        }
+        if (x > 0 && y > 0) {
+          area += triangle_area(s, at(x - 1, y - 1), at(x, y - 1));
+          area += triangle_area(s, at(x - 1, y), at(x - 1, y - 1));
+          triangles += 2.0f;
+        }
+        if (x < n - 1 && y > 0) {
+          area += triangle_area(s, at(x, y - 1), at(x + 1, y));
+          triangles += 1.0f;
+        }
+        const bool border = x == 0 || y == 0 || x == n - 1 || y == n - 1;
+        const float valence = triangles + (border ? 1.0f : 0.0f);
+        d = (valence + 1.0f) / std::max(area, 1e-20f);
+      }
+      density[std::size_t(y) * n + x] = d;
+    }
+}
+
+struct CpuState {
+  uint32_t status = 0, iterations = 0, checks = 0;
+  float max_step = 3.0e38f;
+  float mean_density = 0, mean_target = 0, mean_log = 0, error = 0, first_error = 0;
+};
+
+// Mirrors shaders/sampling_relax.comp for sample i.
+void relax_sample(std::vector<glm::vec2>& u_out, std::span<float> log_weight,
+                  const std::vector<glm::vec2>& u_in, const std::vector<glm::vec2>& ratio_log,
+                  const std::vector<glm::vec4>& v, std::span<const Location> locations,
+                  const SurfaceData& surface, const RelaxParameters& p, float mean_log, uint32_t i,
+                  float& max_step) {
+  const uint32_t n = p.n;
+  auto weight_of = [&](uint32_t j) {
+    return ratio_log[j].x * std::exp(std::clamp(ratio_log[j].y - mean_log, -p.log_clip, p.log_clip));
+  };
+  const glm::vec2 rl_i = ratio_log[i];
+  const float log_w = std::clamp(rl_i.y - mean_log, -p.log_clip, p.log_clip);
+  log_weight[i] = log_w;
+  const float w_i = rl_i.x * std::exp(log_w);
+  const int x = int(i % n), y = int(i / n), last = int(n) - 1;
+  const glm::vec2 u_i = u_in[i];
+  const bool x_border = x == 0 || x == last, y_border = y == 0 || y == last;
+  if (x_border && y_border) {
+    u_out[i] = u_i;
+    return;
+  }
+  glm::vec3 ju(0.0f), jv(0.0f);
+  bool jacobian = false;
+  const Location l = locations[i];
+  if (l.triangle != kNoTriangle) {
+    const auto& tri = surface.index.triangles;
+    const std::size_t t = 3 * std::size_t(l.triangle);
+    const glm::vec2 p0 = surface.index.uv[tri[t]];
+    const glm::vec2 e1 = surface.index.uv[tri[t + 1]] - p0, e2 = surface.index.uv[tri[t + 2]] - p0;
+    const glm::vec3 q0 = glm::vec3(surface.vertex_values[tri[t]]);
+    const glm::vec3 f1 = glm::vec3(surface.vertex_values[tri[t + 1]]) - q0;
+    const glm::vec3 f2 = glm::vec3(surface.vertex_values[tri[t + 2]]) - q0;
+    const float det = cross2(e1, e2);
+    if (det > 0.0f) {
+      ju = (f1 * e2.y - f2 * e1.y) / det;
+      jv = (f2 * e1.x - f1 * e2.x) / det;
+      jacobian = true;
+    }
+  }
+  const glm::vec3 v_i = glm::vec3(v[i]);
+  glm::vec2 delta(0.0f);
+  if (!p.literal) {
+    glm::vec2 numerator(0.0f);
+    float denominator = 0.0f;
+    static constexpr int offsets[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (const auto& o : offsets) {
+      const int xj = x + o[0], yj = y + o[1];
+      if (xj < 0 || yj < 0 || xj > last || yj > last) continue;
+      const uint32_t j = uint32_t(yj) * n + uint32_t(xj);
+      const float c = w_i + weight_of(j);
+      const glm::vec2 du = u_in[j] - u_i;
+      float rho = 1.0f;
+      if (p.rho_max > 0.0f && jacobian) {
+        const float linear = glm::length(ju * du.x + jv * du.y);
+        const float chord = glm::length(glm::vec3(v[j]) - v_i);
+        if (linear > 1e-30f) rho = std::min(p.rho_max, chord / linear);
+      }
+      numerator += c * rho * du;
+      denominator += c;
+    }
+    if (denominator > 0.0f) delta = numerator / denominator;
+  } else if (jacobian) {
+    glm::vec3 weighted(0.0f);
+    float denominator = 0.0f;
+    static constexpr int offsets[6][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, -1}};
+    for (const auto& o : offsets) {
+      const int xj = x + o[0], yj = y + o[1];
+      if (xj < 0 || yj < 0 || xj > last || yj > last) continue;
+      const uint32_t j = uint32_t(yj) * n + uint32_t(xj);
+      const float c = w_i + weight_of(j);
+      weighted += c * glm::vec3(v[j]);
+      denominator += c;
+    }
+    if (denominator > 0.0f) {
+      const glm::vec3 g = weighted / denominator - v_i;
+      const float a = glm::dot(ju, ju), b = glm::dot(ju, jv), d = glm::dot(jv, jv);
+      const glm::vec2 rhs(glm::dot(ju, g), glm::dot(jv, g));
+      const float det = a * d - b * b;
+      if (det > 0.0f) delta = glm::vec2(d * rhs.x - b * rhs.y, a * rhs.y - b * rhs.x) / det;
+    }
+  }
+  if (y_border) delta.y = 0.0f;
+  if (x_border) delta.x = 0.0f;
+  static constexpr int ring[12][2] = {{1, 0},   {1, 1},  {1, 1},  {0, 1},   {0, 1},  {-1, 0},
+                                      {-1, -1}, {0, -1}, {-1, 0}, {-1, -1}, {0, -1}, {1, 0}};
+  const float min_area = 1e-6f / float((n - 1u) * (n - 1u));
+  glm::vec2 step = p.lambda * delta;
+  glm::vec2 accepted = u_i;
+  for (uint32_t h = 0; h <= p.max_halvings; ++h) {
+    const glm::vec2 candidate = glm::clamp(u_i + step, glm::vec2(0.0f), glm::vec2(1.0f));
+    bool ok = true;
+    for (int k = 0; k < 6 && ok; ++k) {
+      const int ax = x + ring[2 * k][0], ay = y + ring[2 * k][1];
+      const int bx = x + ring[2 * k + 1][0], by = y + ring[2 * k + 1][1];
+      if (ax < 0 || ay < 0 || ax > last || ay > last || bx < 0 || by < 0 || bx > last || by > last) continue;
+      const glm::vec2 ua = u_in[uint32_t(ay) * n + uint32_t(ax)], ub = u_in[uint32_t(by) * n + uint32_t(bx)];
+      if (!(cross2(ua - candidate, ub - candidate) > min_area)) ok = false;
+    }
+    if (ok) {
+      accepted = candidate;
+      break;
+    }
+    step *= 0.5f;
+  }
+  u_out[i] = accepted;
+  max_step = std::max(max_step, glm::length(accepted - u_i));
+}
+
+// Mirrors shaders/sampling_unfold.comp.
+void unfold_cpu(std::vector<glm::vec2>& u_out, const std::vector<glm::vec2>& u_new,
+                const std::vector<glm::vec2>& u_old, uint32_t n) {
+  static constexpr int ring[12][2] = {{1, 0},   {1, 1},  {1, 1},  {0, 1},   {0, 1},  {-1, 0},
+                                      {-1, -1}, {0, -1}, {-1, 0}, {-1, -1}, {0, -1}, {1, 0}};
+  const float min_area = 1e-6f / float((n - 1u) * (n - 1u));
+  const int last = int(n) - 1;
+  for (uint32_t i = 0; i < n * n; ++i) {
+    const int x = int(i % n), y = int(i / n);
+    const glm::vec2 u_i = u_new[i];
+    bool ok = true;
+    for (int k = 0; k < 6 && ok; ++k) {
+      const int ax = x + ring[2 * k][0], ay = y + ring[2 * k][1];
+      const int bx = x + ring[2 * k + 1][0], by = y + ring[2 * k + 1][1];
+      if (ax < 0 || ay < 0 || ax > last || ay > last || bx < 0 || by < 0 || bx > last || by > last) continue;
+      const glm::vec2 ua = u_new[uint32_t(ay) * n + uint32_t(ax)],
+                      ub = u_new[uint32_t(by) * n + uint32_t(bx)];
+      if (!(cross2(ua - u_i, ub - u_i) > min_area)) ok = false;
+    }
+    u_out[i] = ok ? u_i : u_old[i];
+  }
+}
+
+gpu::SamplingRelaxPush make_push(const RelaxParameters& p) {
+  gpu::SamplingRelaxPush push{};
+  push.n = p.n;
+  push.mode = p.literal ? 1u : 0u;
+  push.zhou_target = p.zhou_target ? 1u : 0u;
+  push.lambda = p.lambda;
+  push.beta = p.beta;
+  push.p_relative = p.p_relative;
+  push.epsilon = p.epsilon;
+  push.log_clip = p.log_clip;
+  push.rho_max = p.rho_max;
+  push.max_halvings = p.max_halvings;
+  push.cap = p.cap;
+  push.step_tolerance = p.step_tolerance;
+  return push;
+}
+
+}  // namespace
+
+RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
+                            std::span<Location> locations, const SurfaceData& surface,
+                            const RelaxParameters& p) {
+  check_sizes(u, log_weight, locations, surface, p);
+  const std::size_t count = std::size_t(p.n) * p.n;
+  std::vector<glm::vec2> current(u.begin(), u.end()), next(count), repaired(count);
+  std::vector<glm::vec4> v(count);
+  std::vector<float> density(count);
+  std::vector<glm::vec2> ratio_log(count);
+  locate_cpu(locations, current, surface.index, false);
+  gather_cpu(v, locations, surface.index, surface.vertex_values);
+  CpuState s;
+  while (true) {
+    // density + finish stage 0
+    density_cpu(density, v, p);
+    double sum_density = 0, sum_target = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      sum_density += density[i];
+      sum_target += v[i].w;
+    }
+    s.mean_density = float(sum_density / double(count));
+    s.mean_target = float(sum_target / double(count));
+    // weights + finish stage 1
+    double sum_log = 0, sum_error = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      const float d = density[i] / s.mean_density;
+      const float t = p.zhou_target ? v[i].w / s.mean_target : 1.0f;
+      const float r = (t + p.p_relative) / (d + p.p_relative);
+      const float l = !p.literal ? log_weight[i] + p.beta * std::log(r) : 0.0f;
+      ratio_log[i] = glm::vec2(r, l);
+      sum_log += l;
+      sum_error += std::abs(d - t);
+    }
+    s.mean_log = float(sum_log / double(count));
+    s.error = float(sum_error / double(count));
+    if (s.checks == 0) s.first_error = s.error;
+    s.checks += 1;
+    uint32_t status = 0;
+    if (!p.literal) {
+      if (s.error < p.epsilon) status = 1;
+    } else if (s.checks > 1 && s.max_step < p.step_tolerance) {
+      status = 1;
+    }
+    if (status == 0 && s.iterations >= p.cap) status = 2;
+    s.status = status;
+    if (status != 0) break;
+    s.iterations += 1;
+    s.max_step = 0.0f;
+    // relax step
+    for (uint32_t i = 0; i < count; ++i)
+      relax_sample(next, log_weight, current, ratio_log, v, locations, surface, p, s.mean_log, i, s.max_step);
+    unfold_cpu(repaired, next, current, p.n);
+    unfold_cpu(next, repaired, current, p.n);
+    std::swap(current, next);
+    locate_cpu(locations, current, surface.index, true);
+    gather_cpu(v, locations, surface.index, surface.vertex_values);
+  }
+  std::copy(current.begin(), current.end(), u.begin());
+  RelaxResult result;
+  result.iterations = s.iterations;
+  result.status = s.status;
+  result.error = s.error;
+  result.first_error = s.first_error;
+  result.max_step = s.iterations > 0 ? s.max_step : 0.0f;
+  return result;
+}
+
+RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::span<float> log_weight,
+                            std::span<Location> locations, const SurfaceData& surface,
+                            const RelaxParameters& p) {
+  check_sizes(u, log_weight, locations, surface, p);
+  const std::size_t count = std::size_t(p.n) * p.n;
+  const std::size_t groups = gpu::group_count(count, detail::kLocalSize);
+  GpuLocateIndex index(context, surface.index);
+  gpu::Buffer vertex_values(context, surface.vertex_values.size() * sizeof(glm::vec4));
+  vertex_values.upload(surface.vertex_values);
+  gpu::Buffer uv[2] = {gpu::Buffer(context, count * sizeof(glm::vec2)),
+                       gpu::Buffer(context, count * sizeof(glm::vec2))};
+  gpu::Buffer uv_repaired(context, count * sizeof(glm::vec2));
+  uv[0].upload(u.data(), u.size_bytes());
+  gpu::Buffer log_w(context, count * 4);
+  log_w.upload(log_weight.data(), log_weight.size_bytes());
+  gpu::Buffer location_buffer(context, count * sizeof(Location));
+  gpu::Buffer v(context, count * sizeof(glm::vec4));
+  gpu::Buffer density(context, count * 4);
+  gpu::Buffer ratio_log(context, count * sizeof(glm::vec2));
+  gpu::Buffer partials(context, groups * sizeof(glm::vec2));
+  gpu::Buffer state(context, sizeof(gpu::SamplingRelaxState));
+  gpu::SamplingRelaxState initial{};
+  initial.max_step_bits = std::bit_cast<uint32_t>(3.0e38f);
+  state.upload(&initial, sizeof(initial));
+
+  const gpu::ComputePipeline& density_kernel = detail::pipeline(context, detail::Kernel::density);
+  const gpu::ComputePipeline& weights_kernel = detail::pipeline(context, detail::Kernel::weights);
+  const gpu::ComputePipeline& finish_kernel = detail::pipeline(context, detail::Kernel::finish);
+  const gpu::ComputePipeline& relax_kernel = detail::pipeline(context, detail::Kernel::relax);
+  const gpu::ComputePipeline& unfold_kernel = detail::pipeline(context, detail::Kernel::unfold);
+  gpu::SamplingRelaxPush push = make_push(p);
+  push.partial_count = static_cast<uint32_t>(groups);
+  gpu::SamplingRelaxPush push_stage1 = push;
+  push_stage1.stage = 1;
+  const uint32_t sample_groups = static_cast<uint32_t>(groups);
+  const gpu::Binding triangles(index.triangles, 0, index.triangle_count * 12);
+
+  // MESHWAVE_SAMPLING_PROFILE=1: time each kernel of every cycle of the first submission (stderr).
+  const bool profile = std::getenv("MESHWAVE_SAMPLING_PROFILE") != nullptr;
+  gpu::CommandRecorder recorder(context, profile ? 64 : 0);
+  std::vector<int> stamps;
+  auto stamp = [&] {
+    if (profile) stamps.push_back(recorder.timestamp());
+  };
+  record_locate(recorder, location_buffer, uv[0], count, index, false);
+  recorder.barrier();
+  record_gather(recorder, v, location_buffer, count, index, vertex_values);
+  recorder.barrier();
+  RelaxResult result;
+  gpu::SamplingRelaxState read{};
+  uint64_t cycle = 0;
+  const uint32_t per_submission = std::max<uint32_t>(1, p.check_every);
+  while (true) {
+    for (uint32_t k = 0; k < per_submission; ++k, ++cycle) {
+      const gpu::Buffer& from = uv[cycle % 2];
+      const gpu::Buffer& to = uv[(cycle + 1) % 2];
+      const bool timed = profile && result.submissions == 0 && k == 1;
+      auto mark = [&] {
+        if (timed) stamp();
+      };
+      mark();
+      recorder.dispatch(density_kernel, {density, partials, v, state}, push, sample_groups);
+      recorder.barrier();
+      mark();
+      recorder.dispatch(finish_kernel, {state, partials}, push, 1);
+      recorder.barrier();
+      mark();
+      recorder.dispatch(weights_kernel, {ratio_log, partials, density, v, log_w, state}, push, sample_groups);
+      recorder.barrier();
+      mark();
+      recorder.dispatch(finish_kernel, {state, partials}, push_stage1, 1);
+      recorder.barrier();
+      mark();
+      recorder.dispatch(
+          relax_kernel,
+          {to, log_w, from, ratio_log, v, location_buffer, index.uv, triangles, vertex_values, state}, push,
+          sample_groups);
+      recorder.barrier();
+      mark();
+      recorder.dispatch(unfold_kernel, {uv_repaired, to, from, state}, push, sample_groups);
+      recorder.barrier();
+      mark();
+      recorder.dispatch(unfold_kernel, {to, uv_repaired, from, state}, push, sample_groups);
+      recorder.barrier();
+      mark();
+      record_locate(recorder, location_buffer, to, count, index, true, &state);
+      recorder.barrier();
+      mark();
+      record_gather(recorder, v, location_buffer, count, index, vertex_values, &state);
+      recorder.barrier();
+      mark();
+    }
+    recorder.submit();
+    if (profile && result.submissions == 0 && stamps.size() == 10) {
+      static const char* names[10] = {"density", "finish0", "weights", "finish1", "relax",
+                                      "unfold",  "unfold",  "locate",  "gather",  ""};
+      std::string line = "n=" + std::to_string(p.n) + " ms:";
+      for (int k = 0; k < 9; ++k)
+        line +=
+            std::string(" ") + names[k] + " " + std::to_string(recorder.elapsed_ms(stamps[k], stamps[k + 1]));
+      std::fprintf(stderr, "meshwave: sampling profile: %s\n", line.c_str());
+    }
+    ++result.submissions;
+    state.download(&read, sizeof(read));
+    if (read.status != 0) break;
+    recorder.reset();
+  }
+  uv[read.iterations % 2].download(u.data(), u.size_bytes());
+  log_w.download(log_weight.data(), log_weight.size_bytes());
+  location_buffer.download(locations.data(), locations.size_bytes());
+  result.iterations = read.iterations;
+  result.status = read.status;
+  result.error = read.error;
+  result.first_error = read.first_error;
+  result.max_step = read.iterations > 0 ? std::bit_cast<float>(read.max_step_bits) : 0.0f;
+  return result;
+}
+
+}  // namespace meshwave::sampling

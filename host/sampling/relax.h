@@ -1,0 +1,67 @@
+// One level of the sampling-grid relaxation (DESIGN.md §4; paper §3 Eq. 3-9,
+// corrected): the Jacobi schedule that both backends run, cycle by cycle:
+//   density  -> means          (shaders/sampling_density.comp, sampling_finish.comp stage 0)
+//   weights  -> stop criterion (shaders/sampling_weights.comp, sampling_finish.comp stage 1)
+//   relax step                 (shaders/sampling_relax.comp)
+//   re-locate moved samples and gather their 3D points (sampling_locate/gather.comp)
+// The GPU records check_every cycles per submission; the state on the GPU
+// stops every kernel once the criterion or the cap is reached, so nothing
+// runs past the stop and the host only reads 64 bytes between submissions.
+#pragma once
+
+#include <cstdint>
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
+#include <span>
+#include <vector>
+
+#include "host/gpu/context.h"
+#include "host/sampling/locate.h"
+
+namespace meshwave::sampling {
+
+// The surface the grid samples: P's triangulation prepared for location, and
+// per vertex (x, y, z, D_M) in float, positions normalized to a unit
+// bounding-box diagonal, D_M the original vertex density (paper Eq. 2).
+struct SurfaceData {
+  LocateIndex index;
+  std::vector<glm::vec4> vertex_values;
+};
+
+// Parameters of one level (SamplingOptions in sample.h documents each).
+struct RelaxParameters {
+  uint32_t n = 64;           // grid side
+  bool literal = false;      // paper Eq. 2/5/9 as printed
+  bool zhou_target = false;  // target density follows D_M
+  float lambda = 1.0f;
+  float beta = 0.1f;
+  float p_relative = 0.1f;
+  float epsilon = 0.005f;
+  float log_clip = 4.60517019f;  // log(100)
+  float rho_max = 4.0f;
+  uint32_t max_halvings = 4;
+  uint32_t cap = 1500;
+  float step_tolerance = 1e-4f;  // literal mode stop on the largest step (uv units)
+  uint32_t check_every = 25;     // GPU: cycles per submission
+};
+
+struct RelaxResult {
+  uint32_t iterations = 0;   // relaxation steps taken
+  uint32_t status = 0;       // 1 stopped on its criterion, 2 stopped on the cap
+  float error = 0;           // stop criterion at the final grid
+  float first_error = 0;     // stop criterion at the starting grid
+  float max_step = 0;        // largest step of the last step taken (uv units)
+  uint32_t submissions = 0;  // GPU submissions used
+};
+
+// CPU reference (single thread). `u` (n*n, index y*n + x) and `log_weight`
+// are in/out; `locations` receives the final locations of u.
+RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
+                            std::span<Location> locations, const SurfaceData& surface,
+                            const RelaxParameters& parameters);
+// GPU, same function and signature plus the context.
+RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::span<float> log_weight,
+                            std::span<Location> locations, const SurfaceData& surface,
+                            const RelaxParameters& parameters);
+
+}  // namespace meshwave::sampling

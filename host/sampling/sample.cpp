@@ -1,0 +1,317 @@
+#include "host/sampling/sample.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <sstream>
+
+#include "host/common/errors.h"
+#include "host/common/progress.h"
+#include "host/gpu/context.h"
+#include "host/sampling/relax.h"
+
+namespace meshwave::sampling {
+namespace {
+
+bool is_power_of_two(uint32_t n) {
+  return n != 0 && (n & (n - 1)) == 0;
+}
+
+std::vector<glm::vec2> regular_grid(uint32_t n) {
+  std::vector<glm::vec2> u(std::size_t(n) * n);
+  for (uint32_t y = 0; y < n; ++y)
+    for (uint32_t x = 0; x < n; ++x)
+      u[std::size_t(y) * n + x] = glm::vec2(float(x) / float(n - 1), float(y) / float(n - 1));
+  return u;
+}
+
+// Bilinear interpolation in index space from an n_c x n_c grid to n_f x n_f.
+template <class T>
+std::vector<T> upsample(const std::vector<T>& coarse, uint32_t n_c, uint32_t n_f) {
+  std::vector<T> fine(std::size_t(n_f) * n_f);
+  const double scale = double(n_c - 1) / double(n_f - 1);
+  for (uint32_t y = 0; y < n_f; ++y) {
+    const double fy = y * scale;
+    const uint32_t y0 = std::min<uint32_t>(uint32_t(fy), n_c - 2);
+    const float ty = float(fy - y0);
+    for (uint32_t x = 0; x < n_f; ++x) {
+      const double fx = x * scale;
+      const uint32_t x0 = std::min<uint32_t>(uint32_t(fx), n_c - 2);
+      const float tx = float(fx - x0);
+      const T a = coarse[std::size_t(y0) * n_c + x0], b = coarse[std::size_t(y0) * n_c + x0 + 1];
+      const T c = coarse[std::size_t(y0 + 1) * n_c + x0], d = coarse[std::size_t(y0 + 1) * n_c + x0 + 1];
+      fine[std::size_t(y) * n_f + x] =
+          (a * (1.0f - tx) + b * tx) * (1.0f - ty) + (c * (1.0f - tx) + d * tx) * ty;
+    }
+  }
+  return fine;
+}
+
+}  // namespace
+
+SamplingMode parse_sampling_mode(const std::string& name) {
+  if (name == "regular") return SamplingMode::regular;
+  if (name == "zhou") return SamplingMode::zhou;
+  if (name == "adaptive") return SamplingMode::adaptive;
+  if (name == "adaptive-literal") return SamplingMode::adaptive_literal;
+  throw UsageError("unknown sampling mode '" + name +
+                   "' (one of: regular, zhou, adaptive, adaptive-literal)");
+}
+
+const char* to_string(SamplingMode mode) {
+  switch (mode) {
+    case SamplingMode::regular:
+      return "regular";
+    case SamplingMode::zhou:
+      return "zhou";
+    case SamplingMode::adaptive:
+      return "adaptive";
+    case SamplingMode::adaptive_literal:
+      return "adaptive-literal";
+  }
+  return "?";
+}
+
+uint32_t SamplingGrid::iterations() const {
+  uint32_t total = 0;
+  for (const auto& level : levels) total += level.iterations;
+  return total;
+}
+
+double SamplingGrid::max_step() const {
+  return levels.empty() ? 0.0 : levels.back().max_step;
+}
+
+std::vector<glm::uvec3> SamplingGrid::triangles() const {
+  const uint32_t n = resolution;
+  std::vector<glm::uvec3> t;
+  t.reserve(std::size_t(n - 1) * (n - 1) * 2);
+  for (uint32_t y = 0; y + 1 < n; ++y)
+    for (uint32_t x = 0; x + 1 < n; ++x) {
+      const uint32_t a = y * n + x, b = a + 1, c = a + n + 1, d = a + n;
+      t.push_back({a, b, c});
+      t.push_back({a, c, d});
+    }
+  return t;
+}
+
+void validate(const SampledSurface& surface, const SamplingOptions& options) {
+  const uint32_t n = options.resolution;
+  if (!is_power_of_two(n) || n < 64 || n > 4096)
+    throw InputError("sampling resolution " + std::to_string(n) + " must be a power of two in [64, 4096]");
+  if (options.levels < 1 || (n >> (options.levels - 1)) < 4)
+    throw InputError("sampling levels " + std::to_string(options.levels) +
+                     " leave a coarsest grid below 4 at N = " + std::to_string(n));
+  if (!(options.lambda > 0.0 && options.lambda <= 2.0))
+    throw InputError("sampling lambda " + std::to_string(options.lambda) + " must be in (0, 2]");
+  if (!(options.beta >= 0.0 && options.beta <= 1.0))
+    throw InputError("sampling beta " + std::to_string(options.beta) + " must be in [0, 1]");
+  if (!(options.p_relative > 0.0)) throw InputError("sampling p must be positive");
+  if (!(options.epsilon >= 0.0)) throw InputError("sampling epsilon must be >= 0");
+  if (!(options.weight_clip >= 1.0)) throw InputError("sampling weight clip must be >= 1");
+  if (!(options.rho_max >= 0.0)) throw InputError("sampling rho_max must be >= 0");
+  if (surface.uv.size() != surface.positions.size())
+    throw InputError("sampling: " + std::to_string(surface.uv.size()) + " uv for " +
+                     std::to_string(surface.positions.size()) + " vertices");
+  if (surface.triangles.empty()) throw InputError("sampling: the surface has no triangles");
+  const double tolerance = 1e-9;
+  for (std::size_t i = 0; i < surface.uv.size(); ++i) {
+    const glm::dvec2 u = surface.uv[i];
+    if (!std::isfinite(u.x) || !std::isfinite(u.y) || u.x < -tolerance || u.y < -tolerance ||
+        u.x > 1 + tolerance || u.y > 1 + tolerance)
+      throw InputError("sampling: uv of vertex " + std::to_string(i) + " is outside [0,1]^2");
+    const glm::dvec3 p = surface.positions[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw InputError("sampling: position of vertex " + std::to_string(i) + " is not finite");
+  }
+  std::size_t flipped = 0, first = 0;
+  for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
+    const glm::uvec3 tri = surface.triangles[t];
+    for (int k = 0; k < 3; ++k)
+      if (tri[k] >= surface.uv.size())
+        throw InputError("sampling: triangle " + std::to_string(t) + " names vertex " +
+                         std::to_string(tri[k]) + " of " + std::to_string(surface.uv.size()));
+    const glm::dvec2 a = surface.uv[tri[0]], b = surface.uv[tri[1]], c = surface.uv[tri[2]];
+    const double area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    if (area < 0) {
+      if (flipped == 0) first = t;
+      ++flipped;
+    }
+  }
+  if (flipped)
+    throw InputError("sampling: the parameterization has " + std::to_string(flipped) +
+                     " flipped triangle(s) in uv (first: triangle " + std::to_string(first) + ")");
+}
+
+std::vector<double> vertex_density(const std::vector<glm::dvec3>& positions,
+                                   const std::vector<glm::uvec3>& triangles) {
+  std::vector<double> ring_area(positions.size(), 0.0), density(positions.size(), 0.0);
+  std::vector<uint32_t> incident(positions.size(), 0);
+  double total = 0;
+  for (const glm::uvec3& t : triangles) {
+    const double a =
+        0.5 * glm::length(glm::cross(positions[t[1]] - positions[t[0]], positions[t[2]] - positions[t[0]]));
+    total += a;
+    for (int k = 0; k < 3; ++k) {
+      ring_area[t[k]] += a;
+      ++incident[t[k]];
+    }
+  }
+  // Valence from the undirected edges.
+  std::vector<std::vector<uint32_t>> neighbours(positions.size());
+  for (const glm::uvec3& t : triangles)
+    for (int k = 0; k < 3; ++k) {
+      neighbours[t[k]].push_back(t[(k + 1) % 3]);
+      neighbours[t[k]].push_back(t[(k + 2) % 3]);
+    }
+  const double count = double(positions.size());
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    auto& nb = neighbours[i];
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+    const double area = std::max(ring_area[i], 1e-300);
+    density[i] = incident[i] ? (double(nb.size()) + 1.0) / (count * area / std::max(total, 1e-300)) : 0.0;
+  }
+  return density;
+}
+
+SurfaceData prepare_surface(const SampledSurface& surface) {
+  SurfaceData data;
+  data.index = build_locate_index(surface.uv, surface.triangles);
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const auto& p : surface.positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  const glm::dvec3 centre = 0.5 * (lo + hi);
+  const double diagonal = std::max(glm::length(hi - lo), 1e-300);
+  const std::vector<double> density = vertex_density(surface.positions, surface.triangles);
+  double mean = 0;
+  for (double d : density) mean += d;
+  mean = std::max(mean / std::max<std::size_t>(1, density.size()), 1e-300);
+  data.vertex_values.resize(surface.positions.size());
+  for (std::size_t i = 0; i < surface.positions.size(); ++i)
+    data.vertex_values[i] =
+        glm::vec4(glm::vec3((surface.positions[i] - centre) / diagonal), float(density[i] / mean));
+  return data;
+}
+
+std::vector<glm::dvec3> gather(std::span<const Location> locations, std::span<const glm::uvec3> triangles,
+                               std::span<const glm::dvec3> vertex_values) {
+  std::vector<glm::dvec3> out(locations.size(), glm::dvec3(0.0));
+  for (std::size_t i = 0; i < locations.size(); ++i) {
+    const Location& l = locations[i];
+    if (l.triangle == kNoTriangle) continue;
+    if (l.triangle >= triangles.size())
+      throw InputError("gather: location " + std::to_string(i) + " names triangle " +
+                       std::to_string(l.triangle) + " of " + std::to_string(triangles.size()));
+    const glm::uvec3 t = triangles[l.triangle];
+    for (int k = 0; k < 3; ++k)
+      if (t[k] >= vertex_values.size())
+        throw InputError("gather: triangle " + std::to_string(l.triangle) + " names vertex " +
+                         std::to_string(t[k]) + " of " + std::to_string(vertex_values.size()));
+    // Renormalize: float barycentrics sum to 1 within a few ulps.
+    const double b0 = l.b0, b1 = l.b1, b2 = l.b2, s = b0 + b1 + b2;
+    out[i] = (b0 * vertex_values[t[0]] + b1 * vertex_values[t[1]] + b2 * vertex_values[t[2]]) / s;
+  }
+  return out;
+}
+
+std::vector<Location> locate(std::span<const glm::dvec2> points, std::span<const glm::dvec2> uv,
+                             std::span<const glm::uvec3> triangles, Backend backend) {
+  const LocateIndex index = build_locate_index(uv, triangles);
+  std::vector<glm::vec2> p(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) p[i] = glm::vec2(points[i]);
+  std::vector<Location> out(points.size(), Location{kNoTriangle, 0, 0, 0});
+  if (backend == Backend::gpu)
+    locate_gpu(gpu::Context::shared(), out, p, index, false);
+  else
+    locate_cpu(out, p, index, false);
+  return out;
+}
+
+SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& options, Backend backend) {
+  validate(surface, options);
+  Stopwatch total;
+  SamplingGrid grid;
+  grid.resolution = options.resolution;
+  grid.mode = options.mode;
+  grid.backend = backend;
+  const SurfaceData data = prepare_surface(surface);
+  const uint32_t n = options.resolution;
+  std::vector<glm::vec2> u;
+  std::vector<Location> locations;
+  if (options.mode == SamplingMode::regular) {
+    u = regular_grid(n);
+    locations.assign(u.size(), Location{kNoTriangle, 0, 0, 0});
+    if (backend == Backend::gpu)
+      locate_gpu(gpu::Context::shared(), locations, u, data.index, false);
+    else
+      locate_cpu(locations, u, data.index, false);
+  } else {
+    const uint32_t levels = options.levels;
+    uint32_t level_n = n >> (levels - 1);
+    u = regular_grid(level_n);
+    std::vector<float> log_weight(u.size(), 0.0f);
+    for (uint32_t level = 0; level < levels; ++level) {
+      if (level > 0) {
+        const uint32_t fine = level_n * 2;
+        u = upsample(u, level_n, fine);
+        log_weight = upsample(log_weight, level_n, fine);
+        level_n = fine;
+      }
+      RelaxParameters p;
+      p.n = level_n;
+      p.literal = options.mode == SamplingMode::adaptive_literal;
+      p.zhou_target = options.mode == SamplingMode::zhou;
+      p.lambda = float(options.lambda);
+      p.beta = float(options.beta);
+      p.p_relative = float(options.p_relative);
+      p.epsilon = float(options.epsilon);
+      p.log_clip = float(std::log(options.weight_clip));
+      p.rho_max = float(options.rho_max);
+      p.max_halvings = options.max_halvings;
+      p.cap = options.iteration_cap;
+      p.step_tolerance = float(options.literal_step_tolerance / double(level_n - 1));
+      p.check_every = options.check_every;
+      locations.assign(u.size(), Location{kNoTriangle, 0, 0, 0});
+      Stopwatch watch;
+      const RelaxResult r = backend == Backend::gpu
+                                ? relax_level_gpu(gpu::Context::shared(), u, log_weight, locations, data, p)
+                                : relax_level_cpu(u, log_weight, locations, data, p);
+      LevelReport report;
+      report.resolution = level_n;
+      report.iterations = r.iterations;
+      report.converged = r.status == 1;
+      report.first_error = r.first_error;
+      report.error = r.error;
+      report.max_step = r.max_step;
+      report.submissions = r.submissions;
+      report.ms = watch.ms();
+      grid.levels.push_back(report);
+      std::ostringstream line;
+      line << to_string(options.mode) << " level " << level_n << "x" << level_n << ": " << r.iterations
+           << " iterations, criterion " << r.first_error << " -> " << r.error << " ("
+           << (report.converged ? "converged" : "stopped on the cap") << ", " << report.ms << " ms)";
+      progress("sampling", line.str());
+      if (!report.converged) {
+        grid.converged = false;
+        std::ostringstream warning;
+        warning << "level " << level_n << "x" << level_n << " did not converge within "
+                << options.iteration_cap << " iterations: criterion " << r.error << " (threshold "
+                << options.epsilon << "), last max step " << r.max_step;
+        grid.warnings.push_back(warning.str());
+      }
+    }
+  }
+  grid.uv.resize(u.size());
+  for (std::size_t i = 0; i < u.size(); ++i) grid.uv[i] = glm::dvec2(u[i]);
+  grid.locations = std::move(locations);
+  grid.positions = gather(grid.locations, surface.triangles, surface.positions);
+  grid.ms = total.ms();
+  return grid;
+}
+
+}  // namespace meshwave::sampling

@@ -1,0 +1,134 @@
+// Paper step 4 (§3 "Adaptive sampling with spectrum preservation"): the
+// sampling grid R over the parameterization, and its relaxation.
+//
+// R is N x N samples u_i in [0,1]^2 (N a power of two, 64..4096), index
+// y*N + x, fixed connectivity: each cell split along its diagonal
+// (x,y)-(x+1,y+1). Modes (DESIGN.md §4):
+//   regular           uniform uv, no relaxation;
+//   zhou              target density follows the original vertex density (Zhou 2002);
+//   adaptive          uniform density on the surface: DESIGN.md's corrected
+//                     formulation (quad density, integrating weights W, 4 axis
+//                     neighbours, stretch ratio rho, fold rejection) — default;
+//   adaptive-literal  the paper's Eq. 2 (triangle-ring density), Eq. 5 (weights
+//                     recomputed each step), Eq. 9 (tangent-plane step) and its
+//                     step-size stop, kept for comparison.
+// The relaxed modes run coarse to fine: N/4, N/2, N, carrying u and log W by
+// bilinear interpolation in index space. Each level stops on the paper's
+// Eq. 3 on the quad density (|R|^-1 sum |D - T| / mean D < epsilon) or on its cap.
+#pragma once
+
+#include <cstdint>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <string>
+#include <vector>
+
+#include "host/common/backend.h"
+#include "host/sampling/locate.h"
+#include "host/sampling/relax.h"
+
+namespace meshwave::sampling {
+
+enum class SamplingMode { regular, zhou, adaptive, adaptive_literal };
+
+// "regular", "zhou", "adaptive", "adaptive-literal"; throws UsageError otherwise.
+SamplingMode parse_sampling_mode(const std::string& name);
+const char* to_string(SamplingMode mode);
+
+// The surface to sample: a planar parameterization (uv per vertex in
+// [0,1]^2, bijective: no triangle with negative uv area) and the 3D position
+// of each vertex, over one triangle list.
+struct SampledSurface {
+  std::vector<glm::dvec2> uv;
+  std::vector<glm::dvec3> positions;
+  std::vector<glm::uvec3> triangles;
+};
+
+struct SamplingOptions {
+  // Which sampling (see above).
+  SamplingMode mode = SamplingMode::adaptive;
+  // Grid side N: a power of two in [64, 4096].
+  uint32_t resolution = 256;
+  // Number of coarse-to-fine levels (N / 2^(levels-1) ... N); at least 1.
+  uint32_t levels = 3;
+  // Step factor lambda of u <- u + lambda du (0.5 is a safe fallback, ~1.5x slower).
+  double lambda = 1.0;
+  // Exponent beta of the integrating weight update W <- W r^beta / geomean.
+  double beta = 0.1;
+  // p of Eq. 5 relative to the mean density (p = 0.1 mean D).
+  double p_relative = 0.1;
+  // Stop threshold epsilon of the criterion |R|^-1 sum |D - T| / mean D.
+  double epsilon = 0.005;
+  // W is clipped to [1/weight_clip, weight_clip].
+  double weight_clip = 100.0;
+  // Bound of the stretch ratio rho_ij = |v_j - v_i| / |J (u_j - u_i)|; 0 uses rho = 1.
+  double rho_max = 4.0;
+  // Halvings of a step that would fold a grid triangle before it is dropped.
+  uint32_t max_halvings = 4;
+  // Iteration cap per level.
+  uint32_t iteration_cap = 1500;
+  // adaptive-literal: stop when the largest step is below this fraction of a cell.
+  double literal_step_tolerance = 0.01;
+  // GPU: relaxation cycles recorded per submission between state read-backs.
+  uint32_t check_every = 25;
+};
+
+// What one level did.
+struct LevelReport {
+  uint32_t resolution = 0;
+  uint32_t iterations = 0;   // relaxation steps taken
+  bool converged = true;     // stopped on its criterion (false: on the cap)
+  double first_error = 0;    // stop criterion before the first step
+  double error = 0;          // stop criterion at the end
+  double max_step = 0;       // largest step of the last step (uv units)
+  uint32_t submissions = 0;  // GPU submissions
+  double ms = 0;
+};
+
+struct SamplingGrid {
+  uint32_t resolution = 0;
+  SamplingMode mode = SamplingMode::adaptive;
+  Backend backend = Backend::cpu;
+  std::vector<glm::dvec2> uv;         // N*N samples, index y*N + x
+  std::vector<Location> locations;    // each sample in the surface's triangulation
+  std::vector<glm::dvec3> positions;  // v_i = S(u_i): M's positions gathered at the samples
+  std::vector<LevelReport> levels;    // empty for regular
+  bool converged = true;              // every level stopped on its criterion
+  std::vector<std::string> warnings;  // e.g. a level that stopped on its cap, with its figures
+  double ms = 0;                      // wall time of sample()
+
+  // Total relaxation steps over all levels.
+  uint32_t iterations() const;
+  // The largest step of the finest level's last step.
+  double max_step() const;
+  // R's triangulation (2 (N-1)^2 counter-clockwise triangles, the fixed connectivity).
+  std::vector<glm::uvec3> triangles() const;
+};
+
+// Validates the surface (sizes, indices, finite uv in [0,1]^2, no flipped
+// triangle) and the options (N a power of two in [64, 4096], ...); throws
+// InputError naming the problem.
+void validate(const SampledSurface& surface, const SamplingOptions& options);
+
+// Samples `surface` with R. Runs on `backend` (GPU: one submission per
+// check_every iterations). A level that reaches its cap adds a warning.
+SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& options, Backend backend);
+
+// The surface prepared for the relaxation (normalized positions + D_M).
+SurfaceData prepare_surface(const SampledSurface& surface);
+
+// Original vertex density of paper Eq. 2 on the mesh: (n(i) + 1) / (|M| A(T(i)) / A(M)).
+std::vector<double> vertex_density(const std::vector<glm::dvec3>& positions,
+                                   const std::vector<glm::uvec3>& triangles);
+
+// Gathers a per-vertex attribute of the surface's triangulation at located
+// points (double precision, CPU): the edit pipeline evaluates M's, the
+// proxy's and the edited proxy's positions at the samples with this.
+std::vector<glm::dvec3> gather(std::span<const Location> locations, std::span<const glm::uvec3> triangles,
+                               std::span<const glm::dvec3> vertex_values);
+
+// Locates arbitrary uv points in any triangulation (CPU or GPU).
+std::vector<Location> locate(std::span<const glm::dvec2> points, std::span<const glm::dvec2> uv,
+                             std::span<const glm::uvec3> triangles, Backend backend);
+
+}  // namespace meshwave::sampling

@@ -1,0 +1,37 @@
+#include "host/sampling/surface_io.h"
+
+#include "host/common/errors.h"
+#include "host/mesh/io.h"
+#include "host/param/parameterize.h"
+
+namespace meshwave::sampling {
+
+SampledSurface parameterized_surface(const Mesh& mesh, int* flipped, double* ms) {
+  const Parameterization param = parameterize(mesh);
+  SampledSurface s;
+  s.uv = param.uv;
+  s.positions = mesh.positions;
+  s.triangles = mesh.triangles;
+  if (flipped) *flipped = param.flipped;
+  if (ms) *ms = param.ms;
+  return s;
+}
+
+LoadedSurface load_sampled_surface(const std::filesystem::path& path, int mesh_index) {
+  const Asset asset = load_asset(path);
+  const LoadedMesh& loaded = select_mesh(asset, mesh_index);
+  LoadedSurface out;
+  out.name = loaded.name;
+  out.mesh_index = loaded.index;
+  try {
+    out.surface = parameterized_surface(loaded.mesh, &out.flipped, &out.param_ms);
+  } catch (const TopologyError& e) {
+    throw TopologyError(path.string() + " mesh " + std::to_string(loaded.index) + ": " + e.what() +
+                        " (sampling needs a disc)");
+  } catch (const InputError& e) {
+    throw InputError(path.string() + " mesh " + std::to_string(loaded.index) + ": " + e.what());
+  }
+  return out;
+}
+
+}  // namespace meshwave::sampling

@@ -1,0 +1,29 @@
+// A SampledSurface from a mesh file: read + weld (host/mesh/io.h), then the
+// parameterization of step 1 (host/param/parameterize.h, mean-value map onto
+// the square).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "host/mesh/mesh.h"
+#include "host/sampling/sample.h"
+
+namespace meshwave::sampling {
+
+struct LoadedSurface {
+  SampledSurface surface;
+  std::string name;     // glTF mesh name or file stem
+  int mesh_index = 0;   // the mesh picked
+  int flipped = 0;      // parameterization triangles with non-positive uv area (ears are zero-area)
+  double param_ms = 0;  // time of the parameterization
+};
+
+// Parameterizes `mesh`; TopologyError when it is not a disc.
+SampledSurface parameterized_surface(const Mesh& mesh, int* flipped = nullptr, double* ms = nullptr);
+
+// Loads `path`, picks mesh `mesh_index` (-1: the only disc) and parameterizes it.
+// Errors name the file and the mesh.
+LoadedSurface load_sampled_surface(const std::filesystem::path& path, int mesh_index = -1);
+
+}  // namespace meshwave::sampling

@@ -1,0 +1,120 @@
+#include "host/wavelet/signal.h"
+
+#include <string>
+
+#include "host/common/errors.h"
+#include "host/wavelet/dwt_gpu.h"
+
+namespace meshwave::wavelet {
+namespace {
+
+void run_transform(std::span<double> out, std::span<const double> in, int resolution,
+                   const DwtOptions& options, Backend backend, bool forward) {
+  if (backend == Backend::cpu) {
+    if (forward)
+      dwt2_forward_cpu(out, in, resolution, options);
+    else
+      dwt2_inverse_cpu(out, in, resolution, options);
+    return;
+  }
+  gpu::Context& context = gpu::Context::shared();
+  const Dwt2Gpu dwt(context, resolution, 3, options);  // pipelines are cached
+  std::vector<float> staging(in.begin(), in.end());
+  gpu::Buffer input(context, dwt.buffer_bytes()), output(context, dwt.buffer_bytes());
+  input.upload(staging);
+  gpu::CommandRecorder recorder(context, 0);
+  if (forward)
+    dwt.record_forward(recorder, output, input);
+  else
+    dwt.record_inverse(recorder, output, input);
+  recorder.submit();
+  output.download(std::span<float>(staging));
+  std::copy(staging.begin(), staging.end(), out.begin());
+}
+
+}  // namespace
+
+const char* to_string(BoundaryHandling boundary) {
+  return boundary == BoundaryHandling::coons_residual ? "coons" : "none";
+}
+
+BoundaryHandling parse_boundary_handling(const std::string& name) {
+  if (name == "coons") return BoundaryHandling::coons_residual;
+  if (name == "none") return BoundaryHandling::none;
+  throw UsageError("unknown boundary handling '" + name + "' (choose one of: coons, none)");
+}
+
+std::vector<double> to_planar(std::span<const glm::dvec3> samples) {
+  const std::size_t n = samples.size();
+  std::vector<double> planar(3 * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) planar[c * n + i] = samples[i][c];
+  return planar;
+}
+
+void from_planar(std::span<glm::dvec3> samples, std::span<const double> planar) {
+  const std::size_t n = samples.size();
+  if (planar.size() != 3 * n) throw InputError("from_planar: expected 3 channels of the sample count");
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) samples[i][c] = planar[c * n + i];
+}
+
+void coons_patch(std::span<double> patch, std::span<const double> signal, int resolution) {
+  const std::size_t n = resolution, plane = n * n;
+  if (resolution < 2 || signal.size() != patch.size() || signal.size() % plane != 0)
+    throw InputError("coons_patch: buffers do not hold whole " + std::to_string(resolution) + "x" +
+                     std::to_string(resolution) + " channels");
+  const double last = static_cast<double>(n - 1);
+  for (std::size_t c = 0; c < signal.size() / plane; ++c) {
+    const double* f = signal.data() + c * plane;
+    double* p = patch.data() + c * plane;
+    const double f00 = f[0], f10 = f[n - 1], f01 = f[(n - 1) * n], f11 = f[(n - 1) * n + n - 1];
+    for (std::size_t y = 0; y < n; ++y) {
+      const double t = y / last;
+      const double left = f[y * n], right = f[y * n + n - 1];
+      for (std::size_t x = 0; x < n; ++x) {
+        const double s = x / last;
+        const double bottom = f[x], top = f[(n - 1) * n + x];
+        const double bilinear = (1 - s) * (1 - t) * f00 + s * (1 - t) * f10 + (1 - s) * t * f01 + s * t * f11;
+        p[y * n + x] = (1 - t) * bottom + t * top + (1 - s) * left + s * right - bilinear;
+      }
+    }
+  }
+}
+
+WaveletSignal analyse(std::span<const glm::dvec3> samples, int resolution,
+                      const SignalTransformOptions& options) {
+  WaveletSignal out;
+  out.levels = resolve_levels(resolution, options.dwt);
+  if (samples.size() != std::size_t(resolution) * resolution)
+    throw InputError("wavelet analysis: " + std::to_string(samples.size()) + " samples for a " +
+                     std::to_string(resolution) + "x" + std::to_string(resolution) + " grid (expected " +
+                     std::to_string(std::size_t(resolution) * resolution) + ")");
+  out.resolution = resolution;
+  out.dwt = options.dwt;
+  out.dwt.levels = out.levels;
+  out.boundary = options.boundary;
+  std::vector<double> planar = to_planar(samples);
+  out.boundary_interpolant.assign(planar.size(), 0.0);
+  if (options.boundary == BoundaryHandling::coons_residual) {
+    coons_patch(out.boundary_interpolant, planar, resolution);
+    for (std::size_t i = 0; i < planar.size(); ++i) planar[i] -= out.boundary_interpolant[i];
+  }
+  out.coefficients.resize(planar.size());
+  run_transform(out.coefficients, planar, resolution, out.dwt, options.backend, true);
+  return out;
+}
+
+void synthesise(std::span<glm::dvec3> samples, const WaveletSignal& signal, Backend backend) {
+  const std::size_t count = std::size_t(signal.resolution) * signal.resolution;
+  if (samples.size() != count || signal.coefficients.size() != 3 * count ||
+      signal.boundary_interpolant.size() != 3 * count)
+    throw InputError("wavelet synthesis: signal of resolution " + std::to_string(signal.resolution) +
+                     " does not match " + std::to_string(samples.size()) + " output samples");
+  std::vector<double> planar(3 * count);
+  run_transform(planar, signal.coefficients, signal.resolution, signal.dwt, backend, false);
+  for (std::size_t i = 0; i < planar.size(); ++i) planar[i] += signal.boundary_interpolant[i];
+  from_planar(samples, planar);
+}
+
+}  // namespace meshwave::wavelet

@@ -1,0 +1,151 @@
+#version 450
+// Point location in a planar triangulation (host/sampling/locate.h; CPU
+// reference locate_cpu, same arithmetic in float). For each point: walk from
+// the triangle already stored in its location (use_hint), crossing the edge
+// with the most negative barycentric coordinate, up to max_walk steps; else
+// search the uniform bucket grid outwards from the point's cell, ring by
+// ring. A point inside no triangle (outside the domain, or in a sliver that a
+// zero-area triangle leaves) gets the triangle it is least outside of, with
+// its barycentric coordinates clamped to that triangle.
+#extension GL_GOOGLE_include_directive : require
+#include "sampling_common.glsl"
+
+layout(local_size_x = 64) in;
+
+layout(std430, binding = 0) buffer Locations { Location locations[]; };
+layout(std430, binding = 1) readonly buffer Points { vec2 points[]; };
+layout(std430, binding = 2) readonly buffer MeshUv { vec2 mesh_uv[]; };
+layout(std430, binding = 3) readonly buffer MeshTriangles { uint mesh_triangles[]; };
+layout(std430, binding = 4) readonly buffer Adjacency { int adjacency[]; };
+layout(std430, binding = 5) readonly buffer BucketStart { uint bucket_start[]; };
+layout(std430, binding = 6) readonly buffer BucketTriangles { uint bucket_triangles[]; };
+layout(std430, binding = 7) readonly buffer State { RelaxState state; };
+
+layout(push_constant) uniform Push {
+  uint count;
+  uint grid_size;
+  float origin_x;
+  float origin_y;
+  float cell_w;
+  float cell_h;
+  uint use_hint;
+  uint max_walk;
+  uint check_state;
+  uint pad0;
+  uint pad1;
+  uint pad2;
+} pc;
+
+const float kInsideTolerance = 1e-6;
+
+bool barycentric(uint t, vec2 p, out vec3 b) {
+  const vec2 p0 = mesh_uv[mesh_triangles[3u * t]];
+  const vec2 p1 = mesh_uv[mesh_triangles[3u * t + 1u]];
+  const vec2 p2 = mesh_uv[mesh_triangles[3u * t + 2u]];
+  const float area = cross2(p1 - p0, p2 - p0);
+  b = vec3(0.0);
+  if (!(area > 0.0)) return false;
+  b.x = cross2(p1 - p, p2 - p) / area;
+  b.y = cross2(p2 - p, p0 - p) / area;
+  b.z = cross2(p0 - p, p1 - p) / area;
+  return true;
+}
+
+// Squared distance from p to triangle t's closest point (on an edge: p is
+// outside), and that point's barycentric coordinates.
+float closest_point(uint t, vec2 p, out vec3 b) {
+  const vec2 q[3] = vec2[3](mesh_uv[mesh_triangles[3u * t]], mesh_uv[mesh_triangles[3u * t + 1u]],
+                            mesh_uv[mesh_triangles[3u * t + 2u]]);
+  float best = 3.0e38;
+  b = vec3(1.0, 0.0, 0.0);
+  for (uint k = 0u; k < 3u; ++k) {
+    const vec2 a = q[(k + 1u) % 3u], c = q[(k + 2u) % 3u];
+    const vec2 d = c - a;
+    const float len2 = dot(d, d);
+    const float s = len2 > 0.0 ? clamp(dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
+    const vec2 e = p - (a + s * d);
+    const float dist = dot(e, e);
+    if (dist < best) {
+      best = dist;
+      vec3 w = vec3(0.0);
+      w[(k + 1u) % 3u] = 1.0 - s;
+      w[(k + 2u) % 3u] = s;
+      b = w;
+    }
+  }
+  return best;
+}
+
+void main() {
+  const uint i = gl_GlobalInvocationID.x;
+  if (i >= pc.count) return;
+  if (pc.check_state != 0u && state.status != 0u) return;
+  const vec2 p = points[i];
+  const uint triangle_count = uint(mesh_triangles.length()) / 3u;
+  uint t = locations[i].triangle;
+  vec3 b = vec3(0.0);
+  bool found = false;
+  if (pc.use_hint != 0u && t < triangle_count) {
+    for (uint step = 0u; step < pc.max_walk; ++step) {
+      if (!barycentric(t, p, b)) break;
+      const float m = min(b.x, min(b.y, b.z));
+      if (m >= -kInsideTolerance) {
+        found = true;
+        break;
+      }
+      const uint k = (b.x == m) ? 0u : ((b.y == m) ? 1u : 2u);
+      const int next = adjacency[3u * t + k];
+      if (next < 0) break;
+      t = uint(next);
+    }
+  }
+  if (!found) {
+    const int g = int(pc.grid_size);
+    const int cx = clamp(int(floor((p.x - pc.origin_x) / pc.cell_w)), 0, g - 1);
+    const int cy = clamp(int(floor((p.y - pc.origin_y) / pc.cell_h)), 0, g - 1);
+    uint best = 0xffffffffu;
+    float best_distance = 3.0e38;
+    vec3 best_b = vec3(0.0);
+    int last_ring = g - 1;
+    for (int r = 0; r <= last_ring && !found; ++r) {
+      for (int dy = -r; dy <= r && !found; ++dy) {
+        const int y = cy + dy;
+        if (y < 0 || y >= g) continue;
+        for (int dx = -r; dx <= r && !found; ++dx) {
+          if (max(abs(dx), abs(dy)) != r) continue;
+          const int x = cx + dx;
+          if (x < 0 || x >= g) continue;
+          const uint cell = uint(y * g + x);
+          for (uint k = bucket_start[cell]; k < bucket_start[cell + 1u]; ++k) {
+            const uint candidate = bucket_triangles[k];
+            vec3 cb;
+            if (!barycentric(candidate, p, cb)) continue;
+            if (min(cb.x, min(cb.y, cb.z)) >= -kInsideTolerance) {
+              found = true;
+              best = candidate;
+              best_b = cb;
+              break;
+            }
+            vec3 nb;
+            const float d = closest_point(candidate, p, nb);
+            if (d < best_distance) {
+              best_distance = d;
+              best = candidate;
+              best_b = nb;
+            }
+          }
+        }
+      }
+      // Outside every triangle: the nearest may be one ring further out.
+      if (best != 0xffffffffu && last_ring == g - 1) last_ring = min(g - 1, r + 1);
+    }
+    t = best;
+    b = best_b;
+  }
+  Location result;
+  result.triangle = t;
+  result.b0 = b.x;
+  result.b1 = b.y;
+  result.b2 = b.z;
+  locations[i] = result;
+}

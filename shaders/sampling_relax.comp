@@ -1,0 +1,146 @@
+#version 450
+// One Jacobi step of the sampling-grid relaxation (DESIGN.md §4; paper
+// Eq. 4-7 corrected). Corrected mode: w = r W (W = exp(clip(L - mean L))),
+// c_ij = w_i + w_j over the 4 axis neighbours, rho_ij = min(rho_max,
+// |v_j - v_i| / |J_T (u_j - u_i)|), du = sum c rho (u_j - u_i) / sum c.
+// Literal mode (paper Eq. 9): tangent-plane step du = (J^T J)^-1 J^T
+// (vbar - v_i), vbar the c-weighted mean of the 6 one-ring neighbours.
+// Both: border samples slide along their side, corners stay, a step that
+// folds one of the sample's 6 grid triangles in uv is halved (max_halvings
+// times) or not taken. Writes the new uv, the new log W, and the largest
+// step length (atomic max on the float bits; steps are >= 0).
+// CPU reference: relax_step_cpu in host/sampling/relax.cpp.
+#extension GL_GOOGLE_include_directive : require
+#include "sampling_common.glsl"
+
+layout(local_size_x = 256) in;
+
+layout(std430, binding = 0) writeonly buffer UvOut { vec2 u_out[]; };
+layout(std430, binding = 1) writeonly buffer LogWeight { float log_weight[]; };
+layout(std430, binding = 2) readonly buffer UvIn { vec2 u_in[]; };
+layout(std430, binding = 3) readonly buffer RatioLog { vec2 ratio_log[]; };
+layout(std430, binding = 4) readonly buffer Samples3d { vec4 v[]; };
+layout(std430, binding = 5) readonly buffer Locations { Location locations[]; };
+layout(std430, binding = 6) readonly buffer MeshUv { vec2 mesh_uv[]; };
+layout(std430, binding = 7) readonly buffer MeshTriangles { uint mesh_triangles[]; };
+layout(std430, binding = 8) readonly buffer MeshPositions { vec4 mesh_positions[]; };
+layout(std430, binding = 9) buffer State { RelaxState state; };
+
+SAMPLING_PUSH_RELAX
+
+float weight_of(uint j, float mean_log) {
+  const vec2 rl = ratio_log[j];
+  return rl.x * exp(clamp(rl.y - mean_log, -pc.log_clip, pc.log_clip));
+}
+
+// Grid triangle (x,y), (x,y)+a, (x,y)+b with sample (x,y) at p: false when
+// it exists and its uv area is <= min_area (neighbours at their old uv).
+bool triangle_ok(int x, int y, int ax, int ay, int bx, int by, vec2 p, float min_area) {
+  const int last = int(pc.n) - 1;
+  const int xa = x + ax, ya = y + ay, xb = x + bx, yb = y + by;
+  if (xa < 0 || ya < 0 || xa > last || ya > last || xb < 0 || yb < 0 || xb > last || yb > last) return true;
+  const vec2 ua = u_in[uint(ya) * pc.n + uint(xa)], ub = u_in[uint(yb) * pc.n + uint(xb)];
+  return cross2(ua - p, ub - p) > min_area;
+}
+
+void main() {
+  const uint i = gl_GlobalInvocationID.x;
+  const uint n = pc.n;
+  if (i >= n * n) return;
+  if (state.status != 0u) return;
+  const float mean_log = state.mean_log_weight;
+  const vec2 rl_i = ratio_log[i];
+  const float log_w = clamp(rl_i.y - mean_log, -pc.log_clip, pc.log_clip);
+  log_weight[i] = log_w;
+  const float w_i = rl_i.x * exp(log_w);
+  const int x = int(i % n), y = int(i / n), last = int(n) - 1;
+  const vec2 u_i = u_in[i];
+  const bool x_border = x == 0 || x == last, y_border = y == 0 || y == last;
+  if (x_border && y_border) {
+    u_out[i] = u_i;
+    return;
+  }
+  // Jacobian of S on the triangle that contains u_i (paper Eq. 7).
+  vec3 ju = vec3(0.0), jv = vec3(0.0);
+  bool jacobian = false;
+  const Location l = locations[i];
+  if (l.triangle != 0xffffffffu) {
+    const uint t = 3u * l.triangle;
+    const vec2 p0 = mesh_uv[mesh_triangles[t]];
+    const vec2 e1 = mesh_uv[mesh_triangles[t + 1u]] - p0, e2 = mesh_uv[mesh_triangles[t + 2u]] - p0;
+    const vec3 q0 = mesh_positions[mesh_triangles[t]].xyz;
+    const vec3 f1 = mesh_positions[mesh_triangles[t + 1u]].xyz - q0;
+    const vec3 f2 = mesh_positions[mesh_triangles[t + 2u]].xyz - q0;
+    const float det = cross2(e1, e2);
+    if (det > 0.0) {
+      ju = (f1 * e2.y - f2 * e1.y) / det;
+      jv = (f2 * e1.x - f1 * e2.x) / det;
+      jacobian = true;
+    }
+  }
+  const vec3 v_i = v[i].xyz;
+  vec2 delta = vec2(0.0);
+  if (pc.mode == 0u) {
+    vec2 numerator = vec2(0.0);
+    float denominator = 0.0;
+    const ivec2 offsets[4] = ivec2[4](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
+    for (int k = 0; k < 4; ++k) {
+      const int xj = x + offsets[k].x, yj = y + offsets[k].y;
+      if (xj < 0 || yj < 0 || xj > last || yj > last) continue;
+      const uint j = uint(yj) * n + uint(xj);
+      const float c = w_i + weight_of(j, mean_log);
+      const vec2 du = u_in[j] - u_i;
+      float rho = 1.0;
+      if (pc.rho_max > 0.0 && jacobian) {
+        const float linear = length(ju * du.x + jv * du.y);
+        const float chord = length(v[j].xyz - v_i);
+        if (linear > 1e-30) rho = min(pc.rho_max, chord / linear);
+      }
+      numerator += c * rho * du;
+      denominator += c;
+    }
+    if (denominator > 0.0) delta = numerator / denominator;
+  } else if (jacobian) {
+    vec3 weighted = vec3(0.0);
+    float denominator = 0.0;
+    const ivec2 offsets[6] =
+        ivec2[6](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1), ivec2(1, 1), ivec2(-1, -1));
+    for (int k = 0; k < 6; ++k) {
+      const int xj = x + offsets[k].x, yj = y + offsets[k].y;
+      if (xj < 0 || yj < 0 || xj > last || yj > last) continue;
+      const uint j = uint(yj) * n + uint(xj);
+      const float c = w_i + weight_of(j, mean_log);
+      weighted += c * v[j].xyz;
+      denominator += c;
+    }
+    if (denominator > 0.0) {
+      const vec3 g = weighted / denominator - v_i;
+      const float a = dot(ju, ju), b = dot(ju, jv), d = dot(jv, jv);
+      const vec2 rhs = vec2(dot(ju, g), dot(jv, g));
+      const float det = a * d - b * b;
+      if (det > 0.0) delta = vec2(d * rhs.x - b * rhs.y, a * rhs.y - b * rhs.x) / det;
+    }
+  }
+  if (y_border) delta.y = 0.0;
+  if (x_border) delta.x = 0.0;
+  const float min_area = 1e-6 / float((n - 1u) * (n - 1u));
+  vec2 step = pc.lambda * delta;
+  vec2 accepted = u_i;
+  for (uint h = 0u; h <= pc.max_halvings; ++h) {
+    const vec2 candidate = clamp(u_i + step, vec2(0.0), vec2(1.0));
+    // The sample's 6 grid triangles (self, a, b), counter-clockwise, unrolled.
+    const bool ok = triangle_ok(x, y, 1, 0, 1, 1, candidate, min_area) &&
+                    triangle_ok(x, y, 1, 1, 0, 1, candidate, min_area) &&
+                    triangle_ok(x, y, 0, 1, -1, 0, candidate, min_area) &&
+                    triangle_ok(x, y, -1, -1, 0, -1, candidate, min_area) &&
+                    triangle_ok(x, y, -1, 0, -1, -1, candidate, min_area) &&
+                    triangle_ok(x, y, 0, -1, 1, 0, candidate, min_area);
+    if (ok) {
+      accepted = candidate;
+      break;
+    }
+    step *= 0.5;
+  }
+  u_out[i] = accepted;
+  atomicMax(state.max_step_bits, floatBitsToUint(length(accepted - u_i)));
+}

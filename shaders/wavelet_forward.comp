@@ -1,0 +1,5 @@
+#version 450
+// One level of the forward 2D DWT; the body is shaders/wavelet_level.glsl.
+#extension GL_GOOGLE_include_directive : require
+#define WAVELET_FORWARD 1
+#include "wavelet_level.glsl"

@@ -1,0 +1,233 @@
+// `meshwave edit`, `filter` and `demo` end to end: the JSON contract, valid
+// glTF out with every attribute but POSITION and NORMAL byte-identical, an
+// edited proxy.glb made by an independent tool (a Python script editing the
+// accessor's bytes), morph targets, and bad input (exit 1, nothing written).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "gltf_io/write.h"
+#include "host/generate/generate.h"
+#include "host/mesh/io.h"
+#include "host/pipeline/session.h"
+#include "tests/support/test_support.h"
+
+namespace meshwave {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A bumpy disc with a TEXCOORD_0 (uv = xy) that an edit must keep byte for byte.
+fs::path write_input(const fs::path& dir) {
+  const Mesh mesh = generate::bumpy_disc(14, 40, 5, 3);
+  PlainMeshOptions options;
+  options.name = "cli edit input";
+  for (const auto& p : mesh.positions) options.uv.push_back({0.5 + 0.5 * p.x, 0.5 + 0.5 * p.y});
+  const fs::path path = dir / "input.glb";
+  write_plain_mesh(path, mesh, options);
+  return path;
+}
+
+// The bytes of accessor `index` of a loaded asset (tightly packed elements).
+std::vector<uint8_t> accessor_bytes(const Asset& asset, int index) {
+  const auto& accessor = asset.json["accessors"][index];
+  const auto& view = asset.json["bufferViews"][accessor["bufferView"].get<int>()];
+  const std::size_t offset = view.value("byteOffset", 0) + accessor.value("byteOffset", 0);
+  const auto& buffer = asset.buffers.at(view["buffer"].get<int>());
+  const std::size_t length = view["byteLength"].get<std::size_t>() - accessor.value("byteOffset", 0);
+  return std::vector<uint8_t>(buffer.begin() + offset, buffer.begin() + offset + length);
+}
+
+int attribute(const Asset& asset, const char* name) {
+  return asset.json["meshes"][0]["primitives"][0]["attributes"][name].get<int>();
+}
+
+std::string write_text(const fs::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+const std::vector<std::string> kFast = {"--resolution", "64", "--sampling", "regular", "--quiet"};
+
+std::vector<std::string> with_fast(std::vector<std::string> args) {
+  args.insert(args.end(), kFast.begin(), kFast.end());
+  return args;
+}
+
+TEST(CliEdit, TranslationKeepsEveryOtherAttributeAndPrintsTheContract) {
+  const fs::path dir = test::temp_dir("cli_edit_translate");
+  const fs::path input = write_input(dir);
+  const auto edits =
+      write_text(dir / "up.json", R"({"operations": [{"select": "all", "translate": [0, 0, 0.25]}]})");
+  const fs::path output = dir / "out.glb";
+  for (const char* backend : {"cpu", "gpu"}) {
+    const auto r = test::run_tool(with_fast(
+        {"edit", input.string(), "--edits", edits, "-o", output.string(), "--backend", backend, "--json"}));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_TRUE(j.contains("edit")) << r.out;
+    for (const char* key : {"vertices", "max_displacement", "backend", "ms"})
+      EXPECT_TRUE(j["edit"].contains(key)) << key;
+    EXPECT_EQ(j["edit"]["backend"], backend);
+    EXPECT_NEAR(j["edit"]["max_displacement"].get<double>(), 0.25, 1e-4);
+    const auto report = test::validate_gltf(output);
+    EXPECT_EQ(report.errors, 0) << report.json;
+    EXPECT_EQ(report.warnings, 0) << report.json;
+    const Asset in = load_asset(input), out = load_asset(output);
+    EXPECT_EQ(accessor_bytes(in, attribute(in, "TEXCOORD_0")),
+              accessor_bytes(out, attribute(out, "TEXCOORD_0")));
+    EXPECT_EQ(accessor_bytes(in, in.json["meshes"][0]["primitives"][0]["indices"].get<int>()),
+              accessor_bytes(out, out.json["meshes"][0]["primitives"][0]["indices"].get<int>()));
+    const auto& a = in.meshes[0].mesh.positions;
+    const auto& b = out.meshes[0].mesh.positions;
+    ASSERT_EQ(a.size(), b.size());
+    const double diagonal = pipeline::bounding_box_diagonal(a);
+    for (std::size_t i = 0; i < a.size(); ++i)
+      ASSERT_LE(glm::length(b[i] - a[i] - glm::dvec3(0, 0, 0.25)), 1e-4 * diagonal)
+          << backend << " vertex " << i;
+  }
+}
+
+TEST(CliEdit, ReadsAProxyEditedByAnIndependentTool) {
+  const fs::path dir = test::temp_dir("cli_edit_proxy");
+  const fs::path input = write_input(dir);
+  const fs::path prep = dir / "prep";
+  auto r = test::run_tool({"prepare", input.string(), "-o", prep.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // A Python script (no meshwave code) lifts proxy vertex 5 by 0.3 in z by
+  // rewriting the POSITION floats inside proxy.glb's BIN chunk.
+  const fs::path edited = dir / "proxy_edited.glb";
+  const std::string script = R"(
+import json, struct, sys
+data = bytearray(open(sys.argv[1], 'rb').read())
+json_len = struct.unpack_from('<I', data, 12)[0]
+doc = json.loads(data[20:20 + json_len].decode())
+bin_start = 20 + json_len + 8
+acc = doc['accessors'][doc['meshes'][0]['primitives'][0]['attributes']['POSITION']]
+view = doc['bufferViews'][acc['bufferView']]
+stride = view.get('byteStride', 12)
+at = bin_start + view.get('byteOffset', 0) + acc.get('byteOffset', 0) + 5 * stride + 8
+z = struct.unpack_from('<f', data, at)[0] + 0.3
+struct.pack_into('<f', data, at, z)
+acc['max'][2] = max(acc['max'][2], z)
+text = json.dumps(doc, separators=(',', ':')).encode()
+text += b' ' * (-len(text) % 4)
+rest = data[20 + json_len:]
+out = struct.pack('<III', 0x46546C67, 2, 12 + 8 + len(text) + len(rest)) + struct.pack('<II', len(text), 0x4E4F534A)
+open(sys.argv[2], 'wb').write(out + text + rest)
+)";
+  const auto script_path = write_text(dir / "lift.py", script);
+  r = test::run_shell(test::python() + " " + script_path + " " + (prep / "proxy.glb").string() + " " +
+                      edited.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path output = dir / "out.glb";
+  r = test::run_tool(with_fast({"edit", input.string(), "--prep", prep.string(), "--proxy", edited.string(),
+                                "-o", output.string(), "--filter", "identity", "--json"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(test::validate_gltf(output).errors, 0);
+  const auto j = nlohmann::json::parse(r.out);
+  // The proxy vertex is an original vertex; with the identity filter it moves by the full 0.3.
+  EXPECT_NEAR(j["edit"]["max_displacement"].get<double>(), 0.3, 0.01);
+  const auto order = nlohmann::json::parse(std::ifstream(prep / "proxy_vertices.json"));
+  const uint32_t original = order["original_vertex"][5].get<uint32_t>();
+  const Asset in = load_asset(input), out = load_asset(output);
+  const glm::dvec3 moved = out.meshes[0].mesh.positions[original] - in.meshes[0].mesh.positions[original];
+  // The proxy's deformation is a hat peaking at that vertex; sampled on the
+  // 64 x 64 grid and interpolated back at the vertex, the peak loses up to
+  // a grid cell's share (measured 1.1 %): 3 % tolerance.
+  EXPECT_NEAR(moved.z, 0.3, 0.3 * 0.03);
+  EXPECT_NEAR(moved.x, 0.0, 0.3 * 0.03);
+}
+
+TEST(CliEdit, FilterAndMorphTarget) {
+  const fs::path dir = test::temp_dir("cli_edit_filter");
+  const fs::path input = write_input(dir);
+  const fs::path output = dir / "smooth.glb";
+  auto r = test::run_tool(
+      with_fast({"filter", input.string(), "--filter", "smooth-details=2", "-o", output.string(), "--json"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["edit"]["max_displacement"].get<double>(), 1e-4);
+  EXPECT_EQ(test::validate_gltf(output).errors, 0);
+  const fs::path morph = dir / "morph.glb";
+  r = test::run_tool(with_fast({"filter", input.string(), "--filter", "enhance-details=2", "-o",
+                                morph.string(), "--as-morph-target"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto report = test::validate_gltf(morph);
+  EXPECT_EQ(report.errors, 0) << report.json;
+  const Asset in = load_asset(input), out = load_asset(morph);
+  EXPECT_EQ(accessor_bytes(in, attribute(in, "POSITION")), accessor_bytes(out, attribute(out, "POSITION")));
+  EXPECT_EQ(out.json["meshes"][0]["primitives"][0]["targets"].size(), 1u);
+}
+
+TEST(CliEdit, BadInputExitsOneAndWritesNothing) {
+  const fs::path dir = test::temp_dir("cli_edit_bad");
+  const fs::path input = write_input(dir);
+  const fs::path output = dir / "never.glb";
+  auto expect_bad = [&](std::vector<std::string> args, int code, const std::string& needle) {
+    const auto r = test::run_tool(with_fast(std::move(args)));
+    EXPECT_EQ(r.exit_code, code) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "stderr '" << r.err << "' lacks '" << needle << "'";
+    EXPECT_FALSE(fs::exists(output));
+  };
+  const auto malformed =
+      write_text(dir / "bad.json", R"({"operations": [{"select": "all", "rotate": {"axis": [0, 0, 1]}}]})");
+  expect_bad({"edit", input.string(), "--edits", malformed, "-o", output.string()}, 1,
+             "operations[0].rotate.degrees");
+  const auto bad_filter = write_text(dir / "f.json", R"({"original": [{"gain": 2, "bands": "high"}]})");
+  const auto fine_edits = write_text(dir / "ok.json", R"([{"select": "all", "translate": [0, 0, 1]}])");
+  expect_bad({"edit", input.string(), "--edits", fine_edits, "--filter", bad_filter, "-o", output.string()},
+             1, "original[0].bands");
+  expect_bad({"edit", input.string(), "--edits", fine_edits, "--filter", "sharpen", "-o", output.string()}, 1,
+             "sharpen");
+  const auto out_of_range =
+      write_text(dir / "range.json", R"([{"select": {"indices": [99999]}, "translate": [0, 0, 1]}])");
+  expect_bad({"edit", input.string(), "--edits", out_of_range, "-o", output.string()}, 1, "index 99999");
+  expect_bad({"edit", input.string(), "--edits", fine_edits, "--proxy", "x.glb", "-o", output.string()}, 2,
+             "exactly one of");
+  // An edited proxy with another vertex count: the input itself.
+  expect_bad({"edit", input.string(), "--proxy", input.string(), "-o", output.string()}, 1, "vertices");
+  // A cache made from another input.
+  const fs::path other_dir = dir / "other";
+  fs::create_directories(other_dir);
+  PlainMeshOptions plain;
+  write_plain_mesh(other_dir / "other.glb", generate::bumpy_disc(14, 40, 5, 4), plain);
+  auto r =
+      test::run_tool({"prepare", (other_dir / "other.glb").string(), "-o", (other_dir / "prep").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_bad({"edit", input.string(), "--prep", (other_dir / "prep").string(), "--edits", fine_edits, "-o",
+              output.string()},
+             1, "another input");
+  // A selection matching nothing is a warning, not an error.
+  const auto empty =
+      write_text(dir / "empty.json",
+                 R"([{"select": {"sphere": {"center": [9, 9, 9], "radius": 0.1}}, "translate": [0, 0, 1]}])");
+  const fs::path written = dir / "written.glb";
+  r = test::run_tool(with_fast({"edit", input.string(), "--edits", empty, "-o", written.string()}));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("matches no proxy vertex"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(written));
+}
+
+TEST(CliEdit, DemoWritesEveryResult) {
+  const fs::path dir = test::temp_dir("cli_demo");
+  const auto r = test::run_tool({"demo", "-o", dir.string(), "--resolution", "64", "--json", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["demo"]["results"].size(), 4u);
+  for (const auto& result : j["demo"]["results"]) {
+    const fs::path file = result["file"].get<std::string>();
+    ASSERT_TRUE(fs::exists(file)) << file;
+    EXPECT_EQ(test::validate_gltf(file).errors, 0) << file;
+    EXPECT_GT(result["max_displacement"].get<double>(), 1e-3) << file;
+  }
+}
+
+}  // namespace
+}  // namespace meshwave

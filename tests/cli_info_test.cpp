@@ -1,0 +1,120 @@
+// `meshwave info`: the JSON contract of issue 2 on the shared data (the
+// counts ../shared/data/README.md lists), and the bad-input corpus giving one
+// line on stderr and exit 1.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/mesh_test_gltf.h"
+#include "tests/support/test_support.h"
+
+namespace meshwave {
+namespace {
+
+TEST(CliInfo, JsonContractOnGeneratedGrid) {
+  const auto dir = test::temp_dir("info_grid");
+  test::write_gltf(dir / "grid.gltf", test::grid_gltf());
+  const test::ToolResult r = test::run_tool({"info", (dir / "grid.gltf").string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["meshes"].size(), 1u);
+  const auto& m = j["meshes"][0];
+  EXPECT_EQ(m["index"], 0);
+  EXPECT_EQ(m["name"], "grid");
+  EXPECT_EQ(m["primitives"], 1);
+  const auto& w = m["welded"];
+  for (const char* key : {"vertices", "faces", "edges", "components", "boundary_loops", "euler", "genus",
+                          "non_manifold_edges", "non_manifold_vertices", "degenerate_faces", "is_disc"})
+    EXPECT_TRUE(w.contains(key)) << key;
+  EXPECT_EQ(w["vertices"], 9);
+  EXPECT_EQ(w["faces"], 8);
+  EXPECT_EQ(w["edges"], 16);
+  EXPECT_EQ(w["euler"], 1);
+  EXPECT_EQ(w["is_disc"], true);
+}
+
+struct Expected {
+  const char* file;
+  int mesh;
+  int vertices, faces, boundary_loops, genus;
+  bool disc;
+};
+
+TEST(CliInfo, ReportsTheSharedDataCounts) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(data, "README.md");
+  const Expected expected[] = {
+      {"nefertiti.off", 0, 299, 562, 1, 0, true},
+      {"mushroom.off", 0, 2337, 4608, 1, 0, true},
+      {"mannequin-devil.off", 0, 12977, 25888, 1, 0, true},
+      {"bunny00.off", 0, 37706, 75408, 0, 0, false},
+      {"Duck.glb", 0, 2108, 4212, 0, 0, false},
+      {"Duck-Quantized-Embedded.gltf", 0, 2108, 4212, 0, 0, false},
+      {"SimpleSparseAccessor.gltf", 0, 14, 12, 1, 0, true},
+      {"MorphPrimitivesTest.glb", 0, 25, 32, 1, 0, true},
+      {"Fox.glb", 0, 290, 576, 0, 0, false},
+      {"TransmissionTest.glb", 0, 22199, 43779, 1, 0, true},
+      {"TransmissionTest.glb", 1, 3542, 7080, 0, 0, false},
+      {"NegativeScaleTest.glb", 5, 642, 1280, 0, 0, false},
+      {"SheenCloth/SheenCloth.gltf", 0, 58081, 115200, 1, 0, true},
+  };
+  for (const Expected& e : expected) {
+    const test::ToolResult r = test::run_tool({"info", (data.parent_path() / e.file).string(), "--json"});
+    ASSERT_EQ(r.exit_code, 0) << e.file << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    const auto& w = j["meshes"][e.mesh]["welded"];
+    EXPECT_EQ(j["meshes"][e.mesh]["index"], e.mesh) << e.file;
+    EXPECT_EQ(w["vertices"], e.vertices) << e.file << " mesh " << e.mesh;
+    EXPECT_EQ(w["faces"], e.faces) << e.file << " mesh " << e.mesh;
+    EXPECT_EQ(w["boundary_loops"], e.boundary_loops) << e.file << " mesh " << e.mesh;
+    EXPECT_EQ(w["genus"], e.genus) << e.file << " mesh " << e.mesh;
+    EXPECT_EQ(w["is_disc"], e.disc) << e.file << " mesh " << e.mesh;
+    EXPECT_EQ(w["components"], 1) << e.file << " mesh " << e.mesh;
+    EXPECT_EQ(w["non_manifold_edges"], 0) << e.file;
+    EXPECT_EQ(w["non_manifold_vertices"], 0) << e.file;
+  }
+}
+
+TEST(CliInfo, SceneTotalsMatchTheReadmeInWorldSpace) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(data, "README.md");
+  struct Scene {
+    const char* file;
+    int vertices, faces, boundary_loops, components;
+  };
+  for (const Scene& s : {Scene{"NegativeScaleTest.glb", 3940, 7724, 22, 28},
+                         Scene{"TransmissionTest.glb", 64775, 128775, 19, 31}}) {
+    const test::ToolResult r = test::run_tool({"info", (data.parent_path() / s.file).string(), "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto scene = nlohmann::json::parse(r.out)["scene"];
+    EXPECT_EQ(scene["vertices"], s.vertices) << s.file;
+    EXPECT_EQ(scene["faces"], s.faces) << s.file;
+    EXPECT_EQ(scene["boundary_loops"], s.boundary_loops) << s.file;
+    EXPECT_EQ(scene["components"], s.components) << s.file;
+    EXPECT_EQ(scene["genus"], 0) << s.file;
+  }
+}
+
+TEST(CliInfo, BadInputCorpusGivesOneLineAndExitOne) {
+  const auto dir = test::temp_dir("info_corpus");
+  const std::vector<test::BadInput> cases = test::write_bad_input_corpus(dir);
+  for (const test::BadInput& c : cases) {
+    const test::ToolResult r = test::run_tool({"info", (dir / c.name).string(), "--json"});
+    EXPECT_EQ(r.exit_code, 1) << c.name << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.name << ": stdout not empty: " << r.out;
+    ASSERT_FALSE(r.err.empty()) << c.name;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << c.name << ": not exactly one line: " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
+    std::cout << "  " << c.name << " -> " << r.err;
+  }
+}
+
+TEST(CliInfo, UsageErrorsExitTwo) {
+  EXPECT_EQ(test::run_tool({"info"}).exit_code, 2);
+  EXPECT_EQ(test::run_tool({"info", "a.glb", "--no-such-option"}).exit_code, 2);
+  EXPECT_EQ(test::run_tool({"info", "a.glb", "--weld-tolerance", "-1"}).exit_code, 2);
+  const test::ToolResult help = test::run_tool({"info", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("--weld-tolerance"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace meshwave

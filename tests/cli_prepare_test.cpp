@@ -1,0 +1,87 @@
+// `meshwave prepare` end to end: the JSON contract of issue 3, the files it writes (the
+// proxy glTF passes the Khronos validator), and bad input with exit codes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "host/common/files.h"
+#include "tests/support/test_support.h"
+
+namespace meshwave {
+namespace {
+
+TEST(CliPrepare, WritesProxyPictureAndCacheWithTheJsonContract) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(input, "mushroom.off");
+  const auto dir = test::temp_dir("cli_prepare");
+  const test::ToolResult r = test::run_tool({"prepare", input.string(), "-o", dir.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const char* key : {"method", "vertices", "faces", "flipped", "stretch_l2", "ms"})
+    EXPECT_TRUE(j["parameterization"].contains(key)) << key;
+  for (const char* key : {"vertices", "faces", "flipped", "ms"}) EXPECT_TRUE(j["proxy"].contains(key)) << key;
+  EXPECT_EQ(j["parameterization"]["method"], "meanvalue");
+  EXPECT_EQ(j["parameterization"]["vertices"], 2337);
+  EXPECT_EQ(j["parameterization"]["faces"], 4608);
+  EXPECT_EQ(j["parameterization"]["flipped"], 0);
+  EXPECT_EQ(j["proxy"]["flipped"], 0);
+  EXPECT_EQ(j["proxy"]["vertices"], 64);  // 1% of 2337 is below the minimum of 64
+  for (const char* f : {"proxy.glb", "param.png", "prepare.cache", "proxy_vertices.json"})
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir / f)) << f;
+  const test::ValidatorReport v = test::validate_gltf(dir / "proxy.glb");
+  EXPECT_EQ(v.errors, 0) << v.json;
+  const nlohmann::json order = nlohmann::json::parse(read_file_bytes(dir / "proxy_vertices.json"));
+  EXPECT_EQ(order["original_vertex"].size(), 64u);
+}
+
+TEST(CliPrepare, OptionsReachTheResult) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(input, "nefertiti.off");
+  const auto dir = test::temp_dir("cli_prepare_options");
+  const test::ToolResult r = test::run_tool({"prepare", input.string(), "-o", dir.string(), "--param",
+                                             "stretch", "--proxy-vertices", "100", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["parameterization"]["method"], "stretch");
+  EXPECT_LE(j["parameterization"]["stretch_l2"].get<double>(),
+            j["parameterization"]["stretch_l2_initial"].get<double>());
+  EXPECT_EQ(j["proxy"]["vertices"], 100);
+  // Given corners: the ones the automatic choice made, in order, give the same corners.
+  const auto corners = j["parameterization"]["corners"];
+  const std::string list =
+      std::to_string(corners[0].get<int>()) + "," + std::to_string(corners[1].get<int>()) + "," +
+      std::to_string(corners[2].get<int>()) + "," + std::to_string(corners[3].get<int>());
+  const test::ToolResult g =
+      test::run_tool({"prepare", input.string(), "-o", dir.string(), "--corners", list, "--json"});
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  EXPECT_EQ(nlohmann::json::parse(g.out)["parameterization"]["corners"], corners);
+}
+
+TEST(CliPrepare, BadInputIsOneClearLineAndExit1) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(bunny, "bunny00.off");
+  MESHWAVE_SHARED_DATA_OR_SKIP(nefertiti, "nefertiti.off");
+  MESHWAVE_SHARED_DATA_OR_SKIP(duck, "Duck.glb");
+  const auto dir = test::temp_dir("cli_prepare_bad");
+  struct Case {
+    std::vector<std::string> args;
+    int code;
+    std::string needle;
+  };
+  const std::vector<Case> cases = {
+      {{"prepare", bunny.string(), "-o", dir.string()}, 1, "boundary"},
+      {{"prepare", duck.string(), "-o", dir.string()}, 1, "disc"},
+      {{"prepare", nefertiti.string(), "-o", dir.string(), "--proxy-vertices", "2"}, 1, "out of range"},
+      {{"prepare", nefertiti.string(), "-o", dir.string(), "--proxy-vertices", "100000"}, 1, "out of range"},
+      {{"prepare", nefertiti.string(), "-o", dir.string(), "--corners", "0,1,2,3"}, 1, "not on the boundary"},
+      {{"prepare", nefertiti.string(), "-o", dir.string(), "--corners", "1,2"}, 2, "exactly 4"},
+      {{"prepare", nefertiti.string(), "-o", dir.string(), "--param", "lscm"}, 1, "lscm"},
+      {{"prepare", nefertiti.string()}, 2, "-o DIR"},
+  };
+  for (const Case& c : cases) {
+    const test::ToolResult r = test::run_tool(c.args);
+    EXPECT_EQ(r.exit_code, c.code) << c.args.back() << ": " << r.err;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args.back() << ": " << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace meshwave

@@ -1,0 +1,69 @@
+// `meshwave resample`: the JSON contract, the output files (samples.png,
+// resampled.glb through the Khronos validator), and bad input exit codes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/test_support.h"
+
+namespace meshwave {
+namespace {
+
+TEST(CliResample, WritesTheContractAndFiles) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(input, "nefertiti.off");
+  const auto dir = test::temp_dir("resample");
+  const auto r = test::run_tool({"resample", input.string(), "--sampling", "adaptive", "--resolution", "64",
+                                 "--json", "-o", dir.string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& s = j.at("sampling");
+  for (const char* key : {"mode", "resolution", "iterations", "max_step", "uniformity", "edge_cv",
+                          "folded_cells", "fidelity_rms", "fidelity_max", "backend", "ms"})
+    EXPECT_TRUE(s.contains(key)) << key;
+  EXPECT_EQ(s.at("mode"), "adaptive");
+  EXPECT_EQ(s.at("resolution"), 64);
+  EXPECT_EQ(s.at("backend"), "gpu");
+  EXPECT_EQ(s.at("folded_cells"), 0);
+  EXPECT_LE(s.at("uniformity").get<double>(), 0.01);
+  EXPECT_GT(s.at("iterations").get<int>(), 0);
+  EXPECT_LT(s.at("fidelity_rms").get<double>(), 0.01);
+  EXPECT_TRUE(std::filesystem::exists(dir / "samples.png"));
+  ASSERT_TRUE(std::filesystem::exists(dir / "resampled.glb"));
+  const auto report = test::validate_gltf(dir / "resampled.glb");
+  EXPECT_EQ(report.errors, 0) << report.json;
+}
+
+TEST(CliResample, BadInputExitCodes) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(input, "nefertiti.off");
+  auto r = test::run_tool({"resample", input.string(), "--resolution", "100", "--quiet"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("power of two"), std::string::npos) << r.err;
+  r = test::run_tool({"resample", input.string(), "--sampling", "uniform", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("adaptive-literal"), std::string::npos) << r.err;
+  r = test::run_tool({"resample", "/nonexistent/mesh.off", "--resolution", "64", "--quiet"});
+  EXPECT_NE(r.exit_code, 0);
+}
+
+TEST(CliResample, ClosedMeshIsNotADisc) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(input, "Fox.glb");
+  const auto r = test::run_tool({"resample", input.string(), "--resolution", "64", "--quiet"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("Fox.glb"), std::string::npos) << r.err;
+}
+
+TEST(CliResample, CapReachedWarnsWithFigures) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(input, "nefertiti.off");
+  const auto r = test::run_tool({"resample", input.string(), "--resolution", "64", "--iterations", "2",
+                                 "--backend", "cpu", "--json", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: level 16x16 did not converge within 2 iterations"), std::string::npos)
+      << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j.at("sampling").at("converged").get<bool>());
+  EXPECT_EQ(j.at("sampling").at("backend"), "cpu");
+}
+
+}  // namespace
+}  // namespace meshwave

@@ -1,0 +1,105 @@
+// The versioned prepare cache (host/pipeline/prepare_cache.h): a round trip gives the same
+// parameterization and proxy; another input, other options, another version or a corrupt
+// file are refused with a clear error.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "host/common/errors.h"
+#include "host/common/files.h"
+#include "host/generate/generate.h"
+#include "host/pipeline/prepare_cache.h"
+#include "tests/support/test_support.h"
+
+namespace meshwave {
+namespace {
+
+struct Prepared {
+  Mesh mesh = generate::bumpy_disc(12, 80, 5, 3);
+  ParameterizeOptions param_options;
+  ProxyOptions proxy_options;
+  Parameterization param;
+  Proxy proxy;
+  PrepareCacheKey key;
+  Prepared() {
+    proxy_options.target_vertices = 64;
+    param = parameterize(mesh, param_options);
+    proxy = build_proxy(mesh, param, proxy_options);
+    key = {0x1234abcdull, prepare_options_text(param_options, proxy_options)};
+  }
+};
+
+std::string error_reading(const std::filesystem::path& f, const PrepareCacheKey& k, const Mesh& m) {
+  try {
+    read_prepare_cache(f, k, m);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(PrepareCache, RoundTrip) {
+  const Prepared p;
+  const auto file = test::temp_dir("prepare_cache") / "prepare.cache";
+  write_prepare_cache(file, p.key, p.mesh, p.param, p.proxy);
+  const PreparedData d = read_prepare_cache(file, p.key, p.mesh);
+  EXPECT_EQ(d.param.uv, p.param.uv);
+  EXPECT_EQ(d.param.corners, p.param.corners);
+  EXPECT_EQ(d.param.boundary, p.param.boundary);
+  EXPECT_EQ(d.param.flipped, p.param.flipped);
+  EXPECT_EQ(d.param.stretch_l2, p.param.stretch_l2);
+  EXPECT_EQ(d.proxy.mesh.positions, p.proxy.mesh.positions);
+  EXPECT_EQ(d.proxy.mesh.triangles, p.proxy.mesh.triangles);
+  EXPECT_EQ(d.proxy.uv, p.proxy.uv);
+  EXPECT_EQ(d.proxy.original_vertex, p.proxy.original_vertex);
+  EXPECT_EQ(d.proxy.corners, p.proxy.corners);
+  ASSERT_EQ(d.proxy.locations.size(), p.proxy.locations.size());
+  for (size_t i = 0; i < d.proxy.locations.size(); ++i) {
+    ASSERT_EQ(d.proxy.locations[i].triangle, p.proxy.locations[i].triangle) << i;
+    ASSERT_EQ(d.proxy.locations[i].barycentric, p.proxy.locations[i].barycentric) << i;
+  }
+}
+
+TEST(PrepareCache, RefusesOtherInputOptionsVersionAndCorruption) {
+  const Prepared p;
+  const auto dir = test::temp_dir("prepare_cache_bad");
+  const auto file = dir / "prepare.cache";
+  write_prepare_cache(file, p.key, p.mesh, p.param, p.proxy);
+  PrepareCacheKey other_input = p.key;
+  other_input.input_hash ^= 1;
+  EXPECT_NE(error_reading(file, other_input, p.mesh).find("another input"), std::string::npos);
+  ProxyOptions more;
+  more.target_vertices = 100;
+  PrepareCacheKey other_options{p.key.input_hash, prepare_options_text(p.param_options, more)};
+  EXPECT_NE(error_reading(file, other_options, p.mesh).find("other options"), std::string::npos);
+  EXPECT_NE(error_reading(file, p.key, generate::square_grid(4)).find("vertices"), std::string::npos);
+
+  std::vector<uint8_t> bytes = read_file_bytes(file);
+  std::vector<uint8_t> versioned = bytes;
+  versioned[8] = 99;  // version field
+  write_file_atomic(dir / "v.cache", versioned);
+  EXPECT_NE(error_reading(dir / "v.cache", p.key, p.mesh).find("version 99"), std::string::npos);
+  std::vector<uint8_t> corrupt = bytes;
+  corrupt[corrupt.size() / 2] ^= 0x40;
+  write_file_atomic(dir / "c.cache", corrupt);
+  EXPECT_NE(error_reading(dir / "c.cache", p.key, p.mesh).find("corrupt"), std::string::npos);
+  std::vector<uint8_t> truncated(bytes.begin(), bytes.begin() + bytes.size() / 3);
+  write_file_atomic(dir / "t.cache", truncated);
+  EXPECT_NE(error_reading(dir / "t.cache", p.key, p.mesh).find("truncated"), std::string::npos);
+  write_file_atomic(dir / "n.cache", std::string("not a cache at all"));
+  EXPECT_NE(error_reading(dir / "n.cache", p.key, p.mesh).find("not a meshwave prepare cache"),
+            std::string::npos);
+}
+
+TEST(PrepareCache, OptionsTextCoversEveryOption) {
+  ParameterizeOptions a;
+  ProxyOptions b;
+  EXPECT_EQ(prepare_options_text(a, b), "param=meanvalue;corners=auto;proxy_vertices=0;solver=umfpack");
+  a.corners = std::array<uint32_t, 4>{1, 2, 3, 4};
+  a.method = ParamMethod::cotangent;
+  b.target_vertices = 70;
+  EXPECT_EQ(prepare_options_text(a, b), "param=cotangent;corners=1,2,3,4;proxy_vertices=70;solver=umfpack");
+}
+
+}  // namespace
+}  // namespace meshwave

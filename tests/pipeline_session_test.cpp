@@ -1,0 +1,288 @@
+// The cached edit session end to end (parameterize, proxy, sample, DWT,
+// synthesize, inverse, inverse sampling) on a generated bumpy disc, on both
+// backends: identity edits, translations, locality, region wavelets, and the
+// two backends against each other.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "host/common/errors.h"
+#include "host/generate/generate.h"
+#include "host/pipeline/edits.h"
+#include "host/pipeline/session.h"
+#include "tests/support/test_support.h"
+
+namespace meshwave {
+namespace {
+
+using pipeline::EditSession;
+
+// One prepared session per backend, shared by the tests (prepare is the slow part).
+EditSession& session(Backend backend) {
+  static std::unique_ptr<EditSession> sessions[2];
+  auto& slot = sessions[backend == Backend::gpu ? 1 : 0];
+  if (!slot) {
+    pipeline::SessionOptions options;
+    options.backend = backend;
+    options.sampling.resolution = 64;
+    options.proxy.target_vertices = 80;
+    slot = std::make_unique<EditSession>(generate::bumpy_disc(16, 48, 6, 7), options);
+  }
+  return *slot;
+}
+
+double diagonal(const EditSession& s) {
+  return pipeline::bounding_box_diagonal(s.mesh().positions);
+}
+
+double max_error(std::span<const glm::dvec3> a, std::span<const glm::dvec3> b, std::size_t* worst = nullptr) {
+  double m = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double e = glm::length(a[i] - b[i]);
+    if (e > m) {
+      m = e;
+      if (worst) *worst = i;
+    }
+  }
+  return m;
+}
+
+class SessionTest : public test::GpuTest, public ::testing::WithParamInterface<Backend> {};
+
+TEST_P(SessionTest, IdentityEditWithIdentityFilterGivesTheMeshBack) {
+  EditSession& s = session(GetParam());
+  const auto out = s.edit(s.proxy().mesh.positions, synth::preset_filter("identity"));
+  std::size_t worst = 0;
+  const double error = max_error(out, s.mesh().positions, &worst);
+  EXPECT_LE(error, 1e-5 * diagonal(s)) << "vertex " << worst;
+  // The default filter does not touch f_M either.
+  const auto smooth = s.edit(s.proxy().mesh.positions, synth::preset_filter("smooth-deformation"));
+  EXPECT_LE(max_error(smooth, s.mesh().positions), 1e-5 * diagonal(s));
+}
+
+TEST_P(SessionTest, TranslatingTheProxyTranslatesEveryVertex) {
+  EditSession& s = session(GetParam());
+  const glm::dvec3 t(0.05, -0.12, 0.3);
+  std::vector<glm::dvec3> moved = s.proxy().mesh.positions;
+  for (auto& p : moved) p += t;
+  for (const char* filter : {"identity", "smooth-deformation", "smooth-details=1"}) {
+    const auto out = s.edit(moved, synth::preset_filter(filter));
+    const auto reference = s.edit(s.proxy().mesh.positions);  // the filter alone (smooth-details moves)
+    double worst = 0;
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const double e = glm::length(out[i] - reference[i] - t);
+      if (e > worst) worst = e, at = i;
+    }
+    EXPECT_LE(worst, 1e-4 * diagonal(s)) << filter << ": vertex " << at;
+  }
+}
+
+TEST_P(SessionTest, LocalEditStaysLocal) {
+  EditSession& s = session(GetParam());
+  const auto& proxy = s.proxy();
+  // The proxy vertex nearest uv (0.5, 0.5), lifted.
+  std::size_t handle = 0;
+  for (std::size_t i = 0; i < proxy.uv.size(); ++i)
+    if (glm::length(proxy.uv[i] - glm::dvec2(0.5)) < glm::length(proxy.uv[handle] - glm::dvec2(0.5)))
+      handle = i;
+  std::vector<glm::dvec3> moved = proxy.mesh.positions;
+  moved[handle].z += 0.2;
+  // With the identity filter the deformation is the proxy's own: zero outside
+  // the handle's triangles.
+  const auto out = s.edit(moved, synth::preset_filter("identity"));
+  std::vector<bool> in_ring(proxy.uv.size(), false);
+  std::vector<std::array<glm::dvec2, 3>> ring;
+  for (const auto& t : proxy.mesh.triangles)
+    if (t.x == handle || t.y == handle || t.z == handle)
+      ring.push_back({proxy.uv[t.x], proxy.uv[t.y], proxy.uv[t.z]});
+  double moved_inside = 0, moved_outside = 0;
+  double farthest_moved_uv = 0;
+  const glm::dvec2 centre = proxy.uv[handle];
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    const glm::dvec2 uv = s.parameterization().uv[v];
+    double distance = 1e9;
+    for (const auto& t : ring)
+      distance = std::min(distance, synth::distance_to_triangle(uv, t[0], t[1], t[2]));
+    const double d = glm::length(out[v] - s.mesh().positions[v]);
+    // One grid cell of slack: the displacement is interpolated in R.
+    if (distance > 1.5 / 64) moved_outside = std::max(moved_outside, d);
+    if (distance == 0) moved_inside = std::max(moved_inside, d);
+    if (d > 1e-4 * diagonal(s)) farthest_moved_uv = std::max(farthest_moved_uv, glm::length(uv - centre));
+  }
+  EXPECT_GT(moved_inside, 0.1);
+  EXPECT_LE(moved_outside, 1e-4 * diagonal(s));
+  // Smoothing the deformation spreads it, but only over the filter's reach:
+  // smooth-deformation=1 replaces level 1 of the deformation by its
+  // projection on the coarser space, cdf97 analysis taps reach 4 samples and
+  // synthesis taps 3, so a grid sample more than 7 samples (Chebyshev, index
+  // space) from every sample the proxy edit moved cannot move; one more
+  // sample of slack for the interpolation at the vertices.
+  const auto& grid = s.grid();
+  const uint32_t n = grid.resolution;
+  std::vector<glm::ivec2> footprint;  // grid samples inside the handle's triangles
+  for (uint32_t i = 0; i < n * n; ++i) {
+    double distance = 1e9;
+    for (const auto& t : ring)
+      distance = std::min(distance, synth::distance_to_triangle(grid.uv[i], t[0], t[1], t[2]));
+    if (distance == 0) footprint.push_back({int(i % n), int(i / n)});
+  }
+  ASSERT_FALSE(footprint.empty());
+  const auto smooth = s.edit(moved, synth::preset_filter("smooth-deformation=1"));
+  double smooth_far = 0, smooth_max = 0;
+  std::size_t far_vertices = 0;
+  for (std::size_t v = 0; v < smooth.size(); ++v) {
+    const double d = glm::length(smooth[v] - s.mesh().positions[v]);
+    smooth_max = std::max(smooth_max, d);
+    // The vertex's nearest grid sample.
+    const glm::dvec2 uv = s.parameterization().uv[v];
+    uint32_t nearest = 0;
+    for (uint32_t i = 1; i < n * n; ++i)
+      if (glm::length(grid.uv[i] - uv) < glm::length(grid.uv[nearest] - uv)) nearest = i;
+    int reach = 1 << 20;
+    for (const auto& f : footprint)
+      reach = std::min(reach, std::max(std::abs(f.x - int(nearest % n)), std::abs(f.y - int(nearest / n))));
+    if (reach > 7 + 2) {
+      smooth_far = std::max(smooth_far, d);
+      ++far_vertices;
+    }
+  }
+  EXPECT_GT(far_vertices, smooth.size() / 4);
+  EXPECT_GT(smooth_max, 0.1);
+  EXPECT_LE(smooth_far, 1e-4 * diagonal(s));
+  // The default (3 levels) reaches further and still moves the handle.
+  const auto smooth3 = s.edit(moved, synth::preset_filter("smooth-deformation"));
+  EXPECT_GT(pipeline::max_displacement(s.mesh().positions, smooth3), 0.05);
+  RecordProperty("farthest_moved_uv_identity", std::to_string(farthest_moved_uv));
+}
+
+// Largest change of the dihedral angle (radians) over interior edges whose
+// two vertices both moved by more than `moved`: the crease measure.
+double largest_dihedral_change(const Mesh& mesh, std::span<const glm::dvec3> after, double moved) {
+  auto normal = [](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+    return glm::normalize(glm::cross(b - a, c - a));
+  };
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> faces_of_edge;
+  for (uint32_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      uint32_t a = mesh.triangles[f][k], b = mesh.triangles[f][(k + 1) % 3];
+      faces_of_edge[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  double largest = 0;
+  for (const auto& [edge, faces] : faces_of_edge) {
+    if (faces.size() != 2) continue;
+    if (glm::length(after[edge.first] - mesh.positions[edge.first]) <= moved ||
+        glm::length(after[edge.second] - mesh.positions[edge.second]) <= moved)
+      continue;
+    auto angle = [&](std::span<const glm::dvec3> p) {
+      const auto& s = mesh.triangles[faces[0]];
+      const auto& t = mesh.triangles[faces[1]];
+      const double c = glm::dot(normal(p[s.x], p[s.y], p[s.z]), normal(p[t.x], p[t.y], p[t.z]));
+      return std::acos(std::clamp(c, -1.0, 1.0));
+    };
+    largest = std::max(largest, std::abs(angle(after) - angle(mesh.positions)));
+  }
+  return largest;
+}
+
+TEST_P(SessionTest, SmoothDeformationLeavesNoCreaseAlongProxyEdges) {
+  EditSession& s = session(GetParam());
+  // Lift the proxy vertices around the middle of the disc.
+  const auto script = pipeline::parse_edit_script(
+      R"([{"select": {"sphere": {"center": [0.1, -0.1, 0], "radius": 0.45}}, "translate": [0, 0, 0.1]}])",
+      "e.json");
+  pipeline::EditReport report;
+  const auto moved = pipeline::apply_edit_script(script, s.proxy().mesh.positions, {}, &report);
+  ASSERT_GE(report.selected[0], 3u);
+  const double threshold = 1e-3 * diagonal(s);
+  const auto identity = s.edit(moved, synth::preset_filter("identity"));
+  const auto smooth = s.edit(moved, synth::preset_filter("smooth-deformation"));
+  const double crease_identity = largest_dihedral_change(s.mesh(), identity, threshold);
+  const double crease_smooth = largest_dihedral_change(s.mesh(), smooth, threshold);
+  RecordProperty("crease_identity_degrees", std::to_string(crease_identity * 180 / M_PI));
+  RecordProperty("crease_smooth_degrees", std::to_string(crease_smooth * 180 / M_PI));
+  // Bound, measured on this mesh and edit (N = 64, CPU, 2026-12): identity
+  // 40.3 degrees (the proxy's kinks transferred as they are), smooth-deformation
+  // 14.3 degrees. Stated bound 20 degrees, and identity at least 2x larger.
+  EXPECT_LT(crease_smooth, 20.0 * M_PI / 180) << "identity " << crease_identity * 180 / M_PI << " deg";
+  EXPECT_GT(crease_identity, 2.0 * crease_smooth) << "smooth " << crease_smooth * 180 / M_PI << " deg";
+  std::printf("crease: identity %.2f deg, smooth-deformation %.2f deg\n", crease_identity * 180 / M_PI,
+              crease_smooth * 180 / M_PI);
+}
+
+TEST_P(SessionTest, RegionInAnotherWaveletIsBlendedIn) {
+  EditSession& s = session(GetParam());
+  const auto filter = synth::parse_filter_json(R"({
+      "preset": "smooth-deformation",
+      "regions": [{"disc": {"center": [0.5, 0.5], "radius": 0.2}, "soft_edge": 0.1,
+                   "wavelet": "haar", "deformation": 1,
+                   "original": [{"gain": 0, "levels": [1], "bands": "details"}]}]})",
+                                               "region.json");
+  s.set_filter(filter);
+  ASSERT_EQ(s.plan().separate.size(), 1u);
+  const auto out = s.edit(s.proxy().mesh.positions);
+  // The region's smoothing acts inside the disc only.
+  double inside = 0, outside = 0;
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    const double d = glm::length(out[v] - s.mesh().positions[v]);
+    const double r = glm::length(s.parameterization().uv[v] - glm::dvec2(0.5));
+    if (r > 0.32) outside = std::max(outside, d);
+    if (r < 0.15) inside = std::max(inside, d);
+  }
+  EXPECT_GT(inside, 1e-3 * diagonal(s));
+  EXPECT_LE(outside, 1e-5 * diagonal(s));
+  // A translation still moves every vertex by t (both syntheses carry it).
+  std::vector<glm::dvec3> moved = s.proxy().mesh.positions;
+  for (auto& p : moved) p += glm::dvec3(0.1, 0, 0);
+  const auto translated = s.edit(moved);
+  for (std::size_t v = 0; v < out.size(); ++v)
+    ASSERT_LE(glm::length(translated[v] - out[v] - glm::dvec3(0.1, 0, 0)), 1e-4 * diagonal(s)) << v;
+  s.set_filter(synth::preset_filter("smooth-deformation"));
+}
+
+TEST_P(SessionTest, RejectsWrongProxyPositions) {
+  EditSession& s = session(GetParam());
+  std::vector<glm::dvec3> too_few(s.proxy().mesh.positions.size() - 1);
+  EXPECT_THROW(s.edit(too_few), InputError);
+  std::vector<glm::dvec3> bad = s.proxy().mesh.positions;
+  bad[3].y = std::nan("");
+  EXPECT_THROW(s.edit(bad), InputError);
+  auto unknown = synth::parse_filter_json(R"({"regions": [{"proxy_vertices": [100000]}]})", "f.json");
+  EXPECT_THROW(s.set_filter(unknown), InputError);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, SessionTest, ::testing::Values(Backend::cpu, Backend::gpu),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
+
+class SessionBackendsTest : public test::GpuTest {};
+
+TEST_F(SessionBackendsTest, CpuAndGpuAgree) {
+  // One prepared grid, the edit run on each backend.
+  EditSession& s = session(Backend::cpu);
+  const auto script = pipeline::parse_edit_script(R"([
+      {"select": {"sphere": {"center": [0.3, 0.2, 0], "radius": 0.5}}, "translate": [0, 0, 0.2]},
+      {"select": "all", "rotate": {"axis": [0, 0, 1], "degrees": 10}}])",
+                                                  "e.json");
+  const auto moved = pipeline::apply_edit_script(script, s.proxy().mesh.positions);
+  for (const char* filter : {"smooth-deformation", "enhance-details=2"}) {
+    s.set_edit_backend(Backend::cpu);
+    const auto a = s.edit(moved, synth::preset_filter(filter));
+    s.set_edit_backend(Backend::gpu);
+    const auto b = s.edit(moved, synth::preset_filter(filter));
+    s.set_edit_backend(Backend::cpu);
+    std::size_t worst = 0;
+    const double error = max_error(a, b, &worst);
+    EXPECT_LE(error, 1e-4 * diagonal(s)) << filter << ": vertex " << worst;
+    EXPECT_GT(pipeline::max_displacement(s.mesh().positions, a), 0.05) << filter;
+  }
+}
+
+}  // namespace
+}  // namespace meshwave

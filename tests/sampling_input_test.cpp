@@ -1,0 +1,85 @@
+// Bad input to the sampling stage: clear errors, never a crash.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "host/common/errors.h"
+#include "host/sampling/sample.h"
+#include "host/sampling/surfaces.h"
+#include "tests/support/test_support.h"
+
+namespace meshwave::sampling {
+namespace {
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SamplingInput, ResolutionMustBeAPowerOfTwoIn64To4096) {
+  const SampledSurface s = make_test_surface(TestSurface::cap, 5);
+  for (uint32_t n : {0u, 32u, 100u, 8192u}) {
+    SamplingOptions options;
+    options.resolution = n;
+    const std::string message = error_of([&] { validate(s, options); });
+    EXPECT_NE(message.find("power of two in [64, 4096]"), std::string::npos) << n << ": " << message;
+  }
+}
+
+TEST(SamplingInput, RejectsFlippedParameterization) {
+  SampledSurface s = make_test_surface(TestSurface::cap, 5);
+  std::swap(s.triangles[7][1], s.triangles[7][2]);
+  const std::string message = error_of([&] { validate(s, SamplingOptions{}); });
+  EXPECT_NE(message.find("flipped"), std::string::npos) << message;
+  EXPECT_NE(message.find("triangle 7"), std::string::npos) << message;
+}
+
+TEST(SamplingInput, RejectsBadArrays) {
+  SampledSurface s = make_test_surface(TestSurface::cap, 5);
+  SampledSurface outside = s;
+  outside.uv[3] = {1.5, 0.2};
+  EXPECT_NE(error_of([&] { validate(outside, SamplingOptions{}); }).find("vertex 3"), std::string::npos);
+  SampledSurface nan = s;
+  nan.positions[4].z = std::nan("");
+  EXPECT_NE(error_of([&] { validate(nan, SamplingOptions{}); }).find("vertex 4"), std::string::npos);
+  SampledSurface index = s;
+  index.triangles[2][0] = 999;
+  EXPECT_NE(error_of([&] { validate(index, SamplingOptions{}); }).find("triangle 2"), std::string::npos);
+  SampledSurface sizes = s;
+  sizes.uv.pop_back();
+  EXPECT_FALSE(error_of([&] { validate(sizes, SamplingOptions{}); }).empty());
+  SampledSurface empty = s;
+  empty.triangles.clear();
+  EXPECT_FALSE(error_of([&] { validate(empty, SamplingOptions{}); }).empty());
+  SamplingOptions bad;
+  bad.lambda = 0;
+  EXPECT_FALSE(error_of([&] { validate(s, bad); }).empty());
+}
+
+TEST(SamplingInput, UnknownModeIsAUsageError) {
+  EXPECT_THROW(parse_sampling_mode("uniform"), UsageError);
+  EXPECT_EQ(parse_sampling_mode("adaptive-literal"), SamplingMode::adaptive_literal);
+}
+
+// A relaxation that cannot converge within its cap reports it with its figures.
+TEST(SamplingInput, CapReachedIsAWarningWithTheFigures) {
+  const SampledSurface s = make_test_surface(TestSurface::bump, 21, 1, 0.0);
+  SamplingOptions options;
+  options.resolution = 64;
+  options.iteration_cap = 3;
+  const SamplingGrid grid = sample(s, options, Backend::cpu);
+  EXPECT_FALSE(grid.converged);
+  ASSERT_FALSE(grid.warnings.empty());
+  EXPECT_NE(grid.warnings[0].find("did not converge within 3 iterations"), std::string::npos)
+      << grid.warnings[0];
+  EXPECT_NE(grid.warnings[0].find("criterion"), std::string::npos) << grid.warnings[0];
+  EXPECT_EQ(grid.levels[0].iterations, 3u);
+}
+
+}  // namespace
+}  // namespace meshwave::sampling

@@ -1,0 +1,57 @@
+// Sampling quality on real discs of ../shared/data (parameterized by
+// host/param), at N = 64: the same conditions as on the generated surfaces.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+
+#include "host/sampling/measures.h"
+#include "host/sampling/sample.h"
+#include "host/sampling/surface_io.h"
+#include "tests/support/test_support.h"
+
+namespace meshwave::sampling {
+namespace {
+
+class SamplingRealDataTest : public test::GpuTest, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(SamplingRealDataTest, AdaptiveIsUniformAndNeverWorse) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(path, GetParam());
+  const LoadedSurface loaded = load_sampled_surface(path);
+  std::map<SamplingMode, double> uniformity;
+  for (SamplingMode mode :
+       {SamplingMode::regular, SamplingMode::zhou, SamplingMode::adaptive, SamplingMode::adaptive_literal}) {
+    SamplingOptions options;
+    options.mode = mode;
+    options.resolution = 64;
+    // As in sampling_quality_test: zhou/literal never reach their criterion; a lower cap keeps it fast.
+    if (mode == SamplingMode::zhou || mode == SamplingMode::adaptive_literal) options.iteration_cap = 300;
+    const SamplingGrid grid =
+        sample(loaded.surface, options, mode == SamplingMode::adaptive ? Backend::gpu : Backend::cpu);
+    const SamplingMeasures m = measure(loaded.surface, grid, mode == SamplingMode::adaptive);
+    uniformity[mode] = m.uniformity;
+    std::printf("%-22s %-17s uniformity %.4f folded %llu iterations %u\n", GetParam(), to_string(mode),
+                m.uniformity, (unsigned long long)m.folded_cells, grid.iterations());
+    EXPECT_EQ(m.folded_cells, 0u) << to_string(mode);
+    if (mode == SamplingMode::adaptive) {
+      EXPECT_TRUE(grid.converged);
+      EXPECT_LT(m.fidelity_rms, 0.01);
+    }
+  }
+  EXPECT_LE(uniformity[SamplingMode::adaptive], 0.01);
+  for (SamplingMode other : {SamplingMode::regular, SamplingMode::zhou}) {
+    EXPECT_LE(uniformity[SamplingMode::adaptive], uniformity[other] + 1e-3) << to_string(other);
+    if (uniformity[other] > 0.01) {
+      EXPECT_LT(uniformity[SamplingMode::adaptive], uniformity[other]);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Discs, SamplingRealDataTest, ::testing::Values("nefertiti.off", "mushroom.off"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           return name.substr(0, name.find('.'));
+                         });
+
+}  // namespace
+}  // namespace meshwave::sampling

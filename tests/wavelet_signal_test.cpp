@@ -1,0 +1,168 @@
+// The boundary-safe signal transform the edit pipeline uses: zeroing the
+// finest level on a flat square moves no sample more than 1 % of its width,
+// for every family (regular and warped grids, CPU and GPU), while the raw
+// periodic transform does move the border (so the check can fail); identity
+// round trips; the Coons patch.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "host/common/errors.h"
+#include "host/wavelet/signal.h"
+#include "tests/support/test_support.h"
+#include "tests/wavelet_test_util.h"
+
+namespace meshwave {
+namespace {
+
+using wavelet::Band;
+using wavelet::BoundaryHandling;
+using wavelet::Family;
+using wavelet::Mode;
+
+class WaveletSignalTest : public test::GpuTest {};
+
+// A flat square of side `width` in the z = 0 plane sampled on an N x N grid,
+// either regularly or through a smooth fold-free warp that keeps every border
+// sample on its side (as relaxed adaptive sampling does).
+std::vector<glm::dvec3> flat_square(int n, double width, bool warped) {
+  std::vector<glm::dvec3> samples(std::size_t(n) * n);
+  const double pi = std::numbers::pi;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const double s = x / double(n - 1), t = y / double(n - 1);
+      double u = s, v = t;
+      if (warped) {
+        u = s + 0.1 * std::sin(pi * s) * std::cos(pi * t);
+        v = t + 0.1 * std::sin(pi * t) * std::cos(2 * pi * s);
+      }
+      samples[std::size_t(y) * n + x] = glm::dvec3(width * u, width * v, 0.0);
+    }
+  return samples;
+}
+
+void zero_finest_level(wavelet::WaveletSignal& signal) {
+  const int n = signal.resolution;
+  for (int c = 0; c < 3; ++c)
+    for (Band b : {Band::HL, Band::LH, Band::HH}) {
+      const auto r = wavelet::band_rect(n, 1, b);
+      for (int y = r.y0; y < r.y0 + r.size; ++y)
+        for (int x = r.x0; x < r.x0 + r.size; ++x)
+          signal.coefficients[std::size_t(c) * n * n + y * n + x] = 0.0;
+    }
+}
+
+// Largest displacement of a sample after zeroing the finest level, / width.
+double finest_level_removal_move(const std::vector<glm::dvec3>& samples, int n, double width,
+                                 const wavelet::SignalTransformOptions& options) {
+  wavelet::WaveletSignal signal = wavelet::analyse(samples, n, options);
+  zero_finest_level(signal);
+  std::vector<glm::dvec3> out(samples.size());
+  wavelet::synthesise(out, signal, options.backend);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < samples.size(); ++i) worst = std::max(worst, glm::length(out[i] - samples[i]));
+  return worst / width;
+}
+
+std::vector<wavelet::DwtOptions> every_family_and_mode() {
+  std::vector<wavelet::DwtOptions> out;
+  for (Family f : {Family::haar, Family::db2, Family::db3, Family::db4, Family::cdf97})
+    for (Mode m : {Mode::periodization, Mode::symmetric})
+      if (wavelet::supports(f, m)) out.push_back({f, m});
+  return out;
+}
+
+TEST_F(WaveletSignalTest, ZeroingTheFinestLevelOnAFlatSquareMovesNoSampleMoreThanOnePercent) {
+  const int n = 64;
+  const double width = 2.0;
+  for (Backend backend : {Backend::cpu, Backend::gpu})
+    for (bool warped : {false, true}) {
+      const auto square = flat_square(n, width, warped);
+      for (const auto& dwt : every_family_and_mode()) {
+        wavelet::SignalTransformOptions options;  // default boundary handling
+        options.dwt = dwt;
+        options.backend = backend;
+        const double move = finest_level_removal_move(square, n, width, options);
+        EXPECT_LE(move, 0.01) << wavelet::to_string(dwt.family) << "/" << wavelet::to_string(dwt.mode)
+                              << (warped ? " warped" : " regular") << " on " << to_string(backend);
+        if (warped) EXPECT_GT(move, 0.0) << "the warped square must have details to remove";
+      }
+    }
+}
+
+TEST(WaveletSignalCpu, RawPeriodizationMovesTheBorderSoTheCheckCanFail) {
+  const int n = 64;
+  const auto square = flat_square(n, 1.0, false);
+  wavelet::SignalTransformOptions options;
+  options.boundary = BoundaryHandling::none;
+  options.backend = Backend::cpu;
+  for (Family f : {Family::db2, Family::db3, Family::db4, Family::cdf97}) {
+    options.dwt = {f, Mode::periodization};
+    EXPECT_GT(finest_level_removal_move(square, n, 1.0, options), 0.1) << wavelet::to_string(f);
+  }
+}
+
+TEST_F(WaveletSignalTest, IdentityRoundTripCpuAndGpu) {
+  const int n = 128;
+  const auto planar = test::ramp_bumps_signal(n, 8);
+  std::vector<glm::dvec3> samples(std::size_t(n) * n);
+  wavelet::from_planar(samples, planar);
+  for (Backend backend : {Backend::cpu, Backend::gpu})
+    for (const auto& dwt : every_family_and_mode()) {
+      wavelet::SignalTransformOptions options;
+      options.dwt = dwt;
+      options.backend = backend;
+      const auto signal = wavelet::analyse(samples, n, options);
+      std::vector<glm::dvec3> out(samples.size());
+      wavelet::synthesise(out, signal, backend);
+      double worst = 0.0;
+      for (std::size_t i = 0; i < out.size(); ++i) worst = std::max(worst, glm::length(out[i] - samples[i]));
+      EXPECT_LT(worst, backend == Backend::cpu ? 1e-12 : 1e-5)
+          << wavelet::to_string(dwt.family) << "/" << wavelet::to_string(dwt.mode) << " "
+          << to_string(backend);
+    }
+}
+
+TEST(WaveletSignalCpu, CoonsPatchMatchesTheBorderAndReproducesBilinearSignals) {
+  const int n = 16;
+  const auto x = test::random_signal(2ull * n * n, 4);
+  std::vector<double> patch(x.size());
+  wavelet::coons_patch(patch, x, n);
+  for (int c = 0; c < 2; ++c)
+    for (int i = 0; i < n; ++i)
+      for (std::size_t k :
+           {std::size_t(i), std::size_t(n - 1) * n + i, std::size_t(i) * n, std::size_t(i) * n + n - 1}) {
+        const std::size_t j = std::size_t(c) * n * n + k;
+        EXPECT_NEAR(patch[j], x[j], 1e-14) << "channel " << c << " border index " << k;
+      }
+  // A bilinear signal is its own Coons patch, so its residual (what gets transformed) is zero.
+  std::vector<double> bilinear(std::size_t(n) * n), p2(bilinear.size());
+  for (int y = 0; y < n; ++y)
+    for (int xx = 0; xx < n; ++xx) bilinear[y * n + xx] = 1 + 2.0 * xx - 3.0 * y + 0.5 * xx * y;
+  wavelet::coons_patch(p2, bilinear, n);
+  const auto st = test::compare<double, double>(bilinear, p2, 1e-11);
+  EXPECT_LT(st.first_failure, 0) << st.describe(bilinear, p2);
+}
+
+TEST(WaveletSignalCpu, BadInput) {
+  std::vector<glm::dvec3> samples(100);
+  wavelet::SignalTransformOptions options;
+  options.backend = Backend::cpu;
+  try {
+    wavelet::analyse(samples, 16, options);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("256"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(wavelet::analyse(samples, 10, options), InputError);
+  EXPECT_THROW(wavelet::parse_boundary_handling("mirror"), UsageError);
+  wavelet::WaveletSignal empty;
+  EXPECT_THROW(wavelet::synthesise(samples, empty, Backend::cpu), InputError);
+}
+
+}  // namespace
+}  // namespace meshwave

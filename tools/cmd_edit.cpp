@@ -1,0 +1,174 @@
+// `meshwave edit IN (--edits E.json | --proxy EDITED.glb) -o OUT [...]`
+// (issue 6): moves the proxy by an edits script (docs/EDITS.md) or reads an
+// edited proxy.glb, transfers the deformation through the wavelet
+// synthesizer (docs/FILTERS.md) and writes the edited glTF.
+// Also `meshwave bench --stage edit IN`: warm edit latency of a session.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "gltf_io/write.h"
+#include "host/common/errors.h"
+#include "host/common/files.h"
+#include "host/common/progress.h"
+#include "host/gpu/context.h"
+#include "host/mesh/io.h"
+#include "host/pipeline/edits.h"
+#include "host/pipeline/session.h"
+#include "tools/cli.h"
+#include "tools/edit_common.h"
+
+namespace meshwave::cli {
+namespace {
+
+int run_edit(const Args& args) {
+  set_progress_enabled(!args.flag("quiet"));
+  const std::filesystem::path input = args.positional().at(0);
+  const auto output = args.value("output");
+  if (!output) throw UsageError("edit needs an output file: -o OUT");
+  const bool has_edits = args.has("edits"), has_proxy = args.has("proxy");
+  if (has_edits == has_proxy)
+    throw UsageError("edit needs exactly one of --edits E.json or --proxy EDITED.glb");
+  if (same_file(input, *output))
+    throw UsageError("edit: the output " + *output + " is the input; choose another");
+
+  // Everything that can be checked before the long work is checked first.
+  const synth::Filter filter = filter_from(args);
+  const pipeline::SessionOptions options = session_options_from(args, filter);
+  pipeline::EditScript script;
+  if (has_edits) script = pipeline::load_edit_script(*args.value("edits"));
+
+  progress("edit", "reading " + input.string());
+  const Asset asset = load_asset(input);
+  const LoadedMesh& loaded = select_mesh(asset, mesh_index_from(args));
+  const std::filesystem::path prep = args.value_or("prep", "");
+  auto session = pipeline::open_session(asset, loaded, args.has("prep") ? &prep : nullptr, options);
+  session->set_filter(filter);
+
+  std::vector<glm::dvec3> proxy_positions;
+  if (has_edits) {
+    pipeline::EditReport report;
+    proxy_positions = pipeline::apply_edit_script(script, session->proxy().mesh.positions, {}, &report);
+    for (const auto& w : report.warnings) std::fprintf(stderr, "meshwave: warning: %s\n", w.c_str());
+  } else {
+    proxy_positions = pipeline::read_edited_proxy(*args.value("proxy"), session->proxy().mesh);
+  }
+  progress("edit", "synthesizing (" + filter.name + ", " + session->wavelet() + ")");
+  const std::vector<glm::dvec3> positions = session->edit(proxy_positions);
+
+  WriteOptions write;
+  write.as_morph_target = args.flag("as-morph-target");
+  write_asset(asset, loaded.index, positions, *output, write);
+  progress("edit", "wrote " + *output);
+  if (args.flag("json")) {
+    nlohmann::json j;
+    j["edit"] = edit_report(*session, positions);
+    j["edit"]["filter"] = filter.name;
+    j["output"] = *output;
+    print_json(j.dump());
+  }
+  return 0;
+}
+
+std::vector<OptionSpec> edit_options() {
+  auto specs = session_option_specs();
+  specs.insert(specs.begin(),
+               {{"edits", "E.json", "proxy edits script (docs/EDITS.md)"},
+                {"proxy", "EDITED.glb", "an edited copy of DIR/proxy.glb (same vertex order)"}});
+  return specs;
+}
+
+const CommandRegistrar registrar({
+    "edit",
+    "edit a mesh through its proxy and the wavelet synthesizer",
+    "meshwave edit IN (--edits E.json | --proxy EDITED.glb) -o OUT [--prep DIR] [--filter F.json|PRESET] "
+    "[--wavelet W] [--sampling MODE] [--resolution N] [--backend gpu|cpu] [--mesh I] [--as-morph-target] "
+    "[--json]",
+    "Prepares (or reads with --prep) the parameterization, proxy and sampling grid of mesh IN, moves\n"
+    "the proxy (an edits script, docs/EDITS.md, or an edited proxy.glb matched by vertex order), and\n"
+    "transfers the deformation to every vertex: f_M' = g_M f_M + g_D (f_M'i - f_Mi) in the wavelet\n"
+    "domain (docs/FILTERS.md; default filter smooth-deformation), inverse transform, displacement\n"
+    "interpolated at every vertex. Writes OUT with POSITION and NORMAL replaced and the rest of the\n"
+    "asset kept (or the displacement as a morph target with --as-morph-target).",
+    edit_options(),
+    1,
+    1,
+    run_edit,
+});
+
+// ---- bench --stage edit --------------------------------------------------------
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+int run_edit_bench(const Args& args) {
+  set_progress_enabled(!args.flag("quiet") && !args.flag("json"));
+  if (args.positional().empty())
+    throw UsageError("bench --stage edit needs an input mesh: bench --stage edit IN");
+  const std::filesystem::path input = args.positional().at(0);
+  const int runs = static_cast<int>(args.int_or("runs", 10));
+  if (runs < 1 || runs > 10000) throw UsageError("--runs must be in 1..10000");
+  const synth::Filter filter = synth::preset_filter(synth::kDefaultFilter);
+  const pipeline::SessionOptions options = session_options_from(args, filter);
+  const Asset asset = load_asset(input);
+  const LoadedMesh& loaded = select_mesh(asset, mesh_index_from(args));
+  Stopwatch prepare;
+  pipeline::EditSession session(loaded.mesh, options);
+  const double prepare_ms = prepare.ms();
+  session.set_filter(filter);
+  const auto& base = session.proxy().mesh.positions;
+  const double diagonal = pipeline::bounding_box_diagonal(base);
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> jitter(-0.02 * diagonal, 0.02 * diagonal);
+  std::vector<double> ms;
+  for (int run = -1; run < runs; ++run) {  // run -1: warm-up
+    std::vector<glm::dvec3> moved = base;  // fresh proxy positions every run
+    for (auto& p : moved) p += glm::dvec3(jitter(rng), jitter(rng), jitter(rng));
+    Stopwatch watch;
+    const auto out = session.edit(moved);
+    if (run >= 0) ms.push_back(watch.ms());
+  }
+  const std::string device =
+      options.backend == Backend::gpu ? gpu::Context::shared().device_name() : std::string("cpu reference");
+  nlohmann::json j;
+  j["edit"] = {{"resolution", options.sampling.resolution},
+               {"vertices", loaded.mesh.positions.size()},
+               {"proxy_vertices", base.size()},
+               {"warm_ms", median(ms)},
+               {"runs", runs},
+               {"prepare_ms", prepare_ms},
+               {"prepare_stage_ms",
+                {{"parameterize", session.prepare_timings().parameterize},
+                 {"proxy", session.prepare_timings().proxy},
+                 {"sampling", session.prepare_timings().sampling},
+                 {"locate", session.prepare_timings().locate},
+                 {"analyse", session.prepare_timings().analyse}}},
+               {"last_edit_ms",
+                {{"gather", session.last_timings().gather},
+                 {"analyse", session.last_timings().analyse},
+                 {"synthesize", session.last_timings().synthesize},
+                 {"inverse", session.last_timings().inverse},
+                 {"displace", session.last_timings().displace}}},
+               {"backend", to_string(options.backend)},
+               {"device", device},
+               {"wavelet", session.wavelet()}};
+  if (args.flag("json")) {
+    print_json(j.dump());
+  } else {
+    std::printf("edit: N = %u, %zu vertices, %zu proxy vertices, %s (%s)\n", options.sampling.resolution,
+                loaded.mesh.positions.size(), base.size(), to_string(options.backend), device.c_str());
+    std::printf("  warm edit: %.2f ms (median of %d)\n  prepare:   %.1f ms\n", median(ms), runs, prepare_ms);
+  }
+  return 0;
+}
+
+const BenchRegistrar bench_registrar({"edit", "warm edit latency of a prepared session (IN required)",
+                                      run_edit_bench});
+
+}  // namespace
+}  // namespace meshwave::cli

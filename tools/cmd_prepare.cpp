@@ -1,0 +1,392 @@
+// `meshwave prepare IN -o DIR [--mesh I] [--proxy-vertices N] [--corners a,b,c,d]
+//  [--param meanvalue|uniform|cotangent|stretch] [--json]` (issue 3 "Command line"):
+// steps 1-2 of the pipeline, parameterization and proxy, written to DIR for later stages.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "gltf_io/write.h"
+#include "host/common/errors.h"
+#include "host/common/files.h"
+#include "host/common/progress.h"
+#include "host/generate/generate.h"
+#include "host/mesh/io.h"
+#include "host/param/parameterize.h"
+#include "host/pipeline/prepare_cache.h"
+#include "host/proxy/param_plot.h"
+#include "host/proxy/proxy.h"
+#include "tools/cli.h"
+
+namespace meshwave::cli {
+namespace {
+
+std::array<uint32_t, 4> parse_corners(const std::string& text) {
+  std::array<uint32_t, 4> corners{};
+  std::stringstream in(text);
+  std::string item;
+  int k = 0;
+  while (std::getline(in, item, ',')) {
+    if (k == 4) throw UsageError("--corners takes exactly 4 vertex indices a,b,c,d (got '" + text + "')");
+    size_t used = 0;
+    unsigned long long v = 0;
+    try {
+      v = std::stoull(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || item.empty() || item[0] == '-' || v > 0xfffffffeull)
+      throw UsageError("--corners: '" + item + "' is not a vertex index (expected a,b,c,d)");
+    corners[k++] = uint32_t(v);
+  }
+  if (k != 4) throw UsageError("--corners takes exactly 4 vertex indices a,b,c,d (got '" + text + "')");
+  return corners;
+}
+
+int run_prepare(const Args& args) {
+  const std::filesystem::path input = args.positional().at(0);
+  const auto output = args.value("output");
+  if (!output) throw UsageError("prepare needs an output folder: -o DIR");
+  const std::filesystem::path dir = *output;
+  const long long mesh_arg = args.int_or("mesh", -1);
+  if (mesh_arg < -1 || mesh_arg > 1000000) throw UsageError("--mesh must be a mesh index >= 0");
+
+  ParameterizeOptions param_options;
+  param_options.method = parse_param_method(args.value_or("param", "meanvalue"));
+  if (auto c = args.value("corners")) param_options.corners = parse_corners(*c);
+  param_options.solver = parse_param_solver(args.value_or("solver", "umfpack"));
+  ProxyOptions proxy_options;
+  const long long target = args.int_or("proxy-vertices", 0);
+  if (target < 0 || target > 0xffffffffll)
+    throw InputError("--proxy-vertices " + std::to_string(target) + " is out of range (a vertex count >= 4)");
+  if (args.has("proxy-vertices") && target < 4)
+    throw InputError("--proxy-vertices " + std::to_string(target) + " is out of range (a vertex count >= 4)");
+  proxy_options.target_vertices = uint32_t(target);
+
+  progress("prepare", "reading " + input.string());
+  const Asset asset = load_asset(input);
+  const LoadedMesh& loaded = select_mesh(asset, int(mesh_arg));
+  const Mesh& mesh = loaded.mesh;
+
+  progress("prepare", "parameterizing mesh " + std::to_string(loaded.index) + " (" +
+                          std::to_string(mesh.positions.size()) + " V, " +
+                          std::to_string(mesh.triangles.size()) + " F, " + to_string(param_options.method) +
+                          ")");
+  Parameterization param;
+  try {
+    param = parameterize(mesh, param_options);
+  } catch (const TopologyError& e) {
+    throw TopologyError(
+        input.string() + " mesh " + std::to_string(loaded.index) + ": " + e.what() +
+        " (prepare needs a disc: pick another mesh with --mesh I, or cut this one open first)");
+  } catch (const InputError& e) {
+    throw InputError(input.string() + " mesh " + std::to_string(loaded.index) + ": " + e.what());
+  }
+  if (param.flipped > 0)
+    progress("prepare", "warning: " + std::to_string(param.flipped) +
+                            " triangles have non-positive uv area with " + to_string(param.method) +
+                            " weights (the map is not bijective)");
+  progress("prepare", "building the proxy");
+  Proxy proxy;
+  try {
+    proxy = build_proxy(mesh, param, proxy_options);
+  } catch (const InputError& e) {
+    throw InputError(input.string() + " mesh " + std::to_string(loaded.index) + ": " + e.what());
+  }
+  if (proxy.located_by_fallback > 0)
+    progress("prepare", "warning: " + std::to_string(proxy.located_by_fallback) +
+                            " vertices were located in the proxy by the nearest-triangle fallback");
+
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw IoError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
+
+  PlainMeshOptions glb;
+  glb.name = "meshwave proxy of " + (loaded.name.empty() ? input.filename().string() : loaded.name);
+  glb.uv = proxy.uv;  // TEXCOORD_0 = the proxy's uv: an edited copy can be matched back by it
+  write_plain_mesh(dir / "proxy.glb", proxy.mesh, glb);
+  // Vertex order of proxy.glb: proxy vertex i is original (welded) vertex original_vertex[i].
+  nlohmann::json order;
+  order["format"] = "meshwave proxy vertex order";
+  order["version"] = 1;
+  order["input"] = input.string();
+  order["mesh"] = loaded.index;
+  order["original_vertex"] = proxy.original_vertex;
+  order["corners"] = proxy.corners;
+  write_file_atomic(dir / "proxy_vertices.json", order.dump() + "\n");
+
+  draw_parameterization(param.uv, mesh.triangles, &proxy).write_png(dir / "param.png");
+
+  PrepareCacheKey key{hash_input(asset, loaded.index), prepare_options_text(param_options, proxy_options)};
+  write_prepare_cache(dir / kPrepareCacheFile, key, mesh, param, proxy);
+
+  nlohmann::json out;
+  out["input"] = input.string();
+  out["mesh"] = loaded.index;
+  out["parameterization"] = {{"method", to_string(param.method)},
+                             {"vertices", mesh.positions.size()},
+                             {"faces", mesh.triangles.size()},
+                             {"flipped", param.flipped},
+                             {"stretch_l2", param.stretch_l2},
+                             {"stretch_l2_initial", param.stretch_l2_initial},
+                             {"corners", param.corners},
+                             {"corners_moved_for_ears", param.corners_moved},
+                             {"uv_area_sum", param.uv_area_sum},
+                             {"residual", param.residual},
+                             {"solver", to_string(param_options.solver)},
+                             {"ms", param.ms}};
+  out["proxy"] = {{"vertices", proxy.mesh.positions.size()},
+                  {"faces", proxy.mesh.triangles.size()},
+                  {"flipped", proxy.flipped},
+                  {"target_vertices", proxy.target_vertices},
+                  {"uv_area_sum", proxy.uv_area_sum},
+                  {"located_by_fallback", proxy.located_by_fallback},
+                  {"ms", proxy.ms},
+                  {"locate_ms", proxy.locate_ms}};
+  out["files"] = {{"proxy", (dir / "proxy.glb").string()},
+                  {"proxy_vertices", (dir / "proxy_vertices.json").string()},
+                  {"picture", (dir / "param.png").string()},
+                  {"cache", (dir / kPrepareCacheFile).string()}};
+  if (args.flag("json")) {
+    print_json(out.dump());
+  } else {
+    std::printf("parameterization: %s, %zu V, %zu F, %d flipped, L2 stretch %.4g, %.1f ms\n",
+                to_string(param.method), mesh.positions.size(), mesh.triangles.size(), param.flipped,
+                param.stretch_l2, param.ms);
+    std::printf("proxy: %zu V, %zu F, %d flipped, %.1f ms\n", proxy.mesh.positions.size(),
+                proxy.mesh.triangles.size(), proxy.flipped, proxy.ms);
+    std::printf("wrote %s, %s, %s, %s\n", (dir / "proxy.glb").string().c_str(),
+                (dir / "proxy_vertices.json").string().c_str(), (dir / "param.png").string().c_str(),
+                (dir / kPrepareCacheFile).string().c_str());
+  }
+  return 0;
+}
+
+const CommandRegistrar registrar({
+    "prepare",
+    "parameterize a disc mesh onto the square and build its editable proxy (steps 1-2)",
+    "meshwave prepare IN -o DIR [--mesh I] [--proxy-vertices N] [--corners a,b,c,d] "
+    "[--param meanvalue|uniform|cotangent|stretch] [--solver umfpack|sparselu] [--json]",
+    "Maps the disc mesh of IN onto [0,1]^2 (Floater mean-value weights by default; the\n"
+    "boundary by arc length onto the perimeter, four corners automatic or given), then\n"
+    "decimates it to the proxy (OpenMesh quadric decimation that never flips a uv\n"
+    "triangle), and locates every vertex in the proxy's uv triangulation. Writes\n"
+    "DIR/proxy.glb (the proxy to edit; TEXCOORD_0 is its uv), DIR/proxy_vertices.json\n"
+    "(proxy vertex i = welded input vertex original_vertex[i]), DIR/param.png (the uv\n"
+    "triangulation with the proxy's edges) and DIR/prepare.cache (versioned; later\n"
+    "stages refuse it for another input or other options).",
+    {{"output", "DIR", "output folder (created when missing); -o DIR"},
+     {"mesh", "I", "glTF mesh index; default: the only disc mesh"},
+     {"proxy-vertices", "N", "proxy vertex count; default 1% of the vertices, at least 64"},
+     {"corners", "a,b,c,d", "boundary vertices (welded indices, boundary order) at (0,0),(1,0),(1,1),(0,1)"},
+     {"param", "METHOD", "meanvalue (default), uniform, cotangent or stretch (Yoshizawa 2004)"},
+     {"solver", "NAME", "umfpack (default) or sparselu (Eigen)"},
+     {"json", "", "print one JSON object {parameterization: {...}, proxy: {...}, files: {...}}"}},
+    1,
+    1,
+    run_prepare,
+});
+
+// ---- meshwave bench --stage param | proxy -----------------------------------------------
+
+struct BenchMesh {
+  std::string name;
+  Mesh mesh;
+};
+
+// Generated discs of about `n` vertices: a regular grid, a polar disc with bumps, and an
+// irregular jittered disc with slivers (or the mesh of IN when one is given).
+std::vector<BenchMesh> bench_meshes(const Args& args, uint32_t n, bool with_grid = true) {
+  std::vector<BenchMesh> out;
+  if (!args.positional().empty()) {
+    const LoadedMesh m = load_mesh(args.positional()[0], int(args.int_or("mesh", -1)));
+    out.push_back({std::filesystem::path(args.positional()[0]).filename().string(), m.mesh});
+    return out;
+  }
+  const uint32_t side = uint32_t(std::lround(std::sqrt(double(n))));
+  const uint32_t rings = uint32_t(std::lround(std::sqrt(double(n) / M_PI)));
+  const uint32_t segments = uint32_t(std::lround(2.0 * M_PI * rings));
+  if (with_grid) out.push_back({"grid", generate::square_grid(side)});
+  out.push_back({"bumpy_disc", generate::bumpy_disc(rings, segments, 12, 1)});
+  out.push_back({"sliver_disc", generate::sliver_disc(rings, segments, n / 100, 2)});
+  return out;
+}
+
+// CPU time of the calling thread in ms (less disturbed than wall time on a shared machine).
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+}
+
+int bench_param(const Args& args) {
+  const uint32_t n = uint32_t(args.int_or("vertices", 100000));
+  const int runs = int(std::max(1LL, args.int_or("runs", 3)));
+  nlohmann::json results = nlohmann::json::array();
+  for (const BenchMesh& bm : bench_meshes(args, n)) {
+    std::vector<glm::dvec2> reference;
+    for (ParamSolver solver : {ParamSolver::umfpack, ParamSolver::eigen_sparse_lu}) {
+      if (args.has("solver") && parse_param_solver(*args.value("solver")) != solver) continue;
+      ParameterizeOptions o;
+      o.solver = solver;
+      std::vector<double> ms, cpu;
+      Parameterization p;
+      for (int r = 0; r < runs; ++r) {
+        const double c0 = thread_cpu_ms();
+        p = parameterize(bm.mesh, o);
+        cpu.push_back(thread_cpu_ms() - c0);
+        ms.push_back(p.ms);
+      }
+      double diff = 0.0;
+      if (reference.empty()) reference = p.uv;
+      for (size_t v = 0; v < p.uv.size(); ++v) diff = std::max(diff, glm::length(p.uv[v] - reference[v]));
+      nlohmann::json row = {{"mesh", bm.name},
+                            {"vertices", bm.mesh.positions.size()},
+                            {"solver", to_string(solver)},
+                            {"median_ms", median(ms)},
+                            {"median_cpu_ms", median(cpu)},
+                            {"runs", runs},
+                            {"flipped", p.flipped},
+                            {"residual", p.residual},
+                            {"max_uv_difference_to_umfpack", diff}};
+      if (!args.flag("quiet"))
+        std::fprintf(
+            stderr, "param %-12s %8zu V %-8s %9.1f ms (cpu %9.1f ms)  flipped %d  residual %.1e  diff %.1e\n",
+            bm.name.c_str(), bm.mesh.positions.size(), to_string(solver), median(ms), median(cpu), p.flipped,
+            p.residual, diff);
+      results.push_back(row);
+    }
+  }
+  nlohmann::json out = {{"stage", "param"}, {"results", results}};
+  if (args.flag("json")) print_json(out.dump());
+  return 0;
+}
+
+// Distance from point p to triangle (a, b, c) (Ericson, Real-Time Collision Detection 5.1.5).
+double point_triangle_distance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                               const glm::dvec3& c) {
+  const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return glm::length(p - a);
+  const glm::dvec3 bp = p - b;
+  const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return glm::length(p - b);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return glm::length(p - (a + ab * (d1 / (d1 - d3))));
+  const glm::dvec3 cp = p - c;
+  const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return glm::length(p - c);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return glm::length(p - (a + ac * (d2 / (d2 - d6))));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return glm::length(p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))));
+  const double denom = 1.0 / (va + vb + vc);
+  return glm::length(p - (a + ab * (vb * denom) + ac * (vc * denom)));
+}
+
+int bench_proxy(const Args& args) {
+  const uint32_t n = uint32_t(args.int_or("vertices", 100000));
+  const int runs = int(std::max(1LL, args.int_or("runs", 3)));
+  nlohmann::json results = nlohmann::json::array();
+  // The flat grid is left out: every quadric cost on it is 0, which measures tie-breaking only.
+  for (const BenchMesh& bm : bench_meshes(args, n, false)) {
+    const Parameterization param = parameterize(bm.mesh);
+    glm::dvec3 lo(1e300), hi(-1e300);
+    for (const glm::dvec3& p : bm.mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    const double diagonal = glm::length(hi - lo);
+    struct Variant {
+      const char* name;
+      bool guard;
+      ProxyDriver driver;
+    };
+    std::vector<Variant> variants = {Variant{"lazy-uvguard", true, ProxyDriver::lazy_queue},
+                                     Variant{"lazy-plain", false, ProxyDriver::lazy_queue}};
+    variants.push_back({"openmesh-plain", false, ProxyDriver::openmesh});
+    variants.push_back({"openmesh-uvguard", true, ProxyDriver::openmesh});
+    for (const Variant& variant : variants) {
+      ProxyOptions o;
+      o.target_vertices = std::min<uint32_t>(2000, uint32_t(bm.mesh.positions.size()));
+      o.guard_uv = variant.guard;
+      o.driver = variant.driver;
+      o.locate_vertices = false;
+      std::vector<double> ms, cpu;
+      Proxy proxy;
+      for (int r = 0; r < runs; ++r) {
+        const double c0 = thread_cpu_ms();
+        proxy = build_proxy(bm.mesh, param, o);
+        cpu.push_back(thread_cpu_ms() - c0);
+        ms.push_back(proxy.ms);
+      }
+      // Quality: distance of 4000 seeded original vertices to the proxy surface (RMS, max,
+      // relative to the bounding-box diagonal), and slivers (min 3D angle < 5 degrees).
+      uint64_t state = 12345;
+      double sum_sq = 0.0, worst = 0.0;
+      const int samples = 4000;
+      for (int s = 0; s < samples; ++s) {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        const glm::dvec3 p = bm.mesh.positions[(state >> 33) % bm.mesh.positions.size()];
+        double d = 1e300;
+        for (const glm::uvec3& t : proxy.mesh.triangles)
+          d = std::min(d, point_triangle_distance(p, proxy.mesh.positions[t.x], proxy.mesh.positions[t.y],
+                                                  proxy.mesh.positions[t.z]));
+        sum_sq += d * d;
+        worst = std::max(worst, d);
+      }
+      int slivers = 0;
+      for (const glm::uvec3& t : proxy.mesh.triangles)
+        for (int k = 0; k < 3; ++k) {
+          const glm::dvec3 a = proxy.mesh.positions[t[k]], b = proxy.mesh.positions[t[(k + 1) % 3]],
+                           c = proxy.mesh.positions[t[(k + 2) % 3]];
+          const double cosv = glm::dot(glm::normalize(b - a), glm::normalize(c - a));
+          if (std::acos(std::clamp(cosv, -1.0, 1.0)) < 5.0 * M_PI / 180.0) {
+            ++slivers;
+            break;
+          }
+        }
+      const double rms = std::sqrt(sum_sq / samples) / diagonal;
+      if (!args.flag("quiet"))
+        std::fprintf(stderr,
+                     "proxy %-12s %8zu V %6zu F -> %5zu V  %-17s %9.1f ms (cpu %8.1f)  uv flips %d  rms %.2e "
+                     " max %.2e  slivers %d\n",
+                     bm.name.c_str(), bm.mesh.positions.size(), bm.mesh.triangles.size(),
+                     proxy.mesh.positions.size(), variant.name, median(ms), median(cpu), proxy.flipped, rms,
+                     worst / diagonal, slivers);
+      results.push_back({{"mesh", bm.name},
+                         {"vertices", bm.mesh.positions.size()},
+                         {"faces", bm.mesh.triangles.size()},
+                         {"variant", variant.name},
+                         {"proxy_vertices", proxy.mesh.positions.size()},
+                         {"median_ms", median(ms)},
+                         {"median_cpu_ms", median(cpu)},
+                         {"runs", runs},
+                         {"uv_flipped", proxy.flipped},
+                         {"rms_distance", rms},
+                         {"max_distance", worst / diagonal},
+                         {"slivers", slivers}});
+    }
+  }
+  nlohmann::json out = {{"stage", "proxy"}, {"results", results}};
+  if (args.flag("json")) print_json(out.dump());
+  return 0;
+}
+
+const BenchRegistrar bench_param_registrar({"param", "mean-value parameterization, UMFPACK vs Eigen SparseLU",
+                                            bench_param});
+const BenchRegistrar bench_proxy_registrar(
+    {"proxy", "proxy decimation to 2000 vertices: lazy vs OpenMesh driver, plain vs uv-guarded",
+     bench_proxy});
+
+}  // namespace
+}  // namespace meshwave::cli

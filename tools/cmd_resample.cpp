@@ -1,0 +1,167 @@
+// `meshwave resample IN --sampling MODE --resolution N [--iterations K]
+//  [--backend gpu|cpu] [--mesh I] [--json] [-o DIR]` (issue 4 "Command line"):
+// paper step 4 on its own: parameterize the disc, build and relax the
+// sampling grid R, report its measures; with -o write DIR/samples.png (R in
+// uv over M's parameterization) and DIR/resampled.glb (M_R as a mesh).
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "gltf_io/write.h"
+#include "host/common/backend.h"
+#include "host/common/errors.h"
+#include "host/common/progress.h"
+#include "host/gpu/context.h"
+#include "host/sampling/measures.h"
+#include "host/sampling/sample.h"
+#include "host/sampling/samples_plot.h"
+#include "host/sampling/surface_io.h"
+#include "tools/cli.h"
+
+namespace meshwave::cli {
+namespace {
+
+int run_resample(const Args& args) {
+  const std::filesystem::path input = args.positional().at(0);
+  sampling::SamplingOptions options;
+  options.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
+  const long long resolution = args.int_or("resolution", 256);
+  if (resolution < 1 || resolution > (1 << 20))
+    throw InputError("--resolution " + std::to_string(resolution) + " must be a power of two in [64, 4096]");
+  options.resolution = uint32_t(resolution);
+  const long long cap = args.int_or("iterations", options.iteration_cap);
+  if (cap < 0 || cap > 10'000'000) throw UsageError("--iterations must be an iteration cap per level >= 0");
+  options.iteration_cap = uint32_t(cap);
+  options.lambda = args.double_or("lambda", options.lambda);
+  options.epsilon = args.double_or("epsilon", options.epsilon);
+  const long long levels = args.int_or("levels", options.levels);
+  if (levels < 1 || levels > 12) throw UsageError("--levels must be in [1, 12]");
+  options.levels = uint32_t(levels);
+  const Backend backend = parse_backend(args.value_or("backend", "gpu"));
+  const long long mesh_arg = args.int_or("mesh", -1);
+  if (mesh_arg < -1 || mesh_arg > 1000000) throw UsageError("--mesh must be a mesh index >= 0");
+  const auto output = args.value("output");
+  const sampling::SamplingOptions checked = options;  // validated before any work
+  sampling::validate(
+      sampling::SampledSurface{{{0, 0}, {1, 0}, {0, 1}}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}},
+      checked);
+  if (output) {
+    std::error_code ec;
+    std::filesystem::create_directories(*output, ec);
+    if (ec) throw IoError("cannot create output folder " + *output + ": " + ec.message());
+  }
+
+  progress("resample", "reading and parameterizing " + input.string());
+  const sampling::LoadedSurface loaded = sampling::load_sampled_surface(input, int(mesh_arg));
+  progress("resample", "mesh " + std::to_string(loaded.mesh_index) + " (" +
+                           std::to_string(loaded.surface.positions.size()) + " V, " +
+                           std::to_string(loaded.surface.triangles.size()) + " F) parameterized in " +
+                           std::to_string(int(loaded.param_ms)) + " ms");
+  std::string device = "cpu (single thread)";
+  if (backend == Backend::gpu) device = gpu::Context::shared().device_name();
+  progress("resample", std::string(sampling::to_string(options.mode)) + " sampling at " +
+                           std::to_string(options.resolution) + "x" + std::to_string(options.resolution) +
+                           " on " + device);
+  const sampling::SamplingGrid grid = sampling::sample(loaded.surface, options, backend);
+  for (const std::string& w : grid.warnings)
+    std::fprintf(stderr, "meshwave resample: warning: %s\n", w.c_str());
+  progress("resample", "measuring");
+  const sampling::SamplingMeasures m = sampling::measure(loaded.surface, grid, true);
+
+  if (output) {
+    const std::filesystem::path dir = *output;
+    sampling::SamplesPlotOptions plot;
+    const long long plot_size = args.int_or("plot-size", 1024);
+    if (plot_size < 64 || plot_size > 8192) throw UsageError("--plot-size must be in [64, 8192] pixels");
+    plot.size = int(plot_size);
+    plot.density_fill = !args.flag("no-fill");
+    plot.title = std::string(sampling::to_string(options.mode)) + " " + std::to_string(options.resolution) +
+                 "x" + std::to_string(options.resolution) + "  uniformity " + std::to_string(m.uniformity);
+    sampling::write_samples_png(dir / "samples.png", loaded.surface, grid, plot);
+    Mesh resampled;
+    resampled.positions = grid.positions;
+    resampled.triangles = grid.triangles();
+    PlainMeshOptions mesh_options;
+    mesh_options.name = "resampled";
+    mesh_options.uv = grid.uv;
+    write_plain_mesh(dir / "resampled.glb", resampled, mesh_options);
+    progress("resample",
+             "wrote " + (dir / "samples.png").string() + " and " + (dir / "resampled.glb").string());
+  }
+
+  if (args.flag("json")) {
+    nlohmann::json levels_json = nlohmann::json::array();
+    for (const auto& l : grid.levels)
+      levels_json.push_back({{"resolution", l.resolution},
+                             {"iterations", l.iterations},
+                             {"converged", l.converged},
+                             {"criterion_start", l.first_error},
+                             {"criterion", l.error},
+                             {"max_step", l.max_step},
+                             {"ms", l.ms}});
+    nlohmann::json j;
+    j["input"] = input.string();
+    j["mesh"] = loaded.mesh_index;
+    j["sampling"] = {{"mode", sampling::to_string(options.mode)},
+                     {"resolution", options.resolution},
+                     {"iterations", grid.iterations()},
+                     {"max_step", grid.max_step()},
+                     {"uniformity", m.uniformity},
+                     {"edge_cv", m.edge_cv},
+                     {"folded_cells", m.folded_cells},
+                     {"fidelity_rms", m.fidelity_rms},
+                     {"fidelity_max", m.fidelity_max},
+                     {"backend", to_string(backend)},
+                     {"device", device},
+                     {"ms", grid.ms},
+                     {"converged", grid.converged},
+                     {"levels", levels_json},
+                     {"warnings", grid.warnings}};
+    print_json(j.dump());
+  } else {
+    std::printf(
+        "%s %ux%u on %s: uniformity %.4f, edge CV %.3f, folded cells %llu, fidelity rms %.2e max %.2e, "
+        "%u iterations (",
+        sampling::to_string(options.mode), options.resolution, options.resolution, device.c_str(),
+        m.uniformity, m.edge_cv, (unsigned long long)m.folded_cells, m.fidelity_rms, m.fidelity_max,
+        grid.iterations());
+    for (std::size_t k = 0; k < grid.levels.size(); ++k)
+      std::printf("%s%u", k ? "+" : "", grid.levels[k].iterations);
+    std::printf("), %.0f ms%s\n", grid.ms, grid.converged ? "" : " (did not converge)");
+  }
+  return 0;
+}
+
+const CommandRegistrar registrar({
+    "resample",
+    "build and relax the sampling grid of a disc mesh (paper step 4)",
+    "meshwave resample IN --sampling regular|zhou|adaptive|adaptive-literal --resolution N [--iterations K] "
+    "[--backend gpu|cpu] [--mesh I] [--json] [-o DIR]",
+    "Parameterizes the disc IN (mean-value map onto the square), samples it with an N x N grid\n"
+    "(N a power of two in [64, 4096]) and relaxes the grid coarse to fine (N/4, N/2, N) until\n"
+    "the quad density is uniform on the surface (adaptive; DESIGN.md §4), follows the original\n"
+    "vertex density (zhou), or as the paper's equations print (adaptive-literal). Reports\n"
+    "uniformity, edge-length CV, folded cells, fidelity and iterations. With -o DIR writes\n"
+    "DIR/samples.png and DIR/resampled.glb. A level that reaches its cap prints a warning.",
+    {
+        {"sampling", "MODE", "regular, zhou, adaptive (default) or adaptive-literal"},
+        {"resolution", "N", "grid side, a power of two in [64, 4096] (default 256)"},
+        {"iterations", "K", "iteration cap per level (default 1500)"},
+        {"levels", "L", "coarse-to-fine levels (default 3: N/4, N/2, N)"},
+        {"lambda", "X", "step factor (default 1)"},
+        {"epsilon", "X", "stop threshold of the density criterion (default 0.005)"},
+        {"backend", "gpu|cpu", "GPU kernels or the single-threaded CPU reference (default gpu)"},
+        {"mesh", "I", "glTF mesh index (default: the only disc)"},
+        {"output", "DIR", "write DIR/samples.png and DIR/resampled.glb"},
+        {"plot-size", "PX", "samples.png width and height in pixels (default 1024)"},
+        {"no-fill", "", "samples.png without the density colouring of the cells"},
+        {"json", "", "print one JSON object"},
+        {"quiet", "", "no progress on stderr"},
+    },
+    1,
+    1,
+    run_resample,
+});
+
+}  // namespace
+}  // namespace meshwave::cli

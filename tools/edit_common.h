@@ -1,0 +1,93 @@
+// Shared by `meshwave edit`, `filter`, `demo` and `bench --stage edit`: the
+// options that shape an edit session, parsed from the command line, and the
+// JSON report of one edit.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "host/common/backend.h"
+#include "host/common/errors.h"
+#include "host/pipeline/session.h"
+#include "host/synth/filter.h"
+#include "tools/cli.h"
+
+namespace meshwave::cli {
+
+// Options every session command takes.
+inline std::vector<OptionSpec> session_option_specs() {
+  return {
+      {"output", "OUT", "the edited glTF (.glb or .gltf)"},
+      {"prep", "DIR", "read the parameterization and proxy from DIR/prepare.cache (meshwave prepare)"},
+      {"filter", "F",
+       "filter JSON file or preset (identity, smooth-deformation[=K], enhance-details[=K], "
+       "smooth-details[=K]); docs/FILTERS.md"},
+      {"wavelet", "W", "wavelet family: haar, db2, db3, db4, cdf97 (default: the filter's, else cdf97)"},
+      {"sampling", "MODE", "sampling: regular, zhou, adaptive (default), adaptive-literal"},
+      {"resolution", "N", "sampling grid N x N, a power of two in 64..4096 (default 256)"},
+      {"levels", "L", "wavelet levels (default: down to an 8x8 LL band)"},
+      {"proxy-vertices", "N", "proxy size when preparing (as meshwave prepare; default 1% of the vertices)"},
+      {"param", "METHOD",
+       "parameterization when preparing: meanvalue (default), uniform, cotangent, stretch"},
+      {"backend", "gpu|cpu", "where the edit runs (default gpu)"},
+      {"mesh", "I", "glTF mesh index (default: the only disc-shaped mesh)"},
+      {"as-morph-target", "", "write the displacement as a new morph target instead of moving POSITION"},
+      {"json", "", "print one JSON object"},
+      {"quiet", "", "no progress on stderr"},
+  };
+}
+
+// The filter the options name (default smooth-deformation) and the wavelet
+// the session uses: --wavelet, else the filter's, else cdf97.
+inline synth::Filter filter_from(const Args& args) {
+  return synth::load_filter(args.value_or("filter", synth::kDefaultFilter));
+}
+
+inline pipeline::SessionOptions session_options_from(const Args& args, const synth::Filter& filter) {
+  pipeline::SessionOptions options;
+  options.backend = parse_backend(args.value_or("backend", "gpu"));
+  options.sampling.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
+  const long long n = args.int_or("resolution", 256);
+  if (n < 64 || n > 4096 || (n & (n - 1)) != 0)
+    throw UsageError("--resolution " + std::to_string(n) + ": expected a power of two in 64..4096");
+  options.sampling.resolution = static_cast<uint32_t>(n);
+  options.levels = static_cast<int>(args.int_or("levels", 0));
+  options.wavelet =
+      args.value_or("wavelet", filter.wavelet.empty() ? synth::kDefaultWavelet : filter.wavelet);
+  wavelet::parse_family(options.wavelet);  // a clear error naming the families, before preparing
+  const long long proxy = args.int_or("proxy-vertices", 0);
+  if (args.has("proxy-vertices") && (proxy < 4 || proxy > 0xffffffffll))
+    throw InputError("--proxy-vertices " + std::to_string(proxy) + " is out of range (a vertex count >= 4)");
+  options.proxy.target_vertices = static_cast<uint32_t>(proxy);
+  options.param.method = parse_param_method(args.value_or("param", "meanvalue"));
+  return options;
+}
+
+inline int mesh_index_from(const Args& args) {
+  const long long mesh = args.int_or("mesh", -1);
+  if (mesh < -1 || mesh > 1000000) throw UsageError("--mesh must be a mesh index >= 0");
+  return static_cast<int>(mesh);
+}
+
+// The contract's "edit" object.
+inline nlohmann::json edit_report(const pipeline::EditSession& session,
+                                  std::span<const glm::dvec3> positions) {
+  const auto& t = session.last_timings();
+  nlohmann::json j;
+  j["vertices"] = positions.size();
+  j["max_displacement"] = pipeline::max_displacement(session.mesh().positions, positions);
+  j["backend"] = to_string(session.edit_backend());
+  j["ms"] = {{"gather", t.gather},   {"analyse", t.analyse},   {"synthesize", t.synthesize},
+             {"inverse", t.inverse}, {"displace", t.displace}, {"total", t.total}};
+  j["resolution"] = session.grid().resolution;
+  j["wavelet"] = session.wavelet();
+  j["proxy_vertices"] = session.proxy().mesh.positions.size();
+  const auto& p = session.prepare_timings();
+  j["prepare_ms"] = {{"parameterize", p.parameterize}, {"proxy", p.proxy},
+                     {"sampling", p.sampling},         {"locate", p.locate},
+                     {"analyse", p.analyse},           {"total", p.total}};
+  return j;
+}
+
+}  // namespace meshwave::cli
