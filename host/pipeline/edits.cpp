@@ -7,6 +7,7 @@
 #include <set>
 
 #include "host/common/errors.h"
+#include "host/common/json_reader.h"
 #include "host/common/files.h"
 #include "host/mesh/io.h"
 
@@ -16,39 +17,14 @@ namespace {
 
 using nlohmann::json;
 
-class Reader {
+class Reader : public JsonFieldReader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& expected,
-                         const json* got = nullptr) const {
-    std::string message = source_ + ": \"" + key + "\": expected " + expected;
-    if (got) {
-      std::string shown = got->dump();
-      if (shown.size() > 60) shown = shown.substr(0, 57) + "...";
-      message += ", got " + shown;
-    }
-    throw InputError(message);
-  }
-
-  void only_keys(const json& object, const std::string& where, const std::set<std::string>& allowed) const {
-    for (const auto& [key, value] : object.items()) {
-      if (allowed.count(key)) continue;
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(where + "." + key, "one of the keys " + list + " (unknown key)");
-    }
-  }
+  using JsonFieldReader::JsonFieldReader;
 
   const json& required(const json& object, const std::string& where, const std::string& key,
                        const std::string& expected) const {
     if (!object.contains(key)) fail(where + "." + key, expected + " (missing)");
     return object[key];
-  }
-
-  double number(const json& value, const std::string& key, const std::string& expected) const {
-    if (!value.is_number() || !std::isfinite(value.get<double>())) fail(key, expected, &value);
-    return value.get<double>();
   }
 
   glm::dvec3 vec3(const json& value, const std::string& key) const {
@@ -151,8 +127,6 @@ class Reader {
     return t;
   }
 
- private:
-  std::string source_;
 };
 
 bool selected(const Selection& s, const glm::dvec3& p) {

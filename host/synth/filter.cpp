@@ -8,6 +8,7 @@
 #include <set>
 
 #include "host/common/errors.h"
+#include "host/common/json_reader.h"
 #include "host/common/files.h"
 
 namespace meshwave::synth {
@@ -64,41 +65,9 @@ double preset_argument(const std::string& spec, const std::string& argument, boo
 
 // ---- JSON --------------------------------------------------------------------
 
-class JsonReader {
+class JsonReader : public JsonFieldReader {
  public:
-  explicit JsonReader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& expected,
-                         const json* got = nullptr) const {
-    std::string message = source_ + ": \"" + key + "\": expected " + expected;
-    if (got) {
-      std::string shown = got->dump();
-      if (shown.size() > 60) shown = shown.substr(0, 57) + "...";
-      message += ", got " + shown;
-    }
-    throw InputError(message);
-  }
-
-  void only_keys(const json& object, const std::string& where, const std::set<std::string>& allowed) const {
-    for (const auto& [key, value] : object.items()) {
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(join(where, key), "one of the keys " + list + " (unknown key)");
-      }
-    }
-  }
-
-  static std::string join(const std::string& where, const std::string& key) {
-    return where.empty() ? key : where + "." + key;
-  }
-
-  double number(const json& value, const std::string& key, const std::string& expected) const {
-    if (!value.is_number()) fail(key, expected, &value);
-    const double v = value.get<double>();
-    if (!std::isfinite(v)) fail(key, expected, &value);
-    return v;
-  }
+  using JsonFieldReader::JsonFieldReader;
 
   glm::dvec2 uv(const json& value, const std::string& key) const {
     if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number())
@@ -262,8 +231,6 @@ class JsonReader {
     return region;
   }
 
- private:
-  std::string source_;
 };
 
 }  // namespace
