@@ -58,17 +58,7 @@ int run_edit(const Args& args) {
   progress("edit", "synthesizing (" + filter.name + ", " + session->wavelet() + ")");
   const std::vector<glm::dvec3> positions = session->edit(proxy_positions);
 
-  WriteOptions write;
-  write.as_morph_target = args.flag("as-morph-target");
-  write_asset(asset, loaded.index, positions, *output, write);
-  progress("edit", "wrote " + *output);
-  if (args.flag("json")) {
-    nlohmann::json j;
-    j["edit"] = edit_report(*session, positions);
-    j["edit"]["filter"] = filter.name;
-    j["output"] = *output;
-    print_json(j.dump());
-  }
+  write_edit_result(args, "edit", asset, loaded, *session, positions, filter.name, *output);
   return 0;
 }
 

@@ -37,17 +37,7 @@ int run_filter(const Args& args) {
   progress("filter", "synthesizing (" + filter.name + ", " + session->wavelet() + ")");
   const std::vector<glm::dvec3> positions = session->edit(session->proxy().mesh.positions, filter);
 
-  WriteOptions write;
-  write.as_morph_target = args.flag("as-morph-target");
-  write_asset(asset, loaded.index, positions, *output, write);
-  progress("filter", "wrote " + *output);
-  if (args.flag("json")) {
-    nlohmann::json j;
-    j["edit"] = edit_report(*session, positions);
-    j["edit"]["filter"] = filter.name;
-    j["output"] = *output;
-    print_json(j.dump());
-  }
+  write_edit_result(args, "filter", asset, loaded, *session, positions, filter.name, *output);
   return 0;
 }
 

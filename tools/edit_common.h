@@ -7,8 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "gltf_io/write.h"
 #include "host/common/backend.h"
 #include "host/common/errors.h"
+#include "host/common/progress.h"
+#include "host/mesh/io.h"
 #include "host/pipeline/session.h"
 #include "host/synth/filter.h"
 #include "tools/cli.h"
@@ -88,6 +91,25 @@ inline nlohmann::json edit_report(const pipeline::EditSession& session,
                      {"sampling", p.sampling},         {"locate", p.locate},
                      {"analyse", p.analyse},           {"total", p.total}};
   return j;
+}
+
+// Writes the edited asset (POSITION, or a morph target with
+// --as-morph-target) and, with --json, the contract's report.
+inline void write_edit_result(const Args& args, const std::string& command, const Asset& asset,
+                              const LoadedMesh& loaded, const pipeline::EditSession& session,
+                              const std::vector<glm::dvec3>& positions, const std::string& filter_name,
+                              const std::string& output) {
+  WriteOptions write;
+  write.as_morph_target = args.flag("as-morph-target");
+  write_asset(asset, loaded.index, positions, output, write);
+  progress(command, "wrote " + output);
+  if (args.flag("json")) {
+    nlohmann::json j;
+    j["edit"] = edit_report(session, positions);
+    j["edit"]["filter"] = filter_name;
+    j["output"] = output;
+    print_json(j.dump());
+  }
 }
 
 }  // namespace meshwave::cli
