@@ -229,15 +229,21 @@ void locate_cpu(std::span<Location> locations, std::span<const glm::vec2> points
     locations[i] = locate_one(index, points[i], locations[i].triangle, use_hint);
 }
 
-void gather_cpu(std::span<glm::vec4> values, std::span<const Location> locations, const LocateIndex& index,
-                std::span<const glm::vec4> vertex_values) {
-  if (values.size() != locations.size())
-    throw InputError("gather: " + std::to_string(locations.size()) + " locations but " +
-                     std::to_string(values.size()) + " outputs");
-  if (vertex_values.size() != index.vertex_count())
-    throw InputError("gather: " + std::to_string(vertex_values.size()) +
+// The argument checks gather_cpu and gather_gpu share.
+static void check_gather_arguments(std::size_t value_count, std::size_t location_count,
+                                   const LocateIndex& index, std::size_t vertex_value_count) {
+  if (value_count != location_count)
+    throw InputError("gather: " + std::to_string(location_count) + " locations but " +
+                     std::to_string(value_count) + " outputs");
+  if (vertex_value_count != index.vertex_count())
+    throw InputError("gather: " + std::to_string(vertex_value_count) +
                      " vertex values for a triangulation of " + std::to_string(index.vertex_count()) +
                      " vertices");
+}
+
+void gather_cpu(std::span<glm::vec4> values, std::span<const Location> locations, const LocateIndex& index,
+                std::span<const glm::vec4> vertex_values) {
+  check_gather_arguments(values.size(), locations.size(), index, vertex_values.size());
   for (std::size_t i = 0; i < locations.size(); ++i) {
     const Location& l = locations[i];
     if (l.triangle == kNoTriangle) {
@@ -309,13 +315,7 @@ void locate_gpu(gpu::Context& context, std::span<Location> locations, std::span<
 
 void gather_gpu(gpu::Context& context, std::span<glm::vec4> values, std::span<const Location> locations,
                 const LocateIndex& index, std::span<const glm::vec4> vertex_values) {
-  if (values.size() != locations.size())
-    throw InputError("gather: " + std::to_string(locations.size()) + " locations but " +
-                     std::to_string(values.size()) + " outputs");
-  if (vertex_values.size() != index.vertex_count())
-    throw InputError("gather: " + std::to_string(vertex_values.size()) +
-                     " vertex values for a triangulation of " + std::to_string(index.vertex_count()) +
-                     " vertices");
+  check_gather_arguments(values.size(), locations.size(), index, vertex_values.size());
   if (values.empty()) return;
   GpuLocateIndex resident(context, index);
   gpu::Buffer vertex_buffer = make_buffer(context, vertex_values.data(), vertex_values.size_bytes());
