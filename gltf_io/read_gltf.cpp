@@ -474,6 +474,36 @@ class Reader {
     }
   }
 
+  // The triangles of a primitive from its vertex indices, by mode (glTF 2.0
+  // §3.7.2.1): TRIANGLES takes them in threes; TRIANGLE_STRIP's triangle i is
+  // (v_i, v_{i+1+i%2}, v_{i+2-i%2}) and TRIANGLE_FAN's (v_{i+1}, v_{i+2}, v_0),
+  // which keeps the winding of the first triangle. Strip and fan triangles
+  // that repeat a vertex (the degenerate ones strips use to restart) are
+  // dropped: they have no area.
+  void triangles_from_corners(PrimitiveInfo& info, const std::vector<std::uint32_t>& corners,
+                              const std::string& what) {
+    info.triangles.clear();
+    if (info.mode == 4) {
+      if (corners.size() % 3 != 0)
+        fail(what + ": " + std::to_string(corners.size()) +
+             " vertex indices is not a multiple of 3 for TRIANGLES");
+      info.triangles.resize(corners.size() / 3);
+      for (std::size_t t = 0; t < info.triangles.size(); ++t)
+        info.triangles[t] = {corners[3 * t], corners[3 * t + 1], corners[3 * t + 2]};
+      return;
+    }
+    if (corners.size() < 3)
+      fail(what + ": " + std::to_string(corners.size()) + " vertex indices make no triangle (" +
+           (info.mode == 5 ? "TRIANGLE_STRIP" : "TRIANGLE_FAN") + " needs at least 3)");
+    for (std::size_t i = 0; i + 2 < corners.size(); ++i) {
+      const glm::uvec3 t = info.mode == 5
+                               ? glm::uvec3(corners[i], corners[i + 1 + i % 2], corners[i + 2 - i % 2])
+                               : glm::uvec3(corners[i + 1], corners[i + 2], corners[0]);
+      if (t.x == t.y || t.y == t.z || t.z == t.x) continue;
+      info.triangles.push_back(t);
+    }
+  }
+
   void read_meshes() {
     const bool quantized = used_extensions_.count("KHR_mesh_quantization") > 0;
     const json& meshes = array(j_, "meshes", "glTF");
@@ -499,9 +529,11 @@ class Reader {
         const json empty_attributes = json::object();
         const json& attributes = prim.contains("attributes") ? prim["attributes"] : empty_attributes;
         info.indices_accessor = reference(prim, "indices", what, "accessors");
-        if (info.mode != 4) {
+        // TRIANGLE_STRIP and TRIANGLE_FAN are converted to triangles below;
+        // points and lines have no surface.
+        if (info.mode < 4) {
           info.skipped_reason = std::string("mode ") + std::to_string(info.mode) + " (" + kModes[info.mode] +
-                                ") is not TRIANGLES";
+                                ") has no triangles";
           continue;
         }
         if (!attributes.contains("POSITION")) {
@@ -571,12 +603,7 @@ class Reader {
           corners.resize(pa.count);
           for (std::size_t k = 0; k < pa.count; ++k) corners[k] = static_cast<std::uint32_t>(k);
         }
-        if (corners.size() % 3 != 0)
-          fail(what + ": " + std::to_string(corners.size()) +
-               " vertex indices is not a multiple of 3 for TRIANGLES");
-        info.triangles.resize(corners.size() / 3);
-        for (std::size_t t = 0; t < info.triangles.size(); ++t)
-          info.triangles[t] = {corners[3 * t], corners[3 * t + 1], corners[3 * t + 2]};
+        triangles_from_corners(info, corners, what);
         info.triangle_count = info.triangles.size();
         info.used = true;
       }

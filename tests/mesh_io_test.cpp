@@ -167,6 +167,69 @@ TEST(MeshIo, SparseAccessorWithoutBufferViewIsApplied) {
   EXPECT_TRUE(topology(asset.meshes[0].mesh).is_disc);
 }
 
+// The 3x3 grid as one TRIANGLE_STRIP (two rows joined by degenerate restart
+// triangles) and as one TRIANGLE_FAN around the centre: both give the grid's 8
+// counter-clockwise triangles (the spec's winding), the restarts dropped.
+TEST(MeshIo, TriangleStripsAndFansBecomeTriangles) {
+  const auto dir = test::temp_dir("strips");
+  const std::vector<std::vector<std::uint16_t>> index_lists = {
+      {3, 0, 4, 1, 5, 2, 2, 6, 6, 3, 7, 4, 8, 5},  // mode 5
+      {4, 0, 1, 2, 5, 8, 7, 6, 3, 0},             // mode 6
+  };
+  for (int k = 0; k < 2; ++k) {
+    const int mode = 5 + k;
+    test::TestGltf g = test::grid_gltf();
+    const std::size_t offset = g.bin.size();
+    test::append_bytes(g.bin, index_lists[k].data(), index_lists[k].size() * 2);
+    g.json["buffers"][0]["byteLength"] = g.bin.size();
+    g.json["bufferViews"].push_back(
+        {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", index_lists[k].size() * 2}});
+    g.json["accessors"][2]["bufferView"] = 3;
+    g.json["accessors"][2]["count"] = index_lists[k].size();
+    g.json["meshes"][0]["primitives"][0]["mode"] = mode;
+    const auto file = dir / ("mode" + std::to_string(mode) + ".gltf");
+    test::write_gltf(file, g);
+    const Asset asset = load_asset(file);
+    const LoadedMesh& lm = asset.meshes[0];
+    ASSERT_TRUE(lm.primitives[0].used) << "mode " << mode << ": " << lm.primitives[0].skipped_reason;
+    const TopologyReport r = topology(lm.mesh);
+    EXPECT_EQ(r.vertices, 9u) << "mode " << mode;
+    EXPECT_EQ(r.faces, 8u) << "mode " << mode;
+    EXPECT_TRUE(r.is_disc) << "mode " << mode;
+    for (std::size_t t = 0; t < lm.mesh.triangles.size(); ++t) {
+      const glm::uvec3 tri = lm.mesh.triangles[t];
+      const glm::dvec3 a = lm.mesh.positions[tri.x], b = lm.mesh.positions[tri.y], c = lm.mesh.positions[tri.z];
+      const double twice_area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+      EXPECT_GT(twice_area, 0.5) << "mode " << mode << " triangle " << t << " is not counter-clockwise";
+    }
+  }
+  // Fewer than three indices make no triangle: a clear error.
+  test::TestGltf g = test::grid_gltf();
+  g.json["accessors"][2]["count"] = 2;
+  g.json["meshes"][0]["primitives"][0]["mode"] = 5;
+  test::write_gltf(dir / "short_strip.gltf", g);
+  try {
+    load_asset(dir / "short_strip.gltf");
+    FAIL() << "a strip of 2 indices must fail";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("at least 3"), std::string::npos) << e.what();
+  }
+}
+
+// OpenMesh's OFF reader rejects `#` comments; the loader strips them first.
+TEST(MeshIo, OffCommentsAreAllowed) {
+  const auto dir = test::temp_dir("off_comments");
+  test::write_text(dir / "commented.off",
+                   "OFF # a square\n# vertices and faces\n4 2 0\n0 0 0 # corner\n1 0 0\n1 1 0\n"
+                   "# the last corner\n0 1 0\n3 0 1 2\n3 0 2 3 # second triangle\n");
+  const Asset asset = load_asset(dir / "commented.off");
+  const TopologyReport r = topology(asset.meshes[0].mesh);
+  EXPECT_EQ(r.vertices, 4u);
+  EXPECT_EQ(r.faces, 2u);
+  EXPECT_TRUE(r.is_disc);
+  EXPECT_EQ(asset.meshes[0].mesh.positions[3], glm::dvec3(0, 1, 0));
+}
+
 TEST(MeshIo, NonTriangleModesAreSkippedAndMeshesWeldSeparately) {
   const auto dir = test::temp_dir("modes");
   test::TestGltf g = test::grid_gltf();

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <unordered_map>
 
 #include "gltf_io/read_gltf.h"
@@ -59,6 +61,25 @@ bool off_header_counts(const std::filesystem::path& path, std::size_t& vertices,
   return true;
 }
 
+// An ASCII OFF file with `#` comments, with every comment (from `#` to the
+// end of its line) blanked out; false (and `text` untouched) for a binary OFF
+// or one without comments, which OpenMesh reads from the file itself.
+bool read_commented_ascii_off(const std::filesystem::path& path, std::string& text) {
+  std::ifstream in(path, std::ios::binary);
+  std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t header_end = content.find('\n');
+  if (content.substr(0, header_end).find("BINARY") != std::string::npos) return false;
+  if (content.find('#') == std::string::npos) return false;
+  bool in_comment = false;
+  for (char& c : content) {
+    if (c == '#') in_comment = true;
+    if (c == '\n' || c == '\r') in_comment = false;
+    if (in_comment) c = ' ';
+  }
+  text = std::move(content);
+  return true;
+}
+
 void read_openmesh(Asset& asset) {
   const std::string file = asset.path.string();
   {
@@ -68,9 +89,16 @@ void read_openmesh(Asset& asset) {
   OmMesh om;
   OpenMesh::IO::Options options;
   bool ok = false;
+  std::string off_text;
+  const bool commented_off = asset.format == AssetFormat::off && read_commented_ascii_off(asset.path, off_text);
   {
     QuietOpenMesh quiet;
-    ok = OpenMesh::IO::read_mesh(om, file, options);
+    if (commented_off) {
+      std::istringstream in(off_text);
+      ok = OpenMesh::IO::read_mesh(om, in, ".off", options);
+    } else {
+      ok = OpenMesh::IO::read_mesh(om, file, options);
+    }
   }
   if (!ok)
     throw InputError(file + ": OpenMesh cannot read it as " + lower_extension(asset.path).substr(1) +

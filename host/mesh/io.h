@@ -4,8 +4,9 @@
 //
 // Semantics (decided here, relied on by every later stage):
 // - Each glTF *mesh* (not each node instance) becomes one LoadedMesh. Its
-//   triangle primitives (mode 4; other modes are reported and skipped) are
-//   welded together by position in the mesh's LOCAL space (the space of its
+//   triangle primitives (TRIANGLES, and TRIANGLE_STRIP / TRIANGLE_FAN converted
+//   to triangles with the spec's winding, degenerate restart triangles
+//   dropped; points and lines are reported and skipped) are welded together by position in the mesh's LOCAL space (the space of its
 //   POSITION accessors: for KHR_mesh_quantization that is the raw integer
 //   space before the node's dequantizing transform). Welding never crosses
 //   meshes or instances. Positions are written back in the same local space
@@ -15,7 +16,9 @@
 // - The welded Mesh holds only vertices referenced by a triangle, and drops
 //   triangles that weld to fewer than three distinct vertices (counted in
 //   dropped_triangles).
-// - An OFF/OBJ/PLY file is one mesh with index 0 and one "primitive" 0.
+// - An OFF/OBJ/PLY file is one mesh with index 0 and one "primitive" 0. OFF
+//   comments (`#` to the end of a line) are allowed anywhere (OpenMesh's
+//   reader rejects them, so they are stripped before it reads).
 //
 // Unlike tinygltf 2.7 (which this reader does not use for parsing, because
 // write-back must edit the input's own JSON and tinygltf silently accepts
