@@ -63,6 +63,7 @@ void destroy_raw(Context& context, RawBuffer& raw) {
 }
 
 constexpr VkBufferUsageFlags kStorageUsage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
+                                             VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
                                              VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
                                              VK_BUFFER_USAGE_TRANSFER_DST_BIT;
 
@@ -157,10 +158,23 @@ void Buffer::staged_copy(const void* in, void* out, std::size_t bytes, std::size
 
 // ---- ComputePipeline --------------------------------------------------------
 
+namespace {
+VkDescriptorType descriptor_type(BindingKind kind) {
+  switch (kind) {
+    case BindingKind::storage_buffer:
+      return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    case BindingKind::uniform_texel_buffer:
+      return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+  }
+  return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+}
+}  // namespace
+
 ComputePipeline::ComputePipeline(Context& context, std::span<const uint32_t> spirv,
-                                 uint32_t binding_count, uint32_t push_constant_bytes,
+                                 std::vector<BindingKind> kinds, uint32_t push_constant_bytes,
                                  const Specialization& specialization)
-    : context_(&context), binding_count_(binding_count), push_constant_bytes_(push_constant_bytes) {
+    : context_(&context), kinds_(std::move(kinds)), push_constant_bytes_(push_constant_bytes) {
+  const auto binding_count = static_cast<uint32_t>(kinds_.size());
   try {
     VkShaderModuleCreateInfo module_info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     module_info.codeSize = spirv.size_bytes();
@@ -170,7 +184,7 @@ ComputePipeline::ComputePipeline(Context& context, std::span<const uint32_t> spi
     std::vector<VkDescriptorSetLayoutBinding> bindings(binding_count);
     for (uint32_t i = 0; i < binding_count; ++i) {
       bindings[i].binding = i;
-      bindings[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+      bindings[i].descriptorType = descriptor_type(kinds_[i]);
       bindings[i].descriptorCount = 1;
       bindings[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
     }
@@ -231,7 +245,7 @@ ComputePipeline::ComputePipeline(ComputePipeline&& other) noexcept
       set_layout_(std::exchange(other.set_layout_, VK_NULL_HANDLE)),
       layout_(std::exchange(other.layout_, VK_NULL_HANDLE)),
       pipeline_(std::exchange(other.pipeline_, VK_NULL_HANDLE)),
-      binding_count_(other.binding_count_),
+      kinds_(std::move(other.kinds_)),
       push_constant_bytes_(other.push_constant_bytes_) {}
 
 ComputePipeline& ComputePipeline::operator=(ComputePipeline&& other) noexcept {
@@ -242,7 +256,7 @@ ComputePipeline& ComputePipeline::operator=(ComputePipeline&& other) noexcept {
     set_layout_ = std::exchange(other.set_layout_, VK_NULL_HANDLE);
     layout_ = std::exchange(other.layout_, VK_NULL_HANDLE);
     pipeline_ = std::exchange(other.pipeline_, VK_NULL_HANDLE);
-    binding_count_ = other.binding_count_;
+    kinds_ = std::move(other.kinds_);
     push_constant_bytes_ = other.push_constant_bytes_;
   }
   return *this;
@@ -274,6 +288,7 @@ CommandRecorder::CommandRecorder(CommandRecorder&& other) noexcept
     : context_(other.context_),
       command_buffer_(std::exchange(other.command_buffer_, VK_NULL_HANDLE)),
       pools_(std::move(other.pools_)),
+      views_(std::move(other.views_)),
       query_pool_(std::exchange(other.query_pool_, VK_NULL_HANDLE)),
       max_timestamps_(other.max_timestamps_),
       used_timestamps_(other.used_timestamps_),
@@ -287,6 +302,7 @@ CommandRecorder::~CommandRecorder() {
     vkFreeCommandBuffers(device, context_->command_pool(), 1, &command_buffer_);
   }
   for (VkDescriptorPool pool : pools_) vkDestroyDescriptorPool(device, pool, nullptr);
+  for (VkBufferView view : views_) vkDestroyBufferView(device, view, nullptr);
   if (query_pool_) vkDestroyQueryPool(device, query_pool_, nullptr);
 }
 
@@ -312,11 +328,12 @@ VkDescriptorSet CommandRecorder::allocate_set(VkDescriptorSetLayout layout) {
       if (result != VK_ERROR_OUT_OF_POOL_MEMORY && result != VK_ERROR_FRAGMENTED_POOL)
         VK_CHECK(result);
     }
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSetsPerPool * 8};
+    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSetsPerPool * 8},
+                                          {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, kSetsPerPool * 4}};
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = kSetsPerPool;
-    pool_info.poolSizeCount = 1;
-    pool_info.pPoolSizes = &size;
+    pool_info.poolSizeCount = 2;
+    pool_info.pPoolSizes = sizes;
     VkDescriptorPool pool;
     VK_CHECK(vkCreateDescriptorPool(context_->device(), &pool_info, nullptr, &pool));
     pools_.push_back(pool);
@@ -336,18 +353,29 @@ void CommandRecorder::dispatch(const ComputePipeline& pipeline, std::initializer
                       " bytes of push constants for a pipeline of " +
                       std::to_string(pipeline.push_constant_bytes()));
   if (groups_x == 0 || groups_y == 0 || groups_z == 0) return;
+  const std::vector<BindingKind>& kinds = pipeline.binding_kinds();
   VkDescriptorSet set = allocate_set(pipeline.set_layout());
-  std::vector<VkDescriptorBufferInfo> infos;
-  infos.reserve(bindings.size());
-  for (const Binding& b : bindings) infos.push_back({b.buffer->handle(), b.offset, b.range});
+  std::vector<VkDescriptorBufferInfo> infos(bindings.size());
+  std::vector<VkBufferView> set_views(bindings.size(), VK_NULL_HANDLE);
   std::vector<VkWriteDescriptorSet> writes(bindings.size());
-  for (uint32_t i = 0; i < writes.size(); ++i) {
+  uint32_t i = 0;
+  for (const Binding& b : bindings) {
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[i].dstSet = set;
     writes[i].dstBinding = i;
     writes[i].descriptorCount = 1;
-    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    writes[i].pBufferInfo = &infos[i];
+    writes[i].descriptorType = descriptor_type(kinds[i]);
+    if (kinds[i] == BindingKind::uniform_texel_buffer) {
+      set_views[i] = make_texel_view(b, i);
+      writes[i].pTexelBufferView = &set_views[i];
+    } else {
+      if (b.texel_format != VK_FORMAT_UNDEFINED)
+        throw VulkanError("dispatch: binding " + std::to_string(i) +
+                          " is a storage buffer but was given a texel view");
+      infos[i] = {b.buffer->handle(), b.offset, b.range};
+      writes[i].pBufferInfo = &infos[i];
+    }
+    ++i;
   }
   vkUpdateDescriptorSets(context_->device(), static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
   vkCmdBindPipeline(command_buffer_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.handle());
@@ -357,6 +385,55 @@ void CommandRecorder::dispatch(const ComputePipeline& pipeline, std::initializer
     vkCmdPushConstants(command_buffer_, pipeline.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0,
                        static_cast<uint32_t>(push_bytes), push_constants);
   vkCmdDispatch(command_buffer_, groups_x, groups_y, groups_z);
+}
+
+VkBufferView CommandRecorder::make_texel_view(const Binding& binding, uint32_t index) {
+  const std::string where = "dispatch: texel binding " + std::to_string(index);
+  if (binding.texel_format == VK_FORMAT_UNDEFINED)
+    throw VulkanError(where + " needs a format (Binding::texels)");
+  std::size_t texel_bytes = 0;
+  switch (binding.texel_format) {
+    case VK_FORMAT_R32_SFLOAT:
+    case VK_FORMAT_R32_UINT:
+    case VK_FORMAT_R32_SINT:
+      texel_bytes = 4;
+      break;
+    case VK_FORMAT_R32G32_SFLOAT:
+    case VK_FORMAT_R32G32_UINT:
+    case VK_FORMAT_R32G32_SINT:
+      texel_bytes = 8;
+      break;
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+    case VK_FORMAT_R32G32B32A32_UINT:
+    case VK_FORMAT_R32G32B32A32_SINT:
+      texel_bytes = 16;
+      break;
+    default:
+      throw VulkanError(where + ": unsupported texel format " + std::to_string(binding.texel_format));
+  }
+  const VkPhysicalDeviceLimits& limits = context_->properties().limits;
+  const std::size_t size = binding.buffer->size();
+  if (binding.offset % limits.minTexelBufferOffsetAlignment != 0 || binding.offset >= size)
+    throw VulkanError(where + ": offset " + std::to_string(binding.offset) + " is not a multiple of " +
+                      std::to_string(limits.minTexelBufferOffsetAlignment) + " inside the buffer");
+  std::size_t range = binding.range == VK_WHOLE_SIZE ? size - binding.offset : binding.range;
+  range -= range % texel_bytes;
+  if (binding.offset + range > size || range == 0)
+    throw VulkanError(where + ": range " + std::to_string(binding.range) + " overruns a buffer of " +
+                      std::to_string(size) + " bytes");
+  if (range / texel_bytes > limits.maxTexelBufferElements)
+    throw VulkanError(where + ": " + std::to_string(range / texel_bytes) +
+                      " texels exceed the device's maxTexelBufferElements (" +
+                      std::to_string(limits.maxTexelBufferElements) + ")");
+  VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  info.buffer = binding.buffer->handle();
+  info.format = binding.texel_format;
+  info.offset = binding.offset;
+  info.range = range;
+  VkBufferView view = VK_NULL_HANDLE;
+  VK_CHECK(vkCreateBufferView(context_->device(), &info, nullptr, &view));
+  views_.push_back(view);
+  return view;
 }
 
 void CommandRecorder::barrier() {
@@ -403,6 +480,8 @@ void CommandRecorder::reset() {
   }
   VK_CHECK(vkResetCommandBuffer(command_buffer_, 0));
   for (VkDescriptorPool pool : pools_) VK_CHECK(vkResetDescriptorPool(context_->device(), pool, 0));
+  for (VkBufferView view : views_) vkDestroyBufferView(context_->device(), view, nullptr);
+  views_.clear();
   begin();
 }
 

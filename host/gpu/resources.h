@@ -80,17 +80,36 @@ struct Specialization {
   }
 };
 
-// A compute pipeline over `binding_count` storage buffers (bindings 0..n-1 of
-// set 0) with `push_constant_bytes` of push constants.
+// What a descriptor binding of a compute pipeline holds.
+enum class BindingKind : uint8_t {
+  storage_buffer,        // GLSL `buffer` (std430): read and write, any struct
+  uniform_texel_buffer,  // GLSL `uniform samplerBuffer` read with texelFetch: read-only,
+                         // a typed view (e.g. R32G32B32A32_SFLOAT). On llvmpipe a
+                         // texelFetch with a per-invocation address is a vector gather,
+                         // while a storage-buffer load is a per-lane loop: 2-3x cheaper
+                         // per element (measured, docs/BENCHMARKS.md "GPU core").
+};
+
+// A compute pipeline over descriptor bindings 0..n-1 of set 0 (all storage
+// buffers, or the kinds given) with `push_constant_bytes` of push constants.
 class ComputePipeline {
  public:
   ComputePipeline() = default;
-  ComputePipeline(Context& context, std::span<const uint32_t> spirv, uint32_t binding_count,
+  ComputePipeline(Context& context, std::span<const uint32_t> spirv, std::vector<BindingKind> kinds,
                   uint32_t push_constant_bytes, const Specialization& specialization = {});
+  ComputePipeline(Context& context, std::span<const uint32_t> spirv, uint32_t binding_count,
+                  uint32_t push_constant_bytes, const Specialization& specialization = {})
+      : ComputePipeline(context, spirv, std::vector<BindingKind>(binding_count, BindingKind::storage_buffer),
+                        push_constant_bytes, specialization) {}
   template <std::size_t N>
   ComputePipeline(Context& context, const uint32_t (&spirv)[N], uint32_t binding_count,
                   uint32_t push_constant_bytes, const Specialization& specialization = {})
       : ComputePipeline(context, std::span<const uint32_t>(spirv, N), binding_count,
+                        push_constant_bytes, specialization) {}
+  template <std::size_t N>
+  ComputePipeline(Context& context, const uint32_t (&spirv)[N], std::vector<BindingKind> kinds,
+                  uint32_t push_constant_bytes, const Specialization& specialization = {})
+      : ComputePipeline(context, std::span<const uint32_t>(spirv, N), std::move(kinds),
                         push_constant_bytes, specialization) {}
   ~ComputePipeline();
   ComputePipeline(ComputePipeline&& other) noexcept;
@@ -101,7 +120,8 @@ class ComputePipeline {
   VkPipeline handle() const { return pipeline_; }
   VkPipelineLayout layout() const { return layout_; }
   VkDescriptorSetLayout set_layout() const { return set_layout_; }
-  uint32_t binding_count() const { return binding_count_; }
+  uint32_t binding_count() const { return static_cast<uint32_t>(kinds_.size()); }
+  const std::vector<BindingKind>& binding_kinds() const { return kinds_; }
   uint32_t push_constant_bytes() const { return push_constant_bytes_; }
 
  private:
@@ -111,18 +131,30 @@ class ComputePipeline {
   VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
   VkPipeline pipeline_ = VK_NULL_HANDLE;
-  uint32_t binding_count_ = 0;
+  std::vector<BindingKind> kinds_;
   uint32_t push_constant_bytes_ = 0;
 };
 
-// A buffer bound to one binding, optionally a sub-range.
+// A buffer bound to one binding, optionally a sub-range. For a
+// BindingKind::uniform_texel_buffer binding, `texel_format` names the view's
+// format (Binding::texels); storage-buffer sub-range offsets must be multiples
+// of 256 bytes, texel-view offsets multiples of 16.
 struct Binding {
   const Buffer* buffer;
   std::size_t offset = 0;
   std::size_t range = VK_WHOLE_SIZE;
+  VkFormat texel_format = VK_FORMAT_UNDEFINED;
   Binding(const Buffer& b) : buffer(&b) {}  // NOLINT: implicit on purpose
   Binding(const Buffer& b, std::size_t offset_bytes, std::size_t range_bytes)
       : buffer(&b), offset(offset_bytes), range(range_bytes) {}
+  // A typed read-only view of `b` (e.g. VK_FORMAT_R32G32B32A32_SFLOAT: texel i
+  // is the vec4 at byte offset_bytes + 16 i).
+  static Binding texels(const Buffer& b, VkFormat format, std::size_t offset_bytes = 0,
+                        std::size_t range_bytes = VK_WHOLE_SIZE) {
+    Binding binding(b, offset_bytes, range_bytes);
+    binding.texel_format = format;
+    return binding;
+  }
 };
 
 // Records compute work into one primary command buffer; submit() runs it and
@@ -171,11 +203,13 @@ class CommandRecorder {
 
  private:
   VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
+  VkBufferView make_texel_view(const Binding& binding, uint32_t index);
   void begin();
 
   Context* context_;
   VkCommandBuffer command_buffer_ = VK_NULL_HANDLE;
   std::vector<VkDescriptorPool> pools_;
+  std::vector<VkBufferView> views_;  // texel views of the recorded dispatches
   VkQueryPool query_pool_ = VK_NULL_HANDLE;
   uint32_t max_timestamps_ = 0;
   uint32_t used_timestamps_ = 0;

@@ -17,6 +17,12 @@ struct ReduceSumPush {
 };
 static_assert(sizeof(ReduceSumPush) == 8);
 
+// Mirrors shaders/gpu_texel_gather.comp.
+struct TexelGatherPush {
+  uint32_t count;  // number of gathered values
+};
+static_assert(sizeof(TexelGatherPush) == 4);
+
 // ---- sampling (shaders/sampling_*.comp) --------------------------------------
 // Mirrors shaders/sampling_common.glsl.
 // A located point: triangle index (UINT32_MAX = none) and its barycentric
