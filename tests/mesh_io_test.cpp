@@ -4,6 +4,9 @@
 // shared data's awkward points (README "Known awkward points").
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
 
@@ -341,6 +344,39 @@ TEST(MeshIo, WeldToleranceJoinsNearbyVertices) {
   EXPECT_EQ(welded.components, 1u);
   EXPECT_EQ(welded.vertices, 15u);
   EXPECT_TRUE(welded.is_disc);
+}
+
+}  // namespace
+}  // namespace meshwave
+
+namespace meshwave {
+namespace {
+
+// Tolerance welding is transitive and independent of vertex order: a chain
+// of points each 0.6 tolerance from the next is one vertex in any order.
+TEST(MeshIo, ToleranceWeldingIsTransitiveAndOrderIndependent) {
+  const double tolerance = 1e-3;
+  std::vector<glm::dvec3> chain;
+  for (int i = 0; i < 5; ++i) chain.push_back({0.6e-3 * i, 0.0, 0.0});
+  chain.push_back({1.0, 0.0, 0.0});  // far away: its own vertex
+  std::vector<std::size_t> order = {0, 1, 2, 3, 4, 5};
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::shuffle(order.begin(), order.end(), rng);
+    std::vector<glm::dvec3> points;
+    for (std::size_t i : order) points.push_back(chain[i]);
+    std::vector<glm::dvec3> welded;
+    const std::vector<std::uint32_t> map = weld_positions(points, tolerance, welded);
+    ASSERT_EQ(welded.size(), 2u) << "trial " << trial;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const bool far = order[k] == 5;
+      EXPECT_EQ(map[k] == map[std::find(order.begin(), order.end(), 5) - order.begin()], far)
+          << "trial " << trial << " point " << order[k];
+    }
+    // Clusters are numbered by their first vertex, represented by it.
+    EXPECT_EQ(map[0], 0u);
+    EXPECT_EQ(welded[0], points[0]);
+  }
 }
 
 }  // namespace

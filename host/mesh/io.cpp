@@ -176,9 +176,15 @@ std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& positio
     }
     return map;
   }
-  // Grid of cell size `tolerance`: a vertex joins the first earlier
-  // representative within `tolerance` in the 27 surrounding cells.
+  // Grid of cell size `tolerance`: every pair within `tolerance` lies in
+  // neighbouring cells; union-find joins them (transitively), so the clusters
+  // do not depend on the order of the vertices.
   std::unordered_map<glm::i64vec3, std::vector<std::uint32_t>, CellHash> grid;
+  std::vector<std::uint32_t> parent(positions.size());
+  auto find = [&](std::uint32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
   const double tolerance2 = tolerance * tolerance;
   for (std::size_t i = 0; i < positions.size(); ++i) {
     const glm::dvec3 p = positions[i];
@@ -186,29 +192,32 @@ std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& positio
       if (!(std::abs(p[k] / tolerance) < 1e15))
         throw InputError("weld tolerance " + std::to_string(tolerance) + " is too small for coordinate " +
                          std::to_string(p[k]) + " of vertex " + std::to_string(i) + " (or it is not finite)");
+    parent[i] = static_cast<std::uint32_t>(i);
     const glm::i64vec3 cell(static_cast<long long>(std::floor(p.x / tolerance)),
                             static_cast<long long>(std::floor(p.y / tolerance)),
                             static_cast<long long>(std::floor(p.z / tolerance)));
-    std::uint32_t found = kUnreferencedVertex;
-    for (int dx = -1; dx <= 1 && found == kUnreferencedVertex; ++dx)
-      for (int dy = -1; dy <= 1 && found == kUnreferencedVertex; ++dy)
-        for (int dz = -1; dz <= 1 && found == kUnreferencedVertex; ++dz) {
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
           const auto it = grid.find(cell + glm::i64vec3(dx, dy, dz));
           if (it == grid.end()) continue;
           for (std::uint32_t w : it->second) {
-            const glm::dvec3 d = welded_positions[w] - p;
-            if (d.x * d.x + d.y * d.y + d.z * d.z <= tolerance2) {
-              found = w;
-              break;
-            }
+            const glm::dvec3 d = positions[w] - p;
+            if (d.x * d.x + d.y * d.y + d.z * d.z > tolerance2) continue;
+            const std::uint32_t a = find(w), b = find(static_cast<std::uint32_t>(i));
+            if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the root is the cluster's first vertex
           }
         }
-    if (found == kUnreferencedVertex) {
-      found = static_cast<std::uint32_t>(welded_positions.size());
-      welded_positions.push_back(p);
-      grid[cell].push_back(found);
+    grid[cell].push_back(static_cast<std::uint32_t>(i));
+  }
+  std::vector<std::uint32_t> cluster_of_root(positions.size(), kUnreferencedVertex);
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const std::uint32_t root = find(static_cast<std::uint32_t>(i));
+    if (cluster_of_root[root] == kUnreferencedVertex) {
+      cluster_of_root[root] = static_cast<std::uint32_t>(welded_positions.size());
+      welded_positions.push_back(positions[root]);
     }
-    map[i] = found;
+    map[i] = cluster_of_root[root];
   }
   return map;
 }

@@ -4,10 +4,11 @@
 //
 // Semantics (decided here, relied on by every later stage):
 // - Each glTF *mesh* (not each node instance) becomes one LoadedMesh. Its
-//   triangle primitives (TRIANGLES, and TRIANGLE_STRIP / TRIANGLE_FAN converted
-//   to triangles with the spec's winding, degenerate restart triangles
-//   dropped; points and lines are reported and skipped) are welded together by position in the mesh's LOCAL space (the space of its
-//   POSITION accessors: for KHR_mesh_quantization that is the raw integer
+//   triangle primitives (TRIANGLES, and TRIANGLE_STRIP / TRIANGLE_FAN
+//   converted to triangles with the spec's winding, degenerate restart
+//   triangles dropped; points and lines are reported and skipped) are welded
+//   together by position in the mesh's LOCAL space (the space of its POSITION
+//   accessors: for KHR_mesh_quantization that is the raw integer
 //   space before the node's dequantizing transform). Welding never crosses
 //   meshes or instances. Positions are written back in the same local space
 //   (gltf_io/write.h), so an edit never has to undo a node transform.
@@ -109,7 +110,9 @@ struct Asset {
 };
 
 struct LoadOptions {
-  // Vertices closer than this (Euclidean, local space) are welded into one;
+  // Vertices closer than this (Euclidean, local space) are welded into one,
+  // transitively (clusters are the connected components of the "closer than
+  // the tolerance" relation, so the result does not depend on vertex order);
   // 0 = exact position match (+0.0 and -0.0 are the same value).
   double weld_tolerance = 0.0;
   // Require at least one triangle in the whole file (a file without any is an
@@ -134,8 +137,10 @@ LoadedMesh load_mesh(const std::filesystem::path& path, int mesh_index = -1, con
 void weld_loaded_mesh(LoadedMesh& lm, double tolerance);
 
 // Welds a triangle soup by position (exact when tolerance == 0). Returns the
-// welded index of every input vertex; `welded_positions` receives one
-// position per welded vertex (the first vertex of each cluster). Exposed for
+// welded index of every input vertex (clusters numbered by their first
+// vertex); `welded_positions` receives one position per welded vertex (the
+// first vertex of each cluster). With a tolerance, clusters are transitive:
+// a chain of vertices each within the tolerance of the next is one vertex. Exposed for
 // tests and for other loaders.
 std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& positions, double tolerance,
                                           std::vector<glm::dvec3>& welded_positions);
