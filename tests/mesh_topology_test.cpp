@@ -208,21 +208,27 @@ TEST(MeshWeld, ToleranceWeldMatchesBruteForceOnRandomPoints) {
   const double tol = 0.01;
   std::vector<glm::dvec3> welded;
   const auto map = weld_positions(p, tol, welded);
-  // Brute force of the same rule: join the first earlier representative within tol.
-  std::vector<glm::dvec3> reps;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    std::uint32_t found = UINT32_MAX;
-    for (std::uint32_t r = 0; r < reps.size() && found == UINT32_MAX; ++r)
-      if (glm::length(reps[r] - p[i]) <= tol) found = r;
-    if (found == UINT32_MAX) {
-      found = static_cast<std::uint32_t>(reps.size());
-      reps.push_back(p[i]);
-    }
-    // The grid may find a different earlier representative when several are
-    // within tol; it must be within tol and a representative in any case.
-    ASSERT_LE(glm::length(welded[map[i]] - p[i]), tol) << "vertex " << i;
+  // Brute force of the same rule: clusters are the connected components of
+  // "closer than tol" (all pairs), numbered by their first vertex.
+  std::vector<std::uint32_t> component(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) component[i] = static_cast<std::uint32_t>(i);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = i + 1; j < p.size(); ++j)
+        if (glm::length(p[i] - p[j]) <= tol && component[i] != component[j]) {
+          component[i] = component[j] = std::min(component[i], component[j]);
+          changed = true;
+        }
   }
-  EXPECT_NEAR(double(welded.size()), double(reps.size()), 0.02 * reps.size());
+  std::vector<std::uint32_t> number(p.size(), UINT32_MAX);
+  std::uint32_t clusters = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (number[component[i]] == UINT32_MAX) number[component[i]] = clusters++;
+    ASSERT_EQ(map[i], number[component[i]]) << "first differing vertex " << i;
+  }
+  EXPECT_EQ(welded.size(), clusters);
+  EXPECT_GT(p.size() - clusters, 100u) << "the test should weld a good share of the points";
 }
 
 TEST(MeshNormals, AngleWeightedNormalsOfATetrahedronAndAGrid) {
