@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 
 #include "host/common/errors.h"
 
@@ -123,4 +124,27 @@ void register_bench_stage(BenchStage stage) {
   bench_registry().emplace(std::move(name), std::move(stage));
 }
 const std::map<std::string, BenchStage>& bench_stages() { return bench_registry(); }
+std::array<uint32_t, 4> parse_corners(const std::string& option, const std::string& text) {
+  const std::string usage = "--" + option + " takes exactly 4 vertex indices a,b,c,d (got '" + text + "')";
+  std::array<uint32_t, 4> corners{};
+  std::stringstream in(text);
+  std::string item;
+  int k = 0;
+  while (std::getline(in, item, ',')) {
+    if (k == 4) throw UsageError(usage);
+    size_t used = 0;
+    unsigned long long v = 0;
+    try {
+      v = std::stoull(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || item.empty() || item[0] == '-' || v > 0xfffffffeull)
+      throw UsageError("--" + option + ": '" + item + "' is not a vertex index (expected a,b,c,d)");
+    corners[k++] = uint32_t(v);
+  }
+  if (k != 4) throw UsageError(usage);
+  return corners;
+}
+
 }  // namespace meshwave::cli

@@ -5,6 +5,8 @@
 // or internal error).
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
@@ -60,6 +62,10 @@ struct CommandRegistrar {
 
 // Prints `text` followed by a newline on stdout (the --json channel).
 void print_json(const std::string& text);
+
+// Four vertex indices "a,b,c,d" given to `--<option>` (the corners of a
+// parameterization, in boundary order); throws UsageError naming the option.
+std::array<uint32_t, 4> parse_corners(const std::string& option, const std::string& text);
 
 }  // namespace meshwave::cli
 

@@ -26,27 +26,6 @@
 namespace meshwave::cli {
 namespace {
 
-std::array<uint32_t, 4> parse_corners(const std::string& text) {
-  std::array<uint32_t, 4> corners{};
-  std::stringstream in(text);
-  std::string item;
-  int k = 0;
-  while (std::getline(in, item, ',')) {
-    if (k == 4) throw UsageError("--corners takes exactly 4 vertex indices a,b,c,d (got '" + text + "')");
-    size_t used = 0;
-    unsigned long long v = 0;
-    try {
-      v = std::stoull(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || item.empty() || item[0] == '-' || v > 0xfffffffeull)
-      throw UsageError("--corners: '" + item + "' is not a vertex index (expected a,b,c,d)");
-    corners[k++] = uint32_t(v);
-  }
-  if (k != 4) throw UsageError("--corners takes exactly 4 vertex indices a,b,c,d (got '" + text + "')");
-  return corners;
-}
 
 int run_prepare(const Args& args) {
   const std::filesystem::path input = args.positional().at(0);
@@ -58,7 +37,7 @@ int run_prepare(const Args& args) {
 
   ParameterizeOptions param_options;
   param_options.method = parse_param_method(args.value_or("param", "meanvalue"));
-  if (auto c = args.value("corners")) param_options.corners = parse_corners(*c);
+  if (auto c = args.value("corners")) param_options.corners = parse_corners("corners", *c);
   param_options.solver = parse_param_solver(args.value_or("solver", "umfpack"));
   ProxyOptions proxy_options;
   const long long target = args.int_or("proxy-vertices", 0);

@@ -109,6 +109,18 @@ section_spectrum() {
 }
 if has_command spectrum; then section_spectrum || FAILED+=(spectrum); fi
 
+# Detail transfer (paper §4): SheenCloth's finest levels onto the mushroom.
+section_transfer() {
+  echo "gallery.sh: meshwave transfer" >&2
+  local args=(transfer "$DATA/mushroom.off" "$DATA/SheenCloth/SheenCloth.gltf" -o "$WORK/mushroom_cloth.glb"
+    --resolution 256 --detail-levels 3)
+  "$MESHWAVE" "${args[@]}" --quiet >/dev/null || return 1
+  run transfer_mushroom_sheencloth.png "detail transfer: mushroom.off (left) and with the 3 finest wavelet levels of SheenCloth added in local frames (right), made by \`meshwave $(shown_command "${args[@]}")\`" -- \
+    render "$DATA/mushroom.off" --compare "$WORK/mushroom_cloth.glb" --label mushroom.off \
+    --label "+ 3 finest levels of SheenCloth" -o "$OUT/transfer_mushroom_sheencloth.png" --size 500x300 --up z --view 30,35
+}
+if has_command transfer; then section_transfer || FAILED+=(transfer); fi
+
 cp "$INDEX" "$OUT/README.md"
 du -ch "$OUT"/*.png | tail -1 | sed 's/^/gallery.sh: pictures in all: /' >&2
 if ((${#FAILED[@]})); then

@@ -1,0 +1,186 @@
+#include "host/pipeline/transfer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <string>
+
+#include "host/common/errors.h"
+#include "host/common/progress.h"
+#include "host/mesh/topology.h"
+#include "host/wavelet/dwt.h"
+#include "host/wavelet/signal.h"
+
+namespace meshwave::pipeline {
+namespace {
+
+double diagonal(const std::vector<glm::dvec3>& points) {
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const glm::dvec3& p : points) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  return points.empty() ? 0.0 : glm::length(hi - lo);
+}
+
+// h = IDWT of the `detail_levels` finest levels of the boundary-safe analysis
+// of `samples` (every other coefficient and the boundary interpolant zeroed).
+std::vector<glm::dvec3> high_part(const std::vector<glm::dvec3>& samples, int n,
+                                  const wavelet::SignalTransformOptions& transform, int detail_levels,
+                                  Backend backend) {
+  wavelet::WaveletSignal signal = wavelet::analyse(samples, n, transform);
+  const int coarse = n >> detail_levels;  // side of the block the finer levels surround
+  const std::size_t plane = std::size_t(n) * n;
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < coarse; ++y)
+      for (int x = 0; x < coarse; ++x) signal.coefficients[c * plane + std::size_t(y) * n + x] = 0.0;
+  std::fill(signal.boundary_interpolant.begin(), signal.boundary_interpolant.end(), 0.0);
+  std::vector<glm::dvec3> high(samples.size());
+  wavelet::synthesise(high, signal, backend);
+  return high;
+}
+
+// Orthonormal frame (tangent along u, tangent along v, normal) of the grid
+// surface `low` at sample (x, y), from central differences (one-sided at the
+// border). False where the surface is degenerate there.
+bool frame_at(const std::vector<glm::dvec3>& low, int n, int x, int y, glm::dvec3 frame[3]) {
+  const auto at = [&](int i, int j) { return low[std::size_t(j) * n + i]; };
+  const glm::dvec3 du = at(std::min(x + 1, n - 1), y) - at(std::max(x - 1, 0), y);
+  const glm::dvec3 dv = at(x, std::min(y + 1, n - 1)) - at(x, std::max(y - 1, 0));
+  const glm::dvec3 normal = glm::cross(du, dv);
+  const double lu = glm::length(du), lv = glm::length(dv), ln = glm::length(normal);
+  if (!(ln > 1e-12 * lu * lv) || !(lu > 0)) return false;
+  frame[0] = du / lu;
+  frame[2] = normal / ln;
+  frame[1] = glm::cross(frame[2], frame[0]);
+  return true;
+}
+
+}  // namespace
+
+const char* to_string(DetailFrames frames) {
+  return frames == DetailFrames::local ? "local" : "world";
+}
+
+DetailFrames parse_detail_frames(const std::string& name) {
+  if (name == "local") return DetailFrames::local;
+  if (name == "world") return DetailFrames::world;
+  throw UsageError("unknown detail frames \"" + name + "\" (choices: local, world)");
+}
+
+TransferResult transfer_details(const Mesh& base, const Mesh& detail, const TransferOptions& options) {
+  Stopwatch total, watch;
+  TransferResult result;
+  const int n = static_cast<int>(options.sampling.resolution);
+  wavelet::SignalTransformOptions transform;
+  transform.dwt.family = wavelet::parse_family(options.wavelet);
+  transform.dwt.mode = wavelet::default_mode(transform.dwt.family);
+  transform.dwt.levels = options.levels;
+  transform.boundary = wavelet::BoundaryHandling::coons_residual;
+  transform.backend = options.backend;
+  if (n < 64 || n > 4096 || (n & (n - 1)) != 0)
+    throw InputError("transfer: resolution " + std::to_string(n) + " is not a power of two in 64..4096");
+  result.levels = wavelet::resolve_levels(n, transform.dwt);
+  if (options.detail_levels < 1 || options.detail_levels > result.levels)
+    throw InputError("transfer: detail_levels " + std::to_string(options.detail_levels) +
+                     " is outside 1.." + std::to_string(result.levels) + " (the levels of an " +
+                     std::to_string(n) + "x" + std::to_string(n) + " grid)");
+  if (!std::isfinite(options.gain))
+    throw InputError("transfer: the gain must be a finite number");
+  require_disc(topology(base), "the base mesh");
+  require_disc(topology(detail), "the detail mesh");
+
+  progress("transfer", "parameterizing the base (" + std::to_string(base.positions.size()) +
+                           " vertices) and the detail (" + std::to_string(detail.positions.size()) +
+                           " vertices)");
+  result.base_param = parameterize(base, options.base);
+  result.detail_param = parameterize(detail, options.detail);
+  result.ms.parameterize = watch.ms();
+  watch.reset();
+
+  progress("transfer", std::string("sampling the base: ") + sampling::to_string(options.sampling.mode) +
+                           ", N = " + std::to_string(n));
+  const sampling::SamplingGrid grid = sampling::sample(
+      sampling::SampledSurface{result.base_param.uv, base.positions, base.triangles}, options.sampling,
+      options.backend);
+  result.resolution = grid.resolution;
+  result.sampling_mode = grid.mode;
+  for (const std::string& w : grid.warnings) progress("transfer", "warning: " + w);
+  result.ms.sample = watch.ms();
+  watch.reset();
+
+  // s_A: the detail mesh at R's uv, located in A's uv triangulation.
+  const std::vector<sampling::Location> in_detail =
+      sampling::locate(grid.uv, result.detail_param.uv, detail.triangles, options.backend);
+  for (std::size_t i = 0; i < in_detail.size(); ++i)
+    if (in_detail[i].triangle == UINT32_MAX)
+      throw InputError("transfer: sample " + std::to_string(i) + " at uv (" + std::to_string(grid.uv[i].x) +
+                       ", " + std::to_string(grid.uv[i].y) +
+                       ") lies in no triangle of the detail mesh's parameterization");
+  const std::vector<glm::dvec3> detail_samples =
+      sampling::gather(in_detail, detail.triangles, detail.positions);
+  const std::vector<glm::uvec3> grid_triangles = grid.triangles();
+  const std::vector<sampling::Location> vertices_in_grid =
+      sampling::locate(result.base_param.uv, grid.uv, grid_triangles, options.backend);
+  for (std::size_t v = 0; v < vertices_in_grid.size(); ++v)
+    if (vertices_in_grid[v].triangle == UINT32_MAX)
+      throw InputError("transfer: base vertex " + std::to_string(v) + " lies in no triangle of the grid");
+  result.ms.locate = watch.ms();
+  watch.reset();
+
+  progress("transfer", "analysing both (" + options.wavelet + ", " + std::to_string(options.detail_levels) +
+                           " of " + std::to_string(result.levels) + " levels are detail)");
+  const std::vector<glm::dvec3> detail_high =
+      high_part(detail_samples, n, transform, options.detail_levels, options.backend);
+  std::vector<glm::dvec3> base_high;
+  if (options.replace || options.frames == DetailFrames::local)
+    base_high = high_part(grid.positions, n, transform, options.detail_levels, options.backend);
+  result.ms.analyse = watch.ms();
+  watch.reset();
+
+  result.scale = 1.0;
+  if (options.match_scale) {
+    const double from = diagonal(detail.positions), to = diagonal(base.positions);
+    if (from > 0 && to > 0) result.scale = to / from;
+  }
+  const double factor = options.gain * result.scale;
+  std::vector<glm::dvec3> displacement(grid.positions.size());
+  std::vector<glm::dvec3> base_low, detail_low;
+  if (options.frames == DetailFrames::local) {
+    base_low.resize(displacement.size());
+    detail_low.resize(displacement.size());
+    for (std::size_t i = 0; i < displacement.size(); ++i) {
+      base_low[i] = grid.positions[i] - base_high[i];
+      detail_low[i] = detail_samples[i] - detail_high[i];
+    }
+  }
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const std::size_t i = std::size_t(y) * n + x;
+      glm::dvec3 moved = detail_high[i];
+      glm::dvec3 from[3], to[3];
+      if (options.frames == DetailFrames::local && frame_at(detail_low, n, x, y, from) &&
+          frame_at(base_low, n, x, y, to)) {
+        const glm::dvec3 in_frame(glm::dot(moved, from[0]), glm::dot(moved, from[1]), glm::dot(moved, from[2]));
+        moved = in_frame.x * to[0] + in_frame.y * to[1] + in_frame.z * to[2];
+      }
+      displacement[i] = factor * moved - (options.replace ? base_high[i] : glm::dvec3(0.0));
+    }
+  result.ms.combine = watch.ms();
+  watch.reset();
+
+  const std::vector<glm::dvec3> vertex_displacement =
+      sampling::gather(vertices_in_grid, grid_triangles, displacement);
+  result.positions.resize(base.positions.size());
+  for (std::size_t v = 0; v < base.positions.size(); ++v) {
+    result.positions[v] = base.positions[v] + vertex_displacement[v];
+    result.max_displacement = std::max(result.max_displacement, glm::length(vertex_displacement[v]));
+  }
+  result.ms.displace = watch.ms();
+  result.ms.total = total.ms();
+  return result;
+}
+
+}  // namespace meshwave::pipeline

@@ -1,0 +1,77 @@
+// Detail transfer between two meshes (paper §4, "Extensions"; DESIGN.md
+// "Extensions"): the synthesizer f_M' = g_M f_M + g_D (f_M'i - f_Mi) with
+// M <- the base mesh B, M'_i <- the detail mesh A and M_i <- lowpass(A), so
+// f_M'i - f_Mi is A's high bands: B keeps its shape and gains A's fine detail.
+//
+// Both meshes are discs mapped onto the unit square (host/param); the
+// transfer is meaningful when the two maps are *consistent*: matched corners
+// (TransferOptions::base.corners / detail.corners) put corresponding parts
+// of the two surfaces at the same uv. Steps:
+//   1. parameterize B and A; sample B on the grid R (host/sampling, any mode);
+//   2. s_B = B at R, s_A = A at R's uv (located in A's uv triangulation);
+//   3. the boundary-safe wavelet analysis of both (host/wavelet/signal.h) and
+//      their high parts h = IDWT(the `detail_levels` finest levels only);
+//      the low parts L = s - h are smooth surfaces;
+//   4. with `frames` = local, A's detail vector at each sample is expressed
+//      in the frame of L_A there (tangents along the grid's u and v, normal)
+//      and rebuilt in L_B's frame, so bumps stay bumps on a differently
+//      curved or oriented base; with world, the xyz vectors are added as is;
+//   5. s' = s_B - replace * h_B + gain * scale * h_A', and every vertex of B
+//      moves by d = s' - s_B interpolated at its uv in R (inverse sampling,
+//      as in the edit: B's own finer-than-grid detail is kept exactly).
+// Everything outside the chosen levels is B's: its boundary and coarse shape
+// do not move (up to the detail's own border values).
+#pragma once
+
+#include <glm/vec3.hpp>
+#include <string>
+#include <vector>
+
+#include "host/common/backend.h"
+#include "host/mesh/mesh.h"
+#include "host/param/parameterize.h"
+#include "host/sampling/sample.h"
+
+namespace meshwave::pipeline {
+
+enum class DetailFrames {
+  local,  // detail vectors in the tangent frame of each lowpass surface (default)
+  world,  // detail vectors added in xyz as they are
+};
+const char* to_string(DetailFrames frames);
+// "local" or "world"; throws UsageError naming the choices.
+DetailFrames parse_detail_frames(const std::string& name);
+
+struct TransferOptions {
+  ParameterizeOptions base{};    // parameterization of the base B (set corners to match A's)
+  ParameterizeOptions detail{};  // parameterization of the detail source A
+  sampling::SamplingOptions sampling{};   // the grid R over B (mode, resolution N)
+  std::string wavelet = "cdf97";          // wavelet family of the analysis
+  int levels = 0;                         // DWT depth, 0 = down to an 8x8 LL band
+  int detail_levels = 2;                  // how many of the finest levels are A's detail (1..levels)
+  double gain = 1.0;                      // g_D on A's detail
+  bool replace = false;                   // also remove B's own detail in those levels (g_M = 0 there)
+  bool match_scale = true;                // scale A's detail by diag(B) / diag(A) (bounding boxes)
+  DetailFrames frames = DetailFrames::local;  // how detail vectors move from A to B
+  Backend backend = Backend::gpu;             // where sampling, location and transforms run
+};
+
+struct TransferResult {
+  std::vector<glm::dvec3> positions;  // B's vertices, moved
+  double max_displacement = 0;        // largest vertex move
+  double scale = 1;                   // the factor applied to A's detail (match_scale)
+  Parameterization base_param, detail_param;
+  uint32_t resolution = 0;  // N
+  int levels = 0;           // resolved DWT depth
+  sampling::SamplingMode sampling_mode = sampling::SamplingMode::adaptive;
+  struct Timings {
+    double parameterize = 0, sample = 0, locate = 0, analyse = 0, combine = 0, displace = 0, total = 0;
+  } ms;
+};
+
+// Moves B's vertices by A's fine detail. Throws TopologyError when a mesh is
+// not a disc, InputError on bad options (detail_levels outside 1..levels, a
+// non-finite gain) or when the two maps do not both cover the square.
+TransferResult transfer_details(const Mesh& base, const Mesh& detail, const TransferOptions& options = {});
+
+}  // namespace meshwave::pipeline

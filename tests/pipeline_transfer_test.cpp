@@ -1,0 +1,156 @@
+// Detail transfer (host/pipeline/transfer.h, paper §4): a flat base gains a
+// wavy detail mesh's fine waves but not its smooth shape; a mesh transferred
+// onto itself with `replace` is unchanged; the GPU and CPU backends agree;
+// bad options are refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <vector>
+
+#include "host/common/errors.h"
+#include "host/generate/generate.h"
+#include "host/pipeline/transfer.h"
+#include "tests/support/test_support.h"
+#include "tests/transfer_test_meshes.h"
+
+namespace meshwave {
+namespace {
+
+using test::fine_waves;
+using test::wavy_saddle;
+constexpr double kWave = test::kTransferWave;
+
+pipeline::TransferOptions fast_options(Backend backend) {
+  pipeline::TransferOptions options;
+  options.sampling.mode = sampling::SamplingMode::regular;
+  options.sampling.resolution = 128;
+  options.detail_levels = 3;
+  options.match_scale = false;
+  options.backend = backend;
+  return options;
+}
+
+TEST(Transfer, FlatBaseGainsTheFineWavesButNotTheSmoothShape) {
+  const Mesh base = generate::square_grid(97);  // another vertex count and connectivity
+  const Mesh detail = wavy_saddle();
+  for (const pipeline::DetailFrames frames : {pipeline::DetailFrames::local, pipeline::DetailFrames::world}) {
+    pipeline::TransferOptions options = fast_options(Backend::cpu);
+    options.frames = frames;
+    const pipeline::TransferResult result = pipeline::transfer_details(base, detail, options);
+    ASSERT_EQ(result.positions.size(), base.positions.size());
+    double dot = 0, expected2 = 0, actual2 = 0, worst_tangential = 0;
+    for (std::size_t v = 0; v < base.positions.size(); ++v) {
+      const glm::dvec3 p = base.positions[v], q = result.positions[v];
+      const double expected = fine_waves(p.x, p.y);
+      dot += expected * q.z;
+      expected2 += expected * expected;
+      actual2 += q.z * q.z;
+      worst_tangential = std::max(worst_tangential, glm::length(glm::dvec2(q - p)));
+    }
+    const double correlation = dot / std::sqrt(expected2 * actual2);
+    const double amplitude = std::sqrt(actual2 / expected2);
+    const char* name = pipeline::to_string(frames);
+    // The saddle's 0.075 corner height would dominate if the coarse shape leaked.
+    std::cout << name << ": correlation " << correlation << ", amplitude " << amplitude << "\n";
+    EXPECT_GT(correlation, 0.95) << name;
+    EXPECT_GT(amplitude, 0.8) << name;
+    EXPECT_LT(amplitude, 1.1) << name;
+    EXPECT_LT(worst_tangential, 0.5 * kWave) << name << ": detail moved vertices along the flat base";
+    EXPECT_NEAR(result.max_displacement, kWave, 0.3 * kWave) << name;
+  }
+}
+
+// On a base standing in the xz plane (normal -y), local frames turn the
+// detail's z waves into waves along the base's normal; world frames would add
+// them in z, i.e. along the base's surface.
+TEST(Transfer, LocalFramesCarryDetailAlongTheBaseNormal) {
+  Mesh base = generate::square_grid(97);
+  for (glm::dvec3& p : base.positions) p = {p.x, 0.0, p.y};
+  const Mesh detail = wavy_saddle();
+  for (const pipeline::DetailFrames frames : {pipeline::DetailFrames::local, pipeline::DetailFrames::world}) {
+    pipeline::TransferOptions options = fast_options(Backend::cpu);
+    options.frames = frames;
+    const pipeline::TransferResult result = pipeline::transfer_details(base, detail, options);
+    double along_normal = 0, along_surface = 0, dot = 0, expected2 = 0;
+    for (std::size_t v = 0; v < base.positions.size(); ++v) {
+      const glm::dvec3 d = result.positions[v] - base.positions[v];
+      along_normal += d.y * d.y;
+      along_surface += d.x * d.x + d.z * d.z;
+      const double expected = -fine_waves(base.positions[v].x, base.positions[v].z);  // normal is -y
+      dot += expected * d.y;
+      expected2 += expected * expected;
+    }
+    if (frames == pipeline::DetailFrames::local) {
+      EXPECT_GT(along_normal, 100 * along_surface) << "local frames: the waves must stand on the base";
+      EXPECT_GT(dot / std::sqrt(expected2 * along_normal), 0.95);
+    } else {
+      EXPECT_GT(along_surface, 20 * along_normal) << "world frames: the z waves stay in z";
+    }
+  }
+}
+
+TEST(Transfer, OntoItselfWithReplaceChangesNothing) {
+  const Mesh mesh = wavy_saddle();
+  pipeline::TransferOptions options = fast_options(Backend::cpu);
+  options.replace = true;
+  const pipeline::TransferResult result = pipeline::transfer_details(mesh, mesh, options);
+  double worst = 0;
+  std::size_t worst_vertex = 0;
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const double d = glm::length(result.positions[v] - mesh.positions[v]);
+    if (d > worst) worst = d, worst_vertex = v;
+  }
+  EXPECT_LT(worst, 1e-9) << "vertex " << worst_vertex;
+}
+
+class TransferGpu : public test::GpuTest {};
+
+TEST_F(TransferGpu, BackendsAgree) {
+  const Mesh base = generate::spherical_cap(24, 64, 1.0);
+  const Mesh detail = wavy_saddle();
+  pipeline::TransferOptions cpu = fast_options(Backend::cpu), gpu = fast_options(Backend::gpu);
+  cpu.match_scale = gpu.match_scale = true;
+  const auto a = pipeline::transfer_details(base, detail, cpu);
+  const auto b = pipeline::transfer_details(base, detail, gpu);
+  ASSERT_EQ(a.positions.size(), b.positions.size());
+  const double diagonal = 2.0;  // the cap spans about [-1, 1]^2
+  double worst = 0, sum = 0;
+  std::size_t first_bad = SIZE_MAX;
+  for (std::size_t v = 0; v < a.positions.size(); ++v) {
+    const double d = glm::length(a.positions[v] - b.positions[v]);
+    worst = std::max(worst, d);
+    sum += d;
+    if (d > 1e-4 * diagonal && first_bad == SIZE_MAX) first_bad = v;
+  }
+  EXPECT_EQ(first_bad, SIZE_MAX) << "first vertex beyond 1e-4 x diagonal: " << first_bad;
+  EXPECT_LT(sum / a.positions.size(), 1e-5 * diagonal);
+  EXPECT_GT(a.max_displacement, 0.5 * kWave) << "the cap must gain the waves";
+  std::cout << "transfer GPU vs CPU: max " << worst << ", mean " << sum / a.positions.size() << "\n";
+}
+
+TEST(Transfer, RefusesBadOptionsAndNonDiscs) {
+  const Mesh mesh = generate::square_grid(33);
+  pipeline::TransferOptions options = fast_options(Backend::cpu);
+  options.detail_levels = 0;
+  EXPECT_THROW(pipeline::transfer_details(mesh, mesh, options), InputError);
+  options.detail_levels = 99;
+  try {
+    pipeline::transfer_details(mesh, mesh, options);
+    FAIL() << "99 levels of a 128 grid";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("outside 1.."), std::string::npos) << e.what();
+  }
+  options.detail_levels = 2;
+  options.gain = std::nan("");
+  EXPECT_THROW(pipeline::transfer_details(mesh, mesh, options), InputError);
+  options.gain = 1;
+  Mesh closed;
+  closed.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  closed.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  EXPECT_THROW(pipeline::transfer_details(mesh, closed, options), TopologyError);
+  EXPECT_THROW(pipeline::parse_detail_frames("tangent"), UsageError);
+}
+
+}  // namespace
+}  // namespace meshwave

@@ -1,0 +1,126 @@
+// `meshwave transfer BASE DETAIL -o OUT [...]`: detail transfer between two
+// meshes (paper §4; host/pipeline/transfer.h): BASE keeps its shape and gains
+// the finest wavelet levels of DETAIL.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "gltf_io/write.h"
+#include "host/common/errors.h"
+#include "host/common/files.h"
+#include "host/common/progress.h"
+#include "host/mesh/io.h"
+#include "host/pipeline/transfer.h"
+#include "host/wavelet/dwt.h"
+#include "tools/cli.h"
+
+namespace meshwave::cli {
+namespace {
+
+int mesh_index(const Args& args, const std::string& option) {
+  const long long mesh = args.int_or(option, -1);
+  if (mesh < -1 || mesh > 1000000) throw UsageError("--" + option + " must be a mesh index >= 0");
+  return static_cast<int>(mesh);
+}
+
+int run_transfer(const Args& args) {
+  set_progress_enabled(!args.flag("quiet"));
+  const std::filesystem::path base_path = args.positional().at(0), detail_path = args.positional().at(1);
+  const auto output = args.value("output");
+  if (!output) throw UsageError("transfer needs an output file: -o OUT");
+  if (same_file(base_path, *output) || same_file(detail_path, *output))
+    throw UsageError("transfer: the output " + *output + " is an input; choose another");
+
+  pipeline::TransferOptions options;
+  options.backend = parse_backend(args.value_or("backend", "gpu"));
+  options.sampling.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
+  const long long n = args.int_or("resolution", 256);
+  if (n < 64 || n > 4096 || (n & (n - 1)) != 0)
+    throw UsageError("--resolution " + std::to_string(n) + ": expected a power of two in 64..4096");
+  options.sampling.resolution = static_cast<uint32_t>(n);
+  options.wavelet = args.value_or("wavelet", "cdf97");
+  wavelet::parse_family(options.wavelet);  // names the families on a typo, before the long work
+  options.levels = static_cast<int>(args.int_or("levels", 0));
+  options.detail_levels = static_cast<int>(args.int_or("detail-levels", 2));
+  options.gain = args.double_or("gain", 1.0);
+  options.replace = args.flag("replace");
+  options.match_scale = !args.flag("no-match-scale");
+  options.frames = pipeline::parse_detail_frames(args.value_or("frames", "local"));
+  if (auto c = args.value("base-corners")) options.base.corners = parse_corners("base-corners", *c);
+  if (auto c = args.value("detail-corners")) options.detail.corners = parse_corners("detail-corners", *c);
+
+  progress("transfer", "reading " + base_path.string() + " and " + detail_path.string());
+  const Asset base_asset = load_asset(base_path);
+  const LoadedMesh& base = select_mesh(base_asset, mesh_index(args, "base-mesh"));
+  const Asset detail_asset = load_asset(detail_path);
+  const LoadedMesh& detail = select_mesh(detail_asset, mesh_index(args, "detail-mesh"));
+  const pipeline::TransferResult result = pipeline::transfer_details(base.mesh, detail.mesh, options);
+
+  WriteOptions write;
+  write.as_morph_target = args.flag("as-morph-target");
+  write_asset(base_asset, base.index, result.positions, *output, write);
+  progress("transfer", "wrote " + *output);
+  if (args.flag("json")) {
+    nlohmann::json j;
+    auto& t = j["transfer"];
+    t["vertices"] = result.positions.size();
+    t["detail_vertices"] = detail.mesh.positions.size();
+    t["max_displacement"] = result.max_displacement;
+    t["scale"] = result.scale;
+    t["resolution"] = result.resolution;
+    t["sampling"] = sampling::to_string(result.sampling_mode);
+    t["wavelet"] = options.wavelet;
+    t["levels"] = result.levels;
+    t["detail_levels"] = options.detail_levels;
+    t["gain"] = options.gain;
+    t["replace"] = options.replace;
+    t["frames"] = pipeline::to_string(options.frames);
+    t["backend"] = to_string(options.backend);
+    t["flipped"] = {{"base", result.base_param.flipped}, {"detail", result.detail_param.flipped}};
+    t["ms"] = {{"parameterize", result.ms.parameterize}, {"sample", result.ms.sample},
+               {"locate", result.ms.locate},             {"analyse", result.ms.analyse},
+               {"combine", result.ms.combine},           {"displace", result.ms.displace},
+               {"total", result.ms.total}};
+    j["output"] = *output;
+    print_json(j.dump());
+  }
+  return 0;
+}
+
+const CommandRegistrar registrar({
+    "transfer",
+    "transfer the fine wavelet detail of one mesh onto another",
+    "meshwave transfer BASE DETAIL -o OUT [--detail-levels K] [--gain G] [--replace] "
+    "[--frames local|world] [--base-corners a,b,c,d] [--detail-corners a,b,c,d] [--resolution N] "
+    "[--sampling MODE] [--wavelet W] [--backend gpu|cpu] [--json]",
+    "Maps both disc meshes onto the unit square, samples BASE on an N x N grid and DETAIL at the\n"
+    "same uv, and adds DETAIL's K finest wavelet levels to BASE (paper §4: the synthesizer with\n"
+    "M = BASE, M'_i = DETAIL, M_i = lowpass(DETAIL)). Give matching corners (vertex indices in\n"
+    "boundary order, as `meshwave prepare --corners`) so that the two maps correspond; detail\n"
+    "vectors are carried in the lowpass surfaces' tangent frames (--frames local) or in xyz.",
+    {
+        {"output", "OUT", "the base with the detail added (.glb or .gltf)"},
+        {"detail-levels", "K", "how many of the finest levels are transferred (default 2)"},
+        {"gain", "G", "gain on the transferred detail (default 1)"},
+        {"replace", "", "also remove the base's own detail in those levels"},
+        {"frames", "local|world", "carry detail in tangent frames (default local) or in xyz"},
+        {"no-match-scale", "", "do not scale the detail by the ratio of bounding-box diagonals"},
+        {"base-corners", "a,b,c,d", "corners of the base's parameterization (default automatic)"},
+        {"detail-corners", "a,b,c,d", "corners of the detail's parameterization (default automatic)"},
+        {"base-mesh", "I", "glTF mesh index of the base (default: its only disc)"},
+        {"detail-mesh", "I", "glTF mesh index of the detail (default: its only disc)"},
+        {"resolution", "N", "sampling grid N x N, a power of two in 64..4096 (default 256)"},
+        {"sampling", "MODE", "sampling of the base: regular, zhou, adaptive (default), adaptive-literal"},
+        {"wavelet", "W", "wavelet family: haar, db2, db3, db4, cdf97 (default cdf97)"},
+        {"levels", "L", "wavelet levels (default: down to an 8x8 LL band)"},
+        {"backend", "gpu|cpu", "where sampling, location and transforms run (default gpu)"},
+        {"as-morph-target", "", "write the displacement as a new morph target instead of moving POSITION"},
+        {"json", "", "print one JSON object"},
+        {"quiet", "", "no progress on stderr"},
+    },
+    2,
+    2,
+    run_transfer,
+});
+
+}  // namespace
+}  // namespace meshwave::cli
