@@ -63,7 +63,9 @@ meshwave_module(proxy DEPS meshwave_param OpenMeshCore OpenMeshTools)
 meshwave_module(sampling DEPS meshwave_param meshwave_gpu meshwave_plot)
 meshwave_module(wavelet DEPS meshwave_gpu meshwave_plot)
 meshwave_module(synth DEPS meshwave_gpu nlohmann_json::nlohmann_json)
-meshwave_module(pipeline DEPS meshwave_synth meshwave_proxy meshwave_sampling meshwave_wavelet meshwave_generate)
+find_package(kissfft CONFIG REQUIRED COMPONENTS SHARED)  # Debian ships only the shared float build
+meshwave_module(fourier DEPS meshwave_gpu meshwave_wavelet meshwave_synth kissfft::kissfft-float)
+meshwave_module(pipeline DEPS meshwave_fourier meshwave_synth meshwave_proxy meshwave_sampling meshwave_wavelet meshwave_generate)
 meshwave_module(render DEPS meshwave_gpu meshwave_mesh meshwave_plot)
 
 add_subdirectory(tools)

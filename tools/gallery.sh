@@ -121,6 +121,19 @@ section_transfer() {
 }
 if has_command transfer; then section_transfer || FAILED+=(transfer); fi
 
+# Wavelets against Fourier on the demo's edit (the paper's Fig. 5j).
+section_fourier() {
+  [[ -f "$WORK/demo/disc.glb" ]] || "$MESHWAVE" demo -o "$WORK/demo" --quiet >/dev/null || return 1
+  echo "gallery.sh: meshwave fourier" >&2
+  "$MESHWAVE" fourier "$WORK/demo/disc.glb" --edits "$WORK/demo/edits.json" -o "$WORK/fourier" --up z \
+    --quiet >/dev/null || return 1
+  cp "$WORK/fourier/compare.png" "$OUT/fourier_demo_disc.png"
+  printf '| ![%s](%s) | %s<br>`meshwave %s` (its DIR/compare.png) |\n' fourier_demo_disc.png fourier_demo_disc.png \
+    "the demo's edit through wavelets (left) and through the 2D DFT with the same gains (right), coloured by log10 of each vertex's move" \
+    "$(shown_command fourier "$WORK/demo/disc.glb" --edits "$WORK/demo/edits.json" -o "$WORK/fourier" --up z)" >>"$INDEX"
+}
+if has_command fourier; then section_fourier || FAILED+=(fourier); fi
+
 cp "$INDEX" "$OUT/README.md"
 du -ch "$OUT"/*.png | tail -1 | sed 's/^/gallery.sh: pictures in all: /' >&2
 if ((${#FAILED[@]})); then

@@ -9,7 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-  libopenmesh-dev libeigen3-dev libsuitesparse-dev libopenblas-dev zlib1g-dev
+  libopenmesh-dev libeigen3-dev libsuitesparse-dev libopenblas-dev zlib1g-dev libkissfft-dev
   googletest libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-pywt
 )

@@ -126,6 +126,35 @@ struct SynthBlendPush {
 };
 static_assert(sizeof(SynthBlendPush) == 16);
 
+// ---- pipeline (shaders/pipeline_*.comp) --------------------------------------
+// shaders/pipeline_gather.comp (host/pipeline/deformation_gather.h)
+struct PipelineGatherPush {
+  uint32_t count;  // samples
+};
+static_assert(sizeof(PipelineGatherPush) == 4);
+// shaders/pipeline_displace.comp (host/pipeline/inverse_sampling.h)
+struct PipelineDisplacePush {
+  uint32_t count;       // vertices
+  uint32_t resolution;  // N of the sampling grid
+  uint32_t has_offset;  // 1: add the filter's offset signal too
+  uint32_t unused;
+};
+static_assert(sizeof(PipelineDisplacePush) == 16);
+
+// ---- fourier (shaders/fourier_*.comp; host/fourier/fft.h) ------------------
+// shaders/fourier_stockham.comp: one radix-2 pass over every line.
+struct FourierPassPush {
+  uint32_t n;               // line length (a power of two)
+  uint32_t ns;              // sub-transform size of this pass: 1, 2, ..., n/2
+  uint32_t element_stride;  // between neighbours along a line (1: rows, n: columns)
+  uint32_t line_stride;     // between lines (n: rows, 1: columns)
+  uint32_t lines;           // lines per channel
+  uint32_t channel_stride;  // n * n
+  float scale;              // factor on the output (1/n^2 on the inverse's last pass)
+  uint32_t pad;
+};
+static_assert(sizeof(FourierPassPush) == 32);
+
 // ---- render (shaders/render_*) -----------------------------------------------
 // Push constants of render_mesh.vert/.frag: an orthographic camera and the
 // shading switches (host/render/rasterize.h documents every field).

@@ -1,0 +1,53 @@
+// Fourier editing, for the comparison with wavelets (DESIGN.md "Extensions";
+// paper §4 and Fig. 5j): the frequency synthesizer of paper Eq. 1,
+//   f_M' = g_M (.) F(s_M) + g_D (.) (F(s_M'i) - F(s_Mi)),
+// with F the 2D DFT of the grid signals (host/fourier/fft.h) instead of the
+// wavelet transform. The gains are the filter's own (synth::BandGains, per
+// level, subband and channel), mapped onto dyadic frequency bands so the same
+// filter means the same scales in both: with f = min(k, N - k) the frequency
+// of index k along an axis, level l (1 = finest) holds the bins whose larger
+// frequency max(fx, fy) lies in (N / 2^(l+1), N / 2^l]; in it HL is "fx above
+// the band's lower edge N / 2^(l+1), fy not", LH the reverse, HH both; the
+// coarsest level's LL is every bin with max(fx, fy) <= N / 2^(L+1).
+// Coefficient-domain regions of a filter have no Fourier counterpart (a DFT
+// coefficient has no position) and are not applied.
+//
+// Boundary handling is the wavelet path's (host/wavelet/signal.h): the DFT
+// sees the signal minus its Coons boundary patch, which is periodic-safe, and
+// the patch is carried with gain 1. Everything is linear, so the displacement
+// on the grid is
+//   d = IDFT((g_M - 1) F(r_M) + g_D F(r_M'i - r_Mi)) + (C_M'i - C_Mi),
+// r = s - Coons(s), C = Coons(s); the identity filter gives d = s_M'i - s_Mi.
+#pragma once
+
+#include <glm/vec3.hpp>
+#include <span>
+#include <vector>
+
+#include "host/common/backend.h"
+#include "host/synth/filter.h"
+#include "host/synth/spectrum_layout.h"
+
+namespace meshwave::fourier {
+
+struct FourierBand {
+  uint32_t level = 1;                      // 1 = finest
+  synth::Subband band = synth::Subband::LL;  // LL only on the coarsest level
+};
+// The band of DFT bin (kx, ky), 0 <= kx, ky < N, for `levels` dyadic levels.
+FourierBand fourier_band(int resolution, int levels, int kx, int ky);
+
+struct FourierEditOptions {
+  Backend backend = Backend::gpu;  // where the two forward DFTs and the inverse run (the per-bin gains: CPU)
+};
+
+// The displacement d on the N x N grid (sample y * N + x) for the grid
+// signals of M, M_i and M'_i, with `gains` for gains.levels dyadic levels.
+// Throws InputError on mismatched sizes, a bad resolution or gains for more
+// levels than N allows.
+std::vector<glm::dvec3> fourier_displacement(std::span<const glm::dvec3> original,
+                                             std::span<const glm::dvec3> proxy,
+                                             std::span<const glm::dvec3> edited, int resolution,
+                                             const synth::BandGains& gains, const FourierEditOptions& options = {});
+
+}  // namespace meshwave::fourier

@@ -1,0 +1,45 @@
+// Wavelets against Fourier on one edit (DESIGN.md "Extensions": the paper's
+// Fig. 5j "shows why wavelets win; the tool reproduces that comparison";
+// paper §4). The same proxy edit and the same filter go through the cached
+// session's wavelet synthesizer and through the Fourier synthesizer of
+// host/fourier/fourier_edit.h (same dyadic bands, same boundary handling),
+// and each result is measured where the edit should not reach: the vertices
+// farther than `far_distance` (in uv) from every vertex the raw proxy
+// deformation moves. Wavelets are local, so a band-limited synthesis stays
+// near the handle; a DFT coefficient is a sinusoid over the whole square, so
+// the same gains ring everywhere.
+#pragma once
+
+#include <glm/vec3.hpp>
+#include <span>
+#include <vector>
+
+#include "host/pipeline/session.h"
+#include "host/synth/filter.h"
+
+namespace meshwave::pipeline {
+
+struct FourierCompareOptions {
+  double far_distance = 0.15;  // uv distance from the raw deformation's support that counts as "far"
+};
+
+struct FourierComparison {
+  struct Measures {
+    double max_displacement = 0;  // largest vertex move
+    double far_max = 0;           // largest move of a far vertex
+    double far_rms = 0;           // RMS move over the far vertices
+    double ms = 0;                // wall time of this synthesis
+  };
+  std::vector<glm::dvec3> wavelet_positions, fourier_positions;
+  Measures raw;      // the proxy's own deformation interpolated (the identity filter)
+  Measures wavelet;  // the session's synthesis with the filter
+  Measures fourier;  // the Fourier synthesis with the same gains
+  std::size_t far_vertices = 0;  // vertices counted as far
+};
+
+// Runs both on `proxy_positions` with `filter` (the session's current filter
+// is replaced by it). Throws InputError as EditSession::edit does.
+FourierComparison compare_with_fourier(EditSession& session, std::span<const glm::dvec3> proxy_positions,
+                                       const synth::Filter& filter, const FourierCompareOptions& options = {});
+
+}  // namespace meshwave::pipeline

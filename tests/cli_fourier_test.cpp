@@ -1,0 +1,50 @@
+// `meshwave fourier` end to end: a local lift of a generated disc through both
+// syntheses; the JSON report (the Fourier synthesis spreads farther), both
+// glTFs valid, the picture written; bad input (exit 2, nothing written).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "gltf_io/write.h"
+#include "host/generate/generate.h"
+#include "tests/support/test_support.h"
+
+namespace meshwave {
+namespace {
+
+TEST(CliFourier, WritesBothResultsAndReportsTheirSpread) {
+  const auto dir = test::temp_dir("fourier_cli");
+  write_plain_mesh(dir / "disc.glb", generate::bumpy_disc(24, 72, 6, 11));
+  std::ofstream(dir / "lift.json")
+      << R"({"operations": [{"select": {"sphere": {"center": [0, 0, 0], "radius": 0.3}}, "translate": [0, 0, 0.3]}]})";
+  const auto out = dir / "compare";
+  const test::ToolResult r = test::run_tool({"fourier", (dir / "disc.glb").string(), "--edits",
+                                             (dir / "lift.json").string(), "-o", out.string(), "--resolution",
+                                             "128", "--sampling", "regular", "--proxy-vertices", "120",
+                                             "--backend", "cpu", "--json", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out)["fourier"];
+  EXPECT_GT(j["far_vertices"].get<int>(), 300);
+  EXPECT_EQ(j["raw"]["far_max"].get<double>(), 0.0);
+  EXPECT_GT(j["fourier_synthesis"]["far_rms"].get<double>(), 10 * j["wavelet_synthesis"]["far_rms"].get<double>());
+  EXPECT_EQ(test::validate_gltf(out / "wavelet.glb").errors, 0);
+  EXPECT_EQ(test::validate_gltf(out / "fourier.glb").errors, 0);
+  EXPECT_GT(std::filesystem::file_size(out / "compare.png"), 1000u);
+
+  const auto never = dir / "never";
+  const test::ToolResult both = test::run_tool({"fourier", (dir / "disc.glb").string(), "--edits",
+                                                (dir / "lift.json").string(), "--proxy", "x.glb", "-o",
+                                                never.string(), "--quiet"});
+  EXPECT_EQ(both.exit_code, 2) << both.err;
+  EXPECT_NE(both.err.find("exactly one of"), std::string::npos) << both.err;
+  const test::ToolResult far = test::run_tool({"fourier", (dir / "disc.glb").string(), "--edits",
+                                               (dir / "lift.json").string(), "--far-distance", "2", "-o",
+                                               never.string(), "--quiet"});
+  EXPECT_EQ(far.exit_code, 2) << far.err;
+  EXPECT_FALSE(std::filesystem::exists(never));
+}
+
+}  // namespace
+}  // namespace meshwave
