@@ -83,6 +83,35 @@ TEST(Parameterize, UmfpackAndSparseLuAgree) {
   EXPECT_LT(pb.residual, 1e-12);
 }
 
+// UMFPACK's two orderings (AMD, METIS nested dissection) and Eigen's SparseLU give the same
+// map on every generated disc kind, for every weighting (stretch re-solves with a kept
+// symbolic analysis; cotangent rows are not diagonally dominant).
+TEST(Parameterize, OrderingsAndSolversAgree) {
+  for (const Named& d : generated_discs()) {
+    for (ParamMethod method : {ParamMethod::mean_value, ParamMethod::cotangent, ParamMethod::stretch}) {
+      ParameterizeOptions amd, nd, lu;
+      amd.method = nd.method = lu.method = method;
+      amd.ordering = ParamOrdering::amd;
+      nd.ordering = ParamOrdering::nested_dissection;
+      lu.solver = ParamSolver::eigen_sparse_lu;
+      const Parameterization pa = parameterize(d.mesh, amd), pn = parameterize(d.mesh, nd),
+                             pl = parameterize(d.mesh, lu);
+      double worst = 0.0;
+      size_t worst_v = 0;
+      for (size_t v = 0; v < pa.uv.size(); ++v) {
+        const double e = std::max(glm::length(pa.uv[v] - pn.uv[v]), glm::length(pa.uv[v] - pl.uv[v]));
+        if (e > worst) worst = e, worst_v = v;
+      }
+      const std::string what = std::string(d.name) + "/" + to_string(method);
+      EXPECT_LT(worst, 1e-11) << what << ": vertex " << worst_v;
+      EXPECT_LT(pa.residual, 1e-12) << what;
+      EXPECT_LT(pn.residual, 1e-12) << what;
+      EXPECT_EQ(pa.flipped, pn.flipped) << what;
+      EXPECT_NEAR(pa.stretch_l2, pn.stretch_l2, 1e-9 * pa.stretch_l2) << what;
+    }
+  }
+}
+
 TEST(Parameterize, GivenCornersRotateTheMap) {
   const uint32_t n = 9;
   const Mesh grid = generate::square_grid(n);

@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <glm/geometric.hpp>
 #include <random>
+#include <string>
 
 #include "host/common/errors.h"
 #include "host/generate/generate.h"
@@ -49,6 +52,100 @@ TEST(Proxy, GeneratedDiscsGiveValidProxies) {
       // The decimation reaches its target (boundary and corners limit it only on tiny meshes).
       EXPECT_LE(proxy.mesh.positions.size(), d.target + d.target / 10) << what;
     }
+  }
+}
+
+// Distance from p to triangle (a, b, c): the nearest of its interior projection, edges, vertices.
+double point_triangle_distance(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                               const glm::dvec3& c) {
+  const glm::dvec3 n = glm::cross(b - a, c - a);
+  const double n2 = glm::dot(n, n);
+  if (n2 > 0.0) {
+    const glm::dvec3 q = p - n * (glm::dot(p - a, n) / n2);
+    const double wa = glm::dot(glm::cross(c - b, q - b), n), wb = glm::dot(glm::cross(a - c, q - c), n),
+                 wc = glm::dot(glm::cross(b - a, q - a), n);
+    if (wa >= 0 && wb >= 0 && wc >= 0) return glm::length(p - q);
+  }
+  auto segment = [&](const glm::dvec3& s0, const glm::dvec3& s1) {
+    const glm::dvec3 d = s1 - s0;
+    const double t = glm::dot(d, d) > 0 ? std::clamp(glm::dot(p - s0, d) / glm::dot(d, d), 0.0, 1.0) : 0.0;
+    return glm::length(p - (s0 + t * d));
+  };
+  return std::min({segment(a, b), segment(b, c), segment(c, a)});
+}
+
+// RMS distance of (at most about 1000, evenly spread) original vertices to the proxy surface.
+double rms_distance(const Mesh& mesh, const Proxy& proxy) {
+  double sum = 0.0;
+  const size_t step = std::max<size_t>(1, mesh.positions.size() / 1000);
+  size_t count = 0;
+  for (size_t v = 0; v < mesh.positions.size(); v += step, ++count) {
+    const glm::dvec3 p = mesh.positions[v];
+    double d = 1e300;
+    for (const glm::uvec3& t : proxy.mesh.triangles)
+      d = std::min(d, point_triangle_distance(p, proxy.mesh.positions[t.x], proxy.mesh.positions[t.y],
+                                              proxy.mesh.positions[t.z]));
+    sum += d * d;
+  }
+  return std::sqrt(sum / double(count));
+}
+
+// Quadric error of a proxy: each original vertex's area-weighted plane quadric (Garland &
+// Heckbert) evaluated at the proxy vertex it went to (the vertex of largest barycentric weight
+// where its uv lies in the proxy), summed.
+double quadric_error(const Mesh& mesh, const Parameterization& param, const Proxy& proxy) {
+  std::vector<std::array<double, 10>> q(mesh.positions.size(), std::array<double, 10>{});
+  for (const glm::uvec3& t : mesh.triangles) {
+    const glm::dvec3 a = mesh.positions[t.x];
+    glm::dvec3 n = glm::cross(mesh.positions[t.y] - a, mesh.positions[t.z] - a);
+    const double area = 0.5 * glm::length(n);
+    if (!(area > 0.0)) continue;
+    n = glm::normalize(n);
+    const double plane[4] = {n.x, n.y, n.z, -glm::dot(n, a)};
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0, idx = 0; i < 4; ++i)
+        for (int j = i; j < 4; ++j) q[t[k]][idx++] += area * plane[i] * plane[j];
+  }
+  std::vector<UvLocation> where(mesh.positions.size());
+  locate_points(where, param.uv, proxy.uv, proxy.mesh.triangles);
+  double sum = 0.0;
+  for (size_t v = 0; v < where.size(); ++v) {
+    int k = 0;
+    for (int i = 1; i < 3; ++i)
+      if (where[v].barycentric[i] > where[v].barycentric[k]) k = i;
+    const glm::dvec3 x = proxy.mesh.positions[proxy.mesh.triangles[where[v].triangle][k]];
+    const double p[4] = {x.x, x.y, x.z, 1.0};
+    for (int i = 0, idx = 0; i < 4; ++i)
+      for (int j = i; j < 4; ++j) sum += (i == j ? 1.0 : 2.0) * q[v][idx++] * p[i] * p[j];
+  }
+  return sum;
+}
+
+// The quality bar: the lazy-queue driver with the uv guard (the default) reaches the
+// quadric error of OpenMesh's plain DecimaterT + ModQuadricT (the error both minimize) within
+// 10 %, with no uv flip, on bumpy discs of two sizes and two targets. The RMS distance to the
+// surface is printed beside it: on proxies this coarse it swings +-40 % either way with the
+// collapse order (both drivers), so it is compared in the benchmark, at 2000 vertices.
+TEST(Proxy, LazyDriverKeepsThePlainDecimaterQuality) {
+  struct Case {
+    uint32_t rings, segments, target;
+  };
+  for (const Case c : {Case{30, 190, 300}, Case{30, 190, 1000}, Case{56, 350, 600}}) {
+    const Mesh mesh = generate::bumpy_disc(c.rings, c.segments, 8, 4);
+    const Parameterization param = parameterize(mesh);
+    ProxyOptions lazy, plain;
+    lazy.target_vertices = plain.target_vertices = c.target;
+    lazy.locate_vertices = plain.locate_vertices = false;
+    plain.driver = ProxyDriver::openmesh;
+    plain.guard_uv = false;
+    const Proxy a = build_proxy(mesh, param, lazy), b = build_proxy(mesh, param, plain);
+    const double qa = quadric_error(mesh, param, a), qb = quadric_error(mesh, param, b);
+    const std::string what = std::to_string(mesh.positions.size()) + " V -> " + std::to_string(c.target);
+    EXPECT_EQ(a.flipped, 0) << what;
+    EXPECT_LE(qa, 1.1 * qb) << what << ": lazy " << qa << " vs plain DecimaterT " << qb;
+    std::printf(
+        "%s: quadric error lazy + uv guard %.4g, DecimaterT plain %.4g (%d uv flips); RMS %.4g vs %.4g\n",
+        what.c_str(), qa, qb, b.flipped, rms_distance(mesh, a), rms_distance(mesh, b));
   }
 }
 

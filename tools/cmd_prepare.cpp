@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <glm/common.hpp>
@@ -19,13 +20,13 @@
 #include "host/mesh/io.h"
 #include "host/param/parameterize.h"
 #include "host/pipeline/prepare_cache.h"
+#include "host/proxy/locate.h"
 #include "host/proxy/param_plot.h"
 #include "host/proxy/proxy.h"
 #include "tools/cli.h"
 
 namespace meshwave::cli {
 namespace {
-
 
 int run_prepare(const Args& args) {
   const std::filesystem::path input = args.positional().at(0);
@@ -212,13 +213,23 @@ double median(std::vector<double> v) {
 int bench_param(const Args& args) {
   const uint32_t n = uint32_t(args.int_or("vertices", 100000));
   const int runs = int(std::max(1LL, args.int_or("runs", 3)));
+  const char* blas_threads = std::getenv("OPENBLAS_NUM_THREADS");
+  struct Variant {
+    const char* name;
+    ParamSolver solver;
+    ParamOrdering ordering;
+  };
+  const Variant variants[] = {{"umfpack-amd", ParamSolver::umfpack, ParamOrdering::amd},
+                              {"umfpack-nd", ParamSolver::umfpack, ParamOrdering::nested_dissection},
+                              {"sparselu", ParamSolver::eigen_sparse_lu, ParamOrdering::amd}};
   nlohmann::json results = nlohmann::json::array();
   for (const BenchMesh& bm : bench_meshes(args, n)) {
     std::vector<glm::dvec2> reference;
-    for (ParamSolver solver : {ParamSolver::umfpack, ParamSolver::eigen_sparse_lu}) {
-      if (args.has("solver") && parse_param_solver(*args.value("solver")) != solver) continue;
+    for (const Variant& variant : variants) {
+      if (args.has("solver") && parse_param_solver(*args.value("solver")) != variant.solver) continue;
       ParameterizeOptions o;
-      o.solver = solver;
+      o.solver = variant.solver;
+      o.ordering = variant.ordering;
       std::vector<double> ms, cpu;
       Parameterization p;
       for (int r = 0; r < runs; ++r) {
@@ -232,17 +243,19 @@ int bench_param(const Args& args) {
       for (size_t v = 0; v < p.uv.size(); ++v) diff = std::max(diff, glm::length(p.uv[v] - reference[v]));
       nlohmann::json row = {{"mesh", bm.name},
                             {"vertices", bm.mesh.positions.size()},
-                            {"solver", to_string(solver)},
+                            {"solver", variant.name},
                             {"median_ms", median(ms)},
                             {"median_cpu_ms", median(cpu)},
                             {"runs", runs},
+                            {"openblas_threads", blas_threads ? blas_threads : "default"},
                             {"flipped", p.flipped},
                             {"residual", p.residual},
-                            {"max_uv_difference_to_umfpack", diff}};
+                            {"max_uv_difference_to_first", diff}};
       if (!args.flag("quiet"))
         std::fprintf(
-            stderr, "param %-12s %8zu V %-8s %9.1f ms (cpu %9.1f ms)  flipped %d  residual %.1e  diff %.1e\n",
-            bm.name.c_str(), bm.mesh.positions.size(), to_string(solver), median(ms), median(cpu), p.flipped,
+            stderr,
+            "param %-12s %8zu V %-12s %9.1f ms (cpu %9.1f ms)  flipped %d  residual %.1e  diff %.1e\n",
+            bm.name.c_str(), bm.mesh.positions.size(), variant.name, median(ms), median(cpu), p.flipped,
             p.residual, diff);
       results.push_back(row);
     }
@@ -275,6 +288,49 @@ double point_triangle_distance(const glm::dvec3& p, const glm::dvec3& a, const g
   return glm::length(p - (a + ab * (vb * denom) + ac * (vc * denom)));
 }
 
+// Area-weighted plane quadrics of a mesh's vertices (Garland & Heckbert, as ModQuadricT builds
+// them): 10 coefficients (upper triangle of the 4x4 matrix) per vertex.
+std::vector<double> vertex_quadrics(const Mesh& mesh) {
+  std::vector<double> q(mesh.positions.size() * 10, 0.0);
+  for (const glm::uvec3& t : mesh.triangles) {
+    const glm::dvec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
+    glm::dvec3 normal = glm::cross(b - a, c - a);
+    double area = glm::length(normal);
+    if (!(area > 0.0)) continue;
+    normal /= area;
+    area *= 0.5;
+    const double plane[4] = {normal.x, normal.y, normal.z, -glm::dot(normal, a)};
+    for (int k = 0; k < 3; ++k) {
+      double* qv = &q[size_t(t[k]) * 10];
+      for (int i = 0, idx = 0; i < 4; ++i)
+        for (int j = i; j < 4; ++j) qv[idx++] += area * plane[i] * plane[j];
+    }
+  }
+  return q;
+}
+
+double quadric_at(const double* q, const glm::dvec3& x) {
+  const double p[4] = {x.x, x.y, x.z, 1.0};
+  double e = 0.0;
+  for (int i = 0, idx = 0; i < 4; ++i)
+    for (int j = i; j < 4; ++j) e += (i == j ? 1.0 : 2.0) * q[idx++] * p[i] * p[j];
+  return e;
+}
+
+// Every triangle in one plane: all quadric costs are 0.
+bool is_flat(const Mesh& mesh) {
+  glm::dvec3 first(0.0);
+  for (const glm::uvec3& t : mesh.triangles) {
+    const glm::dvec3 n =
+        glm::cross(mesh.positions[t.y] - mesh.positions[t.x], mesh.positions[t.z] - mesh.positions[t.x]);
+    if (!(glm::length(n) > 0.0)) continue;
+    const glm::dvec3 u = glm::normalize(n);
+    if (first == glm::dvec3(0.0)) first = u;
+    if (std::abs(glm::dot(u, first)) < 1.0 - 1e-12) return false;
+  }
+  return true;
+}
+
 int bench_proxy(const Args& args) {
   const uint32_t n = uint32_t(args.int_or("vertices", 100000));
   const int runs = int(std::max(1LL, args.int_or("runs", 3)));
@@ -292,8 +348,17 @@ int bench_proxy(const Args& args) {
     };
     std::vector<Variant> variants = {Variant{"lazy-uvguard", true, ProxyDriver::lazy_queue},
                                      Variant{"lazy-plain", false, ProxyDriver::lazy_queue}};
-    variants.push_back({"openmesh-plain", false, ProxyDriver::openmesh});
-    variants.push_back({"openmesh-uvguard", true, ProxyDriver::openmesh});
+    // On a flat mesh every quadric cost is 0 and OpenMesh's DecimaterT (which breaks no ties)
+    // grows fans around a few vertices: at 100k vertices it did not finish in 120 s here.
+    const bool flat = is_flat(bm.mesh);
+    if (flat && !args.flag("quiet"))
+      std::fprintf(stderr, "proxy %-12s flat: OpenMesh DecimaterT variants skipped (all costs 0)\n",
+                   bm.name.c_str());
+    if (!flat) {
+      variants.push_back({"openmesh-plain", false, ProxyDriver::openmesh});
+      variants.push_back({"openmesh-uvguard", true, ProxyDriver::openmesh});
+    }
+    const std::vector<double> quadrics = vertex_quadrics(bm.mesh);
     for (const Variant& variant : variants) {
       ProxyOptions o;
       o.target_vertices = std::min<uint32_t>(2000, uint32_t(bm.mesh.positions.size()));
@@ -323,6 +388,24 @@ int bench_proxy(const Args& args) {
         sum_sq += d * d;
         worst = std::max(worst, d);
       }
+      // Quadric error: each original vertex's plane quadric at the proxy vertex it went to (the
+      // vertex of largest barycentric weight where its uv lies in the proxy), summed; relative to
+      // diagonal^2 times the mesh's 3D area (both quadrics and distances scale so).
+      std::vector<UvLocation> where(bm.mesh.positions.size());
+      locate_points(where, param.uv, proxy.uv, proxy.mesh.triangles);
+      double quadric_error = 0.0, area = 0.0;
+      for (size_t v = 0; v < where.size(); ++v) {
+        const UvLocation& at = where[v];
+        int k = 0;
+        for (int i = 1; i < 3; ++i)
+          if (at.barycentric[i] > at.barycentric[k]) k = i;
+        quadric_error +=
+            quadric_at(&quadrics[v * 10], proxy.mesh.positions[proxy.mesh.triangles[at.triangle][k]]);
+      }
+      for (const glm::uvec3& t : bm.mesh.triangles)
+        area += 0.5 * glm::length(glm::cross(bm.mesh.positions[t.y] - bm.mesh.positions[t.x],
+                                             bm.mesh.positions[t.z] - bm.mesh.positions[t.x]));
+      quadric_error /= diagonal * diagonal * area;
       int slivers = 0;
       for (const glm::uvec3& t : proxy.mesh.triangles)
         for (int k = 0; k < 3; ++k) {
@@ -338,10 +421,10 @@ int bench_proxy(const Args& args) {
       if (!args.flag("quiet"))
         std::fprintf(stderr,
                      "proxy %-12s %8zu V %6zu F -> %5zu V  %-17s %9.1f ms (cpu %8.1f)  uv flips %d  rms %.2e "
-                     " max %.2e  slivers %d\n",
+                     " max %.2e  quadric %.3e  slivers %d\n",
                      bm.name.c_str(), bm.mesh.positions.size(), bm.mesh.triangles.size(),
                      proxy.mesh.positions.size(), variant.name, median(ms), median(cpu), proxy.flipped, rms,
-                     worst / diagonal, slivers);
+                     worst / diagonal, quadric_error, slivers);
       results.push_back({{"mesh", bm.name},
                          {"vertices", bm.mesh.positions.size()},
                          {"faces", bm.mesh.triangles.size()},
@@ -353,6 +436,7 @@ int bench_proxy(const Args& args) {
                          {"uv_flipped", proxy.flipped},
                          {"rms_distance", rms},
                          {"max_distance", worst / diagonal},
+                         {"quadric_error", quadric_error},
                          {"slivers", slivers}});
     }
   }
@@ -361,8 +445,11 @@ int bench_proxy(const Args& args) {
   return 0;
 }
 
-const BenchRegistrar bench_param_registrar({"param", "mean-value parameterization, UMFPACK vs Eigen SparseLU",
-                                            bench_param});
+const BenchRegistrar bench_param_registrar(
+    {"param",
+     "mean-value parameterization: UMFPACK (AMD, nested dissection) vs "
+     "Eigen SparseLU",
+     bench_param});
 const BenchRegistrar bench_proxy_registrar(
     {"proxy", "proxy decimation to 2000 vertices: lazy vs OpenMesh driver, plain vs uv-guarded",
      bench_proxy});

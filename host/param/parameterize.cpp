@@ -1,30 +1,30 @@
 #include "host/param/parameterize.h"
 
+#include <metis.h>
+#include <umfpack.h>
+
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
-#include <Eigen/UmfPackSupport>
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <string>
 #include <unordered_map>
+#include <utility>
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
 #include "host/mesh/topology.h"
+#include "host/param/huge_pages.h"
 
 namespace meshwave {
 namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
-
-// One weight per directed interior half-edge (i -> j), accumulated from triangles.
-struct WeightedEdge {
-  uint32_t i, j;
-  double w;
-};
+using param_memory::HugeVector;
 
 double angle_half_tan(const glm::dvec3& e1, const glm::dvec3& e2) {
   // tan(theta/2) = |e1 x e2| / (|e1||e2| + e1.e2), stable for every angle in (0, pi).
@@ -38,105 +38,302 @@ double cotangent(const glm::dvec3& e1, const glm::dvec3& e2) {
   return s > 0.0 ? glm::dot(e1, e2) / s : 0.0;
 }
 
-// Directed weights w_ij (row i of the Tutte system) for every triangle corner.
-std::vector<WeightedEdge> tutte_weights(const Mesh& mesh, ParamMethod method) {
-  std::vector<WeightedEdge> out;
-  out.reserve(mesh.triangles.size() * 6);
+// Row i of the Tutte system for every interior vertex i, in compressed-row form over all
+// vertices: the neighbours j of i (ascending, each once) and the accumulated weights w_ij.
+// Boundary vertices have empty rows (their uv is fixed).
+struct TutteRows {
+  HugeVector<uint32_t> offset;     // n + 1 row starts into neighbour/weight
+  HugeVector<uint32_t> neighbour;  // j
+  HugeVector<double> weight;       // w_ij
+};
+
+// Accumulates the per-triangle-corner weights w_ij (row i of the Tutte system) into rows:
+// a counting sort by row, then each row's entries sorted by neighbour and duplicates (an
+// interior edge is seen from both of its triangles) summed. O(F) apart from the small
+// per-row sorts; no triplet list and no global sort.
+TutteRows tutte_rows(const Mesh& mesh, ParamMethod method, const std::vector<uint8_t>& on_boundary) {
+  const uint32_t n = uint32_t(mesh.positions.size());
+  // Pass 1: entries per row (with duplicates): two per triangle corner.
+  HugeVector<uint32_t> start(n + 1, 0);
+  for (const glm::uvec3& tri : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      if (method == ParamMethod::cotangent) {
+        ++start[tri[k] + 1];
+        ++start[tri[(k + 1) % 3] + 1];
+      } else {
+        start[tri[k] + 1] += 2;
+      }
+    }
+  for (uint32_t v = 0; v < n; ++v) {
+    if (on_boundary[v]) start[v + 1] = 0;
+    start[v + 1] += start[v];
+  }
+  // Pass 2: scatter each corner's weights into their rows (triangle order within a row).
+  HugeVector<uint32_t> cursor(start.begin(), start.end() - 1);
+  HugeVector<std::pair<uint32_t, double>> entries(start[n]);
+  auto emit = [&](uint32_t row, uint32_t neighbour, double w) {
+    if (!on_boundary[row]) entries[cursor[row]++] = {neighbour, w};
+  };
   for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
     const glm::uvec3 tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) {
       const uint32_t i = tri[k], j = tri[(k + 1) % 3], l = tri[(k + 2) % 3];
-      const glm::dvec3 xi = mesh.positions[i], xj = mesh.positions[j], xl = mesh.positions[l];
       switch (method) {
         case ParamMethod::uniform:
           // Each undirected interior edge is seen from two triangles: 0.5 each.
-          out.push_back({i, j, 0.5});
-          out.push_back({i, l, 0.5});
+          emit(i, j, 0.5);
+          emit(i, l, 0.5);
           break;
         case ParamMethod::cotangent: {
           // The angle at l is opposite edge (i, j): contributes to w_ij and w_ji.
-          const double c = 0.5 * cotangent(xi - xl, xj - xl);
-          out.push_back({i, j, c});
-          out.push_back({j, i, c});
+          if (on_boundary[i] && on_boundary[j]) break;
+          const glm::dvec3 xl = mesh.positions[l];
+          const double c = 0.5 * cotangent(mesh.positions[i] - xl, mesh.positions[j] - xl);
+          emit(i, j, c);
+          emit(j, i, c);
           break;
         }
         case ParamMethod::mean_value:
         case ParamMethod::stretch: {
           // tan(angle at i / 2) contributes to w_ij and w_il, each divided by the edge length.
-          const double h = angle_half_tan(xj - xi, xl - xi);
-          const double lij = glm::length(xj - xi), lil = glm::length(xl - xi);
+          const glm::dvec3 xi = mesh.positions[i];
+          const glm::dvec3 eij = mesh.positions[j] - xi, eil = mesh.positions[l] - xi;
+          const double lij = glm::length(eij), lil = glm::length(eil);
           if (!(lij > 0.0) || !(lil > 0.0))
             throw TopologyError("parameterize: triangle " + std::to_string(t) +
                                 " has a zero-length edge (duplicate vertex positions); weld the mesh first");
-          out.push_back({i, j, h / lij});
-          out.push_back({i, l, h / lil});
+          if (on_boundary[i]) break;
+          const double h = angle_half_tan(eij, eil);
+          emit(i, j, h / lij);
+          emit(i, l, h / lil);
           break;
         }
       }
     }
   }
-  return out;
+  // Pass 3: per row, sort by neighbour (stable: equal neighbours keep triangle order) and sum.
+  TutteRows rows;
+  rows.offset.assign(n + 1, 0);
+  rows.neighbour.reserve(start[n] / 2 + n);
+  rows.weight.reserve(start[n] / 2 + n);
+  for (uint32_t v = 0; v < n; ++v) {
+    auto first = entries.begin() + start[v], last = entries.begin() + start[v + 1];
+    if (last - first <= 32) {  // insertion sort (stable) for the usual short rows
+      for (auto it = first + (first != last); it < last; ++it)
+        for (auto back = it; back != first && (back - 1)->first > back->first; --back)
+          std::iter_swap(back, back - 1);
+    } else {
+      std::stable_sort(first, last, [](const auto& a, const auto& b) { return a.first < b.first; });
+    }
+    for (auto it = first; it != last; ++it) {
+      if (rows.neighbour.size() > rows.offset[v] && rows.neighbour.back() == it->first)
+        rows.weight.back() += it->second;
+      else
+        rows.neighbour.push_back(it->first), rows.weight.push_back(it->second);
+    }
+    rows.offset[v + 1] = uint32_t(rows.neighbour.size());
+  }
+  return rows;
 }
 
-// Solves the Tutte system for the interior vertices with the boundary uv fixed.
-// `vertex_scale` (may be empty) divides w_ij by vertex_scale[j] (Yoshizawa's reweighting).
-double solve_interior(const Mesh& mesh, const std::vector<WeightedEdge>& weights,
-                      const std::vector<uint8_t>& on_boundary, const std::vector<double>& vertex_scale,
-                      ParamSolver solver_kind, std::vector<glm::dvec2>& uv) {
-  const uint32_t n = uint32_t(mesh.positions.size());
-  std::vector<int> unknown(n, -1);
+// The interior system A x = b over the unknowns (interior vertices, numbered in vertex
+// order), in compressed-row form: row r is vertex i's equation
+//   (sum_j w_ij) u_i - sum_{j interior} w_ij u_j = sum_{j boundary} w_ij u_j,
+// each row's columns ascending. Its pattern is the interior graph's (symmetric), so the
+// same arrays read as compressed columns are A^T.
+struct InteriorSystem {
   int count = 0;
-  for (uint32_t v = 0; v < n; ++v)
-    if (!on_boundary[v]) unknown[v] = count++;
-  if (count == 0) return 0.0;
-  std::vector<Eigen::Triplet<double, int>> triplets;
-  triplets.reserve(weights.size() * 2);
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(count, 2);
-  for (const WeightedEdge& e : weights) {
-    const int row = unknown[e.i];
-    if (row < 0) continue;
-    const double w = vertex_scale.empty() ? e.w : e.w / vertex_scale[e.j];
-    triplets.emplace_back(row, row, w);
-    if (unknown[e.j] >= 0) {
-      triplets.emplace_back(row, unknown[e.j], -w);
-    } else {
-      rhs(row, 0) += w * uv[e.j].x;
-      rhs(row, 1) += w * uv[e.j].y;
+  HugeVector<int> row_start;  // count + 1
+  HugeVector<int> column;
+  HugeVector<double> value;
+  HugeVector<double> rhs_u, rhs_v;  // b, one per uv coordinate
+};
+
+// `vertex_scale` (may be empty) divides w_ij by vertex_scale[j] (Yoshizawa's reweighting).
+InteriorSystem interior_system(const TutteRows& rows, const std::vector<int>& unknown, int count,
+                               const std::vector<double>& vertex_scale, const std::vector<glm::dvec2>& uv) {
+  InteriorSystem s;
+  s.count = count;
+  s.row_start.resize(size_t(count) + 1, 0);
+  s.column.reserve(rows.neighbour.size() + size_t(count));
+  s.value.reserve(rows.neighbour.size() + size_t(count));
+  s.rhs_u.assign(count, 0.0);
+  s.rhs_v.assign(count, 0.0);
+  const uint32_t n = uint32_t(unknown.size());
+  for (uint32_t i = 0; i < n; ++i) {
+    const int r = unknown[i];
+    if (r < 0) continue;
+    double diagonal = 0.0;
+    size_t diagonal_at = SIZE_MAX;
+    for (uint32_t e = rows.offset[i]; e < rows.offset[i + 1]; ++e) {
+      const uint32_t j = rows.neighbour[e];
+      const double w = vertex_scale.empty() ? rows.weight[e] : rows.weight[e] / vertex_scale[j];
+      diagonal += w;
+      if (j > i && diagonal_at == SIZE_MAX) {
+        diagonal_at = s.value.size();
+        s.column.push_back(r), s.value.push_back(0.0);
+      }
+      if (unknown[j] >= 0) {
+        s.column.push_back(unknown[j]), s.value.push_back(-w);
+      } else {
+        s.rhs_u[r] += w * uv[j].x;
+        s.rhs_v[r] += w * uv[j].y;
+      }
+    }
+    if (diagonal_at == SIZE_MAX) {
+      diagonal_at = s.value.size();
+      s.column.push_back(r), s.value.push_back(0.0);
+    }
+    s.value[diagonal_at] = diagonal;
+    s.row_start[r + 1] = int(s.value.size());
+  }
+  return s;
+}
+
+// Relative max-norm residual |A X - B| / (|A| |X| + |B|) of the solution X = (xu, xv).
+double relative_residual(const InteriorSystem& s, const HugeVector<double>& xu,
+                         const HugeVector<double>& xv) {
+  double res = 0.0, a_norm = 0.0, x_norm = 0.0, b_norm = 0.0;
+  for (int r = 0; r < s.count; ++r) {
+    double au = 0.0, av = 0.0, row_abs = 0.0;
+    for (int e = s.row_start[r]; e < s.row_start[r + 1]; ++e) {
+      au += s.value[e] * xu[s.column[e]];
+      av += s.value[e] * xv[s.column[e]];
+      row_abs += std::abs(s.value[e]);
+    }
+    res = std::max({res, std::abs(au - s.rhs_u[r]), std::abs(av - s.rhs_v[r])});
+    a_norm = std::max(a_norm, row_abs);
+    x_norm = std::max({x_norm, std::abs(xu[r]), std::abs(xv[r])});
+    b_norm = std::max({b_norm, std::abs(s.rhs_u[r]), std::abs(s.rhs_v[r])});
+  }
+  return res / (a_norm * x_norm + b_norm + 1e-300);
+}
+
+// METIS nested-dissection ordering of the interior graph (the pattern of A without its
+// diagonal; symmetric): order[k] = the unknown eliminated k-th.
+HugeVector<int> nested_dissection_order(const InteriorSystem& s) {
+  HugeVector<idx_t> xadj(size_t(s.count) + 1, 0), adjncy;
+  adjncy.reserve(s.value.size());
+  for (int r = 0; r < s.count; ++r) {
+    for (int e = s.row_start[r]; e < s.row_start[r + 1]; ++e)
+      if (s.column[e] != r) adjncy.push_back(s.column[e]);
+    xadj[r + 1] = idx_t(adjncy.size());
+  }
+  idx_t nvtxs = s.count;
+  idx_t options[METIS_NOPTIONS];
+  METIS_SetDefaultOptions(options);
+  options[METIS_OPTION_NUMBERING] = 0;
+  HugeVector<idx_t> perm(s.count), iperm(s.count);
+  const int status =
+      METIS_NodeND(&nvtxs, xadj.data(), adjncy.data(), nullptr, options, perm.data(), iperm.data());
+  if (status != METIS_OK)
+    throw SolverError("parameterize: METIS could not order the " + std::to_string(s.count) +
+                      "-unknown Tutte system (status " + std::to_string(status) + ")");
+  return HugeVector<int>(perm.begin(), perm.end());
+}
+
+// UMFPACK's symbolic analysis (ordering) of the interior pattern, kept across solves with
+// the same pattern (the stretch rounds change the weights, never the pattern).
+class UmfpackSolver {
+ public:
+  explicit UmfpackSolver(ParamOrdering ordering) {
+    param_memory::route_suitesparse_allocations();
+    umfpack_di_defaults(control_);
+    // Nested dissection: METIS_NodeND called here and given to UMFPACK as its initial column
+    // order (UMFPACK's own METIS path goes through CHOLMOD for the same ordering).
+    nested_dissection_ = ordering == ParamOrdering::nested_dissection;
+    control_[UMFPACK_ORDERING] = nested_dissection_ ? UMFPACK_ORDERING_GIVEN : UMFPACK_ORDERING_AMD;
+    // The pattern is symmetric and (mean-value, uniform weights) every row of A is diagonally
+    // dominant: the symmetric strategy (ordering of A + A^T, diagonal pivots preferred) fits it;
+    // it took half the flops of the unsymmetric one (COLAMD) here.
+    control_[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
+    control_[UMFPACK_IRSTEP] = 0;  // no iterative refinement (the residual is checked instead)
+  }
+  UmfpackSolver(const UmfpackSolver&) = delete;
+  UmfpackSolver& operator=(const UmfpackSolver&) = delete;
+  ~UmfpackSolver() {
+    if (numeric_) umfpack_di_free_numeric(&numeric_);
+    if (symbolic_) umfpack_di_free_symbolic(&symbolic_);
+  }
+
+  // Solves A x = b for both uv coordinates. UMFPACK is given the compressed-row A as the
+  // compressed columns of A^T (no transpose copy) and solves with A = (A^T)^T.
+  void solve(const InteriorSystem& s, HugeVector<double>& xu, HugeVector<double>& xv) {
+    double info[UMFPACK_INFO];
+    const int* ap = s.row_start.data();
+    const int* ai = s.column.data();
+    const double* ax = s.value.data();
+    if (!symbolic_) {
+      HugeVector<int> order;
+      if (nested_dissection_) order = nested_dissection_order(s);
+      const int status = umfpack_di_qsymbolic(
+          s.count, s.count, ap, ai, ax, order.empty() ? nullptr : order.data(), &symbolic_, control_, info);
+      if (status != UMFPACK_OK)
+        throw SolverError("parameterize: UMFPACK's analysis of the " + std::to_string(s.count) +
+                          "-unknown Tutte system failed (status " + std::to_string(status) + ")");
+    }
+    if (numeric_) umfpack_di_free_numeric(&numeric_);
+    const int status = umfpack_di_numeric(ap, ai, ax, symbolic_, &numeric_, control_, info);
+    if (status != UMFPACK_OK)
+      throw SolverError("parameterize: UMFPACK could not factor the " + std::to_string(s.count) +
+                        "-unknown Tutte system (status " + std::to_string(status) +
+                        (status == UMFPACK_WARNING_singular_matrix
+                             ? ": singular, a degenerate or disconnected interior?)"
+                             : ")"));
+    xu.resize(s.count);
+    xv.resize(s.count);
+    HugeVector<int> wi(s.count);
+    HugeVector<double> w(size_t(s.count) * 5);  // 5n covers every IRSTEP
+    for (auto [x, b] : {std::pair{&xu, &s.rhs_u}, std::pair{&xv, &s.rhs_v}}) {
+      const int st = umfpack_di_wsolve(UMFPACK_At, ap, ai, ax, x->data(), b->data(), numeric_, control_, info,
+                                       wi.data(), w.data());
+      if (st != UMFPACK_OK)
+        throw SolverError("parameterize: UMFPACK's solve failed (status " + std::to_string(st) + ")");
     }
   }
-  SparseMatrix a(count, count);
-  a.setFromTriplets(triplets.begin(), triplets.end());
-  a.makeCompressed();
-  Eigen::MatrixXd x;
+
+ private:
+  double control_[UMFPACK_CONTROL];
+  bool nested_dissection_ = false;
+  void* symbolic_ = nullptr;
+  void* numeric_ = nullptr;
+};
+
+// Solves the Tutte system for the interior vertices with the boundary uv fixed; returns the
+// relative residual.
+double solve_interior(const TutteRows& rows, const std::vector<int>& unknown, int count,
+                      const std::vector<double>& vertex_scale, ParamSolver solver_kind,
+                      std::unique_ptr<UmfpackSolver>& umfpack, ParamOrdering ordering,
+                      std::vector<glm::dvec2>& uv) {
+  if (count == 0) return 0.0;
+  const InteriorSystem s = interior_system(rows, unknown, count, vertex_scale, uv);
+  HugeVector<double> xu, xv;
   if (solver_kind == ParamSolver::umfpack) {
-    Eigen::UmfPackLU<SparseMatrix> lu;
-    lu.umfpackControl()(UMFPACK_ORDERING) = UMFPACK_ORDERING_AMD;
-    lu.umfpackControl()(UMFPACK_IRSTEP) = 0;
-    lu.compute(a);
-    if (lu.info() != Eigen::Success)
-      throw SolverError("parameterize: UMFPACK could not factor the " + std::to_string(count) +
-                        "-unknown Tutte system (singular: a degenerate or disconnected interior?)");
-    x = lu.solve(rhs);
+    if (!umfpack) umfpack = std::make_unique<UmfpackSolver>(ordering);
+    umfpack->solve(s, xu, xv);
   } else {
+    using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+    const Eigen::Map<const RowMatrix> rows_view(count, count, int(s.value.size()), s.row_start.data(),
+                                                s.column.data(), s.value.data());
+    const SparseMatrix a = rows_view;  // column-major copy for SparseLU
     Eigen::SparseLU<SparseMatrix> lu;
     lu.compute(a);
     if (lu.info() != Eigen::Success)
       throw SolverError("parameterize: SparseLU could not factor the " + std::to_string(count) +
                         "-unknown Tutte system: " + lu.lastErrorMessage());
-    x = lu.solve(rhs);
+    Eigen::MatrixXd rhs(count, 2);
+    rhs.col(0) = Eigen::Map<const Eigen::VectorXd>(s.rhs_u.data(), count);
+    rhs.col(1) = Eigen::Map<const Eigen::VectorXd>(s.rhs_v.data(), count);
+    const Eigen::MatrixXd x = lu.solve(rhs);
+    xu.assign(x.col(0).data(), x.col(0).data() + count);
+    xv.assign(x.col(1).data(), x.col(1).data() + count);
   }
-  if (!x.allFinite()) throw SolverError("parameterize: the Tutte solve returned non-finite uv");
-  const double res = (a * x - rhs).lpNorm<Eigen::Infinity>();
-  double a_norm = 0.0;
-  {
-    Eigen::VectorXd row_sums = Eigen::VectorXd::Zero(count);
-    for (int k = 0; k < a.outerSize(); ++k)
-      for (SparseMatrix::InnerIterator it(a, k); it; ++it) row_sums[it.row()] += std::abs(it.value());
-    a_norm = row_sums.maxCoeff();
-  }
-  for (uint32_t v = 0; v < n; ++v)
-    if (unknown[v] >= 0) uv[v] = {x(unknown[v], 0), x(unknown[v], 1)};
-  return res / (a_norm * x.lpNorm<Eigen::Infinity>() + rhs.lpNorm<Eigen::Infinity>() + 1e-300);
+  for (int r = 0; r < count; ++r)
+    if (!std::isfinite(xu[r]) || !std::isfinite(xv[r]))
+      throw SolverError("parameterize: the Tutte solve returned non-finite uv");
+  for (uint32_t v = 0; v < unknown.size(); ++v)
+    if (unknown[v] >= 0) uv[v] = {xu[unknown[v]], xv[unknown[v]]};
+  return relative_residual(s, xu, xv);
 }
 
 // Is loop position p strictly inside the forward arc (s, e) of a loop of n positions?
@@ -380,8 +577,14 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& optio
 
   // Interior.
   const ParamMethod base = options.method == ParamMethod::stretch ? ParamMethod::mean_value : options.method;
-  const std::vector<WeightedEdge> weights = tutte_weights(mesh, base);
-  result.residual = solve_interior(mesh, weights, on_boundary, {}, options.solver, result.uv);
+  const TutteRows rows = tutte_rows(mesh, base, on_boundary);
+  std::vector<int> unknown(n, -1);
+  int count = 0;
+  for (uint32_t v = 0; v < n; ++v)
+    if (!on_boundary[v]) unknown[v] = count++;
+  std::unique_ptr<UmfpackSolver> umfpack;
+  result.residual =
+      solve_interior(rows, unknown, count, {}, options.solver, umfpack, options.ordering, result.uv);
   result.stretch_l2_initial = sander_l2_stretch(mesh, result.uv);
   result.stretch_l2 = result.stretch_l2_initial;
 
@@ -410,7 +613,8 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& optio
       log_mean /= n;
       for (double& s : next) s /= std::exp(log_mean);
       std::vector<glm::dvec2> trial = result.uv;
-      const double res = solve_interior(mesh, weights, on_boundary, next, options.solver, trial);
+      const double res =
+          solve_interior(rows, unknown, count, next, options.solver, umfpack, options.ordering, trial);
       const double l2 = sander_l2_stretch(mesh, trial);
       if (!(l2 < result.stretch_l2)) break;
       result.uv = std::move(trial);

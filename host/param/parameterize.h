@@ -42,11 +42,19 @@ const char* to_string(ParamMethod method);
 
 // Sparse direct solver for the (non-symmetric) Tutte system.
 enum class ParamSolver {
-  umfpack,          // SuiteSparse UMFPACK (AMD ordering, no iterative refinement); default
+  umfpack,          // SuiteSparse UMFPACK (symmetric strategy, AMD or METIS ordering, no
+                    // iterative refinement, huge-page memory); default
   eigen_sparse_lu,  // Eigen's own SparseLU (COLAMD); for comparison
 };
 ParamSolver parse_param_solver(std::string_view name);  // "umfpack" | "sparselu"
 const char* to_string(ParamSolver solver);
+
+// Fill-reducing ordering of UMFPACK's factorization (the answer is the same to rounding).
+enum class ParamOrdering {
+  amd,                // approximate minimum degree of A + A^T (default: fastest in total here)
+  nested_dissection,  // METIS nested dissection: 2.8x fewer flops at 1M vertices, but METIS
+                      // itself takes about as long as the flops it saves (docs/BENCHMARKS.md)
+};
 
 struct ParameterizeOptions {
   // Interior weights.
@@ -57,6 +65,8 @@ struct ParameterizeOptions {
   std::optional<std::array<uint32_t, 4>> corners;
   // Linear solver.
   ParamSolver solver = ParamSolver::umfpack;
+  // UMFPACK only: the fill-reducing ordering.
+  ParamOrdering ordering = ParamOrdering::amd;
   // `stretch` only: the most reweighting rounds (it stops earlier when stretch stops falling).
   int stretch_iterations = 10;
 };

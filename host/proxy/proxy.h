@@ -25,9 +25,10 @@ namespace meshwave {
 // Which collapse loop drives the decimation.
 enum class ProxyDriver {
   lazy_queue,  // our loop over the OpenMesh mesh: the same quadric cost and uv guard, a lazy
-               // priority queue (stale entries skipped by a per-vertex stamp), the link
-               // condition checked with a tag array, and legality tested only for candidates
-               // cheaper than the best so far (default)
+               // priority queue (stale entries skipped by a per-vertex stamp) whose entries are
+               // lower bounds, legality tested only when an entry reaches the top (about 1.2
+               // tests per collapse), no entry queued when a vertex's cheapest collapse did not
+               // change, the link condition checked with a tag array (default)
   openmesh,    // OpenMesh DecimaterT + ModQuadricT + ModUvGuard (the reference)
 };
 

@@ -1,0 +1,90 @@
+// The huge-page allocator behind the parameterization's sparse solve (host/param/huge_pages.h):
+// malloc/calloc/realloc/free contracts across the small/mapped threshold, contents kept.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "host/param/huge_pages.h"
+
+namespace meshwave {
+namespace {
+
+namespace pm = param_memory;
+
+// Fills `bytes` bytes with a seeded pattern; checks a prefix against the same pattern.
+void fill(void* p, size_t bytes, uint32_t seed) {
+  std::mt19937 rng(seed);
+  auto* b = static_cast<uint8_t*>(p);
+  for (size_t i = 0; i < bytes; ++i) b[i] = uint8_t(rng());
+}
+size_t first_mismatch(const void* p, size_t bytes, uint32_t seed) {
+  std::mt19937 rng(seed);
+  const auto* b = static_cast<const uint8_t*>(p);
+  for (size_t i = 0; i < bytes; ++i)
+    if (b[i] != uint8_t(rng())) return i;
+  return SIZE_MAX;
+}
+
+TEST(HugePages, AllocateIsAlignedAndWritable) {
+  for (size_t bytes : {size_t(1), size_t(1000), pm::kHugeBlockBytes - 1, pm::kHugeBlockBytes, size_t(5) << 20,
+                       (size_t(2) << 20) - 64}) {
+    void* p = pm::allocate(bytes);
+    ASSERT_NE(p, nullptr) << bytes;
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(p) % 64, 0u) << bytes;
+    fill(p, bytes, 7);
+    EXPECT_EQ(first_mismatch(p, bytes, 7), SIZE_MAX) << bytes;
+    pm::release(p);
+  }
+  pm::release(nullptr);  // like free(nullptr)
+}
+
+TEST(HugePages, AllocateZeroedIsZero) {
+  for (size_t count : {size_t(10), size_t(300000)}) {  // below and above the threshold
+    auto* p = static_cast<const double*>(pm::allocate_zeroed(count, sizeof(double)));
+    ASSERT_NE(p, nullptr);
+    size_t nonzero = SIZE_MAX;
+    for (size_t i = 0; i < count && nonzero == SIZE_MAX; ++i)
+      if (p[i] != 0.0) nonzero = i;
+    EXPECT_EQ(nonzero, SIZE_MAX) << count << " doubles: first nonzero index";
+    pm::release(const_cast<double*>(p));
+  }
+  EXPECT_EQ(pm::allocate_zeroed(SIZE_MAX / 2, 4), nullptr);  // count * size overflows
+}
+
+TEST(HugePages, ReallocateKeepsContentsAcrossTheThreshold) {
+  // small -> small -> mapped -> larger mapped -> shrunk mapped -> small: each step keeps the
+  // common prefix, as realloc does.
+  const size_t steps[] = {100, 5000, size_t(3) << 20, size_t(9) << 20, size_t(1) << 21, 2000};
+  size_t bytes = 64;
+  void* p = pm::allocate(bytes);
+  fill(p, bytes, 1);
+  for (size_t next : steps) {
+    void* q = pm::reallocate(p, next);
+    ASSERT_NE(q, nullptr) << next;
+    const size_t kept = std::min(bytes, next);
+    EXPECT_EQ(first_mismatch(q, kept, 1), SIZE_MAX) << bytes << " -> " << next;
+    fill(q, next, 1);
+    p = q;
+    bytes = next;
+  }
+  pm::release(p);
+  void* fresh = pm::reallocate(nullptr, 100);  // like realloc(nullptr, n)
+  ASSERT_NE(fresh, nullptr);
+  pm::release(fresh);
+}
+
+TEST(HugePages, VectorWithTheAllocator) {
+  pm::HugeVector<double> v(500000);
+  for (size_t i = 0; i < v.size(); ++i) v[i] = double(i);
+  v.resize(2000000, -1.0);
+  EXPECT_EQ(v[499999], 499999.0);
+  EXPECT_EQ(v[1999999], -1.0);
+  v.shrink_to_fit();
+  EXPECT_EQ(v[12345], 12345.0);
+}
+
+}  // namespace
+}  // namespace meshwave
