@@ -26,15 +26,20 @@ layout(constant_id = 17) const float O7 = 0.0;
 layout(constant_id = 18) const float O8 = 0.0;
 layout(constant_id = 19) const int SYMMETRIC = 0;  // 0: periodization, 1: whole-sample mirror
 
+// Where the bands of one level lie (meshwave::gpu::WaveletLevelPush), in floats.
 layout(push_constant) uniform Push {
-  uint n;                      // side of the plain band (even); the bands have side n/2
-  uint plain_stride;           // row stride of `plain`, in floats
-  uint plain_channel_stride;   // channel stride of `plain`
+  uint n;                      // side of the plain band; the subbands have side n/2
+  uint block_shift;            // log2(n / 16) (fused passes)
+  uint plain_offset;           // the plain band (forward: input; inverse: output)
+  uint plain_stride;
+  uint plain_channel_stride;
+  uint low_offset;             // the LL band (forward: output; inverse: input)
   uint low_stride;
   uint low_channel_stride;
-  uint detail_stride;          // N, the side of the coefficient array
+  uint detail_stride;          // N, the side of the Mallat coefficient array
   uint detail_channel_stride;  // N * N
-  uint pad;
+  uint pad0;
+  uint pad1;
 } pc;
 
 // Tap m + MAX_RADIUS of the even / odd phase; the loops calling these have
@@ -102,3 +107,41 @@ int extend_near(int i, int n) {
   if (SYMMETRIC == 0) return i & (n - 1);
   return i < 0 ? -i : (i >= n ? 2 * n - 2 - i : i);
 }
+
+// ---- the fused one-level passes (wavelet_{forward,inverse}_fused.comp) ----
+// An invocation computes a strip of 16 columns x STRIP_ROWS rows of its
+// level's output, walking down the strip two output rows (one pair) per
+// step. Output pair i (rows 2i, 2i + 1 of the strip) needs input rows
+// 2i - 4 .. 2i + 5 (taps m in [-4, 4]; the family's zero taps fold away).
+// The invocation keeps the last WINDOW_ROWS input rows, each filtered along x
+// into four vec4, in registers: a step shifts the window by two rows,
+// fetches and filters the two new rows, and filters the window along y.
+// Every index and tap is a constant in the loop body (nothing in scratch
+// arrays); all data-dependent reads are vec4 texel fetches, all writes vec4 (or 64-bit)
+// stores; each input row is read once per strip (plus an 8-row halo).
+// (Unrolling a whole turn of a ring buffer instead of shifting saves ~5 % of
+// the instructions but triples the SPIR-V, and the validation layer then
+// takes over a second per pipeline.)
+#define STRIP_ROWS 64
+#define WINDOW_ROWS 10
+
+// The column filter of output row parity T (even_tap: window rows 0..8; odd_tap:
+// rows 1..9) on component vec4 q of the window W.
+#define COLUMN(T, W, o, q)                                                                          \
+  (T(0) * W[(o)][q] + T(1) * W[(o) + 1][q] + T(2) * W[(o) + 2][q] + T(3) * W[(o) + 3][q] +           \
+   T(4) * W[(o) + 4][q] + T(5) * W[(o) + 5][q] + T(6) * W[(o) + 6][q] + T(7) * W[(o) + 7][q] +       \
+   T(8) * W[(o) + 8][q])
+#define SHIFT_ROW(r) W[r][0] = W[(r) + 2][0]; W[r][1] = W[(r) + 2][1]; W[r][2] = W[(r) + 2][2]; W[r][3] = W[(r) + 2][3];
+#define SHIFT_WINDOW SHIFT_ROW(0) SHIFT_ROW(1) SHIFT_ROW(2) SHIFT_ROW(3) SHIFT_ROW(4) SHIFT_ROW(5) SHIFT_ROW(6) SHIFT_ROW(7)
+
+// How the fused passes store a vec4 (WIDE_STORES is set by their .comp):
+// as two 64-bit integers holding the float bits (needs shaderInt64 and
+// GL_EXT_shader_explicit_arithmetic_types_int64), or as a vec4. The bits are
+// moved unchanged either way.
+#if WIDE_STORES
+#define STORED_VEC4 u64vec2
+#define STORE_VEC4(v) u64vec2(packUint2x32(floatBitsToUint((v).xy)), packUint2x32(floatBitsToUint((v).zw)))
+#else
+#define STORED_VEC4 vec4
+#define STORE_VEC4(v) (v)
+#endif

@@ -11,9 +11,9 @@
 //   0 `plain`:  the n x n band in natural order (forward: input; inverse: output)
 //   1 `low`:    the LL band, (n/2) x (n/2)      (forward: output; inverse: input)
 //   2 `detail`: the Mallat coefficient array holding HL, LH, HH of this level
-// Used for the small last levels (n < 8, one workgroup per channel), where the
-// host binds one buffer to all three: every invocation reads the whole band
-// into shared memory before any writes it, so running in place is safe.
+// Used for the small last levels (n < 16, one workgroup per channel); the
+// bands are at the push constants' offsets and never overlap (the host
+// ping-pongs LL bands through scratch regions).
 #define TILE 32
 #define SPAN (TILE + 2 * MAX_RADIUS)
 
@@ -37,11 +37,11 @@ shared float tile_rows[SPAN][TILE];
 // Interleaved-domain value (row qy, column qx) of the level's input, both in [0, n).
 float load_input(uint c, int qy, int qx) {
 #if WAVELET_FORWARD
-  return plain[c * pc.plain_channel_stride + uint(qy) * pc.plain_stride + uint(qx)];
+  return plain[pc.plain_offset + c * pc.plain_channel_stride + uint(qy) * pc.plain_stride + uint(qx)];
 #else
   const uint h = pc.n >> 1;
   const uint ky = uint(qy) >> 1, kx = uint(qx) >> 1;
-  if (((qx | qy) & 1) == 0) return low[c * pc.low_channel_stride + ky * pc.low_stride + kx];
+  if (((qx | qy) & 1) == 0) return low[pc.low_offset + c * pc.low_channel_stride + ky * pc.low_stride + kx];
   const uint row = (qy & 1) == 1 ? h + ky : ky;
   const uint col = (qx & 1) == 1 ? h + kx : kx;
   return detail[c * pc.detail_channel_stride + row * pc.detail_stride + col];
@@ -95,14 +95,14 @@ void main() {
   const uint kx = uint(x0 / 2 + lx), ky = uint(y0 / 2 + ly);
   if (kx >= h || ky >= h) return;
   const uint d = c * pc.detail_channel_stride;
-  low[c * pc.low_channel_stride + ky * pc.low_stride + kx] = v[0][0];
+  low[pc.low_offset + c * pc.low_channel_stride + ky * pc.low_stride + kx] = v[0][0];
   detail[d + ky * pc.detail_stride + h + kx] = v[0][1];
   detail[d + (h + ky) * pc.detail_stride + kx] = v[1][0];
   detail[d + (h + ky) * pc.detail_stride + h + kx] = v[1][1];
 #else
   const int qx = x0 + 2 * lx, qy = y0 + 2 * ly;
   if (qx >= n || qy >= n) return;
-  const uint base = c * pc.plain_channel_stride + uint(qy) * pc.plain_stride + uint(qx);
+  const uint base = pc.plain_offset + c * pc.plain_channel_stride + uint(qy) * pc.plain_stride + uint(qx);
   plain[base] = v[0][0];
   plain[base + 1] = v[0][1];
   plain[base + pc.plain_stride] = v[1][0];

@@ -116,8 +116,9 @@ TEST(WaveletTransformCpu, PolyphaseTapsReproduceTheOneDimensionalTransform) {
 
 // GPU forward and inverse against the CPU reference, band by band, for every
 // family and mode, several sizes (bands below 16 run the shared-memory tile
-// shader, larger ones the vec4 row/column passes),
-// 3 channels and non-default depths.
+// shader, larger ones the fused one-pass levels: one strip of 16 x 64 per
+// invocation, so N = 256 has several strips and column blocks, N = 16 .. 64
+// one strip per column block), 3 channels and non-default depths.
 TEST_F(WaveletTransformTest, GpuMatchesCpuOnEveryBandFamilyAndMode) {
   auto& context = test::gpu();
   std::uint32_t seed = 100;
@@ -191,6 +192,63 @@ TEST_F(WaveletTransformTest, RecordsWholeTransformIntoOneCommandBuffer) {
   const auto st = test::compare<float, float>(xf, result, 1e-5);
   EXPECT_LT(st.first_failure, 0) << st.describe(x, std::vector<double>(result.begin(), result.end()));
   EXPECT_EQ(signal.download_vector<float>(xf.size()), xf) << "the forward pass must not change its input";
+
+  // The inverse leaves its coefficients alone, and one Dwt2Gpu (one scratch
+  // buffer) recorded several times into one command buffer gives the same
+  // coefficients every time.
+  const auto coefficients_before = coefficients.download_vector<float>(xf.size());
+  gpu::Buffer again(context, dwt.buffer_bytes());
+  recorder.reset();
+  dwt.record_inverse(recorder, back, coefficients);
+  dwt.record_forward(recorder, again, back);
+  dwt.record_forward(recorder, again, signal);
+  recorder.submit();
+  EXPECT_EQ(coefficients.download_vector<float>(xf.size()), coefficients_before)
+      << "the inverse pass must not change its input";
+  EXPECT_EQ(again.download_vector<float>(xf.size()), coefficients_before);
+}
+
+// The vec4-store variant of the fused passes (devices without shaderInt64)
+// against the CPU reference, and bit-identical to the default (64-bit stores
+// where the device has them, as lavapipe does).
+TEST_F(WaveletTransformTest, Vec4StoresMatchCpuAndTheDefaultStores) {
+  auto& context = test::gpu();
+  std::uint32_t seed = 300;
+  for (int n : {64, 128}) {
+    for (DwtOptions o :
+         {DwtOptions{Family::db3, Mode::periodization, 0}, DwtOptions{Family::cdf97, Mode::symmetric, 0}}) {
+      SCOPED_TRACE(name(o) + " N=" + std::to_string(n));
+      const auto x = test::random_signal(3ull * n * n, seed++);
+      const std::vector<float> xf(x.begin(), x.end());
+      std::vector<double> cpu(x.size());
+      wavelet::dwt2_forward_cpu(cpu, x, n, o);
+      std::vector<float> coefficients[2], back[2];
+      int variant = 0;
+      for (wavelet::GpuStores stores : {wavelet::GpuStores::widest, wavelet::GpuStores::vec4}) {
+        const wavelet::Dwt2Gpu dwt(context, n, 3, o, stores);
+        gpu::Buffer signal(context, dwt.buffer_bytes()), c(context, dwt.buffer_bytes()),
+            b(context, dwt.buffer_bytes());
+        signal.upload(xf);
+        gpu::CommandRecorder recorder(context);
+        dwt.record_forward(recorder, c, signal);
+        dwt.record_inverse(recorder, b, c);
+        recorder.submit();
+        coefficients[variant] = c.download_vector<float>(xf.size());
+        back[variant] = b.download_vector<float>(xf.size());
+        ++variant;
+      }
+      const auto sc =
+          test::compare<double, float>(cpu, coefficients[1], 2e-6 * std::max(1.0, test::max_abs(cpu)));
+      EXPECT_LT(sc.first_failure, 0) << "vec4 forward: "
+                                     << sc.describe(cpu, std::vector<double>(coefficients[1].begin(),
+                                                                             coefficients[1].end()));
+      const auto sb = test::compare<double, float>(x, back[1], 1e-5);
+      EXPECT_LT(sb.first_failure, 0) << "vec4 round trip: "
+                                     << sb.describe(x, std::vector<double>(back[1].begin(), back[1].end()));
+      EXPECT_EQ(coefficients[0], coefficients[1]);
+      EXPECT_EQ(back[0], back[1]);
+    }
+  }
 }
 
 void expect_error_mentioning(const std::function<void()>& f, const std::vector<std::string>& words) {
@@ -237,6 +295,8 @@ TEST_F(WaveletTransformTest, GpuBadInput) {
   expect_error_mentioning([&] { wavelet::dwt2_forward_gpu(test::gpu(), a, a, 63, {}); },
                           {"63", "power of two"});
   expect_error_mentioning([&] { wavelet::Dwt2Gpu(test::gpu(), 64, 0, {}); }, {"channel"});
+  // 64 channels of 4096^2 floats (4 GiB) exceed every device's buffer range.
+  expect_error_mentioning([&] { wavelet::Dwt2Gpu(test::gpu(), 4096, 64, {}); }, {"4096x4096", "limits"});
 }
 
 }  // namespace

@@ -2,11 +2,18 @@
 // grid, medians over --runs timed runs after a warm-up, each on freshly
 // generated random data (generation and upload are not timed). GPU: one
 // command buffer per transform, timed from submit to fence; CPU: the double
-// precision reference.
+// precision reference. Besides wall time it reports the process CPU time of
+// each transform (all threads, llvmpipe's included), which a loaded machine
+// inflates far less than the wall time. MESHWAVE_WAVELET_PROFILE=1 also
+// prints the median GPU time of every pass (one per level) to stderr.
+#include <time.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "host/common/backend.h"
@@ -27,6 +34,22 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
+// CPU time of the whole process (every thread), ms.
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+// Wall and process CPU time of f(), ms.
+template <class F>
+std::pair<double, double> timed(F&& f) {
+  const double cpu = process_cpu_ms();
+  Stopwatch wall;
+  f();
+  return {wall.ms(), process_cpu_ms() - cpu};
+}
+
 int run_wavelet_bench(const Args& args) {
   const int resolution = static_cast<int>(args.int_or("resolution", 1024));
   wavelet::DwtOptions options;
@@ -44,7 +67,7 @@ int run_wavelet_bench(const Args& args) {
 
   std::mt19937 rng(12345);
   std::uniform_real_distribution<float> dist(-1.0f, 1.0f);
-  std::vector<double> forward_ms, inverse_ms;
+  std::vector<double> forward_ms, inverse_ms, forward_cpu_ms, inverse_cpu_ms;
   std::string device = "cpu reference (double)";
 
   if (backend == Backend::gpu) {
@@ -54,53 +77,68 @@ int run_wavelet_bench(const Args& args) {
     gpu::Buffer signal(context, dwt.buffer_bytes()), coefficients(context, dwt.buffer_bytes()),
         back(context, dwt.buffer_bytes());
     std::vector<float> data(count);
-    gpu::CommandRecorder recorder(context, 0);
+    const bool profile = std::getenv("MESHWAVE_WAVELET_PROFILE") != nullptr;
+    gpu::CommandRecorder recorder(context, profile ? 2 * (levels + 1) : 0);
+    std::vector<std::vector<double>> forward_pass_ms(levels), inverse_pass_ms(levels);
+    const auto record_passes = [&](std::vector<std::vector<double>>& out, const std::vector<int>& slots) {
+      for (std::size_t p = 1; p < slots.size() && p <= out.size(); ++p)
+        out[p - 1].push_back(recorder.elapsed_ms(slots[p - 1], slots[p]));
+    };
     for (int run = -1; run < runs; ++run) {  // run -1: warm-up
       for (float& v : data) v = dist(rng);
       signal.upload(std::span<const float>(data));
       recorder.reset();
-      dwt.record_forward(recorder, coefficients, signal);
-      Stopwatch f;
-      recorder.submit();
-      const double tf = f.ms();
+      std::vector<int> slots;
+      if (profile) slots.push_back(recorder.timestamp());
+      dwt.record_forward(recorder, coefficients, signal, profile ? &slots : nullptr);
+      const auto tf = timed([&] { recorder.submit(); });
+      if (profile && run >= 0) record_passes(forward_pass_ms, slots);
       recorder.reset();
-      dwt.record_inverse(recorder, back, coefficients);
-      Stopwatch i;
-      recorder.submit();
-      const double ti = i.ms();
+      slots.clear();
+      if (profile) slots.push_back(recorder.timestamp());
+      dwt.record_inverse(recorder, back, coefficients, profile ? &slots : nullptr);
+      const auto ti = timed([&] { recorder.submit(); });
+      if (profile && run >= 0) record_passes(inverse_pass_ms, slots);
       if (run >= 0) {
-        forward_ms.push_back(tf);
-        inverse_ms.push_back(ti);
+        forward_ms.push_back(tf.first);
+        inverse_ms.push_back(ti.first);
+        forward_cpu_ms.push_back(tf.second);
+        inverse_cpu_ms.push_back(ti.second);
       }
       progress("bench", "wavelet run " + std::to_string(run + 1) + "/" + std::to_string(runs));
+    }
+    if (profile) {
+      std::fprintf(stderr, "wavelet passes (median GPU ms), forward level 1..%d:", levels);
+      for (auto& v : forward_pass_ms) std::fprintf(stderr, " %.3f", v.empty() ? 0.0 : median(v));
+      std::fprintf(stderr, "\nwavelet passes (median GPU ms), inverse level %d..1:", levels);
+      for (auto& v : inverse_pass_ms) std::fprintf(stderr, " %.3f", v.empty() ? 0.0 : median(v));
+      std::fprintf(stderr, "\n");
     }
   } else {
     std::vector<double> data(count), coefficients(count), back(count);
     for (int run = -1; run < runs; ++run) {
       for (double& v : data) v = dist(rng);
-      Stopwatch f;
-      wavelet::dwt2_forward_cpu(coefficients, data, resolution, options);
-      const double tf = f.ms();
-      Stopwatch i;
-      wavelet::dwt2_inverse_cpu(back, coefficients, resolution, options);
-      const double ti = i.ms();
+      const auto tf = timed([&] { wavelet::dwt2_forward_cpu(coefficients, data, resolution, options); });
+      const auto ti = timed([&] { wavelet::dwt2_inverse_cpu(back, coefficients, resolution, options); });
       if (run >= 0) {
-        forward_ms.push_back(tf);
-        inverse_ms.push_back(ti);
+        forward_ms.push_back(tf.first);
+        inverse_ms.push_back(ti.first);
+        forward_cpu_ms.push_back(tf.second);
+        inverse_cpu_ms.push_back(ti.second);
       }
     }
   }
 
-  // Bytes the GPU transform reads plus writes (float32): a level with a band
-  // of side n >= 16 runs a row and a column pass, each reading and writing
-  // n^2 per channel; the small fused levels read and write theirs once; the
-  // inverse first copies the coefficients into the output buffer.
+  // Bytes the GPU transform reads plus writes (float32): every level is one
+  // pass that reads its n x n band (forward: the plain band; inverse: LL and
+  // details) once and writes n x n values once, per channel. (The fused
+  // passes also re-read an 8-row halo per 64-row strip, mostly from cache.)
   double forward_bytes = 0;
   for (int l = 1; l <= levels; ++l) {
     const double n = resolution >> (l - 1);
-    forward_bytes += (n >= 16 ? 4.0 : 2.0) * kChannels * n * n * 4;
+    forward_bytes += 2.0 * kChannels * n * n * 4;
   }
-  const double inverse_bytes = forward_bytes + 2.0 * count * 4;
+  const double inverse_bytes = forward_bytes;
   const double f = median(forward_ms), i = median(inverse_ms);
   if (args.flag("json")) {
     nlohmann::json j;
@@ -115,7 +153,9 @@ int run_wavelet_bench(const Args& args) {
                     {"channels", kChannels},
                     {"runs", runs},
                     {"forward_bytes", forward_bytes},
-                    {"inverse_bytes", inverse_bytes}};
+                    {"inverse_bytes", inverse_bytes},
+                    {"forward_cpu_ms", median(forward_cpu_ms)},
+                    {"inverse_cpu_ms", median(inverse_cpu_ms)}};
     print_json(j.dump());
   } else {
     std::printf(

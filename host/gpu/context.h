@@ -69,6 +69,8 @@ class Context {
   // True when the queue also supports graphics (offscreen rendering). The
   // queue family is chosen with GRAPHICS|COMPUTE when the device has one.
   bool graphics_available() const { return graphics_; }
+  // Shaders may use 64-bit integers (the shaderInt64 feature, enabled when supported).
+  bool shader_int64() const { return shader_int64_; }
 
   // Validation messages (warnings and errors) recorded since the last take.
   std::vector<std::string> take_validation_messages();
@@ -99,6 +101,7 @@ class Context {
   bool unified_memory_ = false;
   bool validation_ = false;
   bool graphics_ = false;
+  bool shader_int64_ = false;
   double timestamp_period_ns_ = 0.0;
   std::mutex messages_mutex_;
   std::vector<std::string> messages_;

@@ -8,22 +8,20 @@
 
 #include "host/common/errors.h"
 #include "host/gpu/shader_structs.h"
-#include "meshwave/spirv/wavelet_forward_cols_comp.h"
 #include "meshwave/spirv/wavelet_forward_comp.h"
-#include "meshwave/spirv/wavelet_forward_rows_comp.h"
-#include "meshwave/spirv/wavelet_inverse_cols_comp.h"
+#include "meshwave/spirv/wavelet_forward_fused_comp.h"
+#include "meshwave/spirv/wavelet_forward_fused_vec4_comp.h"
 #include "meshwave/spirv/wavelet_inverse_comp.h"
-#include "meshwave/spirv/wavelet_inverse_rows_comp.h"
+#include "meshwave/spirv/wavelet_inverse_fused_comp.h"
+#include "meshwave/spirv/wavelet_inverse_fused_vec4_comp.h"
 
 namespace meshwave::wavelet {
 namespace {
 
-constexpr uint32_t kTile = 32;       // TILE in shaders/wavelet_level.glsl
-constexpr uint32_t kVectorMin = 16;  // smallest band side the vec4 row/column passes handle
-// local_size of the row passes (8-sample segments x rows) and the column
-// passes (vec4 columns x 8-row blocks), as in the shaders.
-constexpr uint32_t kRowsLocal[2] = {16, 16};
-constexpr uint32_t kColsLocal[2] = {32, 8};
+constexpr uint32_t kTile = 32;        // TILE in shaders/wavelet_level.glsl
+constexpr uint32_t kFusedMin = 16;    // smallest band side the fused passes handle
+constexpr uint32_t kStripRows = 64;   // STRIP_ROWS in shaders/wavelet_common.glsl
+constexpr uint32_t kFusedLocal = 64;  // local_size_x of the fused passes
 
 gpu::Specialization specialization(const PolyphaseTaps& taps,
                                    const std::array<std::array<float, 9>, 2>& table, Mode mode) {
@@ -39,44 +37,110 @@ std::size_t plane(std::size_t side) {
   return side * side;
 }
 
+uint32_t log2_of(uint32_t v) {
+  uint32_t r = 0;
+  while ((1u << r) < v) ++r;
+  return r;
+}
+
+// Where a band lies: float offset, row stride, channel stride.
+struct BandPlace {
+  const gpu::Buffer* buffer;
+  uint32_t offset, stride, channel_stride;
+};
+
 }  // namespace
 
 struct Dwt2Gpu::Pipelines {
-  gpu::ComputePipeline forward_rows, forward_cols, inverse_rows, inverse_cols;
-  gpu::ComputePipeline forward_tile, inverse_tile;  // bands of side < kVectorMin
+  gpu::ComputePipeline forward_fused, inverse_fused;  // bands of side >= kFusedMin
+  gpu::ComputePipeline forward_tile, inverse_tile;    // bands of side < kFusedMin
 };
 
-Dwt2Gpu::Dwt2Gpu(gpu::Context& context, int resolution, int channels, const DwtOptions& options)
+Dwt2Gpu::Dwt2Gpu(gpu::Context& context, int resolution, int channels, const DwtOptions& options,
+                 GpuStores stores)
     : resolution_(resolution), channels_(channels), levels_(resolve_levels(resolution, options)) {
   if (channels < 1 || channels > 64)
     throw InputError("wavelet transform: channel count " + std::to_string(channels) + " is not in 1..64");
+  // Every pass binds whole buffers as storage buffers and as vec4 texel views.
+  const VkPhysicalDeviceLimits& limits = context.properties().limits;
+  const std::size_t bytes = std::size_t(channels) * plane(resolution) * 4;
+  if (bytes > limits.maxStorageBufferRange || bytes / 16 > limits.maxTexelBufferElements)
+    throw InputError("wavelet transform: " + std::to_string(channels) + " channels of " +
+                     std::to_string(resolution) + "x" + std::to_string(resolution) + " floats (" +
+                     std::to_string(bytes) + " bytes) exceed the device's buffer limits (" +
+                     std::to_string(limits.maxStorageBufferRange) + " bytes, " +
+                     std::to_string(limits.maxTexelBufferElements) + " texels)");
   static std::mutex mutex;
-  static std::map<std::tuple<gpu::Context*, Family, Mode>, std::shared_ptr<const Pipelines>> cache;
+  static std::map<std::tuple<gpu::Context*, Family, Mode, bool>, std::shared_ptr<const Pipelines>> cache;
+  const bool wide = stores == GpuStores::widest && context.shader_int64();
   {
     std::lock_guard<std::mutex> lock(mutex);
-    auto& slot = cache[{&context, options.family, options.mode}];
+    auto& slot = cache[{&context, options.family, options.mode, wide}];
     if (!slot) {
+      using gpu::BindingKind;
       const PolyphaseTaps taps = polyphase_taps(options.family);
       const gpu::Specialization fwd = specialization(taps, taps.forward, options.mode);
       const gpu::Specialization inv = specialization(taps, taps.inverse, options.mode);
       constexpr uint32_t push = sizeof(gpu::WaveletLevelPush);
       auto p = std::make_shared<Pipelines>();
-      p->forward_rows = gpu::ComputePipeline(context, wavelet_forward_rows_comp, 2, push, fwd);
-      p->forward_cols = gpu::ComputePipeline(context, wavelet_forward_cols_comp, 2, push, fwd);
-      p->inverse_cols = gpu::ComputePipeline(context, wavelet_inverse_cols_comp, 2, push, inv);
-      p->inverse_rows = gpu::ComputePipeline(context, wavelet_inverse_rows_comp, 2, push, inv);
+      p->forward_fused = gpu::ComputePipeline(
+          context,
+          wide ? std::span<const uint32_t>(wavelet_forward_fused_comp)
+               : std::span<const uint32_t>(wavelet_forward_fused_vec4_comp),
+          {BindingKind::uniform_texel_buffer, BindingKind::storage_buffer, BindingKind::storage_buffer}, push,
+          fwd);
+      p->inverse_fused = gpu::ComputePipeline(
+          context,
+          wide ? std::span<const uint32_t>(wavelet_inverse_fused_comp)
+               : std::span<const uint32_t>(wavelet_inverse_fused_vec4_comp),
+          {BindingKind::storage_buffer, BindingKind::uniform_texel_buffer, BindingKind::uniform_texel_buffer},
+          push, inv);
       p->forward_tile = gpu::ComputePipeline(context, wavelet_forward_comp, 3, push, fwd);
       p->inverse_tile = gpu::ComputePipeline(context, wavelet_inverse_comp, 3, push, inv);
       slot = std::move(p);
     }
     pipelines_ = slot;
   }
-  rows_ = gpu::Buffer(context, std::size_t(channels) * plane(resolution) * 4);
+  // Two scratch regions for the LL bands between levels: A holds the bands
+  // of odd levels (side <= N/2), B those of even levels (side <= N/4).
+  const std::size_t region_a = std::size_t(channels) * plane(resolution / 2);
+  const std::size_t region_b = std::size_t(channels) * plane(std::max(resolution / 4, 1));
+  scratch_ = gpu::Buffer(context, (region_a + region_b) * 4);
 }
 
 std::size_t Dwt2Gpu::buffer_bytes() const {
   return std::size_t(channels_) * plane(resolution_) * 4;
 }
+
+namespace {
+
+// The scratch place of the LL band of `level` (side N >> level; level >= 1).
+BandPlace scratch_band(const gpu::Buffer& scratch, uint32_t full, uint32_t channels, int level) {
+  const uint32_t side = full >> level;
+  const uint32_t offset = level % 2 == 1 ? 0u : channels * (full / 2) * (full / 2);
+  return {&scratch, offset, side, side * side};
+}
+
+gpu::WaveletLevelPush level_push(uint32_t n, const BandPlace& plain, const BandPlace& low, uint32_t full) {
+  gpu::WaveletLevelPush p{};
+  p.n = n;
+  p.block_shift = n >= kFusedMin ? log2_of(n / 16) : 0;
+  p.plain_offset = plain.offset;
+  p.plain_stride = plain.stride;
+  p.plain_channel_stride = plain.channel_stride;
+  p.low_offset = low.offset;
+  p.low_stride = low.stride;
+  p.low_channel_stride = low.channel_stride;
+  p.detail_stride = full;
+  p.detail_channel_stride = full * full;
+  return p;
+}
+
+gpu::Binding texels(const gpu::Buffer& buffer) {
+  return gpu::Binding::texels(buffer, VK_FORMAT_R32G32B32A32_SFLOAT);
+}
+
+}  // namespace
 
 void Dwt2Gpu::record_forward(gpu::CommandRecorder& recorder, const gpu::Buffer& coefficients,
                              const gpu::Buffer& signal, std::vector<int>* pass_timestamps) const {
@@ -84,32 +148,29 @@ void Dwt2Gpu::record_forward(gpu::CommandRecorder& recorder, const gpu::Buffer& 
     throw InputError("wavelet transform: buffers smaller than " + std::to_string(buffer_bytes()) + " bytes");
   if (coefficients.handle() == signal.handle())
     throw InputError("wavelet transform: signal and coefficients must be distinct buffers");
-  const auto stamp = [&] {
-    if (pass_timestamps) pass_timestamps->push_back(recorder.timestamp());
-  };
-  // Level 1 reads the signal; every later level reads the LL band left in
-  // place in `coefficients` (stride N) and overwrites it with its subbands.
-  const uint32_t full = resolution_;
+  // Level l reads the plain band (the signal, then the LL band of level
+  // l - 1 in a scratch region), writes its details into `coefficients` and
+  // its LL band into the other scratch region, or into `coefficients` at the
+  // last level. No pass writes what it reads.
+  const uint32_t full = resolution_, ch = channels_;
+  BandPlace plain{&signal, 0, full, full * full};
   for (int level = 1; level <= levels_; ++level) {
     const uint32_t n = full >> (level - 1);
-    const gpu::Buffer& plain = level == 1 ? signal : coefficients;
-    const gpu::WaveletLevelPush push{n, full, full * full, full, full * full, full, full * full, 0};
-    if (n >= kVectorMin) {
-      recorder.dispatch(pipelines_->forward_rows, {plain, rows_}, push,
-                        gpu::group_count(n / 16, kRowsLocal[0]), gpu::group_count(n, kRowsLocal[1]),
-                        channels_);
-      recorder.barrier();
-      stamp();
-      recorder.dispatch(pipelines_->forward_cols, {rows_, coefficients}, push,
-                        gpu::group_count(n / 4, kColsLocal[0]), gpu::group_count(n / 16, kColsLocal[1]),
-                        channels_);
-    } else {  // one workgroup per channel: reads its whole band before writing
+    const BandPlace low = level == levels_ ? BandPlace{&coefficients, 0, full, full * full}
+                                           : scratch_band(scratch_, full, ch, level);
+    const gpu::WaveletLevelPush push = level_push(n, plain, low, full);
+    if (n >= kFusedMin) {
+      const uint32_t blocks = (n / 16) * gpu::group_count(n, kStripRows);
+      recorder.dispatch(pipelines_->forward_fused, {texels(*plain.buffer), coefficients, *low.buffer}, push,
+                        gpu::group_count(blocks, kFusedLocal), 1, ch);
+    } else {
       const uint32_t groups = gpu::group_count(n, kTile);
-      recorder.dispatch(pipelines_->forward_tile, {plain, coefficients, coefficients}, push, groups, groups,
-                        channels_);
+      recorder.dispatch(pipelines_->forward_tile, {*plain.buffer, *low.buffer, coefficients}, push, groups,
+                        groups, ch);
     }
     recorder.barrier();
-    stamp();
+    if (pass_timestamps) pass_timestamps->push_back(recorder.timestamp());
+    plain = low;
   }
 }
 
@@ -119,34 +180,29 @@ void Dwt2Gpu::record_inverse(gpu::CommandRecorder& recorder, const gpu::Buffer& 
     throw InputError("wavelet transform: buffers smaller than " + std::to_string(buffer_bytes()) + " bytes");
   if (coefficients.handle() == signal.handle())
     throw InputError("wavelet transform: signal and coefficients must be distinct buffers");
-  const auto stamp = [&] {
-    if (pass_timestamps) pass_timestamps->push_back(recorder.timestamp());
-  };
-  // The reconstruction runs in place in `signal`, which starts as a copy of
-  // the coefficients: each level reads its LL band and details there (stride
-  // N) and writes the next finer LL band over them.
-  recorder.copy(coefficients, signal, buffer_bytes());
-  recorder.barrier();
-  stamp();
-  const uint32_t full = resolution_;
+  // Level l reads its LL band (from `coefficients` at the coarsest level,
+  // then from the scratch region the previous pass wrote) and its details
+  // from `coefficients`, and writes the plain band into the other scratch
+  // region, or into `signal` at level 1. No pass writes what it reads.
+  const uint32_t full = resolution_, ch = channels_;
+  BandPlace low{&coefficients, 0, full, full * full};
   for (int level = levels_; level >= 1; --level) {
     const uint32_t n = full >> (level - 1);
-    const gpu::WaveletLevelPush push{n, full, full * full, full, full * full, full, full * full, 0};
-    if (n >= kVectorMin) {
-      recorder.dispatch(pipelines_->inverse_cols, {rows_, signal}, push,
-                        gpu::group_count(n / 4, kColsLocal[0]), gpu::group_count(n / 16, kColsLocal[1]),
-                        channels_);
-      recorder.barrier();
-      stamp();
-      recorder.dispatch(pipelines_->inverse_rows, {signal, rows_}, push,
-                        gpu::group_count(n / 16, kRowsLocal[0]), gpu::group_count(n, kRowsLocal[1]),
-                        channels_);
+    const BandPlace plain =
+        level == 1 ? BandPlace{&signal, 0, full, full * full} : scratch_band(scratch_, full, ch, level - 1);
+    const gpu::WaveletLevelPush push = level_push(n, plain, low, full);
+    if (n >= kFusedMin) {
+      const uint32_t blocks = (n / 16) * gpu::group_count(n, kStripRows);
+      recorder.dispatch(pipelines_->inverse_fused, {*plain.buffer, texels(*low.buffer), texels(coefficients)},
+                        push, gpu::group_count(blocks, kFusedLocal), 1, ch);
     } else {
       const uint32_t groups = gpu::group_count(n, kTile);
-      recorder.dispatch(pipelines_->inverse_tile, {signal, signal, signal}, push, groups, groups, channels_);
+      recorder.dispatch(pipelines_->inverse_tile, {*plain.buffer, *low.buffer, coefficients}, push, groups,
+                        groups, ch);
     }
     recorder.barrier();
-    stamp();
+    if (pass_timestamps) pass_timestamps->push_back(recorder.timestamp());
+    low = plain;
   }
 }
 

@@ -1,14 +1,16 @@
 // GPU version of the 2D DWT in host/wavelet/dwt.h (same layout, same
 // families and modes; float instead of double). The polyphase taps and the
-// mode are specialization constants (shaders/wavelet_common.glsl). Levels
-// with a band of side >= 16 run as a row pass and a column pass
-// (shaders/wavelet_{forward,inverse}_{rows,cols}.comp): every invocation
-// computes 16 outputs from its window with all indices constant, and the
-// column pass writes straight into the Mallat layout, the LL band in place.
-// The small last levels (side 8 and 4) run as one fused pass over a
-// shared-memory tile (shaders/wavelet_forward.comp, wavelet_inverse.comp).
-// A whole decomposition or reconstruction is recorded into one command
-// buffer, passes separated by barriers. Speed: docs/BENCHMARKS.md.
+// mode are specialization constants (shaders/wavelet_common.glsl). Every
+// level with a band of side >= 16 is one fused pass
+// (shaders/wavelet_{forward,inverse}_fused.comp): an invocation filters the
+// rows and then the columns of a 16 x 16 block of outputs in registers,
+// reading through RGBA32F texel views and writing vec4 (or 64-bit) stores,
+// so a level reads and writes its band once. The small last levels (side 8 and 4) run
+// as one shared-memory tile per channel (shaders/wavelet_forward.comp,
+// wavelet_inverse.comp). Between levels the LL band ping-pongs through two
+// scratch regions; no pass writes what it reads. A whole decomposition or
+// reconstruction is recorded into one command buffer, passes separated by
+// barriers. Speed: docs/BENCHMARKS.md.
 #pragma once
 
 #include <memory>
@@ -25,10 +27,18 @@ namespace meshwave::wavelet {
 // pipelines of its family and mode (compiled once per process and context,
 // shared by every Dwt2Gpu); build once, record many times (the edit pipeline
 // records into its own recorder).
+// How the fused passes store their results: `widest` uses 64-bit stores of
+// the float bits where the device has shaderInt64 (llvmpipe stores every
+// component of every lane on its own, so this halves that work, ~15 % of a
+// transform's instructions), else vec4 stores; `vec4` always uses vec4
+// stores. Both give bit-identical results.
+enum class GpuStores { widest, vec4 };
+
 class Dwt2Gpu {
  public:
   // Throws InputError like resolve_levels().
-  Dwt2Gpu(gpu::Context& context, int resolution, int channels, const DwtOptions& options);
+  Dwt2Gpu(gpu::Context& context, int resolution, int channels, const DwtOptions& options,
+          GpuStores stores = GpuStores::widest);
 
   int resolution() const { return resolution_; }
   int channels() const { return channels_; }
@@ -51,7 +61,7 @@ class Dwt2Gpu {
   int resolution_, channels_, levels_;
   struct Pipelines;
   std::shared_ptr<const Pipelines> pipelines_;
-  gpu::Buffer rows_;  // between the row and the column pass: channels x n x n
+  gpu::Buffer scratch_;  // the LL bands between levels: two regions, channels x (N/2)^2 and x (N/4)^2
 };
 
 // Uploads, transforms, downloads: the GPU counterparts of dwt2_forward_cpu and
