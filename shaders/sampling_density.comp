@@ -1,7 +1,7 @@
 #version 450
 // Per-sample density of the resampled mesh M_R (DESIGN.md §4), unnormalized:
 // corrected mode: q(j) / A_q(j), q = incident grid quads (4, 2 or 1), A_q
-// their total 3D area (quad area = |(v_c - v_a) x (v_d - v_b)| / 2);
+// their total area (each cell's area computed once by sampling_cell_area.comp);
 // literal mode (paper Eq. 2 on M_R): (n(j) + 1) / (area of the triangle
 // 1-ring), n(j) the valence. Both are later divided by their mean, which is
 // all the relaxation needs (the global factors A_Q/|Q| and A(M_R)/|M_R|
@@ -9,21 +9,28 @@
 // is the original vertex density gathered into v.w (zhou's target).
 // CPU reference: density_cpu in host/sampling/relax.cpp.
 #extension GL_GOOGLE_include_directive : require
+#define SAMPLING_WORKGROUP_SUM
 #include "sampling_common.glsl"
 
 layout(local_size_x = 256) in;
 
+// 0: corrected (quad areas from sampling_cell_area.comp); 1: literal (paper
+// Eq. 2). A specialization constant: llvmpipe runs both sides of a branch
+// under a lane mask, so the unused variant must not be in the code at all.
+layout(constant_id = 0) const uint kVariant = 0u;
+
 layout(std430, binding = 0) writeonly buffer Density { float density[]; };
 layout(std430, binding = 1) writeonly buffer Partials { vec2 partials[]; };
-layout(std430, binding = 2) readonly buffer Samples3d { vec4 v[]; };
+// Texel views (RGBA32F, RG32F): on llvmpipe a texelFetch at a per-invocation
+// address is a vector gather, an SSBO load a per-lane loop.
+layout(binding = 2) uniform samplerBuffer v;
 layout(std430, binding = 3) readonly buffer State { RelaxState state; };
+// Corrected mode: the area of cell (x, y) at y*n + x (R32F view).
+layout(binding = 4) uniform samplerBuffer cell_area;
 
 SAMPLING_PUSH_RELAX
 
-shared vec2 tile[256];
-
-vec3 at(int x, int y) { return v[y * int(pc.n) + x].xyz; }
-
+vec3 at(int x, int y) { return texelFetch(v, y * int(pc.n) + x).xyz; }
 float triangle_area(vec3 a, vec3 b, vec3 c) { return 0.5 * length(cross(b - a, c - a)); }
 
 void main() {
@@ -36,14 +43,13 @@ void main() {
     const int n = int(pc.n);
     const int x = int(i % pc.n), y = int(i / pc.n);
     float d;
-    if (pc.mode == 0u) {
+    if (kVariant != 1u) {
       float area = 0.0;
       float quads = 0.0;
       for (int cy = y - 1; cy <= y; ++cy)
         for (int cx = x - 1; cx <= x; ++cx) {
           if (cx < 0 || cy < 0 || cx >= n - 1 || cy >= n - 1) continue;
-          const vec3 a = at(cx, cy), b = at(cx + 1, cy), c = at(cx + 1, cy + 1), e = at(cx, cy + 1);
-          area += 0.5 * length(cross(c - a, e - b));
+          area += texelFetch(cell_area, cy * n + cx).x;
           quads += 1.0;
         }
       d = quads / max(area, 1e-20);
@@ -74,13 +80,8 @@ void main() {
       d = (valence + 1.0) / max(area, 1e-20);
     }
     density[i] = d;
-    mine = vec2(d, v[i].w);
+    mine = vec2(d, texelFetch(v, int(i)).w);
   }
-  tile[local] = mine;
-  barrier();
-  for (uint stride = 128u; stride > 0u; stride >>= 1u) {
-    if (local < stride) tile[local] += tile[local + stride];
-    barrier();
-  }
-  if (local == 0u) partials[gl_WorkGroupID.x] = tile[0];
+  const vec2 total = workgroup_sum(mine);
+  if (local == 0u) partials[gl_WorkGroupID.x] = total;
 }

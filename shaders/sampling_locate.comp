@@ -13,13 +13,24 @@
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) buffer Locations { Location locations[]; };
-layout(std430, binding = 1) readonly buffer Points { vec2 points[]; };
-layout(std430, binding = 2) readonly buffer MeshUv { vec2 mesh_uv[]; };
-layout(std430, binding = 3) readonly buffer MeshTriangles { uint mesh_triangles[]; };
-layout(std430, binding = 4) readonly buffer Adjacency { int adjacency[]; };
-layout(std430, binding = 5) readonly buffer BucketStart { uint bucket_start[]; };
-layout(std430, binding = 6) readonly buffer BucketTriangles { uint bucket_triangles[]; };
+// Read-only data through texel views (on llvmpipe a texelFetch at a
+// per-invocation address is a vector gather, an SSBO load a per-lane loop):
+// RG32F, RG32F, R32UI (exactly the triangles), R32I, R32UI, R32UI.
+layout(binding = 1) uniform samplerBuffer point_texels;
+layout(binding = 2) uniform samplerBuffer mesh_uv_texels;
+layout(binding = 3) uniform usamplerBuffer mesh_triangle_texels;
+layout(binding = 4) uniform isamplerBuffer adjacency_texels;
+layout(binding = 5) uniform usamplerBuffer bucket_start_texels;
+layout(binding = 6) uniform usamplerBuffer bucket_triangle_texels;
+vec2 mesh_uv(uint k) { return texelFetch(mesh_uv_texels, int(k)).xy; }
+uint mesh_triangles(uint k) { return texelFetch(mesh_triangle_texels, int(k)).x; }
 layout(std430, binding = 7) readonly buffer State { RelaxState state; };
+// kGather (a specialization constant): also interpolates the RGBA32F
+// per-vertex attribute at the located point (sampling_gather.comp's function)
+// into `values` — the relaxation's locate + gather in one pass.
+layout(constant_id = 0) const bool kGather = false;
+layout(std430, binding = 8) writeonly buffer Values { vec4 values[]; };
+layout(binding = 9) uniform samplerBuffer vertex_value_texels;
 
 layout(push_constant) uniform Push {
   uint count;
@@ -39,9 +50,9 @@ layout(push_constant) uniform Push {
 const float kInsideTolerance = 1e-6;
 
 bool barycentric(uint t, vec2 p, out vec3 b) {
-  const vec2 p0 = mesh_uv[mesh_triangles[3u * t]];
-  const vec2 p1 = mesh_uv[mesh_triangles[3u * t + 1u]];
-  const vec2 p2 = mesh_uv[mesh_triangles[3u * t + 2u]];
+  const vec2 p0 = mesh_uv(mesh_triangles(3u * t));
+  const vec2 p1 = mesh_uv(mesh_triangles(3u * t + 1u));
+  const vec2 p2 = mesh_uv(mesh_triangles(3u * t + 2u));
   const float area = cross2(p1 - p0, p2 - p0);
   b = vec3(0.0);
   if (!(area > 0.0)) return false;
@@ -54,8 +65,8 @@ bool barycentric(uint t, vec2 p, out vec3 b) {
 // Squared distance from p to triangle t's closest point (on an edge: p is
 // outside), and that point's barycentric coordinates.
 float closest_point(uint t, vec2 p, out vec3 b) {
-  const vec2 q[3] = vec2[3](mesh_uv[mesh_triangles[3u * t]], mesh_uv[mesh_triangles[3u * t + 1u]],
-                            mesh_uv[mesh_triangles[3u * t + 2u]]);
+  const vec2 q[3] = vec2[3](mesh_uv(mesh_triangles(3u * t)), mesh_uv(mesh_triangles(3u * t + 1u)),
+                            mesh_uv(mesh_triangles(3u * t + 2u)));
   float best = 3.0e38;
   b = vec3(1.0, 0.0, 0.0);
   for (uint k = 0u; k < 3u; ++k) {
@@ -80,8 +91,8 @@ void main() {
   const uint i = gl_GlobalInvocationID.x;
   if (i >= pc.count) return;
   if (pc.check_state != 0u && state.status != 0u) return;
-  const vec2 p = points[i];
-  const uint triangle_count = uint(mesh_triangles.length()) / 3u;
+  const vec2 p = texelFetch(point_texels, int(i)).xy;
+  const uint triangle_count = uint(textureSize(mesh_triangle_texels)) / 3u;
   uint t = locations[i].triangle;
   vec3 b = vec3(0.0);
   bool found = false;
@@ -94,7 +105,7 @@ void main() {
         break;
       }
       const uint k = (b.x == m) ? 0u : ((b.y == m) ? 1u : 2u);
-      const int next = adjacency[3u * t + k];
+      const int next = texelFetch(adjacency_texels, int(3u * t + k)).x;
       if (next < 0) break;
       t = uint(next);
     }
@@ -116,8 +127,10 @@ void main() {
           const int x = cx + dx;
           if (x < 0 || x >= g) continue;
           const uint cell = uint(y * g + x);
-          for (uint k = bucket_start[cell]; k < bucket_start[cell + 1u]; ++k) {
-            const uint candidate = bucket_triangles[k];
+          const uint first = texelFetch(bucket_start_texels, int(cell)).x;
+          const uint end = texelFetch(bucket_start_texels, int(cell + 1u)).x;
+          for (uint k = first; k < end; ++k) {
+            const uint candidate = texelFetch(bucket_triangle_texels, int(k)).x;
             vec3 cb;
             if (!barycentric(candidate, p, cb)) continue;
             if (min(cb.x, min(cb.y, cb.z)) >= -kInsideTolerance) {
@@ -148,4 +161,14 @@ void main() {
   result.b1 = b.y;
   result.b2 = b.z;
   locations[i] = result;
+  if (kGather) {
+    // Mirrors gather_cpu (host/sampling/locate.cpp).
+    if (t == 0xffffffffu) {
+      values[i] = vec4(0.0);
+    } else {
+      values[i] = b.x * texelFetch(vertex_value_texels, int(mesh_triangles(3u * t))) +
+                  b.y * texelFetch(vertex_value_texels, int(mesh_triangles(3u * t + 1u))) +
+                  b.z * texelFetch(vertex_value_texels, int(mesh_triangles(3u * t + 2u)));
+    }
+  }
 }

@@ -15,21 +15,33 @@
 
 layout(local_size_x = 256) in;
 
+// Literal mode (paper Eq. 9), a specialization constant (see sampling_density.comp).
+layout(constant_id = 0) const bool kLiteral = false;
+
 layout(std430, binding = 0) writeonly buffer UvOut { vec2 u_out[]; };
 layout(std430, binding = 1) writeonly buffer LogWeight { float log_weight[]; };
-layout(std430, binding = 2) readonly buffer UvIn { vec2 u_in[]; };
-layout(std430, binding = 3) readonly buffer RatioLog { vec2 ratio_log[]; };
-layout(std430, binding = 4) readonly buffer Samples3d { vec4 v[]; };
-layout(std430, binding = 5) readonly buffer Locations { Location locations[]; };
-layout(std430, binding = 6) readonly buffer MeshUv { vec2 mesh_uv[]; };
-layout(std430, binding = 7) readonly buffer MeshTriangles { uint mesh_triangles[]; };
-layout(std430, binding = 8) readonly buffer MeshPositions { vec4 mesh_positions[]; };
+// Texel views (on llvmpipe a texelFetch at a per-invocation address is a
+// vector gather, an SSBO load a per-lane loop): RG32F, RG32F, RGBA32F,
+// RGBA32UI (Location), RG32F, R32UI, RGBA32F.
+layout(binding = 2) uniform samplerBuffer u_in_texels;
+layout(binding = 3) uniform samplerBuffer ratio_log_texels;
+layout(binding = 4) uniform samplerBuffer v_texels;
+layout(binding = 5) uniform usamplerBuffer location_texels;
+layout(binding = 6) uniform samplerBuffer mesh_uv_texels;
+layout(binding = 7) uniform usamplerBuffer mesh_triangle_texels;
+layout(binding = 8) uniform samplerBuffer mesh_position_texels;
+vec2 u_in(uint k) { return texelFetch(u_in_texels, int(k)).xy; }
+vec2 ratio_log(uint k) { return texelFetch(ratio_log_texels, int(k)).xy; }
+vec4 v(uint k) { return texelFetch(v_texels, int(k)); }
+vec2 mesh_uv(uint k) { return texelFetch(mesh_uv_texels, int(k)).xy; }
+uint mesh_triangles(uint k) { return texelFetch(mesh_triangle_texels, int(k)).x; }
+vec4 mesh_positions(uint k) { return texelFetch(mesh_position_texels, int(k)); }
 layout(std430, binding = 9) buffer State { RelaxState state; };
 
 SAMPLING_PUSH_RELAX
 
 float weight_of(uint j, float mean_log) {
-  const vec2 rl = ratio_log[j];
+  const vec2 rl = ratio_log(j);
   return rl.x * exp(clamp(rl.y - mean_log, -pc.log_clip, pc.log_clip));
 }
 
@@ -39,7 +51,7 @@ bool triangle_ok(int x, int y, int ax, int ay, int bx, int by, vec2 p, float min
   const int last = int(pc.n) - 1;
   const int xa = x + ax, ya = y + ay, xb = x + bx, yb = y + by;
   if (xa < 0 || ya < 0 || xa > last || ya > last || xb < 0 || yb < 0 || xb > last || yb > last) return true;
-  const vec2 ua = u_in[uint(ya) * pc.n + uint(xa)], ub = u_in[uint(yb) * pc.n + uint(xb)];
+  const vec2 ua = u_in(uint(ya) * pc.n + uint(xa)), ub = u_in(uint(yb) * pc.n + uint(xb));
   return cross2(ua - p, ub - p) > min_area;
 }
 
@@ -49,12 +61,12 @@ void main() {
   if (i >= n * n) return;
   if (state.status != 0u) return;
   const float mean_log = state.mean_log_weight;
-  const vec2 rl_i = ratio_log[i];
+  const vec2 rl_i = ratio_log(i);
   const float log_w = clamp(rl_i.y - mean_log, -pc.log_clip, pc.log_clip);
   log_weight[i] = log_w;
   const float w_i = rl_i.x * exp(log_w);
   const int x = int(i % n), y = int(i / n), last = int(n) - 1;
-  const vec2 u_i = u_in[i];
+  const vec2 u_i = u_in(i);
   const bool x_border = x == 0 || x == last, y_border = y == 0 || y == last;
   if (x_border && y_border) {
     u_out[i] = u_i;
@@ -63,14 +75,15 @@ void main() {
   // Jacobian of S on the triangle that contains u_i (paper Eq. 7).
   vec3 ju = vec3(0.0), jv = vec3(0.0);
   bool jacobian = false;
-  const Location l = locations[i];
-  if (l.triangle != 0xffffffffu) {
-    const uint t = 3u * l.triangle;
-    const vec2 p0 = mesh_uv[mesh_triangles[t]];
-    const vec2 e1 = mesh_uv[mesh_triangles[t + 1u]] - p0, e2 = mesh_uv[mesh_triangles[t + 2u]] - p0;
-    const vec3 q0 = mesh_positions[mesh_triangles[t]].xyz;
-    const vec3 f1 = mesh_positions[mesh_triangles[t + 1u]].xyz - q0;
-    const vec3 f2 = mesh_positions[mesh_triangles[t + 2u]].xyz - q0;
+  const uint l_triangle = texelFetch(location_texels, int(i)).x;
+  if (l_triangle != 0xffffffffu) {
+    const uint t = 3u * l_triangle;
+    const uint k0 = mesh_triangles(t), k1 = mesh_triangles(t + 1u), k2 = mesh_triangles(t + 2u);
+    const vec2 p0 = mesh_uv(k0);
+    const vec2 e1 = mesh_uv(k1) - p0, e2 = mesh_uv(k2) - p0;
+    const vec3 q0 = mesh_positions(k0).xyz;
+    const vec3 f1 = mesh_positions(k1).xyz - q0;
+    const vec3 f2 = mesh_positions(k2).xyz - q0;
     const float det = cross2(e1, e2);
     if (det > 0.0) {
       ju = (f1 * e2.y - f2 * e1.y) / det;
@@ -78,9 +91,9 @@ void main() {
       jacobian = true;
     }
   }
-  const vec3 v_i = v[i].xyz;
+  const vec3 v_i = v(i).xyz;
   vec2 delta = vec2(0.0);
-  if (pc.mode == 0u) {
+  if (!kLiteral) {
     vec2 numerator = vec2(0.0);
     float denominator = 0.0;
     const ivec2 offsets[4] = ivec2[4](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
@@ -89,11 +102,11 @@ void main() {
       if (xj < 0 || yj < 0 || xj > last || yj > last) continue;
       const uint j = uint(yj) * n + uint(xj);
       const float c = w_i + weight_of(j, mean_log);
-      const vec2 du = u_in[j] - u_i;
+      const vec2 du = u_in(j) - u_i;
       float rho = 1.0;
       if (pc.rho_max > 0.0 && jacobian) {
         const float linear = length(ju * du.x + jv * du.y);
-        const float chord = length(v[j].xyz - v_i);
+        const float chord = length(v(j).xyz - v_i);
         if (linear > 1e-30) rho = min(pc.rho_max, chord / linear);
       }
       numerator += c * rho * du;
@@ -110,7 +123,7 @@ void main() {
       if (xj < 0 || yj < 0 || xj > last || yj > last) continue;
       const uint j = uint(yj) * n + uint(xj);
       const float c = w_i + weight_of(j, mean_log);
-      weighted += c * v[j].xyz;
+      weighted += c * v(j).xyz;
       denominator += c;
     }
     if (denominator > 0.0) {

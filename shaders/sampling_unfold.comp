@@ -12,7 +12,7 @@
 layout(local_size_x = 256) in;
 
 layout(std430, binding = 0) writeonly buffer UvOut { vec2 u_out[]; };
-layout(std430, binding = 1) readonly buffer UvNew { vec2 u_new[]; };
+layout(binding = 1) uniform samplerBuffer u_new;  // RG32F view
 layout(std430, binding = 2) readonly buffer UvOld { vec2 u_old[]; };
 layout(std430, binding = 3) readonly buffer State { RelaxState state; };
 
@@ -24,7 +24,7 @@ bool triangle_ok(int x, int y, int ax, int ay, int bx, int by, vec2 p, float min
   const int last = int(pc.n) - 1;
   const int xa = x + ax, ya = y + ay, xb = x + bx, yb = y + by;
   if (xa < 0 || ya < 0 || xa > last || ya > last || xb < 0 || yb < 0 || xb > last || yb > last) return true;
-  const vec2 ua = u_new[uint(ya) * pc.n + uint(xa)], ub = u_new[uint(yb) * pc.n + uint(xb)];
+  const vec2 ua = texelFetch(u_new, ya * int(pc.n) + xa).xy, ub = texelFetch(u_new, yb * int(pc.n) + xb).xy;
   return cross2(ua - p, ub - p) > min_area;
 }
 
@@ -35,7 +35,7 @@ void main() {
   if (state.status != 0u) return;
   const int x = int(i % n), y = int(i / n), last = int(n) - 1;
   const float min_area = 1e-6 / float((n - 1u) * (n - 1u));
-  const vec2 u_i = u_new[i];
+  const vec2 u_i = texelFetch(u_new, int(i)).xy;
   // The 6 grid triangles (self, a, b), unrolled (no dynamically indexed arrays).
   const bool ok = triangle_ok(x, y, 1, 0, 1, 1, u_i, min_area) && triangle_ok(x, y, 1, 1, 0, 1, u_i, min_area) &&
                   triangle_ok(x, y, 0, 1, -1, 0, u_i, min_area) && triangle_ok(x, y, -1, -1, 0, -1, u_i, min_area) &&

@@ -6,9 +6,14 @@
 // sample and one partial sum of (L, |D^ - T^|) per workgroup.
 // CPU reference: weights_cpu in host/sampling/relax.cpp.
 #extension GL_GOOGLE_include_directive : require
+#define SAMPLING_WORKGROUP_SUM
 #include "sampling_common.glsl"
 
 layout(local_size_x = 256) in;
+
+// Specialization constants (see sampling_density.comp): literal mode, zhou's target.
+layout(constant_id = 0) const bool kLiteral = false;
+layout(constant_id = 1) const bool kZhou = false;
 
 layout(std430, binding = 0) writeonly buffer RatioLog { vec2 ratio_log[]; };
 layout(std430, binding = 1) writeonly buffer Partials { vec2 partials[]; };
@@ -19,8 +24,6 @@ layout(std430, binding = 5) readonly buffer State { RelaxState state; };
 
 SAMPLING_PUSH_RELAX
 
-shared vec2 tile[256];
-
 void main() {
   const uint i = gl_GlobalInvocationID.x;
   const uint local = gl_LocalInvocationID.x;
@@ -28,17 +31,12 @@ void main() {
   vec2 mine = vec2(0.0);
   if (i < pc.n * pc.n) {
     const float d = density[i] / state.mean_density;
-    const float t = pc.zhou_target != 0u ? v[i].w / state.mean_target : 1.0;
+    const float t = kZhou ? v[i].w / state.mean_target : 1.0;
     const float r = (t + pc.p_relative) / (d + pc.p_relative);
-    const float l = pc.mode == 0u ? log_weight[i] + pc.beta * log(r) : 0.0;
+    const float l = !kLiteral ? log_weight[i] + pc.beta * log(r) : 0.0;
     ratio_log[i] = vec2(r, l);
     mine = vec2(l, abs(d - t));
   }
-  tile[local] = mine;
-  barrier();
-  for (uint stride = 128u; stride > 0u; stride >>= 1u) {
-    if (local < stride) tile[local] += tile[local + stride];
-    barrier();
-  }
-  if (local == 0u) partials[gl_WorkGroupID.x] = tile[0];
+  const vec2 total = workgroup_sum(mine);
+  if (local == 0u) partials[gl_WorkGroupID.x] = total;
 }

@@ -61,6 +61,23 @@ TEST(SamplingInput, RejectsBadArrays) {
   EXPECT_FALSE(error_of([&] { validate(s, bad); }).empty());
 }
 
+TEST(SamplingInput, RejectsBadScheduleOptions) {
+  const SampledSurface s = make_test_surface(TestSurface::cap, 5);
+  SamplingOptions options;
+  options.resolution = 64;
+  options.levels = 13;
+  EXPECT_NE(error_of([&] { validate(s, options); }).find("levels 13"), std::string::npos);
+  options.levels = 0;  // automatic: 16, 32, 64
+  EXPECT_EQ(level_count(options), 3u);
+  options.resolution = 512;
+  EXPECT_EQ(level_count(options), 6u);
+  options.patch_samples = 0;
+  EXPECT_NE(error_of([&] { validate(s, options); }).find("patch samples 0"), std::string::npos);
+  options.patch_samples = 2;
+  options.coarse_stall_improvement = 1.5;
+  EXPECT_NE(error_of([&] { validate(s, options); }).find("stall improvement"), std::string::npos);
+}
+
 TEST(SamplingInput, UnknownModeIsAUsageError) {
   EXPECT_THROW(parse_sampling_mode("uniform"), UsageError);
   EXPECT_EQ(parse_sampling_mode("adaptive-literal"), SamplingMode::adaptive_literal);

@@ -52,12 +52,16 @@ std::vector<glm::vec2> start_grid(uint32_t n, uint32_t seed) {
   return u;
 }
 
-void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, uint32_t seed) {
-  SCOPED_TRACE(std::string(to_string(mode)) + ", " + std::to_string(iterations) + " iterations, seed " +
-               std::to_string(seed));
+// patch: the coarse-level patch density (area density of the 128^2 regular grid).
+void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, uint32_t seed,
+                     bool patch = false) {
+  SCOPED_TRACE(std::string(to_string(mode)) + (patch ? " (patch density)" : "") + ", " +
+               std::to_string(iterations) + " iterations, seed " + std::to_string(seed));
   const SampledSurface surface = make_test_surface(TestSurface::bumpy, 29, seed, 0.5);
-  const SurfaceData data = prepare_surface(surface);
+  SurfaceData data = prepare_surface(surface);
+  if (patch) data.finest_area_density = regular_grid_area_density(data.index, data.vertex_values, 128);
   RelaxParameters p;
+  p.patch_density = patch;
   p.n = 64;
   p.literal = mode == SamplingMode::adaptive_literal;
   p.zhou_target = mode == SamplingMode::zhou;
@@ -68,7 +72,7 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
   const std::vector<glm::vec2> start = start_grid(p.n, seed + 1);
   std::vector<glm::vec2> u_cpu = start, u_gpu = start;
   std::vector<float> w_cpu(start.size(), 0.0f), w_gpu = w_cpu;
-  std::vector<Location> l_cpu(start.size()), l_gpu(start.size());
+  std::vector<Location> l_cpu(start.size(), Location{kNoTriangle, 0, 0, 0}), l_gpu = l_cpu;
   const RelaxResult cpu = relax_level_cpu(u_cpu, w_cpu, l_cpu, data, p);
   const RelaxResult gpu_result = relax_level_gpu(test::gpu(), u_gpu, w_gpu, l_gpu, data, p);
   EXPECT_EQ(cpu.iterations, iterations);
@@ -76,8 +80,8 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
   EXPECT_EQ(cpu.status, 2u);
   EXPECT_EQ(gpu_result.status, 2u);
   const Difference d = compare(u_cpu, u_gpu, tolerance);
-  std::printf("%-16s %3u iterations: uv max diff %.3g, mean %.3g; criterion cpu %.6f gpu %.6f\n",
-              to_string(mode), iterations, d.max, d.mean, cpu.error, gpu_result.error);
+  std::printf("%-16s%s %3u iterations: uv max diff %.3g, mean %.3g; criterion cpu %.6f gpu %.6f\n",
+              to_string(mode), patch ? " patch" : "", iterations, d.max, d.mean, cpu.error, gpu_result.error);
   EXPECT_LE(d.max, tolerance) << "first sample over: " << d.first_over;
   EXPECT_NEAR(cpu.error, gpu_result.error, 1e-3 + 0.02 * cpu.error);
   EXPECT_NEAR(cpu.first_error, gpu_result.first_error, 1e-5);
@@ -90,6 +94,8 @@ TEST_F(SamplingRelaxTest, GpuMatchesCpuAfter1And10Iterations) {
     run_and_compare(mode, 1, 1e-6, seed);
     run_and_compare(mode, 10, 1e-5, seed);
   }
+  run_and_compare(SamplingMode::adaptive, 1, 1e-6, seed, true);
+  run_and_compare(SamplingMode::adaptive, 10, 1e-5, seed, true);
 }
 
 // After 100 iterations the two still agree to ~1e-4 of the unit square:

@@ -76,6 +76,7 @@ int run_bench_sampling(const Args& args) {
       levels.push_back({{"resolution", l.resolution},
                         {"iterations", l.iterations},
                         {"converged", l.converged},
+                        {"stalled", l.stalled},
                         {"ms", l.ms},
                         {"ms_per_iteration", l.iterations ? l.ms / l.iterations : 0.0},
                         {"submissions", l.submissions}});

@@ -35,8 +35,12 @@ int run_resample(const Args& args) {
   options.lambda = args.double_or("lambda", options.lambda);
   options.epsilon = args.double_or("epsilon", options.epsilon);
   const long long levels = args.int_or("levels", options.levels);
-  if (levels < 1 || levels > 12) throw UsageError("--levels must be in [1, 12]");
+  if (levels < 0 || levels > 12) throw UsageError("--levels must be in [0, 12] (0: from 16 x 16 up)");
   options.levels = uint32_t(levels);
+  if (args.flag("chord-coarse")) options.patch_density = false;
+  const long long stall = args.int_or("coarse-stall", options.coarse_stall_window);
+  if (stall < 0 || stall > 10'000'000) throw UsageError("--coarse-stall must be a window of iterations >= 0");
+  options.coarse_stall_window = uint32_t(stall);
   const Backend backend = parse_backend(args.value_or("backend", "gpu"));
   const long long mesh_arg = args.int_or("mesh", -1);
   if (mesh_arg < -1 || mesh_arg > 1000000) throw UsageError("--mesh must be a mesh index >= 0");
@@ -95,6 +99,7 @@ int run_resample(const Args& args) {
       levels_json.push_back({{"resolution", l.resolution},
                              {"iterations", l.iterations},
                              {"converged", l.converged},
+                             {"stalled", l.stalled},
                              {"criterion_start", l.first_error},
                              {"criterion", l.error},
                              {"max_step", l.max_step},
@@ -138,7 +143,7 @@ const CommandRegistrar registrar({
     "meshwave resample IN --sampling regular|zhou|adaptive|adaptive-literal --resolution N [--iterations K] "
     "[--backend gpu|cpu] [--mesh I] [--json] [-o DIR]",
     "Parameterizes the disc IN (mean-value map onto the square), samples it with an N x N grid\n"
-    "(N a power of two in [64, 4096]) and relaxes the grid coarse to fine (N/4, N/2, N) until\n"
+    "(N a power of two in [64, 4096]) and relaxes the grid coarse to fine (16, 32, ..., N) until\n"
     "the quad density is uniform on the surface (adaptive; DESIGN.md §4), follows the original\n"
     "vertex density (zhou), or as the paper's equations print (adaptive-literal). Reports\n"
     "uniformity, edge-length CV, folded cells, fidelity and iterations. With -o DIR writes\n"
@@ -147,7 +152,10 @@ const CommandRegistrar registrar({
         {"sampling", "MODE", "regular, zhou, adaptive (default) or adaptive-literal"},
         {"resolution", "N", "grid side, a power of two in [64, 4096] (default 256)"},
         {"iterations", "K", "iteration cap per level (default 1500)"},
-        {"levels", "L", "coarse-to-fine levels (default 3: N/4, N/2, N)"},
+        {"levels", "L", "coarse-to-fine levels (default 0: from 16 x 16 up, log2(N/16)+1 levels)"},
+        {"chord-coarse", "", "coarse levels on chord quads instead of the patch density (comparison)"},
+        {"coarse-stall", "K",
+         "a coarse level also stops after K iterations without a 2% gain (default 50, 0: never)"},
         {"lambda", "X", "step factor (default 1)"},
         {"epsilon", "X", "stop threshold of the density criterion (default 0.005)"},
         {"backend", "gpu|cpu", "GPU kernels or the single-threaded CPU reference (default gpu)"},

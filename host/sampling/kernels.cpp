@@ -3,9 +3,11 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <tuple>
 #include <utility>
 
 #include "host/gpu/shader_structs.h"
+#include "meshwave/spirv/sampling_cell_area_comp.h"
 #include "meshwave/spirv/sampling_density_comp.h"
 #include "meshwave/spirv/sampling_finish_comp.h"
 #include "meshwave/spirv/sampling_gather_comp.h"
@@ -16,41 +18,51 @@
 
 namespace meshwave::sampling::detail {
 
-const gpu::ComputePipeline& pipeline(gpu::Context& context, Kernel kernel) {
+const gpu::ComputePipeline& pipeline(gpu::Context& context, Kernel kernel, Variant variant) {
   static std::mutex mutex;
-  static std::map<std::pair<gpu::Context*, Kernel>, std::unique_ptr<gpu::ComputePipeline>> cache;
+  static std::map<std::tuple<gpu::Context*, Kernel, Variant>, std::unique_ptr<gpu::ComputePipeline>> cache;
   std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = cache[{&context, kernel}];
+  auto& slot = cache[{&context, kernel, variant}];
   if (slot) return *slot;
+  using gpu::BindingKind;
   using gpu::ComputePipeline;
+  const uint32_t relax_push = sizeof(gpu::SamplingRelaxPush);
+  constexpr BindingKind S = BindingKind::storage_buffer, T = BindingKind::uniform_texel_buffer;
   switch (kernel) {
     case Kernel::locate:
-      slot = std::make_unique<ComputePipeline>(context, sampling_locate_comp, 8,
-                                               sizeof(gpu::SamplingLocatePush));
+      slot = std::make_unique<ComputePipeline>(
+          context, sampling_locate_comp, std::vector<BindingKind>{S, T, T, T, T, T, T, S, S, T},
+          sizeof(gpu::SamplingLocatePush), gpu::Specialization{{variant}});
       break;
     case Kernel::gather:
       slot = std::make_unique<ComputePipeline>(context, sampling_gather_comp, 5,
                                                sizeof(gpu::SamplingGatherPush));
       break;
     case Kernel::density:
-      slot = std::make_unique<ComputePipeline>(context, sampling_density_comp, 4,
-                                               sizeof(gpu::SamplingRelaxPush));
+      slot = std::make_unique<ComputePipeline>(context, sampling_density_comp,
+                                               std::vector<BindingKind>{S, S, T, S, T}, relax_push,
+                                               gpu::Specialization{{variant}});
+      break;
+    case Kernel::cell_area:
+      slot = std::make_unique<ComputePipeline>(context, sampling_cell_area_comp,
+                                               std::vector<BindingKind>{S, T, T, T, S}, relax_push,
+                                               gpu::Specialization{{variant}});
       break;
     case Kernel::weights:
-      slot = std::make_unique<ComputePipeline>(context, sampling_weights_comp, 6,
-                                               sizeof(gpu::SamplingRelaxPush));
+      slot = std::make_unique<ComputePipeline>(context, sampling_weights_comp, 6, relax_push,
+                                               gpu::Specialization{{variant & 1u, (variant >> 1) & 1u}});
       break;
     case Kernel::finish:
-      slot =
-          std::make_unique<ComputePipeline>(context, sampling_finish_comp, 2, sizeof(gpu::SamplingRelaxPush));
+      slot = std::make_unique<ComputePipeline>(context, sampling_finish_comp, 3, relax_push);
       break;
     case Kernel::relax:
-      slot =
-          std::make_unique<ComputePipeline>(context, sampling_relax_comp, 10, sizeof(gpu::SamplingRelaxPush));
+      slot = std::make_unique<ComputePipeline>(context, sampling_relax_comp,
+                                               std::vector<BindingKind>{S, S, T, T, T, T, T, T, T, S},
+                                               relax_push, gpu::Specialization{{variant}});
       break;
     case Kernel::unfold:
-      slot =
-          std::make_unique<ComputePipeline>(context, sampling_unfold_comp, 4, sizeof(gpu::SamplingRelaxPush));
+      slot = std::make_unique<ComputePipeline>(context, sampling_unfold_comp,
+                                               std::vector<BindingKind>{S, T, S, S}, relax_push);
       break;
   }
   return *slot;

@@ -275,18 +275,38 @@ GpuLocateIndex::GpuLocateIndex(gpu::Context& context, const LocateIndex& index)
   push.max_walk = index.max_walk;
 }
 
-void record_locate(gpu::CommandRecorder& recorder, const gpu::Buffer& locations, const gpu::Buffer& points,
-                   std::size_t count, const GpuLocateIndex& index, bool use_hint, const gpu::Buffer* state) {
+void detail::dispatch_locate(gpu::CommandRecorder& recorder, const gpu::Buffer& locations,
+                             const gpu::Buffer& points, std::size_t count, const GpuLocateIndex& index,
+                             bool use_hint, const gpu::Buffer* state, const gpu::Buffer* values,
+                             const gpu::Buffer* vertex_values, const gpu::Buffer* indirect,
+                             std::size_t indirect_offset) {
   gpu::SamplingLocatePush push = index.push;
   push.count = static_cast<uint32_t>(count);
   push.use_hint = use_hint ? 1u : 0u;
   push.check_state = state ? 1u : 0u;
-  // Bind exactly the triangle arrays (buffers are padded to 16 bytes).
-  const gpu::Binding triangles(index.triangles, 0, index.triangle_count * 12);
-  recorder.dispatch(detail::pipeline(recorder.context(), detail::Kernel::locate),
-                    {locations, points, index.uv, triangles, index.adjacency, index.bucket_start,
-                     index.bucket_triangles, state ? *state : index.idle_state},
-                    push, gpu::group_count(count, detail::kLocateLocalSize));
+  const bool gathered = values && vertex_values;
+  const gpu::ComputePipeline& kernel = pipeline(recorder.context(), Kernel::locate, gathered ? 1u : 0u);
+  using gpu::Binding;
+  const std::initializer_list<Binding> bindings = {
+      locations, Binding::texels(points, VK_FORMAT_R32G32_SFLOAT),
+      Binding::texels(index.uv, VK_FORMAT_R32G32_SFLOAT),
+      // Exactly the triangle array (buffers are padded to 16 bytes).
+      Binding::texels(index.triangles, VK_FORMAT_R32_UINT, 0, index.triangle_count * 12),
+      Binding::texels(index.adjacency, VK_FORMAT_R32_SINT),
+      Binding::texels(index.bucket_start, VK_FORMAT_R32_UINT),
+      Binding::texels(index.bucket_triangles, VK_FORMAT_R32_UINT), state ? *state : index.idle_state,
+      gathered ? *values : index.idle_state,  // unused without the gather
+      Binding::texels(gathered ? *vertex_values : index.idle_state, VK_FORMAT_R32G32B32A32_SFLOAT)};
+  if (indirect)
+    recorder.dispatch_indirect(kernel, bindings, push, *indirect, indirect_offset);
+  else
+    recorder.dispatch(kernel, bindings, push, gpu::group_count(count, kLocateLocalSize));
+}
+
+void record_locate(gpu::CommandRecorder& recorder, const gpu::Buffer& locations, const gpu::Buffer& points,
+                   std::size_t count, const GpuLocateIndex& index, bool use_hint, const gpu::Buffer* state) {
+  detail::dispatch_locate(recorder, locations, points, count, index, use_hint, state, nullptr, nullptr,
+                          nullptr, 0);
 }
 
 void record_gather(gpu::CommandRecorder& recorder, const gpu::Buffer& values, const gpu::Buffer& locations,

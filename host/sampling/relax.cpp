@@ -12,6 +12,7 @@
 
 #include "host/common/errors.h"
 #include "host/gpu/shader_structs.h"
+#include "host/sampling/area_density.h"
 #include "host/sampling/kernels.h"
 
 namespace meshwave::sampling {
@@ -39,9 +40,11 @@ float triangle_area(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
 }
 
 // Mirrors shaders/sampling_density.comp (per-sample value; sums in double).
-void density_cpu(std::vector<float>& density, const std::vector<glm::vec4>& v, const RelaxParameters& p) {
+void density_cpu(std::vector<float>& density, const std::vector<glm::vec4>& v,
+                 const std::vector<glm::vec2>& u, const AreaDensityRaster* patch, const RelaxParameters& p) {
   const int n = int(p.n);
   auto at = [&](int x, int y) { return glm::vec3(v[std::size_t(y) * n + x]); };
+  auto uv_at = [&](int x, int y) { return u[std::size_t(y) * n + x]; };
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
       float d;
@@ -50,8 +53,24 @@ void density_cpu(std::vector<float>& density, const std::vector<glm::vec4>& v, c
         for (int cy = y - 1; cy <= y; ++cy)
           for (int cx = x - 1; cx <= x; ++cx) {
             if (cx < 0 || cy < 0 || cx >= n - 1 || cy >= n - 1) continue;
-            const glm::vec3 a = at(cx, cy), b = at(cx + 1, cy), c = at(cx + 1, cy + 1), e = at(cx, cy + 1);
-            area += 0.5f * glm::length(glm::cross(c - a, e - b));
+            if (patch) {
+              const glm::vec2 a = uv_at(cx, cy), b = uv_at(cx + 1, cy), c = uv_at(cx + 1, cy + 1),
+                              e = uv_at(cx, cy + 1);
+              const float uv_area = 0.5f * cross2(c - a, e - b);
+              const int k = int(p.patch_samples);
+              float sum = 0.0f;
+              for (int sy = 0; sy < k; ++sy)
+                for (int sx = 0; sx < k; ++sx) {
+                  const float tx = (float(sx) + 0.5f) / float(k), ty = (float(sy) + 0.5f) / float(k);
+                  const glm::vec2 q =
+                      (a * (1.0f - tx) + b * tx) * (1.0f - ty) + (e * (1.0f - tx) + c * tx) * ty;
+                  sum += sample_area_density(*patch, q);
+                }
+              area += uv_area * sum / float(k * k);
+            } else {
+              const glm::vec3 a = at(cx, cy), b = at(cx + 1, cy), c = at(cx + 1, cy + 1), e = at(cx, cy + 1);
+              area += 0.5f * glm::length(glm::cross(c - a, e - b));
+            }
             quads += 1.0f;
           }
         d = quads / std::max(area, 1e-20f);
@@ -88,6 +107,8 @@ struct CpuState {
   uint32_t status = 0, iterations = 0, checks = 0;
   float max_step = 3.0e38f;
   float mean_density = 0, mean_target = 0, mean_log = 0, error = 0, first_error = 0;
+  float best_error = 0;
+  uint32_t best_check = 0;
 };
 
 // Mirrors shaders/sampling_relax.comp for sample i.
@@ -221,6 +242,13 @@ void unfold_cpu(std::vector<glm::vec2>& u_out, const std::vector<glm::vec2>& u_n
   }
 }
 
+// The area density of a patch-density level: the finest raster box-averaged onto 2k(n-1) texels.
+AreaDensityRaster level_area_density(const SurfaceData& surface, const RelaxParameters& p) {
+  if (surface.finest_area_density.side == 0)
+    throw InputError("relax: a patch-density level needs the surface's finest area density");
+  return resample_area_density(surface.finest_area_density, 2 * p.patch_samples * (p.n - 1));
+}
+
 gpu::SamplingRelaxPush make_push(const RelaxParameters& p) {
   gpu::SamplingRelaxPush push{};
   push.n = p.n;
@@ -235,6 +263,8 @@ gpu::SamplingRelaxPush make_push(const RelaxParameters& p) {
   push.max_halvings = p.max_halvings;
   push.cap = p.cap;
   push.step_tolerance = p.step_tolerance;
+  push.stall_window = p.stall_window;
+  push.stall_improvement = p.stall_improvement;
   return push;
 }
 
@@ -249,12 +279,15 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
   std::vector<glm::vec4> v(count);
   std::vector<float> density(count);
   std::vector<glm::vec2> ratio_log(count);
-  locate_cpu(locations, current, surface.index, false);
+  locate_cpu(locations, current, surface.index, true);
   gather_cpu(v, locations, surface.index, surface.vertex_values);
+  AreaDensityRaster raster;
+  if (p.patch_density && !p.literal) raster = level_area_density(surface, p);
+  const AreaDensityRaster* patch = raster.side ? &raster : nullptr;
   CpuState s;
   while (true) {
     // density + finish stage 0
-    density_cpu(density, v, p);
+    density_cpu(density, v, current, patch, p);
     double sum_density = 0, sum_target = 0;
     for (std::size_t i = 0; i < count; ++i) {
       sum_density += density[i];
@@ -276,6 +309,10 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
     s.mean_log = float(sum_log / double(count));
     s.error = float(sum_error / double(count));
     if (s.checks == 0) s.first_error = s.error;
+    if (s.checks == 0 || s.error < s.best_error * (1.0f - p.stall_improvement)) {
+      s.best_error = s.error;
+      s.best_check = s.checks;
+    }
     s.checks += 1;
     uint32_t status = 0;
     if (!p.literal) {
@@ -284,6 +321,7 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
       status = 1;
     }
     if (status == 0 && s.iterations >= p.cap) status = 2;
+    if (status == 0 && p.stall_window > 0 && s.checks - 1 - s.best_check >= p.stall_window) status = 3;
     s.status = status;
     if (status != 0) break;
     s.iterations += 1;
@@ -323,6 +361,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   gpu::Buffer log_w(context, count * 4);
   log_w.upload(log_weight.data(), log_weight.size_bytes());
   gpu::Buffer location_buffer(context, count * sizeof(Location));
+  location_buffer.upload(locations.data(), locations.size_bytes());
   gpu::Buffer v(context, count * sizeof(glm::vec4));
   gpu::Buffer density(context, count * 4);
   gpu::Buffer ratio_log(context, count * sizeof(glm::vec2));
@@ -332,28 +371,52 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   initial.max_step_bits = std::bit_cast<uint32_t>(3.0e38f);
   state.upload(&initial, sizeof(initial));
 
-  const gpu::ComputePipeline& density_kernel = detail::pipeline(context, detail::Kernel::density);
-  const gpu::ComputePipeline& weights_kernel = detail::pipeline(context, detail::Kernel::weights);
+  AreaDensityRaster raster;
+  if (p.patch_density && !p.literal) raster = level_area_density(surface, p);
+  const detail::Variant density_variant = p.literal ? 1u : 0u;
+  const detail::Variant weights_variant = (p.literal ? 1u : 0u) | (p.zhou_target ? 2u : 0u);
+  const gpu::ComputePipeline& density_kernel =
+      detail::pipeline(context, detail::Kernel::density, density_variant);
+  const gpu::ComputePipeline& weights_kernel =
+      detail::pipeline(context, detail::Kernel::weights, weights_variant);
+  const gpu::ComputePipeline& cell_area_kernel =
+      detail::pipeline(context, detail::Kernel::cell_area, raster.side ? 1u : 0u);
+  gpu::Buffer cell_area(context, count * 4);
   const gpu::ComputePipeline& finish_kernel = detail::pipeline(context, detail::Kernel::finish);
-  const gpu::ComputePipeline& relax_kernel = detail::pipeline(context, detail::Kernel::relax);
+  const gpu::ComputePipeline& relax_kernel =
+      detail::pipeline(context, detail::Kernel::relax, p.literal ? 1u : 0u);
   const gpu::ComputePipeline& unfold_kernel = detail::pipeline(context, detail::Kernel::unfold);
   gpu::SamplingRelaxPush push = make_push(p);
   push.partial_count = static_cast<uint32_t>(groups);
+  // Workgroup counts of the per-sample kernels; the finish kernel zeroes them once the level stops.
+  const uint32_t indirect_init[8] = {
+      uint32_t(groups), 1, 1, 0, uint32_t(gpu::group_count(count, detail::kLocateLocalSize)), 1, 1, 0};
+  gpu::Buffer indirect(context, sizeof(indirect_init));
+  indirect.upload(indirect_init, sizeof(indirect_init));
+  constexpr std::size_t kGroups256 = 0, kGroups64 = 16;
+  auto texels2 = [](const gpu::Buffer& b) { return gpu::Binding::texels(b, VK_FORMAT_R32G32_SFLOAT); };
+  auto texels4 = [](const gpu::Buffer& b) { return gpu::Binding::texels(b, VK_FORMAT_R32G32B32A32_SFLOAT); };
+  gpu::Buffer area_density(context, std::max<std::size_t>(16, raster.sigma.size() * 4));
+  if (raster.side) {
+    area_density.upload(raster.sigma.data(), raster.sigma.size() * 4);
+    push.patch_side = raster.side;
+    push.patch_samples = p.patch_samples;
+  }
+  const gpu::Binding area_texels = gpu::Binding::texels(area_density, VK_FORMAT_R32_SFLOAT);
   gpu::SamplingRelaxPush push_stage1 = push;
   push_stage1.stage = 1;
-  const uint32_t sample_groups = static_cast<uint32_t>(groups);
-  const gpu::Binding triangles(index.triangles, 0, index.triangle_count * 12);
 
-  // MESHWAVE_SAMPLING_PROFILE=1: time each kernel of every cycle of the first submission (stderr).
+  // MESHWAVE_SAMPLING_PROFILE=1: per-kernel times averaged over cycles 1..kProfiled of the first
+  // submission (stderr); cycles past the stop time nothing and are left out.
+  constexpr uint32_t kKernels = 8, kProfiled = 6;
   const bool profile = std::getenv("MESHWAVE_SAMPLING_PROFILE") != nullptr;
-  gpu::CommandRecorder recorder(context, profile ? 64 : 0);
+  gpu::CommandRecorder recorder(context, profile ? (kKernels + 1) * kProfiled : 0);
   std::vector<int> stamps;
   auto stamp = [&] {
     if (profile) stamps.push_back(recorder.timestamp());
   };
-  record_locate(recorder, location_buffer, uv[0], count, index, false);
-  recorder.barrier();
-  record_gather(recorder, v, location_buffer, count, index, vertex_values);
+  detail::dispatch_locate(recorder, location_buffer, uv[0], count, index, true, nullptr, &v, &vertex_values,
+                          nullptr, 0);
   recorder.barrier();
   RelaxResult result;
   gpu::SamplingRelaxState read{};
@@ -363,50 +426,75 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
     for (uint32_t k = 0; k < per_submission; ++k, ++cycle) {
       const gpu::Buffer& from = uv[cycle % 2];
       const gpu::Buffer& to = uv[(cycle + 1) % 2];
-      const bool timed = profile && result.submissions == 0 && k == 1;
+      const bool timed = profile && result.submissions == 0 && k >= 1 && k <= kProfiled;
       auto mark = [&] {
         if (timed) stamp();
       };
       mark();
-      recorder.dispatch(density_kernel, {density, partials, v, state}, push, sample_groups);
+      if (!p.literal) {
+        recorder.dispatch_indirect(cell_area_kernel,
+                                   {cell_area, texels4(v), texels2(from), area_texels, state}, push, indirect,
+                                   kGroups256);
+        recorder.barrier();
+      }
+      recorder.dispatch_indirect(
+          density_kernel,
+          {density, partials, texels4(v), state, gpu::Binding::texels(cell_area, VK_FORMAT_R32_SFLOAT)}, push,
+          indirect, kGroups256);
       recorder.barrier();
       mark();
-      recorder.dispatch(finish_kernel, {state, partials}, push, 1);
+      recorder.dispatch(finish_kernel, {state, partials, indirect}, push, 1);
       recorder.barrier();
       mark();
-      recorder.dispatch(weights_kernel, {ratio_log, partials, density, v, log_w, state}, push, sample_groups);
+      recorder.dispatch_indirect(weights_kernel, {ratio_log, partials, density, v, log_w, state}, push,
+                                 indirect, kGroups256);
       recorder.barrier();
       mark();
-      recorder.dispatch(finish_kernel, {state, partials}, push_stage1, 1);
+      recorder.dispatch(finish_kernel, {state, partials, indirect}, push_stage1, 1);
       recorder.barrier();
       mark();
-      recorder.dispatch(
+      recorder.dispatch_indirect(
           relax_kernel,
-          {to, log_w, from, ratio_log, v, location_buffer, index.uv, triangles, vertex_values, state}, push,
-          sample_groups);
+          {to, log_w, texels2(from), texels2(ratio_log), texels4(v),
+           gpu::Binding::texels(location_buffer, VK_FORMAT_R32G32B32A32_UINT), texels2(index.uv),
+           gpu::Binding::texels(index.triangles, VK_FORMAT_R32_UINT, 0, index.triangle_count * 12),
+           texels4(vertex_values), state},
+          push, indirect, kGroups256);
       recorder.barrier();
       mark();
-      recorder.dispatch(unfold_kernel, {uv_repaired, to, from, state}, push, sample_groups);
+      recorder.dispatch_indirect(unfold_kernel, {uv_repaired, texels2(to), from, state}, push, indirect,
+                                 kGroups256);
       recorder.barrier();
       mark();
-      recorder.dispatch(unfold_kernel, {to, uv_repaired, from, state}, push, sample_groups);
+      recorder.dispatch_indirect(unfold_kernel, {to, texels2(uv_repaired), from, state}, push, indirect,
+                                 kGroups256);
       recorder.barrier();
       mark();
-      record_locate(recorder, location_buffer, to, count, index, true, &state);
-      recorder.barrier();
-      mark();
-      record_gather(recorder, v, location_buffer, count, index, vertex_values, &state);
+      // Re-locate the moved samples (walk from their last triangle) and gather their 3D points.
+      detail::dispatch_locate(recorder, location_buffer, to, count, index, true, &state, &v, &vertex_values,
+                              &indirect, kGroups64);
       recorder.barrier();
       mark();
     }
     recorder.submit();
-    if (profile && result.submissions == 0 && stamps.size() == 10) {
-      static const char* names[10] = {"density", "finish0", "weights", "finish1", "relax",
-                                      "unfold",  "unfold",  "locate",  "gather",  ""};
-      std::string line = "n=" + std::to_string(p.n) + " ms:";
-      for (int k = 0; k < 9; ++k)
-        line +=
-            std::string(" ") + names[k] + " " + std::to_string(recorder.elapsed_ms(stamps[k], stamps[k + 1]));
+    if (profile && result.submissions == 0) {
+      gpu::SamplingRelaxState first{};
+      state.download(&first, sizeof(first));
+      const std::size_t cycles = std::min<std::size_t>(stamps.size() / (kKernels + 1),
+                                                       first.iterations > 1 ? first.iterations - 1 : 0);
+      static const char* names[kKernels] = {"cell_area+density", "finish0",      "weights",
+                                            "finish1",           "relax",        "unfold1",
+                                            "unfold2",           "locate+gather"};
+      std::string line = "n=" + std::to_string(p.n) + ", mean of " + std::to_string(cycles) + " cycles, ms:";
+      double total = 0;
+      for (uint32_t k = 0; k < kKernels && cycles > 0; ++k) {
+        double sum = 0;
+        for (std::size_t c = 0; c < cycles; ++c)
+          sum += recorder.elapsed_ms(stamps[c * (kKernels + 1) + k], stamps[c * (kKernels + 1) + k + 1]);
+        total += sum / double(cycles);
+        line += std::string(" ") + names[k] + " " + std::to_string(sum / double(cycles));
+      }
+      line += " total " + std::to_string(total);
       std::fprintf(stderr, "meshwave: sampling profile: %s\n", line.c_str());
     }
     ++result.submissions;

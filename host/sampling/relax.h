@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "host/gpu/context.h"
+#include "host/sampling/area_density.h"
 #include "host/sampling/locate.h"
 
 namespace meshwave::sampling {
@@ -26,6 +27,9 @@ namespace meshwave::sampling {
 struct SurfaceData {
   LocateIndex index;
   std::vector<glm::vec4> vertex_values;
+  // sigma as the finest regular grid sees it (area_density.h); needed by
+  // levels with patch_density, empty otherwise.
+  AreaDensityRaster finest_area_density;
 };
 
 // Parameters of one level (SamplingOptions in sample.h documents each).
@@ -43,11 +47,21 @@ struct RelaxParameters {
   uint32_t cap = 1500;
   float step_tolerance = 1e-4f;  // literal mode stop on the largest step (uv units)
   uint32_t check_every = 25;     // GPU: cycles per submission
+  // Corrected modes: the quad area is the cell's surface-patch area (uv area x
+  // the area density sampled at the cell centre, host/sampling/area_density.h)
+  // instead of the chord quad over its 4 corners (the coarse levels).
+  bool patch_density = false;
+  // Patch density: k x k area-density samples per cell (raster of 2k texels per cell side).
+  uint32_t patch_samples = 2;
+  // Stall stop (status 3) after stall_window iterations in which the criterion
+  // never fell below (1 - stall_improvement) x its best; 0: never.
+  uint32_t stall_window = 0;
+  float stall_improvement = 0.02f;
 };
 
 struct RelaxResult {
   uint32_t iterations = 0;   // relaxation steps taken
-  uint32_t status = 0;       // 1 stopped on its criterion, 2 stopped on the cap
+  uint32_t status = 0;       // 1 stopped on its criterion, 2 stopped on the cap, 3 stalled
   float error = 0;           // stop criterion at the final grid
   float first_error = 0;     // stop criterion at the starting grid
   float max_step = 0;        // largest step of the last step taken (uv units)
@@ -55,7 +69,9 @@ struct RelaxResult {
 };
 
 // CPU reference (single thread). `u` (n*n, index y*n + x) and `log_weight`
-// are in/out; `locations` receives the final locations of u.
+// are in/out; `locations` is in/out: in, where the first locate's walk of
+// each sample starts (kNoTriangle: the bucket search); out, the final
+// locations of u.
 RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
                             std::span<Location> locations, const SurfaceData& surface,
                             const RelaxParameters& parameters);

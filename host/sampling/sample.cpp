@@ -49,6 +49,20 @@ std::vector<T> upsample(const std::vector<T>& coarse, uint32_t n_c, uint32_t n_f
   return fine;
 }
 
+// Location hints of an n_f x n_f grid from an n_c x n_c one: the nearest coarse sample in index space.
+std::vector<Location> upsample_hints(const std::vector<Location>& coarse, uint32_t n_c, uint32_t n_f) {
+  std::vector<Location> fine(std::size_t(n_f) * n_f);
+  const double scale = double(n_c - 1) / double(n_f - 1);
+  for (uint32_t y = 0; y < n_f; ++y) {
+    const uint32_t cy = std::min<uint32_t>(uint32_t(std::lround(y * scale)), n_c - 1);
+    for (uint32_t x = 0; x < n_f; ++x) {
+      const uint32_t cx = std::min<uint32_t>(uint32_t(std::lround(x * scale)), n_c - 1);
+      fine[std::size_t(y) * n_f + x] = coarse[std::size_t(cy) * n_c + cx];
+    }
+  }
+  return fine;
+}
+
 }  // namespace
 
 SamplingMode parse_sampling_mode(const std::string& name) {
@@ -97,13 +111,25 @@ std::vector<glm::uvec3> SamplingGrid::triangles() const {
   return t;
 }
 
+uint32_t level_count(const SamplingOptions& options) {
+  if (options.levels > 0) return options.levels;
+  uint32_t levels = 1;
+  while ((options.resolution >> levels) >= 16) ++levels;
+  return levels;
+}
+
 void validate(const SampledSurface& surface, const SamplingOptions& options) {
   const uint32_t n = options.resolution;
   if (!is_power_of_two(n) || n < 64 || n > 4096)
     throw InputError("sampling resolution " + std::to_string(n) + " must be a power of two in [64, 4096]");
-  if (options.levels < 1 || (n >> (options.levels - 1)) < 4)
+  if (options.levels > 12 || (options.levels > 0 && (n >> (options.levels - 1)) < 4))
     throw InputError("sampling levels " + std::to_string(options.levels) +
                      " leave a coarsest grid below 4 at N = " + std::to_string(n));
+  if (!(options.coarse_stall_improvement >= 0.0 && options.coarse_stall_improvement < 1.0))
+    throw InputError("sampling coarse stall improvement must be in [0, 1)");
+  if (options.patch_samples < 1 || options.patch_samples > 8)
+    throw InputError("sampling patch samples " + std::to_string(options.patch_samples) +
+                     " must be in [1, 8]");
   if (!(options.lambda > 0.0 && options.lambda <= 2.0))
     throw InputError("sampling lambda " + std::to_string(options.lambda) + " must be in (0, 2]");
   if (!(options.beta >= 0.0 && options.beta <= 1.0))
@@ -239,7 +265,7 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
   grid.resolution = options.resolution;
   grid.mode = options.mode;
   grid.backend = backend;
-  const SurfaceData data = prepare_surface(surface);
+  SurfaceData data = prepare_surface(surface);
   const uint32_t n = options.resolution;
   std::vector<glm::vec2> u;
   std::vector<Location> locations;
@@ -251,8 +277,10 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
     else
       locate_cpu(locations, u, data.index, false);
   } else {
-    const uint32_t levels = options.levels;
+    const uint32_t levels = level_count(options);
     uint32_t level_n = n >> (levels - 1);
+    const bool patch = options.patch_density && levels > 1 && options.mode != SamplingMode::adaptive_literal;
+    if (patch) data.finest_area_density = regular_grid_area_density(data.index, data.vertex_values, n);
     u = regular_grid(level_n);
     std::vector<float> log_weight(u.size(), 0.0f);
     for (uint32_t level = 0; level < levels; ++level) {
@@ -276,7 +304,16 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
       p.cap = options.iteration_cap;
       p.step_tolerance = float(options.literal_step_tolerance / double(level_n - 1));
       p.check_every = options.check_every;
-      locations.assign(u.size(), Location{kNoTriangle, 0, 0, 0});
+      p.patch_density = patch && level + 1 < levels;
+      p.patch_samples = options.patch_samples;
+      if (level + 1 < levels && !p.literal) {
+        p.stall_window = options.coarse_stall_window;
+        p.stall_improvement = float(options.coarse_stall_improvement);
+      }
+      // The walk of the first locate starts at the coarse level's location of the
+      // nearest coarse sample (reused instead of a bucket search per sample).
+      locations = level == 0 ? std::vector<Location>(u.size(), Location{kNoTriangle, 0, 0, 0})
+                             : upsample_hints(locations, level_n / 2, level_n);
       Stopwatch watch;
       const RelaxResult r = backend == Backend::gpu
                                 ? relax_level_gpu(gpu::Context::shared(), u, log_weight, locations, data, p)
@@ -284,7 +321,8 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
       LevelReport report;
       report.resolution = level_n;
       report.iterations = r.iterations;
-      report.converged = r.status == 1;
+      report.converged = r.status == 1 || r.status == 3;
+      report.stalled = r.status == 3;
       report.first_error = r.first_error;
       report.error = r.error;
       report.max_step = r.max_step;
@@ -294,7 +332,10 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
       std::ostringstream line;
       line << to_string(options.mode) << " level " << level_n << "x" << level_n << ": " << r.iterations
            << " iterations, criterion " << r.first_error << " -> " << r.error << " ("
-           << (report.converged ? "converged" : "stopped on the cap") << ", " << report.ms << " ms)";
+           << (report.stalled     ? "coarse level stalled"
+               : report.converged ? "converged"
+                                  : "stopped on the cap")
+           << ", " << report.ms << " ms)";
       progress("sampling", line.str());
       if (!report.converged) {
         grid.converged = false;

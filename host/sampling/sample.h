@@ -12,8 +12,10 @@
 //   adaptive-literal  the paper's Eq. 2 (triangle-ring density), Eq. 5 (weights
 //                     recomputed each step), Eq. 9 (tangent-plane step) and its
 //                     step-size stop, kept for comparison.
-// The relaxed modes run coarse to fine: N/4, N/2, N, carrying u and log W by
-// bilinear interpolation in index space. Each level stops on the paper's
+// The relaxed modes run coarse to fine from a 16 x 16 grid (16, 32, ..., N),
+// carrying u and log W by bilinear interpolation in index space; the coarse
+// levels measure the density over each cell's surface patch (see
+// SamplingOptions::patch_density and docs/SAMPLING.md "Convergence"). Each level stops on the paper's
 // Eq. 3 on the quad density (|R|^-1 sum |D - T| / mean D < epsilon) or on its cap.
 #pragma once
 
@@ -49,8 +51,22 @@ struct SamplingOptions {
   SamplingMode mode = SamplingMode::adaptive;
   // Grid side N: a power of two in [64, 4096].
   uint32_t resolution = 256;
-  // Number of coarse-to-fine levels (N / 2^(levels-1) ... N); at least 1.
-  uint32_t levels = 3;
+  // Number of coarse-to-fine levels (N / 2^(levels-1) ... N); 0: automatic,
+  // from a 16 x 16 grid up (levels = log2(N / 16) + 1: 3 at N = 64, 6 at N = 512).
+  uint32_t levels = 0;
+  // Coarse levels relax on the patch density (the cell's surface area as the
+  // finest regular grid sees it, host/sampling/area_density.h) instead of the
+  // chord quad over 4 far-apart corners; the finest level always uses the
+  // quad density of the stop criterion. false: every level on chord quads.
+  bool patch_density = true;
+  // Patch density: k x k area-density samples per coarse cell.
+  uint32_t patch_samples = 2;
+  // Coarse levels (all but the finest) also stop when their criterion has not
+  // fallen below (1 - coarse_stall_improvement) x its best for
+  // coarse_stall_window iterations: they only seed the next level, and some
+  // surfaces cannot be made uniform to epsilon at 16^2 (0: no stall stop).
+  uint32_t coarse_stall_window = 50;
+  double coarse_stall_improvement = 0.02;
   // Step factor lambda of u <- u + lambda du (0.5 is a safe fallback, ~1.5x slower).
   double lambda = 1.0;
   // Exponent beta of the integrating weight update W <- W r^beta / geomean.
@@ -78,6 +94,7 @@ struct LevelReport {
   uint32_t resolution = 0;
   uint32_t iterations = 0;   // relaxation steps taken
   bool converged = true;     // stopped on its criterion (false: on the cap)
+  bool stalled = false;      // a coarse level that stopped on its stall criterion (converged too)
   double first_error = 0;    // stop criterion before the first step
   double error = 0;          // stop criterion at the end
   double max_step = 0;       // largest step of the last step (uv units)
@@ -109,6 +126,9 @@ struct SamplingGrid {
 // triangle) and the options (N a power of two in [64, 4096], ...); throws
 // InputError naming the problem.
 void validate(const SampledSurface& surface, const SamplingOptions& options);
+
+// The number of levels `options` asks for at its resolution (resolves levels = 0).
+uint32_t level_count(const SamplingOptions& options);
 
 // Samples `surface` with R. Runs on `backend` (GPU: one submission per
 // check_every iterations). A level that reaches its cap adds a warning.
