@@ -39,6 +39,11 @@ find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
 add_library(meshwave_umfpack INTERFACE)
 target_include_directories(meshwave_umfpack INTERFACE ${UMFPACK_INCLUDE_DIR})
 target_link_libraries(meshwave_umfpack INTERFACE ${UMFPACK_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
+# METIS (libmetis-dev) orders the parameterization's sparse solve by nested dissection.
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+target_include_directories(meshwave_umfpack INTERFACE ${METIS_INCLUDE_DIR})
+target_link_libraries(meshwave_umfpack INTERFACE ${METIS_LIBRARY})
 find_package(Threads REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 

@@ -215,6 +215,62 @@ TEST(CliEdit, BadInputExitsOneAndWritesNothing) {
   EXPECT_TRUE(fs::exists(written));
 }
 
+TEST(CliEdit, PrepCacheMustMatchEveryPrepareOptionOfTheEdit) {
+  // The cache key covers every option that changes the cached parameterization
+  // or proxy: an edit with other options is refused (exit 1, nothing written),
+  // the same options are accepted, including --corners and --solver.
+  const fs::path dir = test::temp_dir("cli_edit_prep_options");
+  const fs::path input = write_input(dir);
+  const auto edits = write_text(dir / "up.json", R"([{"select": "all", "translate": [0, 0, 0.1]}])");
+  const fs::path output = dir / "out.glb";
+  auto prepare = [&](const fs::path& prep, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"prepare", input.string(), "-o", prep.string(), "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = test::run_tool(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  auto edit = [&](const fs::path& prep, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"edit",    input.string(), "--prep", prep.string(),
+                                     "--edits", edits,          "-o",     output.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    fs::remove(output);
+    return test::run_tool(with_fast(args));
+  };
+  const fs::path small = dir / "small";
+  prepare(small, {"--proxy-vertices", "40"});
+  auto r = edit(small, {});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("other options"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(output));
+  r = edit(small, {"--proxy-vertices", "40"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(output));
+  r = edit(small, {"--proxy-vertices", "40", "--param", "uniform"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("param=uniform"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(output));
+
+  // Corners rotated by one from the automatic ones, and the other solver.
+  const auto automatic = prepare(dir / "auto", {})["parameterization"]["corners"];
+  ASSERT_EQ(automatic.size(), 4u);
+  const std::string corners =
+      std::to_string(automatic[1].get<uint32_t>()) + "," + std::to_string(automatic[2].get<uint32_t>()) +
+      "," + std::to_string(automatic[3].get<uint32_t>()) + "," + std::to_string(automatic[0].get<uint32_t>());
+  const fs::path rotated = dir / "rotated";
+  prepare(rotated, {"--corners", corners, "--solver", "sparselu"});
+  for (const auto& wrong :
+       std::vector<std::vector<std::string>>{{}, {"--corners", corners}, {"--solver", "sparselu"}}) {
+    r = edit(rotated, wrong);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("other options"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(output));
+  }
+  r = edit(rotated, {"--corners", corners, "--solver", "sparselu"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(output));
+}
+
 TEST(CliEdit, DemoWritesEveryResult) {
   const fs::path dir = test::temp_dir("cli_demo");
   const auto r = test::run_tool({"demo", "-o", dir.string(), "--resolution", "64", "--json", "--quiet"});

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 
 #include "host/common/errors.h"
 #include "host/common/files.h"
@@ -94,11 +95,49 @@ TEST(PrepareCache, RefusesOtherInputOptionsVersionAndCorruption) {
 TEST(PrepareCache, OptionsTextCoversEveryOption) {
   ParameterizeOptions a;
   ProxyOptions b;
-  EXPECT_EQ(prepare_options_text(a, b), "param=meanvalue;corners=auto;proxy_vertices=0;solver=umfpack");
+  // The ordering's default belongs to host/param; the text names whichever it is.
+  const std::string ordering =
+      a.ordering == ParamOrdering::amd ? ";ordering=amd" : ";ordering=nested_dissection";
+  EXPECT_EQ(prepare_options_text(a, b),
+            "param=meanvalue;corners=auto;proxy_vertices=0;solver=umfpack" + ordering);
   a.corners = std::array<uint32_t, 4>{1, 2, 3, 4};
   a.method = ParamMethod::cotangent;
   b.target_vertices = 70;
-  EXPECT_EQ(prepare_options_text(a, b), "param=cotangent;corners=1,2,3,4;proxy_vertices=70;solver=umfpack");
+  EXPECT_EQ(prepare_options_text(a, b),
+            "param=cotangent;corners=1,2,3,4;proxy_vertices=70;solver=umfpack" + ordering);
+  // Every option that changes the parameterization or the proxy changes the text.
+  const std::string base = prepare_options_text(ParameterizeOptions{}, ProxyOptions{});
+  std::vector<std::pair<std::string, std::pair<ParameterizeOptions, ProxyOptions>>> variants;
+  auto variant = [&](const std::string& name, auto change) {
+    ParameterizeOptions p;
+    ProxyOptions q;
+    change(p, q);
+    variants.push_back({name, {p, q}});
+  };
+  variant("method", [](auto& p, auto&) { p.method = ParamMethod::uniform; });
+  variant("corners", [](auto& p, auto&) { p.corners = std::array<uint32_t, 4>{0, 1, 2, 3}; });
+  variant("solver", [](auto& p, auto&) { p.solver = ParamSolver::eigen_sparse_lu; });
+  variant("ordering", [](auto& p, auto&) {
+    p.ordering = p.ordering == ParamOrdering::amd ? ParamOrdering::nested_dissection : ParamOrdering::amd;
+  });
+  variant("stretch iterations", [](auto& p, auto&) {
+    p.method = ParamMethod::stretch;
+    p.stretch_iterations = 3;
+  });
+  variant("proxy vertices", [](auto&, auto& q) { q.target_vertices = 12; });
+  variant("min uv shape", [](auto&, auto& q) { q.min_uv_shape = 1e-6; });
+  variant("driver", [](auto&, auto& q) { q.driver = ProxyDriver::openmesh; });
+  variant("uv guard", [](auto&, auto& q) { q.guard_uv = false; });
+  std::set<std::string> texts = {base};
+  for (const auto& [name, options] : variants) {
+    const std::string text = prepare_options_text(options.first, options.second);
+    EXPECT_TRUE(texts.insert(text).second) << name << " does not change the key text: " << text;
+  }
+  ParameterizeOptions stretch;
+  stretch.method = ParamMethod::stretch;
+  ParameterizeOptions stretch3 = stretch;
+  stretch3.stretch_iterations = 3;
+  EXPECT_NE(prepare_options_text(stretch, {}), prepare_options_text(stretch3, {}));
 }
 
 }  // namespace

@@ -177,6 +177,74 @@ TEST_F(SynthGpuTest, SpectrumKernelMatchesCpuReference) {
   }
 }
 
+TEST_F(SynthGpuTest, DeformationKernelMatchesCpuReference) {
+  // Depths whose coarse bands are smaller than a 16 x 16 tile (the per-cell
+  // path) and larger (a tile-uniform LL band), planar and interleaved.
+  struct Case {
+    uint32_t n, levels, lanes;  // lanes 0 = planar
+  };
+  uint32_t seed = 500;
+  for (const Case& k : {Case{4, 2, 0}, Case{16, 1, 0}, Case{64, 3, 0}, Case{64, 1, 0}, Case{128, 4, 0},
+                        Case{256, 5, 0}, Case{512, 6, 0}, Case{32, 5, 0}}) {
+    const auto layout = k.lanes ? synth::SpectrumLayout::interleaved(k.n, k.levels, k.lanes)
+                                : synth::SpectrumLayout::planar(k.n, k.levels);
+    std::vector<glm::dvec2> uv = regular_uv(k.n);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> jitter(-0.3 / k.n, 0.3 / k.n);
+    for (auto& p : uv) p += glm::dvec2(jitter(rng), jitter(rng));
+    const auto plan = synth::plan_synthesis(busy_filter(), layout, {k.n, uv, {}, {}}, {});
+    const auto deformation = random_values(layout.element_count, seed + 1);
+    std::vector<float> cpu = random_values(layout.element_count, seed + 2), gpu = cpu;
+    seed += 10;
+    synth::synthesize_deformation_cpu<float>(cpu, deformation, plan);
+    synth::synthesize_deformation_gpu(test::gpu(), gpu, deformation, plan);
+    const double tolerance = 2e-6;
+    const Difference d = compare(cpu, gpu, tolerance);
+    EXPECT_LT(d.max, tolerance) << "N " << k.n << " L " << k.levels << " lanes " << k.lanes
+                                << ": first failing index " << d.first_bad << " (cpu "
+                                << (d.first_bad >= 0 ? cpu[d.first_bad] : 0) << ", gpu "
+                                << (d.first_bad >= 0 ? gpu[d.first_bad] : 0) << ")";
+    EXPECT_LT(d.mean, 2e-7) << "N " << k.n;
+  }
+  // Interleaved storage is refused by the GPU kernel, with the reason.
+  const auto interleaved = synth::SpectrumLayout::interleaved(32, 3, 3);
+  const auto plan = synth::plan_synthesis(synth::preset_filter("identity"), interleaved, {}, {});
+  std::vector<float> values(interleaved.element_count), out(interleaved.element_count);
+  EXPECT_THROW(synth::synthesize_deformation_gpu(test::gpu(), out, values, plan), InputError);
+}
+
+TEST(SynthPlan, LinearFormSplitsTheSynthesisExactly) {
+  // f_M' - f_M = (g_M - 1) f_M + g_D (f_M'i - f_Mi): synthesize_spectrum against
+  // the original-change plan plus the deformation term, in double.
+  const uint32_t n = 64;
+  const auto layout = synth::SpectrumLayout::planar(n, 3);
+  const auto uv = regular_uv(n);
+  const auto plan = synth::plan_synthesis(busy_filter(), layout, {n, uv, {}, {}}, {});
+  EXPECT_TRUE(synth::changes_original(plan));
+  EXPECT_FALSE(synth::changes_original(
+      synth::plan_synthesis(synth::preset_filter("smooth-deformation"), layout, {n, uv, {}, {}}, {})));
+  const auto to_double = [](const std::vector<float>& v) { return std::vector<double>(v.begin(), v.end()); };
+  const auto original = to_double(random_values(layout.element_count, 61));
+  const auto proxy = to_double(random_values(layout.element_count, 62));
+  const auto edited = to_double(random_values(layout.element_count, 63));
+  std::vector<double> full(layout.element_count), change(layout.element_count),
+      deformation(layout.element_count), term(layout.element_count);
+  synth::synthesize_spectrum_cpu<double>(full, original, proxy, edited, plan);
+  synth::synthesize_spectrum_cpu<double>(change, original, original, original,
+                                         synth::original_change_plan(plan));
+  for (std::size_t i = 0; i < deformation.size(); ++i) deformation[i] = edited[i] - proxy[i];
+  synth::synthesize_deformation_cpu<double>(term, deformation, plan);
+  double worst = 0;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < full.size(); ++i) {
+    const double e = std::abs(full[i] - original[i] - change[i] - term[i]);
+    if (e > worst) worst = e, at = i;
+  }
+  EXPECT_LT(worst, 1e-6) << "index " << at;  // gains are float, products double
+  std::vector<double> wrong(layout.element_count - 1);
+  EXPECT_THROW(synth::synthesize_deformation_cpu<double>(wrong, deformation, plan), InputError);
+}
+
 TEST_F(SynthGpuTest, BlendKernelMatchesCpuReference) {
   uint32_t seed = 900;
   for (uint32_t n : {16u, 64u, 512u}) {

@@ -148,6 +148,79 @@ TEST(WaveletSignalCpu, CoonsPatchMatchesTheBorderAndReproducesBilinearSignals) {
   EXPECT_LT(st.first_failure, 0) << st.describe(bilinear, p2);
 }
 
+// Three planar N x N channels: a smooth ramp-and-bump field plus seeded noise.
+std::vector<float> random_planar_samples(int n, uint32_t seed) {
+  const std::size_t plane = std::size_t(n) * n;
+  const auto noise = test::random_signal(3 * plane, seed, 0.05);
+  std::vector<float> samples(3 * plane);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const std::size_t i = std::size_t(y) * n + x;
+      const double s = x / double(n - 1), t = y / double(n - 1);
+      samples[i] = float(0.3 * s + noise[i]);
+      samples[plane + i] = float(-0.2 * t + noise[plane + i]);
+      samples[2 * plane + i] = float(0.1 * std::sin(6 * s) * t + noise[2 * plane + i]);
+    }
+  return samples;
+}
+
+TEST_F(WaveletSignalTest, CoonsResidualKernelMatchesCpuReference) {
+  uint32_t seed = 300;
+  for (int n : {4, 8, 64, 100, 512}) {  // 100: a row that does not fill the last workgroup
+    const auto samples = random_planar_samples(n, seed++);
+    const std::size_t count = 3ull * n * n;
+    std::vector<float> residual_cpu(count), patch_cpu(count), residual_gpu(count, 7.0f),
+        patch_gpu(count, 7.0f);
+    wavelet::coons_residual_cpu(residual_cpu, patch_cpu, samples, n);
+    wavelet::coons_residual_gpu(test::gpu(), residual_gpu, patch_gpu, samples, n);
+    // |values| < 0.5: a few float roundings (and fused multiply-adds on the GPU).
+    const double tolerance = 2e-6;
+    const auto r = test::compare<float, float>(residual_cpu, residual_gpu, tolerance);
+    const auto p = test::compare<float, float>(patch_cpu, patch_gpu, tolerance);
+    const std::vector<double> rc(residual_cpu.begin(), residual_cpu.end()),
+        rg(residual_gpu.begin(), residual_gpu.end());
+    const std::vector<double> pc(patch_cpu.begin(), patch_cpu.end()), pg(patch_gpu.begin(), patch_gpu.end());
+    EXPECT_LT(r.first_failure, 0) << "N " << n << " residual: " << r.describe(rc, rg);
+    EXPECT_LT(p.first_failure, 0) << "N " << n << " patch: " << p.describe(pc, pg);
+    EXPECT_LT(r.mean_error, 3e-7) << "N " << n;
+    EXPECT_LT(p.mean_error, 3e-7) << "N " << n;
+    // The residual is exactly zero on the border on both.
+    for (int c = 0; c < 3; ++c)
+      for (int i = 0; i < n; ++i)
+        for (std::size_t k :
+             {std::size_t(i), std::size_t(n - 1) * n + i, std::size_t(i) * n, std::size_t(i) * n + n - 1}) {
+          const std::size_t j = std::size_t(c) * n * n + k;
+          ASSERT_EQ(residual_gpu[j], 0.0f) << "N " << n << " channel " << c << " border index " << k;
+          ASSERT_EQ(residual_cpu[j], 0.0f) << "N " << n << " channel " << c << " border index " << k;
+        }
+  }
+}
+
+TEST(WaveletSignalCpu, CoonsResidualIsSignalMinusCoonsPatch) {
+  // The double overload against coons_patch() on planar data.
+  const int n = 32;
+  const auto planar = test::random_signal(3ull * n * n, 12);
+  std::vector<glm::dvec3> samples(std::size_t(n) * n);
+  wavelet::from_planar(samples, planar);
+  std::vector<double> residual(planar.size()), patch(planar.size()), expected_patch(planar.size());
+  wavelet::coons_residual_cpu(residual, patch, samples, n);
+  wavelet::coons_patch(expected_patch, planar, n);
+  const auto p = test::compare<double, double>(expected_patch, patch, 1e-14);
+  EXPECT_LT(p.first_failure, 0) << p.describe(expected_patch, patch);
+  std::vector<double> sum(planar.size());
+  for (std::size_t i = 0; i < sum.size(); ++i) sum[i] = residual[i] + patch[i];
+  const auto r = test::compare<double, double>(planar, sum, 1e-15);
+  EXPECT_LT(r.first_failure, 0) << r.describe(planar, sum);
+  // Bad sizes name the grid.
+  std::vector<double> short_residual(residual.size() - 1);
+  EXPECT_THROW(wavelet::coons_residual_cpu(short_residual, patch, samples, n), InputError);
+  EXPECT_THROW(wavelet::coons_residual_cpu(residual, patch, samples, 1), InputError);
+  std::vector<float> rf(12), pf(12), few(12);
+  EXPECT_THROW(wavelet::coons_residual_cpu(rf, pf, few, 2), InputError);  // N below 4
+  std::vector<float> r6(3 * 36), p6(3 * 36), s6(3 * 36);
+  EXPECT_THROW(wavelet::coons_residual_cpu(r6, p6, s6, 6), InputError);  // N not a multiple of 4
+}
+
 TEST(WaveletSignalCpu, BadInput) {
   std::vector<glm::dvec3> samples(100);
   wavelet::SignalTransformOptions options;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -116,13 +117,26 @@ int run_edit_bench(const Args& args) {
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> jitter(-0.02 * diagonal, 0.02 * diagonal);
   std::vector<double> ms;
-  for (int run = -1; run < runs; ++run) {  // run -1: warm-up
-    std::vector<glm::dvec3> moved = base;  // fresh proxy positions every run
+  std::map<std::string, std::vector<double>> stage_ms;  // per stage, every timed run
+  for (int run = -1; run < runs; ++run) {               // run -1: warm-up
+    std::vector<glm::dvec3> moved = base;               // fresh proxy positions every run
     for (auto& p : moved) p += glm::dvec3(jitter(rng), jitter(rng), jitter(rng));
     Stopwatch watch;
     const auto out = session.edit(moved);
-    if (run >= 0) ms.push_back(watch.ms());
+    if (run < 0) continue;
+    ms.push_back(watch.ms());
+    const pipeline::EditTimings& t = session.last_timings();
+    for (const auto& [name, value] : {std::pair<const char*, double>{"gather", t.gather},
+                                      {"boundary", t.boundary},
+                                      {"analyse", t.analyse},
+                                      {"synthesize", t.synthesize},
+                                      {"inverse", t.inverse},
+                                      {"displace", t.displace},
+                                      {"host", t.host}})
+      stage_ms[name].push_back(value);
   }
+  nlohmann::json median_stage_ms = nlohmann::json::object();
+  for (const auto& [name, values] : stage_ms) median_stage_ms[name] = median(values);
   const std::string device =
       options.backend == Backend::gpu ? gpu::Context::shared().device_name() : std::string("cpu reference");
   nlohmann::json j;
@@ -140,10 +154,14 @@ int run_edit_bench(const Args& args) {
                  {"analyse", session.prepare_timings().analyse}}},
                {"last_edit_ms",
                 {{"gather", session.last_timings().gather},
+                 {"boundary", session.last_timings().boundary},
                  {"analyse", session.last_timings().analyse},
                  {"synthesize", session.last_timings().synthesize},
                  {"inverse", session.last_timings().inverse},
-                 {"displace", session.last_timings().displace}}},
+                 {"displace", session.last_timings().displace},
+                 {"host", session.last_timings().host},
+                 {"total", session.last_timings().total}}},
+               {"median_stage_ms", median_stage_ms},
                {"backend", to_string(options.backend)},
                {"device", device},
                {"wavelet", session.wavelet()}};

@@ -33,6 +33,8 @@ inline std::vector<OptionSpec> session_option_specs() {
       {"proxy-vertices", "N", "proxy size when preparing (as meshwave prepare; default 1% of the vertices)"},
       {"param", "METHOD",
        "parameterization when preparing: meanvalue (default), uniform, cotangent, stretch"},
+      {"corners", "a,b,c,d", "corner vertices when preparing (as meshwave prepare; default automatic)"},
+      {"solver", "NAME", "linear solver when preparing: umfpack (default) or sparselu (as meshwave prepare)"},
       {"backend", "gpu|cpu", "where the edit runs (default gpu)"},
       {"mesh", "I", "glTF mesh index (default: the only disc-shaped mesh)"},
       {"as-morph-target", "", "write the displacement as a new morph target instead of moving POSITION"},
@@ -64,6 +66,9 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
     throw InputError("--proxy-vertices " + std::to_string(proxy) + " is out of range (a vertex count >= 4)");
   options.proxy.target_vertices = static_cast<uint32_t>(proxy);
   options.param.method = parse_param_method(args.value_or("param", "meanvalue"));
+  // --prep: these must match the options the cache was prepared with (its key covers them).
+  if (auto c = args.value("corners")) options.param.corners = parse_corners("corners", *c);
+  options.param.solver = parse_param_solver(args.value_or("solver", "umfpack"));
   return options;
 }
 
@@ -81,8 +86,9 @@ inline nlohmann::json edit_report(const pipeline::EditSession& session,
   j["vertices"] = positions.size();
   j["max_displacement"] = pipeline::max_displacement(session.mesh().positions, positions);
   j["backend"] = to_string(session.edit_backend());
-  j["ms"] = {{"gather", t.gather},   {"analyse", t.analyse},   {"synthesize", t.synthesize},
-             {"inverse", t.inverse}, {"displace", t.displace}, {"total", t.total}};
+  j["ms"] = {
+      {"gather", t.gather},   {"boundary", t.boundary}, {"analyse", t.analyse}, {"synthesize", t.synthesize},
+      {"inverse", t.inverse}, {"displace", t.displace}, {"host", t.host},       {"total", t.total}};
   j["resolution"] = session.grid().resolution;
   j["wavelet"] = session.wavelet();
   j["proxy_vertices"] = session.proxy().mesh.positions.size();

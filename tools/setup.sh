@@ -10,6 +10,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libopenmesh-dev libeigen3-dev libsuitesparse-dev libopenblas-dev zlib1g-dev libkissfft-dev
+  libmetis-dev
   googletest libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-pywt
 )

@@ -65,7 +65,8 @@ void destroy_raw(Context& context, RawBuffer& raw) {
 constexpr VkBufferUsageFlags kStorageUsage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT |
                                              VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT |
                                              VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
-                                             VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+                                             VK_BUFFER_USAGE_TRANSFER_DST_BIT |
+                                             VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT;
 
 }  // namespace
 
@@ -344,6 +345,24 @@ VkDescriptorSet CommandRecorder::allocate_set(VkDescriptorSetLayout layout) {
 void CommandRecorder::dispatch(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings,
                                const void* push_constants, std::size_t push_bytes, uint32_t groups_x,
                                uint32_t groups_y, uint32_t groups_z) {
+  const bool empty = groups_x == 0 || groups_y == 0 || groups_z == 0;
+  bind(pipeline, bindings, push_constants, push_bytes, !empty);  // checks the arguments either way
+  if (empty) return;
+  vkCmdDispatch(command_buffer_, groups_x, groups_y, groups_z);
+}
+
+void CommandRecorder::dispatch_indirect(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings,
+                                        const void* push_constants, std::size_t push_bytes,
+                                        const Buffer& indirect, std::size_t offset) {
+  if (offset % 4 != 0 || offset + 12 > indirect.size())
+    throw VulkanError("dispatch_indirect: offset " + std::to_string(offset) + " in a buffer of " +
+                      std::to_string(indirect.size()) + " bytes");
+  bind(pipeline, bindings, push_constants, push_bytes, true);
+  vkCmdDispatchIndirect(command_buffer_, indirect.handle(), offset);
+}
+
+void CommandRecorder::bind(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings,
+                           const void* push_constants, std::size_t push_bytes, bool record) {
   assert(recording_);
   if (bindings.size() != pipeline.binding_count())
     throw VulkanError("dispatch with " + std::to_string(bindings.size()) +
@@ -352,7 +371,7 @@ void CommandRecorder::dispatch(const ComputePipeline& pipeline, std::initializer
     throw VulkanError("dispatch with " + std::to_string(push_bytes) +
                       " bytes of push constants for a pipeline of " +
                       std::to_string(pipeline.push_constant_bytes()));
-  if (groups_x == 0 || groups_y == 0 || groups_z == 0) return;
+  if (!record) return;
   const std::vector<BindingKind>& kinds = pipeline.binding_kinds();
   VkDescriptorSet set = allocate_set(pipeline.set_layout());
   std::vector<VkDescriptorBufferInfo> infos(bindings.size());
@@ -384,7 +403,6 @@ void CommandRecorder::dispatch(const ComputePipeline& pipeline, std::initializer
   if (push_bytes)
     vkCmdPushConstants(command_buffer_, pipeline.layout(), VK_SHADER_STAGE_COMPUTE_BIT, 0,
                        static_cast<uint32_t>(push_bytes), push_constants);
-  vkCmdDispatch(command_buffer_, groups_x, groups_y, groups_z);
 }
 
 VkBufferView CommandRecorder::make_texel_view(const Binding& binding, uint32_t index) {
@@ -440,9 +458,11 @@ void CommandRecorder::barrier() {
   VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
   barrier.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT |
-                          VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+                          VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT |
+                          VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
   const VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
-  vkCmdPipelineBarrier(command_buffer_, stages, stages, 0, 1, &barrier, 0, nullptr, 0, nullptr);
+  vkCmdPipelineBarrier(command_buffer_, stages, stages | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, 0, 1, &barrier, 0,
+                       nullptr, 0, nullptr);
 }
 
 void CommandRecorder::copy(const Buffer& source, const Buffer& destination, std::size_t bytes,

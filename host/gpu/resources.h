@@ -179,8 +179,20 @@ class CommandRecorder {
                 const Push& push, uint32_t groups_x, uint32_t groups_y = 1, uint32_t groups_z = 1) {
     dispatch(pipeline, bindings, &push, sizeof(Push), groups_x, groups_y, groups_z);
   }
-  // Compute-to-compute (and transfer) memory barrier: later dispatches see
-  // earlier writes.
+  // As dispatch(), with the workgroup counts read on the device when it runs:
+  // a VkDispatchIndirectCommand (3 uint32) at byte `offset` of `indirect`
+  // (every Buffer has indirect usage; a count of 0 dispatches nothing). A
+  // kernel that wrote the counts must be followed by barrier() first.
+  void dispatch_indirect(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings,
+                         const void* push_constants, std::size_t push_bytes, const Buffer& indirect,
+                         std::size_t offset);
+  template <class Push>
+  void dispatch_indirect(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings,
+                         const Push& push, const Buffer& indirect, std::size_t offset) {
+    dispatch_indirect(pipeline, bindings, &push, sizeof(Push), indirect, offset);
+  }
+  // Compute-to-compute (and transfer, and indirect-argument) memory barrier:
+  // later dispatches see earlier writes.
   void barrier();
   // Buffer-to-buffer copy (a barrier is the caller's job).
   void copy(const Buffer& source, const Buffer& destination, std::size_t bytes,
@@ -203,6 +215,9 @@ class CommandRecorder {
 
  private:
   VkDescriptorSet allocate_set(VkDescriptorSetLayout layout);
+  // Checks the arguments; with `record`, binds the pipeline and its descriptors and pushes the constants.
+  void bind(const ComputePipeline& pipeline, std::initializer_list<Binding> bindings,
+            const void* push_constants, std::size_t push_bytes, bool record);
   VkBufferView make_texel_view(const Binding& binding, uint32_t index);
   void begin();
 

@@ -56,7 +56,7 @@ static_assert(sizeof(SamplingGatherPush) == 8);
 // State of one relaxation level on the GPU (shaders/sampling_common.glsl
 // RelaxState); read back between chunks of iterations.
 struct SamplingRelaxState {
-  uint32_t status;         // 0 running, 1 stopped on the criterion, 2 stopped on the cap
+  uint32_t status;         // 0 running, 1 stopped on the criterion, 2 on the cap, 3 stalled
   uint32_t iterations;     // relaxation steps taken
   uint32_t max_step_bits;  // float bits of the largest |step| of the last step (uv units)
   uint32_t checks;         // stop-criterion evaluations so far
@@ -65,7 +65,9 @@ struct SamplingRelaxState {
   float mean_log_weight;   // mean of log(W r^beta) (geometric-mean normalization)
   float error;             // stop criterion at the last check
   float first_error;       // stop criterion at the first check
-  float pad[7];
+  float best_error;        // stall detection: the last criterion that improved by stall_improvement
+  uint32_t best_check;     // the check at which it was reached
+  float pad[5];
 };
 static_assert(sizeof(SamplingRelaxState) == 64);
 
@@ -85,26 +87,43 @@ struct SamplingRelaxPush {
   uint32_t cap;            // iteration cap of this level
   uint32_t partial_count;  // workgroup partials to reduce (finish)
   float step_tolerance;    // literal mode: stop when the max step is below this (uv)
+  uint32_t patch_side;     // density: patch density on patch_side^2 area texels (0: chord quads)
+  uint32_t patch_samples;  // density: k x k area-density samples per cell
+  uint32_t stall_window;   // finish: stop (status 3) after this many checks without improvement (0: never)
+  float stall_improvement; // finish: an improvement is a criterion below best * (1 - this)
   uint32_t pad0, pad1;
 };
-static_assert(sizeof(SamplingRelaxPush) == 64);
+static_assert(sizeof(SamplingRelaxPush) == 80);
 
 // ---- wavelet (shaders/wavelet_*.comp) ----------------------------------------
-struct WaveletLevelPush {           // shaders/wavelet_common.glsl (every wavelet pass)
+// Every wavelet level pass (shaders/wavelet_common.glsl: the fused passes and the small-level
+// tile): where the bands of one level lie. Offsets and strides in floats (multiples of 4 for the
+// fused passes, which address vec4 texels).
+struct WaveletLevelPush {
   uint32_t n;                      // side of the plain band; the subbands have side n/2
-  uint32_t plain_stride;           // row stride of the plain band, in floats
-  uint32_t plain_channel_stride;   // channel stride of the plain band
-  uint32_t low_stride;             // row stride of the LL band
-  uint32_t low_channel_stride;     // channel stride of the LL band
+  uint32_t block_shift;            // fused passes (n >= 16): log2(n / 16), column blocks per strip row
+  uint32_t plain_offset;           // first float of the plain band (forward: input; inverse: output)
+  uint32_t plain_stride;           // its row stride
+  uint32_t plain_channel_stride;   // its channel stride
+  uint32_t low_offset;             // first float of the LL band (forward: output; inverse: input)
+  uint32_t low_stride;             // its row stride
+  uint32_t low_channel_stride;     // its channel stride
   uint32_t detail_stride;          // row stride of the Mallat coefficient array (N)
   uint32_t detail_channel_stride;  // its channel stride (N * N)
-  uint32_t pad;
+  uint32_t pad[2];
 };
-static_assert(sizeof(WaveletLevelPush) == 32);
-static_assert(offsetof(WaveletLevelPush, detail_channel_stride) == 24);
+static_assert(sizeof(WaveletLevelPush) == 48);
+static_assert(offsetof(WaveletLevelPush, detail_channel_stride) == 36);
+
+// ---- wavelet signal (shaders/wavelet_signal_*.comp; host/wavelet/signal.*) ---
+// shaders/wavelet_signal_coons.comp
+struct WaveletCoonsPush {
+  uint32_t resolution;  // N
+};
+static_assert(sizeof(WaveletCoonsPush) == 4);
 
 // ---- synth (shaders/synth_*.comp) --------------------------------------------
-// shaders/synth_spectrum.comp
+// shaders/synth_spectrum.comp and shaders/synth_deformation.comp
 struct SynthSpectrumPush {
   uint32_t resolution;      // N
   uint32_t levels;          // L

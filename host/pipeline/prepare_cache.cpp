@@ -1,6 +1,7 @@
 #include "host/pipeline/prepare_cache.h"
 
 #include <bit>
+#include <cstdio>
 #include <cstring>
 #include <type_traits>
 
@@ -102,8 +103,20 @@ std::string prepare_options_text(const ParameterizeOptions& param, const ProxyOp
   std::string text = std::string("param=") + to_string(param.method) + ";corners=" + corners +
                      ";proxy_vertices=" + std::to_string(proxy.target_vertices) +
                      ";solver=" + to_string(param.solver);
+  if (param.solver == ParamSolver::umfpack)
+    text += std::string(";ordering=") + (param.ordering == ParamOrdering::amd ? "amd" : "nested_dissection");
   if (param.method == ParamMethod::stretch)
     text += ";stretch_iterations=" + std::to_string(param.stretch_iterations);
+  // Proxy options that change the decimation (defaults: nothing added, so
+  // the common text stays short). locate_vertices must be on for a cache.
+  if (proxy.min_uv_shape != ProxyOptions{}.min_uv_shape) {
+    char shape[40];
+    std::snprintf(shape, sizeof shape, "%.17g", proxy.min_uv_shape);
+    text += std::string(";min_uv_shape=") + shape;
+  }
+  if (proxy.driver != ProxyOptions{}.driver)
+    text += std::string(";driver=") + (proxy.driver == ProxyDriver::openmesh ? "openmesh" : "lazy_queue");
+  if (proxy.guard_uv != ProxyOptions{}.guard_uv) text += ";guard_uv=off";
   return text;
 }
 

@@ -47,7 +47,10 @@ uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed = 0xcbf29ce484222
 // and the selected mesh index.
 uint64_t hash_input(const Asset& asset, int mesh_index);
 
-// Canonical options text: "param=meanvalue;corners=auto;proxy_vertices=0;solver=umfpack".
+// Canonical options text of every option that changes the cached parameterization or proxy:
+// "param=meanvalue;corners=auto;proxy_vertices=0;solver=umfpack;ordering=nested_dissection",
+// plus stretch_iterations (stretch only) and the proxy's min_uv_shape, driver and guard_uv
+// when they differ from their defaults.
 std::string prepare_options_text(const ParameterizeOptions& param, const ProxyOptions& proxy);
 
 struct PreparedData {

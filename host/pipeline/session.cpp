@@ -4,31 +4,63 @@
 #include <cmath>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/vec4.hpp>
 #include <limits>
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
+#include "host/gpu/resources.h"
+#include "host/pipeline/deformation_gather.h"
+#include "host/pipeline/inverse_sampling.h"
 #include "host/pipeline/prepare_cache.h"
+#include "host/sampling/locate.h"
+#include "host/wavelet/dwt_gpu.h"
 
 namespace meshwave::pipeline {
 
 struct EditSession::Spectra {
-  wavelet::WaveletSignal original;             // f_M (+ its Coons patch)
-  wavelet::WaveletSignal proxy;                // f_Mi
-  std::vector<glm::dvec3> original_synthesis;  // IDWT2(f_M): d = s' - this, so identity gives d = 0
+  wavelet::SignalTransformOptions transform;  // family, mode, levels (resolved), boundary
+  wavelet::WaveletSignal original;            // f_M (+ its Coons patch), double: the offset's input
   synth::SpectrumLayout layout;
-  // GPU edits: f_M and f_Mi resident in float, and the per-edit buffers.
-  std::unique_ptr<gpu::Buffer> original_gpu, proxy_gpu, edited_gpu, out_gpu;
+  // GPU edits: the transform's resident state and the spectrum of the residual.
+  std::unique_ptr<wavelet::Dwt2Gpu> dwt;
+  gpu::Buffer coefficients;
 };
 
-namespace {
+// One synthesis slot on the GPU: the base plan (slot 0) or a separate region.
+struct GpuSlot {
+  std::string wavelet;
+  std::unique_ptr<synth::GpuSynthesizer> synthesizer;
+  gpu::Buffer synthesized;  // g_D (.) f
+  gpu::Buffer inverse;      // IDWT of it
+  gpu::Buffer mask;         // separate regions: the sample mask of the blend
+};
 
-std::vector<float> to_float(std::span<const double> v) {
-  return std::vector<float>(v.begin(), v.end());
-}
+struct EditSession::GpuState {
+  gpu::Context* context = nullptr;
+  gpu::Buffer gather_vertices, gather_weights;  // GatherTable of samples_in_proxy_ over P_i
+  gpu::Buffer vertex_locations;                 // vertices_in_grid_
+  gpu::Buffer proxy_delta;                      // D: one vec4 per proxy vertex
+  gpu::Buffer delta;                            // gather(D) at the samples: planar 3 N^2
+  gpu::Buffer residual, patch;                  // planar 3 N^2: delta - C(delta), C(delta)
+  gpu::Buffer blended;                          // ping-pong partner of slot 0's inverse for the region blends
+  gpu::Buffer offset;                           // planar 3 N^2 float copy of offset_ (when not empty)
+  gpu::Buffer vertex_displacement;              // 3 floats per original vertex
+  std::vector<GpuSlot> slots;
+  uint64_t filter_generation = ~0ull;  // the filter the slots and the offset were made for
+  std::unique_ptr<gpu::CommandRecorder> recorder;
+  std::vector<glm::vec4> staging_delta;
+  std::vector<float> staging_displacement;
+};
 
-}  // namespace
+struct EditSession::CpuState {
+  std::vector<glm::dvec3> proxy_delta;
+  std::vector<double> residual, patch;                      // planar 3 N^2
+  std::map<std::string, std::vector<double>> coefficients;  // per wavelet: DWT of the residual
+  std::vector<std::vector<double>> synthesized, inverse;    // per slot
+  std::vector<double> vertex_displacement;                  // 3 per vertex
+};
 
 EditSession::EditSession(const Mesh& mesh, const SessionOptions& options) : mesh_(mesh), options_(options) {
   Stopwatch watch;
@@ -62,7 +94,7 @@ wavelet::SignalTransformOptions EditSession::transform_options(const std::string
   t.dwt.mode = wavelet::default_mode(t.dwt.family);
   t.dwt.levels = options_.levels;
   t.boundary = wavelet::BoundaryHandling::coons_residual;
-  t.backend = options_.backend;
+  t.backend = Backend::cpu;  // f_M in double: the offset IDWT((g_M - 1) f_M) is computed once per filter
   return t;
 }
 
@@ -81,12 +113,13 @@ void EditSession::prepare() {
                           " (" + sampling::to_string(grid_.mode) + ")");
   watch.reset();
   samples_in_proxy_ = sampling::locate(grid_.uv, proxy_.uv, proxy_.mesh.triangles, backend);
-  grid_triangles_ = grid_.triangles();
-  vertices_in_grid_ = sampling::locate(param_.uv, grid_.uv, grid_triangles_, backend);
+  for (std::size_t i = 0; i < samples_in_proxy_.size(); ++i)
+    if (samples_in_proxy_[i].triangle == sampling::kNoTriangle)
+      throw Error("edit session: sample " + std::to_string(i) + " was not located in the proxy");
+  vertices_in_grid_ = sampling::locate(param_.uv, grid_.uv, grid_.triangles(), backend);
   for (std::size_t i = 0; i < vertices_in_grid_.size(); ++i)
     if (vertices_in_grid_[i].triangle == sampling::kNoTriangle)
       throw Error("edit session: vertex " + std::to_string(i) + " was not located in the sampling grid");
-  proxy_samples_ = sampling::gather(samples_in_proxy_, proxy_.mesh.triangles, proxy_.mesh.positions);
   prepare_timings_.locate = watch.ms();
   watch.reset();
   spectra(base_wavelet_);
@@ -99,16 +132,17 @@ EditSession::Spectra& EditSession::spectra(const std::string& name) {
   auto& slot = spectra_[name];
   if (!slot) {
     auto s = std::make_unique<Spectra>();
-    const auto t = transform_options(name);
-    const int n = static_cast<int>(grid_.resolution);
-    s->original = wavelet::analyse(grid_.positions, n, t);
-    s->proxy = wavelet::analyse(proxy_samples_, n, t);
-    s->original_synthesis.resize(grid_.positions.size());
-    wavelet::synthesise(s->original_synthesis, s->original, options_.backend);
+    s->transform = transform_options(name);
+    s->original = wavelet::analyse(grid_.positions, static_cast<int>(grid_.resolution), s->transform);
+    s->transform.dwt.levels = s->original.levels;
     s->layout = synth::SpectrumLayout::planar(grid_.resolution, static_cast<uint32_t>(s->original.levels));
     slot = std::move(s);
   }
   return *slot;
+}
+
+const synth::SynthesisPlan& EditSession::slot_plan(std::size_t slot) const {
+  return slot == 0 ? plan_ : separate_plans_.at(slot - 1);
 }
 
 void EditSession::set_filter(const synth::Filter& filter) {
@@ -125,55 +159,36 @@ void EditSession::set_filter(const synth::Filter& filter) {
   filter_ = filter;
   plan_ = std::move(plan);
   separate_plans_ = std::move(separate);
-  gpu_synthesizers_.clear();
-  gpu_synthesizers_.resize(1 + separate_plans_.size());
+  ++filter_generation_;
+  compute_offset();
 }
 
-std::vector<glm::dvec3> EditSession::displacement(Spectra& spectra,
-                                                  std::span<const glm::dvec3> edited_samples,
-                                                  const synth::SynthesisPlan& plan, std::size_t slot) {
-  Stopwatch watch;
+void EditSession::compute_offset() {
+  offset_.clear();
+  bool changes = false;
+  for (std::size_t slot = 0; slot < slot_count(); ++slot) changes |= synth::changes_original(slot_plan(slot));
+  if (!changes) return;
+  const std::size_t count = 3 * std::size_t(grid_.resolution) * grid_.resolution;
   const int n = static_cast<int>(grid_.resolution);
-  auto t = transform_options(plan.wavelet);
-  t.backend = edit_backend_;
-  const wavelet::WaveletSignal edited = wavelet::analyse(edited_samples, n, t);
-  timings_.analyse += watch.ms();
-  watch.reset();
-  wavelet::WaveletSignal result = spectra.original;
-  if (edit_backend_ == Backend::gpu) {
-    gpu::Context& context = gpu::Context::shared();
-    const std::size_t bytes = spectra.original.coefficients.size() * sizeof(float);
-    if (!spectra.original_gpu) {
-      spectra.original_gpu = std::make_unique<gpu::Buffer>(context, bytes);
-      spectra.proxy_gpu = std::make_unique<gpu::Buffer>(context, bytes);
-      spectra.edited_gpu = std::make_unique<gpu::Buffer>(context, bytes);
-      spectra.out_gpu = std::make_unique<gpu::Buffer>(context, bytes);
-      spectra.original_gpu->upload(to_float(spectra.original.coefficients));
-      spectra.proxy_gpu->upload(to_float(spectra.proxy.coefficients));
+  std::vector<double> change(count), slot_offset(count);
+  auto slot_change = [&](std::size_t slot, std::vector<double>& out) {
+    const synth::SynthesisPlan& plan = slot_plan(slot);
+    if (!synth::changes_original(plan)) {
+      std::fill(out.begin(), out.end(), 0.0);
+      return;
     }
-    auto& synthesizer = gpu_synthesizers_.at(slot);
-    if (!synthesizer) synthesizer = std::make_unique<synth::GpuSynthesizer>(context, plan);
-    spectra.edited_gpu->upload(to_float(edited.coefficients));
-    gpu::CommandRecorder recorder(context, 0);
-    synthesizer->record(recorder, *spectra.out_gpu, *spectra.original_gpu, *spectra.proxy_gpu,
-                        *spectra.edited_gpu);
-    recorder.submit();
-    const auto out = spectra.out_gpu->download_vector<float>(spectra.original.coefficients.size());
-    std::copy(out.begin(), out.end(), result.coefficients.begin());
-  } else {
-    synth::synthesize_spectrum_cpu<double>(result.coefficients, spectra.original.coefficients,
-                                           spectra.proxy.coefficients, edited.coefficients, plan);
+    const Spectra& s = spectra(plan.wavelet);
+    const std::vector<double>& f = s.original.coefficients;
+    synth::synthesize_spectrum_cpu<double>(change, f, f, f, synth::original_change_plan(plan));
+    wavelet::dwt2_inverse_cpu(out, change, n, s.transform.dwt);
+  };
+  offset_.resize(count);
+  slot_change(0, offset_);
+  for (std::size_t k = 0; k < plan_.separate.size(); ++k) {
+    slot_change(k + 1, slot_offset);
+    synth::blend_signals_cpu<double>(offset_, offset_, slot_offset, plan_.separate[k].sample_mask,
+                                     plan_.layout);
   }
-  // The boundary interpolant is linear in the signal: C_M + (C_M'i - C_Mi), gain 1.
-  for (std::size_t i = 0; i < result.boundary_interpolant.size(); ++i)
-    result.boundary_interpolant[i] += edited.boundary_interpolant[i] - spectra.proxy.boundary_interpolant[i];
-  timings_.synthesize += watch.ms();
-  watch.reset();
-  std::vector<glm::dvec3> d(edited_samples.size());
-  wavelet::synthesise(d, result, edit_backend_);
-  for (std::size_t i = 0; i < d.size(); ++i) d[i] -= spectra.original_synthesis[i];
-  timings_.inverse += watch.ms();
-  return d;
 }
 
 std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_positions,
@@ -191,29 +206,206 @@ std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_posi
         !std::isfinite(proxy_positions[i].z))
       throw InputError("edit: proxy vertex " + std::to_string(i) + " has a non-finite position");
   timings_ = {};
-  Stopwatch total, watch;
-  const std::vector<glm::dvec3> edited_samples =
-      sampling::gather(samples_in_proxy_, proxy_.mesh.triangles, proxy_positions);
-  timings_.gather = watch.ms();
-  std::vector<glm::dvec3> d = displacement(spectra(base_wavelet_), edited_samples, plan_, 0);
-  for (std::size_t k = 0; k < plan_.separate.size(); ++k) {
-    const synth::SeparateSynthesis& region = plan_.separate[k];
-    const std::vector<glm::dvec3> d_region =
-        displacement(spectra(region.wavelet), edited_samples, separate_plans_[k], k + 1);
-    watch.reset();
-    const std::vector<double> base = wavelet::to_planar(d), other = wavelet::to_planar(d_region);
-    std::vector<double> blended(base.size());
-    synth::blend_signals_cpu<double>(blended, base, other, region.sample_mask, plan_.layout);
-    wavelet::from_planar(d, blended);
-    timings_.synthesize += watch.ms();
-  }
-  watch.reset();
-  const std::vector<glm::dvec3> vertex_d = sampling::gather(vertices_in_grid_, grid_triangles_, d);
+  Stopwatch total;
+  if (!cpu_) cpu_ = std::make_unique<CpuState>();
+  std::vector<glm::dvec3>& delta = cpu_->proxy_delta;
+  delta.resize(proxy_positions.size());
+  for (std::size_t i = 0; i < delta.size(); ++i) delta[i] = proxy_positions[i] - proxy_.mesh.positions[i];
   std::vector<glm::dvec3> positions(mesh_.positions.size());
-  for (std::size_t i = 0; i < positions.size(); ++i) positions[i] = mesh_.positions[i] + vertex_d[i];
-  timings_.displace = watch.ms();
+  if (edit_backend_ == Backend::gpu)
+    edit_gpu(delta, positions);
+  else
+    edit_cpu(delta, positions);
   timings_.total = total.ms();
+  if (edit_backend_ == Backend::gpu)
+    timings_.host =
+        std::max(0.0, timings_.total - (timings_.gather + timings_.boundary + timings_.analyse +
+                                        timings_.synthesize + timings_.inverse + timings_.displace));
   return positions;
+}
+
+void EditSession::edit_cpu(std::span<const glm::dvec3> proxy_delta, std::span<glm::dvec3> positions) {
+  CpuState& cpu = *cpu_;
+  const int n = static_cast<int>(grid_.resolution);
+  const std::size_t count = 3 * std::size_t(n) * n;
+  Stopwatch watch;
+  const std::vector<glm::dvec3> delta =
+      sampling::gather(samples_in_proxy_, proxy_.mesh.triangles, proxy_delta);
+  timings_.gather = watch.ms();
+  watch.reset();
+  cpu.residual.resize(count);
+  cpu.patch.resize(count);
+  wavelet::coons_residual_cpu(cpu.residual, cpu.patch, delta, n);
+  timings_.boundary = watch.ms();
+  watch.reset();
+  const std::size_t slots = slot_count();
+  for (std::size_t slot = 0; slot < slots; ++slot) {  // one forward transform per wavelet
+    const std::string& name = slot_plan(slot).wavelet;
+    bool done = false;
+    for (std::size_t earlier = 0; earlier < slot; ++earlier) done |= slot_plan(earlier).wavelet == name;
+    if (done) continue;
+    std::vector<double>& coefficients = cpu.coefficients[name];
+    coefficients.resize(count);
+    wavelet::dwt2_forward_cpu(coefficients, cpu.residual, n, spectra(name).transform.dwt);
+  }
+  timings_.analyse = watch.ms();
+  watch.reset();
+  cpu.synthesized.resize(slots);
+  cpu.inverse.resize(slots);
+  for (std::size_t slot = 0; slot < slots; ++slot) {
+    const synth::SynthesisPlan& plan = slot_plan(slot);
+    std::vector<double>& coefficients = cpu.coefficients[plan.wavelet];
+    // The only slot of its wavelet (the usual case): synthesize in place.
+    bool shared = false;
+    for (std::size_t other = 0; other < slots; ++other)
+      shared |= other != slot && slot_plan(other).wavelet == plan.wavelet;
+    std::vector<double>* synthesized = &coefficients;
+    if (shared) {
+      cpu.synthesized[slot].resize(count);
+      synthesized = &cpu.synthesized[slot];
+    }
+    synth::synthesize_deformation_cpu<double>(*synthesized, coefficients, plan);
+    cpu.inverse[slot].resize(count);
+    timings_.synthesize += watch.ms();
+    watch.reset();
+    wavelet::dwt2_inverse_cpu(cpu.inverse[slot], *synthesized, n, spectra(plan.wavelet).transform.dwt);
+    timings_.inverse += watch.ms();
+    watch.reset();
+  }
+  for (std::size_t k = 0; k < plan_.separate.size(); ++k)
+    synth::blend_signals_cpu<double>(cpu.inverse[0], cpu.inverse[0], cpu.inverse[k + 1],
+                                     plan_.separate[k].sample_mask, plan_.layout);
+  timings_.synthesize += watch.ms();
+  watch.reset();
+  cpu.vertex_displacement.resize(3 * positions.size());
+  DisplaceOptions displace;
+  displace.resolution = grid_.resolution;
+  displace_at_vertices_cpu<double>(cpu.vertex_displacement, vertices_in_grid_, cpu.inverse[0], cpu.patch,
+                                   offset_, displace);
+  const double* d = cpu.vertex_displacement.data();
+  for (std::size_t i = 0; i < positions.size(); ++i)
+    positions[i] = mesh_.positions[i] + glm::dvec3(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+  timings_.displace = watch.ms();
+}
+
+EditSession::GpuState& EditSession::gpu_state() {
+  if (!gpu_) {
+    auto g = std::make_unique<GpuState>();
+    gpu::Context& context = gpu::Context::shared();
+    g->context = &context;
+    const std::size_t samples = std::size_t(grid_.resolution) * grid_.resolution;
+    const GatherTable table =
+        gather_table(samples_in_proxy_, proxy_.mesh.triangles, proxy_.mesh.positions.size());
+    g->gather_vertices = gpu::Buffer(context, table.size() * sizeof(glm::uvec4));
+    g->gather_vertices.upload(std::span<const glm::uvec4>(table.vertices));
+    g->gather_weights = gpu::Buffer(context, table.size() * sizeof(glm::vec4));
+    g->gather_weights.upload(std::span<const glm::vec4>(table.weights));
+    g->vertex_locations = gpu::Buffer(context, vertices_in_grid_.size() * sizeof(sampling::Location));
+    g->vertex_locations.upload(std::span<const sampling::Location>(vertices_in_grid_));
+    g->proxy_delta = gpu::Buffer(context, proxy_.mesh.positions.size() * sizeof(glm::vec4));
+    g->delta = gpu::Buffer(context, 3 * samples * sizeof(float));
+    g->residual = gpu::Buffer(context, 3 * samples * sizeof(float));
+    g->patch = gpu::Buffer(context, 3 * samples * sizeof(float));
+    g->vertex_displacement = gpu::Buffer(context, 3 * mesh_.positions.size() * sizeof(float));
+    g->recorder = std::make_unique<gpu::CommandRecorder>(context, 16);
+    g->staging_delta.resize(proxy_.mesh.positions.size(), glm::vec4(0.0f));
+    g->staging_displacement.resize(3 * mesh_.positions.size());
+    gpu_ = std::move(g);
+  }
+  GpuState& g = *gpu_;
+  if (g.filter_generation != filter_generation_) {
+    gpu::Context& context = *g.context;
+    const std::size_t bytes = 3 * std::size_t(grid_.resolution) * grid_.resolution * sizeof(float);
+    g.slots.clear();
+    g.slots.resize(slot_count());
+    for (std::size_t slot = 0; slot < g.slots.size(); ++slot) {
+      const synth::SynthesisPlan& plan = slot_plan(slot);
+      GpuSlot& s = g.slots[slot];
+      s.wavelet = plan.wavelet;
+      s.synthesizer = std::make_unique<synth::GpuSynthesizer>(context, plan);
+      s.synthesized = gpu::Buffer(context, bytes);
+      s.inverse = gpu::Buffer(context, bytes);
+      if (slot > 0) {
+        const std::vector<float>& mask = plan_.separate[slot - 1].sample_mask;
+        s.mask = gpu::Buffer(context, mask.size() * sizeof(float));
+        s.mask.upload(mask);
+      }
+      Spectra& spectrum = spectra(plan.wavelet);
+      if (!spectrum.dwt) {
+        spectrum.dwt = std::make_unique<wavelet::Dwt2Gpu>(context, static_cast<int>(grid_.resolution), 3,
+                                                          spectrum.transform.dwt);
+        spectrum.coefficients = gpu::Buffer(context, spectrum.dwt->buffer_bytes());
+      }
+    }
+    if (slot_count() > 1 && !g.blended) g.blended = gpu::Buffer(context, bytes);
+    if (!offset_.empty()) {
+      if (!g.offset) g.offset = gpu::Buffer(context, bytes);
+      const std::vector<float> offset(offset_.begin(), offset_.end());
+      g.offset.upload(offset);
+    }
+    g.filter_generation = filter_generation_;
+  }
+  return g;
+}
+
+void EditSession::edit_gpu(std::span<const glm::dvec3> proxy_delta, std::span<glm::dvec3> positions) {
+  GpuState& g = gpu_state();
+  const int n = static_cast<int>(grid_.resolution);
+  for (std::size_t i = 0; i < proxy_delta.size(); ++i)
+    g.staging_delta[i] = glm::vec4(glm::vec3(proxy_delta[i]), 0.0f);
+  g.proxy_delta.upload(g.staging_delta);
+  gpu::CommandRecorder& recorder = *g.recorder;
+  recorder.reset();
+  const int t_begin = recorder.timestamp();
+  record_gather_planar(recorder, g.delta, g.gather_vertices, g.gather_weights, samples_in_proxy_.size(),
+                       g.proxy_delta, proxy_delta.size());
+  recorder.barrier();
+  const int t_gather = recorder.timestamp();
+  wavelet::record_coons_residual(recorder, g.residual, g.patch, g.delta, n);
+  recorder.barrier();
+  const int t_boundary = recorder.timestamp();
+  for (std::size_t slot = 0; slot < g.slots.size(); ++slot) {  // one forward transform per wavelet
+    bool done = false;
+    for (std::size_t earlier = 0; earlier < slot; ++earlier)
+      done |= g.slots[earlier].wavelet == g.slots[slot].wavelet;
+    if (done) continue;
+    Spectra& s = spectra(g.slots[slot].wavelet);
+    s.dwt->record_forward(recorder, s.coefficients, g.residual);
+  }
+  const int t_analyse = recorder.timestamp();
+  for (GpuSlot& slot : g.slots)
+    slot.synthesizer->record_deformation(recorder, slot.synthesized, spectra(slot.wavelet).coefficients);
+  recorder.barrier();
+  const int t_synthesize = recorder.timestamp();
+  for (GpuSlot& slot : g.slots)
+    spectra(slot.wavelet).dwt->record_inverse(recorder, slot.inverse, slot.synthesized);
+  const int t_inverse = recorder.timestamp();
+  const gpu::Buffer* displacement = &g.slots[0].inverse;
+  for (std::size_t k = 1; k < g.slots.size(); ++k) {  // ping-pong between slot 0's inverse and `blended`
+    const gpu::Buffer* target = displacement == &g.blended ? &g.slots[0].inverse : &g.blended;
+    g.slots[0].synthesizer->record_blend(recorder, *target, *displacement, g.slots[k].inverse,
+                                         g.slots[k].mask);
+    recorder.barrier();
+    displacement = target;
+  }
+  const int t_blend = recorder.timestamp();
+  DisplaceOptions displace;
+  displace.resolution = grid_.resolution;
+  record_displace_at_vertices(recorder, g.vertex_displacement, g.vertex_locations, vertices_in_grid_.size(),
+                              *displacement, g.patch, offset_.empty() ? nullptr : &g.offset, displace);
+  const int t_displace = recorder.timestamp();
+  recorder.submit();
+  g.vertex_displacement.download(std::span<float>(g.staging_displacement));
+  const float* d = g.staging_displacement.data();
+  for (std::size_t i = 0; i < positions.size(); ++i)
+    positions[i] = mesh_.positions[i] + glm::dvec3(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+  timings_.gather = recorder.elapsed_ms(t_begin, t_gather);
+  timings_.boundary = recorder.elapsed_ms(t_gather, t_boundary);
+  timings_.analyse = recorder.elapsed_ms(t_boundary, t_analyse);
+  timings_.synthesize =
+      recorder.elapsed_ms(t_analyse, t_synthesize) + recorder.elapsed_ms(t_inverse, t_blend);
+  timings_.inverse = recorder.elapsed_ms(t_synthesize, t_inverse);
+  timings_.displace = recorder.elapsed_ms(t_blend, t_displace);
 }
 
 std::unique_ptr<EditSession> open_session(const Asset& asset, const LoadedMesh& loaded,

@@ -5,16 +5,30 @@
 // prepare (once): parameterization P (step 1), proxy M_i (step 2), the
 // sampling grid R over P (step 4), the samples located in the proxy's uv
 // triangulation, every original vertex located in R's triangulation, s_M and
-// s_Mi and their spectra f_M, f_Mi (step 5).
-// edit (per frame): s_M'i = gather of the edited proxy positions at the
-// samples; f_M'i = DWT2(s_M'i); f_M' = g_M f_M + g_D (f_M'i - f_Mi) (step 6,
-// host/synth); s' = IDWT2(f_M'), d = s' - IDWT2(f_M) (step 7), and every
-// original vertex moves by d interpolated at its uv in R (inverse sampling:
-// interpolating the displacement, not positions, keeps every detail finer
-// than the grid, so an identity edit is exact).
+// its spectrum f_M (step 5; f_Mi is not needed in the linear form below).
+// edit (per frame), in the linear form of steps 4-7. Everything from the
+// proxy positions to the displacement is linear: with D = M'_i - M_i per
+// proxy vertex, s_M'i - s_Mi = gather(D) =: delta and
+//   d = s' - s_M = IDWT(f_M' - f_M) + (C_M'i - C_Mi)
+//     = IDWT((g_M - 1) f_M)  +  IDWT(g_D DWT(delta - C(delta)))  +  C(delta)
+// (C the Coons patch of host/wavelet/signal.h, carried with gain 1). The
+// first term depends on the filter only and is computed once per filter in
+// double (the offset); per edit the session gathers delta at the samples,
+// splits it into C(delta) and its residual, transforms the residual, applies
+// g_D (host/synth), inverts, and interpolates inverse + patch + offset at
+// every original vertex (host/pipeline/inverse_sampling.h: interpolating the
+// displacement, not positions, keeps every detail finer than the grid, so an
+// identity edit is exact). Working on delta keeps float precision on the
+// small differences, and needs neither f_Mi nor IDWT(f_M) at edit time. A
+// region in another wavelet (paper Fig. 5f-h) adds one transform, synthesis
+// and inverse in that wavelet, blended by its mask; C(delta) is common to
+// both and the offsets are blended once per filter.
 //
-// The wavelet transform is the boundary-safe one of host/wavelet/signal.h
-// (the signal minus its Coons patch, the patch carried with gain 1).
+// GPU backend: one command buffer per edit, data resident on the device:
+// upload D (16 bytes per proxy vertex) -> gather -> Coons residual -> forward
+// DWT per wavelet -> g_D -> inverse DWT -> blends -> displacement at the
+// vertices -> one download of 3 floats per vertex, added to the double
+// positions on the host. CPU backend: the same stages in double on the host.
 #pragma once
 
 #include <cstdint>
@@ -47,14 +61,18 @@ struct SessionOptions {
   Backend backend = Backend::gpu;                // where sampling, transforms and synthesis run
 };
 
-// Milliseconds of the last edit, per stage.
+// Milliseconds of the last edit, per stage. GPU backend: the stages' kernel
+// times from GPU timestamps, `host` the rest of the wall time; CPU backend:
+// host wall time per stage.
 struct EditTimings {
-  double gather = 0;      // s_M'i at the samples
-  double analyse = 0;     // f_M'i (every wavelet the filter needs)
-  double synthesize = 0;  // the synthesizer (and region blends)
-  double inverse = 0;     // s' and d
-  double displace = 0;    // d at every original vertex
-  double total = 0;
+  double gather = 0;      // delta = s_M'i - s_Mi at the samples
+  double boundary = 0;    // its Coons patch and residual
+  double analyse = 0;     // forward DWT of the residual (every wavelet the filter needs)
+  double synthesize = 0;  // g_D applied (and region blends)
+  double inverse = 0;     // inverse DWT (every wavelet)
+  double displace = 0;    // d at every original vertex, added to the positions (CPU backend)
+  double host = 0;        // GPU backend: upload, recording, submission, download, adding d
+  double total = 0;       // wall time of edit()
 };
 
 struct PrepareTimings {
@@ -94,14 +112,21 @@ class EditSession {
   const synth::SynthesisPlan& plan() const { return plan_; }
 
  private:
-  struct Spectra;  // f_M, f_Mi and IDWT(f_M) in one wavelet
+  struct Spectra;   // per wavelet family: f_M and the DWT's resident state
+  struct GpuState;  // buffers of GPU edits, made on the first GPU edit
+  struct CpuState;  // scratch of CPU edits
   void prepare();
   Spectra& spectra(const std::string& wavelet);
   wavelet::SignalTransformOptions transform_options(const std::string& wavelet) const;
-  // Base (or separate) synthesis of s' - IDWT(f_M) in `wavelet` with `plan`.
-  // `slot`: 0 the base plan, k + 1 separate plan k (its resident GPU synthesizer).
-  std::vector<glm::dvec3> displacement(Spectra& spectra, std::span<const glm::dvec3> edited_samples,
-                                       const synth::SynthesisPlan& plan, std::size_t slot);
+  // The plan of synthesis slot `slot` (0 the base, k + 1 separate region k).
+  const synth::SynthesisPlan& slot_plan(std::size_t slot) const;
+  std::size_t slot_count() const { return 1 + separate_plans_.size(); }
+  // IDWT((g_M - 1) f_M) of every slot, blended by the regions' masks; empty
+  // when the filter keeps f_M (every g_M = 1).
+  void compute_offset();
+  void edit_cpu(std::span<const glm::dvec3> proxy_delta, std::span<glm::dvec3> positions);
+  void edit_gpu(std::span<const glm::dvec3> proxy_delta, std::span<glm::dvec3> positions);
+  GpuState& gpu_state();
 
   Mesh mesh_;
   Parameterization param_;
@@ -112,14 +137,14 @@ class EditSession {
   sampling::SamplingGrid grid_;
   std::vector<sampling::Location> samples_in_proxy_;  // each sample of R in P_i's triangulation
   std::vector<sampling::Location> vertices_in_grid_;  // each original vertex in R's triangulation
-  std::vector<glm::uvec3> grid_triangles_;
-  std::vector<glm::dvec3> proxy_samples_;  // s_Mi
   std::map<std::string, std::unique_ptr<Spectra>> spectra_;
   synth::Filter filter_;
   synth::SynthesisPlan plan_;
   std::vector<synth::SynthesisPlan> separate_plans_;
-  std::vector<std::unique_ptr<synth::GpuSynthesizer>>
-      gpu_synthesizers_;  // per plan slot, made on first GPU edit
+  std::vector<double> offset_;      // 3 N^2 (planar) or empty: IDWT((g_M - 1) f_M), regions blended
+  uint64_t filter_generation_ = 0;  // bumped by set_filter (GPU resources follow it)
+  std::unique_ptr<GpuState> gpu_;
+  std::unique_ptr<CpuState> cpu_;
   EditTimings timings_;
   PrepareTimings prepare_timings_;
 };

@@ -8,6 +8,7 @@
 #include "host/common/errors.h"
 #include "host/gpu/shader_structs.h"
 #include "meshwave/spirv/synth_blend_comp.h"
+#include "meshwave/spirv/synth_deformation_comp.h"
 #include "meshwave/spirv/synth_spectrum_comp.h"
 
 namespace meshwave::synth {
@@ -24,6 +25,7 @@ std::string lower(std::string s) {
 struct Pipelines {
   gpu::ComputePipeline spectrum;
   gpu::ComputePipeline blend;
+  gpu::ComputePipeline deformation;
 };
 
 const Pipelines& pipelines(gpu::Context& context) {
@@ -35,6 +37,12 @@ const Pipelines& pipelines(gpu::Context& context) {
     slot = std::make_unique<Pipelines>();
     slot->spectrum = gpu::ComputePipeline(context, synth_spectrum_comp, 6, sizeof(gpu::SynthSpectrumPush));
     slot->blend = gpu::ComputePipeline(context, synth_blend_comp, 4, sizeof(gpu::SynthBlendPush));
+    slot->deformation =
+        gpu::ComputePipeline(context, synth_deformation_comp,
+                             std::vector<gpu::BindingKind>{
+                                 gpu::BindingKind::storage_buffer, gpu::BindingKind::uniform_texel_buffer,
+                                 gpu::BindingKind::uniform_texel_buffer, gpu::BindingKind::storage_buffer},
+                             sizeof(gpu::SynthSpectrumPush));
   }
   return *slot;
 }
@@ -158,6 +166,52 @@ void synthesize_spectrum_cpu(std::span<T> out, std::span<const T> original, std:
 }
 
 template <class T>
+void synthesize_deformation_cpu(std::span<T> out, std::span<const T> deformation, const SynthesisPlan& plan) {
+  const SpectrumLayout& layout = plan.layout;
+  check_sizes(layout, {out.size(), deformation.size()}, "deformation synthesis");
+  const uint32_t n = layout.resolution;
+  const uint32_t regions = plan.region_count();
+  for (uint32_t row = 0; row < n; ++row) {
+    for (uint32_t column = 0; column < n; ++column) {
+      const CoefficientSite site = layout.site(row, column);
+      double g[kChannelCount];
+      for (uint32_t c = 0; c < kChannelCount; ++c)
+        g[c] = plan.tables[0].deformation[BandGains::index(site.level, site.band, c)];
+      const std::size_t cell = mask_pyramid_offset(n, site.level) +
+                               std::size_t(site.band_row) * (n >> site.level) + site.band_column;
+      for (uint32_t k = 0; k < regions; ++k) {
+        const double weight = plan.mask_pyramids[k * plan.pyramid_size + cell];
+        if (weight == 0.0) continue;
+        for (uint32_t c = 0; c < kChannelCount; ++c)
+          g[c] += weight *
+                  (double(plan.tables[k + 1].deformation[BandGains::index(site.level, site.band, c)]) - g[c]);
+      }
+      for (uint32_t c = 0; c < kChannelCount; ++c) {
+        const std::size_t i = layout.index(c, row, column);
+        out[i] = static_cast<T>(g[c] * double(deformation[i]));
+      }
+    }
+  }
+}
+
+SynthesisPlan original_change_plan(const SynthesisPlan& plan) {
+  SynthesisPlan change = plan;
+  for (BandGains& table : change.tables) {
+    for (float& g : table.original) g -= 1.0f;
+    std::fill(table.deformation.begin(), table.deformation.end(), 0.0f);
+  }
+  change.separate.clear();
+  return change;
+}
+
+bool changes_original(const SynthesisPlan& plan) {
+  for (const BandGains& table : plan.tables)
+    for (float g : table.original)
+      if (g != 1.0f) return true;
+  return false;
+}
+
+template <class T>
 void blend_signals_cpu(std::span<T> out, std::span<const T> base, std::span<const T> region,
                        std::span<const float> mask, const SpectrumLayout& layout) {
   check_sizes(layout, {out.size(), base.size(), region.size()}, "blend");
@@ -178,6 +232,10 @@ template void synthesize_spectrum_cpu<float>(std::span<float>, std::span<const f
 template void synthesize_spectrum_cpu<double>(std::span<double>, std::span<const double>,
                                               std::span<const double>, std::span<const double>,
                                               const SynthesisPlan&);
+template void synthesize_deformation_cpu<float>(std::span<float>, std::span<const float>,
+                                                const SynthesisPlan&);
+template void synthesize_deformation_cpu<double>(std::span<double>, std::span<const double>,
+                                                 const SynthesisPlan&);
 template void blend_signals_cpu<float>(std::span<float>, std::span<const float>, std::span<const float>,
                                        std::span<const float>, const SpectrumLayout&);
 template void blend_signals_cpu<double>(std::span<double>, std::span<const double>, std::span<const double>,
@@ -194,6 +252,17 @@ GpuSynthesizer::GpuSynthesizer(gpu::Context& context, const SynthesisPlan& plan)
   const std::vector<float> packed = plan.packed_gains();
   gains_ = gpu::Buffer(context, packed.size() * sizeof(float));
   gains_.upload(packed);
+  // g_D alone as one RGBA32F texel per (table, level, band) for shaders/synth_deformation.comp.
+  std::vector<float> deformation_gains;
+  for (const BandGains& table : plan.tables)
+    for (uint32_t level = 1; level <= layout_.levels; ++level)
+      for (uint32_t band = 0; band < kSubbandCount; ++band) {
+        for (uint32_t c = 0; c < kChannelCount; ++c)
+          deformation_gains.push_back(table.deformation[BandGains::index(level, Subband(band), c)]);
+        deformation_gains.push_back(0.0f);
+      }
+  deformation_gains_ = gpu::Buffer(context, deformation_gains.size() * sizeof(float));
+  deformation_gains_.upload(deformation_gains);
   masks_ = gpu::Buffer(context, std::max<std::size_t>(plan.mask_pyramids.size(), 4) * sizeof(float));
   if (!plan.mask_pyramids.empty()) masks_.upload(plan.mask_pyramids);
   pipelines(context);  // build the pipelines now, not inside the first timed edit
@@ -208,6 +277,27 @@ void GpuSynthesizer::record(gpu::CommandRecorder& recorder, const gpu::Buffer& o
   const uint32_t groups = gpu::group_count(layout_.resolution, kTile);
   recorder.dispatch(pipelines(*context_).spectrum, {out, original, proxy, edited, gains_, masks_}, push,
                     groups, groups);
+}
+
+void GpuSynthesizer::record_deformation(gpu::CommandRecorder& recorder, const gpu::Buffer& out,
+                                        const gpu::Buffer& deformation) const {
+  const gpu::SynthSpectrumPush push{
+      layout_.resolution,     layout_.levels,     region_count_,         static_cast<uint32_t>(pyramid_size_),
+      layout_.channel_stride, layout_.row_stride, layout_.column_stride, 0};
+  if (layout_.column_stride != 1 || layout_.row_stride % 4 != 0 || layout_.channel_stride % 4 != 0 ||
+      layout_.resolution % 4 != 0)
+    throw InputError(
+        "deformation synthesis on the GPU: needs 4 consecutive columns per texel (column stride 1, "
+        "row and channel strides and N multiples of 4); the layout has strides " +
+        std::to_string(layout_.channel_stride) + ", " + std::to_string(layout_.row_stride) + ", " +
+        std::to_string(layout_.column_stride) + " at N = " + std::to_string(layout_.resolution));
+  const uint32_t groups = gpu::group_count(layout_.resolution, kTile);
+  const gpu::Binding texels = gpu::Binding::texels(deformation, VK_FORMAT_R32G32B32A32_SFLOAT, 0,
+                                                   std::size_t(layout_.element_count) * sizeof(float));
+  recorder.dispatch(
+      pipelines(*context_).deformation,
+      {out, texels, gpu::Binding::texels(deformation_gains_, VK_FORMAT_R32G32B32A32_SFLOAT), masks_}, push,
+      groups, groups);
 }
 
 void GpuSynthesizer::record_blend(gpu::CommandRecorder& recorder, const gpu::Buffer& out,
@@ -233,6 +323,20 @@ void synthesize_spectrum_gpu(gpu::Context& context, std::span<float> out, std::s
   const GpuSynthesizer synthesizer(context, plan);
   gpu::CommandRecorder recorder(context, 0);
   synthesizer.record(recorder, out_buffer, original_buffer, proxy_buffer, edited_buffer);
+  recorder.submit();
+  out_buffer.download(out);
+}
+
+void synthesize_deformation_gpu(gpu::Context& context, std::span<float> out,
+                                std::span<const float> deformation, const SynthesisPlan& plan) {
+  check_sizes(plan.layout, {out.size(), deformation.size()}, "deformation synthesis");
+  const std::size_t bytes = deformation.size_bytes();
+  gpu::Buffer deformation_buffer(context, bytes), out_buffer(context, bytes);
+  deformation_buffer.upload(deformation);
+  out_buffer.upload(std::span<const float>(out));  // keeps lanes the layout does not address
+  const GpuSynthesizer synthesizer(context, plan);
+  gpu::CommandRecorder recorder(context, 0);
+  synthesizer.record_deformation(recorder, out_buffer, deformation_buffer);
   recorder.submit();
   out_buffer.download(out);
 }

@@ -88,6 +88,30 @@ void synthesize_spectrum_gpu(gpu::Context& context, std::span<float> out, std::s
                              std::span<const float> proxy, std::span<const float> edited,
                              const SynthesisPlan& plan);
 
+// The deformation term alone: out = g_D (.) deformation per coefficient, the
+// gains (and per-coefficient regions) as the plan says. The edit pipeline's
+// linear form uses it (host/pipeline/session.h): the synthesis is linear, so
+// f_M' - f_M = (g_M - 1) f_M + g_D (f_M'i - f_Mi), the first term depends on
+// the filter only (precomputed per filter) and the second is this, applied
+// to the spectrum of the small difference s_M'i - s_Mi. CPU reference; `out`
+// may alias `deformation`; elements the layout does not address are left as
+// they are.
+template <class T>
+void synthesize_deformation_cpu(std::span<T> out, std::span<const T> deformation, const SynthesisPlan& plan);
+// GPU version (shaders/synth_deformation.comp): uploads, runs, downloads.
+// Needs 4 consecutive columns per texel: column stride 1, row and channel
+// strides and N multiples of 4 (planar storage); InputError otherwise.
+void synthesize_deformation_gpu(gpu::Context& context, std::span<float> out,
+                                std::span<const float> deformation, const SynthesisPlan& plan);
+
+// The plan of the original term's change, (g_M - 1) f_M: every table's g_M
+// lowered by 1 and its g_D set to 0 (the region blend is linear in the gains,
+// so the blended g_M is lowered by exactly 1 too). With
+// synthesize_spectrum_cpu(out, f_M, f_M, f_M, plan) it gives (g_M - 1) f_M.
+SynthesisPlan original_change_plan(const SynthesisPlan& plan);
+// True when some g_M of some table differs from 1 (the filter changes f_M).
+bool changes_original(const SynthesisPlan& plan);
+
 // CPU reference of the signal-domain blend: out = base + mask (region - base)
 // per sample and channel, mask N*N row-major. `out` may alias `base`.
 template <class T>
@@ -107,6 +131,10 @@ class GpuSynthesizer {
   // layout.element_count floats. No barrier is added after it.
   void record(gpu::CommandRecorder& recorder, const gpu::Buffer& out, const gpu::Buffer& original,
               const gpu::Buffer& proxy, const gpu::Buffer& edited) const;
+  // Records out = g_D (.) deformation (synthesize_deformation_cpu); buffers of
+  // layout.element_count floats. No barrier is added after it.
+  void record_deformation(gpu::CommandRecorder& recorder, const gpu::Buffer& out,
+                          const gpu::Buffer& deformation) const;
   // Records out = base + mask (region - base) with a sample mask already in
   // `mask` (N*N floats).
   void record_blend(gpu::CommandRecorder& recorder, const gpu::Buffer& out, const gpu::Buffer& base,
@@ -118,7 +146,8 @@ class GpuSynthesizer {
   SpectrumLayout layout_;
   uint32_t region_count_ = 0;
   std::size_t pyramid_size_ = 0;
-  gpu::Buffer gains_;
+  gpu::Buffer gains_;              // [table][level-1][band][channel][g_M, g_D] (synth_spectrum.comp)
+  gpu::Buffer deformation_gains_;  // [table][level-1][band] = (g_D x, y, z, 0) (synth_deformation.comp)
   gpu::Buffer masks_;
 };
 

@@ -16,10 +16,13 @@
 #pragma once
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 #include <span>
 #include <vector>
 
 #include "host/common/backend.h"
+#include "host/gpu/context.h"
+#include "host/gpu/resources.h"
 #include "host/wavelet/dwt.h"
 
 namespace meshwave::wavelet {
@@ -62,6 +65,28 @@ void synthesise(std::span<glm::dvec3> samples, const WaveletSignal& signal, Back
 // boundary curves blended linearly in s = x/(N-1), t = y/(N-1); equal to
 // `signal` on the border.
 void coons_patch(std::span<double> patch, std::span<const double> signal, int resolution);
+
+// The boundary residual as the edit pipeline runs it on the samples of a
+// deformation (host/pipeline/session.h): residual = s - Coons(s) and patch =
+// Coons(s), both three planar N x N channels. The patch is the one of
+// coons_patch() (up to rounding) and is set to the sample itself on the
+// border, so the residual is exactly 0 there. CPU reference of
+// shaders/wavelet_signal_coons.comp: float, the samples planar too (3 N^2).
+// Throws InputError on sizes that do not fit `resolution` (N >= 4 and a
+// multiple of 4, 3 N^2 values each).
+void coons_residual_cpu(std::span<float> residual, std::span<float> patch, std::span<const float> samples,
+                        int resolution);
+// The same in double from N^2 dvec3 samples (the CPU edit backend).
+void coons_residual_cpu(std::span<double> residual, std::span<double> patch,
+                        std::span<const glm::dvec3> samples, int resolution);
+// GPU version of the float reference (uploads, one submission, downloads).
+void coons_residual_gpu(gpu::Context& context, std::span<float> residual, std::span<float> patch,
+                        std::span<const float> samples, int resolution);
+// Records the kernel into a caller's command buffer: every buffer holds
+// 3 N^2 floats (`samples` is read through a texel view). No barrier is added
+// after it.
+void record_coons_residual(gpu::CommandRecorder& recorder, const gpu::Buffer& residual,
+                           const gpu::Buffer& patch, const gpu::Buffer& samples, int resolution);
 
 // Planar <-> interleaved helpers (channel c of sample i at c * N * N + i).
 std::vector<double> to_planar(std::span<const glm::dvec3> samples);

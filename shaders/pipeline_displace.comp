@@ -1,0 +1,60 @@
+#version 450
+// Inverse sampling of the displacement (paper §2 step 7; DESIGN.md "Inverse
+// sampling"; host/pipeline/inverse_sampling.h, displace_at_vertices_cpu):
+// every original vertex, located in a triangle of the sampling grid R,
+// gets the displacement interpolated there with its barycentric coordinates
+// (renormalized):
+//
+//   d(sample) = inverse + patch (+ offset)      (three planar N x N channels each)
+//   out[3 v + c] = sum_k b_k d_c(corner k) / sum_k b_k
+//
+// R's triangles are implicit: triangle t is half 0 (a, a+1, a+N+1) or half 1
+// (a, a+N+1, a+N) of quad q = t / 2, a = (q / (N-1)) N + q % (N-1)
+// (host/sampling/sample.h SamplingGrid::triangles()), so no index buffer is
+// read. Every read is a texel fetch (one vector gather on llvmpipe, where a
+// storage-buffer load at a per-invocation address is a per-lane loop).
+// Mirrors meshwave::gpu::PipelineDisplacePush.
+layout(local_size_x = 64) in;
+
+layout(std430, binding = 0) writeonly buffer Out { float displacement[]; };
+layout(binding = 1) uniform usamplerBuffer locations;     // RGBA32UI: triangle, b0, b1, b2 (float bits)
+layout(binding = 2) uniform samplerBuffer inverse_signal;  // R32F, planar 3 N^2
+layout(binding = 3) uniform samplerBuffer patch_signal;    // R32F, planar 3 N^2
+layout(binding = 4) uniform samplerBuffer offset_signal;   // R32F, planar 3 N^2 (read when has_offset)
+
+layout(push_constant) uniform Push {
+  uint count;
+  uint resolution;
+  uint has_offset;
+  uint unused;
+} pc;
+
+float sum_at(uint i) {
+  float value = texelFetch(inverse_signal, int(i)).x + texelFetch(patch_signal, int(i)).x;
+  if (pc.has_offset != 0u) value += texelFetch(offset_signal, int(i)).x;
+  return value;
+}
+
+void main() {
+  const uint v = gl_GlobalInvocationID.x;
+  if (v >= pc.count) return;
+  const uvec4 l = texelFetch(locations, int(v));
+  vec3 d = vec3(0.0);
+  if (l.x != 0xffffffffu) {
+    const uint n = pc.resolution, plane = n * n;
+    const uint quad = l.x >> 1u;
+    const uint a = (quad / (n - 1u)) * n + quad % (n - 1u);
+    const bool second = (l.x & 1u) != 0u;
+    const uint s1 = second ? a + n + 1u : a + 1u;
+    const uint s2 = second ? a + n : a + n + 1u;
+    const vec3 weights = uintBitsToFloat(l.yzw);
+    const vec3 b = weights / (weights.x + weights.y + weights.z);
+    for (uint c = 0u; c < 3u; ++c) {
+      const uint o = c * plane;
+      d[c] = dot(b, vec3(sum_at(o + a), sum_at(o + s1), sum_at(o + s2)));
+    }
+  }
+  displacement[3u * v] = d.x;
+  displacement[3u * v + 1u] = d.y;
+  displacement[3u * v + 2u] = d.z;
+}
