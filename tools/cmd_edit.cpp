@@ -29,17 +29,13 @@ int run_edit(const Args& args) {
   const std::filesystem::path input = args.positional().at(0);
   const auto output = args.value("output");
   if (!output) throw UsageError("edit needs an output file: -o OUT");
-  const bool has_edits = args.has("edits"), has_proxy = args.has("proxy");
-  if (has_edits == has_proxy)
-    throw UsageError("edit needs exactly one of --edits E.json or --proxy EDITED.glb");
   if (same_file(input, *output))
     throw UsageError("edit: the output " + *output + " is the input; choose another");
 
   // Everything that can be checked before the long work is checked first.
   const synth::Filter filter = filter_from(args);
   const pipeline::SessionOptions options = session_options_from(args, filter);
-  pipeline::EditScript script;
-  if (has_edits) script = pipeline::load_edit_script(*args.value("edits"));
+  const ProxyEditSource edit_source = proxy_edit_from(args, "edit");
 
   progress("edit", "reading " + input.string());
   const Asset asset = load_asset(input);
@@ -48,14 +44,7 @@ int run_edit(const Args& args) {
   auto session = pipeline::open_session(asset, loaded, args.has("prep") ? &prep : nullptr, options);
   session->set_filter(filter);
 
-  std::vector<glm::dvec3> proxy_positions;
-  if (has_edits) {
-    pipeline::EditReport report;
-    proxy_positions = pipeline::apply_edit_script(script, session->proxy().mesh.positions, {}, &report);
-    for (const auto& w : report.warnings) std::fprintf(stderr, "meshwave: warning: %s\n", w.c_str());
-  } else {
-    proxy_positions = pipeline::read_edited_proxy(*args.value("proxy"), session->proxy().mesh);
-  }
+  const std::vector<glm::dvec3> proxy_positions = edited_proxy_positions(edit_source, *session);
   progress("edit", "synthesizing (" + filter.name + ", " + session->wavelet() + ")");
   const std::vector<glm::dvec3> positions = session->edit(proxy_positions);
 
@@ -65,9 +54,8 @@ int run_edit(const Args& args) {
 
 std::vector<OptionSpec> edit_options() {
   auto specs = session_option_specs();
-  specs.insert(specs.begin(),
-               {{"edits", "E.json", "proxy edits script (docs/EDITS.md)"},
-                {"proxy", "EDITED.glb", "an edited copy of DIR/proxy.glb (same vertex order)"}});
+  const auto edit = proxy_edit_option_specs();
+  specs.insert(specs.begin(), edit.begin(), edit.end());
   return specs;
 }
 

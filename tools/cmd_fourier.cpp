@@ -41,28 +41,18 @@ int run_fourier(const Args& args) {
   const std::filesystem::path input = args.positional().at(0);
   const auto output = args.value("output");
   if (!output) throw UsageError("fourier needs an output folder: -o DIR");
-  const bool has_edits = args.has("edits"), has_proxy = args.has("proxy");
-  if (has_edits == has_proxy) throw UsageError("fourier needs exactly one of --edits E.json or --proxy EDITED.glb");
   const double far_distance = args.double_or("far-distance", 0.15);
   if (!(far_distance > 0 && far_distance < 1)) throw UsageError("--far-distance must be in (0, 1)");
   const synth::Filter filter = filter_from(args);
   const pipeline::SessionOptions options = session_options_from(args, filter);
-  pipeline::EditScript script;
-  if (has_edits) script = pipeline::load_edit_script(*args.value("edits"));
+  const ProxyEditSource edit_source = proxy_edit_from(args, "fourier");
 
   progress("fourier", "reading " + input.string());
   const Asset asset = load_asset(input);
   const LoadedMesh& loaded = select_mesh(asset, mesh_index_from(args));
   const std::filesystem::path prep = args.value_or("prep", "");
   auto session = pipeline::open_session(asset, loaded, args.has("prep") ? &prep : nullptr, options);
-  std::vector<glm::dvec3> proxy_positions;
-  if (has_edits) {
-    pipeline::EditReport report;
-    proxy_positions = pipeline::apply_edit_script(script, session->proxy().mesh.positions, {}, &report);
-    for (const auto& w : report.warnings) std::fprintf(stderr, "meshwave: warning: %s\n", w.c_str());
-  } else {
-    proxy_positions = pipeline::read_edited_proxy(*args.value("proxy"), session->proxy().mesh);
-  }
+  const std::vector<glm::dvec3> proxy_positions = edited_proxy_positions(edit_source, *session);
   progress("fourier", "synthesizing with wavelets (" + session->wavelet() + ") and with the 2D DFT");
   pipeline::FourierCompareOptions compare;
   compare.far_distance = far_distance;
@@ -118,11 +108,10 @@ int run_fourier(const Args& args) {
 std::vector<OptionSpec> fourier_options() {
   std::vector<OptionSpec> specs = {
       {"output", "DIR", "folder for wavelet.glb, fourier.glb and compare.png"},
-      {"edits", "E.json", "proxy edits script (docs/EDITS.md)"},
-      {"proxy", "EDITED.glb", "an edited copy of DIR/proxy.glb (same vertex order)"},
       {"far-distance", "D", "uv distance from the edit beyond which a move counts as spreading (default 0.15)"},
       {"up", "y|z", "the world's up axis of the picture (default y)"},
   };
+  for (const OptionSpec& s : proxy_edit_option_specs()) specs.push_back(s);
   for (const OptionSpec& s : session_option_specs())
     if (s.name != "output" && s.name != "as-morph-target") specs.push_back(s);
   return specs;

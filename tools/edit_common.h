@@ -3,6 +3,8 @@
 // JSON report of one edit.
 #pragma once
 
+#include <cstdio>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -12,6 +14,7 @@
 #include "host/common/errors.h"
 #include "host/common/progress.h"
 #include "host/mesh/io.h"
+#include "host/pipeline/edits.h"
 #include "host/pipeline/session.h"
 #include "host/synth/filter.h"
 #include "tools/cli.h"
@@ -76,6 +79,40 @@ inline int mesh_index_from(const Args& args) {
   const long long mesh = args.int_or("mesh", -1);
   if (mesh < -1 || mesh > 1000000) throw UsageError("--mesh must be a mesh index >= 0");
   return static_cast<int>(mesh);
+}
+
+// The proxy edit a command was given: exactly one of --edits E.json (the
+// script, read and checked before the long work) or --proxy EDITED.glb.
+struct ProxyEditSource {
+  std::optional<pipeline::EditScript> script;
+  std::string edited_proxy;  // the edited proxy.glb when there is no script
+};
+
+inline ProxyEditSource proxy_edit_from(const Args& args, const std::string& command) {
+  const bool has_edits = args.has("edits"), has_proxy = args.has("proxy");
+  if (has_edits == has_proxy)
+    throw UsageError(command + " needs exactly one of --edits E.json or --proxy EDITED.glb");
+  ProxyEditSource source;
+  if (has_edits)
+    source.script = pipeline::load_edit_script(*args.value("edits"));
+  else
+    source.edited_proxy = *args.value("proxy");
+  return source;
+}
+
+// The edited proxy positions (warnings of the script on stderr).
+inline std::vector<glm::dvec3> edited_proxy_positions(const ProxyEditSource& source,
+                                                      const pipeline::EditSession& session) {
+  if (!source.script) return pipeline::read_edited_proxy(source.edited_proxy, session.proxy().mesh);
+  pipeline::EditReport report;
+  auto positions = pipeline::apply_edit_script(*source.script, session.proxy().mesh.positions, {}, &report);
+  for (const auto& w : report.warnings) std::fprintf(stderr, "meshwave: warning: %s\n", w.c_str());
+  return positions;
+}
+
+inline std::vector<OptionSpec> proxy_edit_option_specs() {
+  return {{"edits", "E.json", "proxy edits script (docs/EDITS.md)"},
+          {"proxy", "EDITED.glb", "an edited copy of DIR/proxy.glb (same vertex order)"}};
 }
 
 // The contract's "edit" object.
