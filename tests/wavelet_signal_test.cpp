@@ -89,7 +89,9 @@ TEST_F(WaveletSignalTest, ZeroingTheFinestLevelOnAFlatSquareMovesNoSampleMoreTha
         const double move = finest_level_removal_move(square, n, width, options);
         EXPECT_LE(move, 0.01) << wavelet::to_string(dwt.family) << "/" << wavelet::to_string(dwt.mode)
                               << (warped ? " warped" : " regular") << " on " << to_string(backend);
-        if (warped) EXPECT_GT(move, 0.0) << "the warped square must have details to remove";
+        if (warped) {
+          EXPECT_GT(move, 0.0) << "the warped square must have details to remove";
+        }
       }
     }
 }

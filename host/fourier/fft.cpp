@@ -50,7 +50,7 @@ void fft2_cpu(std::span<std::complex<float>> out, std::span<const std::complex<f
 }
 
 struct Fft2Gpu::State {
-  gpu::ComputePipeline pass;
+  const gpu::ComputePipeline* pass = nullptr;  // cached per context
   gpu::Buffer twiddles;  // forward table (n/2 complex) then the inverse table
   gpu::Buffer scratch[2];
 };
@@ -60,10 +60,9 @@ Fft2Gpu::Fft2Gpu(gpu::Context& context, int resolution, int channels)
   check(std::size_t(channels) * resolution * resolution, std::size_t(channels) * resolution * resolution,
         resolution, channels);
   using gpu::BindingKind;
-  state_->pass = gpu::ComputePipeline(
+  state_->pass = &gpu::cached_pipeline(
       context, fourier_stockham_comp,
-      std::vector<BindingKind>{BindingKind::storage_buffer, BindingKind::uniform_texel_buffer,
-                               BindingKind::uniform_texel_buffer},
+      {BindingKind::storage_buffer, BindingKind::uniform_texel_buffer, BindingKind::uniform_texel_buffer},
       sizeof(gpu::FourierPassPush));
   const int half_n = std::max(resolution / 2, 1);
   // The inverse table starts at a 256-byte boundary (texel views need 16).
@@ -107,7 +106,7 @@ void Fft2Gpu::record(gpu::CommandRecorder& recorder, const gpu::Buffer& out, con
     push.lines = n;
     push.channel_stride = n * n;
     push.scale = (p == passes - 1 && direction == FftDirection::inverse) ? 1.0f / float(n * n) : 1.0f;
-    recorder.dispatch(state_->pass,
+    recorder.dispatch(*state_->pass,
                       {*target, gpu::Binding::texels(*source, VK_FORMAT_R32G32_SFLOAT, 0, buffer_bytes()), table},
                       push, gpu::group_count(n / 2, 64), gpu::group_count(n, 4), static_cast<uint32_t>(channels_));
     recorder.barrier();

@@ -15,13 +15,8 @@ constexpr uint32_t kPerThread = 16;
 constexpr std::size_t kPerGroup = std::size_t(kLocalSize) * kPerThread;
 
 const ComputePipeline& reduce_pipeline(Context& context) {
-  static std::mutex mutex;
-  static std::map<Context*, std::unique_ptr<ComputePipeline>> pipelines;
-  std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = pipelines[&context];
-  if (!slot)
-    slot = std::make_unique<ComputePipeline>(context, gpu_reduce_sum_comp, 2, sizeof(ReduceSumPush));
-  return *slot;
+  return cached_pipeline(context, gpu_reduce_sum_comp, {BindingKind::storage_buffer, BindingKind::storage_buffer},
+                         sizeof(ReduceSumPush));
 }
 
 }  // namespace

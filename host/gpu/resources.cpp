@@ -1,6 +1,9 @@
 #include "host/gpu/resources.h"
 
 #include <algorithm>
+#include <mutex>
+#include <memory>
+#include <map>
 #include <cassert>
 #include <utility>
 
@@ -261,6 +264,17 @@ ComputePipeline& ComputePipeline::operator=(ComputePipeline&& other) noexcept {
     push_constant_bytes_ = other.push_constant_bytes_;
   }
   return *this;
+}
+
+const ComputePipeline& cached_pipeline(Context& context, std::span<const uint32_t> spirv,
+                                       const std::vector<BindingKind>& kinds, uint32_t push_constant_bytes) {
+  static std::mutex mutex;
+  static std::map<std::pair<Context*, const uint32_t*>, std::unique_ptr<ComputePipeline>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[{&context, spirv.data()}];
+  if (!slot) slot = std::make_unique<ComputePipeline>(context, spirv, kinds, push_constant_bytes);
+  assert(slot->binding_kinds() == kinds && slot->push_constant_bytes() == push_constant_bytes);
+  return *slot;
 }
 
 // ---- CommandRecorder --------------------------------------------------------

@@ -135,6 +135,17 @@ class ComputePipeline {
   uint32_t push_constant_bytes_ = 0;
 };
 
+// The pipeline of `spirv` (no specialization) for `context`, made on first
+// use and kept for the life of the process (one per context and shader;
+// thread-safe). For kernels whose pipeline never changes.
+const ComputePipeline& cached_pipeline(Context& context, std::span<const uint32_t> spirv,
+                                       const std::vector<BindingKind>& kinds, uint32_t push_constant_bytes);
+template <std::size_t N>
+const ComputePipeline& cached_pipeline(Context& context, const uint32_t (&spirv)[N],
+                                       const std::vector<BindingKind>& kinds, uint32_t push_constant_bytes) {
+  return cached_pipeline(context, std::span<const uint32_t>(spirv, N), kinds, push_constant_bytes);
+}
+
 // A buffer bound to one binding, optionally a sub-range. For a
 // BindingKind::uniform_texel_buffer binding, `texel_format` names the view's
 // format (Binding::texels); storage-buffer sub-range offsets must be multiples

@@ -1,8 +1,5 @@
 #include "host/gpu/texel_gather.h"
 
-#include <map>
-#include <memory>
-#include <mutex>
 #include <string>
 
 #include "host/common/errors.h"
@@ -26,17 +23,9 @@ void check(std::span<float> out, std::span<const float> values, std::span<const 
 }
 
 const ComputePipeline& gather_pipeline(Context& context) {
-  static std::mutex mutex;
-  static std::map<Context*, std::unique_ptr<ComputePipeline>> pipelines;
-  std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = pipelines[&context];
-  if (!slot)
-    slot = std::make_unique<ComputePipeline>(
-        context, gpu_texel_gather_comp,
-        std::vector<BindingKind>{BindingKind::storage_buffer, BindingKind::uniform_texel_buffer,
-                                 BindingKind::storage_buffer},
-        sizeof(TexelGatherPush));
-  return *slot;
+  return cached_pipeline(context, gpu_texel_gather_comp,
+                         {BindingKind::storage_buffer, BindingKind::uniform_texel_buffer, BindingKind::storage_buffer},
+                         sizeof(TexelGatherPush));
 }
 
 }  // namespace

@@ -27,18 +27,11 @@ void check_arguments(std::size_t out, const GatherTable& table, std::size_t valu
 }
 
 const gpu::ComputePipeline& gather_pipeline(gpu::Context& context) {
-  static std::mutex mutex;
-  static std::map<gpu::Context*, std::unique_ptr<gpu::ComputePipeline>> cache;
-  std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = cache[&context];
-  if (!slot)
-    slot = std::make_unique<gpu::ComputePipeline>(
-        context, pipeline_gather_comp,
-        std::vector<gpu::BindingKind>{
-            gpu::BindingKind::storage_buffer, gpu::BindingKind::uniform_texel_buffer,
-            gpu::BindingKind::uniform_texel_buffer, gpu::BindingKind::uniform_texel_buffer},
-        sizeof(gpu::PipelineGatherPush));
-  return *slot;
+  using gpu::BindingKind;
+  return gpu::cached_pipeline(context, pipeline_gather_comp,
+                              {BindingKind::storage_buffer, BindingKind::uniform_texel_buffer,
+                               BindingKind::uniform_texel_buffer, BindingKind::uniform_texel_buffer},
+                              sizeof(gpu::PipelineGatherPush));
 }
 
 }  // namespace

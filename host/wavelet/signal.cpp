@@ -78,17 +78,11 @@ void coons_residual(std::span<T> residual, std::span<T> patch, int resolution, V
 }
 
 const gpu::ComputePipeline& coons_pipeline(gpu::Context& context) {
-  static std::mutex mutex;
-  static std::map<gpu::Context*, std::unique_ptr<gpu::ComputePipeline>> cache;
-  std::lock_guard<std::mutex> lock(mutex);
-  auto& slot = cache[&context];
-  if (!slot)
-    slot = std::make_unique<gpu::ComputePipeline>(
-        context, wavelet_signal_coons_comp,
-        std::vector<gpu::BindingKind>{gpu::BindingKind::storage_buffer, gpu::BindingKind::storage_buffer,
-                                      gpu::BindingKind::uniform_texel_buffer},
-        sizeof(gpu::WaveletCoonsPush));
-  return *slot;
+  using gpu::BindingKind;
+  return gpu::cached_pipeline(
+      context, wavelet_signal_coons_comp,
+      {BindingKind::storage_buffer, BindingKind::storage_buffer, BindingKind::uniform_texel_buffer},
+      sizeof(gpu::WaveletCoonsPush));
 }
 
 }  // namespace
