@@ -40,8 +40,7 @@ int run_edit(const Args& args) {
   progress("edit", "reading " + input.string());
   const Asset asset = load_asset(input);
   const LoadedMesh& loaded = select_mesh(asset, mesh_index_from(args));
-  const std::filesystem::path prep = args.value_or("prep", "");
-  auto session = pipeline::open_session(asset, loaded, args.has("prep") ? &prep : nullptr, options);
+  auto session = session_from(args, asset, loaded, options);
   session->set_filter(filter);
 
   const std::vector<glm::dvec3> proxy_positions = edited_proxy_positions(edit_source, *session);

@@ -32,8 +32,7 @@ int run_filter(const Args& args) {
   progress("filter", "reading " + input.string());
   const Asset asset = load_asset(input);
   const LoadedMesh& loaded = select_mesh(asset, mesh_index_from(args));
-  const std::filesystem::path prep = args.value_or("prep", "");
-  auto session = pipeline::open_session(asset, loaded, args.has("prep") ? &prep : nullptr, options);
+  auto session = session_from(args, asset, loaded, options);
   progress("filter", "synthesizing (" + filter.name + ", " + session->wavelet() + ")");
   const std::vector<glm::dvec3> positions = session->edit(session->proxy().mesh.positions, filter);
 

@@ -50,8 +50,7 @@ int run_fourier(const Args& args) {
   progress("fourier", "reading " + input.string());
   const Asset asset = load_asset(input);
   const LoadedMesh& loaded = select_mesh(asset, mesh_index_from(args));
-  const std::filesystem::path prep = args.value_or("prep", "");
-  auto session = pipeline::open_session(asset, loaded, args.has("prep") ? &prep : nullptr, options);
+  auto session = session_from(args, asset, loaded, options);
   const std::vector<glm::dvec3> proxy_positions = edited_proxy_positions(edit_source, *session);
   progress("fourier", "synthesizing with wavelets (" + session->wavelet() + ") and with the 2D DFT");
   pipeline::FourierCompareOptions compare;

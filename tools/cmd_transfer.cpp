@@ -12,6 +12,7 @@
 #include "host/pipeline/transfer.h"
 #include "host/wavelet/dwt.h"
 #include "tools/cli.h"
+#include "tools/edit_common.h"
 
 namespace meshwave::cli {
 namespace {
@@ -32,11 +33,7 @@ int run_transfer(const Args& args) {
 
   pipeline::TransferOptions options;
   options.backend = parse_backend(args.value_or("backend", "gpu"));
-  options.sampling.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
-  const long long n = args.int_or("resolution", 256);
-  if (n < 64 || n > 4096 || (n & (n - 1)) != 0)
-    throw UsageError("--resolution " + std::to_string(n) + ": expected a power of two in 64..4096");
-  options.sampling.resolution = static_cast<uint32_t>(n);
+  options.sampling = sampling_options_from(args);
   options.wavelet = args.value_or("wavelet", "cdf97");
   wavelet::parse_family(options.wavelet);  // names the families on a typo, before the long work
   options.levels = static_cast<int>(args.int_or("levels", 0));

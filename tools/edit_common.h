@@ -5,6 +5,8 @@
 
 #include <cstdio>
 #include <optional>
+#include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -52,14 +54,22 @@ inline synth::Filter filter_from(const Args& args) {
   return synth::load_filter(args.value_or("filter", synth::kDefaultFilter));
 }
 
-inline pipeline::SessionOptions session_options_from(const Args& args, const synth::Filter& filter) {
-  pipeline::SessionOptions options;
-  options.backend = parse_backend(args.value_or("backend", "gpu"));
-  options.sampling.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
+// --sampling (default adaptive) and --resolution (default 256) on top of the
+// sampling defaults.
+inline sampling::SamplingOptions sampling_options_from(const Args& args) {
+  sampling::SamplingOptions options;
+  options.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
   const long long n = args.int_or("resolution", 256);
   if (n < 64 || n > 4096 || (n & (n - 1)) != 0)
     throw UsageError("--resolution " + std::to_string(n) + ": expected a power of two in 64..4096");
-  options.sampling.resolution = static_cast<uint32_t>(n);
+  options.resolution = static_cast<uint32_t>(n);
+  return options;
+}
+
+inline pipeline::SessionOptions session_options_from(const Args& args, const synth::Filter& filter) {
+  pipeline::SessionOptions options;
+  options.backend = parse_backend(args.value_or("backend", "gpu"));
+  options.sampling = sampling_options_from(args);
   options.levels = static_cast<int>(args.int_or("levels", 0));
   options.wavelet =
       args.value_or("wavelet", filter.wavelet.empty() ? synth::kDefaultWavelet : filter.wavelet);
@@ -73,6 +83,14 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
   if (auto c = args.value("corners")) options.param.corners = parse_corners("corners", *c);
   options.param.solver = parse_param_solver(args.value_or("solver", "umfpack"));
   return options;
+}
+
+// The session of `loaded`: prepared from scratch, or from --prep DIR's cache.
+inline std::unique_ptr<pipeline::EditSession> session_from(const Args& args, const Asset& asset,
+                                                          const LoadedMesh& loaded,
+                                                          const pipeline::SessionOptions& options) {
+  const std::filesystem::path prep = args.value_or("prep", "");
+  return pipeline::open_session(asset, loaded, args.has("prep") ? &prep : nullptr, options);
 }
 
 inline int mesh_index_from(const Args& args) {
