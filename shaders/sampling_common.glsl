@@ -23,7 +23,8 @@ struct RelaxState {
   float first_error;
   float best_error;    // coarse-level stall detection: the best criterion that improved enough
   uint best_check;     // the check at which it was reached
-  float pad[5];
+  uint arrived;        // subgroups that stored their partial (sampling_finish.glsl)
+  float pad[4];
 };
 
 #define SAMPLING_PUSH_RELAX        \
@@ -46,30 +47,23 @@ struct RelaxState {
     uint patch_samples;            \
     uint stall_window;             \
     float stall_improvement;       \
-    uint pad0;                     \
+    uint colour;                   \
     uint pad1;                     \
   } pc;
 
-#ifdef SAMPLING_WORKGROUP_SUM
+#ifdef SAMPLING_SUBGROUP_PARTIALS
 #extension GL_KHR_shader_subgroup_basic : require
 #extension GL_KHR_shader_subgroup_arithmetic : require
 
-// Workgroup sum of a vec2 (256 invocations): subgroupAdd within each subgroup
-// (llvmpipe: 8 lanes), then the first subgroup adds the subgroup partials —
-// one barrier instead of a 256-wide shared tree with 8.
-shared vec2 subgroup_sums[256];
-vec2 workgroup_sum(vec2 value) {
-  const vec2 sub = subgroupAdd(value);
-  if (subgroupElect()) subgroup_sums[gl_SubgroupID] = sub;
-  barrier();
-  vec2 total = vec2(0.0);
-  if (gl_SubgroupID == 0u) {
-    vec2 mine = vec2(0.0);
-    for (uint k = gl_SubgroupInvocationID; k < gl_NumSubgroups; k += gl_SubgroupSize) mine += subgroup_sums[k];
-    total = subgroupAdd(mine);
-  }
-  return total;  // valid in subgroup 0
-}
+// The partial sum of a vec2 over each subgroup (llvmpipe: 8 lanes), stored
+// at partials[workgroup * gl_NumSubgroups + subgroup] by its elected lane.
+// No shared memory and no barrier: on llvmpipe every barrier() of a
+// 256-invocation workgroup switches its 32 coroutines (8 lanes each); a
+// version with two more barriers per workgroup doubled the 512^2 density and
+// weights kernels (docs/BENCHMARKS.md "Sampling"), far more than the partials
+// cost to sum.
+// The partials buffer is declared by the including shader.
+uint subgroup_partial_index() { return gl_WorkGroupID.x * gl_NumSubgroups + gl_SubgroupID; }
 #endif
 
 // 2D cross product (twice the signed area of (0, a, b)).

@@ -5,12 +5,19 @@
 // |v_j - v_i| / |J_T (u_j - u_i)|), du = sum c rho (u_j - u_i) / sum c.
 // Literal mode (paper Eq. 9): tangent-plane step du = (J^T J)^-1 J^T
 // (vbar - v_i), vbar the c-weighted mean of the 6 one-ring neighbours.
-// Both: border samples slide along their side, corners stay, a step that
-// folds one of the sample's 6 grid triangles in uv is halved (max_halvings
-// times) or not taken. Writes the new uv, the new log W, and the largest
-// step length (atomic max on the float bits; steps are >= 0).
-// CPU reference: relax_step_cpu in host/sampling/relax.cpp.
+// Both: border samples slide along their side, corners stay. The steps are
+// applied in three colour passes, colour (x + y) mod 3 (no grid triangle has
+// two vertices of one colour), each sample's step checked against its
+// neighbours' current uv: a step that folds one of the sample's 6 grid
+// triangles is halved (max_halvings times) or not taken, so no step ever
+// folds the grid. Colour 0 is applied here (all its neighbours are still at
+// their old uv); colours 1 and 2 store their step for sampling_colour.comp.
+// Writes the new uv (colours 1, 2: the old one), the new log W, the steps,
+// and the largest applied step length (atomic max on the float bits).
+// CPU reference: relax_sample in host/sampling/relax.cpp.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_basic : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
 #include "sampling_common.glsl"
 
 layout(local_size_x = 256) in;
@@ -37,6 +44,7 @@ vec2 mesh_uv(uint k) { return texelFetch(mesh_uv_texels, int(k)).xy; }
 uint mesh_triangles(uint k) { return texelFetch(mesh_triangle_texels, int(k)).x; }
 vec4 mesh_positions(uint k) { return texelFetch(mesh_position_texels, int(k)); }
 layout(std430, binding = 9) buffer State { RelaxState state; };
+layout(std430, binding = 10) writeonly buffer Steps { vec2 steps[]; };
 
 SAMPLING_PUSH_RELAX
 
@@ -138,6 +146,11 @@ void main() {
   if (x_border) delta.x = 0.0;
   const float min_area = 1e-6 / float((n - 1u) * (n - 1u));
   vec2 step = pc.lambda * delta;
+  if (uint(x + y) % 3u != 0u) {
+    u_out[i] = u_i;
+    steps[i] = step;
+    return;
+  }
   vec2 accepted = u_i;
   for (uint h = 0u; h <= pc.max_halvings; ++h) {
     const vec2 candidate = clamp(u_i + step, vec2(0.0), vec2(1.0));
@@ -155,5 +168,7 @@ void main() {
     step *= 0.5;
   }
   u_out[i] = accepted;
-  atomicMax(state.max_step_bits, floatBitsToUint(length(accepted - u_i)));
+  // One atomic per subgroup (steps are >= 0: their float bits order as uints).
+  const uint step_bits = subgroupMax(floatBitsToUint(length(accepted - u_i)));
+  if (subgroupElect()) atomicMax(state.max_step_bits, step_bits);
 }

@@ -1,4 +1,4 @@
-// The relaxation kernels (density, weights, finish, relax, unfold, locate,
+// The relaxation kernels (density, weights, finish, relax, colour, locate,
 // gather in one submission per chunk) against the CPU reference running the
 // same Jacobi schedule, on fresh seeded surfaces and jittered start grids,
 // for exactly 1, 10 and 100 iterations (epsilon 0, cap = K).
@@ -36,40 +36,33 @@ Difference compare(const std::vector<glm::vec2>& a, const std::vector<glm::vec2>
   return d;
 }
 
-// A jittered regular start grid (borders stay on their sides, corners fixed).
-std::vector<glm::vec2> start_grid(uint32_t n, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> jitter(-0.2f, 0.2f);
-  std::vector<glm::vec2> u(std::size_t(n) * n);
-  const float h = 1.0f / float(n - 1);
-  for (uint32_t y = 0; y < n; ++y)
-    for (uint32_t x = 0; x < n; ++x) {
-      glm::vec2 p(x * h, y * h);
-      if (x > 0 && x + 1 < n) p.x += jitter(rng) * h;
-      if (y > 0 && y + 1 < n) p.y += jitter(rng) * h;
-      u[std::size_t(y) * n + x] = p;
-    }
-  return u;
-}
 
-// patch: the coarse-level patch density (area density of the 128^2 regular grid).
+// The GPU's small-grid variant (RelaxParameters::fused_finish_max_samples and
+// inline_cells_max_samples: reductions finished in the last subgroup, cell areas inline) or its
+// large-grid one (finish and cell-area dispatches).
+enum class Finish { fused, dispatched };
+
+// patch: the coarse-level patch density (area density of the 128^2 regular grid); n: grid side.
 void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, uint32_t seed,
-                     bool patch = false) {
-  SCOPED_TRACE(std::string(to_string(mode)) + (patch ? " (patch density)" : "") + ", " +
-               std::to_string(iterations) + " iterations, seed " + std::to_string(seed));
+                     bool patch = false, uint32_t n = 64, Finish finish = Finish::fused) {
+  SCOPED_TRACE(std::string(to_string(mode)) + (patch ? " (patch density)" : "") +
+               ", n = " + std::to_string(n) + (finish == Finish::fused ? ", fused" : ", dispatched") +
+               " finish, " + std::to_string(iterations) + " iterations, seed " + std::to_string(seed));
   const SampledSurface surface = make_test_surface(TestSurface::bumpy, 29, seed, 0.5);
   SurfaceData data = prepare_surface(surface);
   if (patch) data.finest_area_density = regular_grid_area_density(data.index, data.vertex_values, 128);
   RelaxParameters p;
   p.patch_density = patch;
-  p.n = 64;
+  p.n = n;
+  p.fused_finish_max_samples = finish == Finish::fused ? n * n : 0;
+  p.inline_cells_max_samples = finish == Finish::fused ? n * n : 0;
   p.literal = mode == SamplingMode::adaptive_literal;
   p.zhou_target = mode == SamplingMode::zhou;
   p.epsilon = 0.0f;  // never stops on the criterion: exactly `iterations` steps
   p.step_tolerance = 0.0f;
   p.cap = iterations;
   p.check_every = 7;  // several submissions, one not full
-  const std::vector<glm::vec2> start = start_grid(p.n, seed + 1);
+  const std::vector<glm::vec2> start = jittered_sampling_grid(p.n, seed + 1, 0.2f);
   std::vector<glm::vec2> u_cpu = start, u_gpu = start;
   std::vector<float> w_cpu(start.size(), 0.0f), w_gpu = w_cpu;
   std::vector<Location> l_cpu(start.size(), Location{kNoTriangle, 0, 0, 0}), l_gpu = l_cpu;
@@ -80,8 +73,9 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
   EXPECT_EQ(cpu.status, 2u);
   EXPECT_EQ(gpu_result.status, 2u);
   const Difference d = compare(u_cpu, u_gpu, tolerance);
-  std::printf("%-16s%s %3u iterations: uv max diff %.3g, mean %.3g; criterion cpu %.6f gpu %.6f\n",
-              to_string(mode), patch ? " patch" : "", iterations, d.max, d.mean, cpu.error, gpu_result.error);
+  std::printf("%-16s%s n=%u %s %3u iterations: uv max diff %.3g, mean %.3g; criterion cpu %.6f gpu %.6f\n",
+              to_string(mode), patch ? " patch" : "", n, finish == Finish::fused ? "fused" : "dispatched",
+              iterations, d.max, d.mean, cpu.error, gpu_result.error);
   EXPECT_LE(d.max, tolerance) << "first sample over: " << d.first_over;
   EXPECT_NEAR(cpu.error, gpu_result.error, 1e-3 + 0.02 * cpu.error);
   EXPECT_NEAR(cpu.first_error, gpu_result.first_error, 1e-5);
@@ -98,6 +92,20 @@ TEST_F(SamplingRelaxTest, GpuMatchesCpuAfter1And10Iterations) {
   run_and_compare(SamplingMode::adaptive, 10, 1e-5, seed, true);
 }
 
+// Both GPU variants (small grid: reductions finished by the last subgroup of the dispatch, cell
+// areas inline; large grid: finish and cell-area dispatches), on a grid whose sample count is no multiple of
+// the workgroup (37^2 = 5 x 256 + 89) nor of a subgroup, and on a 64^2 one.
+TEST_F(SamplingRelaxTest, GpuMatchesCpuWithEitherFinishAndPartialWorkgroups) {
+  std::random_device device;
+  const uint32_t seed = device();
+  for (Finish finish : {Finish::fused, Finish::dispatched}) {
+    run_and_compare(SamplingMode::adaptive, 10, 1e-5, seed, false, 37, finish);
+    run_and_compare(SamplingMode::zhou, 10, 1e-5, seed, true, 37, finish);
+    run_and_compare(SamplingMode::adaptive_literal, 10, 1e-5, seed, false, 37, finish);
+  }
+  run_and_compare(SamplingMode::adaptive, 10, 1e-5, seed, false, 64, Finish::dispatched);
+}
+
 // After 100 iterations the two still agree to ~1e-4 of the unit square:
 // float rounding differences (exp/log/division ulps, sum order of the
 // means) grow slowly through the integrating weights; they stay far below a
@@ -111,6 +119,7 @@ TEST_F(SamplingRelaxTest, GpuAndCpuSampleTheSameGrid) {
   const SampledSurface surface = make_test_surface(TestSurface::cap, 33, 5, 0.3);
   SamplingOptions options;
   options.resolution = 64;
+  options.gpu_min_resolution = 0;  // every level on the GPU
   const SamplingGrid cpu = sample(surface, options, Backend::cpu);
   const SamplingGrid gpu_grid = sample(surface, options, Backend::gpu);
   ASSERT_EQ(cpu.levels.size(), 3u);
@@ -126,6 +135,30 @@ TEST_F(SamplingRelaxTest, GpuAndCpuSampleTheSameGrid) {
         << "level " << l;
   }
   EXPECT_LE(max_diff, 1e-3);
+}
+
+// SamplingOptions::gpu_min_resolution: the GPU backend runs the levels below it on the CPU
+// reference (the same function), and says so per level.
+TEST_F(SamplingRelaxTest, GpuBackendRunsLevelsBelowItsMinimumOnTheCpu) {
+  const SampledSurface surface = make_test_surface(TestSurface::cap, 33, 5, 0.3);
+  SamplingOptions options;
+  options.resolution = 64;
+  options.gpu_min_resolution = 32;
+  const SamplingGrid hybrid = sample(surface, options, Backend::gpu);
+  options.gpu_min_resolution = 0;
+  const SamplingGrid gpu_only = sample(surface, options, Backend::gpu);
+  ASSERT_EQ(hybrid.levels.size(), 3u);
+  ASSERT_EQ(gpu_only.levels.size(), 3u);
+  EXPECT_EQ(hybrid.levels[0].backend, Backend::cpu);
+  EXPECT_EQ(hybrid.levels[1].backend, Backend::gpu);
+  EXPECT_EQ(hybrid.levels[2].backend, Backend::gpu);
+  for (const auto& level : gpu_only.levels) EXPECT_EQ(level.backend, Backend::gpu);
+  EXPECT_EQ(hybrid.backend, Backend::gpu);
+  double max_diff = 0;
+  for (std::size_t i = 0; i < hybrid.uv.size(); ++i)
+    max_diff = std::max(max_diff, glm::length(hybrid.uv[i] - gpu_only.uv[i]));
+  EXPECT_LE(max_diff, 1e-3);
+  EXPECT_TRUE(hybrid.converged);
 }
 
 }  // namespace

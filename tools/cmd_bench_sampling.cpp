@@ -2,8 +2,11 @@
 // a whole relaxation (every level, each to its stop criterion) on the GPU and
 // with the single-threaded CPU reference, in one run, with the iterations per
 // level. Default input: ../shared/data/SheenCloth/SheenCloth.gltf at N = 512.
+// The GPU runs twice: as shipped (levels below SamplingOptions::gpu_min_resolution
+// on the CPU reference) and GPU-only. Each run also reports the process CPU time.
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -19,6 +22,14 @@
 
 namespace meshwave::cli {
 namespace {
+
+// CPU time of the whole process (every thread: on lavapipe the GPU's work runs in its threads), ms.
+// Unlike wall time it hardly grows when other processes share the cores.
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -59,15 +70,41 @@ int run_bench_sampling(const Args& args) {
   report["resolution"] = options.resolution;
   report["runs"] = runs;
   report["iteration_cap"] = options.iteration_cap;
-  std::vector<std::pair<Backend, std::string>> backends;
-  if (only != "cpu") backends.push_back({Backend::gpu, gpu::Context::shared().device_name()});
-  if (only != "gpu") backends.push_back({Backend::cpu, "cpu reference (single thread)"});
-  std::map<std::string, double> medians;
-  for (const auto& [backend, device] : backends) {
-    std::vector<double> times;
+  // "gpu": the GPU backend as shipped (levels below SamplingOptions::gpu_min_resolution on the CPU
+  // reference); "gpu-only": every level on the GPU; "cpu": the single-threaded CPU reference.
+  struct Configuration {
+    std::string label;
+    Backend backend;
+    uint32_t gpu_min_resolution;
+    std::string device;
+  };
+  std::vector<Configuration> backends;
+  if (only != "cpu") {
+    const std::string device = gpu::Context::shared().device_name();
+    backends.push_back({"gpu", Backend::gpu, options.gpu_min_resolution, device});
+    backends.push_back({"gpu-only", Backend::gpu, 0, device});
+  }
+  if (only != "gpu") backends.push_back({"cpu", Backend::cpu, 0, "cpu reference (single thread)"});
+  report["gpu_min_resolution"] = options.gpu_min_resolution;
+  if (only != "cpu") {
+    // Untimed warm-up: one iteration per level on the GPU compiles every pipeline variant the
+    // timed runs use, so that no configuration pays the compilation.
+    sampling::SamplingOptions warm_up = options;
+    warm_up.iteration_cap = 1;
+    warm_up.gpu_min_resolution = 0;
+    progress("bench", "warm-up (one iteration per level, untimed)");
+    (void)sampling::sample(loaded.surface, warm_up, Backend::gpu);
+  }
+  std::map<std::string, double> medians, cpu_medians;
+  for (const auto& [label, backend, gpu_min_resolution, device] : backends) {
+    std::vector<double> times, cpu_times;
     sampling::SamplingGrid grid;
+    sampling::SamplingOptions run_options = options;
+    run_options.gpu_min_resolution = gpu_min_resolution;
     for (long long r = 0; r < runs; ++r) {
-      grid = sampling::sample(loaded.surface, options, backend);
+      const double cpu_start = process_cpu_ms();
+      grid = sampling::sample(loaded.surface, run_options, backend);
+      cpu_times.push_back(process_cpu_ms() - cpu_start);
       times.push_back(grid.ms);
     }
     const sampling::SamplingMeasures m = sampling::measure(loaded.surface, grid, false);
@@ -76,32 +113,40 @@ int run_bench_sampling(const Args& args) {
       levels.push_back({{"resolution", l.resolution},
                         {"iterations", l.iterations},
                         {"converged", l.converged},
+                        {"backend", to_string(l.backend)},
                         {"stalled", l.stalled},
                         {"ms", l.ms},
                         {"ms_per_iteration", l.iterations ? l.ms / l.iterations : 0.0},
                         {"submissions", l.submissions}});
     const double ms = median(times);
-    medians[to_string(backend)] = ms;
-    report[to_string(backend)] = {{"device", device},
-                                  {"ms_median", ms},
-                                  {"ms_min", *std::min_element(times.begin(), times.end())},
-                                  {"iterations", grid.iterations()},
-                                  {"uniformity", m.uniformity},
-                                  {"folded_cells", m.folded_cells},
-                                  {"levels", levels}};
+    medians[label] = ms;
+    const double cpu_ms = median(cpu_times);
+    cpu_medians[label] = cpu_ms;
+    report[label] = {{"device", device},
+                     {"ms_median", ms},
+                     {"ms_min", *std::min_element(times.begin(), times.end())},
+                     {"process_cpu_ms_median", cpu_ms},
+                     {"iterations", grid.iterations()},
+                     {"uniformity", m.uniformity},
+                     {"folded_cells", m.folded_cells},
+                     {"levels", levels}};
     if (!args.flag("json")) {
-      std::printf("%s on %s: %.0f ms (median of %lld), uniformity %.4f, folded %llu, iterations",
-                  to_string(backend), device.c_str(), ms, runs, m.uniformity,
-                  (unsigned long long)m.folded_cells);
+      std::printf(
+          "%s on %s: %.0f ms (median of %lld; process CPU time %.0f ms), uniformity %.4f, folded %llu, "
+          "iterations",
+          label.c_str(), device.c_str(), ms, runs, cpu_ms, m.uniformity, (unsigned long long)m.folded_cells);
       for (const auto& l : grid.levels)
-        std::printf(" %u@%u (%.1f ms/it)", l.iterations, l.resolution,
-                    l.iterations ? l.ms / l.iterations : 0.0);
+        std::printf(" %u@%u (%s, %.0f ms, %.2f ms/it)", l.iterations, l.resolution, to_string(l.backend),
+                    l.ms, l.iterations ? l.ms / l.iterations : 0.0);
       std::printf("\n");
     }
   }
   if (medians.count("gpu") && medians.count("cpu")) {
     report["speedup"] = medians["cpu"] / medians["gpu"];
-    if (!args.flag("json")) std::printf("speedup gpu vs cpu: %.2fx\n", medians["cpu"] / medians["gpu"]);
+    report["speedup_gpu_only"] = medians["cpu"] / medians["gpu-only"];
+    if (!args.flag("json"))
+      std::printf("speedup vs cpu: gpu %.2fx, gpu-only %.2fx\n", medians["cpu"] / medians["gpu"],
+                  medians["cpu"] / medians["gpu-only"]);
   }
   if (args.flag("json")) print_json(report.dump());
   return 0;

@@ -67,7 +67,8 @@ struct SamplingRelaxState {
   float first_error;       // stop criterion at the first check
   float best_error;        // stall detection: the last criterion that improved by stall_improvement
   uint32_t best_check;     // the check at which it was reached
-  float pad[5];
+  uint32_t arrived;        // subgroups done with their partial (shaders/sampling_finish.glsl)
+  float pad[4];
 };
 static_assert(sizeof(SamplingRelaxState) == 64);
 
@@ -85,13 +86,14 @@ struct SamplingRelaxPush {
   float rho_max;           // bound of the stretch ratio rho (0: rho = 1)
   uint32_t max_halvings;   // step halvings tried against a fold
   uint32_t cap;            // iteration cap of this level
-  uint32_t partial_count;  // workgroup partials to reduce (finish)
+  uint32_t partial_count;  // finish: workgroups of the density/weights dispatch (x subgroups = partials)
   float step_tolerance;    // literal mode: stop when the max step is below this (uv)
   uint32_t patch_side;     // density: patch density on patch_side^2 area texels (0: chord quads)
   uint32_t patch_samples;  // density: k x k area-density samples per cell
   uint32_t stall_window;   // finish: stop (status 3) after this many checks without improvement (0: never)
   float stall_improvement; // finish: an improvement is a criterion below best * (1 - this)
-  uint32_t pad0, pad1;
+  uint32_t colour;         // sampling_colour.comp: the colour (x + y) mod 3 it applies (1 or 2)
+  uint32_t pad1;
 };
 static_assert(sizeof(SamplingRelaxPush) == 80);
 

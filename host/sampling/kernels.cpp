@@ -8,12 +8,12 @@
 
 #include "host/gpu/shader_structs.h"
 #include "meshwave/spirv/sampling_cell_area_comp.h"
+#include "meshwave/spirv/sampling_colour_comp.h"
 #include "meshwave/spirv/sampling_density_comp.h"
 #include "meshwave/spirv/sampling_finish_comp.h"
 #include "meshwave/spirv/sampling_gather_comp.h"
 #include "meshwave/spirv/sampling_locate_comp.h"
 #include "meshwave/spirv/sampling_relax_comp.h"
-#include "meshwave/spirv/sampling_unfold_comp.h"
 #include "meshwave/spirv/sampling_weights_comp.h"
 
 namespace meshwave::sampling::detail {
@@ -39,9 +39,9 @@ const gpu::ComputePipeline& pipeline(gpu::Context& context, Kernel kernel, Varia
                                                sizeof(gpu::SamplingGatherPush));
       break;
     case Kernel::density:
-      slot = std::make_unique<ComputePipeline>(context, sampling_density_comp,
-                                               std::vector<BindingKind>{S, S, T, S, T}, relax_push,
-                                               gpu::Specialization{{variant}});
+      slot = std::make_unique<ComputePipeline>(
+          context, sampling_density_comp, std::vector<BindingKind>{S, S, T, S, T, S, T, T}, relax_push,
+          gpu::Specialization{{variant & 1u, (variant >> 1) & 1u, (variant >> 2) & 1u, (variant >> 3) & 1u}});
       break;
     case Kernel::cell_area:
       slot = std::make_unique<ComputePipeline>(context, sampling_cell_area_comp,
@@ -49,20 +49,21 @@ const gpu::ComputePipeline& pipeline(gpu::Context& context, Kernel kernel, Varia
                                                gpu::Specialization{{variant}});
       break;
     case Kernel::weights:
-      slot = std::make_unique<ComputePipeline>(context, sampling_weights_comp, 6, relax_push,
-                                               gpu::Specialization{{variant & 1u, (variant >> 1) & 1u}});
+      slot = std::make_unique<ComputePipeline>(
+          context, sampling_weights_comp, std::vector<BindingKind>{S, S, T, T, T, S, S}, relax_push,
+          gpu::Specialization{{variant & 1u, (variant >> 1) & 1u, (variant >> 2) & 1u}});
       break;
     case Kernel::finish:
       slot = std::make_unique<ComputePipeline>(context, sampling_finish_comp, 3, relax_push);
       break;
     case Kernel::relax:
       slot = std::make_unique<ComputePipeline>(context, sampling_relax_comp,
-                                               std::vector<BindingKind>{S, S, T, T, T, T, T, T, T, S},
+                                               std::vector<BindingKind>{S, S, T, T, T, T, T, T, T, S, S},
                                                relax_push, gpu::Specialization{{variant}});
       break;
-    case Kernel::unfold:
-      slot = std::make_unique<ComputePipeline>(context, sampling_unfold_comp,
-                                               std::vector<BindingKind>{S, T, S, S}, relax_push);
+    case Kernel::colour:
+      slot = std::make_unique<ComputePipeline>(context, sampling_colour_comp,
+                                               std::vector<BindingKind>{S, T, T, S}, relax_push);
       break;
   }
   return *slot;

@@ -12,12 +12,13 @@ struct GpuLocateIndex;
 
 namespace meshwave::sampling::detail {
 
-enum class Kernel { locate, gather, cell_area, density, weights, finish, relax, unfold };
+enum class Kernel { locate, gather, cell_area, density, weights, finish, relax, colour };
 
 // Specialization of a kernel (its constant_id 0, 1, ... values): llvmpipe runs
 // both sides of a branch under a lane mask, so mode switches are compiled out.
-//   cell_area: 0 chord quads, 1 patch density;  density: 0 corrected, 1 literal;
-//   weights: bit 0 literal, bit 1 zhou's target;  relax: 1 literal;
+//   cell_area: 0 chord quads, 1 patch density;
+//   density: bit 0 literal, bit 1 fused finish, bit 2 cell areas inline, bit 3 (inline) patch density;
+//   weights: bit 0 literal, bit 1 zhou's target, bit 2 fused finish;  relax: 1 literal;
 //   locate: 1 also gathers a vec4 attribute at the located points.
 using Variant = uint32_t;
 

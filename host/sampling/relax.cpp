@@ -11,8 +11,10 @@
 #include <string>
 
 #include "host/common/errors.h"
+#include "host/common/progress.h"
 #include "host/gpu/shader_structs.h"
 #include "host/sampling/area_density.h"
+#include "host/sampling/fold_guard.h"
 #include "host/sampling/kernels.h"
 
 namespace meshwave::sampling {
@@ -111,8 +113,9 @@ struct CpuState {
   uint32_t best_check = 0;
 };
 
-// Mirrors shaders/sampling_relax.comp for sample i.
-void relax_sample(std::vector<glm::vec2>& u_out, std::span<float> log_weight,
+// Mirrors shaders/sampling_relax.comp for sample i: its step, applied at once for colour
+// (x + y) mod 3 == 0, stored in `steps` for colours 1 and 2 (apply_colour_cpu).
+void relax_sample(std::vector<glm::vec2>& u_out, std::vector<glm::vec2>& steps, std::span<float> log_weight,
                   const std::vector<glm::vec2>& u_in, const std::vector<glm::vec2>& ratio_log,
                   const std::vector<glm::vec4>& v, std::span<const Location> locations,
                   const SurfaceData& surface, const RelaxParameters& p, float mean_log, uint32_t i,
@@ -194,51 +197,32 @@ void relax_sample(std::vector<glm::vec2>& u_out, std::span<float> log_weight,
   }
   if (y_border) delta.y = 0.0f;
   if (x_border) delta.x = 0.0f;
-  static constexpr int ring[12][2] = {{1, 0},   {1, 1},  {1, 1},  {0, 1},   {0, 1},  {-1, 0},
-                                      {-1, -1}, {0, -1}, {-1, 0}, {-1, -1}, {0, -1}, {1, 0}};
-  const float min_area = 1e-6f / float((n - 1u) * (n - 1u));
-  glm::vec2 step = p.lambda * delta;
-  glm::vec2 accepted = u_i;
-  for (uint32_t h = 0; h <= p.max_halvings; ++h) {
-    const glm::vec2 candidate = glm::clamp(u_i + step, glm::vec2(0.0f), glm::vec2(1.0f));
-    bool ok = true;
-    for (int k = 0; k < 6 && ok; ++k) {
-      const int ax = x + ring[2 * k][0], ay = y + ring[2 * k][1];
-      const int bx = x + ring[2 * k + 1][0], by = y + ring[2 * k + 1][1];
-      if (ax < 0 || ay < 0 || ax > last || ay > last || bx < 0 || by < 0 || bx > last || by > last) continue;
-      const glm::vec2 ua = u_in[uint32_t(ay) * n + uint32_t(ax)], ub = u_in[uint32_t(by) * n + uint32_t(bx)];
-      if (!(cross2(ua - candidate, ub - candidate) > min_area)) ok = false;
-    }
-    if (ok) {
-      accepted = candidate;
-      break;
-    }
-    step *= 0.5f;
+  const glm::vec2 step = p.lambda * delta;
+  if (uint32_t(x + y) % 3u != 0u) {
+    u_out[i] = u_i;
+    steps[i] = step;
+    return;
   }
+  const glm::vec2 accepted = guarded_position(u_in, n, i, step, p.max_halvings);
   u_out[i] = accepted;
   max_step = std::max(max_step, glm::length(accepted - u_i));
 }
 
-// Mirrors shaders/sampling_unfold.comp.
-void unfold_cpu(std::vector<glm::vec2>& u_out, const std::vector<glm::vec2>& u_new,
-                const std::vector<glm::vec2>& u_old, uint32_t n) {
-  static constexpr int ring[12][2] = {{1, 0},   {1, 1},  {1, 1},  {0, 1},   {0, 1},  {-1, 0},
-                                      {-1, -1}, {0, -1}, {-1, 0}, {-1, -1}, {0, -1}, {1, 0}};
-  const float min_area = 1e-6f / float((n - 1u) * (n - 1u));
+// Mirrors shaders/sampling_colour.comp: the samples of `colour` (1 or 2) apply their stored
+// step in place, halved while it would fold one of their 6 grid triangles against the
+// neighbours' current uv (no triangle has two vertices of one colour, so the check is exact).
+void apply_colour_cpu(std::vector<glm::vec2>& u, const std::vector<glm::vec2>& steps, uint32_t colour,
+                      const RelaxParameters& p, float& max_step) {
+  const uint32_t n = p.n;
   const int last = int(n) - 1;
   for (uint32_t i = 0; i < n * n; ++i) {
     const int x = int(i % n), y = int(i / n);
-    const glm::vec2 u_i = u_new[i];
-    bool ok = true;
-    for (int k = 0; k < 6 && ok; ++k) {
-      const int ax = x + ring[2 * k][0], ay = y + ring[2 * k][1];
-      const int bx = x + ring[2 * k + 1][0], by = y + ring[2 * k + 1][1];
-      if (ax < 0 || ay < 0 || ax > last || ay > last || bx < 0 || by < 0 || bx > last || by > last) continue;
-      const glm::vec2 ua = u_new[uint32_t(ay) * n + uint32_t(ax)],
-                      ub = u_new[uint32_t(by) * n + uint32_t(bx)];
-      if (!(cross2(ua - u_i, ub - u_i) > min_area)) ok = false;
-    }
-    u_out[i] = ok ? u_i : u_old[i];
+    if (uint32_t(x + y) % 3u != colour) continue;
+    if ((x == 0 || x == last) && (y == 0 || y == last)) continue;  // corners stay
+    if (steps[i] == glm::vec2(0.0f)) continue;
+    const glm::vec2 u_i = u[i];
+    u[i] = guarded_position(u, n, i, steps[i], p.max_halvings);
+    max_step = std::max(max_step, glm::length(u[i] - u_i));
   }
 }
 
@@ -270,12 +254,38 @@ gpu::SamplingRelaxPush make_push(const RelaxParameters& p) {
 
 }  // namespace
 
+struct GpuSurface {
+  GpuSurface(gpu::Context& context, const SurfaceData& surface)
+      : context(&context),
+        index(context, surface.index),
+        vertex_values(context, surface.vertex_values.size() * sizeof(glm::vec4)),
+        vertex_count(surface.vertex_values.size()) {
+    vertex_values.upload(surface.vertex_values);
+  }
+  gpu::Context* context;
+  GpuLocateIndex index;
+  gpu::Buffer vertex_values;
+  std::size_t vertex_count;
+};
+
+namespace {
+
+const GpuSurface& gpu_surface(gpu::Context& context, const SurfaceData& surface) {
+  const std::shared_ptr<const GpuSurface>& cached = surface.gpu_cache;
+  if (!cached || cached->context != &context || cached->vertex_count != surface.vertex_values.size() ||
+      cached->index.triangle_count != surface.index.triangle_count())
+    surface.gpu_cache = std::make_shared<const GpuSurface>(context, surface);
+  return *surface.gpu_cache;
+}
+
+}  // namespace
+
 RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
                             std::span<Location> locations, const SurfaceData& surface,
                             const RelaxParameters& p) {
   check_sizes(u, log_weight, locations, surface, p);
   const std::size_t count = std::size_t(p.n) * p.n;
-  std::vector<glm::vec2> current(u.begin(), u.end()), next(count), repaired(count);
+  std::vector<glm::vec2> current(u.begin(), u.end()), next(count), steps(count);
   std::vector<glm::vec4> v(count);
   std::vector<float> density(count);
   std::vector<glm::vec2> ratio_log(count);
@@ -328,9 +338,10 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
     s.max_step = 0.0f;
     // relax step
     for (uint32_t i = 0; i < count; ++i)
-      relax_sample(next, log_weight, current, ratio_log, v, locations, surface, p, s.mean_log, i, s.max_step);
-    unfold_cpu(repaired, next, current, p.n);
-    unfold_cpu(next, repaired, current, p.n);
+      relax_sample(next, steps, log_weight, current, ratio_log, v, locations, surface, p, s.mean_log, i,
+                   s.max_step);
+    apply_colour_cpu(next, steps, 1, p, s.max_step);
+    apply_colour_cpu(next, steps, 2, p, s.max_step);
     std::swap(current, next);
     locate_cpu(locations, current, surface.index, true);
     gather_cpu(v, locations, surface.index, surface.vertex_values);
@@ -349,14 +360,16 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
                             std::span<Location> locations, const SurfaceData& surface,
                             const RelaxParameters& p) {
   check_sizes(u, log_weight, locations, surface, p);
+  Stopwatch level_watch;
+  double record_ms = 0, submit_ms = 0, setup_ms = 0;
   const std::size_t count = std::size_t(p.n) * p.n;
   const std::size_t groups = gpu::group_count(count, detail::kLocalSize);
-  GpuLocateIndex index(context, surface.index);
-  gpu::Buffer vertex_values(context, surface.vertex_values.size() * sizeof(glm::vec4));
-  vertex_values.upload(surface.vertex_values);
+  const GpuSurface& resident = gpu_surface(context, surface);
+  const GpuLocateIndex& index = resident.index;
+  const gpu::Buffer& vertex_values = resident.vertex_values;
   gpu::Buffer uv[2] = {gpu::Buffer(context, count * sizeof(glm::vec2)),
                        gpu::Buffer(context, count * sizeof(glm::vec2))};
-  gpu::Buffer uv_repaired(context, count * sizeof(glm::vec2));
+  gpu::Buffer steps(context, count * sizeof(glm::vec2));
   uv[0].upload(u.data(), u.size_bytes());
   gpu::Buffer log_w(context, count * 4);
   log_w.upload(log_weight.data(), log_weight.size_bytes());
@@ -365,7 +378,8 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   gpu::Buffer v(context, count * sizeof(glm::vec4));
   gpu::Buffer density(context, count * 4);
   gpu::Buffer ratio_log(context, count * sizeof(glm::vec2));
-  gpu::Buffer partials(context, groups * sizeof(glm::vec2));
+  // One partial sum per subgroup of density and weights (at most one per sample).
+  gpu::Buffer partials(context, count * sizeof(glm::vec2));
   gpu::Buffer state(context, sizeof(gpu::SamplingRelaxState));
   gpu::SamplingRelaxState initial{};
   initial.max_step_bits = std::bit_cast<uint32_t>(3.0e38f);
@@ -373,22 +387,29 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
 
   AreaDensityRaster raster;
   if (p.patch_density && !p.literal) raster = level_area_density(surface, p);
-  const detail::Variant density_variant = p.literal ? 1u : 0u;
-  const detail::Variant weights_variant = (p.literal ? 1u : 0u) | (p.zhou_target ? 2u : 0u);
+  // Small grids: the last subgroup of density / weights sums the partials and updates the state
+  // (two dispatches less per iteration); large ones: sampling_finish.comp, one workgroup.
+  const bool fused_finish = count <= p.fused_finish_max_samples;
+  const bool inline_cells = count <= p.inline_cells_max_samples && !p.literal;
+  const detail::Variant density_variant =
+      (p.literal ? 1u : 0u) | (fused_finish ? 2u : 0u) | (inline_cells ? 4u : 0u) | (raster.side ? 8u : 0u);
+  const detail::Variant weights_variant =
+      (p.literal ? 1u : 0u) | (p.zhou_target ? 2u : 0u) | (fused_finish ? 4u : 0u);
   const gpu::ComputePipeline& density_kernel =
       detail::pipeline(context, detail::Kernel::density, density_variant);
   const gpu::ComputePipeline& weights_kernel =
       detail::pipeline(context, detail::Kernel::weights, weights_variant);
   const gpu::ComputePipeline& cell_area_kernel =
       detail::pipeline(context, detail::Kernel::cell_area, raster.side ? 1u : 0u);
-  gpu::Buffer cell_area(context, count * 4);
+  // Cell areas of sampling_cell_area.comp (unused, but bound, when inline or literal).
+  gpu::Buffer cell_area(context, inline_cells || p.literal ? 16 : count * 4);
   const gpu::ComputePipeline& finish_kernel = detail::pipeline(context, detail::Kernel::finish);
   const gpu::ComputePipeline& relax_kernel =
       detail::pipeline(context, detail::Kernel::relax, p.literal ? 1u : 0u);
-  const gpu::ComputePipeline& unfold_kernel = detail::pipeline(context, detail::Kernel::unfold);
+  const gpu::ComputePipeline& colour_kernel = detail::pipeline(context, detail::Kernel::colour);
   gpu::SamplingRelaxPush push = make_push(p);
   push.partial_count = static_cast<uint32_t>(groups);
-  // Workgroup counts of the per-sample kernels; the finish kernel zeroes them once the level stops.
+  // Workgroup counts of the per-sample kernels; the finish step zeroes them once the level stops.
   const uint32_t indirect_init[8] = {
       uint32_t(groups), 1, 1, 0, uint32_t(gpu::group_count(count, detail::kLocateLocalSize)), 1, 1, 0};
   gpu::Buffer indirect(context, sizeof(indirect_init));
@@ -405,69 +426,86 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   const gpu::Binding area_texels = gpu::Binding::texels(area_density, VK_FORMAT_R32_SFLOAT);
   gpu::SamplingRelaxPush push_stage1 = push;
   push_stage1.stage = 1;
+  gpu::SamplingRelaxPush push_colour1 = push, push_colour2 = push;
+  push_colour1.colour = 1;
+  push_colour2.colour = 2;
 
   // MESHWAVE_SAMPLING_PROFILE=1: per-kernel times averaged over cycles 1..kProfiled of the first
   // submission (stderr); cycles past the stop time nothing and are left out.
-  constexpr uint32_t kKernels = 8, kProfiled = 6;
+  constexpr uint32_t kKernels = 6, kProfiled = 6;
   const bool profile = std::getenv("MESHWAVE_SAMPLING_PROFILE") != nullptr;
-  gpu::CommandRecorder recorder(context, profile ? (kKernels + 1) * kProfiled : 0);
+  gpu::CommandRecorder recorder(context, profile ? (kKernels + 1) * kProfiled + 4 : 0);
+  setup_ms = level_watch.ms();
   std::vector<int> stamps;
   auto stamp = [&] {
     if (profile) stamps.push_back(recorder.timestamp());
   };
+  const int first_locate_begin = profile ? recorder.timestamp() : -1;
   detail::dispatch_locate(recorder, location_buffer, uv[0], count, index, true, nullptr, &v, &vertex_values,
                           nullptr, 0);
   recorder.barrier();
+  const int first_locate_end = profile ? recorder.timestamp() : -1;
+  int first_cycle_end = -1;
   RelaxResult result;
   gpu::SamplingRelaxState read{};
   uint64_t cycle = 0;
   const uint32_t per_submission = std::max<uint32_t>(1, p.check_every);
   while (true) {
+    Stopwatch record_watch;
     for (uint32_t k = 0; k < per_submission; ++k, ++cycle) {
       const gpu::Buffer& from = uv[cycle % 2];
       const gpu::Buffer& to = uv[(cycle + 1) % 2];
       const bool timed = profile && result.submissions == 0 && k >= 1 && k <= kProfiled;
+      if (profile && result.submissions == 0 && k == 1) first_cycle_end = recorder.timestamp();
       auto mark = [&] {
         if (timed) stamp();
       };
       mark();
-      if (!p.literal) {
+      if (!p.literal && !inline_cells) {
         recorder.dispatch_indirect(cell_area_kernel,
                                    {cell_area, texels4(v), texels2(from), area_texels, state}, push, indirect,
                                    kGroups256);
         recorder.barrier();
       }
+      // Densities and their means (finish stage 0).
       recorder.dispatch_indirect(
           density_kernel,
-          {density, partials, texels4(v), state, gpu::Binding::texels(cell_area, VK_FORMAT_R32_SFLOAT)}, push,
-          indirect, kGroups256);
+          {density, partials, texels4(v), state, gpu::Binding::texels(cell_area, VK_FORMAT_R32_SFLOAT),
+           indirect, texels2(from), area_texels},
+          push, indirect, kGroups256);
       recorder.barrier();
+      if (!fused_finish) {
+        recorder.dispatch(finish_kernel, {state, partials, indirect}, push, 1);
+        recorder.barrier();
+      }
       mark();
-      recorder.dispatch(finish_kernel, {state, partials, indirect}, push, 1);
+      // Weights, criterion and the stop decision (finish stage 1).
+      recorder.dispatch_indirect(
+          weights_kernel,
+          {ratio_log, partials, gpu::Binding::texels(density, VK_FORMAT_R32_SFLOAT), texels4(v),
+           gpu::Binding::texels(log_w, VK_FORMAT_R32_SFLOAT), state, indirect},
+          push, indirect, kGroups256);
       recorder.barrier();
-      mark();
-      recorder.dispatch_indirect(weights_kernel, {ratio_log, partials, density, v, log_w, state}, push,
-                                 indirect, kGroups256);
-      recorder.barrier();
-      mark();
-      recorder.dispatch(finish_kernel, {state, partials, indirect}, push_stage1, 1);
-      recorder.barrier();
+      if (!fused_finish) {
+        recorder.dispatch(finish_kernel, {state, partials, indirect}, push_stage1, 1);
+        recorder.barrier();
+      }
       mark();
       recorder.dispatch_indirect(
           relax_kernel,
           {to, log_w, texels2(from), texels2(ratio_log), texels4(v),
            gpu::Binding::texels(location_buffer, VK_FORMAT_R32G32B32A32_UINT), texels2(index.uv),
            gpu::Binding::texels(index.triangles, VK_FORMAT_R32_UINT, 0, index.triangle_count * 12),
-           texels4(vertex_values), state},
+           texels4(vertex_values), state, steps},
           push, indirect, kGroups256);
       recorder.barrier();
       mark();
-      recorder.dispatch_indirect(unfold_kernel, {uv_repaired, texels2(to), from, state}, push, indirect,
-                                 kGroups256);
+      recorder.dispatch_indirect(colour_kernel, {to, texels2(to), texels2(steps), state}, push_colour1,
+                                 indirect, kGroups256);
       recorder.barrier();
       mark();
-      recorder.dispatch_indirect(unfold_kernel, {to, texels2(uv_repaired), from, state}, push, indirect,
-                                 kGroups256);
+      recorder.dispatch_indirect(colour_kernel, {to, texels2(to), texels2(steps), state}, push_colour2,
+                                 indirect, kGroups256);
       recorder.barrier();
       mark();
       // Re-locate the moved samples (walk from their last triangle) and gather their 3D points.
@@ -476,16 +514,21 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
       recorder.barrier();
       mark();
     }
+    record_ms += record_watch.ms();
+    Stopwatch submit_watch;
     recorder.submit();
+    submit_ms += submit_watch.ms();
     if (profile && result.submissions == 0) {
       gpu::SamplingRelaxState first{};
       state.download(&first, sizeof(first));
       const std::size_t cycles = std::min<std::size_t>(stamps.size() / (kKernels + 1),
                                                        first.iterations > 1 ? first.iterations - 1 : 0);
-      static const char* names[kKernels] = {"cell_area+density", "finish0",      "weights",
-                                            "finish1",           "relax",        "unfold1",
-                                            "unfold2",           "locate+gather"};
-      std::string line = "n=" + std::to_string(p.n) + ", mean of " + std::to_string(cycles) + " cycles, ms:";
+      static const char* names[kKernels] = {
+          "cell_area+density+means", "weights+stop", "relax", "colour1", "colour2", "locate+gather"};
+      std::string line =
+          "n=" + std::to_string(p.n) + ", mean of " + std::to_string(cycles) + " cycles" +
+          (fused_finish ? (inline_cells ? " (finish fused, cells inline)" : " (finish fused)") : "") +
+          ", ms:";
       double total = 0;
       for (uint32_t k = 0; k < kKernels && cycles > 0; ++k) {
         double sum = 0;
@@ -494,7 +537,9 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
         total += sum / double(cycles);
         line += std::string(" ") + names[k] + " " + std::to_string(sum / double(cycles));
       }
-      line += " total " + std::to_string(total);
+      line += " total " + std::to_string(total) + "; first locate (walk from the coarse level) " +
+              std::to_string(recorder.elapsed_ms(first_locate_begin, first_locate_end)) + ", cycle 0 " +
+              std::to_string(recorder.elapsed_ms(first_locate_end, first_cycle_end));
       std::fprintf(stderr, "meshwave: sampling profile: %s\n", line.c_str());
     }
     ++result.submissions;
@@ -502,6 +547,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
     if (read.status != 0) break;
     recorder.reset();
   }
+  const double loop_ms = level_watch.ms();
   uv[read.iterations % 2].download(u.data(), u.size_bytes());
   log_w.download(log_weight.data(), log_weight.size_bytes());
   location_buffer.download(locations.data(), locations.size_bytes());
@@ -510,6 +556,12 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   result.error = read.error;
   result.first_error = read.first_error;
   result.max_step = read.iterations > 0 ? std::bit_cast<float>(read.max_step_bits) : 0.0f;
+  if (profile)
+    std::fprintf(stderr,
+                 "meshwave: sampling profile: n=%u host ms: setup %.2f, recording %.2f, submit+wait %.2f "
+                 "(%u submissions), read-back %.2f, level %.2f\n",
+                 p.n, setup_ms, record_ms, submit_ms, result.submissions, level_watch.ms() - loop_ms,
+                 level_watch.ms());
   return result;
 }
 

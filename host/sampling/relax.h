@@ -1,9 +1,10 @@
 // One level of the sampling-grid relaxation (DESIGN.md §4; paper §3 Eq. 3-9,
 // corrected): the Jacobi schedule that both backends run, cycle by cycle:
-//   density  -> means          (shaders/sampling_density.comp, sampling_finish.comp stage 0)
-//   weights  -> stop criterion (shaders/sampling_weights.comp, sampling_finish.comp stage 1)
-//   relax step                 (shaders/sampling_relax.comp)
-//   re-locate moved samples and gather their 3D points (sampling_locate/gather.comp)
+//   cell areas, density -> means (shaders/sampling_cell_area.comp, sampling_density.comp,
+//                                 sampling_finish.comp stage 0 or the last subgroup, sampling_finish.glsl)
+//   weights  -> stop criterion   (shaders/sampling_weights.comp, finish stage 1)
+//   relax step, colour 1, 2      (shaders/sampling_relax.comp, sampling_colour.comp)
+//   re-locate moved samples and gather their 3D points (sampling_locate.comp)
 // The GPU records check_every cycles per submission; the state on the GPU
 // stops every kernel once the criterion or the cap is reached, so nothing
 // runs past the stop and the host only reads 64 bytes between submissions.
@@ -12,6 +13,7 @@
 #include <cstdint>
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -24,12 +26,18 @@ namespace meshwave::sampling {
 // The surface the grid samples: P's triangulation prepared for location, and
 // per vertex (x, y, z, D_M) in float, positions normalized to a unit
 // bounding-box diagonal, D_M the original vertex density (paper Eq. 2).
+struct GpuSurface;  // relax.cpp
 struct SurfaceData {
   LocateIndex index;
   std::vector<glm::vec4> vertex_values;
   // sigma as the finest regular grid sees it (area_density.h); needed by
   // levels with patch_density, empty otherwise.
   AreaDensityRaster finest_area_density;
+  // GPU: `index` and `vertex_values` as uploaded by the first relax_level_gpu,
+  // reused by the next levels (on lavapipe each upload allocates and zeroes
+  // ~4 MB for SheenCloth). Filled on first use; rebuilt when the context or
+  // the sizes differ, so change index or vertex_values only with a reset.
+  mutable std::shared_ptr<const GpuSurface> gpu_cache;
 };
 
 // Parameters of one level (SamplingOptions in sample.h documents each).
@@ -47,6 +55,14 @@ struct RelaxParameters {
   uint32_t cap = 1500;
   float step_tolerance = 1e-4f;  // literal mode stop on the largest step (uv units)
   uint32_t check_every = 25;     // GPU: cycles per submission
+  // GPU, small grids (the same function, fewer dispatches; a dispatch costs ~0.05-0.1 ms on
+  // lavapipe, docs/BENCHMARKS.md "Sampling"). Grids of at most fused_finish_max_samples samples:
+  // the last subgroup of the density / weights dispatch sums the per-subgroup partials (an
+  // atomic per subgroup) instead of a one-workgroup finish dispatch. At most
+  // inline_cells_max_samples: each sample computes its cells' areas itself (4x the area work)
+  // instead of a cell-area dispatch. Both measured on SheenCloth (lavapipe, 2 cores).
+  uint32_t fused_finish_max_samples = 64 * 64;
+  uint32_t inline_cells_max_samples = 32 * 32;
   // Corrected modes: the quad area is the cell's surface-patch area (uv area x
   // the area density sampled at the cell centre, host/sampling/area_density.h)
   // instead of the chord quad over its 4 corners (the coarse levels).

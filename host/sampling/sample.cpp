@@ -10,6 +10,7 @@
 #include "host/common/errors.h"
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
+#include "host/sampling/fold_guard.h"
 #include "host/sampling/relax.h"
 
 namespace meshwave::sampling {
@@ -289,6 +290,13 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
         u = upsample(u, level_n, fine);
         log_weight = upsample(log_weight, level_n, fine);
         level_n = fine;
+        if (const uint32_t folded = grid_samples_on_folds(u, level_n); folded > 0) {
+          const uint32_t off = untangle_grid(u, level_n, options.max_halvings);
+          progress("sampling", "level " + std::to_string(level_n) + "x" + std::to_string(level_n) +
+                                   ": the upsampled grid folded at " + std::to_string(folded) +
+                                   " samples; untangled (" + std::to_string(off) +
+                                   " samples left off their upsampled position)");
+        }
       }
       RelaxParameters p;
       p.n = level_n;
@@ -315,10 +323,13 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
       locations = level == 0 ? std::vector<Location>(u.size(), Location{kNoTriangle, 0, 0, 0})
                              : upsample_hints(locations, level_n / 2, level_n);
       Stopwatch watch;
-      const RelaxResult r = backend == Backend::gpu
+      const Backend level_backend =
+          backend == Backend::gpu && level_n >= options.gpu_min_resolution ? Backend::gpu : Backend::cpu;
+      const RelaxResult r = level_backend == Backend::gpu
                                 ? relax_level_gpu(gpu::Context::shared(), u, log_weight, locations, data, p)
                                 : relax_level_cpu(u, log_weight, locations, data, p);
       LevelReport report;
+      report.backend = level_backend;
       report.resolution = level_n;
       report.iterations = r.iterations;
       report.converged = r.status == 1 || r.status == 3;

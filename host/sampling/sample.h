@@ -87,6 +87,11 @@ struct SamplingOptions {
   double literal_step_tolerance = 0.01;
   // GPU: relaxation cycles recorded per submission between state read-backs.
   uint32_t check_every = 25;
+  // GPU backend: levels with a grid side below this run on the CPU reference
+  // (the same function): a 16^2 level is latency-bound on lavapipe (~0.5 ms of
+  // dispatch overhead per iteration against ~0.15 ms for the whole CPU
+  // iteration; docs/BENCHMARKS.md "Sampling"). 0: every level on the GPU.
+  uint32_t gpu_min_resolution = 32;
 };
 
 // What one level did.
@@ -99,6 +104,7 @@ struct LevelReport {
   double error = 0;          // stop criterion at the end
   double max_step = 0;       // largest step of the last step (uv units)
   uint32_t submissions = 0;  // GPU submissions
+  Backend backend = Backend::cpu;  // where this level ran (SamplingOptions::gpu_min_resolution)
   double ms = 0;
 };
 

@@ -101,4 +101,19 @@ SampledSurface make_test_surface(TestSurface kind, uint32_t side, uint64_t seed,
   return s;
 }
 
+std::vector<glm::vec2> jittered_sampling_grid(uint32_t n, uint32_t seed, float jitter) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> offset(-jitter, jitter);
+  std::vector<glm::vec2> u(std::size_t(n) * n);
+  const float h = 1.0f / float(n - 1);
+  for (uint32_t y = 0; y < n; ++y)
+    for (uint32_t x = 0; x < n; ++x) {
+      glm::vec2 p(x * h, y * h);
+      if (x > 0 && x + 1 < n) p.x += offset(rng) * h;
+      if (y > 0 && y + 1 < n) p.y += offset(rng) * h;
+      u[std::size_t(y) * n + x] = p;
+    }
+  return u;
+}
+
 }  // namespace meshwave::sampling

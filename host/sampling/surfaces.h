@@ -5,7 +5,9 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <string>
+#include <vector>
 
 #include "host/sampling/sample.h"
 
@@ -27,5 +29,10 @@ const char* to_string(TestSurface surface);
 // `jitter` of a cell, seeded), each cell split along alternating diagonals,
 // lifted by the surface's map.
 SampledSurface make_test_surface(TestSurface surface, uint32_t side, uint64_t seed = 1, double jitter = 0.3);
+
+// An n x n sampling grid (index y*n + x) for relaxation tests: the regular grid with each
+// interior coordinate moved by a seeded uniform amount in [-jitter, jitter] of a cell (border
+// samples stay on their sides, corners fixed). Fold-free for jitter < 0.25.
+std::vector<glm::vec2> jittered_sampling_grid(uint32_t n, uint32_t seed, float jitter);
 
 }  // namespace meshwave::sampling
