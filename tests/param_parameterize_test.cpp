@@ -75,6 +75,7 @@ TEST(Parameterize, CotangentFlipsAreCountedNotHidden) {
 TEST(Parameterize, UmfpackAndSparseLuAgree) {
   const Mesh mesh = generate::bumpy_disc(30, 180, 10, 3);
   ParameterizeOptions a, b;
+  a.solver = ParamSolver::umfpack;  // the default is AMG (tests/param_amg_test.cpp)
   b.solver = ParamSolver::eigen_sparse_lu;
   const Parameterization pa = parameterize(mesh, a), pb = parameterize(mesh, b);
   double worst = 0.0;
@@ -91,6 +92,7 @@ TEST(Parameterize, OrderingsAndSolversAgree) {
     for (ParamMethod method : {ParamMethod::mean_value, ParamMethod::cotangent, ParamMethod::stretch}) {
       ParameterizeOptions amd, nd, lu;
       amd.method = nd.method = lu.method = method;
+      amd.solver = nd.solver = ParamSolver::umfpack;
       amd.ordering = ParamOrdering::amd;
       nd.ordering = ParamOrdering::nested_dissection;
       lu.solver = ParamSolver::eigen_sparse_lu;

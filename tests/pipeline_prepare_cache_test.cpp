@@ -98,13 +98,14 @@ TEST(PrepareCache, OptionsTextCoversEveryOption) {
   // The ordering's default belongs to host/param; the text names whichever it is.
   const std::string ordering =
       a.ordering == ParamOrdering::amd ? ";ordering=amd" : ";ordering=nested_dissection";
-  EXPECT_EQ(prepare_options_text(a, b),
-            "param=meanvalue;corners=auto;proxy_vertices=0;solver=umfpack" + ordering);
+  // So does the default solver (host/param's too).
+  const std::string solver = std::string(";solver=") + to_string(a.solver);
+  EXPECT_EQ(prepare_options_text(a, b), "param=meanvalue;corners=auto;proxy_vertices=0" + solver + ordering);
   a.corners = std::array<uint32_t, 4>{1, 2, 3, 4};
   a.method = ParamMethod::cotangent;
   b.target_vertices = 70;
   EXPECT_EQ(prepare_options_text(a, b),
-            "param=cotangent;corners=1,2,3,4;proxy_vertices=70;solver=umfpack" + ordering);
+            "param=cotangent;corners=1,2,3,4;proxy_vertices=70" + solver + ordering);
   // Every option that changes the parameterization or the proxy changes the text.
   const std::string base = prepare_options_text(ParameterizeOptions{}, ProxyOptions{});
   std::vector<std::pair<std::string, std::pair<ParameterizeOptions, ProxyOptions>>> variants;

@@ -39,7 +39,7 @@ int run_prepare(const Args& args) {
   ParameterizeOptions param_options;
   param_options.method = parse_param_method(args.value_or("param", "meanvalue"));
   if (auto c = args.value("corners")) param_options.corners = parse_corners("corners", *c);
-  param_options.solver = parse_param_solver(args.value_or("solver", "umfpack"));
+  param_options.solver = parse_param_solver(args.value_or("solver", to_string(ParameterizeOptions{}.solver)));
   ProxyOptions proxy_options;
   const long long target = args.int_or("proxy-vertices", 0);
   if (target < 0 || target > 0xffffffffll)
@@ -152,7 +152,7 @@ const CommandRegistrar registrar({
     "prepare",
     "parameterize a disc mesh onto the square and build its editable proxy (steps 1-2)",
     "meshwave prepare IN -o DIR [--mesh I] [--proxy-vertices N] [--corners a,b,c,d] "
-    "[--param meanvalue|uniform|cotangent|stretch] [--solver umfpack|sparselu] [--json]",
+    "[--param meanvalue|uniform|cotangent|stretch] [--solver amg|umfpack|sparselu] [--json]",
     "Maps the disc mesh of IN onto [0,1]^2 (Floater mean-value weights by default; the\n"
     "boundary by arc length onto the perimeter, four corners automatic or given), then\n"
     "decimates it to the proxy (OpenMesh quadric decimation that never flips a uv\n"
@@ -166,7 +166,9 @@ const CommandRegistrar registrar({
      {"proxy-vertices", "N", "proxy vertex count; default 1% of the vertices, at least 64"},
      {"corners", "a,b,c,d", "boundary vertices (welded indices, boundary order) at (0,0),(1,0),(1,1),(0,1)"},
      {"param", "METHOD", "meanvalue (default), uniform, cotangent or stretch (Yoshizawa 2004)"},
-     {"solver", "NAME", "umfpack (default) or sparselu (Eigen)"},
+     {"solver", "NAME",
+      "amg (default; AMG-preconditioned GMRES, UMFPACK if it does not converge), umfpack or sparselu "
+      "(Eigen)"},
      {"json", "", "print one JSON object {parameterization: {...}, proxy: {...}, files: {...}}"}},
     1,
     1,
@@ -219,14 +221,24 @@ int bench_param(const Args& args) {
     ParamSolver solver;
     ParamOrdering ordering;
   };
+  // The first row is the reference of max_uv_difference_to_first.
   const Variant variants[] = {{"umfpack-amd", ParamSolver::umfpack, ParamOrdering::amd},
+                              {"amg", ParamSolver::amg, ParamOrdering::amd},
                               {"umfpack-nd", ParamSolver::umfpack, ParamOrdering::nested_dissection},
                               {"sparselu", ParamSolver::eigen_sparse_lu, ParamOrdering::amd}};
   nlohmann::json results = nlohmann::json::array();
   for (const BenchMesh& bm : bench_meshes(args, n)) {
     std::vector<glm::dvec2> reference;
     for (const Variant& variant : variants) {
-      if (args.has("solver") && parse_param_solver(*args.value("solver")) != variant.solver) continue;
+      if (args.has("solver")) {
+        // --solver a,b,...: variant names (umfpack-amd, amg, ...) or solver names (umfpack: both orderings).
+        bool wanted = false;
+        std::stringstream list(*args.value("solver"));
+        for (std::string token; std::getline(list, token, ',');)
+          wanted = wanted || token == variant.name ||
+                   (token.find('-') == std::string::npos && parse_param_solver(token) == variant.solver);
+        if (!wanted) continue;
+      }
       ParameterizeOptions o;
       o.solver = variant.solver;
       o.ordering = variant.ordering;
@@ -250,13 +262,18 @@ int bench_param(const Args& args) {
                             {"openblas_threads", blas_threads ? blas_threads : "default"},
                             {"flipped", p.flipped},
                             {"residual", p.residual},
+                            {"iterations", p.solver_iterations},
+                            {"solved_by", to_string(p.solver)},
+                            {"fell_back", p.solver_fell_back},
                             {"max_uv_difference_to_first", diff}};
       if (!args.flag("quiet"))
         std::fprintf(
             stderr,
-            "param %-12s %8zu V %-12s %9.1f ms (cpu %9.1f ms)  flipped %d  residual %.1e  diff %.1e\n",
+            "param %-12s %8zu V %-12s %9.1f ms (cpu %9.1f ms)  flipped %d  residual %.1e  diff %.1e%s%s\n",
             bm.name.c_str(), bm.mesh.positions.size(), variant.name, median(ms), median(cpu), p.flipped,
-            p.residual, diff);
+            p.residual, diff,
+            p.solver_iterations ? ("  iterations " + std::to_string(p.solver_iterations)).c_str() : "",
+            p.solver_fell_back ? "  (fell back to UMFPACK)" : "");
       results.push_back(row);
     }
   }
@@ -337,7 +354,11 @@ int bench_proxy(const Args& args) {
   nlohmann::json results = nlohmann::json::array();
   // The flat grid is left out: every quadric cost on it is 0, which measures tie-breaking only.
   for (const BenchMesh& bm : bench_meshes(args, n, false)) {
-    const Parameterization param = parameterize(bm.mesh);
+    // The input uv come from one fixed solver (UMFPACK), so proxy figures do not move with the
+    // parameterization's default.
+    ParameterizeOptions param_options;
+    param_options.solver = ParamSolver::umfpack;
+    const Parameterization param = parameterize(bm.mesh, param_options);
     glm::dvec3 lo(1e300), hi(-1e300);
     for (const glm::dvec3& p : bm.mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
     const double diagonal = glm::length(hi - lo);
@@ -354,7 +375,14 @@ int bench_proxy(const Args& args) {
     if (flat && !args.flag("quiet"))
       std::fprintf(stderr, "proxy %-12s flat: OpenMesh DecimaterT variants skipped (all costs 0)\n",
                    bm.name.c_str());
-    if (!flat) {
+    // Above 300k vertices DecimaterT takes minutes per run (about 40 s per 1M-vertex variant
+    // here); --openmesh runs it anyway.
+    const bool large = bm.mesh.positions.size() > 300000 && !args.flag("openmesh");
+    if (!flat && large && !args.flag("quiet"))
+      std::fprintf(stderr,
+                   "proxy %-12s %zu vertices: OpenMesh DecimaterT variants skipped (--openmesh runs them)\n",
+                   bm.name.c_str(), bm.mesh.positions.size());
+    if (!flat && !large) {
       variants.push_back({"openmesh-plain", false, ProxyDriver::openmesh});
       variants.push_back({"openmesh-uvguard", true, ProxyDriver::openmesh});
     }
@@ -447,7 +475,7 @@ int bench_proxy(const Args& args) {
 
 const BenchRegistrar bench_param_registrar(
     {"param",
-     "mean-value parameterization: UMFPACK (AMD, nested dissection) vs "
+     "mean-value parameterization: UMFPACK (AMD, nested dissection) vs AMG-preconditioned GMRES vs "
      "Eigen SparseLU",
      bench_param});
 const BenchRegistrar bench_proxy_registrar(

@@ -39,7 +39,8 @@ inline std::vector<OptionSpec> session_option_specs() {
       {"param", "METHOD",
        "parameterization when preparing: meanvalue (default), uniform, cotangent, stretch"},
       {"corners", "a,b,c,d", "corner vertices when preparing (as meshwave prepare; default automatic)"},
-      {"solver", "NAME", "linear solver when preparing: umfpack (default) or sparselu (as meshwave prepare)"},
+      {"solver", "NAME",
+       "linear solver when preparing: amg (default), umfpack or sparselu (as meshwave prepare)"},
       {"backend", "gpu|cpu", "where the edit runs (default gpu)"},
       {"mesh", "I", "glTF mesh index (default: the only disc-shaped mesh)"},
       {"as-morph-target", "", "write the displacement as a new morph target instead of moving POSITION"},
@@ -81,7 +82,7 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
   options.param.method = parse_param_method(args.value_or("param", "meanvalue"));
   // --prep: these must match the options the cache was prepared with (its key covers them).
   if (auto c = args.value("corners")) options.param.corners = parse_corners("corners", *c);
-  options.param.solver = parse_param_solver(args.value_or("solver", "umfpack"));
+  options.param.solver = parse_param_solver(args.value_or("solver", to_string(ParameterizeOptions{}.solver)));
   return options;
 }
 

@@ -1,9 +1,10 @@
 #include "host/mesh/topology.h"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <glm/geometric.hpp>
 #include <numeric>
-#include <unordered_map>
 
 #include "host/common/errors.h"
 
@@ -30,10 +31,12 @@ class UnionFind {
   std::vector<std::uint32_t> parent_;
 };
 
+// A half-edge in the bucket of its lower vertex lo.
 struct HalfEdge {
-  std::uint32_t lo, hi;  // undirected key
-  std::uint32_t face;
-  bool forward;  // true when the face traverses lo -> hi
+  std::uint32_t hi;            // the higher vertex
+  std::uint32_t face_forward;  // face << 1 | (1 when the face traverses lo -> hi)
+  std::uint32_t face() const { return face_forward >> 1; }
+  bool forward() const { return face_forward & 1u; }
 };
 
 }  // namespace
@@ -71,66 +74,88 @@ TopologyReport topology(const Mesh& mesh) {
   r.vertices = static_cast<std::size_t>(std::count(referenced.begin(), referenced.end(), 1));
   r.isolated_vertices = n - r.vertices;
 
-  // Undirected edges from sorted half-edges.
-  std::vector<HalfEdge> half;
-  half.reserve(faces.size() * 3);
-  for (std::uint32_t local = 0; local < faces.size(); ++local) {
-    const glm::uvec3 t = mesh.triangles[faces[local]];
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-      half.push_back({std::min(a, b), std::max(a, b), local, a < b});
-    }
+  // Undirected edges: half-edges bucketed by their lower vertex lo (a counting sort; faces
+  // ascending within a bucket), each bucket then stably sorted by hi. O(F) and 8 bytes per
+  // half-edge (fresh memory costs page faults: a comparison sort of 16-byte records was most
+  // of this function at 1M vertices).
+  std::vector<std::uint32_t> lo_start(n + 1, 0);
+  for (std::uint32_t f : faces) {
+    const glm::uvec3 t = mesh.triangles[f];
+    for (int k = 0; k < 3; ++k) ++lo_start[std::min(t[k], t[(k + 1) % 3]) + 1];
   }
-  std::sort(half.begin(), half.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return x.lo != y.lo ? x.lo < y.lo : x.hi != y.hi ? x.hi < y.hi : x.face < y.face;
-  });
-
-  // Orientation propagation: parity[f] = whether face f must be flipped.
-  std::vector<std::vector<std::pair<std::uint32_t, bool>>> adjacency(
-      faces.size());                                              // (neighbour, must_differ)
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary;  // directed as in the face
-  std::size_t i = 0;
-  while (i < half.size()) {
-    std::size_t j = i;
-    while (j < half.size() && half[j].lo == half[i].lo && half[j].hi == half[i].hi) ++j;
-    const std::size_t count = j - i;
-    ++r.edges;
-    if (count == 1) {
-      const HalfEdge& h = half[i];
-      boundary.push_back(h.forward ? std::make_pair(h.lo, h.hi) : std::make_pair(h.hi, h.lo));
-    } else if (count == 2) {
-      const bool same_direction = half[i].forward == half[i + 1].forward;
-      if (same_direction) ++r.inconsistent_edges;
-      adjacency[half[i].face].push_back({half[i + 1].face, same_direction});
-      adjacency[half[i + 1].face].push_back({half[i].face, same_direction});
-    } else {
-      ++r.non_manifold_edges;
-    }
-    i = j;
-  }
-  r.boundary_edges = boundary.size();
-
-  std::vector<int> parity(faces.size(), -1);
-  std::vector<std::uint32_t> stack;
-  for (std::uint32_t s = 0; s < faces.size() && r.orientable; ++s) {
-    if (parity[s] >= 0) continue;
-    parity[s] = 0;
-    stack.assign(1, s);
-    while (!stack.empty() && r.orientable) {
-      const std::uint32_t f = stack.back();
-      stack.pop_back();
-      for (auto [g, differ] : adjacency[f]) {
-        const int want = parity[f] ^ (differ ? 1 : 0);
-        if (parity[g] < 0) {
-          parity[g] = want;
-          stack.push_back(g);
-        } else if (parity[g] != want) {
-          r.orientable = false;
-          break;
-        }
+  for (std::size_t v = 0; v < n; ++v) lo_start[v + 1] += lo_start[v];
+  std::vector<HalfEdge> half(faces.size() * 3);
+  {
+    std::vector<std::uint32_t> fill(lo_start.begin(), lo_start.end() - 1);
+    for (std::uint32_t local = 0; local < faces.size(); ++local) {
+      const glm::uvec3 t = mesh.triangles[faces[local]];
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+        half[fill[std::min(a, b)]++] = {std::max(a, b), local << 1 | (a < b ? 1u : 0u)};
       }
     }
   }
+  // Orientation: a union-find over faces that keeps each face's parity (flip or not) relative
+  // to its root; a manifold edge whose faces disagree (or agree) demands differing (equal)
+  // parities, and a contradiction means not orientable.
+  std::vector<std::uint32_t> face_parent(faces.size());
+  std::vector<std::uint8_t> face_parity(faces.size(), 0);  // relative to face_parent
+  std::iota(face_parent.begin(), face_parent.end(), 0u);
+  auto face_root = [&](std::uint32_t f, std::uint8_t& parity) {
+    std::uint32_t root = f;
+    parity = 0;
+    while (face_parent[root] != root) parity ^= face_parity[root], root = face_parent[root];
+    // Path compression: point every face on the way at the root with its total parity.
+    std::uint8_t rest = parity;
+    while (face_parent[f] != root && f != root) {
+      const std::uint32_t up = face_parent[f];
+      const std::uint8_t own = face_parity[f];
+      face_parent[f] = root;
+      face_parity[f] = rest;
+      rest ^= own;
+      f = up;
+    }
+    return root;
+  };
+  std::vector<std::uint32_t> edges_from(n, 0);                    // distinct edges whose lower vertex is v
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary;  // directed as in the face
+  for (std::size_t v = 0; v < n; ++v) {
+    HalfEdge* first = half.data() + lo_start[v];
+    HalfEdge* last = half.data() + lo_start[v + 1];
+    for (HalfEdge* it = first + (first != last); it < last; ++it)
+      for (HalfEdge* back = it; back != first && (back - 1)->hi > back->hi; --back)
+        std::swap(*back, *(back - 1));
+    for (HalfEdge* i = first; i < last;) {
+      HalfEdge* j = i;
+      while (j < last && j->hi == i->hi) ++j;
+      const std::size_t count = std::size_t(j - i);
+      ++r.edges;
+      ++edges_from[v];
+      const std::uint32_t lo = std::uint32_t(v);
+      if (count == 1) {
+        boundary.push_back(i->forward() ? std::make_pair(lo, i->hi) : std::make_pair(i->hi, lo));
+      } else if (count == 2) {
+        const bool same_direction = i[0].forward() == i[1].forward();
+        if (same_direction) ++r.inconsistent_edges;
+        std::uint8_t pf, pg;
+        const std::uint32_t rf = face_root(i[0].face(), pf), rg = face_root(i[1].face(), pg);
+        const std::uint8_t need = same_direction ? 1 : 0;
+        if (rf != rg) {
+          face_parent[rg] = rf;
+          face_parity[rg] = std::uint8_t(pf ^ pg ^ need);
+        } else if ((pf ^ pg) != need) {
+          r.orientable = false;
+        }
+      } else {
+        ++r.non_manifold_edges;
+      }
+      i = j;
+    }
+  }
+  r.boundary_edges = boundary.size();
+  std::vector<HalfEdge>().swap(half);
+  std::vector<std::uint32_t>().swap(face_parent);
+  std::vector<std::uint8_t>().swap(face_parity);
 
   // Non-manifold vertices: the triangles around a vertex must form one fan
   // (connected through edges incident to the vertex).
@@ -145,6 +170,11 @@ TopologyReport topology(const Mesh& mesh) {
       for (int k = 0; k < 3; ++k) corner_face[fill[mesh.triangles[faces[local]][k]]++] = local;
   }
   std::vector<std::pair<std::uint32_t, std::uint32_t>> around;  // (other vertex, slot)
+  std::vector<std::uint32_t> fan_parent;                        // union-find over the slots
+  auto fan_root = [&](std::uint32_t x) {
+    while (fan_parent[x] != x) x = fan_parent[x] = fan_parent[fan_parent[x]];
+    return x;
+  };
   for (std::size_t v = 0; v < n; ++v) {
     const std::uint32_t begin = offsets[v], end = offsets[v + 1];
     if (end - begin <= 1) continue;
@@ -154,21 +184,34 @@ TopologyReport topology(const Mesh& mesh) {
       for (int k = 0; k < 3; ++k)
         if (t[k] != v) around.push_back({t[k], s - begin});
     }
-    std::sort(around.begin(), around.end());
-    UnionFind fans(end - begin);
+    if (around.size() <= 32) {  // insertion sort for the usual small fans
+      for (std::size_t a = 1; a < around.size(); ++a)
+        for (std::size_t b = a; b > 0 && around[b] < around[b - 1]; --b) std::swap(around[b], around[b - 1]);
+    } else {
+      std::sort(around.begin(), around.end());
+    }
+    fan_parent.resize(end - begin);
+    std::iota(fan_parent.begin(), fan_parent.end(), 0u);
+    std::size_t roots = end - begin;
     for (std::size_t a = 1; a < around.size(); ++a)
-      if (around[a].first == around[a - 1].first) fans.unite(around[a].second, around[a - 1].second);
-    std::size_t roots = 0;
-    for (std::uint32_t s = 0; s < end - begin; ++s) roots += fans.find(s) == s;
+      if (around[a].first == around[a - 1].first) {
+        const std::uint32_t x = fan_root(around[a].second), y = fan_root(around[a - 1].second);
+        if (x != y) fan_parent[std::max(x, y)] = std::min(x, y), --roots;
+      }
     if (roots > 1) ++r.non_manifold_vertices;
   }
 
   // Components and boundary loops.
-  std::unordered_map<std::uint32_t, std::size_t> component_of_root;
+  // component_of_root[root]: components numbered in order of their lowest vertex.
+  std::vector<std::size_t> component_index(n, SIZE_MAX);
+  std::size_t component_count = 0;
   for (std::size_t v = 0; v < n; ++v)
-    if (referenced[v])
-      component_of_root.emplace(vertex_sets.find(static_cast<std::uint32_t>(v)), component_of_root.size());
-  r.components = component_of_root.size();
+    if (referenced[v]) {
+      std::size_t& c = component_index[vertex_sets.find(static_cast<std::uint32_t>(v))];
+      if (c == SIZE_MAX) c = component_count++;
+    }
+  auto component_of_root = [&](std::uint32_t root) { return component_index[root]; };
+  r.components = component_count;
   UnionFind loop_sets(n);
   for (auto [a, b] : boundary) loop_sets.unite(a, b);
   std::vector<char> is_boundary(n, 0);
@@ -177,7 +220,7 @@ TopologyReport topology(const Mesh& mesh) {
   for (std::size_t v = 0; v < n; ++v)
     if (is_boundary[v] && loop_sets.find(static_cast<std::uint32_t>(v)) == v) {
       ++r.boundary_loops;
-      ++loops_per_component[component_of_root.at(vertex_sets.find(static_cast<std::uint32_t>(v)))];
+      ++loops_per_component[component_of_root(vertex_sets.find(static_cast<std::uint32_t>(v)))];
     }
 
   r.euler =
@@ -185,14 +228,11 @@ TopologyReport topology(const Mesh& mesh) {
   if (r.non_manifold_edges == 0 && r.non_manifold_vertices == 0 && r.orientable) {
     std::vector<long long> chi(r.components, 0);
     for (std::size_t v = 0; v < n; ++v)
-      if (referenced[v]) ++chi[component_of_root.at(vertex_sets.find(static_cast<std::uint32_t>(v)))];
-    for (std::uint32_t f : faces) ++chi[component_of_root.at(vertex_sets.find(mesh.triangles[f].x))];
-    for (std::size_t e = 0; e < half.size();) {
-      std::size_t j = e;
-      while (j < half.size() && half[j].lo == half[e].lo && half[j].hi == half[e].hi) ++j;
-      --chi[component_of_root.at(vertex_sets.find(half[e].lo))];
-      e = j;
-    }
+      if (referenced[v]) ++chi[component_of_root(vertex_sets.find(static_cast<std::uint32_t>(v)))];
+    for (std::uint32_t f : faces) ++chi[component_of_root(vertex_sets.find(mesh.triangles[f].x))];
+    for (std::size_t v = 0; v < n; ++v)
+      if (edges_from[v])
+        chi[component_of_root(vertex_sets.find(static_cast<std::uint32_t>(v)))] -= edges_from[v];
     long long genus = 0;
     for (std::size_t c = 0; c < r.components; ++c)
       genus += (2 - static_cast<long long>(loops_per_component[c]) - chi[c]) / 2;
@@ -215,7 +255,7 @@ TopologyReport topology(const Mesh& mesh) {
       if (visited[start]) continue;
       std::vector<std::uint32_t> loop;
       std::uint32_t v = start;
-      while (!visited[v] && v != kNoVertex) {
+      while (v != kNoVertex && !visited[v]) {  // an open chain ends at kNoVertex
         visited[v] = 1;
         loop.push_back(v);
         v = next[v];

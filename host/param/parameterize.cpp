@@ -7,6 +7,8 @@
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <glm/geometric.hpp>
 #include <limits>
 #include <memory>
@@ -18,6 +20,7 @@
 #include "host/common/errors.h"
 #include "host/common/progress.h"
 #include "host/mesh/topology.h"
+#include "host/param/amg.h"
 #include "host/param/huge_pages.h"
 
 namespace meshwave {
@@ -51,7 +54,11 @@ struct TutteRows {
 // a counting sort by row, then each row's entries sorted by neighbour and duplicates (an
 // interior edge is seen from both of its triangles) summed. O(F) apart from the small
 // per-row sorts; no triplet list and no global sort.
+TutteRows mean_value_rows(const Mesh& mesh, const std::vector<uint8_t>& on_boundary);
+
 TutteRows tutte_rows(const Mesh& mesh, ParamMethod method, const std::vector<uint8_t>& on_boundary) {
+  if (method == ParamMethod::mean_value || method == ParamMethod::stretch)
+    return mean_value_rows(mesh, on_boundary);
   const uint32_t n = uint32_t(mesh.positions.size());
   // Pass 1: entries per row (with duplicates): two per triangle corner.
   HugeVector<uint32_t> start(n + 1, 0);
@@ -132,6 +139,64 @@ TutteRows tutte_rows(const Mesh& mesh, ParamMethod method, const std::vector<uin
         rows.neighbour.push_back(it->first), rows.weight.push_back(it->second);
     }
     rows.offset[v + 1] = uint32_t(rows.neighbour.size());
+  }
+  return rows;
+}
+
+// Mean-value rows straight from each vertex's triangles (ascending, so every w_ij sums its two
+// triangles' terms in the same order as tutte_rows' scatter-and-sort): no 16-byte entry per
+// triangle corner (192 MB at 1M vertices, whose first touch was a tenth of parameterize()).
+TutteRows mean_value_rows(const Mesh& mesh, const std::vector<uint8_t>& on_boundary) {
+  const uint32_t n = uint32_t(mesh.positions.size());
+  const uint32_t faces = uint32_t(mesh.triangles.size());
+  for (uint32_t t = 0; t < faces; ++t) {
+    const glm::uvec3 tri = mesh.triangles[t];
+    const glm::dvec3 a = mesh.positions[tri.x], b = mesh.positions[tri.y], c = mesh.positions[tri.z];
+    if (!(glm::length(b - a) > 0.0) || !(glm::length(c - a) > 0.0) || !(glm::length(c - b) > 0.0))
+      throw TopologyError("parameterize: triangle " + std::to_string(t) +
+                          " has a zero-length edge (duplicate vertex positions); weld the mesh first");
+  }
+  HugeVector<uint32_t> incident_start(size_t(n) + 1, 0);
+  for (const glm::uvec3& tri : mesh.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (!on_boundary[tri[k]]) ++incident_start[tri[k] + 1];
+  for (uint32_t v = 0; v < n; ++v) incident_start[v + 1] += incident_start[v];
+  HugeVector<uint32_t> incident(incident_start[n]);
+  {
+    HugeVector<uint32_t> fill(incident_start.begin(), incident_start.end() - 1);
+    for (uint32_t t = 0; t < faces; ++t)
+      for (int k = 0; k < 3; ++k)
+        if (!on_boundary[mesh.triangles[t][k]]) incident[fill[mesh.triangles[t][k]]++] = t << 2 | uint32_t(k);
+  }
+  TutteRows rows;
+  rows.offset.assign(size_t(n) + 1, 0);
+  rows.neighbour.reserve(incident.size() + n);
+  rows.weight.reserve(incident.size() + n);
+  std::vector<std::pair<uint32_t, double>> row;
+  auto add = [&](uint32_t j, double w) {
+    for (auto& entry : row)
+      if (entry.first == j) {
+        entry.second += w;
+        return;
+      }
+    row.emplace_back(j, w);
+  };
+  for (uint32_t i = 0; i < n; ++i) {
+    row.clear();
+    for (uint32_t e = incident_start[i]; e < incident_start[i + 1]; ++e) {
+      const glm::uvec3 tri = mesh.triangles[incident[e] >> 2];
+      const int k = int(incident[e] & 3u);
+      const uint32_t j = tri[(k + 1) % 3], l = tri[(k + 2) % 3];
+      // tan(angle at i / 2) contributes to w_ij and w_il, each divided by the edge length.
+      const glm::dvec3 xi = mesh.positions[i];
+      const glm::dvec3 eij = mesh.positions[j] - xi, eil = mesh.positions[l] - xi;
+      const double h = angle_half_tan(eij, eil);
+      add(j, h / glm::length(eij));
+      add(l, h / glm::length(eil));
+    }
+    std::sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [j, w] : row) rows.neighbour.push_back(j), rows.weight.push_back(w);
+    rows.offset[i + 1] = uint32_t(rows.neighbour.size());
   }
   return rows;
 }
@@ -299,19 +364,65 @@ class UmfpackSolver {
   void* numeric_ = nullptr;
 };
 
-// Solves the Tutte system for the interior vertices with the boundary uv fixed; returns the
-// relative residual.
-double solve_interior(const TutteRows& rows, const std::vector<int>& unknown, int count,
-                      const std::vector<double>& vertex_scale, ParamSolver solver_kind,
-                      std::unique_ptr<UmfpackSolver>& umfpack, ParamOrdering ordering,
-                      std::vector<glm::dvec2>& uv) {
-  if (count == 0) return 0.0;
+// What one interior solve did.
+struct SolveInfo {
+  double residual = 0.0;
+  ParamSolver solver = ParamSolver::umfpack;  // the solver that produced the answer
+  int iterations = 0;                         // AMG: GMRES iterations
+  bool fell_back = false;                     // AMG did not converge; UMFPACK solved it
+};
+
+// Solves the Tutte system for the interior vertices with the boundary uv fixed. uv holds the
+// initial guess of the interior (AMG only; zero: none) and the answer on return.
+SolveInfo solve_interior(const TutteRows& rows, const std::vector<int>& unknown, int count,
+                         const std::vector<double>& vertex_scale, const ParameterizeOptions& options,
+                         std::unique_ptr<UmfpackSolver>& umfpack, std::vector<glm::dvec2>& uv) {
+  SolveInfo info;
+  if (count == 0) return info;
   const InteriorSystem s = interior_system(rows, unknown, count, vertex_scale, uv);
   HugeVector<double> xu, xv;
+  ParamSolver solver_kind = options.solver;
+  double amg_residual = 0.0;
+  if (solver_kind == ParamSolver::amg) {
+    xu.assign(count, 0.0);
+    xv.assign(count, 0.0);
+    for (uint32_t v = 0; v < unknown.size(); ++v)
+      if (unknown[v] >= 0) xu[unknown[v]] = uv[v].x, xv[unknown[v]] = uv[v].y;
+    const CsrMatrixView a{count, std::span(s.row_start.data(), s.row_start.size()),
+                          std::span(s.column.data(), s.column.size()),
+                          std::span(s.value.data(), s.value.size())};
+    AmgReport amg;
+    try {
+      amg = amg_solve(std::span(xu.data(), xu.size()), std::span(xv.data(), xv.size()), a,
+                      std::span(s.rhs_u.data(), s.rhs_u.size()), std::span(s.rhs_v.data(), s.rhs_v.size()),
+                      options.amg);
+    } catch (const InputError& e) {  // e.g. a non-positive diagonal (cotangent weights)
+      amg.converged = false;
+      amg.failure = e.what();
+    }
+    info.iterations = amg.iterations;
+    amg_residual = amg.residual;  // the same relative max-norm residual as relative_residual()
+    if (amg.converged) {
+      info.solver = ParamSolver::amg;
+    } else {
+      if (!amg.failure.empty()) {
+        progress("param", "AMG: " + amg.failure + "; falling back to UMFPACK");
+      } else {
+        char text[200];
+        std::snprintf(text, sizeof text,
+                      "AMG did not reach residual %.1e in %d iterations (%.1e); falling back to UMFPACK",
+                      options.amg.tolerance, amg.iterations, amg.residual);
+        progress("param", text);
+      }
+      info.fell_back = true;
+      solver_kind = ParamSolver::umfpack;
+    }
+  }
+  info.solver = solver_kind == ParamSolver::amg ? ParamSolver::amg : solver_kind;
   if (solver_kind == ParamSolver::umfpack) {
-    if (!umfpack) umfpack = std::make_unique<UmfpackSolver>(ordering);
+    if (!umfpack) umfpack = std::make_unique<UmfpackSolver>(options.ordering);
     umfpack->solve(s, xu, xv);
-  } else {
+  } else if (solver_kind == ParamSolver::eigen_sparse_lu) {
     using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
     const Eigen::Map<const RowMatrix> rows_view(count, count, int(s.value.size()), s.row_start.data(),
                                                 s.column.data(), s.value.data());
@@ -333,7 +444,8 @@ double solve_interior(const TutteRows& rows, const std::vector<int>& unknown, in
       throw SolverError("parameterize: the Tutte solve returned non-finite uv");
   for (uint32_t v = 0; v < unknown.size(); ++v)
     if (unknown[v] >= 0) uv[v] = {xu[unknown[v]], xv[unknown[v]]};
-  return relative_residual(s, xu, xv);
+  info.residual = info.solver == ParamSolver::amg ? amg_residual : relative_residual(s, xu, xv);
+  return info;
 }
 
 // Is loop position p strictly inside the forward arc (s, e) of a loop of n positions?
@@ -422,11 +534,20 @@ const char* to_string(ParamMethod method) {
 ParamSolver parse_param_solver(std::string_view name) {
   if (name == "umfpack") return ParamSolver::umfpack;
   if (name == "sparselu") return ParamSolver::eigen_sparse_lu;
-  throw InputError("unknown solver '" + std::string(name) + "' (expected umfpack or sparselu)");
+  if (name == "amg") return ParamSolver::amg;
+  throw InputError("unknown solver '" + std::string(name) + "' (expected amg, umfpack or sparselu)");
 }
 
 const char* to_string(ParamSolver solver) {
-  return solver == ParamSolver::umfpack ? "umfpack" : "sparselu";
+  switch (solver) {
+    case ParamSolver::amg:
+      return "amg";
+    case ParamSolver::umfpack:
+      return "umfpack";
+    case ParamSolver::eigen_sparse_lu:
+      return "sparselu";
+  }
+  return "?";
 }
 
 double signed_uv_area(std::span<const glm::dvec2> uv, const glm::uvec3& t) {
@@ -457,7 +578,19 @@ double sander_l2_stretch(const Mesh& mesh, std::span<const glm::dvec2> uv) {
 
 Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& options) {
   Stopwatch clock;
+  // MESHWAVE_PARAM_PROFILE=1: wall time of each step on stderr.
+  const bool profile = std::getenv("MESHWAVE_PARAM_PROFILE") != nullptr;
+  double last_mark = 0.0;
+  auto mark = [&](const char* step) {
+    if (!profile) return;
+    const double now = clock.ms();
+    char text[120];
+    std::snprintf(text, sizeof text, "%-10s %8.1f ms", step, now - last_mark);
+    progress("param", text);
+    last_mark = now;
+  };
   const TopologyReport topo = topology(mesh);
+  mark("topology");
   require_disc(topo, "parameterize");
   if (topo.isolated_vertices > 0)
     throw TopologyError("parameterize: " + std::to_string(topo.isolated_vertices) +
@@ -577,14 +710,22 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& optio
 
   // Interior.
   const ParamMethod base = options.method == ParamMethod::stretch ? ParamMethod::mean_value : options.method;
+  mark("boundary");
   const TutteRows rows = tutte_rows(mesh, base, on_boundary);
+  mark("weights");
   std::vector<int> unknown(n, -1);
   int count = 0;
   for (uint32_t v = 0; v < n; ++v)
     if (!on_boundary[v]) unknown[v] = count++;
   std::unique_ptr<UmfpackSolver> umfpack;
-  result.residual =
-      solve_interior(rows, unknown, count, {}, options.solver, umfpack, options.ordering, result.uv);
+  auto record = [&](const SolveInfo& info) {
+    result.residual = info.residual;
+    result.solver = info.solver;
+    result.solver_iterations = info.iterations;
+    result.solver_fell_back = result.solver_fell_back || info.fell_back;
+  };
+  record(solve_interior(rows, unknown, count, {}, options, umfpack, result.uv));
+  mark("solve");
   result.stretch_l2_initial = sander_l2_stretch(mesh, result.uv);
   result.stretch_l2 = result.stretch_l2_initial;
 
@@ -613,18 +754,18 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& optio
       log_mean /= n;
       for (double& s : next) s /= std::exp(log_mean);
       std::vector<glm::dvec2> trial = result.uv;
-      const double res =
-          solve_interior(rows, unknown, count, next, options.solver, umfpack, options.ordering, trial);
+      const SolveInfo info = solve_interior(rows, unknown, count, next, options, umfpack, trial);
       const double l2 = sander_l2_stretch(mesh, trial);
       if (!(l2 < result.stretch_l2)) break;
       result.uv = std::move(trial);
       result.stretch_l2 = l2;
-      result.residual = res;
+      record(info);
       scale = std::move(next);
       ++result.stretch_rounds;
     }
   }
 
+  mark("stretch");
   // Checks.
   for (const glm::uvec3& t : mesh.triangles) {
     const double a = signed_uv_area(result.uv, t);
@@ -638,6 +779,7 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& optio
     result.boundary_offset =
         std::max(result.boundary_offset, inside ? d : std::numeric_limits<double>::infinity());
   }
+  mark("checks");
   result.ms = clock.ms();
   return result;
 }

@@ -10,6 +10,12 @@
 // & Seidel 2004 ("A fast and simple stretch-minimizing mesh parameterization", Eq. 5:
 // w_ij <- w_ij / sigma(v_j)), reporting Sander et al. 2001's L2 stretch before/after.
 //
+// Solve (ParamSolver): by default algebraic multigrid (smoothed aggregation, Vanek, Mandel &
+// Brezina 1996) preconditioned GMRES on the interior M-matrix, both uv columns at once, to a
+// relative residual of 1e-14 (host/param/amg.h); UMFPACK when it does not converge. Measured
+// here (docs/BENCHMARKS.md, Parameterization): 2-2.6x faster than UMFPACK at 100k vertices and
+// 3.6-4.4x at 1M, uv within 3e-12 of UMFPACK's on every bench mesh kind.
+//
 // Ears (DESIGN.md §1): an interior edge joining two boundary vertices that land on the
 // same side of the square encloses a zero-area region. With automatic corners a corner is
 // moved into such an edge's boundary arc (so the ear's tip becomes a corner); with given
@@ -26,6 +32,7 @@
 #include <vector>
 
 #include "host/mesh/mesh.h"
+#include "host/param/amg.h"
 
 namespace meshwave {
 
@@ -40,13 +47,17 @@ enum class ParamMethod {
 ParamMethod parse_param_method(std::string_view name);
 const char* to_string(ParamMethod method);
 
-// Sparse direct solver for the (non-symmetric) Tutte system.
+// Linear solver for the (non-symmetric) Tutte system.
 enum class ParamSolver {
   umfpack,          // SuiteSparse UMFPACK (symmetric strategy, AMD or METIS ordering, no
-                    // iterative refinement, huge-page memory); default
+                    // iterative refinement, huge-page memory)
   eigen_sparse_lu,  // Eigen's own SparseLU (COLAMD); for comparison
+  amg,              // default: smoothed-aggregation AMG preconditioned GMRES (host/param/amg.h),
+                    // 2-4x faster than UMFPACK at 100k-1M vertices, same uv to < 3e-12; falls
+                    // back to UMFPACK (said on stderr and in Parameterization) when it does not
+                    // converge
 };
-ParamSolver parse_param_solver(std::string_view name);  // "umfpack" | "sparselu"
+ParamSolver parse_param_solver(std::string_view name);  // "amg" | "umfpack" | "sparselu"
 const char* to_string(ParamSolver solver);
 
 // Fill-reducing ordering of UMFPACK's factorization (the answer is the same to rounding).
@@ -64,9 +75,11 @@ struct ParameterizeOptions {
   // boundary cut into four arcs of equal length starting at the lowest-index boundary vertex.
   std::optional<std::array<uint32_t, 4>> corners;
   // Linear solver.
-  ParamSolver solver = ParamSolver::umfpack;
-  // UMFPACK only: the fill-reducing ordering.
+  ParamSolver solver = ParamSolver::amg;
+  // UMFPACK only (also the AMG fallback): the fill-reducing ordering.
   ParamOrdering ordering = ParamOrdering::amd;
+  // AMG only: the hierarchy, cycle and stopping residual.
+  AmgOptions amg;
   // `stretch` only: the most reweighting rounds (it stops earlier when stretch stops falling).
   int stretch_iterations = 10;
 };
@@ -77,11 +90,14 @@ struct Parameterization {
   std::vector<uint32_t> boundary;   // the boundary loop, counter-clockwise, from corners[0]
   ParamMethod method = ParamMethod::mean_value;
   // Checks of the result (every result is checked; nothing here is assumed):
-  int flipped = 0;                  // triangles with signed uv area <= 0 (degenerate included)
-  double uv_area_sum = 0.0;         // sum of signed uv triangle areas (1 for a bijection)
-  double boundary_offset = 0.0;     // largest distance of a boundary vertex from the perimeter
-  double residual = 0.0;            // relative max-norm residual of the last linear solve
-  double stretch_l2 = 0.0;          // Sander L2 stretch of the result (1 = best possible)
+  int flipped = 0;                            // triangles with signed uv area <= 0 (degenerate included)
+  double uv_area_sum = 0.0;                   // sum of signed uv triangle areas (1 for a bijection)
+  double boundary_offset = 0.0;               // largest distance of a boundary vertex from the perimeter
+  double residual = 0.0;                      // relative max-norm residual of the last linear solve
+  ParamSolver solver = ParamSolver::umfpack;  // the solver that gave the last solve's answer
+  int solver_iterations = 0;                  // AMG: GMRES iterations of the last solve (0 for LU)
+  bool solver_fell_back = false;              // AMG did not converge in some solve; UMFPACK solved it
+  double stretch_l2 = 0.0;                    // Sander L2 stretch of the result (1 = best possible)
   double stretch_l2_initial = 0.0;  // the same of the mean-value start (= stretch_l2 unless stretch)
   int stretch_rounds = 0;           // reweighting rounds taken (stretch only)
   int corners_moved = 0;            // automatic corners moved to resolve ears

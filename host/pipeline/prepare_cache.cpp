@@ -103,7 +103,7 @@ std::string prepare_options_text(const ParameterizeOptions& param, const ProxyOp
   std::string text = std::string("param=") + to_string(param.method) + ";corners=" + corners +
                      ";proxy_vertices=" + std::to_string(proxy.target_vertices) +
                      ";solver=" + to_string(param.solver);
-  if (param.solver == ParamSolver::umfpack)
+  if (param.solver == ParamSolver::umfpack || param.solver == ParamSolver::amg)  // amg: its fallback
     text += std::string(";ordering=") + (param.ordering == ParamOrdering::amd ? "amd" : "nested_dissection");
   if (param.method == ParamMethod::stretch)
     text += ";stretch_iterations=" + std::to_string(param.stretch_iterations);

@@ -9,11 +9,12 @@
 #include <algorithm>
 #include <cfloat>
 #include <limits>
-#include <queue>
 #include <string>
+#include <vector>
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
+#include "host/param/huge_pages.h"
 #include "host/proxy/locate.h"
 
 namespace meshwave {
@@ -45,11 +46,11 @@ bool uv_triangle_ok(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& 
 // Our uv rule for a collapse v0 -> v1 (fl, fr: the faces it removes): no flipped or
 // degenerate uv triangle, no corner removed, a boundary vertex only along the boundary onto
 // its own side of the square.
-bool uv_collapse_ok(OMesh& m, OpenMesh::VPropHandleT<glm::dvec2> uv, OMesh::HalfedgeHandle v0v1,
-                    double min_shape) {
+// `uv` is indexed by vertex (indices stay valid: no garbage collection while decimating).
+bool uv_collapse_ok(const OMesh& m, const glm::dvec2* uv, OMesh::HalfedgeHandle v0v1, double min_shape) {
   const auto v0 = m.from_vertex_handle(v0v1), v1 = m.to_vertex_handle(v0v1);
   const auto fl = m.face_handle(v0v1), fr = m.face_handle(m.opposite_halfedge_handle(v0v1));
-  const glm::dvec2 u0 = m.property(uv, v0), u1 = m.property(uv, v1);
+  const glm::dvec2 u0 = uv[v0.idx()], u1 = uv[v1.idx()];
   if (m.is_boundary(v0)) {
     const uint32_t s0 = side_mask(u0), s1 = side_mask(u1);
     // A corner (on two sides) never goes; a side vertex only along the boundary, onto its side.
@@ -67,7 +68,7 @@ bool uv_collapse_ok(OMesh& m, OpenMesh::VPropHandleT<glm::dvec2> uv, OMesh::Half
       auto fh_h = m.halfedge_handle(fh);
       for (int k = 0; k < 3; ++k, fh_h = m.next_halfedge_handle(fh_h)) {
         const auto vh = m.to_vertex_handle(fh_h);
-        p[k] = vh == v0 ? u1 : m.property(uv, vh);
+        p[k] = vh == v0 ? u1 : uv[vh.idx()];
       }
       if (!uv_triangle_ok(p[0], p[1], p[2], min_shape)) return false;
     }
@@ -84,7 +85,7 @@ class ModUvGuardT : public OpenMesh::Decimater::ModBaseT<MeshT> {
 
   explicit ModUvGuardT(MeshT& mesh) : Base(mesh, true) {}
 
-  void setup(OpenMesh::VPropHandleT<glm::dvec2> uv, double min_shape) {
+  void setup(const glm::dvec2* uv, double min_shape) {
     uv_ = uv;
     min_shape_ = min_shape;
   }
@@ -95,29 +96,79 @@ class ModUvGuardT : public OpenMesh::Decimater::ModBaseT<MeshT> {
   }
 
  private:
-  OpenMesh::VPropHandleT<glm::dvec2> uv_;
+  const glm::dvec2* uv_ = nullptr;
   double min_shape_ = 1e-9;
+};
+
+// A 4-ary min-heap (shallower than a binary heap: fewer cache misses per pop on large queues).
+template <class T>
+class QuaternaryHeap {
+ public:
+  void reserve(size_t n) { items_.reserve(n); }
+  bool empty() const { return items_.empty(); }
+  const T& top() const { return items_.front(); }
+  void push(const T& item) {
+    size_t i = items_.size();
+    items_.push_back(item);
+    while (i > 0) {
+      const size_t parent = (i - 1) / 4;
+      if (!(item < items_[parent])) break;
+      items_[i] = items_[parent];
+      i = parent;
+    }
+    items_[i] = item;
+  }
+  void pop() {
+    const T last = items_.back();
+    items_.pop_back();
+    const size_t n = items_.size();
+    if (n == 0) return;
+    size_t i = 0;
+    for (;;) {
+      const size_t first = 4 * i + 1;
+      if (first >= n) break;
+      size_t best = first;
+      const size_t end = std::min(first + 4, n);
+      for (size_t c = first + 1; c < end; ++c)
+        if (items_[c] < items_[best]) best = c;
+      if (!(items_[best] < last)) break;
+      items_[i] = items_[best];
+      i = best;
+    }
+    items_[i] = last;
+  }
+
+ private:
+  param_memory::HugeVector<T> items_;
 };
 
 // The lazy-queue driver (ProxyDriver::lazy_queue): the same cost as ModQuadricT (area-weighted
 // plane quadrics, cost (Q0 + Q1)(p1) of collapsing v0 into v1), the same topological tests as
-// OpenMesh's is_collapse_ok + BaseDecimaterT::is_collapse_legal, and the uv guard.
+// OpenMesh's is_collapse_ok + BaseDecimaterT::is_collapse_legal, and the uv guard. It works on
+// the OpenMesh mesh's own arrays (halfedge connectivity through the kernel's inline accessors,
+// status bits and points through pointers taken once) and collapses with the same steps as
+// OpenMesh's PolyConnectivity::collapse, so the mesh stays a valid OpenMesh mesh.
 class LazyDecimator {
  public:
-  LazyDecimator(OMesh& m, OpenMesh::VPropHandleT<glm::dvec2> uv, bool guard, double min_shape)
+  // `m`, `uv` (per vertex) and `quadric_source` (the triangles, in the order they were added to
+  // `m`) describe the same mesh.
+  LazyDecimator(OMesh& m, const Mesh& quadric_source, const glm::dvec2* uv, bool guard, double min_shape)
       : m_(m),
         uv_(uv),
         guard_(guard),
         min_shape_(min_shape),
-        q_(m.n_vertices()),
-        stamp_(m.n_vertices(), 0),
+        vertex_status_(m.property(m.vertex_status_pph()).data_vector().data()),
+        edge_status_(m.property(m.edge_status_pph()).data_vector().data()),
+        face_status_(m.property(m.face_status_pph()).data_vector().data()),
+        vertex_(m.n_vertices()),
+        live_(m.n_vertices()),
         tag_(m.n_vertices(), 0),
-        live_(m.n_vertices()) {
-    for (auto fh : m_.faces()) {
-      OMesh::Point p[3];
-      OMesh::VertexHandle v[3];
-      int k = 0;
-      for (auto vh : m_.fv_range(fh)) v[k] = vh, p[k++] = m_.point(vh);
+        on_boundary_(m.n_vertices(), 0) {
+    const OMesh::Point* points = m.points();
+    for (size_t v = 0; v < vertex_.size(); ++v) vertex_[v].p = points[v];
+    // Quadrics as ModQuadricT builds them (same arithmetic, same face order).
+    for (const glm::uvec3& t : quadric_source.triangles) {
+      const OMesh::Point p[3] = {points[t.x], points[t.y], points[t.z]};
       OpenMesh::Vec3d n = (p[1] - p[0]) % (p[2] - p[0]);
       double area = n.norm();
       if (area > FLT_MIN) {
@@ -126,130 +177,241 @@ class LazyDecimator {
       }
       OpenMesh::Geometry::Quadricd q(n[0], n[1], n[2], -(p[0] | n));
       q *= area;
-      for (int i = 0; i < 3; ++i) q_[v[i].idx()] += q;
+      for (int i = 0; i < 3; ++i) vertex_[t[i]].q += q;
     }
+    // A vertex's side never changes: collapses keep boundary vertices on the boundary (a
+    // boundary vertex moves only along it) and interior ones inside.
+    for (auto vh : m_.vertices()) on_boundary_[vh.idx()] = m_.is_boundary(vh);
   }
 
-  // Entries are lower bounds: evaluate() queues a vertex's cheapest collapse without testing
-  // it (most entries go stale before they reach the top). A popped untested entry whose
-  // collapse is legal is the vertex's cheapest legal collapse, so it is taken; otherwise the
-  // vertex is re-queued with its cheapest legal collapse (tested). The collapse order is that
-  // of testing every candidate eagerly (except where a cheaper collapse became legal after its
-  // vertex was last evaluated: found here, missed there), at a fraction of the legality tests
-  // (98k collapses of a 100k-vertex disc: 114k tests, 366k heap entries).
+  // Entries are lower bounds: a vertex's cheapest collapse is queued without testing it (most
+  // entries go stale before they reach the top). A popped untested entry whose collapse is
+  // legal is the vertex's cheapest legal collapse, so it is taken; otherwise the vertex is
+  // re-queued with its cheapest legal collapse (tested). The collapse order is that of testing
+  // every candidate eagerly (except where a cheaper collapse became legal after its vertex was
+  // last evaluated: found here, missed there), at a fraction of the legality tests.
+  //
+  // Each vertex's cheapest collapse (legal or not) is kept up to date incrementally: collapsing
+  // v0 into v1 changes only v1's quadric and replaces the neighbours' collapse u -> v0 by
+  // u -> v1, so a neighbour whose cheapest collapse went elsewhere compares that one with its
+  // new u -> v1 (one quadric evaluation) instead of re-evaluating all of its collapses.
   void decimate_to(size_t target) {
-    for (auto vh : m_.vertices()) evaluate(vh);
+    heap_.reserve(vertex_.size() + vertex_.size() / 2);
+    for (auto vh : m_.vertices()) {
+      recollect(vh.idx());
+      offer(vh.idx());
+    }
     size_t alive = m_.n_vertices();
     while (alive > target && !heap_.empty()) {
       const Entry e = heap_.top();
       heap_.pop();
-      const OMesh::VertexHandle v0(e.vertex);
-      if (m_.status(v0).deleted() || e.stamp != stamp_[e.vertex]) continue;  // stale
-      live_[e.vertex].halfedge = -1;  // popped: no live entry until it is queued again
-      const OMesh::HalfedgeHandle h(e.halfedge);
-      if (!legal(h)) {  // not tested yet, or the neighbourhood changed since it was queued
-        evaluate_legal(v0, e.tested ? -1 : e.halfedge);
+      const int i0 = e.vertex;
+      Live& live = live_[i0];
+      // Stale: the vertex was queued again since (or collapsed, or popped) and this is not its
+      // live entry.
+      if (live.collapse.target < 0 || live.collapse.cost != e.cost || live.collapse.length2 != e.length2)
+        continue;
+      // An untested entry that is not the vertex's cheapest collapse: that one became costlier
+      // after this entry was queued (see offer); queue it now, in its place in the order.
+      if (!live.tested && !(live.collapse == vertex_[i0].best)) {
+        push(i0, vertex_[i0].best, false);
         continue;
       }
-      const OMesh::VertexHandle v1 = m_.to_vertex_handle(h);
-      q_[v1.idx()] += q_[v0.idx()];
-      m_.collapse(h);
+      const int i1 = live.collapse.target;
+      const bool tested = live.tested;
+      live.collapse.target = -1;  // popped: no live entry until it is queued again
+      const OMesh::VertexHandle v0(i0);
+      const OMesh::HalfedgeHandle h = outgoing(v0, i1);
+      if (!h.is_valid() || !legal(h)) {  // not tested yet, or the neighbourhood changed since
+        requeue_legal(i0, tested ? -1 : i1);
+        continue;
+      }
+      vertex_[i1].q += vertex_[i0].q;
+      collapse(h);
       --alive;
-      evaluate(v1);
-      for (auto vh : m_.vv_range(v1)) evaluate(vh);
+      recollect(i1);
+      offer(i1);
+      const auto start = m_.halfedge_handle(OMesh::VertexHandle(i1));
+      auto g = start;
+      do {
+        const int u = m_.to_vertex_handle(g).idx();
+        update(u, i0, i1);
+        offer(u);
+        g = m_.cw_rotated_halfedge_handle(g);
+      } while (g != start);
     }
   }
 
  private:
-  // Ordered by quadric cost, then (equal costs, e.g. 0 everywhere on a flat region) by edge
-  // length, so flat regions are thinned evenly instead of collapsing into a growing fan.
+  // One outgoing collapse of a vertex, ordered by quadric cost, then (equal costs, e.g. 0
+  // everywhere on a flat region) by edge length, so flat regions are thinned evenly instead of
+  // collapsing into a growing fan, then by the target's index. target -1: none.
+  struct Collapse {
+    double cost = 0.0;
+    double length2 = 0.0;
+    int target = -1;
+    // In a vertex's cheapest collapse: another of its collapses has the same cost and length
+    // (the first in OpenMesh's clockwise circulation order wins such a tie, as in DecimaterT's
+    // and the eager loop's scan, so ties are resolved by a full scan).
+    bool tied = false;
+    // Cost and length only: which collapse of one vertex is cheaper.
+    bool cheaper_than(const Collapse& o) const {
+      return cost != o.cost ? cost < o.cost : length2 < o.length2;
+    }
+    bool same_cost(const Collapse& o) const { return cost == o.cost && length2 == o.length2; }
+    bool operator<(const Collapse& o) const {
+      if (cost != o.cost) return cost < o.cost;
+      if (length2 != o.length2) return length2 < o.length2;
+      return target < o.target;
+    }
+    bool operator==(const Collapse& o) const {
+      return target == o.target && cost == o.cost && length2 == o.length2;
+    }
+  };
+
+  // What collapse costs read, per vertex, in one 128-byte record (two cache lines): the quadric
+  // (merged ones summed), the position, and the vertex's cheapest collapse (legal or not).
+  struct VertexData {
+    OpenMesh::Geometry::Quadricd q;
+    OMesh::Point p;
+    Collapse best;
+  };
+  static_assert(sizeof(VertexData) == 128);
+
+  // The collapse a vertex's live (newest, unpopped) heap entry holds; target -1: none.
+  struct Live {
+    Collapse collapse;
+    bool tested = false;  // legality tested when queued (else the entry is a lower bound)
+  };
+
+  // A heap entry: a vertex's queued collapse cost. It is the vertex's live entry while live_
+  // holds the same cost and length (an older entry with the very same key is processed in the
+  // same place of the order, so either may stand for it).
   struct Entry {
     double cost;
     double length2;
     int vertex;
-    uint32_t stamp;
-    int halfedge;
-    bool tested;  // legality tested when queued (else the entry is a lower bound)
-    bool operator>(const Entry& o) const {
-      if (cost != o.cost) return cost > o.cost;
-      if (length2 != o.length2) return length2 > o.length2;
-      return vertex > o.vertex;
-    }
-  };
-
-  // One outgoing collapse of a vertex: cost, length and its position in circulation order
-  // (the last tie-break, as the eager loop had it).
-  struct Candidate {
-    double cost;
-    double length2;
-    int order;
-    int halfedge;
-    bool operator<(const Candidate& o) const {
+    bool operator<(const Entry& o) const {
       if (cost != o.cost) return cost < o.cost;
       if (length2 != o.length2) return length2 < o.length2;
-      return order < o.order;
+      return vertex < o.vertex;
     }
   };
 
-  // Fills candidates_ with v's outgoing collapses; false when v may not move at all.
-  bool collect(OMesh::VertexHandle v) {
-    candidates_.clear();
-    if (m_.status(v).deleted() || m_.status(v).locked()) return false;
-    const OpenMesh::Geometry::Quadricd& q0 = q_[v.idx()];
-    const OMesh::Point p0 = m_.point(v);
-    int order = 0;
-    for (auto h : m_.voh_range(v)) {
-      const auto v1 = m_.to_vertex_handle(h);
-      OpenMesh::Geometry::Quadricd q = q0;
-      q += q_[v1.idx()];
-      const OMesh::Point& p1 = m_.point(v1);
-      candidates_.push_back({q(p1), (p1 - p0).sqrnorm(), order++, h.idx()});
-    }
-    return true;
+  bool movable(int v) const {
+    const OpenMesh::Attributes::StatusInfo& s = vertex_status_[v];
+    return !s.deleted() && !s.locked();
   }
 
-  // Queues v's cheapest outgoing collapse, untested (a lower bound of its cheapest legal one).
-  // When v's live entry already holds exactly that collapse, nothing is queued (after a
-  // collapse most neighbours' cheapest collapse is unchanged; this keeps the heap small).
-  void evaluate(OMesh::VertexHandle v) {
-    const int i = v.idx();
-    if (!collect(v) || candidates_.empty()) {
-      ++stamp_[i];
-      live_[i].halfedge = -1;
+  // Collapsing u into w: cost (Q_u + Q_w)(p_w) (as ModQuadricT computes it) and length.
+  Collapse collapse_of(int u, int w) const {
+    const VertexData& a = vertex_[u];
+    const VertexData& b = vertex_[w];
+    OpenMesh::Geometry::Quadricd q = a.q;
+    q += b.q;
+    return {q(b.p), (b.p - a.p).sqrnorm(), w};
+  }
+
+  // The outgoing halfedge of v pointing at vertex `to` (invalid when they are not adjacent).
+  OMesh::HalfedgeHandle outgoing(OMesh::VertexHandle v, int to) const {
+    const auto start = m_.halfedge_handle(v);
+    auto h = start;
+    do {
+      if (m_.to_vertex_handle(h).idx() == to) return h;
+      h = m_.cw_rotated_halfedge_handle(h);
+    } while (h != start);
+    return OMesh::HalfedgeHandle();
+  }
+
+  // vertex_[v].best = v's cheapest outgoing collapse, from all of them (none when v may not move).
+  void recollect(int v) {
+    Collapse best;
+    if (movable(v)) {
+      // Neighbours first, their records prefetched, then the costs: the cache misses on the
+      // neighbours' records overlap instead of following one another.
+      neighbours_.clear();
+      const auto start = m_.halfedge_handle(OMesh::VertexHandle(v));
+      auto h = start;
+      do {
+        const int w = m_.to_vertex_handle(h).idx();
+        neighbours_.push_back(w);
+        __builtin_prefetch(&vertex_[w]);
+        __builtin_prefetch(reinterpret_cast<const char*>(&vertex_[w]) + 64);
+        h = m_.cw_rotated_halfedge_handle(h);
+      } while (h != start);
+      for (int w : neighbours_) {
+        const Collapse c = collapse_of(v, w);
+        if (best.target < 0 || c.cheaper_than(best))
+          best = c;
+        else if (c.same_cost(best))
+          best.tied = true;
+      }
+    }
+    vertex_[v].best = best;
+  }
+
+  // After v0 collapsed into v1, u (a neighbour of v1) lost u -> v0 and has a new u -> v1.
+  void update(int u, int v0, int v1) {
+    Collapse& best = vertex_[u].best;
+    if (best.target < 0 || best.tied || best.target == v0 || best.target == v1) return recollect(u);
+    const Collapse c = collapse_of(u, v1);
+    if (c.cheaper_than(best))
+      best = c;
+    else if (c.same_cost(best))
+      recollect(u);  // a tie: the circulation order decides
+  }
+
+  // Queues v's cheapest collapse, untested (a lower bound of its cheapest legal one), unless
+  // v's live entry already holds exactly that collapse (after a collapse most neighbours'
+  // cheapest collapse is unchanged) or is an untested, strictly cheaper one: that entry is then
+  // still a lower bound, and when it pops, v's cheapest collapse is queued in its stead (several
+  // cost increases before it pops give one entry; the order collapses are tested and taken in
+  // is the same).
+  void offer(int v) {
+    const Collapse& best = vertex_[v].best;
+    const Collapse& live = live_[v].collapse;
+    if (best.target < 0) {
+      live_[v].collapse.target = -1;
       return;
     }
-    const Candidate best = *std::min_element(candidates_.begin(), candidates_.end());
-    const Live& live = live_[i];
-    if (live.halfedge == best.halfedge && live.cost == best.cost && live.length2 == best.length2) return;
-    push(i, best.cost, best.length2, best.halfedge, false);
+    if (live.target >= 0 && (live == best || (!live_[v].tested && live.cheaper_than(best)))) return;
+    push(v, best, false);
   }
 
-  void push(int vertex, double cost, double length2, int halfedge, bool tested) {
-    const uint32_t s = ++stamp_[vertex];
-    live_[vertex] = {cost, length2, halfedge};
-    heap_.push({cost, length2, vertex, s, halfedge, tested});
+  void push(int vertex, const Collapse& c, bool tested) {
+    live_[vertex] = {c, tested};
+    heap_.push({c.cost, c.length2, vertex});
   }
 
   // Queues v's cheapest legal outgoing collapse (tested in cost order until one passes);
-  // `known_illegal` (or -1) was just found illegal and is skipped.
-  void evaluate_legal(OMesh::VertexHandle v, int known_illegal) {
-    const int i = v.idx();
-    ++stamp_[i];
-    live_[i].halfedge = -1;
-    if (!collect(v)) return;
-    std::sort(candidates_.begin(), candidates_.end());
+  // `known_illegal` (a target, or -1) was just found illegal and is skipped.
+  void requeue_legal(int v, int known_illegal) {
+    live_[v].collapse.target = -1;
+    if (!movable(v)) return;
+    candidates_.clear();
+    const auto start = m_.halfedge_handle(OMesh::VertexHandle(v));
+    auto h = start;
+    do {
+      candidates_.push_back({collapse_of(v, m_.to_vertex_handle(h).idx()), h});
+      h = m_.cw_rotated_halfedge_handle(h);
+    } while (h != start);
+    // By cost and length, ties in circulation order.
+    std::stable_sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
+      return a.collapse.cheaper_than(b.collapse);
+    });
     for (const Candidate& c : candidates_)
-      if (c.halfedge != known_illegal && legal(OMesh::HalfedgeHandle(c.halfedge))) {
-        push(i, c.cost, c.length2, c.halfedge, true);
+      if (c.collapse.target != known_illegal && legal(c.halfedge)) {
+        push(v, c.collapse, true);
         return;
       }
   }
 
   bool legal(OMesh::HalfedgeHandle h) {
     const auto v0 = m_.from_vertex_handle(h), v1 = m_.to_vertex_handle(h);
-    if (m_.status(m_.edge_handle(h)).deleted() || m_.status(v0).deleted() || m_.status(v1).deleted())
+    if (edge_status_[m_.edge_handle(h).idx()].deleted() || vertex_status_[v0.idx()].deleted() ||
+        vertex_status_[v1.idx()].deleted())
       return false;
-    if (m_.status(v0).locked()) return false;
+    if (vertex_status_[v0.idx()].locked()) return false;
     const auto o = m_.opposite_halfedge_handle(h);
     const bool has_l = !m_.is_boundary(h), has_r = !m_.is_boundary(o);
     const auto vl = has_l ? m_.to_vertex_handle(m_.next_halfedge_handle(h)) : OMesh::VertexHandle();
@@ -282,7 +444,7 @@ class LazyDecimator {
       g = m_.cw_rotated_halfedge_handle(g);
     } while (g != start1);
     // A tetrahedron-like configuration (vl, vr of valence 3 joined by an edge).
-    if (has_l && has_r && valence_is_3(vl) && valence_is_3(vr) && m_.find_halfedge(vl, vr).is_valid())
+    if (has_l && has_r && valence_is_3(vl) && valence_is_3(vr) && outgoing(vl, vr.idx()).is_valid())
       return false;
     // v0 needs at least 2 incident faces.
     if (m_.cw_rotated_halfedge_handle(m_.cw_rotated_halfedge_handle(h)) == h) return false;
@@ -290,31 +452,127 @@ class LazyDecimator {
   }
 
   bool valence_is_3(OMesh::VertexHandle v) const {
+    const auto start = m_.halfedge_handle(v);
+    auto h = start;
     int count = 0;
-    for (auto h : m_.voh_range(v)) {
-      (void)h;
+    do {
       if (++count > 3) return false;
-    }
+      h = m_.cw_rotated_halfedge_handle(h);
+    } while (h != start);
     return count == 3;
   }
 
+  // OpenMesh's PolyConnectivity::collapse(h) step by step (collapse_edge, then collapse_loop on
+  // each face left with two edges), the same pointers set in the same order, so the resulting
+  // mesh is the one OpenMesh gives; adjust_outgoing_halfedge walks only boundary vertices (an
+  // interior vertex has no boundary halfedge to find).
+  void collapse(OMesh::HalfedgeHandle h0) {
+    const auto h1 = m_.next_halfedge_handle(h0);
+    const auto o0 = m_.opposite_halfedge_handle(h0);
+    const auto o1 = m_.next_halfedge_handle(o0);
+    collapse_edge(h0);
+    if (m_.next_halfedge_handle(m_.next_halfedge_handle(h1)) == h1)
+      collapse_loop(m_.next_halfedge_handle(h1));
+    if (m_.next_halfedge_handle(m_.next_halfedge_handle(o1)) == o1) collapse_loop(o1);
+  }
+
+  void collapse_edge(OMesh::HalfedgeHandle h) {
+    const auto hn = m_.next_halfedge_handle(h), hp = m_.prev_halfedge_handle(h);
+    const auto o = m_.opposite_halfedge_handle(h);
+    const auto on = m_.next_halfedge_handle(o), op = m_.prev_halfedge_handle(o);
+    const auto fh = m_.face_handle(h), fo = m_.face_handle(o);
+    const auto vh = m_.to_vertex_handle(h), vo = m_.to_vertex_handle(o);
+    // Halfedges into vo now end at vh.
+    const auto start = m_.halfedge_handle(vo);
+    auto g = start;
+    do {
+      m_.set_vertex_handle(m_.opposite_halfedge_handle(g), vh);
+      g = m_.cw_rotated_halfedge_handle(g);
+    } while (g != start);
+    m_.set_next_halfedge_handle(hp, hn);
+    m_.set_next_halfedge_handle(op, on);
+    if (fh.is_valid()) m_.set_halfedge_handle(fh, hn);
+    if (fo.is_valid()) m_.set_halfedge_handle(fo, on);
+    if (m_.halfedge_handle(vh) == o) m_.set_halfedge_handle(vh, hn);
+    adjust_outgoing_halfedge(vh);
+    m_.set_isolated(vo);
+    edge_status_[m_.edge_handle(h).idx()].set_deleted(true);
+    vertex_status_[vo.idx()].set_deleted(true);
+  }
+
+  void collapse_loop(OMesh::HalfedgeHandle h0) {
+    const auto h1 = m_.next_halfedge_handle(h0);
+    const auto o0 = m_.opposite_halfedge_handle(h0), o1 = m_.opposite_halfedge_handle(h1);
+    const auto v0 = m_.to_vertex_handle(h0), v1 = m_.to_vertex_handle(h1);
+    const auto fh = m_.face_handle(h0), fo = m_.face_handle(o0);
+    m_.set_next_halfedge_handle(h1, m_.next_halfedge_handle(o0));
+    m_.set_next_halfedge_handle(m_.prev_halfedge_handle(o0), h1);
+    m_.set_face_handle(h1, fo);
+    m_.set_halfedge_handle(v0, h1);
+    adjust_outgoing_halfedge(v0);
+    m_.set_halfedge_handle(v1, o1);
+    adjust_outgoing_halfedge(v1);
+    if (fo.is_valid() && m_.halfedge_handle(fo) == o0) m_.set_halfedge_handle(fo, h1);
+    if (fh.is_valid()) {
+      m_.set_halfedge_handle(fh, OMesh::HalfedgeHandle());
+      face_status_[fh.idx()].set_deleted(true);
+    }
+    edge_status_[m_.edge_handle(h0).idx()].set_deleted(true);
+  }
+
+  // A boundary vertex's halfedge must be its outgoing boundary halfedge (OpenMesh's invariant).
+  void adjust_outgoing_halfedge(OMesh::VertexHandle v) {
+    if (!on_boundary_[v.idx()]) return;
+    const auto start = m_.halfedge_handle(v);
+    auto h = start;
+    do {
+      if (m_.is_boundary(h)) {
+        m_.set_halfedge_handle(v, h);
+        return;
+      }
+      h = m_.cw_rotated_halfedge_handle(h);
+    } while (h != start);
+  }
+
+  struct Candidate {
+    Collapse collapse;
+    OMesh::HalfedgeHandle halfedge;
+  };
+
   OMesh& m_;
-  OpenMesh::VPropHandleT<glm::dvec2> uv_;
+  const glm::dvec2* uv_;
   bool guard_;
   double min_shape_;
-  std::vector<OpenMesh::Geometry::Quadricd> q_;
-  std::vector<uint32_t> stamp_;
-  std::vector<uint32_t> tag_;
+  OpenMesh::Attributes::StatusInfo* vertex_status_;
+  OpenMesh::Attributes::StatusInfo* edge_status_;
+  OpenMesh::Attributes::StatusInfo* face_status_;
+  param_memory::HugeVector<VertexData> vertex_;
+  param_memory::HugeVector<Live> live_;  // per vertex: its live heap entry's collapse
+  param_memory::HugeVector<uint32_t> tag_;
   uint32_t tag_id_ = 0;
-  // Per vertex: the collapse its live (newest, not yet popped) heap entry holds; halfedge -1: none.
-  struct Live {
-    double cost = 0.0, length2 = 0.0;
-    int halfedge = -1;
-  };
-  std::vector<Live> live_;
+  std::vector<uint8_t> on_boundary_;
   std::vector<Candidate> candidates_;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap_;
+  std::vector<int> neighbours_;
+  QuaternaryHeap<Entry> heap_;
 };
+
+// The indices of the elements that are not deleted, in the order OpenMesh's
+// ArrayKernel::garbage_collection leaves them (it fills each hole with the last survivor).
+template <class IsDeleted>
+std::vector<uint32_t> garbage_collection_order(uint32_t count, IsDeleted is_deleted) {
+  std::vector<uint32_t> slot(count);
+  for (uint32_t i = 0; i < count; ++i) slot[i] = i;
+  if (count == 0) return slot;
+  uint32_t i0 = 0, i1 = count - 1;
+  for (;;) {
+    while (!is_deleted(slot[i0]) && i0 < i1) ++i0;
+    while (is_deleted(slot[i1]) && i0 < i1) --i1;
+    if (i0 >= i1) break;
+    std::swap(slot[i0], slot[i1]);
+  }
+  slot.resize(is_deleted(slot[i0]) ? i0 : i0 + 1);
+  return slot;
+}
 
 }  // namespace
 
@@ -336,16 +594,8 @@ Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOp
 
   OMesh om;
   om.reserve(n, size_t(n) + mesh.triangles.size(), mesh.triangles.size());
-  OpenMesh::VPropHandleT<glm::dvec2> uv_prop;
-  OpenMesh::VPropHandleT<uint32_t> index_prop;
-  om.add_property(uv_prop);
-  om.add_property(index_prop);
-  for (uint32_t v = 0; v < n; ++v) {
-    const auto vh =
-        om.add_vertex(OMesh::Point(mesh.positions[v].x, mesh.positions[v].y, mesh.positions[v].z));
-    om.property(uv_prop, vh) = param.uv[v];
-    om.property(index_prop, vh) = v;
-  }
+  for (uint32_t v = 0; v < n; ++v)
+    om.add_vertex(OMesh::Point(mesh.positions[v].x, mesh.positions[v].y, mesh.positions[v].z));
   for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
     const glm::uvec3 tri = mesh.triangles[t];
     const auto fh = om.add_face(OMesh::VertexHandle(int(tri.x)), OMesh::VertexHandle(int(tri.y)),
@@ -358,10 +608,11 @@ Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOp
   if (options.guard_uv)
     for (uint32_t c : param.corners) om.status(OMesh::VertexHandle(int(c))).set_locked(true);
 
+  // Vertex and face indices stay those of `mesh` while decimating (deleted ones are only
+  // flagged), so uv and quadric inputs are plain arrays indexed like the mesh.
   if (target < n && options.driver == ProxyDriver::lazy_queue) {
-    LazyDecimator decimator(om, uv_prop, options.guard_uv, options.min_uv_shape);
+    LazyDecimator decimator(om, mesh, param.uv.data(), options.guard_uv, options.min_uv_shape);
     decimator.decimate_to(target);
-    om.garbage_collection();
   } else if (target < n) {
     OpenMesh::Decimater::DecimaterT<OMesh> decimater(om);
     OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
@@ -369,33 +620,36 @@ Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOp
     decimater.add(quadric);
     if (options.guard_uv) {
       decimater.add(guard);
-      decimater.module(guard).setup(uv_prop, options.min_uv_shape);
+      decimater.module(guard).setup(param.uv.data(), options.min_uv_shape);
     }
     if (!decimater.initialize()) throw Error("build_proxy: the OpenMesh decimater did not initialize");
     decimater.decimate_to(target);
-    om.garbage_collection();
   }
 
+  // The survivors, numbered as om.garbage_collection() would number them (without compacting
+  // all of the mesh's arrays: only the few survivors are read).
+  const std::vector<uint32_t> survivors = garbage_collection_order(
+      n, [&](uint32_t v) { return om.status(OMesh::VertexHandle(int(v))).deleted(); });
+  const std::vector<uint32_t> surviving_faces = garbage_collection_order(
+      uint32_t(om.n_faces()), [&](uint32_t f) { return om.status(OMesh::FaceHandle(int(f))).deleted(); });
   Proxy proxy;
   proxy.target_vertices = target;
-  const uint32_t pn = uint32_t(om.n_vertices());
+  const uint32_t pn = uint32_t(survivors.size());
   proxy.mesh.positions.resize(pn);
   proxy.uv.resize(pn);
-  proxy.original_vertex.resize(pn);
+  proxy.original_vertex = survivors;
   std::vector<uint32_t> proxy_of(n, UINT32_MAX);
-  for (auto vh : om.vertices()) {
-    const uint32_t i = uint32_t(vh.idx());
-    const auto p = om.point(vh);
-    proxy.mesh.positions[i] = {p[0], p[1], p[2]};
-    proxy.uv[i] = om.property(uv_prop, vh);
-    proxy.original_vertex[i] = om.property(index_prop, vh);
-    proxy_of[proxy.original_vertex[i]] = i;
+  for (uint32_t i = 0; i < pn; ++i) {
+    const uint32_t v = survivors[i];
+    proxy.mesh.positions[i] = mesh.positions[v];
+    proxy.uv[i] = param.uv[v];
+    proxy_of[v] = i;
   }
-  proxy.mesh.triangles.reserve(om.n_faces());
-  for (auto fh : om.faces()) {
+  proxy.mesh.triangles.reserve(surviving_faces.size());
+  for (uint32_t f : surviving_faces) {
     glm::uvec3 t;
     int k = 0;
-    for (auto vh : om.fv_range(fh)) t[k++] = uint32_t(vh.idx());
+    for (auto vh : om.fv_range(OMesh::FaceHandle(int(f)))) t[k++] = proxy_of[vh.idx()];
     proxy.mesh.triangles.push_back(t);
   }
   for (int k = 0; k < 4; ++k) {
