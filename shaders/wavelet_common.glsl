@@ -125,6 +125,21 @@ int extend_near(int i, int n) {
 #define STRIP_ROWS 64
 #define WINDOW_ROWS 10
 
+// The strip of a fused pass's invocation: n the side of the plain band (h the subbands'),
+// column block k of blocks_x (16 plain columns each), rows y0 .. y0 + STRIP_ROWS of strip b
+// (the invocation returns past the last strip), `pairs` output row pairs per strip, channel
+// c; left/right: the first/last column block (whose windows wrap around).
+#define FUSED_STRIP_COORDINATES()                                       \
+  const int n = int(pc.n), h = n >> 1;                                  \
+  const int blocks_x = n >> 4;                                          \
+  const int block = int(gl_GlobalInvocationID.x);                       \
+  const int k = block & (blocks_x - 1), b = block >> pc.block_shift;   \
+  const int y0 = STRIP_ROWS * b;                                        \
+  if (y0 >= n) return;                                                  \
+  const int pairs = min(STRIP_ROWS, n) >> 1;                            \
+  const uint c = gl_GlobalInvocationID.z;                               \
+  const bool left = k == 0, right = k == blocks_x - 1;
+
 // The column filter of output row parity T (even_tap: window rows 0..8; odd_tap:
 // rows 1..9) on component vec4 q of the window W.
 #define COLUMN(T, W, o, q)                                                                          \

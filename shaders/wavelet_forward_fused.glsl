@@ -53,15 +53,7 @@ void filter_row(vec4 a, vec4 b, vec4 c, vec4 d, vec4 e, vec4 f, bool left, bool 
 }
 
 void main() {
-  const int n = int(pc.n), h = n >> 1;
-  const int blocks_x = n >> 4;
-  const int block = int(gl_GlobalInvocationID.x);
-  const int k = block & (blocks_x - 1), b = block >> pc.block_shift;
-  const int y0 = STRIP_ROWS * b;
-  if (y0 >= n) return;
-  const int pairs = min(STRIP_ROWS, n) >> 1;
-  const uint c = gl_GlobalInvocationID.z;
-  const bool left = k == 0, right = k == blocks_x - 1;
+  FUSED_STRIP_COORDINATES()
 
   // Window w[i] = x[16k - 4 + i], i in [0, 24): six texels per row.
   const int plane = int(pc.plain_offset + c * pc.plain_channel_stride) >> 2;

@@ -58,15 +58,7 @@ void filter_row(vec4 L0, vec4 L1, vec4 L2, vec4 L3, vec4 H0, vec4 H1, vec4 H2, v
 }
 
 void main() {
-  const int n = int(pc.n), h = n >> 1;
-  const int blocks_x = n >> 4;
-  const int block = int(gl_GlobalInvocationID.x);
-  const int k = block & (blocks_x - 1), b = block >> pc.block_shift;
-  const int y0 = STRIP_ROWS * b;
-  if (y0 >= n) return;
-  const int pairs = min(STRIP_ROWS, n) >> 1;
-  const uint c = gl_GlobalInvocationID.z;
-  const bool left = k == 0, right = k == blocks_x - 1;
+  FUSED_STRIP_COORDINATES()
 
   // Band columns 8k - 4 .. 8k + 12: texels 2k - 1 .. 2k + 2 of each half.
   const int t0 = band_texel(2 * k - 1, h), t1 = band_texel(2 * k, h), t2 = band_texel(2 * k + 1, h),
