@@ -34,6 +34,22 @@ TEST(CliPrepare, WritesProxyPictureAndCacheWithTheJsonContract) {
   EXPECT_EQ(order["original_vertex"].size(), 64u);
 }
 
+// Without --quiet the stages report on stderr; with it, stderr stays empty and the result is the same.
+TEST(CliPrepare, QuietSilencesProgressOnly) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(input, "nefertiti.off");
+  const auto loud_dir = test::temp_dir("cli_prepare_loud"), quiet_dir = test::temp_dir("cli_prepare_quiet");
+  const test::ToolResult loud = test::run_tool({"prepare", input.string(), "-o", loud_dir.string(), "--json"});
+  const test::ToolResult quiet =
+      test::run_tool({"prepare", input.string(), "-o", quiet_dir.string(), "--json", "--quiet"});
+  ASSERT_EQ(loud.exit_code, 0) << loud.err;
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_NE(loud.err.find("parameterizing"), std::string::npos) << loud.err;
+  EXPECT_EQ(quiet.err, "");
+  const nlohmann::json a = nlohmann::json::parse(loud.out), b = nlohmann::json::parse(quiet.out);
+  EXPECT_EQ(a["proxy"]["vertices"], b["proxy"]["vertices"]);
+  EXPECT_EQ(a["parameterization"]["stretch_l2"], b["parameterization"]["stretch_l2"]);
+}
+
 TEST(CliPrepare, OptionsReachTheResult) {
   MESHWAVE_SHARED_DATA_OR_SKIP(input, "nefertiti.off");
   const auto dir = test::temp_dir("cli_prepare_options");

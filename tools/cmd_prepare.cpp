@@ -29,6 +29,7 @@ namespace meshwave::cli {
 namespace {
 
 int run_prepare(const Args& args) {
+  set_progress_enabled(!args.flag("quiet"));
   const std::filesystem::path input = args.positional().at(0);
   const auto output = args.value("output");
   if (!output) throw UsageError("prepare needs an output folder: -o DIR");
@@ -152,7 +153,7 @@ const CommandRegistrar registrar({
     "prepare",
     "parameterize a disc mesh onto the square and build its editable proxy (steps 1-2)",
     "meshwave prepare IN -o DIR [--mesh I] [--proxy-vertices N] [--corners a,b,c,d] "
-    "[--param meanvalue|uniform|cotangent|stretch] [--solver amg|umfpack|sparselu] [--json]",
+    "[--param meanvalue|uniform|cotangent|stretch] [--solver amg|umfpack|sparselu] [--json] [--quiet]",
     "Maps the disc mesh of IN onto [0,1]^2 (Floater mean-value weights by default; the\n"
     "boundary by arc length onto the perimeter, four corners automatic or given), then\n"
     "decimates it to the proxy (OpenMesh quadric decimation that never flips a uv\n"
@@ -169,7 +170,8 @@ const CommandRegistrar registrar({
      {"solver", "NAME",
       "amg (default; AMG-preconditioned GMRES, UMFPACK if it does not converge), umfpack or sparselu "
       "(Eigen)"},
-     {"json", "", "print one JSON object {parameterization: {...}, proxy: {...}, files: {...}}"}},
+     {"json", "", "print one JSON object {parameterization: {...}, proxy: {...}, files: {...}}"},
+     {"quiet", "", "no progress on stderr"}},
     1,
     1,
     run_prepare,
