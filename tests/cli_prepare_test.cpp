@@ -38,7 +38,8 @@ TEST(CliPrepare, WritesProxyPictureAndCacheWithTheJsonContract) {
 TEST(CliPrepare, QuietSilencesProgressOnly) {
   MESHWAVE_SHARED_DATA_OR_SKIP(input, "nefertiti.off");
   const auto loud_dir = test::temp_dir("cli_prepare_loud"), quiet_dir = test::temp_dir("cli_prepare_quiet");
-  const test::ToolResult loud = test::run_tool({"prepare", input.string(), "-o", loud_dir.string(), "--json"});
+  const test::ToolResult loud =
+      test::run_tool({"prepare", input.string(), "-o", loud_dir.string(), "--json"});
   const test::ToolResult quiet =
       test::run_tool({"prepare", input.string(), "-o", quiet_dir.string(), "--json", "--quiet"});
   ASSERT_EQ(loud.exit_code, 0) << loud.err;
