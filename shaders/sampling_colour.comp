@@ -23,15 +23,8 @@ layout(std430, binding = 3) buffer State { RelaxState state; };
 
 SAMPLING_PUSH_RELAX
 
-// Grid triangle (x,y), (x,y)+a, (x,y)+b with sample (x,y) at p: false when
-// it exists and its uv area is <= min_area.
-bool triangle_ok(int x, int y, int ax, int ay, int bx, int by, vec2 p, float min_area) {
-  const int last = int(pc.n) - 1;
-  const int xa = x + ax, ya = y + ay, xb = x + bx, yb = y + by;
-  if (xa < 0 || ya < 0 || xa > last || ya > last || xb < 0 || yb < 0 || xb > last || yb > last) return true;
-  const vec2 ua = texelFetch(u_texels, ya * int(pc.n) + xa).xy, ub = texelFetch(u_texels, yb * int(pc.n) + xb).xy;
-  return cross2(ua - p, ub - p) > min_area;
-}
+vec2 guard_uv(int k) { return texelFetch(u_texels, k).xy; }
+#include "sampling_fold_guard.glsl"
 
 void main() {
   const uint i = gl_GlobalInvocationID.x;
@@ -41,26 +34,10 @@ void main() {
   const int x = int(i % n), y = int(i / n), last = int(n) - 1;
   if (uint(x + y) % 3u != pc.colour) return;
   if ((x == 0 || x == last) && (y == 0 || y == last)) return;  // corners stay
-  vec2 step = texelFetch(step_texels, int(i)).xy;
+  const vec2 step = texelFetch(step_texels, int(i)).xy;
   if (step == vec2(0.0)) return;
-  const float min_area = 1e-6 / float((n - 1u) * (n - 1u));
   const vec2 u_i = texelFetch(u_texels, int(i)).xy;
-  vec2 accepted = u_i;
-  for (uint h = 0u; h <= pc.max_halvings; ++h) {
-    const vec2 candidate = clamp(u_i + step, vec2(0.0), vec2(1.0));
-    // The 6 grid triangles (self, a, b), unrolled (no dynamically indexed arrays).
-    const bool ok = triangle_ok(x, y, 1, 0, 1, 1, candidate, min_area) &&
-                    triangle_ok(x, y, 1, 1, 0, 1, candidate, min_area) &&
-                    triangle_ok(x, y, 0, 1, -1, 0, candidate, min_area) &&
-                    triangle_ok(x, y, -1, -1, 0, -1, candidate, min_area) &&
-                    triangle_ok(x, y, -1, 0, -1, -1, candidate, min_area) &&
-                    triangle_ok(x, y, 0, -1, 1, 0, candidate, min_area);
-    if (ok) {
-      accepted = candidate;
-      break;
-    }
-    step *= 0.5;
-  }
+  const vec2 accepted = guarded_position(x, y, u_i, step);
   u_out[i] = accepted;
   // One atomic per subgroup (steps are >= 0: their float bits order as uints).
   const uint step_bits = subgroupMax(floatBitsToUint(length(accepted - u_i)));

@@ -53,15 +53,8 @@ float weight_of(uint j, float mean_log) {
   return rl.x * exp(clamp(rl.y - mean_log, -pc.log_clip, pc.log_clip));
 }
 
-// Grid triangle (x,y), (x,y)+a, (x,y)+b with sample (x,y) at p: false when
-// it exists and its uv area is <= min_area (neighbours at their old uv).
-bool triangle_ok(int x, int y, int ax, int ay, int bx, int by, vec2 p, float min_area) {
-  const int last = int(pc.n) - 1;
-  const int xa = x + ax, ya = y + ay, xb = x + bx, yb = y + by;
-  if (xa < 0 || ya < 0 || xa > last || ya > last || xb < 0 || yb < 0 || xb > last || yb > last) return true;
-  const vec2 ua = u_in(uint(ya) * pc.n + uint(xa)), ub = u_in(uint(yb) * pc.n + uint(xb));
-  return cross2(ua - p, ub - p) > min_area;
-}
+vec2 guard_uv(int k) { return u_in(uint(k)); }
+#include "sampling_fold_guard.glsl"
 
 void main() {
   const uint i = gl_GlobalInvocationID.x;
@@ -144,29 +137,13 @@ void main() {
   }
   if (y_border) delta.y = 0.0;
   if (x_border) delta.x = 0.0;
-  const float min_area = 1e-6 / float((n - 1u) * (n - 1u));
-  vec2 step = pc.lambda * delta;
+  const vec2 step = pc.lambda * delta;
   if (uint(x + y) % 3u != 0u) {
     u_out[i] = u_i;
     steps[i] = step;
     return;
   }
-  vec2 accepted = u_i;
-  for (uint h = 0u; h <= pc.max_halvings; ++h) {
-    const vec2 candidate = clamp(u_i + step, vec2(0.0), vec2(1.0));
-    // The sample's 6 grid triangles (self, a, b), counter-clockwise, unrolled.
-    const bool ok = triangle_ok(x, y, 1, 0, 1, 1, candidate, min_area) &&
-                    triangle_ok(x, y, 1, 1, 0, 1, candidate, min_area) &&
-                    triangle_ok(x, y, 0, 1, -1, 0, candidate, min_area) &&
-                    triangle_ok(x, y, -1, -1, 0, -1, candidate, min_area) &&
-                    triangle_ok(x, y, -1, 0, -1, -1, candidate, min_area) &&
-                    triangle_ok(x, y, 0, -1, 1, 0, candidate, min_area);
-    if (ok) {
-      accepted = candidate;
-      break;
-    }
-    step *= 0.5;
-  }
+  const vec2 accepted = guarded_position(x, y, u_i, step);
   u_out[i] = accepted;
   // One atomic per subgroup (steps are >= 0: their float bits order as uints).
   const uint step_bits = subgroupMax(floatBitsToUint(length(accepted - u_i)));
