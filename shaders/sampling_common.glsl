@@ -68,3 +68,18 @@ uint subgroup_partial_index() { return gl_WorkGroupID.x * gl_NumSubgroups + gl_S
 
 // 2D cross product (twice the signed area of (0, a, b)).
 float cross2(vec2 a, vec2 b) { return a.x * b.y - a.y * b.x; }
+
+// The relaxation's Gauss-Seidel passes run over one colour (x + y) mod 3 of an
+// n x n grid at a time, the colour's samples packed into consecutive
+// invocations (so that llvmpipe's 8-lane groups hold no idle lanes of other
+// colours): ceil(n / 3) invocations per row, invocation k is row k / per_row,
+// the (k % per_row)-th sample of that row whose x has (x + y) mod 3 == colour.
+// Returns the sample index, or 0xffffffff past the row's end or the grid.
+// Host mirror: colour_sample in host/sampling/kernels.h.
+uint colour_sample(uint k, uint n, uint colour) {
+  const uint per_row = (n + 2u) / 3u;
+  const uint y = k / per_row;
+  const uint x = (colour + 3u - y % 3u) % 3u + 3u * (k % per_row);
+  if (y >= n || x >= n) return 0xffffffffu;
+  return y * n + x;
+}

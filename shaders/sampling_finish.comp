@@ -15,7 +15,7 @@ layout(std430, binding = 1) readonly buffer Partials { vec2 partials[]; };
 // Workgroup counts of the per-sample kernels (VkDispatchIndirectCommand x 2:
 // local size 256 at 0, local size 64 at 4), set to 0 once the level stops so
 // that the rest of the submission dispatches nothing.
-layout(std430, binding = 2) buffer Indirect { uint dispatch_args[8]; };
+layout(std430, binding = 2) buffer Indirect { uint dispatch_args[16]; };
 
 SAMPLING_PUSH_RELAX
 

@@ -6,7 +6,9 @@
 // search the uniform bucket grid outwards from the point's cell, ring by
 // ring. A point inside no triangle (outside the domain, or in a sliver that a
 // zero-area triangle leaves) gets the triangle it is least outside of, with
-// its barycentric coordinates clamped to that triangle.
+// its barycentric coordinates clamped to that triangle. With colour_grid, the
+// points are a relaxation grid and only the samples of one colour, the ones
+// that colour's pass moved, are located (sampling_relax.comp).
 #extension GL_GOOGLE_include_directive : require
 #include "sampling_common.glsl"
 
@@ -42,8 +44,8 @@ layout(push_constant) uniform Push {
   uint use_hint;
   uint max_walk;
   uint check_state;
-  uint pad0;
-  uint pad1;
+  uint colour_grid;  // > 0: the points are an n x n grid, and only colour `colour` is located
+  uint colour;       // (the relaxation's colour pass; invocations packed by colour_sample)
   uint pad2;
 } pc;
 
@@ -88,7 +90,8 @@ float closest_point(uint t, vec2 p, out vec3 b) {
 }
 
 void main() {
-  const uint i = gl_GlobalInvocationID.x;
+  const uint i = pc.colour_grid > 0u ? colour_sample(gl_GlobalInvocationID.x, pc.colour_grid, pc.colour)
+                                     : gl_GlobalInvocationID.x;
   if (i >= pc.count) return;
   if (pc.check_state != 0u && state.status != 0u) return;
   const vec2 p = texelFetch(point_texels, int(i)).xy;

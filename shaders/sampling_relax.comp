@@ -1,19 +1,22 @@
 #version 450
-// One Jacobi step of the sampling-grid relaxation (DESIGN.md §4; paper
-// Eq. 4-7 corrected). Corrected mode: w = r W (W = exp(clip(L - mean L))),
+// One colour pass of a relaxation step (DESIGN.md §4; paper Eq. 4-7
+// corrected). Corrected mode: w = r W (W = exp(clip(L - mean L))),
 // c_ij = w_i + w_j over the 4 axis neighbours, rho_ij = min(rho_max,
 // |v_j - v_i| / |J_T (u_j - u_i)|), du = sum c rho (u_j - u_i) / sum c.
 // Literal mode (paper Eq. 9): tangent-plane step du = (J^T J)^-1 J^T
 // (vbar - v_i), vbar the c-weighted mean of the 6 one-ring neighbours.
-// Both: border samples slide along their side, corners stay. The steps are
-// applied in three colour passes, colour (x + y) mod 3 (no grid triangle has
-// two vertices of one colour), each sample's step checked against its
-// neighbours' current uv: a step that folds one of the sample's 6 grid
-// triangles is halved (max_halvings times) or not taken, so no step ever
-// folds the grid. Colour 0 is applied here (all its neighbours are still at
-// their old uv); colours 1 and 2 store their step for sampling_colour.comp.
-// Writes the new uv (colours 1, 2: the old one), the new log W, the steps,
-// and the largest applied step length (atomic max on the float bits).
+// Both: border samples slide along their side, corners stay.
+// Gauss-Seidel by colour: a step is three passes, colour (x + y) mod 3 = 0, 1,
+// 2 (pc.colour; this dispatch covers that colour's samples only, packed by
+// colour_sample). No axis neighbour and no grid triangle has two vertices of
+// one colour, so a pass reads only samples it does not write: each sample's
+// step sees the uv, 3D points and locations that the previous colours' passes
+// (and their re-locate, sampling_locate.comp) left, and its fold check sees
+// its 6 grid triangles exactly as they will be — a step that would fold one is
+// halved (max_halvings times) or not taken, so no step ever folds the grid.
+// In place: writes the sample's uv and log W, and the largest applied step
+// length (atomic max on the float bits). The weights c_ij are the step's,
+// computed once before the first pass (sampling_weights.comp).
 // CPU reference: relax_sample in host/sampling/relax.cpp.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
@@ -25,12 +28,12 @@ layout(local_size_x = 256) in;
 // Literal mode (paper Eq. 9), a specialization constant (see sampling_density.comp).
 layout(constant_id = 0) const bool kLiteral = false;
 
-layout(std430, binding = 0) writeonly buffer UvOut { vec2 u_out[]; };
+layout(std430, binding = 0) writeonly buffer UvOut { vec2 u_out[]; };  // the grid's uv, in place
 layout(std430, binding = 1) writeonly buffer LogWeight { float log_weight[]; };
 // Texel views (on llvmpipe a texelFetch at a per-invocation address is a
 // vector gather, an SSBO load a per-lane loop): RG32F, RG32F, RGBA32F,
 // RGBA32UI (Location), RG32F, R32UI, RGBA32F.
-layout(binding = 2) uniform samplerBuffer u_in_texels;
+layout(binding = 2) uniform samplerBuffer u_in_texels;  // a view of binding 0's buffer
 layout(binding = 3) uniform samplerBuffer ratio_log_texels;
 layout(binding = 4) uniform samplerBuffer v_texels;
 layout(binding = 5) uniform usamplerBuffer location_texels;
@@ -44,7 +47,6 @@ vec2 mesh_uv(uint k) { return texelFetch(mesh_uv_texels, int(k)).xy; }
 uint mesh_triangles(uint k) { return texelFetch(mesh_triangle_texels, int(k)).x; }
 vec4 mesh_positions(uint k) { return texelFetch(mesh_position_texels, int(k)); }
 layout(std430, binding = 9) buffer State { RelaxState state; };
-layout(std430, binding = 10) writeonly buffer Steps { vec2 steps[]; };
 
 SAMPLING_PUSH_RELAX
 
@@ -57,9 +59,9 @@ vec2 guard_uv(int k) { return u_in(uint(k)); }
 #include "sampling_fold_guard.glsl"
 
 void main() {
-  const uint i = gl_GlobalInvocationID.x;
   const uint n = pc.n;
-  if (i >= n * n) return;
+  const uint i = colour_sample(gl_GlobalInvocationID.x, n, pc.colour);
+  if (i == 0xffffffffu) return;
   if (state.status != 0u) return;
   const float mean_log = state.mean_log_weight;
   const vec2 rl_i = ratio_log(i);
@@ -69,10 +71,7 @@ void main() {
   const int x = int(i % n), y = int(i / n), last = int(n) - 1;
   const vec2 u_i = u_in(i);
   const bool x_border = x == 0 || x == last, y_border = y == 0 || y == last;
-  if (x_border && y_border) {
-    u_out[i] = u_i;
-    return;
-  }
+  if (x_border && y_border) return;  // corners stay
   // Jacobian of S on the triangle that contains u_i (paper Eq. 7).
   vec3 ju = vec3(0.0), jv = vec3(0.0);
   bool jacobian = false;
@@ -138,11 +137,6 @@ void main() {
   if (y_border) delta.y = 0.0;
   if (x_border) delta.x = 0.0;
   const vec2 step = pc.lambda * delta;
-  if (uint(x + y) % 3u != 0u) {
-    u_out[i] = u_i;
-    steps[i] = step;
-    return;
-  }
   const vec2 accepted = guarded_position(x, y, u_i, step);
   u_out[i] = accepted;
   // One atomic per subgroup (steps are >= 0: their float bits order as uints).

@@ -65,5 +65,39 @@ TEST(CliResample, CapReachedWarnsWithFigures) {
   EXPECT_EQ(j.at("sampling").at("backend"), "cpu");
 }
 
+TEST(CliResample, CoarseBudgetStopsWithoutWarning) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(input, "nefertiti.off");
+  // nefertiti's 16^2 level needs ~100 iterations to its criterion; a budget of 5 stops it early.
+  const auto r = test::run_tool({"resample", input.string(), "--resolution", "64", "--coarse-iterations", "5",
+                                 "--backend", "cpu", "--json", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& levels = j.at("sampling").at("levels");
+  ASSERT_EQ(levels.size(), 3u);
+  EXPECT_EQ(levels[0].at("iterations"), 5);
+  EXPECT_TRUE(levels[0].at("coarse_budget").get<bool>());
+  EXPECT_TRUE(levels[0].at("converged").get<bool>());
+  EXPECT_FALSE(levels[2].at("coarse_budget").get<bool>());  // the finest level has no budget
+  EXPECT_TRUE(j.at("sampling").at("converged").get<bool>());
+}
+
+TEST(CliResample, BadRelaxationParameters) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(input, "nefertiti.off");
+  auto r = test::run_tool({"resample", input.string(), "--resolution", "64", "--beta", "2", "--quiet"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("beta"), std::string::npos) << r.err;
+  r = test::run_tool({"resample", input.string(), "--resolution", "64", "--density-offset", "0", "--quiet"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("density offset"), std::string::npos) << r.err;
+  r = test::run_tool({"resample", input.string(), "--resolution", "64", "--rho-max", "-1", "--quiet"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("rho"), std::string::npos) << r.err;
+  r = test::run_tool(
+      {"resample", input.string(), "--resolution", "64", "--coarse-iterations", "-3", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--coarse-iterations"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace meshwave

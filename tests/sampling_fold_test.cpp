@@ -72,7 +72,7 @@ TEST(SamplingFoldGuard, UntangleLeavesAFoldFreeGridAsItIs) {
   EXPECT_EQ(u, fold_free);
 }
 
-// Steps twice as long as the Jacobi step (lambda 2) in zhou and the literal mode, from a
+// Steps twice as long as DESIGN.md's step (lambda 2) in zhou and the literal mode, from a
 // jittered start: the colour passes keep every grid triangle positive.
 class SamplingFoldRelaxTest : public test::GpuTest {};
 

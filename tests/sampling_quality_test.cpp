@@ -42,12 +42,16 @@ TEST_P(SamplingQualityTest, AdaptiveIsUniformAndNeverWorse) {
     std::printf("%-15s %-17s uniformity %.4f  edge_cv %.3f  folded %llu  iterations", to_string(kind),
                 to_string(mode), m.uniformity, m.edge_cv, (unsigned long long)m.folded_cells);
     for (const auto& l : grid.levels)
-      std::printf(" %u%s", l.iterations, l.stalled ? "(stall)" : l.converged ? "" : "(cap)");
+      std::printf(" %u%s", l.iterations,
+                  l.stalled     ? "(stall)"
+                  : l.budget    ? "(budget)"
+                  : l.converged ? ""
+                                : "(cap)");
     std::printf("\n");
     EXPECT_EQ(m.folded_cells, 0u) << to_string(mode);
     if (mode == SamplingMode::adaptive) {
       EXPECT_TRUE(grid.converged) << to_string(mode) << " stopped on its cap";
-      // The finest level on the criterion; coarse levels on it or on their stall stop.
+      // The finest level on the criterion; coarse levels on it, their stall stop or their budget.
       EXPECT_LT(grid.levels.back().error, options.epsilon);
       EXPECT_FALSE(grid.levels.back().stalled);
     }

@@ -47,10 +47,16 @@ TEST_P(SamplingRealDataTest, AdaptiveIsUniformAndNeverWorse) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Discs, SamplingRealDataTest, ::testing::Values("nefertiti.off", "mushroom.off"),
+INSTANTIATE_TEST_SUITE_P(Discs, SamplingRealDataTest,
+                         ::testing::Values("nefertiti.off", "mushroom.off", "mannequin-devil.off",
+                                           "SheenCloth/SheenCloth.gltf"),
                          [](const auto& info) {
                            std::string name = info.param;
-                           return name.substr(0, name.find('.'));
+                           name = name.substr(name.find('/') + 1);
+                           name = name.substr(0, name.find('.'));
+                           for (char& c : name)
+                             if (c == '-') c = '_';
+                           return name;
                          });
 
 }  // namespace

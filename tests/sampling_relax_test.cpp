@@ -1,14 +1,16 @@
-// The relaxation kernels (density, weights, finish, relax, colour, locate,
-// gather in one submission per chunk) against the CPU reference running the
-// same Jacobi schedule, on fresh seeded surfaces and jittered start grids,
+// The relaxation kernels (density, weights, finish, and per colour relax, locate
+// + gather, in one submission per chunk) against the CPU reference running the
+// same colour-by-colour schedule, on fresh seeded surfaces and jittered start grids,
 // for exactly 1, 10 and 100 iterations (epsilon 0, cap = K).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <glm/geometric.hpp>
 #include <random>
 
+#include "host/sampling/kernels.h"
 #include "host/sampling/relax.h"
 #include "host/sampling/sample.h"
 #include "host/sampling/surfaces.h"
@@ -22,20 +24,35 @@ class SamplingRelaxTest : public test::GpuTest {};
 struct Difference {
   double max = 0, mean = 0;
   std::size_t first_over = SIZE_MAX;
+  std::size_t argmax = 0;  // the sample of the largest difference
+  std::size_t over = 0;    // samples over the tolerance
 };
 
 Difference compare(const std::vector<glm::vec2>& a, const std::vector<glm::vec2>& b, double tolerance) {
   Difference d;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const double e = std::max(std::abs(a[i].x - b[i].x), std::abs(a[i].y - b[i].y));
-    d.max = std::max(d.max, e);
+    if (e > d.max) {
+      d.max = e;
+      d.argmax = i;
+    }
     d.mean += e;
-    if (e > tolerance && d.first_over == SIZE_MAX) d.first_over = i;
+    if (e > tolerance) {
+      if (d.first_over == SIZE_MAX) d.first_over = i;
+      ++d.over;
+    }
   }
   d.mean /= double(a.size());
   return d;
 }
 
+// A fresh seed per run (printed with every comparison); MESHWAVE_TEST_SEED=S replays one.
+uint32_t fresh_seed() {
+  if (const char* replay = std::getenv("MESHWAVE_TEST_SEED"))
+    return uint32_t(std::strtoul(replay, nullptr, 10));
+  std::random_device device;
+  return device();
+}
 
 // The GPU's small-grid variant (RelaxParameters::fused_finish_max_samples and
 // inline_cells_max_samples: reductions finished in the last subgroup, cell areas inline) or its
@@ -73,17 +90,45 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
   EXPECT_EQ(cpu.status, 2u);
   EXPECT_EQ(gpu_result.status, 2u);
   const Difference d = compare(u_cpu, u_gpu, tolerance);
-  std::printf("%-16s%s n=%u %s %3u iterations: uv max diff %.3g, mean %.3g; criterion cpu %.6f gpu %.6f\n",
-              to_string(mode), patch ? " patch" : "", n, finish == Finish::fused ? "fused" : "dispatched",
-              iterations, d.max, d.mean, cpu.error, gpu_result.error);
-  EXPECT_LE(d.max, tolerance) << "first sample over: " << d.first_over;
+  std::printf(
+      "%-16s%s n=%u %s %3u iterations: uv max diff %.3g (sample %zu), mean %.3g; criterion cpu %.6f gpu "
+      "%.6f; seed %u\n",
+      to_string(mode), patch ? " patch" : "", n, finish == Finish::fused ? "fused" : "dispatched", iterations,
+      d.max, d.argmax, d.mean, cpu.error, gpu_result.error, seed);
+  if (mode != SamplingMode::adaptive_literal) {
+    EXPECT_LE(d.max, tolerance) << "first sample over: " << d.first_over;
+  } else {
+    // Eq. 9's step is J_T^+ (vbar - v_i), J_T the Jacobian of the triangle of M that holds u_i:
+    // a sample that lands on an edge of M within float rounding (1e-7) can be located in
+    // different triangles by the two backends, and its next step then differs by up to a step
+    // (measured: 1 run in 120 had one such sample, 4.6e-4 at 10 iterations; seed 1146232116).
+    // Every other sample must agree to the tolerance.
+    EXPECT_LE(d.over, 2u) << "first sample over: " << d.first_over;
+    EXPECT_LE(d.max, 2e-3) << "sample " << d.argmax;
+  }
   EXPECT_NEAR(cpu.error, gpu_result.error, 1e-3 + 0.02 * cpu.error);
   EXPECT_NEAR(cpu.first_error, gpu_result.first_error, 1e-5);
 }
 
+// The colour passes' packing (shaders/sampling_common.glsl colour_sample, mirrored on the host):
+// the three passes together visit every sample exactly once, each pass only its colour.
+TEST(SamplingColourPasses, EveryGridSampleOnceInItsColour) {
+  for (uint32_t n : {2u, 3u, 16u, 17u, 37u, 64u, 512u}) {
+    std::vector<int> visits(std::size_t(n) * n, 0);
+    for (uint32_t colour = 0; colour < 3; ++colour)
+      for (uint32_t k = 0; k < detail::colour_sample_count(n); ++k) {
+        const uint32_t i = detail::colour_sample(k, n, colour);
+        if (i == detail::kNoSample) continue;
+        ASSERT_LT(i, n * n) << "n " << n << " colour " << colour << " invocation " << k;
+        EXPECT_EQ((i % n + i / n) % 3, colour) << "n " << n << " sample " << i;
+        ++visits[i];
+      }
+    for (std::size_t i = 0; i < visits.size(); ++i) ASSERT_EQ(visits[i], 1) << "n " << n << " sample " << i;
+  }
+}
+
 TEST_F(SamplingRelaxTest, GpuMatchesCpuAfter1And10Iterations) {
-  std::random_device device;
-  const uint32_t seed = device();
+  const uint32_t seed = fresh_seed();
   for (SamplingMode mode : {SamplingMode::adaptive, SamplingMode::zhou, SamplingMode::adaptive_literal}) {
     run_and_compare(mode, 1, 1e-6, seed);
     run_and_compare(mode, 10, 1e-5, seed);
@@ -96,8 +141,7 @@ TEST_F(SamplingRelaxTest, GpuMatchesCpuAfter1And10Iterations) {
 // areas inline; large grid: finish and cell-area dispatches), on a grid whose sample count is no multiple of
 // the workgroup (37^2 = 5 x 256 + 89) nor of a subgroup, and on a 64^2 one.
 TEST_F(SamplingRelaxTest, GpuMatchesCpuWithEitherFinishAndPartialWorkgroups) {
-  std::random_device device;
-  const uint32_t seed = device();
+  const uint32_t seed = fresh_seed();
   for (Finish finish : {Finish::fused, Finish::dispatched}) {
     run_and_compare(SamplingMode::adaptive, 10, 1e-5, seed, false, 37, finish);
     run_and_compare(SamplingMode::zhou, 10, 1e-5, seed, true, 37, finish);
@@ -111,8 +155,7 @@ TEST_F(SamplingRelaxTest, GpuMatchesCpuWithEitherFinishAndPartialWorkgroups) {
 // means) grow slowly through the integrating weights; they stay far below a
 // cell (1/63).
 TEST_F(SamplingRelaxTest, GpuStaysCloseToCpuAfter100Iterations) {
-  std::random_device device;
-  run_and_compare(SamplingMode::adaptive, 100, 1e-3, device());
+  run_and_compare(SamplingMode::adaptive, 100, 1e-3, fresh_seed());
 }
 
 TEST_F(SamplingRelaxTest, GpuAndCpuSampleTheSameGrid) {

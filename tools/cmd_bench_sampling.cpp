@@ -115,6 +115,7 @@ int run_bench_sampling(const Args& args) {
                         {"converged", l.converged},
                         {"backend", to_string(l.backend)},
                         {"stalled", l.stalled},
+                        {"coarse_budget", l.budget},
                         {"ms", l.ms},
                         {"ms_per_iteration", l.iterations ? l.ms / l.iterations : 0.0},
                         {"submissions", l.submissions}});

@@ -34,6 +34,9 @@ int run_resample(const Args& args) {
   options.iteration_cap = uint32_t(cap);
   options.lambda = args.double_or("lambda", options.lambda);
   options.epsilon = args.double_or("epsilon", options.epsilon);
+  options.beta = args.double_or("beta", options.beta);
+  options.p_relative = args.double_or("density-offset", options.p_relative);
+  options.rho_max = args.double_or("rho-max", options.rho_max);
   const long long levels = args.int_or("levels", options.levels);
   if (levels < 0 || levels > 12) throw UsageError("--levels must be in [0, 12] (0: from 16 x 16 up)");
   options.levels = uint32_t(levels);
@@ -41,6 +44,10 @@ int run_resample(const Args& args) {
   const long long stall = args.int_or("coarse-stall", options.coarse_stall_window);
   if (stall < 0 || stall > 10'000'000) throw UsageError("--coarse-stall must be a window of iterations >= 0");
   options.coarse_stall_window = uint32_t(stall);
+  const long long coarse_cap = args.int_or("coarse-iterations", options.coarse_iteration_cap);
+  if (coarse_cap < 0 || coarse_cap > 10'000'000)
+    throw UsageError("--coarse-iterations must be an iteration budget per coarse level >= 0");
+  options.coarse_iteration_cap = uint32_t(coarse_cap);
   const Backend backend = parse_backend(args.value_or("backend", "gpu"));
   const long long mesh_arg = args.int_or("mesh", -1);
   if (mesh_arg < -1 || mesh_arg > 1000000) throw UsageError("--mesh must be a mesh index >= 0");
@@ -100,6 +107,7 @@ int run_resample(const Args& args) {
                              {"iterations", l.iterations},
                              {"converged", l.converged},
                              {"stalled", l.stalled},
+                             {"coarse_budget", l.budget},
                              {"criterion_start", l.first_error},
                              {"criterion", l.error},
                              {"max_step", l.max_step},
@@ -156,8 +164,14 @@ const CommandRegistrar registrar({
         {"chord-coarse", "", "coarse levels on chord quads instead of the patch density (comparison)"},
         {"coarse-stall", "K",
          "a coarse level also stops after K iterations without a 2% gain (default 50, 0: never)"},
+        {"coarse-iterations", "K",
+         "a coarse level stops after K iterations, without a warning (default 200, 0: the cap)"},
         {"lambda", "X", "step factor (default 1)"},
         {"epsilon", "X", "stop threshold of the density criterion (default 0.005)"},
+        {"beta", "X", "exponent of the integrating weight update W <- W r^beta (default 0.1)"},
+        {"rho-max", "X", "bound of the stretch ratio rho of each neighbour (default 4, 0: rho = 1)"},
+        {"density-offset", "X",
+         "p of the weight ratio (T + p) / (D + p), times the mean density (default 0.1)"},
         {"backend", "gpu|cpu", "GPU kernels or the single-threaded CPU reference (default gpu)"},
         {"mesh", "I", "glTF mesh index (default: the only disc)"},
         {"output", "DIR", "write DIR/samples.png and DIR/resampled.glb"},

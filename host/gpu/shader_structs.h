@@ -12,8 +12,8 @@ namespace meshwave::gpu {
 
 // ---- gpu: reduce (shaders/gpu_reduce_sum.comp) -------------------------------
 struct ReduceSumPush {
-  uint32_t count;          // number of input values
-  uint32_t per_thread;     // values each invocation sums before the tree
+  uint32_t count;       // number of input values
+  uint32_t per_thread;  // values each invocation sums before the tree
 };
 static_assert(sizeof(ReduceSumPush) == 8);
 
@@ -35,14 +35,16 @@ static_assert(sizeof(SamplingLocation) == 16);
 
 // Push constants of sampling_locate.comp.
 struct SamplingLocatePush {
-  uint32_t count;           // number of points
-  uint32_t grid_size;       // bucket grid is grid_size x grid_size cells
-  float origin_x, origin_y; // lower-left corner of the bucket grid in uv
-  float cell_w, cell_h;     // size of one bucket cell in uv
-  uint32_t use_hint;        // 1: walk from the triangle already in the location
-  uint32_t max_walk;        // walk steps before falling back to the buckets
-  uint32_t check_state;     // 1: do nothing when the relaxation state says stopped
-  uint32_t pad0, pad1, pad2;
+  uint32_t count;            // number of points
+  uint32_t grid_size;        // bucket grid is grid_size x grid_size cells
+  float origin_x, origin_y;  // lower-left corner of the bucket grid in uv
+  float cell_w, cell_h;      // size of one bucket cell in uv
+  uint32_t use_hint;         // 1: walk from the triangle already in the location
+  uint32_t max_walk;         // walk steps before falling back to the buckets
+  uint32_t check_state;      // 1: do nothing when the relaxation state says stopped
+  uint32_t colour_grid;      // > 0: points are a colour_grid^2 grid; only colour `colour` is located
+  uint32_t colour;           // (x + y) mod 3 of the located samples (colour_sample, sampling/kernels.h)
+  uint32_t pad2;
 };
 static_assert(sizeof(SamplingLocatePush) == 48);
 
@@ -74,25 +76,25 @@ static_assert(sizeof(SamplingRelaxState) == 64);
 
 // Push constants shared by sampling_density/weights/finish/relax.comp.
 struct SamplingRelaxPush {
-  uint32_t n;              // grid is n x n samples
-  uint32_t mode;           // 0 corrected (adaptive, zhou), 1 literal (paper Eq. 2/5/9)
-  uint32_t zhou_target;    // 1: target follows D_M (zhou), 0: uniform
-  uint32_t stage;          // sampling_finish.comp: 0 density means, 1 weights + stop
-  float lambda;            // step length factor
-  float beta;              // exponent of the integrating weight update
-  float p_relative;        // p / mean density
-  float epsilon;           // stop threshold of the criterion
-  float log_clip;          // |log W| bound (log 100)
-  float rho_max;           // bound of the stretch ratio rho (0: rho = 1)
-  uint32_t max_halvings;   // step halvings tried against a fold
-  uint32_t cap;            // iteration cap of this level
-  uint32_t partial_count;  // finish: workgroups of the density/weights dispatch (x subgroups = partials)
-  float step_tolerance;    // literal mode: stop when the max step is below this (uv)
-  uint32_t patch_side;     // density: patch density on patch_side^2 area texels (0: chord quads)
-  uint32_t patch_samples;  // density: k x k area-density samples per cell
-  uint32_t stall_window;   // finish: stop (status 3) after this many checks without improvement (0: never)
-  float stall_improvement; // finish: an improvement is a criterion below best * (1 - this)
-  uint32_t colour;         // sampling_colour.comp: the colour (x + y) mod 3 it applies (1 or 2)
+  uint32_t n;               // grid is n x n samples
+  uint32_t mode;            // 0 corrected (adaptive, zhou), 1 literal (paper Eq. 2/5/9)
+  uint32_t zhou_target;     // 1: target follows D_M (zhou), 0: uniform
+  uint32_t stage;           // sampling_finish.comp: 0 density means, 1 weights + stop
+  float lambda;             // step length factor
+  float beta;               // exponent of the integrating weight update
+  float p_relative;         // p / mean density
+  float epsilon;            // stop threshold of the criterion
+  float log_clip;           // |log W| bound (log 100)
+  float rho_max;            // bound of the stretch ratio rho (0: rho = 1)
+  uint32_t max_halvings;    // step halvings tried against a fold
+  uint32_t cap;             // iteration cap of this level
+  uint32_t partial_count;   // finish: workgroups of the density/weights dispatch (x subgroups = partials)
+  float step_tolerance;     // literal mode: stop when the max step is below this (uv)
+  uint32_t patch_side;      // density: patch density on patch_side^2 area texels (0: chord quads)
+  uint32_t patch_samples;   // density: k x k area-density samples per cell
+  uint32_t stall_window;    // finish: stop (status 3) after this many checks without improvement (0: never)
+  float stall_improvement;  // finish: an improvement is a criterion below best * (1 - this)
+  uint32_t colour;          // sampling_relax.comp: the colour (x + y) mod 3 of this pass
   uint32_t pad1;
 };
 static_assert(sizeof(SamplingRelaxPush) == 80);

@@ -8,7 +8,6 @@
 
 #include "host/gpu/shader_structs.h"
 #include "meshwave/spirv/sampling_cell_area_comp.h"
-#include "meshwave/spirv/sampling_colour_comp.h"
 #include "meshwave/spirv/sampling_density_comp.h"
 #include "meshwave/spirv/sampling_finish_comp.h"
 #include "meshwave/spirv/sampling_gather_comp.h"
@@ -58,12 +57,8 @@ const gpu::ComputePipeline& pipeline(gpu::Context& context, Kernel kernel, Varia
       break;
     case Kernel::relax:
       slot = std::make_unique<ComputePipeline>(context, sampling_relax_comp,
-                                               std::vector<BindingKind>{S, S, T, T, T, T, T, T, T, S, S},
+                                               std::vector<BindingKind>{S, S, T, T, T, T, T, T, T, S},
                                                relax_push, gpu::Specialization{{variant}});
-      break;
-    case Kernel::colour:
-      slot = std::make_unique<ComputePipeline>(context, sampling_colour_comp,
-                                               std::vector<BindingKind>{S, T, T, S}, relax_push);
       break;
   }
   return *slot;

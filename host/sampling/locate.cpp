@@ -58,6 +58,8 @@ inline float closest_point(const LocateIndex& index, uint32_t t, glm::vec2 p, gl
   return best;
 }
 
+}  // namespace
+
 // Mirrors main() in shaders/sampling_locate.comp for one point.
 Location locate_one(const LocateIndex& index, glm::vec2 p, uint32_t hint, bool use_hint) {
   const uint32_t triangle_count = static_cast<uint32_t>(index.triangle_count());
@@ -122,6 +124,8 @@ Location locate_one(const LocateIndex& index, glm::vec2 p, uint32_t hint, bool u
   }
   return Location{t, b.x, b.y, b.z};
 }
+
+namespace {
 
 gpu::Buffer make_buffer(gpu::Context& context, const void* data, std::size_t bytes) {
   gpu::Buffer buffer(context, std::max<std::size_t>(bytes, 16));
@@ -279,9 +283,11 @@ void detail::dispatch_locate(gpu::CommandRecorder& recorder, const gpu::Buffer& 
                              const gpu::Buffer& points, std::size_t count, const GpuLocateIndex& index,
                              bool use_hint, const gpu::Buffer* state, const gpu::Buffer* values,
                              const gpu::Buffer* vertex_values, const gpu::Buffer* indirect,
-                             std::size_t indirect_offset) {
+                             std::size_t indirect_offset, uint32_t colour_grid, uint32_t colour) {
   gpu::SamplingLocatePush push = index.push;
   push.count = static_cast<uint32_t>(count);
+  push.colour_grid = colour_grid;
+  push.colour = colour;
   push.use_hint = use_hint ? 1u : 0u;
   push.check_state = state ? 1u : 0u;
   const bool gathered = values && vertex_values;
@@ -300,7 +306,9 @@ void detail::dispatch_locate(gpu::CommandRecorder& recorder, const gpu::Buffer& 
   if (indirect)
     recorder.dispatch_indirect(kernel, bindings, push, *indirect, indirect_offset);
   else
-    recorder.dispatch(kernel, bindings, push, gpu::group_count(count, kLocateLocalSize));
+    recorder.dispatch(
+        kernel, bindings, push,
+        gpu::group_count(colour_grid ? colour_sample_count(colour_grid) : count, kLocateLocalSize));
 }
 
 void record_locate(gpu::CommandRecorder& recorder, const gpu::Buffer& locations, const gpu::Buffer& points,

@@ -66,6 +66,8 @@ LocateIndex build_locate_index(std::span<const glm::dvec2> uv, std::span<const g
 // is where the walk starts (kNoTriangle or out of range: bucket search).
 void locate_cpu(std::span<Location> locations, std::span<const glm::vec2> points, const LocateIndex& index,
                 bool use_hint);
+// locate_cpu for one point: `hint` is where the walk starts (with use_hint).
+Location locate_one(const LocateIndex& index, glm::vec2 p, uint32_t hint, bool use_hint);
 // CPU reference of gather: values[i] = sum_k b_k * vertex_values[triangle vertex k].
 void gather_cpu(std::span<glm::vec4> values, std::span<const Location> locations, const LocateIndex& index,
                 std::span<const glm::vec4> vertex_values);

@@ -113,13 +113,13 @@ struct CpuState {
   uint32_t best_check = 0;
 };
 
-// Mirrors shaders/sampling_relax.comp for sample i: its step, applied at once for colour
-// (x + y) mod 3 == 0, stored in `steps` for colours 1 and 2 (apply_colour_cpu).
-void relax_sample(std::vector<glm::vec2>& u_out, std::vector<glm::vec2>& steps, std::span<float> log_weight,
-                  const std::vector<glm::vec2>& u_in, const std::vector<glm::vec2>& ratio_log,
-                  const std::vector<glm::vec4>& v, std::span<const Location> locations,
-                  const SurfaceData& surface, const RelaxParameters& p, float mean_log, uint32_t i,
-                  float& max_step) {
+// Mirrors shaders/sampling_relax.comp for sample i of the colour pass that holds it: its step
+// from the grid as the previous passes left it (u, v, locations), applied in place, halved
+// against folds. Reads no sample of i's colour except i.
+void relax_sample(std::vector<glm::vec2>& u, std::span<float> log_weight,
+                  const std::vector<glm::vec2>& ratio_log, const std::vector<glm::vec4>& v,
+                  std::span<const Location> locations, const SurfaceData& surface, const RelaxParameters& p,
+                  float mean_log, uint32_t i, float& max_step) {
   const uint32_t n = p.n;
   auto weight_of = [&](uint32_t j) {
     return ratio_log[j].x * std::exp(std::clamp(ratio_log[j].y - mean_log, -p.log_clip, p.log_clip));
@@ -129,12 +129,9 @@ void relax_sample(std::vector<glm::vec2>& u_out, std::vector<glm::vec2>& steps, 
   log_weight[i] = log_w;
   const float w_i = rl_i.x * std::exp(log_w);
   const int x = int(i % n), y = int(i / n), last = int(n) - 1;
-  const glm::vec2 u_i = u_in[i];
+  const glm::vec2 u_i = u[i];
   const bool x_border = x == 0 || x == last, y_border = y == 0 || y == last;
-  if (x_border && y_border) {
-    u_out[i] = u_i;
-    return;
-  }
+  if (x_border && y_border) return;  // corners stay
   glm::vec3 ju(0.0f), jv(0.0f);
   bool jacobian = false;
   const Location l = locations[i];
@@ -164,7 +161,7 @@ void relax_sample(std::vector<glm::vec2>& u_out, std::vector<glm::vec2>& steps, 
       if (xj < 0 || yj < 0 || xj > last || yj > last) continue;
       const uint32_t j = uint32_t(yj) * n + uint32_t(xj);
       const float c = w_i + weight_of(j);
-      const glm::vec2 du = u_in[j] - u_i;
+      const glm::vec2 du = u[j] - u_i;
       float rho = 1.0f;
       if (p.rho_max > 0.0f && jacobian) {
         const float linear = glm::length(ju * du.x + jv * du.y);
@@ -198,32 +195,9 @@ void relax_sample(std::vector<glm::vec2>& u_out, std::vector<glm::vec2>& steps, 
   if (y_border) delta.y = 0.0f;
   if (x_border) delta.x = 0.0f;
   const glm::vec2 step = p.lambda * delta;
-  if (uint32_t(x + y) % 3u != 0u) {
-    u_out[i] = u_i;
-    steps[i] = step;
-    return;
-  }
-  const glm::vec2 accepted = guarded_position(u_in, n, i, step, p.max_halvings);
-  u_out[i] = accepted;
+  const glm::vec2 accepted = guarded_position(u, n, i, step, p.max_halvings);
+  u[i] = accepted;
   max_step = std::max(max_step, glm::length(accepted - u_i));
-}
-
-// Mirrors shaders/sampling_colour.comp: the samples of `colour` (1 or 2) apply their stored
-// step in place, halved while it would fold one of their 6 grid triangles against the
-// neighbours' current uv (no triangle has two vertices of one colour, so the check is exact).
-void apply_colour_cpu(std::vector<glm::vec2>& u, const std::vector<glm::vec2>& steps, uint32_t colour,
-                      const RelaxParameters& p, float& max_step) {
-  const uint32_t n = p.n;
-  const int last = int(n) - 1;
-  for (uint32_t i = 0; i < n * n; ++i) {
-    const int x = int(i % n), y = int(i / n);
-    if (uint32_t(x + y) % 3u != colour) continue;
-    if ((x == 0 || x == last) && (y == 0 || y == last)) continue;  // corners stay
-    if (steps[i] == glm::vec2(0.0f)) continue;
-    const glm::vec2 u_i = u[i];
-    u[i] = guarded_position(u, n, i, steps[i], p.max_halvings);
-    max_step = std::max(max_step, glm::length(u[i] - u_i));
-  }
 }
 
 // The area density of a patch-density level: the finest raster box-averaged onto 2k(n-1) texels.
@@ -285,7 +259,7 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
                             const RelaxParameters& p) {
   check_sizes(u, log_weight, locations, surface, p);
   const std::size_t count = std::size_t(p.n) * p.n;
-  std::vector<glm::vec2> current(u.begin(), u.end()), next(count), steps(count);
+  std::vector<glm::vec2> current(u.begin(), u.end());
   std::vector<glm::vec4> v(count);
   std::vector<float> density(count);
   std::vector<glm::vec2> ratio_log(count);
@@ -336,15 +310,22 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
     if (status != 0) break;
     s.iterations += 1;
     s.max_step = 0.0f;
-    // relax step
-    for (uint32_t i = 0; i < count; ++i)
-      relax_sample(next, steps, log_weight, current, ratio_log, v, locations, surface, p, s.mean_log, i,
-                   s.max_step);
-    apply_colour_cpu(next, steps, 1, p, s.max_step);
-    apply_colour_cpu(next, steps, 2, p, s.max_step);
-    std::swap(current, next);
-    locate_cpu(locations, current, surface.index, true);
-    gather_cpu(v, locations, surface.index, surface.vertex_values);
+    // The step: Gauss-Seidel by colour; each pass moves one colour, then re-locates it.
+    const uint32_t pass = uint32_t(detail::colour_sample_count(p.n));
+    for (uint32_t colour = 0; colour < 3; ++colour) {
+      for (uint32_t k = 0; k < pass; ++k) {
+        const uint32_t i = detail::colour_sample(k, p.n, colour);
+        if (i != detail::kNoSample)
+          relax_sample(current, log_weight, ratio_log, v, locations, surface, p, s.mean_log, i, s.max_step);
+      }
+      for (uint32_t k = 0; k < pass; ++k) {
+        const uint32_t i = detail::colour_sample(k, p.n, colour);
+        if (i == detail::kNoSample) continue;
+        locations[i] = locate_one(surface.index, current[i], locations[i].triangle, true);
+        gather_cpu(std::span(&v[i], 1), std::span<const Location>(&locations[i], 1), surface.index,
+                   surface.vertex_values);
+      }
+    }
   }
   std::copy(current.begin(), current.end(), u.begin());
   RelaxResult result;
@@ -367,10 +348,8 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   const GpuSurface& resident = gpu_surface(context, surface);
   const GpuLocateIndex& index = resident.index;
   const gpu::Buffer& vertex_values = resident.vertex_values;
-  gpu::Buffer uv[2] = {gpu::Buffer(context, count * sizeof(glm::vec2)),
-                       gpu::Buffer(context, count * sizeof(glm::vec2))};
-  gpu::Buffer steps(context, count * sizeof(glm::vec2));
-  uv[0].upload(u.data(), u.size_bytes());
+  gpu::Buffer uv(context, count * sizeof(glm::vec2));  // relaxed in place, colour by colour
+  uv.upload(u.data(), u.size_bytes());
   gpu::Buffer log_w(context, count * 4);
   log_w.upload(log_weight.data(), log_weight.size_bytes());
   gpu::Buffer location_buffer(context, count * sizeof(Location));
@@ -406,15 +385,30 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   const gpu::ComputePipeline& finish_kernel = detail::pipeline(context, detail::Kernel::finish);
   const gpu::ComputePipeline& relax_kernel =
       detail::pipeline(context, detail::Kernel::relax, p.literal ? 1u : 0u);
-  const gpu::ComputePipeline& colour_kernel = detail::pipeline(context, detail::Kernel::colour);
   gpu::SamplingRelaxPush push = make_push(p);
   push.partial_count = static_cast<uint32_t>(groups);
-  // Workgroup counts of the per-sample kernels; the finish step zeroes them once the level stops.
-  const uint32_t indirect_init[8] = {
-      uint32_t(groups), 1, 1, 0, uint32_t(gpu::group_count(count, detail::kLocateLocalSize)), 1, 1, 0};
+  // Workgroup counts of the per-sample kernels and of the colour passes (one colour's samples,
+  // packed by colour_sample); the finish step zeroes them once the level stops.
+  const std::size_t pass = detail::colour_sample_count(p.n);
+  const uint32_t indirect_init[16] = {uint32_t(groups),
+                                      1,
+                                      1,
+                                      0,
+                                      uint32_t(gpu::group_count(count, detail::kLocateLocalSize)),
+                                      1,
+                                      1,
+                                      0,
+                                      uint32_t(gpu::group_count(pass, detail::kLocalSize)),
+                                      1,
+                                      1,
+                                      0,
+                                      uint32_t(gpu::group_count(pass, detail::kLocateLocalSize)),
+                                      1,
+                                      1,
+                                      0};
   gpu::Buffer indirect(context, sizeof(indirect_init));
   indirect.upload(indirect_init, sizeof(indirect_init));
-  constexpr std::size_t kGroups256 = 0, kGroups64 = 16;
+  constexpr std::size_t kGroups256 = 0, kPassGroups256 = 32, kPassGroups64 = 48;
   auto texels2 = [](const gpu::Buffer& b) { return gpu::Binding::texels(b, VK_FORMAT_R32G32_SFLOAT); };
   auto texels4 = [](const gpu::Buffer& b) { return gpu::Binding::texels(b, VK_FORMAT_R32G32B32A32_SFLOAT); };
   gpu::Buffer area_density(context, std::max<std::size_t>(16, raster.sigma.size() * 4));
@@ -426,13 +420,12 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   const gpu::Binding area_texels = gpu::Binding::texels(area_density, VK_FORMAT_R32_SFLOAT);
   gpu::SamplingRelaxPush push_stage1 = push;
   push_stage1.stage = 1;
-  gpu::SamplingRelaxPush push_colour1 = push, push_colour2 = push;
-  push_colour1.colour = 1;
-  push_colour2.colour = 2;
+  gpu::SamplingRelaxPush push_colour[3] = {push, push, push};
+  for (uint32_t c = 0; c < 3; ++c) push_colour[c].colour = c;
 
   // MESHWAVE_SAMPLING_PROFILE=1: per-kernel times averaged over cycles 1..kProfiled of the first
   // submission (stderr); cycles past the stop time nothing and are left out.
-  constexpr uint32_t kKernels = 6, kProfiled = 6;
+  constexpr uint32_t kKernels = 5, kProfiled = 6;
   const bool profile = std::getenv("MESHWAVE_SAMPLING_PROFILE") != nullptr;
   gpu::CommandRecorder recorder(context, profile ? (kKernels + 1) * kProfiled + 4 : 0);
   setup_ms = level_watch.ms();
@@ -441,20 +434,18 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
     if (profile) stamps.push_back(recorder.timestamp());
   };
   const int first_locate_begin = profile ? recorder.timestamp() : -1;
-  detail::dispatch_locate(recorder, location_buffer, uv[0], count, index, true, nullptr, &v, &vertex_values,
+  detail::dispatch_locate(recorder, location_buffer, uv, count, index, true, nullptr, &v, &vertex_values,
                           nullptr, 0);
   recorder.barrier();
   const int first_locate_end = profile ? recorder.timestamp() : -1;
   int first_cycle_end = -1;
   RelaxResult result;
   gpu::SamplingRelaxState read{};
-  uint64_t cycle = 0;
   const uint32_t per_submission = std::max<uint32_t>(1, p.check_every);
   while (true) {
     Stopwatch record_watch;
-    for (uint32_t k = 0; k < per_submission; ++k, ++cycle) {
-      const gpu::Buffer& from = uv[cycle % 2];
-      const gpu::Buffer& to = uv[(cycle + 1) % 2];
+    for (uint32_t k = 0; k < per_submission; ++k) {
+      const gpu::Buffer& from = uv;
       const bool timed = profile && result.submissions == 0 && k >= 1 && k <= kProfiled;
       if (profile && result.submissions == 0 && k == 1) first_cycle_end = recorder.timestamp();
       auto mark = [&] {
@@ -491,27 +482,23 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
         recorder.barrier();
       }
       mark();
-      recorder.dispatch_indirect(
-          relax_kernel,
-          {to, log_w, texels2(from), texels2(ratio_log), texels4(v),
-           gpu::Binding::texels(location_buffer, VK_FORMAT_R32G32B32A32_UINT), texels2(index.uv),
-           gpu::Binding::texels(index.triangles, VK_FORMAT_R32_UINT, 0, index.triangle_count * 12),
-           texels4(vertex_values), state, steps},
-          push, indirect, kGroups256);
-      recorder.barrier();
-      mark();
-      recorder.dispatch_indirect(colour_kernel, {to, texels2(to), texels2(steps), state}, push_colour1,
-                                 indirect, kGroups256);
-      recorder.barrier();
-      mark();
-      recorder.dispatch_indirect(colour_kernel, {to, texels2(to), texels2(steps), state}, push_colour2,
-                                 indirect, kGroups256);
-      recorder.barrier();
-      mark();
-      // Re-locate the moved samples (walk from their last triangle) and gather their 3D points.
-      detail::dispatch_locate(recorder, location_buffer, to, count, index, true, &state, &v, &vertex_values,
-                              &indirect, kGroups64);
-      recorder.barrier();
+      // The step: three Gauss-Seidel passes, each moving one colour and re-locating it (walk from
+      // its last triangle, gather its 3D point) before the next colour reads it.
+      for (uint32_t c = 0; c < 3; ++c) {
+        recorder.dispatch_indirect(
+            relax_kernel,
+            {uv, log_w, texels2(uv), texels2(ratio_log), texels4(v),
+             gpu::Binding::texels(location_buffer, VK_FORMAT_R32G32B32A32_UINT), texels2(index.uv),
+             gpu::Binding::texels(index.triangles, VK_FORMAT_R32_UINT, 0, index.triangle_count * 12),
+             texels4(vertex_values), state},
+            push_colour[c], indirect, kPassGroups256);
+        recorder.barrier();
+        if (c == 2) mark();
+        detail::dispatch_locate(recorder, location_buffer, uv, count, index, true, &state, &v, &vertex_values,
+                                &indirect, kPassGroups64, p.n, c);
+        recorder.barrier();
+        if (c == 1) mark();
+      }
       mark();
     }
     record_ms += record_watch.ms();
@@ -523,8 +510,8 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
       state.download(&first, sizeof(first));
       const std::size_t cycles = std::min<std::size_t>(stamps.size() / (kKernels + 1),
                                                        first.iterations > 1 ? first.iterations - 1 : 0);
-      static const char* names[kKernels] = {
-          "cell_area+density+means", "weights+stop", "relax", "colour1", "colour2", "locate+gather"};
+      static const char* names[kKernels] = {"cell_area+density+means", "weights+stop",
+                                            "relax+locate colours 0, 1", "relax colour 2", "locate colour 2"};
       std::string line =
           "n=" + std::to_string(p.n) + ", mean of " + std::to_string(cycles) + " cycles" +
           (fused_finish ? (inline_cells ? " (finish fused, cells inline)" : " (finish fused)") : "") +
@@ -548,7 +535,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
     recorder.reset();
   }
   const double loop_ms = level_watch.ms();
-  uv[read.iterations % 2].download(u.data(), u.size_bytes());
+  uv.download(u.data(), u.size_bytes());
   log_w.download(log_weight.data(), log_weight.size_bytes());
   location_buffer.download(locations.data(), locations.size_bytes());
   result.iterations = read.iterations;

@@ -1,10 +1,12 @@
 // One level of the sampling-grid relaxation (DESIGN.md §4; paper §3 Eq. 3-9,
-// corrected): the Jacobi schedule that both backends run, cycle by cycle:
+// corrected): the schedule that both backends run, cycle by cycle:
 //   cell areas, density -> means (shaders/sampling_cell_area.comp, sampling_density.comp,
 //                                 sampling_finish.comp stage 0 or the last subgroup, sampling_finish.glsl)
 //   weights  -> stop criterion   (shaders/sampling_weights.comp, finish stage 1)
-//   relax step, colour 1, 2      (shaders/sampling_relax.comp, sampling_colour.comp)
-//   re-locate moved samples and gather their 3D points (sampling_locate.comp)
+//   for colour c = (x + y) mod 3 = 0, 1, 2 (Gauss-Seidel by colour; DESIGN.md's update is
+//   Jacobi, see docs/SAMPLING.md "Colour passes"):
+//     the step of c's samples from the grid as the previous colours left it (sampling_relax.comp)
+//     re-locate c's samples and gather their 3D points (sampling_locate.comp)
 // The GPU records check_every cycles per submission; the state on the GPU
 // stops every kernel once the criterion or the cap is reached, so nothing
 // runs past the stop and the host only reads 64 bytes between submissions.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <limits>
@@ -135,10 +136,13 @@ void validate(const SampledSurface& surface, const SamplingOptions& options) {
     throw InputError("sampling lambda " + std::to_string(options.lambda) + " must be in (0, 2]");
   if (!(options.beta >= 0.0 && options.beta <= 1.0))
     throw InputError("sampling beta " + std::to_string(options.beta) + " must be in [0, 1]");
-  if (!(options.p_relative > 0.0)) throw InputError("sampling p must be positive");
+  if (!(options.p_relative > 0.0))
+    throw InputError("sampling density offset p " + std::to_string(options.p_relative) +
+                     " must be positive (a fraction of the mean density)");
   if (!(options.epsilon >= 0.0)) throw InputError("sampling epsilon must be >= 0");
   if (!(options.weight_clip >= 1.0)) throw InputError("sampling weight clip must be >= 1");
-  if (!(options.rho_max >= 0.0)) throw InputError("sampling rho_max must be >= 0");
+  if (!(options.rho_max >= 0.0))
+    throw InputError("sampling rho bound " + std::to_string(options.rho_max) + " must be >= 0 (0: rho = 1)");
   if (surface.uv.size() != surface.positions.size())
     throw InputError("sampling: " + std::to_string(surface.uv.size()) + " uv for " +
                      std::to_string(surface.positions.size()) + " vertices");
@@ -318,6 +322,10 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
         p.stall_window = options.coarse_stall_window;
         p.stall_improvement = float(options.coarse_stall_improvement);
       }
+      // A coarse level's budget: reaching it is a stop, not a failure (it only seeds the next level).
+      const bool budgeted = level + 1 < levels && !p.literal && options.coarse_iteration_cap > 0 &&
+                            options.coarse_iteration_cap < options.iteration_cap;
+      if (budgeted) p.cap = options.coarse_iteration_cap;
       // The walk of the first locate starts at the coarse level's location of the
       // nearest coarse sample (reused instead of a bucket search per sample).
       locations = level == 0 ? std::vector<Location>(u.size(), Location{kNoTriangle, 0, 0, 0})
@@ -332,7 +340,8 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
       report.backend = level_backend;
       report.resolution = level_n;
       report.iterations = r.iterations;
-      report.converged = r.status == 1 || r.status == 3;
+      report.budget = budgeted && r.status == 2;
+      report.converged = r.status == 1 || r.status == 3 || report.budget;
       report.stalled = r.status == 3;
       report.first_error = r.first_error;
       report.error = r.error;
@@ -344,6 +353,7 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
       line << to_string(options.mode) << " level " << level_n << "x" << level_n << ": " << r.iterations
            << " iterations, criterion " << r.first_error << " -> " << r.error << " ("
            << (report.stalled     ? "coarse level stalled"
+               : report.budget    ? "coarse level at its budget"
                : report.converged ? "converged"
                                   : "stopped on the cap")
            << ", " << report.ms << " ms)";

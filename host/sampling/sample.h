@@ -67,6 +67,13 @@ struct SamplingOptions {
   // surfaces cannot be made uniform to epsilon at 16^2 (0: no stall stop).
   uint32_t coarse_stall_window = 50;
   double coarse_stall_improvement = 0.02;
+  // Coarse levels of the corrected modes also stop after this many iterations,
+  // a stop like the stall (no warning). Run longer, the integrating weights
+  // wind up where a coarse grid cannot meet the target: on SheenCloth the 16^2
+  // level had log W at its clip after ~400 iterations and the 32^2 level's
+  // first two steps tripled its criterion (docs/SAMPLING.md "Convergence").
+  // 0, or not below iteration_cap: coarse levels have iteration_cap too.
+  uint32_t coarse_iteration_cap = 200;
   // Step factor lambda of u <- u + lambda du (0.5 is a safe fallback, ~1.5x slower).
   double lambda = 1.0;
   // Exponent beta of the integrating weight update W <- W r^beta / geomean.
@@ -97,13 +104,14 @@ struct SamplingOptions {
 // What one level did.
 struct LevelReport {
   uint32_t resolution = 0;
-  uint32_t iterations = 0;   // relaxation steps taken
-  bool converged = true;     // stopped on its criterion (false: on the cap)
-  bool stalled = false;      // a coarse level that stopped on its stall criterion (converged too)
-  double first_error = 0;    // stop criterion before the first step
-  double error = 0;          // stop criterion at the end
-  double max_step = 0;       // largest step of the last step (uv units)
-  uint32_t submissions = 0;  // GPU submissions
+  uint32_t iterations = 0;         // relaxation steps taken
+  bool converged = true;           // stopped on its criterion (false: on the cap)
+  bool stalled = false;            // a coarse level that stopped on its stall criterion (converged too)
+  bool budget = false;             // a coarse level that stopped on coarse_iteration_cap (converged too)
+  double first_error = 0;          // stop criterion before the first step
+  double error = 0;                // stop criterion at the end
+  double max_step = 0;             // largest step of the last step (uv units)
+  uint32_t submissions = 0;        // GPU submissions
   Backend backend = Backend::cpu;  // where this level ran (SamplingOptions::gpu_min_resolution)
   double ms = 0;
 };
