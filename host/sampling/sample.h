@@ -95,10 +95,10 @@ struct SamplingOptions {
   // GPU: relaxation cycles recorded per submission between state read-backs.
   uint32_t check_every = 25;
   // GPU backend: levels with a grid side below this run on the CPU reference
-  // (the same function): a 16^2 level is latency-bound on lavapipe (~0.5 ms of
-  // dispatch overhead per iteration against ~0.15 ms for the whole CPU
-  // iteration; docs/BENCHMARKS.md "Sampling"). 0: every level on the GPU.
-  uint32_t gpu_min_resolution = 32;
+  // (the same function): small levels are latency-bound on lavapipe (a 32^2
+  // iteration, 11 dispatches, took 1.28 ms against 0.3-0.5 ms for the whole
+  // CPU iteration; docs/BENCHMARKS.md "Sampling"). 0: every level on the GPU.
+  uint32_t gpu_min_resolution = 64;
 };
 
 // What one level did.
