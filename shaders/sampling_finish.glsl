@@ -18,7 +18,7 @@
 //
 // The including shader declares SAMPLING_PUSH_RELAX and
 //   buffer State { RelaxState state; };  buffer Partials { vec2 partials[]; };
-//   buffer Indirect { uint dispatch_args[16]; };
+//   buffer Indirect { uint dispatch_args[12]; };
 
 void finish_stage(uint stage, vec2 total) {
   const vec2 mean = total / float(pc.n * pc.n);
@@ -50,11 +50,10 @@ void finish_stage(uint stage, vec2 total) {
   }
   state.status = status;
   if (status != 0u) {
-    // Per-sample kernels (256 and 64 lanes), then the colour passes (colour_sample, 256 and 64).
+    // The per-sample kernels, the colour passes' relax and their locate (relax.cpp).
     dispatch_args[0] = 0u;
     dispatch_args[4] = 0u;
     dispatch_args[8] = 0u;
-    dispatch_args[12] = 0u;
   }
 }
 

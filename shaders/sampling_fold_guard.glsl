@@ -1,6 +1,6 @@
 // The fold guard of the relaxation step (DESIGN.md §4: "a step that would fold a grid
-// triangle in uv is halved for that sample (a few times at most), else not taken"), shared by
-// sampling_relax.comp (colour 0) and sampling_colour.comp (colours 1, 2).
+// triangle in uv is halved for that sample (a few times at most), else not taken"), used by
+// sampling_relax.comp in every colour pass.
 // CPU reference: host/sampling/fold_guard.h (guarded_position).
 // The includer declares SAMPLING_PUSH_RELAX and, before the include,
 //   vec2 guard_uv(int k);  // the current uv of grid sample k (index y*n + x)

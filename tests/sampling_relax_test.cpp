@@ -95,14 +95,15 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
       "%.6f; seed %u\n",
       to_string(mode), patch ? " patch" : "", n, finish == Finish::fused ? "fused" : "dispatched", iterations,
       d.max, d.argmax, d.mean, cpu.error, gpu_result.error, seed);
-  if (mode != SamplingMode::adaptive_literal) {
+  if (mode != SamplingMode::adaptive_literal || iterations == 1) {
     EXPECT_LE(d.max, tolerance) << "first sample over: " << d.first_over;
   } else {
     // Eq. 9's step is J_T^+ (vbar - v_i), J_T the Jacobian of the triangle of M that holds u_i:
     // a sample that lands on an edge of M within float rounding (1e-7) can be located in
     // different triangles by the two backends, and its next step then differs by up to a step
-    // (measured: 1 run in 120 had one such sample, 4.6e-4 at 10 iterations; seed 1146232116).
-    // Every other sample must agree to the tolerance.
+    // (measured: 3 runs in 120 had one such sample, 2.8e-6, 9.4e-6 and 4.6e-4 at 10 iterations;
+    // seed 1146232116). Every other sample must agree to the tolerance; after 1 iteration (one
+    // locate, from the same start) all must.
     EXPECT_LE(d.over, 2u) << "first sample over: " << d.first_over;
     EXPECT_LE(d.max, 2e-3) << "sample " << d.argmax;
   }

@@ -1,6 +1,6 @@
 // The fold guard of the relaxation step (DESIGN.md §4: "a step that would fold a grid
 // triangle in uv is halved for that sample (a few times at most), else not taken").
-// Mirrored by shaders/sampling_fold_guard.glsl (sampling_relax.comp, sampling_colour.comp).
+// Mirrored by shaders/sampling_fold_guard.glsl (sampling_relax.comp, every colour pass).
 #pragma once
 
 #include <algorithm>

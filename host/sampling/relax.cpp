@@ -387,14 +387,11 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
       detail::pipeline(context, detail::Kernel::relax, p.literal ? 1u : 0u);
   gpu::SamplingRelaxPush push = make_push(p);
   push.partial_count = static_cast<uint32_t>(groups);
-  // Workgroup counts of the per-sample kernels and of the colour passes (one colour's samples,
-  // packed by colour_sample); the finish step zeroes them once the level stops.
+  // Workgroup counts (VkDispatchIndirectCommand x 3) of the per-sample kernels (local size 256)
+  // and of the colour passes (one colour's samples, packed by colour_sample: relax 256, locate
+  // 64); the finish step zeroes them once the level stops.
   const std::size_t pass = detail::colour_sample_count(p.n);
-  const uint32_t indirect_init[16] = {uint32_t(groups),
-                                      1,
-                                      1,
-                                      0,
-                                      uint32_t(gpu::group_count(count, detail::kLocateLocalSize)),
+  const uint32_t indirect_init[12] = {uint32_t(groups),
                                       1,
                                       1,
                                       0,
@@ -408,7 +405,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
                                       0};
   gpu::Buffer indirect(context, sizeof(indirect_init));
   indirect.upload(indirect_init, sizeof(indirect_init));
-  constexpr std::size_t kGroups256 = 0, kPassGroups256 = 32, kPassGroups64 = 48;
+  constexpr std::size_t kGroups256 = 0, kPassGroups256 = 16, kPassGroups64 = 32;
   auto texels2 = [](const gpu::Buffer& b) { return gpu::Binding::texels(b, VK_FORMAT_R32G32_SFLOAT); };
   auto texels4 = [](const gpu::Buffer& b) { return gpu::Binding::texels(b, VK_FORMAT_R32G32B32A32_SFLOAT); };
   gpu::Buffer area_density(context, std::max<std::size_t>(16, raster.sigma.size() * 4));

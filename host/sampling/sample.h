@@ -96,7 +96,7 @@ struct SamplingOptions {
   uint32_t check_every = 25;
   // GPU backend: levels with a grid side below this run on the CPU reference
   // (the same function): small levels are latency-bound on lavapipe (a 32^2
-  // iteration, 11 dispatches, took 1.28 ms against 0.3-0.5 ms for the whole
+  // iteration, 8 dispatches, took 1.28 ms against 0.15-0.6 ms for the whole
   // CPU iteration; docs/BENCHMARKS.md "Sampling"). 0: every level on the GPU.
   uint32_t gpu_min_resolution = 64;
 };
@@ -105,7 +105,7 @@ struct SamplingOptions {
 struct LevelReport {
   uint32_t resolution = 0;
   uint32_t iterations = 0;         // relaxation steps taken
-  bool converged = true;           // stopped on its criterion (false: on the cap)
+  bool converged = true;           // stopped on its criterion, stall or budget (false: on the cap)
   bool stalled = false;            // a coarse level that stopped on its stall criterion (converged too)
   bool budget = false;             // a coarse level that stopped on coarse_iteration_cap (converged too)
   double first_error = 0;          // stop criterion before the first step
@@ -124,7 +124,7 @@ struct SamplingGrid {
   std::vector<Location> locations;    // each sample in the surface's triangulation
   std::vector<glm::dvec3> positions;  // v_i = S(u_i): M's positions gathered at the samples
   std::vector<LevelReport> levels;    // empty for regular
-  bool converged = true;              // every level stopped on its criterion
+  bool converged = true;              // no level stopped on its cap (LevelReport::converged)
   std::vector<std::string> warnings;  // e.g. a level that stopped on its cap, with its figures
   double ms = 0;                      // wall time of sample()
 
