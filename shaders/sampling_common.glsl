@@ -48,6 +48,12 @@ struct RelaxState {
     uint stall_window;             \
     float stall_improvement;       \
     uint colour;                   \
+    uint max_walk;                 \
+    uint grid_size;                \
+    float origin_x;                \
+    float origin_y;                \
+    float cell_w;                  \
+    float cell_h;                  \
     uint pad1;                     \
   } pc;
 

@@ -36,7 +36,7 @@ layout(binding = 2) uniform samplerBuffer v;
 layout(std430, binding = 3) coherent buffer State { RelaxState state; };
 // Corrected mode: the area of cell (x, y) at y*n + x (R32F view).
 layout(binding = 4) uniform samplerBuffer cell_area;
-layout(std430, binding = 5) buffer Indirect { uint dispatch_args[12]; };
+layout(std430, binding = 5) buffer Indirect { uint dispatch_args[8]; };
 // kInlineCells: the cell corners' uv (RG32F) and sigma (R32F) of the patch density.
 layout(binding = 6) uniform samplerBuffer uv;
 layout(binding = 7) uniform samplerBuffer area_density;

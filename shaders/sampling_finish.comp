@@ -12,10 +12,10 @@ layout(local_size_x = 256) in;
 
 layout(std430, binding = 0) buffer State { RelaxState state; };
 layout(std430, binding = 1) readonly buffer Partials { vec2 partials[]; };
-// Workgroup counts (VkDispatchIndirectCommand x 3: the per-sample kernels at 0,
-// the colour passes' relax at 4 and their locate at 8), set to 0 once the
-// level stops so that the rest of the submission dispatches nothing.
-layout(std430, binding = 2) buffer Indirect { uint dispatch_args[12]; };
+// Workgroup counts (VkDispatchIndirectCommand x 2: the per-sample kernels at 0,
+// the colour passes at 4), set to 0 once the level stops so that the rest of
+// the submission dispatches nothing.
+layout(std430, binding = 2) buffer Indirect { uint dispatch_args[8]; };
 
 SAMPLING_PUSH_RELAX
 

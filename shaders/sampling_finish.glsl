@@ -18,7 +18,7 @@
 //
 // The including shader declares SAMPLING_PUSH_RELAX and
 //   buffer State { RelaxState state; };  buffer Partials { vec2 partials[]; };
-//   buffer Indirect { uint dispatch_args[12]; };
+//   buffer Indirect { uint dispatch_args[8]; };
 
 void finish_stage(uint stage, vec2 total) {
   const vec2 mean = total / float(pc.n * pc.n);
@@ -50,10 +50,9 @@ void finish_stage(uint stage, vec2 total) {
   }
   state.status = status;
   if (status != 0u) {
-    // The per-sample kernels, the colour passes' relax and their locate (relax.cpp).
+    // The per-sample kernels and the colour passes (relax.cpp).
     dispatch_args[0] = 0u;
     dispatch_args[4] = 0u;
-    dispatch_args[8] = 0u;
   }
 }
 

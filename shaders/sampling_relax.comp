@@ -11,12 +11,14 @@
 // colour_sample). No axis neighbour and no grid triangle has two vertices of
 // one colour, so a pass reads only samples it does not write: each sample's
 // step sees the uv, 3D points and locations that the previous colours' passes
-// (and their re-locate, sampling_locate.comp) left, and its fold check sees
-// its 6 grid triangles exactly as they will be — a step that would fold one is
-// halved (max_halvings times) or not taken, so no step ever folds the grid.
-// In place: writes the sample's uv and log W, and the largest applied step
-// length (atomic max on the float bits). The weights c_ij are the step's,
-// computed once before the first pass (sampling_weights.comp).
+// left, and its fold check sees its 6 grid triangles exactly as they will be —
+// a step that would fold one is halved (max_halvings times) or not taken, so
+// no step ever folds the grid. A sample that moved is re-located at once
+// (sampling_locate.glsl, walking from its triangle) and its 3D point gathered.
+// In place: writes the sample's uv, location, 3D point and log W, and the
+// largest applied step length (atomic max on the float bits). The weights
+// c_ij are the step's, computed once before the first pass
+// (sampling_weights.comp).
 // CPU reference: relax_sample in host/sampling/relax.cpp.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_KHR_shader_subgroup_basic : require
@@ -35,8 +37,8 @@ layout(std430, binding = 1) writeonly buffer LogWeight { float log_weight[]; };
 // RGBA32UI (Location), RG32F, R32UI, RGBA32F.
 layout(binding = 2) uniform samplerBuffer u_in_texels;  // a view of binding 0's buffer
 layout(binding = 3) uniform samplerBuffer ratio_log_texels;
-layout(binding = 4) uniform samplerBuffer v_texels;
-layout(binding = 5) uniform usamplerBuffer location_texels;
+layout(binding = 4) uniform samplerBuffer v_texels;  // a view of binding 10's buffer
+layout(std430, binding = 5) buffer Locations { Location locations[]; };
 layout(binding = 6) uniform samplerBuffer mesh_uv_texels;
 layout(binding = 7) uniform usamplerBuffer mesh_triangle_texels;
 layout(binding = 8) uniform samplerBuffer mesh_position_texels;
@@ -47,6 +49,11 @@ vec2 mesh_uv(uint k) { return texelFetch(mesh_uv_texels, int(k)).xy; }
 uint mesh_triangles(uint k) { return texelFetch(mesh_triangle_texels, int(k)).x; }
 vec4 mesh_positions(uint k) { return texelFetch(mesh_position_texels, int(k)); }
 layout(std430, binding = 9) buffer State { RelaxState state; };
+layout(std430, binding = 10) writeonly buffer VOut { vec4 v_out[]; };  // the grid's 3D points
+// The surface's locate index (sampling_locate.glsl): R32I, R32UI, R32UI.
+layout(binding = 11) uniform isamplerBuffer adjacency_texels;
+layout(binding = 12) uniform usamplerBuffer bucket_start_texels;
+layout(binding = 13) uniform usamplerBuffer bucket_triangle_texels;
 
 SAMPLING_PUSH_RELAX
 
@@ -57,6 +64,7 @@ float weight_of(uint j, float mean_log) {
 
 vec2 guard_uv(int k) { return u_in(uint(k)); }
 #include "sampling_fold_guard.glsl"
+#include "sampling_locate.glsl"
 
 void main() {
   const uint n = pc.n;
@@ -75,7 +83,7 @@ void main() {
   // Jacobian of S on the triangle that contains u_i (paper Eq. 7).
   vec3 ju = vec3(0.0), jv = vec3(0.0);
   bool jacobian = false;
-  const uint l_triangle = texelFetch(location_texels, int(i)).x;
+  const uint l_triangle = locations[i].triangle;
   if (l_triangle != 0xffffffffu) {
     const uint t = 3u * l_triangle;
     const uint k0 = mesh_triangles(t), k1 = mesh_triangles(t + 1u), k2 = mesh_triangles(t + 2u);
@@ -138,7 +146,17 @@ void main() {
   if (x_border) delta.x = 0.0;
   const vec2 step = pc.lambda * delta;
   const vec2 accepted = guarded_position(x, y, u_i, step);
-  u_out[i] = accepted;
+  if (accepted != u_i) {
+    u_out[i] = accepted;
+    // Re-locate (walk from its triangle) and gather its 3D point; mirrors locate_one + gather_cpu.
+    const Location l = locate_point(accepted, l_triangle, true);
+    locations[i] = l;
+    const uint t = l.triangle;
+    v_out[i] = t == 0xffffffffu ? vec4(0.0)
+                                : l.b0 * mesh_positions(mesh_triangles(3u * t)) +
+                                      l.b1 * mesh_positions(mesh_triangles(3u * t + 1u)) +
+                                      l.b2 * mesh_positions(mesh_triangles(3u * t + 2u));
+  }
   // One atomic per subgroup (steps are >= 0: their float bits order as uints).
   const uint step_bits = subgroupMax(floatBitsToUint(length(accepted - u_i)));
   if (subgroupElect()) atomicMax(state.max_step_bits, step_bits);

@@ -26,7 +26,7 @@ layout(binding = 2) uniform samplerBuffer density_texels;
 layout(binding = 3) uniform samplerBuffer v_texels;
 layout(binding = 4) uniform samplerBuffer log_weight_texels;
 layout(std430, binding = 5) coherent buffer State { RelaxState state; };
-layout(std430, binding = 6) buffer Indirect { uint dispatch_args[12]; };
+layout(std430, binding = 6) buffer Indirect { uint dispatch_args[8]; };
 
 SAMPLING_PUSH_RELAX
 

@@ -1,5 +1,5 @@
-// The relaxation kernels (density, weights, finish, and per colour relax, locate
-// + gather, in one submission per chunk) against the CPU reference running the
+// The relaxation kernels (density, weights, finish, and per colour relax with its
+// re-locate, in one submission per chunk) against the CPU reference running the
 // same colour-by-colour schedule, on fresh seeded surfaces and jittered start grids,
 // for exactly 1, 10 and 100 iterations (epsilon 0, cap = K).
 #include <gtest/gtest.h>

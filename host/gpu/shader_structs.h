@@ -42,9 +42,7 @@ struct SamplingLocatePush {
   uint32_t use_hint;         // 1: walk from the triangle already in the location
   uint32_t max_walk;         // walk steps before falling back to the buckets
   uint32_t check_state;      // 1: do nothing when the relaxation state says stopped
-  uint32_t colour_grid;      // > 0: points are a colour_grid^2 grid; only colour `colour` is located
-  uint32_t colour;           // (x + y) mod 3 of the located samples (colour_sample, sampling/kernels.h)
-  uint32_t pad2;
+  uint32_t pad0, pad1, pad2;
 };
 static_assert(sizeof(SamplingLocatePush) == 48);
 
@@ -95,9 +93,15 @@ struct SamplingRelaxPush {
   uint32_t stall_window;    // finish: stop (status 3) after this many checks without improvement (0: never)
   float stall_improvement;  // finish: an improvement is a criterion below best * (1 - this)
   uint32_t colour;          // sampling_relax.comp: the colour (x + y) mod 3 of this pass
+  // sampling_relax.comp re-locates the samples it moves (sampling_locate.glsl): the bucket
+  // grid and walk length of the surface's LocateIndex, as in SamplingLocatePush.
+  uint32_t max_walk;
+  uint32_t grid_size;
+  float origin_x, origin_y;
+  float cell_w, cell_h;
   uint32_t pad1;
 };
-static_assert(sizeof(SamplingRelaxPush) == 80);
+static_assert(sizeof(SamplingRelaxPush) == 104);
 
 // ---- wavelet (shaders/wavelet_*.comp) ----------------------------------------
 // Every wavelet level pass (shaders/wavelet_common.glsl: the fused passes and the small-level

@@ -57,7 +57,7 @@ const gpu::ComputePipeline& pipeline(gpu::Context& context, Kernel kernel, Varia
       break;
     case Kernel::relax:
       slot = std::make_unique<ComputePipeline>(context, sampling_relax_comp,
-                                               std::vector<BindingKind>{S, S, T, T, T, T, T, T, T, S},
+                                               std::vector<BindingKind>{S, S, T, T, T, S, T, T, T, S, S, T, T, T},
                                                relax_push, gpu::Specialization{{variant}});
       break;
   }

@@ -47,12 +47,10 @@ inline constexpr uint32_t kLocalSize = 256;
 
 // The bindings of a locate dispatch (sampling_locate.comp). With `gathered`
 // (variant 1): values[i] = the vec4 attribute `vertex_values` at location i.
-// With `indirect`, the workgroup counts come from it at `indirect_offset`. With colour_grid
-// n > 0, the count points are an n x n grid and only the samples of `colour` ((x + y) mod 3,
-// packed as colour_sample does) are located: the relaxation's colour passes.
+// With `indirect`, the workgroup counts come from it at `indirect_offset`.
 void dispatch_locate(gpu::CommandRecorder& recorder, const gpu::Buffer& locations, const gpu::Buffer& points,
                      std::size_t count, const GpuLocateIndex& index, bool use_hint, const gpu::Buffer* state,
                      const gpu::Buffer* values, const gpu::Buffer* vertex_values, const gpu::Buffer* indirect,
-                     std::size_t indirect_offset, uint32_t colour_grid = 0, uint32_t colour = 0);
+                     std::size_t indirect_offset);
 
 }  // namespace meshwave::sampling::detail

@@ -283,11 +283,9 @@ void detail::dispatch_locate(gpu::CommandRecorder& recorder, const gpu::Buffer& 
                              const gpu::Buffer& points, std::size_t count, const GpuLocateIndex& index,
                              bool use_hint, const gpu::Buffer* state, const gpu::Buffer* values,
                              const gpu::Buffer* vertex_values, const gpu::Buffer* indirect,
-                             std::size_t indirect_offset, uint32_t colour_grid, uint32_t colour) {
+                             std::size_t indirect_offset) {
   gpu::SamplingLocatePush push = index.push;
   push.count = static_cast<uint32_t>(count);
-  push.colour_grid = colour_grid;
-  push.colour = colour;
   push.use_hint = use_hint ? 1u : 0u;
   push.check_state = state ? 1u : 0u;
   const bool gathered = values && vertex_values;
@@ -306,9 +304,7 @@ void detail::dispatch_locate(gpu::CommandRecorder& recorder, const gpu::Buffer& 
   if (indirect)
     recorder.dispatch_indirect(kernel, bindings, push, *indirect, indirect_offset);
   else
-    recorder.dispatch(
-        kernel, bindings, push,
-        gpu::group_count(colour_grid ? colour_sample_count(colour_grid) : count, kLocateLocalSize));
+    recorder.dispatch(kernel, bindings, push, gpu::group_count(count, kLocateLocalSize));
 }
 
 void record_locate(gpu::CommandRecorder& recorder, const gpu::Buffer& locations, const gpu::Buffer& points,

@@ -115,10 +115,11 @@ struct CpuState {
 
 // Mirrors shaders/sampling_relax.comp for sample i of the colour pass that holds it: its step
 // from the grid as the previous passes left it (u, v, locations), applied in place, halved
-// against folds. Reads no sample of i's colour except i.
+// against folds; if it moved, re-located and its 3D point gathered. Reads no sample of i's
+// colour except i.
 void relax_sample(std::vector<glm::vec2>& u, std::span<float> log_weight,
-                  const std::vector<glm::vec2>& ratio_log, const std::vector<glm::vec4>& v,
-                  std::span<const Location> locations, const SurfaceData& surface, const RelaxParameters& p,
+                  const std::vector<glm::vec2>& ratio_log, std::vector<glm::vec4>& v,
+                  std::span<Location> locations, const SurfaceData& surface, const RelaxParameters& p,
                   float mean_log, uint32_t i, float& max_step) {
   const uint32_t n = p.n;
   auto weight_of = [&](uint32_t j) {
@@ -196,8 +197,13 @@ void relax_sample(std::vector<glm::vec2>& u, std::span<float> log_weight,
   if (x_border) delta.x = 0.0f;
   const glm::vec2 step = p.lambda * delta;
   const glm::vec2 accepted = guarded_position(u, n, i, step, p.max_halvings);
-  u[i] = accepted;
   max_step = std::max(max_step, glm::length(accepted - u_i));
+  if (accepted == u_i) return;
+  u[i] = accepted;
+  // Re-locate (walk from its triangle) and gather its 3D point.
+  locations[i] = locate_one(surface.index, accepted, l.triangle, true);
+  gather_cpu(std::span(&v[i], 1), std::span<const Location>(&locations[i], 1), surface.index,
+             surface.vertex_values);
 }
 
 // The area density of a patch-density level: the finest raster box-averaged onto 2k(n-1) texels.
@@ -310,22 +316,14 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
     if (status != 0) break;
     s.iterations += 1;
     s.max_step = 0.0f;
-    // The step: Gauss-Seidel by colour; each pass moves one colour, then re-locates it.
+    // The step: Gauss-Seidel by colour; each pass moves one colour's samples and re-locates them.
     const uint32_t pass = uint32_t(detail::colour_sample_count(p.n));
-    for (uint32_t colour = 0; colour < 3; ++colour) {
+    for (uint32_t colour = 0; colour < 3; ++colour)
       for (uint32_t k = 0; k < pass; ++k) {
         const uint32_t i = detail::colour_sample(k, p.n, colour);
         if (i != detail::kNoSample)
           relax_sample(current, log_weight, ratio_log, v, locations, surface, p, s.mean_log, i, s.max_step);
       }
-      for (uint32_t k = 0; k < pass; ++k) {
-        const uint32_t i = detail::colour_sample(k, p.n, colour);
-        if (i == detail::kNoSample) continue;
-        locations[i] = locate_one(surface.index, current[i], locations[i].triangle, true);
-        gather_cpu(std::span(&v[i], 1), std::span<const Location>(&locations[i], 1), surface.index,
-                   surface.vertex_values);
-      }
-    }
   }
   std::copy(current.begin(), current.end(), u.begin());
   RelaxResult result;
@@ -387,25 +385,15 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
       detail::pipeline(context, detail::Kernel::relax, p.literal ? 1u : 0u);
   gpu::SamplingRelaxPush push = make_push(p);
   push.partial_count = static_cast<uint32_t>(groups);
-  // Workgroup counts (VkDispatchIndirectCommand x 3) of the per-sample kernels (local size 256)
-  // and of the colour passes (one colour's samples, packed by colour_sample: relax 256, locate
-  // 64); the finish step zeroes them once the level stops.
+  // Workgroup counts (VkDispatchIndirectCommand x 2) of the per-sample kernels and of the colour
+  // passes (one colour's samples, packed by colour_sample); the finish step zeroes them once the
+  // level stops.
   const std::size_t pass = detail::colour_sample_count(p.n);
-  const uint32_t indirect_init[12] = {uint32_t(groups),
-                                      1,
-                                      1,
-                                      0,
-                                      uint32_t(gpu::group_count(pass, detail::kLocalSize)),
-                                      1,
-                                      1,
-                                      0,
-                                      uint32_t(gpu::group_count(pass, detail::kLocateLocalSize)),
-                                      1,
-                                      1,
-                                      0};
+  const uint32_t indirect_init[8] = {
+      uint32_t(groups), 1, 1, 0, uint32_t(gpu::group_count(pass, detail::kLocalSize)), 1, 1, 0};
   gpu::Buffer indirect(context, sizeof(indirect_init));
   indirect.upload(indirect_init, sizeof(indirect_init));
-  constexpr std::size_t kGroups256 = 0, kPassGroups256 = 16, kPassGroups64 = 32;
+  constexpr std::size_t kGroups256 = 0, kPassGroups256 = 16;
   auto texels2 = [](const gpu::Buffer& b) { return gpu::Binding::texels(b, VK_FORMAT_R32G32_SFLOAT); };
   auto texels4 = [](const gpu::Buffer& b) { return gpu::Binding::texels(b, VK_FORMAT_R32G32B32A32_SFLOAT); };
   gpu::Buffer area_density(context, std::max<std::size_t>(16, raster.sigma.size() * 4));
@@ -417,12 +405,19 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   const gpu::Binding area_texels = gpu::Binding::texels(area_density, VK_FORMAT_R32_SFLOAT);
   gpu::SamplingRelaxPush push_stage1 = push;
   push_stage1.stage = 1;
+  // The relax passes re-locate what they move: the surface's bucket grid and walk length.
+  push.max_walk = index.push.max_walk;
+  push.grid_size = index.push.grid_size;
+  push.origin_x = index.push.origin_x;
+  push.origin_y = index.push.origin_y;
+  push.cell_w = index.push.cell_w;
+  push.cell_h = index.push.cell_h;
   gpu::SamplingRelaxPush push_colour[3] = {push, push, push};
   for (uint32_t c = 0; c < 3; ++c) push_colour[c].colour = c;
 
   // MESHWAVE_SAMPLING_PROFILE=1: per-kernel times averaged over cycles 1..kProfiled of the first
   // submission (stderr); cycles past the stop time nothing and are left out.
-  constexpr uint32_t kKernels = 5, kProfiled = 6;
+  constexpr uint32_t kKernels = 4, kProfiled = 6;
   const bool profile = std::getenv("MESHWAVE_SAMPLING_PROFILE") != nullptr;
   gpu::CommandRecorder recorder(context, profile ? (kKernels + 1) * kProfiled + 4 : 0);
   setup_ms = level_watch.ms();
@@ -479,24 +474,20 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
         recorder.barrier();
       }
       mark();
-      // The step: three Gauss-Seidel passes, each moving one colour and re-locating it (walk from
-      // its last triangle, gather its 3D point) before the next colour reads it.
+      // The step: three Gauss-Seidel passes, each moving one colour's samples and re-locating them
+      // (walk from their triangle, gather their 3D point) before the next colour reads them.
       for (uint32_t c = 0; c < 3; ++c) {
         recorder.dispatch_indirect(
             relax_kernel,
-            {uv, log_w, texels2(uv), texels2(ratio_log), texels4(v),
-             gpu::Binding::texels(location_buffer, VK_FORMAT_R32G32B32A32_UINT), texels2(index.uv),
+            {uv, log_w, texels2(uv), texels2(ratio_log), texels4(v), location_buffer, texels2(index.uv),
              gpu::Binding::texels(index.triangles, VK_FORMAT_R32_UINT, 0, index.triangle_count * 12),
-             texels4(vertex_values), state},
+             texels4(vertex_values), state, v, gpu::Binding::texels(index.adjacency, VK_FORMAT_R32_SINT),
+             gpu::Binding::texels(index.bucket_start, VK_FORMAT_R32_UINT),
+             gpu::Binding::texels(index.bucket_triangles, VK_FORMAT_R32_UINT)},
             push_colour[c], indirect, kPassGroups256);
         recorder.barrier();
-        if (c == 2) mark();
-        detail::dispatch_locate(recorder, location_buffer, uv, count, index, true, &state, &v, &vertex_values,
-                                &indirect, kPassGroups64, p.n, c);
-        recorder.barrier();
-        if (c == 1) mark();
+        if (c >= 1) mark();
       }
-      mark();
     }
     record_ms += record_watch.ms();
     Stopwatch submit_watch;
@@ -507,8 +498,8 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
       state.download(&first, sizeof(first));
       const std::size_t cycles = std::min<std::size_t>(stamps.size() / (kKernels + 1),
                                                        first.iterations > 1 ? first.iterations - 1 : 0);
-      static const char* names[kKernels] = {"cell_area+density+means", "weights+stop",
-                                            "relax+locate colours 0, 1", "relax colour 2", "locate colour 2"};
+      static const char* names[kKernels] = {"cell_area+density+means", "weights+stop", "relax colours 0, 1",
+                                            "relax colour 2"};
       std::string line =
           "n=" + std::to_string(p.n) + ", mean of " + std::to_string(cycles) + " cycles" +
           (fused_finish ? (inline_cells ? " (finish fused, cells inline)" : " (finish fused)") : "") +

@@ -5,8 +5,9 @@
 //   weights  -> stop criterion   (shaders/sampling_weights.comp, finish stage 1)
 //   for colour c = (x + y) mod 3 = 0, 1, 2 (Gauss-Seidel by colour; DESIGN.md's update is
 //   Jacobi, see docs/SAMPLING.md "Colour passes"):
-//     the step of c's samples from the grid as the previous colours left it (sampling_relax.comp)
-//     re-locate c's samples and gather their 3D points (sampling_locate.comp)
+//     the step of c's samples from the grid as the previous colours left it; the samples that
+//     moved are re-located and their 3D points gathered (sampling_relax.comp,
+//     sampling_locate.glsl)
 // The GPU records check_every cycles per submission; the state on the GPU
 // stops every kernel once the criterion or the cap is reached, so nothing
 // runs past the stop and the host only reads 64 bytes between submissions.
