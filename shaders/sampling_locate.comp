@@ -28,6 +28,7 @@ layout(std430, binding = 7) readonly buffer State { RelaxState state; };
 layout(constant_id = 0) const bool kGather = false;
 layout(std430, binding = 8) writeonly buffer Values { vec4 values[]; };
 layout(binding = 9) uniform samplerBuffer vertex_value_texels;
+vec4 vertex_value(uint k) { return texelFetch(vertex_value_texels, int(k)); }
 
 layout(push_constant) uniform Push {
   uint count;
@@ -53,15 +54,5 @@ void main() {
   const vec2 p = texelFetch(point_texels, int(i)).xy;
   const Location result = locate_point(p, locations[i].triangle, pc.use_hint != 0u);
   locations[i] = result;
-  if (kGather) {
-    // Mirrors gather_cpu (host/sampling/locate.cpp).
-    const uint t = result.triangle;
-    if (t == 0xffffffffu) {
-      values[i] = vec4(0.0);
-    } else {
-      values[i] = result.b0 * texelFetch(vertex_value_texels, int(mesh_triangles(3u * t))) +
-                  result.b1 * texelFetch(vertex_value_texels, int(mesh_triangles(3u * t + 1u))) +
-                  result.b2 * texelFetch(vertex_value_texels, int(mesh_triangles(3u * t + 2u)));
-    }
-  }
+  if (kGather) values[i] = gather_at(result);
 }

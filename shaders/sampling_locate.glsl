@@ -8,7 +8,8 @@
 // triangle leaves) gets the triangle it is least outside of, with its
 // barycentric coordinates clamped to that triangle.
 //
-// The includer declares, before the include: mesh_uv(k), mesh_triangles(k);
+// The includer declares, before the include: mesh_uv(k), mesh_triangles(k),
+// vertex_value(k) (the per-vertex vec4 that gather_at interpolates);
 // the texel views adjacency_texels (R32I), bucket_start_texels and
 // bucket_triangle_texels (R32UI); and push constants pc.grid_size, pc.origin_x,
 // pc.origin_y, pc.cell_w, pc.cell_h, pc.max_walk (the bucket grid), and the
@@ -126,4 +127,13 @@ Location locate_point(vec2 p, uint hint, bool use_hint) {
   result.b1 = b.y;
   result.b2 = b.z;
   return result;
+}
+
+// The per-vertex value interpolated at a location (vec4(0) for none); mirrors gather_cpu
+// (host/sampling/locate.cpp).
+vec4 gather_at(Location l) {
+  const uint t = l.triangle;
+  if (t == 0xffffffffu) return vec4(0.0);
+  return l.b0 * vertex_value(mesh_triangles(3u * t)) + l.b1 * vertex_value(mesh_triangles(3u * t + 1u)) +
+         l.b2 * vertex_value(mesh_triangles(3u * t + 2u));
 }

@@ -48,6 +48,7 @@ vec4 v(uint k) { return texelFetch(v_texels, int(k)); }
 vec2 mesh_uv(uint k) { return texelFetch(mesh_uv_texels, int(k)).xy; }
 uint mesh_triangles(uint k) { return texelFetch(mesh_triangle_texels, int(k)).x; }
 vec4 mesh_positions(uint k) { return texelFetch(mesh_position_texels, int(k)); }
+vec4 vertex_value(uint k) { return mesh_positions(k); }  // what sampling_locate.glsl gathers
 layout(std430, binding = 9) buffer State { RelaxState state; };
 layout(std430, binding = 10) writeonly buffer VOut { vec4 v_out[]; };  // the grid's 3D points
 // The surface's locate index (sampling_locate.glsl): R32I, R32UI, R32UI.
@@ -151,11 +152,7 @@ void main() {
     // Re-locate (walk from its triangle) and gather its 3D point; mirrors locate_one + gather_cpu.
     const Location l = locate_point(accepted, l_triangle, true);
     locations[i] = l;
-    const uint t = l.triangle;
-    v_out[i] = t == 0xffffffffu ? vec4(0.0)
-                                : l.b0 * mesh_positions(mesh_triangles(3u * t)) +
-                                      l.b1 * mesh_positions(mesh_triangles(3u * t + 1u)) +
-                                      l.b2 * mesh_positions(mesh_triangles(3u * t + 2u));
+    v_out[i] = gather_at(l);
   }
   // One atomic per subgroup (steps are >= 0: their float bits order as uints).
   const uint step_bits = subgroupMax(floatBitsToUint(length(accepted - u_i)));
