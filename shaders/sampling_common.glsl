@@ -54,7 +54,9 @@ struct RelaxState {
     float origin_y;                \
     float cell_w;                  \
     float cell_h;                  \
-    uint pad1;                     \
+    float step_shrink;             \
+    float step_grow;               \
+    float step_scale_min;          \
   } pc;
 
 #ifdef SAMPLING_SUBGROUP_PARTIALS

@@ -5,7 +5,9 @@
 // |v_j - v_i| / |J_T (u_j - u_i)|), du = sum c rho (u_j - u_i) / sum c.
 // Literal mode (paper Eq. 9): tangent-plane step du = (J^T J)^-1 J^T
 // (vbar - v_i), vbar the c-weighted mean of the 6 one-ring neighbours.
-// Both: border samples slide along their side, corners stay.
+// Both: border samples slide along their side, corners stay. Corrected mode
+// with pc.step_shrink > 0: each sample's step is scaled by its own factor
+// (controlled_step, docs/SAMPLING.md "Step control").
 // Gauss-Seidel by colour: a step is three passes, colour (x + y) mod 3 = 0, 1,
 // 2 (pc.colour; this dispatch covers that colour's samples only, packed by
 // colour_sample). No axis neighbour and no grid triangle has two vertices of
@@ -55,8 +57,26 @@ layout(std430, binding = 10) writeonly buffer VOut { vec4 v_out[]; };  // the gr
 layout(binding = 11) uniform isamplerBuffer adjacency_texels;
 layout(binding = 12) uniform usamplerBuffer bucket_start_texels;
 layout(binding = 13) uniform usamplerBuffer bucket_triangle_texels;
+// Per-sample step control (pc.step_shrink > 0): the sample's previous step (xy) and 1 - its step
+// factor (z; a zeroed buffer starts every factor at 1).
+layout(std430, binding = 14) buffer StepMemory { vec4 step_memory[]; };
 
 SAMPLING_PUSH_RELAX
+
+// The step scaled by the sample's step factor, which shrinks when the step reverses the
+// previous one and grows back otherwise (linearly in the cosine of the turn); mirrors
+// controlled_step in host/sampling/relax.cpp.
+vec2 controlled_step(uint i, vec2 step) {
+  const vec4 memory = step_memory[i];
+  const float previous_scale = 1.0 - memory.z;
+  const float lengths = length(memory.xy) * length(step);
+  const float cosine = lengths > 1e-30 ? dot(memory.xy, step) / lengths : 0.0;
+  const float factor = pc.step_grow - (pc.step_grow - pc.step_shrink) * max(0.0, -cosine);
+  const float scale = clamp(previous_scale * factor, pc.step_scale_min, 1.0);
+  const vec2 scaled = step * scale;
+  step_memory[i] = vec4(scaled, 1.0 - scale, 0.0);
+  return scaled;
+}
 
 float weight_of(uint j, float mean_log) {
   const vec2 rl = ratio_log(j);
@@ -145,7 +165,8 @@ void main() {
   }
   if (y_border) delta.y = 0.0;
   if (x_border) delta.x = 0.0;
-  const vec2 step = pc.lambda * delta;
+  vec2 step = pc.lambda * delta;
+  if (!kLiteral && pc.step_shrink > 0.0) step = controlled_step(i, step);
   const vec2 accepted = guarded_position(x, y, u_i, step);
   if (accepted != u_i) {
     u_out[i] = accepted;

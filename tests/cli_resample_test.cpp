@@ -97,6 +97,9 @@ TEST(CliResample, BadRelaxationParameters) {
       {"resample", input.string(), "--resolution", "64", "--coarse-iterations", "-3", "--quiet"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--coarse-iterations"), std::string::npos) << r.err;
+  r = test::run_tool({"resample", input.string(), "--resolution", "64", "--step-shrink", "1", "--quiet"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("step shrink"), std::string::npos) << r.err;
 }
 
 }  // namespace

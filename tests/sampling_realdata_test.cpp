@@ -13,11 +13,17 @@
 namespace meshwave::sampling {
 namespace {
 
-class SamplingRealDataTest : public test::GpuTest, public ::testing::WithParamInterface<const char*> {};
+// A disc of ../shared/data: its file and, for a file of several meshes, which one (-1: the only one).
+struct Disc {
+  const char* file;
+  int mesh = -1;
+};
+
+class SamplingRealDataTest : public test::GpuTest, public ::testing::WithParamInterface<Disc> {};
 
 TEST_P(SamplingRealDataTest, AdaptiveIsUniformAndNeverWorse) {
-  MESHWAVE_SHARED_DATA_OR_SKIP(path, GetParam());
-  const LoadedSurface loaded = load_sampled_surface(path);
+  MESHWAVE_SHARED_DATA_OR_SKIP(path, GetParam().file);
+  const LoadedSurface loaded = load_sampled_surface(path, GetParam().mesh);
   std::map<SamplingMode, double> uniformity;
   for (SamplingMode mode :
        {SamplingMode::regular, SamplingMode::zhou, SamplingMode::adaptive, SamplingMode::adaptive_literal}) {
@@ -30,7 +36,7 @@ TEST_P(SamplingRealDataTest, AdaptiveIsUniformAndNeverWorse) {
         sample(loaded.surface, options, mode == SamplingMode::adaptive ? Backend::gpu : Backend::cpu);
     const SamplingMeasures m = measure(loaded.surface, grid, mode == SamplingMode::adaptive);
     uniformity[mode] = m.uniformity;
-    std::printf("%-22s %-17s uniformity %.4f folded %llu iterations %u\n", GetParam(), to_string(mode),
+    std::printf("%-26s %-17s uniformity %.4f folded %llu iterations %u\n", GetParam().file, to_string(mode),
                 m.uniformity, (unsigned long long)m.folded_cells, grid.iterations());
     EXPECT_EQ(m.folded_cells, 0u) << to_string(mode);
     if (mode == SamplingMode::adaptive) {
@@ -47,11 +53,14 @@ TEST_P(SamplingRealDataTest, AdaptiveIsUniformAndNeverWorse) {
   }
 }
 
+// Every disc of ../shared/data (README.md there): the seven of docs/SAMPLING.md's table.
 INSTANTIATE_TEST_SUITE_P(Discs, SamplingRealDataTest,
-                         ::testing::Values("nefertiti.off", "mushroom.off", "mannequin-devil.off",
-                                           "SheenCloth/SheenCloth.gltf"),
+                         ::testing::Values(Disc{"nefertiti.off"}, Disc{"mushroom.off"},
+                                           Disc{"mannequin-devil.off"}, Disc{"SimpleSparseAccessor.gltf"},
+                                           Disc{"MorphPrimitivesTest.glb"}, Disc{"TransmissionTest.glb", 0},
+                                           Disc{"SheenCloth/SheenCloth.gltf"}),
                          [](const auto& info) {
-                           std::string name = info.param;
+                           std::string name = info.param.file;
                            name = name.substr(name.find('/') + 1);
                            name = name.substr(0, name.find('.'));
                            for (char& c : name)

@@ -61,11 +61,14 @@ uint32_t fresh_seed() {
 enum class Finish { fused, dispatched };
 
 // patch: the coarse-level patch density (area density of the 128^2 regular grid); n: grid side.
+// step_control: the finest level's per-sample step control (SamplingOptions::step_shrink).
 void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, uint32_t seed,
-                     bool patch = false, uint32_t n = 64, Finish finish = Finish::fused) {
+                     bool patch = false, uint32_t n = 64, Finish finish = Finish::fused,
+                     bool step_control = false) {
   SCOPED_TRACE(std::string(to_string(mode)) + (patch ? " (patch density)" : "") +
-               ", n = " + std::to_string(n) + (finish == Finish::fused ? ", fused" : ", dispatched") +
-               " finish, " + std::to_string(iterations) + " iterations, seed " + std::to_string(seed));
+               (step_control ? " (step control)" : "") + ", n = " + std::to_string(n) +
+               (finish == Finish::fused ? ", fused" : ", dispatched") + " finish, " +
+               std::to_string(iterations) + " iterations, seed " + std::to_string(seed));
   const SampledSurface surface = make_test_surface(TestSurface::bumpy, 29, seed, 0.5);
   SurfaceData data = prepare_surface(surface);
   if (patch) data.finest_area_density = regular_grid_area_density(data.index, data.vertex_values, 128);
@@ -80,6 +83,12 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
   p.step_tolerance = 0.0f;
   p.cap = iterations;
   p.check_every = 7;  // several submissions, one not full
+  if (step_control) {
+    const SamplingOptions defaults;
+    p.step_shrink = float(defaults.step_shrink);
+    p.step_grow = float(defaults.step_grow);
+    p.step_scale_min = float(defaults.step_scale_min);
+  }
   const std::vector<glm::vec2> start = jittered_sampling_grid(p.n, seed + 1, 0.2f);
   std::vector<glm::vec2> u_cpu = start, u_gpu = start;
   std::vector<float> w_cpu(start.size(), 0.0f), w_gpu = w_cpu;
@@ -107,12 +116,12 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
                   double(std::abs(l_cpu[i].b1 - l_gpu[i].b1)), double(std::abs(l_cpu[i].b2 - l_gpu[i].b2))});
   }
   std::printf(
-      "%-16s%s n=%u %s %3u iterations: uv max diff %.3g (sample %zu, %zu over %.0e), mean %.3g; "
+      "%-16s%s%s n=%u %s %3u iterations: uv max diff %.3g (sample %zu, %zu over %.0e), mean %.3g; "
       "locations: %zu in another triangle, barycentrics max diff %.3g; criterion cpu %.6f gpu %.6f; "
       "seed %u\n",
-      to_string(mode), patch ? " patch" : "", n, finish == Finish::fused ? "fused" : "dispatched", iterations,
-      d.max, d.argmax, d.over, tolerance, d.mean, other_triangle, barycentric_max, cpu.error,
-      gpu_result.error, seed);
+      to_string(mode), patch ? " patch" : "", step_control ? " step-control" : "", n,
+      finish == Finish::fused ? "fused" : "dispatched", iterations, d.max, d.argmax, d.over, tolerance,
+      d.mean, other_triangle, barycentric_max, cpu.error, gpu_result.error, seed);
   if (iterations == 1) {
     EXPECT_LE(d.max, tolerance) << "first sample over: " << d.first_over;
   } else {
@@ -128,6 +137,19 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
   }
   EXPECT_LE(other_triangle, 2u);
   EXPECT_LE(barycentric_max, 1e-4 + 100 * d.max);
+  if (step_control && iterations > 1) {
+    // The control is at work: without it the grid ends elsewhere (the first step never scales:
+    // there is no previous step to reverse).
+    RelaxParameters off = p;
+    off.step_shrink = 0.0f;
+    std::vector<glm::vec2> u_off = start;
+    std::vector<float> w_off(start.size(), 0.0f);
+    std::vector<Location> l_off(start.size(), Location{kNoTriangle, 0, 0, 0});
+    relax_level_cpu(u_off, w_off, l_off, data, off);
+    const double changed = compare(u_cpu, u_off, tolerance).max;
+    std::printf("  step control moved the grid by up to %.3g against no control\n", changed);
+    EXPECT_GT(changed, 1e-4);
+  }
   EXPECT_NEAR(cpu.error, gpu_result.error, 1e-3 + 0.02 * cpu.error);
   EXPECT_NEAR(cpu.first_error, gpu_result.first_error, 1e-5);
 }
@@ -157,6 +179,11 @@ TEST_F(SamplingRelaxTest, GpuMatchesCpuAfter1And10Iterations) {
   }
   run_and_compare(SamplingMode::adaptive, 1, 1e-6, seed, true);
   run_and_compare(SamplingMode::adaptive, 10, 1e-5, seed, true);
+  for (SamplingMode mode : {SamplingMode::adaptive, SamplingMode::zhou}) {
+    run_and_compare(mode, 1, 1e-6, seed, false, 64, Finish::fused, true);
+    run_and_compare(mode, 10, 1e-5, seed, false, 64, Finish::fused, true);
+  }
+  run_and_compare(SamplingMode::adaptive, 10, 1e-5, seed, false, 64, Finish::dispatched, true);
 }
 
 // Both GPU variants (small grid: reductions finished by the last subgroup of the dispatch, cell
@@ -177,7 +204,9 @@ TEST_F(SamplingRelaxTest, GpuMatchesCpuWithEitherFinishAndPartialWorkgroups) {
 // means) grow slowly through the integrating weights; they stay far below a
 // cell (1/63).
 TEST_F(SamplingRelaxTest, GpuStaysCloseToCpuAfter100Iterations) {
-  run_and_compare(SamplingMode::adaptive, 100, 1e-3, fresh_seed());
+  const uint32_t seed = fresh_seed();
+  run_and_compare(SamplingMode::adaptive, 100, 1e-3, seed);
+  run_and_compare(SamplingMode::adaptive, 100, 1e-3, seed, false, 64, Finish::fused, true);
 }
 
 TEST_F(SamplingRelaxTest, GpuAndCpuSampleTheSameGrid) {

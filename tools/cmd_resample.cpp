@@ -37,6 +37,9 @@ int run_resample(const Args& args) {
   options.beta = args.double_or("beta", options.beta);
   options.p_relative = args.double_or("density-offset", options.p_relative);
   options.rho_max = args.double_or("rho-max", options.rho_max);
+  options.step_shrink = args.double_or("step-shrink", options.step_shrink);
+  options.step_grow = args.double_or("step-grow", options.step_grow);
+  options.step_scale_min = args.double_or("step-min", options.step_scale_min);
   const long long levels = args.int_or("levels", options.levels);
   if (levels < 0 || levels > 12) throw UsageError("--levels must be in [0, 12] (0: from 16 x 16 up)");
   options.levels = uint32_t(levels);
@@ -172,6 +175,10 @@ const CommandRegistrar registrar({
         {"rho-max", "X", "bound of the stretch ratio rho of each neighbour (default 4, 0: rho = 1)"},
         {"density-offset", "X",
          "p of the weight ratio (T + p) / (D + p), times the mean density (default 0.1)"},
+        {"step-shrink", "X",
+         "finest level: a sample's step factor shrinks by X when its step reverses (default 0.2, 0: off)"},
+        {"step-grow", "X", "finest level: ... and grows by X after any other step, up to 1 (default 1.1)"},
+        {"step-min", "X", "finest level: lower bound of a sample's step factor (default 0.2)"},
         {"backend", "gpu|cpu", "GPU kernels or the single-threaded CPU reference (default gpu)"},
         {"mesh", "I", "glTF mesh index (default: the only disc)"},
         {"output", "DIR", "write DIR/samples.png and DIR/resampled.glb"},

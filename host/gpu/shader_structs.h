@@ -99,9 +99,13 @@ struct SamplingRelaxPush {
   uint32_t grid_size;
   float origin_x, origin_y;
   float cell_w, cell_h;
-  uint32_t pad1;
+  // sampling_relax.comp: per-sample step control (RelaxParameters::step_shrink; 0: off).
+  float step_shrink;
+  float step_grow;
+  float step_scale_min;
 };
-static_assert(sizeof(SamplingRelaxPush) == 104);
+static_assert(sizeof(SamplingRelaxPush) == 112);
+static_assert(offsetof(SamplingRelaxPush, step_shrink) == 100);
 
 // ---- wavelet (shaders/wavelet_*.comp) ----------------------------------------
 // Every wavelet level pass (shaders/wavelet_common.glsl: the fused passes and the small-level

@@ -56,9 +56,9 @@ const gpu::ComputePipeline& pipeline(gpu::Context& context, Kernel kernel, Varia
       slot = std::make_unique<ComputePipeline>(context, sampling_finish_comp, 3, relax_push);
       break;
     case Kernel::relax:
-      slot = std::make_unique<ComputePipeline>(context, sampling_relax_comp,
-                                               std::vector<BindingKind>{S, S, T, T, T, S, T, T, T, S, S, T, T, T},
-                                               relax_push, gpu::Specialization{{variant}});
+      slot = std::make_unique<ComputePipeline>(
+          context, sampling_relax_comp, std::vector<BindingKind>{S, S, T, T, T, S, T, T, T, S, S, T, T, T, S},
+          relax_push, gpu::Specialization{{variant}});
       break;
   }
   return *slot;

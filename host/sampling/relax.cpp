@@ -113,6 +113,24 @@ struct CpuState {
   uint32_t best_check = 0;
 };
 
+// Per-sample step control (RelaxParameters::step_shrink; shaders/sampling_relax.comp
+// controlled_step): memory holds the sample's previous step (xy) and 1 - its step factor (z, so
+// that a zeroed buffer starts every factor at 1). Returns the scaled step and remembers it.
+glm::vec2 controlled_step(glm::vec4& memory, glm::vec2 step, const RelaxParameters& p) {
+  const glm::vec2 previous(memory);
+  const float previous_scale = 1.0f - memory.z;
+  // The cosine of the turn between the two steps: a reversal (-1) shrinks the factor by
+  // step_shrink, a turn of 90 degrees or less grows it by step_grow, linearly in between (a
+  // continuous rule: float rounding of the steps moves the factor by as little).
+  const float lengths = glm::length(previous) * glm::length(step);
+  const float cosine = lengths > 1e-30f ? glm::dot(previous, step) / lengths : 0.0f;
+  const float factor = p.step_grow - (p.step_grow - p.step_shrink) * std::max(0.0f, -cosine);
+  const float scale = std::clamp(previous_scale * factor, p.step_scale_min, 1.0f);
+  step *= scale;
+  memory = glm::vec4(step, 1.0f - scale, 0.0f);
+  return step;
+}
+
 // Mirrors shaders/sampling_relax.comp for sample i of the colour pass that holds it: its step
 // from the grid as the previous passes left it (u, v, locations), applied in place, halved
 // against folds; if it moved, re-located and its 3D point gathered. Reads no sample of i's
@@ -120,7 +138,7 @@ struct CpuState {
 void relax_sample(std::vector<glm::vec2>& u, std::span<float> log_weight,
                   const std::vector<glm::vec2>& ratio_log, std::vector<glm::vec4>& v,
                   std::span<Location> locations, const SurfaceData& surface, const RelaxParameters& p,
-                  float mean_log, uint32_t i, float& max_step) {
+                  float mean_log, std::span<glm::vec4> step_memory, uint32_t i, float& max_step) {
   const uint32_t n = p.n;
   auto weight_of = [&](uint32_t j) {
     return ratio_log[j].x * std::exp(std::clamp(ratio_log[j].y - mean_log, -p.log_clip, p.log_clip));
@@ -195,7 +213,8 @@ void relax_sample(std::vector<glm::vec2>& u, std::span<float> log_weight,
   }
   if (y_border) delta.y = 0.0f;
   if (x_border) delta.x = 0.0f;
-  const glm::vec2 step = p.lambda * delta;
+  glm::vec2 step = p.lambda * delta;
+  if (!step_memory.empty()) step = controlled_step(step_memory[i], step, p);
   const glm::vec2 accepted = guarded_position(u, n, i, step, p.max_halvings);
   max_step = std::max(max_step, glm::length(accepted - u_i));
   if (accepted == u_i) return;
@@ -211,6 +230,10 @@ AreaDensityRaster level_area_density(const SurfaceData& surface, const RelaxPara
   if (surface.finest_area_density.side == 0)
     throw InputError("relax: a patch-density level needs the surface's finest area density");
   return resample_area_density(surface.finest_area_density, 2 * p.patch_samples * (p.n - 1));
+}
+
+bool push_step_control(const RelaxParameters& p) {
+  return !p.literal && p.step_shrink > 0.0f;
 }
 
 gpu::SamplingRelaxPush make_push(const RelaxParameters& p) {
@@ -229,6 +252,9 @@ gpu::SamplingRelaxPush make_push(const RelaxParameters& p) {
   push.step_tolerance = p.step_tolerance;
   push.stall_window = p.stall_window;
   push.stall_improvement = p.stall_improvement;
+  push.step_shrink = push_step_control(p) ? p.step_shrink : 0.0f;
+  push.step_grow = p.step_grow;
+  push.step_scale_min = p.step_scale_min;
   return push;
 }
 
@@ -275,6 +301,8 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
   if (p.patch_density && !p.literal) raster = level_area_density(surface, p);
   const AreaDensityRaster* patch = raster.side ? &raster : nullptr;
   CpuState s;
+  // Per-sample step control: previous step and 1 - step factor (controlled_step).
+  std::vector<glm::vec4> step_memory(push_step_control(p) ? count : 0, glm::vec4(0.0f));
   while (true) {
     // density + finish stage 0
     density_cpu(density, v, current, patch, p);
@@ -322,7 +350,8 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
       for (uint32_t k = 0; k < pass; ++k) {
         const uint32_t i = detail::colour_sample(k, p.n, colour);
         if (i != detail::kNoSample)
-          relax_sample(current, log_weight, ratio_log, v, locations, surface, p, s.mean_log, i, s.max_step);
+          relax_sample(current, log_weight, ratio_log, v, locations, surface, p, s.mean_log, step_memory, i,
+                       s.max_step);
       }
   }
   std::copy(current.begin(), current.end(), u.begin());
@@ -357,6 +386,9 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   gpu::Buffer ratio_log(context, count * sizeof(glm::vec2));
   // One partial sum per subgroup of density and weights (at most one per sample).
   gpu::Buffer partials(context, count * sizeof(glm::vec2));
+  // Per-sample step control (controlled_step): zeroed = every step factor 1; bound but unused when off.
+  const bool step_control = push_step_control(p);
+  gpu::Buffer step_memory(context, step_control ? count * sizeof(glm::vec4) : 16);
   gpu::Buffer state(context, sizeof(gpu::SamplingRelaxState));
   gpu::SamplingRelaxState initial{};
   initial.max_step_bits = std::bit_cast<uint32_t>(3.0e38f);
@@ -425,6 +457,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   auto stamp = [&] {
     if (profile) stamps.push_back(recorder.timestamp());
   };
+  if (step_control) recorder.fill(step_memory, 0);  // seen by the relax passes after the barriers below
   const int first_locate_begin = profile ? recorder.timestamp() : -1;
   detail::dispatch_locate(recorder, location_buffer, uv, count, index, true, nullptr, &v, &vertex_values,
                           nullptr, 0);
@@ -483,7 +516,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
              gpu::Binding::texels(index.triangles, VK_FORMAT_R32_UINT, 0, index.triangle_count * 12),
              texels4(vertex_values), state, v, gpu::Binding::texels(index.adjacency, VK_FORMAT_R32_SINT),
              gpu::Binding::texels(index.bucket_start, VK_FORMAT_R32_UINT),
-             gpu::Binding::texels(index.bucket_triangles, VK_FORMAT_R32_UINT)},
+             gpu::Binding::texels(index.bucket_triangles, VK_FORMAT_R32_UINT), step_memory},
             push_colour[c], indirect, kPassGroups256);
         recorder.barrier();
         if (c >= 1) mark();

@@ -5,7 +5,8 @@
 //   weights  -> stop criterion   (shaders/sampling_weights.comp, finish stage 1)
 //   for colour c = (x + y) mod 3 = 0, 1, 2 (Gauss-Seidel by colour; DESIGN.md's update is
 //   Jacobi, see docs/SAMPLING.md "Colour passes"):
-//     the step of c's samples from the grid as the previous colours left it; the samples that
+//     the step of c's samples from the grid as the previous colours left it (scaled by each
+//     sample's step factor where RelaxParameters::step_shrink > 0); the samples that
 //     moved are re-located and their 3D points gathered (sampling_relax.comp,
 //     sampling_locate.glsl)
 // The GPU records check_every cycles per submission; the state on the GPU
@@ -76,6 +77,13 @@ struct RelaxParameters {
   // never fell below (1 - stall_improvement) x its best; 0: never.
   uint32_t stall_window = 0;
   float stall_improvement = 0.02f;
+  // Per-sample step control (corrected modes; SamplingOptions::step_shrink): each sample's
+  // step is scaled by its own factor s in [step_scale_min, 1], which starts at 1 and after each
+  // step is multiplied by step_grow - (step_grow - step_shrink) max(0, -cos t), t the turn
+  // from the sample's previous step. 0: off (every s = 1).
+  float step_shrink = 0.0f;
+  float step_grow = 1.1f;
+  float step_scale_min = 0.2f;
 };
 
 struct RelaxResult {

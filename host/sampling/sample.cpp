@@ -143,6 +143,14 @@ void validate(const SampledSurface& surface, const SamplingOptions& options) {
   if (!(options.weight_clip >= 1.0)) throw InputError("sampling weight clip must be >= 1");
   if (!(options.rho_max >= 0.0))
     throw InputError("sampling rho bound " + std::to_string(options.rho_max) + " must be >= 0 (0: rho = 1)");
+  if (!(options.step_shrink >= 0.0 && options.step_shrink < 1.0))
+    throw InputError("sampling step shrink " + std::to_string(options.step_shrink) +
+                     " must be in [0, 1) (0: no step control)");
+  if (!(options.step_grow >= 1.0 && options.step_grow <= 10.0))
+    throw InputError("sampling step growth " + std::to_string(options.step_grow) + " must be in [1, 10]");
+  if (!(options.step_scale_min > 0.0 && options.step_scale_min <= 1.0))
+    throw InputError("sampling step factor bound " + std::to_string(options.step_scale_min) +
+                     " must be in (0, 1]");
   if (surface.uv.size() != surface.positions.size())
     throw InputError("sampling: " + std::to_string(surface.uv.size()) + " uv for " +
                      std::to_string(surface.positions.size()) + " vertices");
@@ -318,6 +326,13 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
       p.check_every = options.check_every;
       p.patch_density = patch && level + 1 < levels;
       p.patch_samples = options.patch_samples;
+      // Step control on the finest level only: on every level it changed the coarse grids that
+      // seed the finest and left SimpleSparseAccessor on the cap (docs/SAMPLING.md "Step control").
+      if (level + 1 == levels && !p.literal) {
+        p.step_shrink = float(options.step_shrink);
+        p.step_grow = float(options.step_grow);
+        p.step_scale_min = float(options.step_scale_min);
+      }
       if (level + 1 < levels && !p.literal) {
         p.stall_window = options.coarse_stall_window;
         p.stall_improvement = float(options.coarse_stall_improvement);

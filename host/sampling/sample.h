@@ -88,6 +88,18 @@ struct SamplingOptions {
   double rho_max = 4.0;
   // Halvings of a step that would fold a grid triangle before it is dropped.
   uint32_t max_halvings = 4;
+  // Per-sample step control on the finest level of the corrected modes (docs/SAMPLING.md
+  // "Step control"): each sample scales its step by its own factor s in [step_scale_min, 1];
+  // after each step s is multiplied by step_grow - (step_grow - step_shrink) max(0, -cos t),
+  // t the turn from the sample's previous step: a reversal multiplies it by step_shrink, a turn
+  // of 90 degrees or less by step_grow. It damps the period-2 oscillation of samples in strongly
+  // anisotropic triangles, with which SimpleSparseAccessor's 64^2 level never stopped (0.0088 on
+  // the cap). 0: off.
+  double step_shrink = 0.2;
+  // The factor's growth after a step that turns by 90 degrees or less.
+  double step_grow = 1.1;
+  // Lower bound of a sample's step factor.
+  double step_scale_min = 0.2;
   // Iteration cap per level.
   uint32_t iteration_cap = 1500;
   // adaptive-literal: stop when the largest step is below this fraction of a cell.
