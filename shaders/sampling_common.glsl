@@ -57,6 +57,8 @@ struct RelaxState {
     float step_shrink;             \
     float step_grow;               \
     float step_scale_min;          \
+    uint step_control_after;       \
+    uint pad1;                     \
   } pc;
 
 #ifdef SAMPLING_SUBGROUP_PARTIALS

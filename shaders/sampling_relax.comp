@@ -166,7 +166,8 @@ void main() {
   if (y_border) delta.y = 0.0;
   if (x_border) delta.x = 0.0;
   vec2 step = pc.lambda * delta;
-  if (!kLiteral && pc.step_shrink > 0.0) step = controlled_step(i, step);
+  if (!kLiteral && pc.step_shrink > 0.0 && state.iterations > pc.step_control_after)
+    step = controlled_step(i, step);
   const vec2 accepted = guarded_position(x, y, u_i, step);
   if (accepted != u_i) {
     u_out[i] = accepted;

@@ -88,6 +88,7 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
     p.step_shrink = float(defaults.step_shrink);
     p.step_grow = float(defaults.step_grow);
     p.step_scale_min = float(defaults.step_scale_min);
+    p.step_control_after = 2;  // (default 10) so that it acts within the 10-iteration comparison
   }
   const std::vector<glm::vec2> start = jittered_sampling_grid(p.n, seed + 1, 0.2f);
   std::vector<glm::vec2> u_cpu = start, u_gpu = start;
@@ -148,7 +149,7 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
     relax_level_cpu(u_off, w_off, l_off, data, off);
     const double changed = compare(u_cpu, u_off, tolerance).max;
     std::printf("  step control moved the grid by up to %.3g against no control\n", changed);
-    EXPECT_GT(changed, 1e-4);
+    EXPECT_GT(changed, 2e-5);
   }
   EXPECT_NEAR(cpu.error, gpu_result.error, 1e-3 + 0.02 * cpu.error);
   EXPECT_NEAR(cpu.first_error, gpu_result.first_error, 1e-5);

@@ -103,8 +103,10 @@ struct SamplingRelaxPush {
   float step_shrink;
   float step_grow;
   float step_scale_min;
+  uint32_t step_control_after;  // ... from this iteration of the level on (state.iterations > it)
+  uint32_t pad1;
 };
-static_assert(sizeof(SamplingRelaxPush) == 112);
+static_assert(sizeof(SamplingRelaxPush) == 120);
 static_assert(offsetof(SamplingRelaxPush, step_shrink) == 100);
 
 // ---- wavelet (shaders/wavelet_*.comp) ----------------------------------------

@@ -133,12 +133,14 @@ glm::vec2 controlled_step(glm::vec4& memory, glm::vec2 step, const RelaxParamete
 
 // Mirrors shaders/sampling_relax.comp for sample i of the colour pass that holds it: its step
 // from the grid as the previous passes left it (u, v, locations), applied in place, halved
-// against folds; if it moved, re-located and its 3D point gathered. Reads no sample of i's
+// against folds; if it moved, re-located and its 3D point gathered (`iteration`: the level's
+// iteration, 1-based, for RelaxParameters::step_control_after). Reads no sample of i's
 // colour except i.
 void relax_sample(std::vector<glm::vec2>& u, std::span<float> log_weight,
                   const std::vector<glm::vec2>& ratio_log, std::vector<glm::vec4>& v,
                   std::span<Location> locations, const SurfaceData& surface, const RelaxParameters& p,
-                  float mean_log, std::span<glm::vec4> step_memory, uint32_t i, float& max_step) {
+                  float mean_log, std::span<glm::vec4> step_memory, uint32_t iteration, uint32_t i,
+                  float& max_step) {
   const uint32_t n = p.n;
   auto weight_of = [&](uint32_t j) {
     return ratio_log[j].x * std::exp(std::clamp(ratio_log[j].y - mean_log, -p.log_clip, p.log_clip));
@@ -214,7 +216,8 @@ void relax_sample(std::vector<glm::vec2>& u, std::span<float> log_weight,
   if (y_border) delta.y = 0.0f;
   if (x_border) delta.x = 0.0f;
   glm::vec2 step = p.lambda * delta;
-  if (!step_memory.empty()) step = controlled_step(step_memory[i], step, p);
+  if (!step_memory.empty() && iteration > p.step_control_after)
+    step = controlled_step(step_memory[i], step, p);
   const glm::vec2 accepted = guarded_position(u, n, i, step, p.max_halvings);
   max_step = std::max(max_step, glm::length(accepted - u_i));
   if (accepted == u_i) return;
@@ -255,6 +258,7 @@ gpu::SamplingRelaxPush make_push(const RelaxParameters& p) {
   push.step_shrink = push_step_control(p) ? p.step_shrink : 0.0f;
   push.step_grow = p.step_grow;
   push.step_scale_min = p.step_scale_min;
+  push.step_control_after = p.step_control_after;
   return push;
 }
 
@@ -350,8 +354,8 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
       for (uint32_t k = 0; k < pass; ++k) {
         const uint32_t i = detail::colour_sample(k, p.n, colour);
         if (i != detail::kNoSample)
-          relax_sample(current, log_weight, ratio_log, v, locations, surface, p, s.mean_log, step_memory, i,
-                       s.max_step);
+          relax_sample(current, log_weight, ratio_log, v, locations, surface, p, s.mean_log, step_memory,
+                       s.iterations, i, s.max_step);
       }
   }
   std::copy(current.begin(), current.end(), u.begin());

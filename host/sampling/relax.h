@@ -84,6 +84,8 @@ struct RelaxParameters {
   float step_shrink = 0.0f;
   float step_grow = 1.1f;
   float step_scale_min = 0.2f;
+  // The control starts after this many iterations of the level (s = 1 before).
+  uint32_t step_control_after = 10;
 };
 
 struct RelaxResult {

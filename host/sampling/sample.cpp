@@ -332,6 +332,7 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
         p.step_shrink = float(options.step_shrink);
         p.step_grow = float(options.step_grow);
         p.step_scale_min = float(options.step_scale_min);
+        p.step_control_after = options.step_control_after;
       }
       if (level + 1 < levels && !p.literal) {
         p.stall_window = options.coarse_stall_window;

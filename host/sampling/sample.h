@@ -100,6 +100,10 @@ struct SamplingOptions {
   double step_grow = 1.1;
   // Lower bound of a sample's step factor.
   double step_scale_min = 0.2;
+  // The control starts after this many iterations of the finest level (every factor 1 before):
+  // a level that converges in a few steps runs as without it (SheenCloth's 512^2 level: 3
+  // iterations, 4 with the control from the first step).
+  uint32_t step_control_after = 10;
   // Iteration cap per level.
   uint32_t iteration_cap = 1500;
   // adaptive-literal: stop when the largest step is below this fraction of a cell.
