@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <map>
 #include <random>
 
 #include "host/common/errors.h"
@@ -159,6 +160,32 @@ TEST_F(SamplingLocateTest, LocatesInTheSamplingGridsOwnTriangulation) {
     // The grid's surface passes within the sampling error of each original vertex.
     ASSERT_LE(glm::length(a[i] - s.positions[i]), 0.02) << "vertex " << i;
   }
+}
+
+// The walk's adjacency: across the edge opposite each corner, against an edge map built here.
+TEST(SamplingLocateIndex, AdjacencyLinksTheTwoTrianglesOfEachEdge) {
+  const SampledSurface s = make_test_surface(TestSurface::bumpy, 9, 3, 0.5);
+  const LocateIndex index = build_locate_index(s.uv, s.triangles);
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> edge_triangles;
+  for (uint32_t t = 0; t < s.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = s.triangles[t][(k + 1) % 3], c = s.triangles[t][(k + 2) % 3];
+      edge_triangles[{std::min(a, c), std::max(a, c)}].push_back(t);
+    }
+  for (uint32_t t = 0; t < s.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = s.triangles[t][(k + 1) % 3], c = s.triangles[t][(k + 2) % 3];
+      const std::vector<uint32_t>& on_edge = edge_triangles.at({std::min(a, c), std::max(a, c)});
+      const int32_t expected = on_edge.size() == 2 ? int32_t(on_edge[0] == t ? on_edge[1] : on_edge[0]) : -1;
+      ASSERT_EQ(index.adjacency[3 * t + k], expected) << "triangle " << t << " corner " << k;
+    }
+  // A non-manifold edge (0, 1) in three triangles: the first two are linked, the third is not.
+  const std::vector<glm::dvec2> uv = {{0, 0}, {1, 0}, {0, 1}, {1, -1}, {0.5, 0.5}};
+  const LocateIndex fan = build_locate_index(uv, std::vector<glm::uvec3>{{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
+  EXPECT_EQ(fan.adjacency[2], 1);
+  EXPECT_EQ(fan.adjacency[3 + 2], 0);
+  EXPECT_EQ(fan.adjacency[6 + 2], -1);
+  for (int corner : {0, 1, 3, 4, 6, 7}) EXPECT_EQ(fan.adjacency[corner], -1) << "corner " << corner;
 }
 
 TEST(SamplingLocateInput, RejectsBadTriangulations) {

@@ -6,7 +6,6 @@
 #include <glm/geometric.hpp>
 #include <limits>
 #include <string>
-#include <unordered_map>
 
 #include "host/common/errors.h"
 #include "host/sampling/kernels.h"
@@ -159,24 +158,37 @@ LocateIndex build_locate_index(std::span<const glm::dvec2> uv, std::span<const g
       lo = glm::min(lo, uv[v]);
       hi = glm::max(hi, uv[v]);
     }
-  // Adjacency across the edge opposite each corner.
+  // Adjacency across the edge opposite each corner: the corners' edges bucketed by their lower
+  // vertex (a counting sort, in triangle order), then paired within each bucket by the higher
+  // one. The first two triangles on an edge are linked; a third stays unlinked.
   index.adjacency.assign(triangles.size() * 3, -1);
-  std::unordered_map<uint64_t, uint64_t> open_edges;  // edge key -> 3*t + k
-  open_edges.reserve(triangles.size() * 2);
-  for (std::size_t t = 0; t < triangles.size(); ++t)
-    for (uint32_t k = 0; k < 3; ++k) {
-      const uint32_t a = triangles[t][(k + 1) % 3], c = triangles[t][(k + 2) % 3];
-      const uint64_t key = (uint64_t(std::min(a, c)) << 32) | std::max(a, c);
-      const auto [it, inserted] = open_edges.try_emplace(key, 3 * t + k);
-      if (!inserted) {
-        const uint64_t other = it->second;
-        if (other != UINT64_MAX && index.adjacency[other] < 0) {
-          index.adjacency[other] = static_cast<int32_t>(t);
-          index.adjacency[3 * t + k] = static_cast<int32_t>(other / 3);
-        }
-        it->second = UINT64_MAX;  // a third triangle on an edge stays unlinked
+  {
+    std::vector<uint32_t> start(uv.size() + 1, 0);
+    for (const glm::uvec3& t : triangles)
+      for (uint32_t k = 0; k < 3; ++k) ++start[std::min(t[(k + 1) % 3], t[(k + 2) % 3]) + 1];
+    for (std::size_t v = 0; v < uv.size(); ++v) start[v + 1] += start[v];
+    struct Edge {
+      uint32_t high;    // the edge's higher vertex
+      uint32_t corner;  // 3 t + k: triangle t's corner k, opposite the edge
+    };
+    std::vector<Edge> edges(triangles.size() * 3);
+    std::vector<uint32_t> next(start.begin(), start.end() - 1);
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+      for (uint32_t k = 0; k < 3; ++k) {
+        const uint32_t a = triangles[t][(k + 1) % 3], c = triangles[t][(k + 2) % 3];
+        edges[next[std::min(a, c)]++] = Edge{std::max(a, c), uint32_t(3 * t + k)};
       }
-    }
+    for (std::size_t v = 0; v < uv.size(); ++v)
+      for (uint32_t e = start[v]; e < start[v + 1]; ++e) {
+        uint32_t earlier = 0, first = 0;
+        for (uint32_t f = start[v]; f < e; ++f)
+          if (edges[f].high == edges[e].high && earlier++ == 0) first = edges[f].corner;
+        if (earlier == 1) {
+          index.adjacency[first] = static_cast<int32_t>(edges[e].corner / 3);
+          index.adjacency[edges[e].corner] = static_cast<int32_t>(first / 3);
+        }
+      }
+  }
   // Bucket grid over the uv bounding box.
   const double wanted =
       std::ceil(std::sqrt(double(triangles.size()) / std::max(0.1, options.triangles_per_bucket)));
