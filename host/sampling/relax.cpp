@@ -41,12 +41,41 @@ float triangle_area(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
   return 0.5f * glm::length(glm::cross(b - a, c - a));
 }
 
-// Mirrors shaders/sampling_density.comp (per-sample value; sums in double).
-void density_cpu(std::vector<float>& density, const std::vector<glm::vec4>& v,
+// The chord-quad or patch area of one cell (x, y) of the grid (shaders/sampling_cell_area.glsl).
+float cell_area_cpu(const std::vector<glm::vec4>& v, const std::vector<glm::vec2>& u, int n, int cx, int cy,
+                    const AreaDensityRaster* patch, const RelaxParameters& p) {
+  auto at = [&](int x, int y) { return glm::vec3(v[std::size_t(y) * n + x]); };
+  auto uv_at = [&](int x, int y) { return u[std::size_t(y) * n + x]; };
+  if (!patch) {
+    const glm::vec3 a = at(cx, cy), b = at(cx + 1, cy), c = at(cx + 1, cy + 1), e = at(cx, cy + 1);
+    return 0.5f * glm::length(glm::cross(c - a, e - b));
+  }
+  const glm::vec2 a = uv_at(cx, cy), b = uv_at(cx + 1, cy), c = uv_at(cx + 1, cy + 1), e = uv_at(cx, cy + 1);
+  const float uv_area = 0.5f * cross2(c - a, e - b);
+  const int k = int(p.patch_samples);
+  float sum = 0.0f;
+  for (int sy = 0; sy < k; ++sy)
+    for (int sx = 0; sx < k; ++sx) {
+      const float tx = (float(sx) + 0.5f) / float(k), ty = (float(sy) + 0.5f) / float(k);
+      const glm::vec2 q = (a * (1.0f - tx) + b * tx) * (1.0f - ty) + (e * (1.0f - tx) + c * tx) * ty;
+      sum += sample_area_density(*patch, q);
+    }
+  return uv_area * sum / float(k * k);
+}
+
+// Mirrors shaders/sampling_density.comp (per-sample value; sums in double). Corrected modes:
+// each cell's area once (`cells`, (n-1)^2, as sampling_cell_area.comp), then each sample's
+// incident cells summed in the shader's order.
+void density_cpu(std::vector<float>& density, std::vector<float>& cells, const std::vector<glm::vec4>& v,
                  const std::vector<glm::vec2>& u, const AreaDensityRaster* patch, const RelaxParameters& p) {
   const int n = int(p.n);
   auto at = [&](int x, int y) { return glm::vec3(v[std::size_t(y) * n + x]); };
-  auto uv_at = [&](int x, int y) { return u[std::size_t(y) * n + x]; };
+  if (!p.literal) {
+    cells.resize(std::size_t(n - 1) * (n - 1));
+    for (int cy = 0; cy < n - 1; ++cy)
+      for (int cx = 0; cx < n - 1; ++cx)
+        cells[std::size_t(cy) * (n - 1) + cx] = cell_area_cpu(v, u, n, cx, cy, patch, p);
+  }
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
       float d;
@@ -55,24 +84,7 @@ void density_cpu(std::vector<float>& density, const std::vector<glm::vec4>& v,
         for (int cy = y - 1; cy <= y; ++cy)
           for (int cx = x - 1; cx <= x; ++cx) {
             if (cx < 0 || cy < 0 || cx >= n - 1 || cy >= n - 1) continue;
-            if (patch) {
-              const glm::vec2 a = uv_at(cx, cy), b = uv_at(cx + 1, cy), c = uv_at(cx + 1, cy + 1),
-                              e = uv_at(cx, cy + 1);
-              const float uv_area = 0.5f * cross2(c - a, e - b);
-              const int k = int(p.patch_samples);
-              float sum = 0.0f;
-              for (int sy = 0; sy < k; ++sy)
-                for (int sx = 0; sx < k; ++sx) {
-                  const float tx = (float(sx) + 0.5f) / float(k), ty = (float(sy) + 0.5f) / float(k);
-                  const glm::vec2 q =
-                      (a * (1.0f - tx) + b * tx) * (1.0f - ty) + (e * (1.0f - tx) + c * tx) * ty;
-                  sum += sample_area_density(*patch, q);
-                }
-              area += uv_area * sum / float(k * k);
-            } else {
-              const glm::vec3 a = at(cx, cy), b = at(cx + 1, cy), c = at(cx + 1, cy + 1), e = at(cx, cy + 1);
-              area += 0.5f * glm::length(glm::cross(c - a, e - b));
-            }
+            area += cells[std::size_t(cy) * (n - 1) + cx];
             quads += 1.0f;
           }
         d = quads / std::max(area, 1e-20f);
@@ -297,7 +309,7 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
   const std::size_t count = std::size_t(p.n) * p.n;
   std::vector<glm::vec2> current(u.begin(), u.end());
   std::vector<glm::vec4> v(count);
-  std::vector<float> density(count);
+  std::vector<float> density(count), cells;
   std::vector<glm::vec2> ratio_log(count);
   locate_cpu(locations, current, surface.index, true);
   gather_cpu(v, locations, surface.index, surface.vertex_values);
@@ -309,7 +321,7 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
   std::vector<glm::vec4> step_memory(push_step_control(p) ? count : 0, glm::vec4(0.0f));
   while (true) {
     // density + finish stage 0
-    density_cpu(density, v, current, patch, p);
+    density_cpu(density, cells, v, current, patch, p);
     double sum_density = 0, sum_target = 0;
     for (std::size_t i = 0; i < count; ++i) {
       sum_density += density[i];
