@@ -72,7 +72,7 @@ vec2 controlled_step(uint i, vec2 step) {
   const float lengths = length(memory.xy) * length(step);
   const float cosine = lengths > 1e-30 ? dot(memory.xy, step) / lengths : 0.0;
   const float factor = pc.step_grow - (pc.step_grow - pc.step_shrink) * max(0.0, -cosine);
-  const float scale = clamp(previous_scale * factor, pc.step_scale_min, 1.0);
+  const float scale = min(1.0, max(pc.step_scale_min, previous_scale * factor));
   const vec2 scaled = step * scale;
   step_memory[i] = vec4(scaled, 1.0 - scale, 0.0);
   return scaled;

@@ -186,6 +186,23 @@ TEST(SamplingLocateIndex, AdjacencyLinksTheTwoTrianglesOfEachEdge) {
   EXPECT_EQ(fan.adjacency[3 + 2], 0);
   EXPECT_EQ(fan.adjacency[6 + 2], -1);
   for (int corner : {0, 1, 3, 4, 6, 7}) EXPECT_EQ(fan.adjacency[corner], -1) << "corner " << corner;
+  // A closed fan of 3000 triangles around vertex 0 (the lower end of every spoke): each spoke
+  // joins two consecutive triangles.
+  const uint32_t spokes = 3000;
+  std::vector<glm::dvec2> wheel(spokes + 1, glm::dvec2(0.5));
+  std::vector<glm::uvec3> around;
+  for (uint32_t k = 0; k < spokes; ++k) {
+    const double angle = 2.0 * 3.14159265358979 * k / spokes;
+    wheel[k + 1] = glm::dvec2(0.5 + 0.5 * std::cos(angle), 0.5 + 0.5 * std::sin(angle));
+    around.push_back({0, k + 1, (k + 1) % spokes + 1});
+  }
+  const LocateIndex hub = build_locate_index(wheel, around);
+  for (uint32_t t = 0; t < spokes; ++t) {
+    ASSERT_EQ(hub.adjacency[3 * t + 1], int32_t((t + 1) % spokes)) << "triangle " << t;  // spoke (0, t + 2)
+    ASSERT_EQ(hub.adjacency[3 * t + 2], int32_t((t + spokes - 1) % spokes))
+        << "triangle " << t;                                  // (0, t + 1)
+    ASSERT_EQ(hub.adjacency[3 * t], -1) << "triangle " << t;  // the rim
+  }
 }
 
 TEST(SamplingLocateInput, RejectsBadTriangulations) {

@@ -180,10 +180,9 @@ TEST_F(SamplingRelaxTest, GpuMatchesCpuAfter1And10Iterations) {
   }
   run_and_compare(SamplingMode::adaptive, 1, 1e-6, seed, true);
   run_and_compare(SamplingMode::adaptive, 10, 1e-5, seed, true);
-  for (SamplingMode mode : {SamplingMode::adaptive, SamplingMode::zhou}) {
-    run_and_compare(mode, 1, 1e-6, seed, false, 64, Finish::fused, true);
+  // With the step control (no 1-iteration run: the first step has no previous one to turn from).
+  for (SamplingMode mode : {SamplingMode::adaptive, SamplingMode::zhou})
     run_and_compare(mode, 10, 1e-5, seed, false, 64, Finish::fused, true);
-  }
   run_and_compare(SamplingMode::adaptive, 10, 1e-5, seed, false, 64, Finish::dispatched, true);
 }
 

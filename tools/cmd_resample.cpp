@@ -176,8 +176,11 @@ const CommandRegistrar registrar({
         {"density-offset", "X",
          "p of the weight ratio (T + p) / (D + p), times the mean density (default 0.1)"},
         {"step-shrink", "X",
-         "finest level: a sample's step factor shrinks by X when its step reverses (default 0.2, 0: off)"},
-        {"step-grow", "X", "finest level: ... and grows by X after any other step, up to 1 (default 1.1)"},
+         "finest level: a sample's step factor is multiplied by X when its step reverses (default 0.2, 0: "
+         "off)"},
+        {"step-grow", "X",
+         "finest level: ... and by X after a turn of 90 degrees or less, linearly in between, up to 1 "
+         "(default 1.1)"},
         {"step-min", "X", "finest level: lower bound of a sample's step factor (default 0.2)"},
         {"backend", "gpu|cpu", "GPU kernels or the single-threaded CPU reference (default gpu)"},
         {"mesh", "I", "glTF mesh index (default: the only disc)"},

@@ -103,7 +103,7 @@ struct SamplingRelaxPush {
   float step_shrink;
   float step_grow;
   float step_scale_min;
-  uint32_t step_control_after;  // ... from this iteration of the level on (state.iterations > it)
+  uint32_t step_control_after;  // ... in the level's iterations after this many (state.iterations > it)
   uint32_t pad1;
 };
 static_assert(sizeof(SamplingRelaxPush) == 120);

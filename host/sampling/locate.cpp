@@ -178,14 +178,20 @@ LocateIndex build_locate_index(std::span<const glm::dvec2> uv, std::span<const g
         const uint32_t a = triangles[t][(k + 1) % 3], c = triangles[t][(k + 2) % 3];
         edges[next[std::min(a, c)]++] = Edge{std::max(a, c), uint32_t(3 * t + k)};
       }
+    // Per higher vertex, within the current lower vertex's edges (stamped with it): how many
+    // corners so far, and the first. Linear however many edges a vertex has (a fan's centre).
+    std::vector<uint32_t> stamp(uv.size(), std::numeric_limits<uint32_t>::max()), seen(uv.size(), 0),
+        first(uv.size(), 0);
     for (std::size_t v = 0; v < uv.size(); ++v)
       for (uint32_t e = start[v]; e < start[v + 1]; ++e) {
-        uint32_t earlier = 0, first = 0;
-        for (uint32_t f = start[v]; f < e; ++f)
-          if (edges[f].high == edges[e].high && earlier++ == 0) first = edges[f].corner;
-        if (earlier == 1) {
-          index.adjacency[first] = static_cast<int32_t>(edges[e].corner / 3);
-          index.adjacency[edges[e].corner] = static_cast<int32_t>(first / 3);
+        const uint32_t high = edges[e].high, corner = edges[e].corner;
+        if (stamp[high] != v) {
+          stamp[high] = uint32_t(v);
+          seen[high] = 1;
+          first[high] = corner;
+        } else if (++seen[high] == 2) {
+          index.adjacency[first[high]] = static_cast<int32_t>(corner / 3);
+          index.adjacency[corner] = static_cast<int32_t>(first[high] / 3);
         }
       }
   }

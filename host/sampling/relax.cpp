@@ -137,7 +137,7 @@ glm::vec2 controlled_step(glm::vec4& memory, glm::vec2 step, const RelaxParamete
   const float lengths = glm::length(previous) * glm::length(step);
   const float cosine = lengths > 1e-30f ? glm::dot(previous, step) / lengths : 0.0f;
   const float factor = p.step_grow - (p.step_grow - p.step_shrink) * std::max(0.0f, -cosine);
-  const float scale = std::clamp(previous_scale * factor, p.step_scale_min, 1.0f);
+  const float scale = std::min(1.0f, std::max(p.step_scale_min, previous_scale * factor));
   step *= scale;
   memory = glm::vec4(step, 1.0f - scale, 0.0f);
   return step;
