@@ -247,7 +247,8 @@ AreaDensityRaster level_area_density(const SurfaceData& surface, const RelaxPara
   return resample_area_density(surface.finest_area_density, 2 * p.patch_samples * (p.n - 1));
 }
 
-bool push_step_control(const RelaxParameters& p) {
+// Whether a level runs the per-sample step control (corrected modes, step_shrink > 0).
+bool step_control_enabled(const RelaxParameters& p) {
   return !p.literal && p.step_shrink > 0.0f;
 }
 
@@ -267,7 +268,7 @@ gpu::SamplingRelaxPush make_push(const RelaxParameters& p) {
   push.step_tolerance = p.step_tolerance;
   push.stall_window = p.stall_window;
   push.stall_improvement = p.stall_improvement;
-  push.step_shrink = push_step_control(p) ? p.step_shrink : 0.0f;
+  push.step_shrink = step_control_enabled(p) ? p.step_shrink : 0.0f;
   push.step_grow = p.step_grow;
   push.step_scale_min = p.step_scale_min;
   push.step_control_after = p.step_control_after;
@@ -318,7 +319,7 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
   const AreaDensityRaster* patch = raster.side ? &raster : nullptr;
   CpuState s;
   // Per-sample step control: previous step and 1 - step factor (controlled_step).
-  std::vector<glm::vec4> step_memory(push_step_control(p) ? count : 0, glm::vec4(0.0f));
+  std::vector<glm::vec4> step_memory(step_control_enabled(p) ? count : 0, glm::vec4(0.0f));
   while (true) {
     // density + finish stage 0
     density_cpu(density, cells, v, current, patch, p);
@@ -403,7 +404,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   // One partial sum per subgroup of density and weights (at most one per sample).
   gpu::Buffer partials(context, count * sizeof(glm::vec2));
   // Per-sample step control (controlled_step): zeroed = every step factor 1; bound but unused when off.
-  const bool step_control = push_step_control(p);
+  const bool step_control = step_control_enabled(p);
   gpu::Buffer step_memory(context, step_control ? count * sizeof(glm::vec4) : 16);
   gpu::Buffer state(context, sizeof(gpu::SamplingRelaxState));
   gpu::SamplingRelaxState initial{};
