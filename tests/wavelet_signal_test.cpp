@@ -46,7 +46,7 @@ std::vector<glm::dvec3> flat_square(int n, double width, bool warped) {
 }
 
 void zero_finest_level(wavelet::WaveletSignal& signal) {
-  const int n = signal.resolution;
+  const int n = signal.side;
   for (int c = 0; c < 3; ++c)
     for (Band b : {Band::HL, Band::LH, Band::HH}) {
       const auto r = wavelet::band_rect(n, 1, b);

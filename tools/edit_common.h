@@ -4,10 +4,10 @@
 #pragma once
 
 #include <cstdio>
-#include <optional>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +16,7 @@
 #include "host/common/errors.h"
 #include "host/common/progress.h"
 #include "host/mesh/io.h"
+#include "host/mesh/surface_change.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/session.h"
 #include "host/synth/filter.h"
@@ -35,6 +36,9 @@ inline std::vector<OptionSpec> session_option_specs() {
       {"sampling", "MODE", "sampling: regular, zhou, adaptive (default), adaptive-literal"},
       {"resolution", "N", "sampling grid N x N, a power of two in 64..4096 (default 256)"},
       {"levels", "L", "wavelet levels (default: down to an 8x8 LL band)"},
+      {"boundary", "odd|coons",
+       "how the transform treats the square's border: odd extension (default, local) or the Coons "
+       "residual (for comparison; docs/WAVELETS.md)"},
       {"proxy-vertices", "N", "proxy size when preparing (as meshwave prepare; default 1% of the vertices)"},
       {"param", "METHOD",
        "parameterization when preparing: meanvalue (default), uniform, cotangent, stretch"},
@@ -72,6 +76,10 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
   options.backend = parse_backend(args.value_or("backend", "gpu"));
   options.sampling = sampling_options_from(args);
   options.levels = static_cast<int>(args.int_or("levels", 0));
+  const std::string boundary = args.value_or("boundary", "odd");
+  if (boundary != "odd" && boundary != "coons")
+    throw UsageError("--boundary " + boundary + ": expected odd or coons");
+  options.boundary = wavelet::parse_boundary_handling(boundary);
   options.wavelet =
       args.value_or("wavelet", filter.wavelet.empty() ? synth::kDefaultWavelet : filter.wavelet);
   wavelet::parse_family(options.wavelet);  // a clear error naming the families, before preparing
@@ -88,8 +96,8 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
 
 // The session of `loaded`: prepared from scratch, or from --prep DIR's cache.
 inline std::unique_ptr<pipeline::EditSession> session_from(const Args& args, const Asset& asset,
-                                                          const LoadedMesh& loaded,
-                                                          const pipeline::SessionOptions& options) {
+                                                           const LoadedMesh& loaded,
+                                                           const pipeline::SessionOptions& options) {
   const std::filesystem::path prep = args.value_or("prep", "");
   return pipeline::open_session(asset, loaded, args.has("prep") ? &prep : nullptr, options);
 }
@@ -165,10 +173,27 @@ inline void write_edit_result(const Args& args, const std::string& command, cons
   write.as_morph_target = args.flag("as-morph-target");
   write_asset(asset, loaded.index, positions, output, write);
   progress(command, "wrote " + output);
+  const SurfaceChange change = measure_surface_change(session.mesh(), positions);
+  if (change.folded > 0)
+    std::fprintf(stderr,
+                 "meshwave: warning: %s folded %llu of %llu faces (%.3g %%; %.3g %% turned past 45 degrees); "
+                 "a higher --resolution resolves more of the mesh\n",
+                 command.c_str(), static_cast<unsigned long long>(change.folded),
+                 static_cast<unsigned long long>(change.faces), 100.0 * change.folded_share,
+                 100.0 * change.turned_share);
   if (args.flag("json")) {
     nlohmann::json j;
     j["edit"] = edit_report(session, positions);
     j["edit"]["filter"] = filter_name;
+    j["edit"]["surface"] = {{"faces", change.faces},
+                            {"folded", change.folded},
+                            {"folded_share", change.folded_share},
+                            {"turned_45", change.turned},
+                            {"turned_45_share", change.turned_share},
+                            {"roughness_before", change.roughness_before},
+                            {"roughness_after", change.roughness_after},
+                            {"roughness_ratio", change.roughness_ratio},
+                            {"rms_move", change.rms_move}};
     j["output"] = output;
     print_json(j.dump());
   }

@@ -135,6 +135,11 @@ struct WaveletCoonsPush {
   uint32_t resolution;  // N
 };
 static_assert(sizeof(WaveletCoonsPush) == 4);
+// shaders/wavelet_signal_extend.comp
+struct WaveletExtendPush {
+  uint32_t resolution;  // N (the extended grid is 2N x 2N)
+};
+static_assert(sizeof(WaveletExtendPush) == 4);
 
 // ---- synth (shaders/synth_*.comp) --------------------------------------------
 // shaders/synth_spectrum.comp and shaders/synth_deformation.comp
@@ -169,8 +174,8 @@ static_assert(sizeof(PipelineGatherPush) == 4);
 struct PipelineDisplacePush {
   uint32_t count;       // vertices
   uint32_t resolution;  // N of the sampling grid
-  uint32_t has_offset;  // 1: add the filter's offset signal too
-  uint32_t unused;
+  uint32_t flags;         // bit 0: add the filter's offset signal; bit 1: add the patch signal
+  uint32_t inverse_side;  // side of the inverse signal's grid (N, or 2N with the odd extension)
 };
 static_assert(sizeof(PipelineDisplacePush) == 16);
 

@@ -22,10 +22,14 @@ void check_arguments(std::size_t out, std::span<const sampling::Location> locati
   if (out != 3 * locations.size())
     throw InputError("displace: " + std::to_string(out) + " outputs for " + std::to_string(locations.size()) +
                      " vertices (expected 3 per vertex)");
-  if (inverse != 3 * plane || patch != 3 * plane || (offset != 0 && offset != 3 * plane))
+  const std::size_t side = options.inverse_side == 0 ? n : options.inverse_side;
+  if (side < n || (side - n) % 2 != 0 || inverse != 3 * side * side || (patch != 0 && patch != 3 * plane) ||
+      (offset != 0 && offset != 3 * plane))
     throw InputError("displace: signals of " + std::to_string(inverse) + ", " + std::to_string(patch) +
                      " and " + std::to_string(offset) + " values for a " + std::to_string(n) + "x" +
-                     std::to_string(n) + " grid (expected 3 N^2 each; the offset may be empty)");
+                     std::to_string(n) + " grid (expected 3 side^2 for the inverse of a " +
+                     std::to_string(side) + "x" + std::to_string(side) +
+                     " grid, 3 N^2 for patch and offset, which may be empty)");
   const std::size_t triangles = 2 * (n - 1) * (n - 1);
   for (std::size_t v = 0; v < locations.size(); ++v)
     if (locations[v].triangle != sampling::kNoTriangle && locations[v].triangle >= triangles)
@@ -35,11 +39,11 @@ void check_arguments(std::size_t out, std::span<const sampling::Location> locati
 
 const gpu::ComputePipeline& displace_pipeline(gpu::Context& context) {
   using gpu::BindingKind;
-  return gpu::cached_pipeline(context, pipeline_displace_comp,
-                              {BindingKind::storage_buffer, BindingKind::uniform_texel_buffer,
-                               BindingKind::uniform_texel_buffer, BindingKind::uniform_texel_buffer,
-                               BindingKind::uniform_texel_buffer},
-                              sizeof(gpu::PipelineDisplacePush));
+  return gpu::cached_pipeline(
+      context, pipeline_displace_comp,
+      {BindingKind::storage_buffer, BindingKind::uniform_texel_buffer, BindingKind::uniform_texel_buffer,
+       BindingKind::uniform_texel_buffer, BindingKind::uniform_texel_buffer},
+      sizeof(gpu::PipelineDisplacePush));
 }
 
 }  // namespace
@@ -50,7 +54,8 @@ void displace_at_vertices_cpu(std::span<T> out, std::span<const sampling::Locati
                               const DisplaceOptions& options) {
   check_arguments(out.size(), locations, inverse.size(), patch.size(), offset.size(), options);
   const std::size_t n = options.resolution, plane = n * n;
-  const bool has_offset = !offset.empty();
+  const std::size_t side = options.inverse_side == 0 ? n : options.inverse_side, origin = (side - n) / 2;
+  const bool has_offset = !offset.empty(), has_patch = !patch.empty();
   for (std::size_t v = 0; v < locations.size(); ++v) {
     const sampling::Location& l = locations[v];
     T* d = out.data() + 3 * v;
@@ -68,7 +73,9 @@ void displace_at_vertices_cpu(std::span<T> out, std::span<const sampling::Locati
       T value = 0;
       for (int k = 0; k < 3; ++k) {
         const std::size_t i = c * plane + corner[k];
-        T at = inverse[i] + patch[i];
+        const std::size_t row = corner[k] / n, column = corner[k] % n;
+        T at = inverse[c * side * side + (row + origin) * side + column + origin];
+        if (has_patch) at += patch[i];
         if (has_offset) at += offset[i];
         value += b[k] * at;
       }
@@ -86,18 +93,21 @@ template void displace_at_vertices_cpu<double>(std::span<double>, std::span<cons
 
 void record_displace_at_vertices(gpu::CommandRecorder& recorder, const gpu::Buffer& out,
                                  const gpu::Buffer& locations, std::size_t count, const gpu::Buffer& inverse,
-                                 const gpu::Buffer& patch, const gpu::Buffer* offset,
+                                 const gpu::Buffer* patch, const gpu::Buffer* offset,
                                  const DisplaceOptions& options) {
-  const gpu::PipelineDisplacePush push{static_cast<uint32_t>(count), options.resolution, offset ? 1u : 0u,
-                                       0u};
+  const uint32_t side = options.inverse_side == 0 ? options.resolution : options.inverse_side;
+  const gpu::PipelineDisplacePush push{static_cast<uint32_t>(count), options.resolution,
+                                       (offset ? 1u : 0u) | (patch ? 2u : 0u), side};
   const std::size_t signal_bytes = 3 * std::size_t(options.resolution) * options.resolution * sizeof(float);
-  auto signal = [&](const gpu::Buffer& b) {
-    return gpu::Binding::texels(b, VK_FORMAT_R32_SFLOAT, 0, signal_bytes);
+  auto signal = [&](const gpu::Buffer& b, std::size_t bytes) {
+    return gpu::Binding::texels(b, VK_FORMAT_R32_SFLOAT, 0, bytes);
   };
-  // Without an offset the patch is bound in its place (never read).
+  // A missing patch or offset is bound to the inverse's first 3 N^2 floats (never read).
+  const std::size_t inverse_bytes = 3 * std::size_t(side) * side * sizeof(float);
   recorder.dispatch(displace_pipeline(recorder.context()),
                     {out, gpu::Binding::texels(locations, VK_FORMAT_R32G32B32A32_UINT, 0, count * 16),
-                     signal(inverse), signal(patch), signal(offset ? *offset : patch)},
+                     signal(inverse, inverse_bytes), signal(patch ? *patch : inverse, signal_bytes),
+                     signal(offset ? *offset : inverse, signal_bytes)},
                     push, gpu::group_count(count, kLocalSize));
 }
 
@@ -108,10 +118,14 @@ void displace_at_vertices_gpu(gpu::Context& context, std::span<float> out,
   check_arguments(out.size(), locations, inverse.size(), patch.size(), offset.size(), options);
   if (locations.empty()) return;
   gpu::Buffer out_buffer(context, out.size_bytes()), location_buffer(context, locations.size_bytes()),
-      inverse_buffer(context, inverse.size_bytes()), patch_buffer(context, patch.size_bytes());
+      inverse_buffer(context, inverse.size_bytes());
   location_buffer.upload(locations);
   inverse_buffer.upload(inverse);
-  patch_buffer.upload(patch);
+  gpu::Buffer patch_buffer;
+  if (!patch.empty()) {
+    patch_buffer = gpu::Buffer(context, patch.size_bytes());
+    patch_buffer.upload(patch);
+  }
   gpu::Buffer offset_buffer;
   if (!offset.empty()) {
     offset_buffer = gpu::Buffer(context, offset.size_bytes());
@@ -119,7 +133,8 @@ void displace_at_vertices_gpu(gpu::Context& context, std::span<float> out,
   }
   gpu::CommandRecorder recorder(context, 0);
   record_displace_at_vertices(recorder, out_buffer, location_buffer, locations.size(), inverse_buffer,
-                              patch_buffer, offset.empty() ? nullptr : &offset_buffer, options);
+                              patch.empty() ? nullptr : &patch_buffer,
+                              offset.empty() ? nullptr : &offset_buffer, options);
   recorder.submit();
   out_buffer.download(out);
 }

@@ -43,7 +43,8 @@ struct EditSession::GpuState {
   gpu::Buffer vertex_locations;                 // vertices_in_grid_
   gpu::Buffer proxy_delta;                      // D: one vec4 per proxy vertex
   gpu::Buffer delta;                            // gather(D) at the samples: planar 3 N^2
-  gpu::Buffer residual, patch;                  // planar 3 N^2: delta - C(delta), C(delta)
+  gpu::Buffer residual;                         // planar 3 side^2: E(delta), or delta - C(delta)
+  gpu::Buffer patch;                            // planar 3 N^2: B(delta) or C(delta) (gain 1)
   gpu::Buffer blended;                          // ping-pong partner of slot 0's inverse for the region blends
   gpu::Buffer offset;                           // planar 3 N^2 float copy of offset_ (when not empty)
   gpu::Buffer vertex_displacement;              // 3 floats per original vertex
@@ -56,7 +57,9 @@ struct EditSession::GpuState {
 
 struct EditSession::CpuState {
   std::vector<glm::dvec3> proxy_delta;
-  std::vector<double> residual, patch;                      // planar 3 N^2
+  std::vector<double> planar_delta;                         // planar 3 N^2
+  std::vector<double> residual;                             // planar 3 side^2: what is transformed
+  std::vector<double> patch;                                // planar 3 N^2: B or C (empty: none)
   std::map<std::string, std::vector<double>> coefficients;  // per wavelet: DWT of the residual
   std::vector<std::vector<double>> synthesized, inverse;    // per slot
   std::vector<double> vertex_displacement;                  // 3 per vertex
@@ -93,7 +96,7 @@ wavelet::SignalTransformOptions EditSession::transform_options(const std::string
   t.dwt.family = wavelet::parse_family(name);
   t.dwt.mode = wavelet::default_mode(t.dwt.family);
   t.dwt.levels = options_.levels;
-  t.boundary = wavelet::BoundaryHandling::coons_residual;
+  t.boundary = options_.boundary;
   t.backend = Backend::cpu;  // f_M in double: the offset IDWT((g_M - 1) f_M) is computed once per filter
   return t;
 }
@@ -122,6 +125,10 @@ void EditSession::prepare() {
       throw Error("edit session: vertex " + std::to_string(i) + " was not located in the sampling grid");
   prepare_timings_.locate = watch.ms();
   watch.reset();
+  side_ = wavelet::transform_side(options_.boundary, static_cast<int>(grid_.resolution));
+  side_uv_ = side_ == static_cast<int>(grid_.resolution)
+                 ? grid_.uv
+                 : wavelet::extend_evenly<glm::dvec2>(grid_.uv, static_cast<int>(grid_.resolution));
   spectra(base_wavelet_);
   prepare_timings_.analyse = watch.ms();
   set_filter(synth::preset_filter(synth::kDefaultFilter));
@@ -135,7 +142,8 @@ EditSession::Spectra& EditSession::spectra(const std::string& name) {
     s->transform = transform_options(name);
     s->original = wavelet::analyse(grid_.positions, static_cast<int>(grid_.resolution), s->transform);
     s->transform.dwt.levels = s->original.levels;
-    s->layout = synth::SpectrumLayout::planar(grid_.resolution, static_cast<uint32_t>(s->original.levels));
+    s->layout = synth::SpectrumLayout::planar(static_cast<uint32_t>(side_),
+                                              static_cast<uint32_t>(s->original.levels));
     slot = std::move(s);
   }
   return *slot;
@@ -149,7 +157,10 @@ void EditSession::set_filter(const synth::Filter& filter) {
   const Spectra& base = spectra(base_wavelet_);
   synth::SynthesisOptions options;
   options.wavelet = base_wavelet_;
-  const synth::RegionGeometry geometry{grid_.resolution, grid_.uv, proxy_.uv, proxy_.mesh.triangles};
+  // Masks over the transformed grid: the band of the odd extension takes the
+  // uv of the sample it mirrors.
+  const synth::RegionGeometry geometry{static_cast<uint32_t>(side_), side_uv_, proxy_.uv,
+                                       proxy_.mesh.triangles};
   synth::SynthesisPlan plan = synth::plan_synthesis(filter, base.layout, geometry, options);
   std::vector<synth::SynthesisPlan> separate;
   for (const auto& s : plan.separate) {
@@ -168,9 +179,9 @@ void EditSession::compute_offset() {
   bool changes = false;
   for (std::size_t slot = 0; slot < slot_count(); ++slot) changes |= synth::changes_original(slot_plan(slot));
   if (!changes) return;
-  const std::size_t count = 3 * std::size_t(grid_.resolution) * grid_.resolution;
+  const std::size_t count = 3 * std::size_t(side_) * side_;
   const int n = static_cast<int>(grid_.resolution);
-  std::vector<double> change(count), slot_offset(count);
+  std::vector<double> change(count), slot_offset(count), offset(count);
   auto slot_change = [&](std::size_t slot, std::vector<double>& out) {
     const synth::SynthesisPlan& plan = slot_plan(slot);
     if (!synth::changes_original(plan)) {
@@ -180,15 +191,16 @@ void EditSession::compute_offset() {
     const Spectra& s = spectra(plan.wavelet);
     const std::vector<double>& f = s.original.coefficients;
     synth::synthesize_spectrum_cpu<double>(change, f, f, f, synth::original_change_plan(plan));
-    wavelet::dwt2_inverse_cpu(out, change, n, s.transform.dwt);
+    wavelet::dwt2_inverse_cpu(out, change, side_, s.transform.dwt);
   };
-  offset_.resize(count);
-  slot_change(0, offset_);
+  slot_change(0, offset);
   for (std::size_t k = 0; k < plan_.separate.size(); ++k) {
     slot_change(k + 1, slot_offset);
-    synth::blend_signals_cpu<double>(offset_, offset_, slot_offset, plan_.separate[k].sample_mask,
+    synth::blend_signals_cpu<double>(offset, offset, slot_offset, plan_.separate[k].sample_mask,
                                      plan_.layout);
   }
+  offset_.resize(3 * std::size_t(n) * n);
+  wavelet::restrict_to_grid(offset_, offset, n, side_);
 }
 
 std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_positions,
@@ -227,15 +239,26 @@ std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_posi
 void EditSession::edit_cpu(std::span<const glm::dvec3> proxy_delta, std::span<glm::dvec3> positions) {
   CpuState& cpu = *cpu_;
   const int n = static_cast<int>(grid_.resolution);
-  const std::size_t count = 3 * std::size_t(n) * n;
+  const std::size_t count = 3 * std::size_t(side_) * side_;
   Stopwatch watch;
   const std::vector<glm::dvec3> delta =
       sampling::gather(samples_in_proxy_, proxy_.mesh.triangles, proxy_delta);
   timings_.gather = watch.ms();
   watch.reset();
   cpu.residual.resize(count);
-  cpu.patch.resize(count);
-  wavelet::coons_residual_cpu(cpu.residual, cpu.patch, delta, n);
+  if (options_.boundary == wavelet::BoundaryHandling::coons_residual) {
+    cpu.patch.resize(count);
+    wavelet::coons_residual_cpu(cpu.residual, cpu.patch, delta, n);
+  } else {
+    cpu.planar_delta = wavelet::to_planar(delta);
+    if (options_.boundary == wavelet::BoundaryHandling::odd_extension) {
+      cpu.patch.resize(cpu.planar_delta.size());
+      wavelet::odd_extension_cpu(cpu.residual, cpu.patch, cpu.planar_delta, n);
+    } else {
+      cpu.patch.clear();
+      cpu.residual = cpu.planar_delta;
+    }
+  }
   timings_.boundary = watch.ms();
   watch.reset();
   const std::size_t slots = slot_count();
@@ -246,7 +269,7 @@ void EditSession::edit_cpu(std::span<const glm::dvec3> proxy_delta, std::span<gl
     if (done) continue;
     std::vector<double>& coefficients = cpu.coefficients[name];
     coefficients.resize(count);
-    wavelet::dwt2_forward_cpu(coefficients, cpu.residual, n, spectra(name).transform.dwt);
+    wavelet::dwt2_forward_cpu(coefficients, cpu.residual, side_, spectra(name).transform.dwt);
   }
   timings_.analyse = watch.ms();
   watch.reset();
@@ -268,7 +291,7 @@ void EditSession::edit_cpu(std::span<const glm::dvec3> proxy_delta, std::span<gl
     cpu.inverse[slot].resize(count);
     timings_.synthesize += watch.ms();
     watch.reset();
-    wavelet::dwt2_inverse_cpu(cpu.inverse[slot], *synthesized, n, spectra(plan.wavelet).transform.dwt);
+    wavelet::dwt2_inverse_cpu(cpu.inverse[slot], *synthesized, side_, spectra(plan.wavelet).transform.dwt);
     timings_.inverse += watch.ms();
     watch.reset();
   }
@@ -280,6 +303,7 @@ void EditSession::edit_cpu(std::span<const glm::dvec3> proxy_delta, std::span<gl
   cpu.vertex_displacement.resize(3 * positions.size());
   DisplaceOptions displace;
   displace.resolution = grid_.resolution;
+  displace.inverse_side = static_cast<uint32_t>(side_);
   displace_at_vertices_cpu<double>(cpu.vertex_displacement, vertices_in_grid_, cpu.inverse[0], cpu.patch,
                                    offset_, displace);
   const double* d = cpu.vertex_displacement.data();
@@ -304,7 +328,7 @@ EditSession::GpuState& EditSession::gpu_state() {
     g->vertex_locations.upload(std::span<const sampling::Location>(vertices_in_grid_));
     g->proxy_delta = gpu::Buffer(context, proxy_.mesh.positions.size() * sizeof(glm::vec4));
     g->delta = gpu::Buffer(context, 3 * samples * sizeof(float));
-    g->residual = gpu::Buffer(context, 3 * samples * sizeof(float));
+    g->residual = gpu::Buffer(context, 3 * std::size_t(side_) * side_ * sizeof(float));
     g->patch = gpu::Buffer(context, 3 * samples * sizeof(float));
     g->vertex_displacement = gpu::Buffer(context, 3 * mesh_.positions.size() * sizeof(float));
     g->recorder = std::make_unique<gpu::CommandRecorder>(context, 16);
@@ -315,7 +339,8 @@ EditSession::GpuState& EditSession::gpu_state() {
   GpuState& g = *gpu_;
   if (g.filter_generation != filter_generation_) {
     gpu::Context& context = *g.context;
-    const std::size_t bytes = 3 * std::size_t(grid_.resolution) * grid_.resolution * sizeof(float);
+    const std::size_t bytes = 3 * std::size_t(side_) * side_ * sizeof(float);
+    const std::size_t grid_bytes = 3 * std::size_t(grid_.resolution) * grid_.resolution * sizeof(float);
     g.slots.clear();
     g.slots.resize(slot_count());
     for (std::size_t slot = 0; slot < g.slots.size(); ++slot) {
@@ -332,14 +357,13 @@ EditSession::GpuState& EditSession::gpu_state() {
       }
       Spectra& spectrum = spectra(plan.wavelet);
       if (!spectrum.dwt) {
-        spectrum.dwt = std::make_unique<wavelet::Dwt2Gpu>(context, static_cast<int>(grid_.resolution), 3,
-                                                          spectrum.transform.dwt);
+        spectrum.dwt = std::make_unique<wavelet::Dwt2Gpu>(context, side_, 3, spectrum.transform.dwt);
         spectrum.coefficients = gpu::Buffer(context, spectrum.dwt->buffer_bytes());
       }
     }
     if (slot_count() > 1 && !g.blended) g.blended = gpu::Buffer(context, bytes);
     if (!offset_.empty()) {
-      if (!g.offset) g.offset = gpu::Buffer(context, bytes);
+      if (!g.offset) g.offset = gpu::Buffer(context, grid_bytes);
       const std::vector<float> offset(offset_.begin(), offset_.end());
       g.offset.upload(offset);
     }
@@ -361,7 +385,13 @@ void EditSession::edit_gpu(std::span<const glm::dvec3> proxy_delta, std::span<gl
                        g.proxy_delta, proxy_delta.size());
   recorder.barrier();
   const int t_gather = recorder.timestamp();
-  wavelet::record_coons_residual(recorder, g.residual, g.patch, g.delta, n);
+  const bool has_patch = options_.boundary != wavelet::BoundaryHandling::none;
+  if (options_.boundary == wavelet::BoundaryHandling::coons_residual)
+    wavelet::record_coons_residual(recorder, g.residual, g.patch, g.delta, n);
+  else if (options_.boundary == wavelet::BoundaryHandling::odd_extension)
+    wavelet::record_odd_extension(recorder, g.residual, g.patch, g.delta, n);
+  else
+    recorder.copy(g.delta, g.residual, 3 * std::size_t(n) * n * sizeof(float));
   recorder.barrier();
   const int t_boundary = recorder.timestamp();
   for (std::size_t slot = 0; slot < g.slots.size(); ++slot) {  // one forward transform per wavelet
@@ -391,8 +421,10 @@ void EditSession::edit_gpu(std::span<const glm::dvec3> proxy_delta, std::span<gl
   const int t_blend = recorder.timestamp();
   DisplaceOptions displace;
   displace.resolution = grid_.resolution;
+  displace.inverse_side = static_cast<uint32_t>(side_);
   record_displace_at_vertices(recorder, g.vertex_displacement, g.vertex_locations, vertices_in_grid_.size(),
-                              *displacement, g.patch, offset_.empty() ? nullptr : &g.offset, displace);
+                              *displacement, has_patch ? &g.patch : nullptr,
+                              offset_.empty() ? nullptr : &g.offset, displace);
   const int t_displace = recorder.timestamp();
   recorder.submit();
   g.vertex_displacement.download(std::span<float>(g.staging_displacement));

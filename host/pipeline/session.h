@@ -9,23 +9,22 @@
 // edit (per frame), in the linear form of steps 4-7. Everything from the
 // proxy positions to the displacement is linear: with D = M'_i - M_i per
 // proxy vertex, s_M'i - s_Mi = gather(D) =: delta and
-//   d = s' - s_M = IDWT(f_M' - f_M) + (C_M'i - C_Mi)
-//     = IDWT((g_M - 1) f_M)  +  IDWT(g_D DWT(delta - C(delta)))  +  C(delta)
-// (C the Coons patch of host/wavelet/signal.h, carried with gain 1). The
-// first term depends on the filter only and is computed once per filter in
-// double (the offset); per edit the session gathers delta at the samples,
-// splits it into C(delta) and its residual, transforms the residual, applies
-// g_D (host/synth), inverts, and interpolates inverse + patch + offset at
-// every original vertex (host/pipeline/inverse_sampling.h: interpolating the
-// displacement, not positions, keeps every detail finer than the grid, so an
-// identity edit is exact). Working on delta keeps float precision on the
-// small differences, and needs neither f_Mi nor IDWT(f_M) at edit time. A
-// region in another wavelet (paper Fig. 5f-h) adds one transform, synthesis
-// and inverse in that wavelet, blended by its mask; C(delta) is common to
-// both and the offsets are blended once per filter.
+//   d = s' - s_M = R IDWT(f_M' - f_M)
+//     = R IDWT((g_M - 1) DWT(E s_M))  +  R IDWT(g_D DWT(E delta))
+// (E the 2N x 2N odd extension of host/wavelet/signal.h, R its middle N x N;
+// with the Coons residual instead, E is s - C(s) and C(delta) is added with
+// gain 1). The first term depends on the filter only and is computed once
+// per filter in double (the offset); per edit the session gathers delta at
+// the samples, extends it, transforms it, applies g_D (host/synth), inverts,
+// and interpolates inverse (+ patch) + offset at every original vertex (host/pipeline/inverse_sampling.h:
+// interpolating the displacement, not positions, keeps every detail finer than the grid, so an identity edit
+// is exact). Working on delta keeps float precision on the small differences, and needs neither f_Mi nor
+// IDWT(f_M) at edit time. A region in another wavelet (paper Fig. 5f-h) adds one transform, synthesis and
+// inverse in that wavelet, blended by its mask; C(delta) is common to both and the offsets are blended once
+// per filter.
 //
 // GPU backend: one command buffer per edit, data resident on the device:
-// upload D (16 bytes per proxy vertex) -> gather -> Coons residual -> forward
+// upload D (16 bytes per proxy vertex) -> gather -> odd extension -> forward
 // DWT per wavelet -> g_D -> inverse DWT -> blends -> displacement at the
 // vertices -> one download of 3 floats per vertex, added to the double
 // positions on the host. CPU backend: the same stages in double on the host.
@@ -57,8 +56,11 @@ struct SessionOptions {
   ProxyOptions proxy{};                          // step 2 (when the session builds the proxy itself)
   sampling::SamplingOptions sampling{};          // step 4: mode (adaptive) and resolution N (256)
   std::string wavelet = synth::kDefaultWavelet;  // step 5: family of the base synthesis
-  int levels = 0;                                // step 5: DWT depth, 0 = down to an 8x8 LL band
-  Backend backend = Backend::gpu;                // where sampling, transforms and synthesis run
+  int levels = 0;                                // step 5: DWT depth, 0 = down to an 8x8 LL band (of N)
+  // Step 5: how the transform treats the square's border (odd extension:
+  // local, the default; Coons residual: kept for comparison).
+  wavelet::BoundaryHandling boundary = wavelet::BoundaryHandling::odd_extension;
+  Backend backend = Backend::gpu;  // where sampling, transforms and synthesis run
 };
 
 // Milliseconds of the last edit, per stage. GPU backend: the stages' kernel
@@ -66,7 +68,7 @@ struct SessionOptions {
 // host wall time per stage.
 struct EditTimings {
   double gather = 0;      // delta = s_M'i - s_Mi at the samples
-  double boundary = 0;    // its Coons patch and residual
+  double boundary = 0;    // its odd extension (or Coons patch and residual)
   double analyse = 0;     // forward DWT of the residual (every wavelet the filter needs)
   double synthesize = 0;  // g_D applied (and region blends)
   double inverse = 0;     // inverse DWT (every wavelet)
@@ -137,11 +139,13 @@ class EditSession {
   sampling::SamplingGrid grid_;
   std::vector<sampling::Location> samples_in_proxy_;  // each sample of R in P_i's triangulation
   std::vector<sampling::Location> vertices_in_grid_;  // each original vertex in R's triangulation
+  int side_ = 0;                                      // side of the transformed grid (2N: odd extension)
+  std::vector<glm::dvec2> side_uv_;                   // uv over the transformed grid (masks)
   std::map<std::string, std::unique_ptr<Spectra>> spectra_;
   synth::Filter filter_;
   synth::SynthesisPlan plan_;
   std::vector<synth::SynthesisPlan> separate_plans_;
-  std::vector<double> offset_;      // 3 N^2 (planar) or empty: IDWT((g_M - 1) f_M), regions blended
+  std::vector<double> offset_;      // 3 N^2 (planar) or empty: R IDWT((g_M - 1) f_M), regions blended
   uint64_t filter_generation_ = 0;  // bumped by set_filter (GPU resources follow it)
   std::unique_ptr<GpuState> gpu_;
   std::unique_ptr<CpuState> cpu_;

@@ -31,11 +31,12 @@ std::vector<glm::dvec3> high_part(const std::vector<glm::dvec3>& samples, int n,
                                   const wavelet::SignalTransformOptions& transform, int detail_levels,
                                   Backend backend) {
   wavelet::WaveletSignal signal = wavelet::analyse(samples, n, transform);
-  const int coarse = n >> detail_levels;  // side of the block the finer levels surround
-  const std::size_t plane = std::size_t(n) * n;
+  const int side = signal.side;              // the transformed grid (2N with the odd extension)
+  const int coarse = side >> detail_levels;  // side of the block the finer levels surround
+  const std::size_t plane = std::size_t(side) * side;
   for (int c = 0; c < 3; ++c)
     for (int y = 0; y < coarse; ++y)
-      for (int x = 0; x < coarse; ++x) signal.coefficients[c * plane + std::size_t(y) * n + x] = 0.0;
+      for (int x = 0; x < coarse; ++x) signal.coefficients[c * plane + std::size_t(y) * side + x] = 0.0;
   std::fill(signal.boundary_interpolant.begin(), signal.boundary_interpolant.end(), 0.0);
   std::vector<glm::dvec3> high(samples.size());
   wavelet::synthesise(high, signal, backend);
@@ -78,17 +79,16 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
   transform.dwt.family = wavelet::parse_family(options.wavelet);
   transform.dwt.mode = wavelet::default_mode(transform.dwt.family);
   transform.dwt.levels = options.levels;
-  transform.boundary = wavelet::BoundaryHandling::coons_residual;
+  transform.boundary = wavelet::BoundaryHandling::odd_extension;
   transform.backend = options.backend;
   if (n < 64 || n > 4096 || (n & (n - 1)) != 0)
     throw InputError("transfer: resolution " + std::to_string(n) + " is not a power of two in 64..4096");
   result.levels = wavelet::resolve_levels(n, transform.dwt);
   if (options.detail_levels < 1 || options.detail_levels > result.levels)
-    throw InputError("transfer: detail_levels " + std::to_string(options.detail_levels) +
-                     " is outside 1.." + std::to_string(result.levels) + " (the levels of an " +
-                     std::to_string(n) + "x" + std::to_string(n) + " grid)");
-  if (!std::isfinite(options.gain))
-    throw InputError("transfer: the gain must be a finite number");
+    throw InputError("transfer: detail_levels " + std::to_string(options.detail_levels) + " is outside 1.." +
+                     std::to_string(result.levels) + " (the levels of an " + std::to_string(n) + "x" +
+                     std::to_string(n) + " grid)");
+  if (!std::isfinite(options.gain)) throw InputError("transfer: the gain must be a finite number");
   require_disc(topology(base), "the base mesh");
   require_disc(topology(detail), "the detail mesh");
 
@@ -102,9 +102,9 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
 
   progress("transfer", std::string("sampling the base: ") + sampling::to_string(options.sampling.mode) +
                            ", N = " + std::to_string(n));
-  const sampling::SamplingGrid grid = sampling::sample(
-      sampling::SampledSurface{result.base_param.uv, base.positions, base.triangles}, options.sampling,
-      options.backend);
+  const sampling::SamplingGrid grid =
+      sampling::sample(sampling::SampledSurface{result.base_param.uv, base.positions, base.triangles},
+                       options.sampling, options.backend);
   result.resolution = grid.resolution;
   result.sampling_mode = grid.mode;
   for (const std::string& w : grid.warnings) progress("transfer", "warning: " + w);
@@ -163,7 +163,8 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
       glm::dvec3 from[3], to[3];
       if (options.frames == DetailFrames::local && frame_at(detail_low, n, x, y, from) &&
           frame_at(base_low, n, x, y, to)) {
-        const glm::dvec3 in_frame(glm::dot(moved, from[0]), glm::dot(moved, from[1]), glm::dot(moved, from[2]));
+        const glm::dvec3 in_frame(glm::dot(moved, from[0]), glm::dot(moved, from[1]),
+                                  glm::dot(moved, from[2]));
         moved = in_frame.x * to[0] + in_frame.y * to[1] + in_frame.z * to[2];
       }
       displacement[i] = factor * moved - (options.replace ? base_high[i] : glm::dvec3(0.0));

@@ -5,14 +5,24 @@
 // Positions are ramps across the uv square, so a periodic transform of the
 // raw signal wraps one side onto the other and any change of the details
 // moves the border (a prototype saw 0.57 of the square's width). Default
-// here: the signal minus its boundary interpolant — the discrete Coons patch
-// of the grid's four border curves, bilinearly blended in index space — is
-// transformed. That residual is zero on the whole border, so its periodic
-// extension is continuous for every family and mode. The patch stays in the
-// signal domain: synthesise() adds it back with gain 1. It is linear in the
-// signal, so a synthesizer combining signals (f_M' = g_M f_M + g_D (f_M'i -
-// f_Mi)) combines the patches the same way: C_M + (C_M'i - C_Mi).
-// docs/WAVELETS.md has the layout and the measurements behind the choice.
+// here: the odd extension. The N x N signal is embedded in a 2N x 2N one,
+// the real samples in the middle (rows and columns N/2 .. 3N/2 - 1), and
+// the band of N/2 samples around it filled by point reflection about each
+// border sample, x(-k) = 2 x(0) - x(k), separably in x then y. That keeps
+// every linear ramp exact (zeroing details on a flat square moves nothing)
+// and, unlike a boundary interpolant spanning the square, reaches only as
+// far as the filter does: a bump on one border arc stays a bump. Halfway
+// across the band the two reflections (of the right border and, through
+// the periodic wrap, of the left one) are blended with a smootherstep, so
+// the extended signal is smooth and periodic and every family can use
+// periodization on it. The transform runs on the 2N grid (4x the samples)
+// with the levels of the N grid, so level l means the same scale either way;
+// synthesis keeps the middle N x N.
+//
+// The former default, the signal minus its discrete Coons patch (zero on the
+// border, the patch kept with gain 1), stays as BoundaryHandling::coons for
+// comparison: it is not local, since a border bump's patch is a ridge across
+// the whole square (docs/WAVELETS.md has the measurements of both).
 #pragma once
 
 #include <glm/vec3.hpp>
@@ -28,37 +38,90 @@
 namespace meshwave::wavelet {
 
 enum class BoundaryHandling {
-  coons_residual,  // transform s - Coons(s), keep Coons(s) with gain 1 (default, every family)
+  odd_extension,   // transform the 2N x 2N odd extension of s - B(s), keep the middle, add B (default)
+  coons_residual,  // transform s - Coons(s), keep Coons(s) with gain 1 (not local at the border)
   none,            // transform s as it is (periodization wraps the border: analysis only)
 };
 const char* to_string(BoundaryHandling boundary);
-// "coons" or "none"; throws UsageError naming the choices.
+// "odd", "coons" or "none"; throws UsageError naming the choices.
 BoundaryHandling parse_boundary_handling(const std::string& name);
 
 struct SignalTransformOptions {
-  DwtOptions dwt{};                                              // family (db3), mode, levels (0: to 8x8)
-  BoundaryHandling boundary = BoundaryHandling::coons_residual;  // see the header comment
-  Backend backend = Backend::gpu;                                // where the transform runs
+  DwtOptions dwt{};                                             // family (db3), mode, levels (0: to 8x8)
+  BoundaryHandling boundary = BoundaryHandling::odd_extension;  // see the header comment
+  Backend backend = Backend::gpu;                               // where the transform runs
 };
 
 // A geometry signal in the wavelet domain: 3 planar channels (x, y, z), each
-// N x N in the Mallat layout of host/wavelet/dwt.h, plus the boundary
-// interpolant kept in the signal domain.
+// side x side in the Mallat layout of host/wavelet/dwt.h (side = 2N with the
+// odd extension, N otherwise), plus the boundary interpolant kept in the
+// signal domain (Coons residual only).
 struct WaveletSignal {
-  int resolution = 0;  // N
-  int levels = 0;      // resolved depth
+  int resolution = 0;  // N of the sampling grid
+  int side = 0;        // side of the transformed grid: extended_side(N) or N
+  int levels = 0;      // resolved depth (the levels of an N grid)
   DwtOptions dwt{};    // the transform used (levels resolved)
-  BoundaryHandling boundary = BoundaryHandling::coons_residual;
-  std::vector<double> coefficients;          // 3 * N * N
-  std::vector<double> boundary_interpolant;  // 3 * N * N samples (all zero with BoundaryHandling::none)
+  BoundaryHandling boundary = BoundaryHandling::odd_extension;
+  std::vector<double> coefficients;          // 3 * side * side
+  std::vector<double> boundary_interpolant;  // 3 * N * N samples: B(s), C(s), or zero (none)
 };
+
+// Side of the grid a boundary handling transforms for an N x N signal: 2N
+// for the odd extension, N otherwise.
+int transform_side(BoundaryHandling boundary, int resolution);
+inline int extended_side(int resolution) {
+  return 2 * resolution;
+}
+// Where the N x N signal sits inside its 2N x 2N extension: rows and columns
+// from this index on.
+inline int extension_origin(int resolution) {
+  return resolution / 2;
+}
+
+// One axis of the odd extension: extended index m (0 .. 2N-1) is
+// sum_k weight[k] * x[index[k]] over `terms` terms (1 inside, 2 or 4 in the
+// band), the same formula the GPU kernel evaluates.
+struct ExtensionTerms {
+  int terms = 0;
+  int index[4] = {0, 0, 0, 0};
+  double weight[4] = {0, 0, 0, 0};
+};
+ExtensionTerms extension_terms(int extended_index, int resolution);
+// The real sample an extended index mirrors (the nearer border's
+// reflection), for values that extend evenly (region masks, uv).
+int extension_source(int extended_index, int resolution);
+
+// The bilinear interpolant of the four corners of each planar N x N channel
+// (patch = B(s), 3 N^2) and the odd extension of s - B(s) into three planar
+// 2N x 2N channels. CPU reference of shaders/wavelet_signal_extend.comp
+// (float), and the same in double. Throws InputError on sizes that do not fit
+// (N >= 8, a multiple of 4, at most 8192).
+void odd_extension_cpu(std::span<float> extended, std::span<float> patch, std::span<const float> samples,
+                       int resolution);
+void odd_extension_cpu(std::span<double> extended, std::span<double> patch, std::span<const double> samples,
+                       int resolution);
+// GPU version of the float reference (uploads, one submission, downloads).
+void odd_extension_gpu(gpu::Context& context, std::span<float> extended, std::span<float> patch,
+                       std::span<const float> samples, int resolution);
+// Records the kernel into a caller's command buffer (`extended` 3 (2N)^2
+// floats, `patch` and `samples` 3 N^2 floats, the samples read through a
+// texel view). No barrier is added after it.
+void record_odd_extension(gpu::CommandRecorder& recorder, const gpu::Buffer& extended,
+                          const gpu::Buffer& patch, const gpu::Buffer& samples, int resolution);
+// The middle N x N of three planar side x side channels.
+void restrict_to_grid(std::span<double> samples, std::span<const double> extended, int resolution, int side);
+// Per-sample values over the extended grid, each taken from the real sample
+// it mirrors (even extension: region masks and uv follow the surface).
+template <class T>
+std::vector<T> extend_evenly(std::span<const T> values, int resolution);
 
 // Analysis: samples[y * N + x] is the grid point at row y, column x.
 // Throws InputError on a wrong sample count or a bad resolution/levels/mode.
 WaveletSignal analyse(std::span<const glm::dvec3> samples, int resolution,
                       const SignalTransformOptions& options = {});
-// Synthesis: the inverse transform plus the boundary interpolant, into
-// `samples` (N * N). `backend` picks where the inverse runs.
+// Synthesis: the inverse transform (the middle N x N of it with the odd
+// extension) plus the boundary interpolant, into `samples` (N * N).
+// `backend` picks where the inverse runs.
 void synthesise(std::span<glm::dvec3> samples, const WaveletSignal& signal, Backend backend = Backend::gpu);
 
 // The discrete Coons patch of each N x N planar channel of `signal`: the
