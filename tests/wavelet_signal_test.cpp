@@ -241,3 +241,69 @@ TEST(WaveletSignalCpu, BadInput) {
 
 }  // namespace
 }  // namespace meshwave
+
+namespace meshwave {
+namespace {
+
+TEST_F(WaveletSignalTest, OddExtensionKernelMatchesCpuReference) {
+  uint32_t seed = 700;
+  for (int n : {8, 12, 64, 100, 256}) {  // 12, 100: rows that do not fill the last workgroup
+    const auto samples = random_planar_samples(n, seed++);
+    const std::size_t side = 2ull * n, count = 3 * side * side, plane = 3ull * n * n;
+    std::vector<float> extended_cpu(count), patch_cpu(plane), extended_gpu(count, 7.0f),
+        patch_gpu(plane, 7.0f);
+    wavelet::odd_extension_cpu(extended_cpu, patch_cpu, samples, n);
+    wavelet::odd_extension_gpu(test::gpu(), extended_gpu, patch_gpu, samples, n);
+    // |values| < 1, up to 16 terms of weight <= 2 per output: a few float roundings.
+    const double tolerance = 1e-5;
+    const auto e = test::compare<float, float>(extended_cpu, extended_gpu, tolerance);
+    const auto p = test::compare<float, float>(patch_cpu, patch_gpu, tolerance);
+    const std::vector<double> ec(extended_cpu.begin(), extended_cpu.end()),
+        eg(extended_gpu.begin(), extended_gpu.end());
+    const std::vector<double> pc(patch_cpu.begin(), patch_cpu.end()), pg(patch_gpu.begin(), patch_gpu.end());
+    EXPECT_LT(e.first_failure, 0) << "N " << n << " extension: " << e.describe(ec, eg);
+    EXPECT_LT(p.first_failure, 0) << "N " << n << " patch: " << p.describe(pc, pg);
+    EXPECT_LT(e.mean_error, 1e-6) << "N " << n;
+  }
+}
+
+// Known answers: inside, the extension is the signal minus the corners'
+// bilinear; across each border it is the point reflection 2 x(0) - x(k);
+// a plane extends to zero (it is its own bilinear).
+TEST(WaveletSignalCpu, OddExtensionReflectsThroughEachBorderSampleAndKeepsPlanes) {
+  const int n = 32, side = 2 * n, origin = n / 2;
+  std::vector<double> samples(3ull * n * n), patch(samples.size()), extended(3ull * side * side);
+  const auto noise = test::random_signal(samples.size(), 9);
+  for (std::size_t i = 0; i < samples.size(); ++i) samples[i] = noise[i];
+  wavelet::odd_extension_cpu(extended, patch, samples, n);
+  auto residual = [&](int c, int y, int x) {
+    const std::size_t i = std::size_t(c) * n * n + std::size_t(y) * n + x;
+    return samples[i] - patch[i];
+  };
+  auto at = [&](int c, int y, int x) {
+    return extended[std::size_t(c) * side * side + std::size_t(y) * side + x];
+  };
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x < n; ++x) ASSERT_NEAR(at(c, y + origin, x + origin), residual(c, y, x), 1e-15);
+      for (int k = 1; k <= n / 4; ++k) {  // the pure reflections, before the blend
+        ASSERT_NEAR(at(c, y + origin, origin - k), 2 * residual(c, y, 0) - residual(c, y, k), 1e-14)
+            << "left of row " << y << " by " << k;
+        ASSERT_NEAR(at(c, y + origin, origin + n - 1 + k),
+                    2 * residual(c, y, n - 1) - residual(c, y, n - 1 - k), 1e-14)
+            << "right of row " << y << " by " << k;
+      }
+    }
+  // A plane: zero everywhere after its bilinear is taken out.
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x)
+      for (int c = 0; c < 3; ++c)
+        samples[std::size_t(c) * n * n + std::size_t(y) * n + x] = 0.3 * x - 0.7 * y + c;
+  wavelet::odd_extension_cpu(extended, patch, samples, n);
+  for (double v : extended) ASSERT_NEAR(v, 0.0, 1e-12);
+  std::vector<double> short_extended(10);
+  EXPECT_THROW(wavelet::odd_extension_cpu(short_extended, patch, samples, n), InputError);
+}
+
+}  // namespace
+}  // namespace meshwave

@@ -36,6 +36,7 @@ inline std::vector<OptionSpec> session_option_specs() {
       {"sampling", "MODE", "sampling: regular, zhou, adaptive (default), adaptive-literal"},
       {"resolution", "N", "sampling grid N x N, a power of two in 64..4096 (default 256)"},
       {"levels", "L", "wavelet levels (default: down to an 8x8 LL band)"},
+      {"no-fold-repair", "", "leave folded faces as the synthesis gives them (no fold guard)"},
       {"boundary", "odd|coons",
        "how the transform treats the square's border: odd extension (default, local) or the Coons "
        "residual (for comparison; docs/WAVELETS.md)"},
@@ -80,6 +81,7 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
   if (boundary != "odd" && boundary != "coons")
     throw UsageError("--boundary " + boundary + ": expected odd or coons");
   options.boundary = wavelet::parse_boundary_handling(boundary);
+  options.fold_repair.enabled = !args.flag("no-fold-repair");
   options.wavelet =
       args.value_or("wavelet", filter.wavelet.empty() ? synth::kDefaultWavelet : filter.wavelet);
   wavelet::parse_family(options.wavelet);  // a clear error naming the families, before preparing
@@ -150,9 +152,14 @@ inline nlohmann::json edit_report(const pipeline::EditSession& session,
   j["vertices"] = positions.size();
   j["max_displacement"] = pipeline::max_displacement(session.mesh().positions, positions);
   j["backend"] = to_string(session.edit_backend());
-  j["ms"] = {
-      {"gather", t.gather},   {"boundary", t.boundary}, {"analyse", t.analyse}, {"synthesize", t.synthesize},
-      {"inverse", t.inverse}, {"displace", t.displace}, {"host", t.host},       {"total", t.total}};
+  j["ms"] = {{"gather", t.gather},         {"boundary", t.boundary}, {"analyse", t.analyse},
+             {"synthesize", t.synthesize}, {"inverse", t.inverse},   {"displace", t.displace},
+             {"repair", t.repair},         {"host", t.host},         {"total", t.total}};
+  const auto& r = session.last_fold_repair();
+  j["fold_repair"] = {{"folded_before", r.folded_before},
+                      {"folded_after", r.folded_after},
+                      {"vertices_moved", r.vertices_moved},
+                      {"rounds", r.rounds}};
   j["resolution"] = session.grid().resolution;
   j["wavelet"] = session.wavelet();
   j["proxy_vertices"] = session.proxy().mesh.positions.size();

@@ -228,11 +228,18 @@ std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_posi
     edit_gpu(delta, positions);
   else
     edit_cpu(delta, positions);
+  Stopwatch repair;
+  fold_repair_ = {};
+  if (options_.fold_repair.enabled) {
+    if (adjacency_.offsets.empty()) adjacency_ = vertex_adjacency(mesh_);
+    fold_repair_ = repair_folds(positions, mesh_, adjacency_, options_.fold_repair);
+  }
+  timings_.repair = repair.ms();
   timings_.total = total.ms();
   if (edit_backend_ == Backend::gpu)
-    timings_.host =
-        std::max(0.0, timings_.total - (timings_.gather + timings_.boundary + timings_.analyse +
-                                        timings_.synthesize + timings_.inverse + timings_.displace));
+    timings_.host = std::max(
+        0.0, timings_.total - (timings_.gather + timings_.boundary + timings_.analyse + timings_.synthesize +
+                               timings_.inverse + timings_.displace + timings_.repair));
   return positions;
 }
 

@@ -43,6 +43,7 @@
 #include "host/mesh/io.h"
 #include "host/mesh/mesh.h"
 #include "host/param/parameterize.h"
+#include "host/pipeline/fold_repair.h"
 #include "host/proxy/proxy.h"
 #include "host/sampling/sample.h"
 #include "host/synth/filter.h"
@@ -60,7 +61,8 @@ struct SessionOptions {
   // Step 5: how the transform treats the square's border (odd extension:
   // local, the default; Coons residual: kept for comparison).
   wavelet::BoundaryHandling boundary = wavelet::BoundaryHandling::odd_extension;
-  Backend backend = Backend::gpu;  // where sampling, transforms and synthesis run
+  Backend backend = Backend::gpu;   // where sampling, transforms and synthesis run
+  FoldRepairOptions fold_repair{};  // step 7: the fold guard on the vertex displacements
 };
 
 // Milliseconds of the last edit, per stage. GPU backend: the stages' kernel
@@ -73,6 +75,7 @@ struct EditTimings {
   double synthesize = 0;  // g_D applied (and region blends)
   double inverse = 0;     // inverse DWT (every wavelet)
   double displace = 0;    // d at every original vertex, added to the positions (CPU backend)
+  double repair = 0;      // the fold guard (host/pipeline/fold_repair.h), on the host
   double host = 0;        // GPU backend: upload, recording, submission, download, adding d
   double total = 0;       // wall time of edit()
 };
@@ -110,6 +113,8 @@ class EditSession {
   const SessionOptions& options() const { return options_; }
   const std::string& wavelet() const { return base_wavelet_; }
   const EditTimings& last_timings() const { return timings_; }
+  // What the fold guard did in the last edit.
+  const FoldRepairReport& last_fold_repair() const { return fold_repair_; }
   const PrepareTimings& prepare_timings() const { return prepare_timings_; }
   const synth::SynthesisPlan& plan() const { return plan_; }
 
@@ -151,6 +156,8 @@ class EditSession {
   std::unique_ptr<CpuState> cpu_;
   EditTimings timings_;
   PrepareTimings prepare_timings_;
+  VertexAdjacency adjacency_;  // of mesh_, for the fold guard (built on the first edit)
+  FoldRepairReport fold_repair_;
 };
 
 // A session for mesh `loaded` of `asset`. With `prep_dir`, the
