@@ -10,6 +10,7 @@
 
 #include "host/common/errors.h"
 #include "host/generate/generate.h"
+#include "host/pipeline/session.h"
 #include "host/pipeline/transfer.h"
 #include "tests/support/test_support.h"
 #include "tests/transfer_test_meshes.h"
@@ -151,6 +152,79 @@ TEST(Transfer, RefusesBadOptionsAndNonDiscs) {
   EXPECT_THROW(pipeline::transfer_details(mesh, closed, options), TopologyError);
   EXPECT_THROW(pipeline::parse_detail_frames("tangent"), UsageError);
 }
+
+}  // namespace
+}  // namespace meshwave
+
+namespace meshwave {
+namespace {
+
+// Known bumps: an egg-crate ripple of wavelength `wavelength` and height
+// `height`; zero-mean on every scale coarser than its wavelength, so all of it
+// lies in the finest levels.
+double bumps_at(double x, double y, double wavelength, double height) {
+  const double k = 2 * 3.14159265358979 / wavelength;
+  return height * std::sin(k * x) * std::sin(k * y);
+}
+
+class TransferKnownAnswer : public test::GpuTest, public ::testing::WithParamInterface<Backend> {};
+
+// Issue 15: a flat DETAIL carries no detail, so BASE must not move. Its
+// samples at BASE's adaptive uv are irregular in the plane, and that
+// irregularity is all its high band holds; the default normal frames drop it.
+TEST_P(TransferKnownAnswer, AFlatDetailLeavesTheBaseUnchanged) {
+  const Mesh base = generate::bumpy_disc(30, 90, 8, 11);
+  const Mesh flat = generate::square_grid(64);
+  pipeline::TransferOptions options = fast_options(GetParam());
+  options.sampling.mode = sampling::SamplingMode::adaptive;
+  options.detail_levels = 2;
+  const double diagonal = pipeline::bounding_box_diagonal(base.positions);
+  const auto result = pipeline::transfer_details(base, flat, options);
+  std::printf("flat detail, normal frames: base moved by %.3g x diagonal\n",
+              result.max_displacement / diagonal);
+  EXPECT_LE(result.max_displacement, 1e-5 * diagonal);
+  // The tangent frames carry the grid's irregularity: the measure can fail.
+  options.frames = pipeline::DetailFrames::local;
+  const auto local = pipeline::transfer_details(base, flat, options);
+  std::printf("flat detail, local frames: base moved by %.3g x diagonal\n",
+              local.max_displacement / diagonal);
+  EXPECT_GT(local.max_displacement, 1e-4 * diagonal);
+}
+
+// DETAIL = a flat BASE plus a known ripple along z: BASE gains the ripple.
+// (On a curved base the two meshes' parameterizations differ by a few
+// thousandths of the square, which shifts the ripple's phase: 34 % RMS error
+// on a dome of height 0.15 at this wavelength, with any frames.)
+TEST_P(TransferKnownAnswer, BasePlusKnownBumpsGivesTheBumps) {
+  const double sigma = 1.0 / 16, height = 0.005;  // 16 samples of a 256 grid per wavelength
+  const Mesh base = generate::square_grid(97);
+  Mesh detail = generate::square_grid(257);  // another vertex count and connectivity
+  for (auto& p : detail.positions) p.z += bumps_at(p.x, p.y, sigma, height);
+  pipeline::TransferOptions options = fast_options(GetParam());
+  options.sampling.resolution = 256;
+  options.detail_levels = 3;
+  const auto result = pipeline::transfer_details(base, detail, options);
+  double error_squares = 0, bump_squares = 0, worst = 0;
+  for (std::size_t v = 0; v < base.positions.size(); ++v) {
+    const glm::dvec3 p = base.positions[v];
+    const double bump = bumps_at(p.x, p.y, sigma, height);
+    const glm::dvec3 expected = p + glm::dvec3(0, 0, bump);
+    const double e = glm::length(result.positions[v] - expected);
+    error_squares += e * e;
+    bump_squares += bump * bump;
+    worst = std::max(worst, e);
+  }
+  const double relative = std::sqrt(error_squares / bump_squares);
+  std::printf("known bumps: RMS error %.3g of the bumps' RMS, worst %.3g of their height\n", relative,
+              worst / height);
+  // Measured 9 %: the rippled sheet's own parameterization is not exactly the
+  // identity, and the base's vertices read the grid piecewise linearly.
+  EXPECT_LT(relative, 0.15);
+  EXPECT_LT(worst, 0.3 * height);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, TransferKnownAnswer, ::testing::Values(Backend::cpu, Backend::gpu),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
 
 }  // namespace
 }  // namespace meshwave

@@ -34,6 +34,9 @@ int run_spectrum(const Args& args) {
                                         : wavelet::default_mode(transform.dwt.family);
   transform.dwt.levels = static_cast<int>(args.int_or("levels", 0));
   transform.backend = parse_backend(args.value_or("backend", "gpu"));
+  // The N x N picture and energies of the surface itself: the Coons residual
+  // (edits transform the 2N x 2N odd extension, whose band holds reflections).
+  transform.boundary = wavelet::BoundaryHandling::coons_residual;
   wavelet::resolve_levels(static_cast<int>(resolution), transform.dwt);  // bad N/levels/mode before any work
   sampling::SamplingOptions sampling_options;
   sampling_options.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
@@ -111,7 +114,8 @@ const CommandRegistrar registrar({
     "energy of the geometry signal per wavelet level and subband, and its picture",
     "meshwave spectrum IN --resolution N --wavelet W [--sampling MODE] [-o DIR] [--json]",
     "Parameterizes IN (mean-value weights), samples its geometry signal on an N x N grid and\n"
-    "transforms it as edits do (the signal minus its Coons boundary interpolant; docs/WAVELETS.md).\n"
+    "transforms the signal minus its Coons boundary interpolant (N x N; edits transform the odd extension, "
+    "docs/WAVELETS.md).\n"
     "Prints the energy (sum of squared coefficients) of every band per channel x, y, z, coarse to\n"
     "fine, and with -o writes DIR/spectrum.png: log10 |coefficient| per channel, subbands outlined.",
     {

@@ -41,7 +41,7 @@ int run_transfer(const Args& args) {
   options.gain = args.double_or("gain", 1.0);
   options.replace = args.flag("replace");
   options.match_scale = !args.flag("no-match-scale");
-  options.frames = pipeline::parse_detail_frames(args.value_or("frames", "local"));
+  options.frames = pipeline::parse_detail_frames(args.value_or("frames", "normal"));
   if (auto c = args.value("base-corners")) options.base.corners = parse_corners("base-corners", *c);
   if (auto c = args.value("detail-corners")) options.detail.corners = parse_corners("detail-corners", *c);
 
@@ -73,9 +73,12 @@ int run_transfer(const Args& args) {
     t["frames"] = pipeline::to_string(options.frames);
     t["backend"] = to_string(options.backend);
     t["flipped"] = {{"base", result.base_param.flipped}, {"detail", result.detail_param.flipped}};
-    t["ms"] = {{"parameterize", result.ms.parameterize}, {"sample", result.ms.sample},
-               {"locate", result.ms.locate},             {"analyse", result.ms.analyse},
-               {"combine", result.ms.combine},           {"displace", result.ms.displace},
+    t["ms"] = {{"parameterize", result.ms.parameterize},
+               {"sample", result.ms.sample},
+               {"locate", result.ms.locate},
+               {"analyse", result.ms.analyse},
+               {"combine", result.ms.combine},
+               {"displace", result.ms.displace},
                {"total", result.ms.total}};
     j["output"] = *output;
     print_json(j.dump());
@@ -87,19 +90,21 @@ const CommandRegistrar registrar({
     "transfer",
     "transfer the fine wavelet detail of one mesh onto another",
     "meshwave transfer BASE DETAIL -o OUT [--detail-levels K] [--gain G] [--replace] "
-    "[--frames local|world] [--base-corners a,b,c,d] [--detail-corners a,b,c,d] [--resolution N] "
+    "[--frames normal|local|world] [--base-corners a,b,c,d] [--detail-corners a,b,c,d] [--resolution N] "
     "[--sampling MODE] [--wavelet W] [--backend gpu|cpu] [--json]",
     "Maps both disc meshes onto the unit square, samples BASE on an N x N grid and DETAIL at the\n"
     "same uv, and adds DETAIL's K finest wavelet levels to BASE (paper §4: the synthesizer with\n"
     "M = BASE, M'_i = DETAIL, M_i = lowpass(DETAIL)). Give matching corners (vertex indices in\n"
     "boundary order, as `meshwave prepare --corners`) so that the two maps correspond; detail\n"
-    "vectors are carried in the lowpass surfaces' tangent frames (--frames local) or in xyz.",
+    "vectors are carried along the lowpass surfaces' normals (--frames normal), in their tangent frames "
+    "(local) or in xyz.",
     {
         {"output", "OUT", "the base with the detail added (.glb or .gltf)"},
         {"detail-levels", "K", "how many of the finest levels are transferred (default 2)"},
         {"gain", "G", "gain on the transferred detail (default 1)"},
         {"replace", "", "also remove the base's own detail in those levels"},
-        {"frames", "local|world", "carry detail in tangent frames (default local) or in xyz"},
+        {"frames", "normal|local|world",
+         "carry detail along the normals (default), in tangent frames, or in xyz"},
         {"no-match-scale", "", "do not scale the detail by the ratio of bounding-box diagonals"},
         {"base-corners", "a,b,c,d", "corners of the base's parameterization (default automatic)"},
         {"detail-corners", "a,b,c,d", "corners of the detail's parameterization (default automatic)"},

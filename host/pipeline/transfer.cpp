@@ -62,13 +62,22 @@ bool frame_at(const std::vector<glm::dvec3>& low, int n, int x, int y, glm::dvec
 }  // namespace
 
 const char* to_string(DetailFrames frames) {
-  return frames == DetailFrames::local ? "local" : "world";
+  switch (frames) {
+    case DetailFrames::normal:
+      return "normal";
+    case DetailFrames::local:
+      return "local";
+    case DetailFrames::world:
+      return "world";
+  }
+  return "?";
 }
 
 DetailFrames parse_detail_frames(const std::string& name) {
+  if (name == "normal") return DetailFrames::normal;
   if (name == "local") return DetailFrames::local;
   if (name == "world") return DetailFrames::world;
-  throw UsageError("unknown detail frames \"" + name + "\" (choices: local, world)");
+  throw UsageError("unknown detail frames \"" + name + "\" (choices: normal, local, world)");
 }
 
 TransferResult transfer_details(const Mesh& base, const Mesh& detail, const TransferOptions& options) {
@@ -135,7 +144,8 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
   const std::vector<glm::dvec3> detail_high =
       high_part(detail_samples, n, transform, options.detail_levels, options.backend);
   std::vector<glm::dvec3> base_high;
-  if (options.replace || options.frames == DetailFrames::local)
+  const bool framed = options.frames != DetailFrames::world;
+  if (options.replace || framed)
     base_high = high_part(grid.positions, n, transform, options.detail_levels, options.backend);
   result.ms.analyse = watch.ms();
   watch.reset();
@@ -148,7 +158,7 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
   const double factor = options.gain * result.scale;
   std::vector<glm::dvec3> displacement(grid.positions.size());
   std::vector<glm::dvec3> base_low, detail_low;
-  if (options.frames == DetailFrames::local) {
+  if (framed) {
     base_low.resize(displacement.size());
     detail_low.resize(displacement.size());
     for (std::size_t i = 0; i < displacement.size(); ++i) {
@@ -161,13 +171,22 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
       const std::size_t i = std::size_t(y) * n + x;
       glm::dvec3 moved = detail_high[i];
       glm::dvec3 from[3], to[3];
-      if (options.frames == DetailFrames::local && frame_at(detail_low, n, x, y, from) &&
-          frame_at(base_low, n, x, y, to)) {
+      if (framed && frame_at(detail_low, n, x, y, from) && frame_at(base_low, n, x, y, to)) {
         const glm::dvec3 in_frame(glm::dot(moved, from[0]), glm::dot(moved, from[1]),
                                   glm::dot(moved, from[2]));
-        moved = in_frame.x * to[0] + in_frame.y * to[1] + in_frame.z * to[2];
+        moved = options.frames == DetailFrames::normal
+                    ? in_frame.z * to[2]
+                    : in_frame.x * to[0] + in_frame.y * to[1] + in_frame.z * to[2];
+      } else if (options.frames == DetailFrames::normal) {
+        moved = glm::dvec3(0.0);  // a degenerate lowpass: no normal to carry the detail along
       }
-      displacement[i] = factor * moved - (options.replace ? base_high[i] : glm::dvec3(0.0));
+      glm::dvec3 removed(0.0);  // replace: B's own detail, the part the frames carry
+      if (options.replace) {
+        removed = base_high[i];
+        if (options.frames == DetailFrames::normal)
+          removed = frame_at(base_low, n, x, y, to) ? glm::dot(removed, to[2]) * to[2] : glm::dvec3(0.0);
+      }
+      displacement[i] = factor * moved - removed;
     }
   result.ms.combine = watch.ms();
   watch.reset();

@@ -12,10 +12,14 @@
 //   3. the boundary-safe wavelet analysis of both (host/wavelet/signal.h) and
 //      their high parts h = IDWT(the `detail_levels` finest levels only);
 //      the low parts L = s - h are smooth surfaces;
-//   4. with `frames` = local, A's detail vector at each sample is expressed
-//      in the frame of L_A there (tangents along the grid's u and v, normal)
-//      and rebuilt in L_B's frame, so bumps stay bumps on a differently
-//      curved or oriented base; with world, the xyz vectors are added as is;
+//   4. with `frames` = normal (the default), A's detail at each sample is its
+//      component along the normal of L_A there, added along L_B's normal:
+//      the tangential part of A's high band is the sampling grid's own
+//      irregularity (A is sampled at B's adaptive uv), not A's surface, and
+//      carrying it slid B along itself (a flat DETAIL moved B by 0.63 % of
+//      its diagonal); with local, the whole vector is expressed in the frame
+//      of L_A (tangents along the grid's u and v, normal) and rebuilt in
+//      L_B's frame; with world, the xyz vectors are added as is;
 //   5. s' = s_B - replace * h_B + gain * scale * h_A', and every vertex of B
 //      moves by d = s' - s_B interpolated at its uv in R (inverse sampling,
 //      as in the edit: B's own finer-than-grid detail is kept exactly).
@@ -35,25 +39,26 @@
 namespace meshwave::pipeline {
 
 enum class DetailFrames {
-  local,  // detail vectors in the tangent frame of each lowpass surface (default)
-  world,  // detail vectors added in xyz as they are
+  normal,  // only the detail's component along the lowpass normal, rebuilt along B's normal (default)
+  local,   // detail vectors in the tangent frame of each lowpass surface, tangential part included
+  world,   // detail vectors added in xyz as they are
 };
 const char* to_string(DetailFrames frames);
-// "local" or "world"; throws UsageError naming the choices.
+// "normal", "local" or "world"; throws UsageError naming the choices.
 DetailFrames parse_detail_frames(const std::string& name);
 
 struct TransferOptions {
-  ParameterizeOptions base{};    // parameterization of the base B (set corners to match A's)
-  ParameterizeOptions detail{};  // parameterization of the detail source A
-  sampling::SamplingOptions sampling{};   // the grid R over B (mode, resolution N)
-  std::string wavelet = "cdf97";          // wavelet family of the analysis
-  int levels = 0;                         // DWT depth, 0 = down to an 8x8 LL band
-  int detail_levels = 2;                  // how many of the finest levels are A's detail (1..levels)
-  double gain = 1.0;                      // g_D on A's detail
-  bool replace = false;                   // also remove B's own detail in those levels (g_M = 0 there)
-  bool match_scale = true;                // scale A's detail by diag(B) / diag(A) (bounding boxes)
-  DetailFrames frames = DetailFrames::local;  // how detail vectors move from A to B
-  Backend backend = Backend::gpu;             // where sampling, location and transforms run
+  ParameterizeOptions base{};                  // parameterization of the base B (set corners to match A's)
+  ParameterizeOptions detail{};                // parameterization of the detail source A
+  sampling::SamplingOptions sampling{};        // the grid R over B (mode, resolution N)
+  std::string wavelet = "cdf97";               // wavelet family of the analysis
+  int levels = 0;                              // DWT depth, 0 = down to an 8x8 LL band
+  int detail_levels = 2;                       // how many of the finest levels are A's detail (1..levels)
+  double gain = 1.0;                           // g_D on A's detail
+  bool replace = false;                        // also remove B's own detail in those levels (g_M = 0 there)
+  bool match_scale = true;                     // scale A's detail by diag(B) / diag(A) (bounding boxes)
+  DetailFrames frames = DetailFrames::normal;  // how detail vectors move from A to B
+  Backend backend = Backend::gpu;              // where sampling, location and transforms run
 };
 
 struct TransferResult {
