@@ -46,7 +46,6 @@ struct EditSession::GpuState {
   gpu::Buffer residual;                         // planar 3 side^2: E(delta), or delta - C(delta)
   gpu::Buffer patch;                            // planar 3 N^2: B(delta) or C(delta) (gain 1)
   gpu::Buffer blended;                          // ping-pong partner of slot 0's inverse for the region blends
-  gpu::Buffer offset;                           // planar 3 N^2 float copy of offset_ (when not empty)
   gpu::Buffer vertex_displacement;              // 3 floats per original vertex
   std::vector<GpuSlot> slots;
   uint64_t filter_generation = ~0ull;  // the filter the slots and the offset were made for
@@ -174,6 +173,26 @@ void EditSession::set_filter(const synth::Filter& filter) {
   compute_offset();
 }
 
+int EditSession::coarsest_changed_level(const synth::SynthesisPlan& plan) const {
+  int coarsest = 0;
+  for (const synth::BandGains& table : plan.tables)
+    for (uint32_t level = 1; level <= table.levels; ++level)
+      for (uint32_t band = 0; band < synth::kSubbandCount; ++band)
+        for (uint32_t c = 0; c < synth::kChannelCount; ++c)
+          if (table.original[synth::BandGains::index(level, static_cast<synth::Subband>(band), c)] != 1.0f)
+            coarsest = std::max(coarsest, static_cast<int>(level));
+  return coarsest;
+}
+
+int EditSession::filter_shift_count(const synth::SynthesisPlan& plan) const {
+  // Only on the periodic odd extension, and only without per-coefficient
+  // regions (their masks are laid on the unshifted coefficients).
+  if (options_.boundary != wavelet::BoundaryHandling::odd_extension || plan.region_count() > 0) return 1;
+  const int level = coarsest_changed_level(plan);
+  if (level <= 0 || level >= 31) return 1;
+  return std::clamp(options_.filter_shifts, 1, 1 << level);
+}
+
 void EditSession::compute_offset() {
   offset_.clear();
   bool changes = false;
@@ -181,6 +200,11 @@ void EditSession::compute_offset() {
   if (!changes) return;
   const std::size_t count = 3 * std::size_t(side_) * side_;
   const int n = static_cast<int>(grid_.resolution);
+  if (options_.boundary == wavelet::BoundaryHandling::odd_extension && extended_original_.empty()) {
+    std::vector<double> patch(3 * std::size_t(n) * n);
+    extended_original_.resize(count);
+    wavelet::odd_extension_cpu(extended_original_, patch, wavelet::to_planar(grid_.positions), n);
+  }
   std::vector<double> change(count), slot_offset(count), offset(count);
   auto slot_change = [&](std::size_t slot, std::vector<double>& out) {
     const synth::SynthesisPlan& plan = slot_plan(slot);
@@ -189,9 +213,43 @@ void EditSession::compute_offset() {
       return;
     }
     const Spectra& s = spectra(plan.wavelet);
-    const std::vector<double>& f = s.original.coefficients;
-    synth::synthesize_spectrum_cpu<double>(change, f, f, f, synth::original_change_plan(plan));
-    wavelet::dwt2_inverse_cpu(out, change, side_, s.transform.dwt);
+    const synth::SynthesisPlan change_plan = synth::original_change_plan(plan);
+    const int shifts = filter_shift_count(plan);
+    if (shifts <= 1) {
+      const std::vector<double>& f = s.original.coefficients;
+      synth::synthesize_spectrum_cpu<double>(change, f, f, f, change_plan);
+      wavelet::dwt2_inverse_cpu(out, change, side_, s.transform.dwt);
+      return;
+    }
+    // Cycle spinning (Coifman and Donoho 1995): the decimated transform is
+    // not shift invariant, so a filter that zeroes the details of level K
+    // rounds a crease differently wherever it crosses the 2^K blocks, and an
+    // oblique crease comes out lumpy with period 2^K (mushroom.off's rim).
+    // The extended signal is periodic, so it is filtered under `shifts` x
+    // `shifts` circular shifts spread over one 2^K block and the results,
+    // shifted back, are averaged.
+    const int block = 1 << coarsest_changed_level(plan), stride = std::max(1, block / shifts);
+    std::vector<double> rolled(count), spectrum(count), filtered(count);
+    std::fill(out.begin(), out.end(), 0.0);
+    const std::size_t m = std::size_t(side_);
+    for (int sy = 0; sy < shifts; ++sy)
+      for (int sx = 0; sx < shifts; ++sx) {
+        const std::size_t dx = std::size_t(sx * stride) % m, dy = std::size_t(sy * stride) % m;
+        for (std::size_t c = 0; c < 3; ++c)
+          for (std::size_t y = 0; y < m; ++y)
+            for (std::size_t x = 0; x < m; ++x)
+              rolled[c * m * m + ((y + dy) % m) * m + (x + dx) % m] =
+                  extended_original_[c * m * m + y * m + x];
+        wavelet::dwt2_forward_cpu(spectrum, rolled, side_, s.transform.dwt);
+        synth::synthesize_spectrum_cpu<double>(change, spectrum, spectrum, spectrum, change_plan);
+        wavelet::dwt2_inverse_cpu(filtered, change, side_, s.transform.dwt);
+        for (std::size_t c = 0; c < 3; ++c)
+          for (std::size_t y = 0; y < m; ++y)
+            for (std::size_t x = 0; x < m; ++x)
+              out[c * m * m + y * m + x] += filtered[c * m * m + ((y + dy) % m) * m + (x + dx) % m];
+      }
+    const double scale = 1.0 / double(shifts * shifts);
+    for (double& v : out) v *= scale;
   };
   slot_change(0, offset);
   for (std::size_t k = 0; k < plan_.separate.size(); ++k) {
@@ -201,6 +259,50 @@ void EditSession::compute_offset() {
   }
   offset_.resize(3 * std::size_t(n) * n);
   wavelet::restrict_to_grid(offset_, offset, n, side_);
+  compute_vertex_offset();
+}
+
+// The filter's change of M, d = offset_, varies on the grid's scale (a
+// smooth-details filter rounds every crease within 2^K samples). Where the
+// mesh is coarser than the grid, reading d at each vertex alone aliases:
+// on mushroom.off (N = 256, mesh edges 4 grid cells long in uv), a crease
+// vertex moved 0.018 while its neighbours moved 0.003, and smooth-details=3
+// raised the roughness 5.8x. So each vertex takes d averaged over its
+// footprint: its own point value (weight 1) plus every sample inside its
+// incident triangles weighted by the sample's barycentric coordinate of that
+// vertex (the lumped L2 projection onto the mesh's hat functions). Where the
+// mesh is finer than the grid no sample falls in the star and the point
+// value is used, as before; a constant d is kept exactly.
+void EditSession::compute_vertex_offset() {
+  vertex_offset_.clear();
+  if (offset_.empty()) return;
+  const std::size_t vertices = mesh_.positions.size(), n = grid_.resolution, plane = n * n;
+  std::vector<glm::dvec3> sum(vertices, glm::dvec3(0.0));
+  std::vector<double> weight(vertices, 0.0);
+  // Point values, interpolated as inverse sampling does.
+  std::vector<double> point(3 * vertices);
+  DisplaceOptions displace;
+  displace.resolution = grid_.resolution;
+  displace_at_vertices_cpu<double>(point, vertices_in_grid_, offset_, {}, {}, displace);
+  for (std::size_t v = 0; v < vertices; ++v) {
+    sum[v] = glm::dvec3(point[3 * v], point[3 * v + 1], point[3 * v + 2]);
+    weight[v] = 1.0;
+  }
+  for (std::size_t i = 0; i < grid_.locations.size(); ++i) {
+    const sampling::Location& l = grid_.locations[i];
+    if (l.triangle == sampling::kNoTriangle || l.triangle >= mesh_.triangles.size()) continue;
+    const double total = double(l.b0) + double(l.b1) + double(l.b2);
+    if (!(total > 0)) continue;
+    const double b[3] = {l.b0 / total, l.b1 / total, l.b2 / total};
+    const glm::dvec3 d(offset_[i], offset_[plane + i], offset_[2 * plane + i]);
+    const glm::uvec3 t = mesh_.triangles[l.triangle];
+    for (int k = 0; k < 3; ++k) {
+      sum[t[k]] += b[k] * d;
+      weight[t[k]] += b[k];
+    }
+  }
+  vertex_offset_.resize(vertices);
+  for (std::size_t v = 0; v < vertices; ++v) vertex_offset_[v] = sum[v] / weight[v];
 }
 
 std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_positions,
@@ -311,11 +413,13 @@ void EditSession::edit_cpu(std::span<const glm::dvec3> proxy_delta, std::span<gl
   DisplaceOptions displace;
   displace.resolution = grid_.resolution;
   displace.inverse_side = static_cast<uint32_t>(side_);
-  displace_at_vertices_cpu<double>(cpu.vertex_displacement, vertices_in_grid_, cpu.inverse[0], cpu.patch,
-                                   offset_, displace);
+  displace_at_vertices_cpu<double>(cpu.vertex_displacement, vertices_in_grid_, cpu.inverse[0], cpu.patch, {},
+                                   displace);
   const double* d = cpu.vertex_displacement.data();
   for (std::size_t i = 0; i < positions.size(); ++i)
     positions[i] = mesh_.positions[i] + glm::dvec3(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+  if (!vertex_offset_.empty())
+    for (std::size_t i = 0; i < positions.size(); ++i) positions[i] += vertex_offset_[i];
   timings_.displace = watch.ms();
 }
 
@@ -347,7 +451,6 @@ EditSession::GpuState& EditSession::gpu_state() {
   if (g.filter_generation != filter_generation_) {
     gpu::Context& context = *g.context;
     const std::size_t bytes = 3 * std::size_t(side_) * side_ * sizeof(float);
-    const std::size_t grid_bytes = 3 * std::size_t(grid_.resolution) * grid_.resolution * sizeof(float);
     g.slots.clear();
     g.slots.resize(slot_count());
     for (std::size_t slot = 0; slot < g.slots.size(); ++slot) {
@@ -369,11 +472,6 @@ EditSession::GpuState& EditSession::gpu_state() {
       }
     }
     if (slot_count() > 1 && !g.blended) g.blended = gpu::Buffer(context, bytes);
-    if (!offset_.empty()) {
-      if (!g.offset) g.offset = gpu::Buffer(context, grid_bytes);
-      const std::vector<float> offset(offset_.begin(), offset_.end());
-      g.offset.upload(offset);
-    }
     g.filter_generation = filter_generation_;
   }
   return g;
@@ -430,14 +528,15 @@ void EditSession::edit_gpu(std::span<const glm::dvec3> proxy_delta, std::span<gl
   displace.resolution = grid_.resolution;
   displace.inverse_side = static_cast<uint32_t>(side_);
   record_displace_at_vertices(recorder, g.vertex_displacement, g.vertex_locations, vertices_in_grid_.size(),
-                              *displacement, has_patch ? &g.patch : nullptr,
-                              offset_.empty() ? nullptr : &g.offset, displace);
+                              *displacement, has_patch ? &g.patch : nullptr, nullptr, displace);
   const int t_displace = recorder.timestamp();
   recorder.submit();
   g.vertex_displacement.download(std::span<float>(g.staging_displacement));
   const float* d = g.staging_displacement.data();
   for (std::size_t i = 0; i < positions.size(); ++i)
     positions[i] = mesh_.positions[i] + glm::dvec3(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
+  if (!vertex_offset_.empty())  // the filter's own change, in double, once per filter (compute_offset)
+    for (std::size_t i = 0; i < positions.size(); ++i) positions[i] += vertex_offset_[i];
   timings_.gather = recorder.elapsed_ms(t_begin, t_gather);
   timings_.boundary = recorder.elapsed_ms(t_gather, t_boundary);
   timings_.analyse = recorder.elapsed_ms(t_boundary, t_analyse);

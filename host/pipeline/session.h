@@ -63,6 +63,10 @@ struct SessionOptions {
   wavelet::BoundaryHandling boundary = wavelet::BoundaryHandling::odd_extension;
   Backend backend = Backend::gpu;   // where sampling, transforms and synthesis run
   FoldRepairOptions fold_repair{};  // step 7: the fold guard on the vertex displacements
+  // Step 6: circular shifts per axis over which the filter's change of M
+  // itself is averaged (cycle spinning; 1: none). Costs shifts^2 transforms
+  // per filter, once.
+  int filter_shifts = 4;
 };
 
 // Milliseconds of the last edit, per stage. GPU backend: the stages' kernel
@@ -131,6 +135,12 @@ class EditSession {
   // IDWT((g_M - 1) f_M) of every slot, blended by the regions' masks; empty
   // when the filter keeps f_M (every g_M = 1).
   void compute_offset();
+  // vertex_offset_ from offset_: each vertex's footprint average.
+  void compute_vertex_offset();
+  // The coarsest level whose g_M differs from 1 (0: none), and the shifts per
+  // axis of the cycle spinning for a plan.
+  int coarsest_changed_level(const synth::SynthesisPlan& plan) const;
+  int filter_shift_count(const synth::SynthesisPlan& plan) const;
   void edit_cpu(std::span<const glm::dvec3> proxy_delta, std::span<glm::dvec3> positions);
   void edit_gpu(std::span<const glm::dvec3> proxy_delta, std::span<glm::dvec3> positions);
   GpuState& gpu_state();
@@ -150,8 +160,10 @@ class EditSession {
   synth::Filter filter_;
   synth::SynthesisPlan plan_;
   std::vector<synth::SynthesisPlan> separate_plans_;
-  std::vector<double> offset_;      // 3 N^2 (planar) or empty: R IDWT((g_M - 1) f_M), regions blended
-  uint64_t filter_generation_ = 0;  // bumped by set_filter (GPU resources follow it)
+  std::vector<double> offset_;             // 3 N^2 (planar) or empty: R IDWT((g_M - 1) f_M), regions blended
+  std::vector<glm::dvec3> vertex_offset_;  // offset_ averaged over each vertex's footprint (or empty)
+  std::vector<double> extended_original_;  // 3 side^2: the odd extension of s_M (cycle spinning)
+  uint64_t filter_generation_ = 0;         // bumped by set_filter (GPU resources follow it)
   std::unique_ptr<GpuState> gpu_;
   std::unique_ptr<CpuState> cpu_;
   EditTimings timings_;
