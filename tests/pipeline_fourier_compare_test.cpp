@@ -34,9 +34,9 @@ TEST(FourierCompare, WaveletsStayLocalWhereFourierRings) {
   const pipeline::FourierComparison c =
       pipeline::compare_with_fourier(session, moved, synth::load_filter("smooth-deformation"));
   std::cout << "far vertices " << c.far_vertices << "; far max / RMS: raw " << c.raw.far_max << " / "
-            << c.raw.far_rms << ", wavelet " << c.wavelet.far_max << " / " << c.wavelet.far_rms << ", fourier "
-            << c.fourier.far_max << " / " << c.fourier.far_rms << "; max " << c.wavelet.max_displacement << " / "
-            << c.fourier.max_displacement << "\n";
+            << c.raw.far_rms << ", wavelet " << c.wavelet.far_max << " / " << c.wavelet.far_rms
+            << ", fourier " << c.fourier.far_max << " / " << c.fourier.far_rms << "; max "
+            << c.wavelet.max_displacement << " / " << c.fourier.max_displacement << "\n";
   ASSERT_GT(c.far_vertices, 300u);
   EXPECT_EQ(c.raw.far_max, 0.0) << "far vertices are outside the raw deformation by definition";
   // Both move the handle by about the lift.

@@ -156,8 +156,10 @@ inline nlohmann::json edit_report(const pipeline::EditSession& session,
              {"synthesize", t.synthesize}, {"inverse", t.inverse},   {"displace", t.displace},
              {"repair", t.repair},         {"host", t.host},         {"total", t.total}};
   const auto& r = session.last_fold_repair();
-  j["fold_repair"] = {{"folded_before", r.folded_before},
-                      {"folded_after", r.folded_after},
+  j["fold_repair"] = {{"threshold_degrees", session.options().fold_repair.fold_degrees},
+                      {"enabled", session.options().fold_repair.enabled},
+                      {"turned_before", r.turned_before},
+                      {"turned_after", r.turned_after},
                       {"vertices_moved", r.vertices_moved},
                       {"rounds", r.rounds}};
   j["resolution"] = session.grid().resolution;

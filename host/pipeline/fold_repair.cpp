@@ -64,8 +64,8 @@ FoldRepairReport repair_folds(std::span<glm::dvec3> positions, const Mesh& mesh,
       if (folded(f)) folded_faces.push_back(uint32_t(f));
   };
   find_folded();
-  report.folded_before = folded_faces.size();
-  report.folded_after = folded_faces.size();
+  report.turned_before = folded_faces.size();
+  report.turned_after = folded_faces.size();
   if (!options.enabled || folded_faces.empty()) return report;
 
   std::vector<glm::dvec3> displacement(n), next(n);
@@ -106,7 +106,7 @@ FoldRepairReport repair_folds(std::span<glm::dvec3> positions, const Mesh& mesh,
     find_folded();
     report.rounds = round + 1;
   }
-  report.folded_after = folded_faces.size();
+  report.turned_after = folded_faces.size();
   report.vertices_moved = uint64_t(std::count(ever.begin(), ever.end(), 1));
   return report;
 }

@@ -13,7 +13,9 @@
 //
 // The guard treats the per-vertex displacement as what it should be, a field
 // that is smooth at the mesh's own scale, and lowpasses it there, only where
-// it folds: every vertex of a folded face and its ring replace their
+// it folds or nearly does (a face turned past 45 degrees by default: the
+// issue's second bar; a filter that rounds a crease turns faces less than
+// that on the meshes measured): every vertex of such a face and its ring replace their
 // displacement by the mean of their own and their neighbours' (a Jacobi
 // sweep of the uniform Laplacian on d, never on positions), round after
 // round, each round on the faces still folded, until none is or the budget is
@@ -33,15 +35,15 @@ namespace meshwave::pipeline {
 
 struct FoldRepairOptions {
   bool enabled = true;         // false: positions are left as the synthesis gave them
-  double fold_degrees = 90.0;  // a face whose normal turned past this is repaired
+  double fold_degrees = 45.0;  // a face whose normal turned past this is repaired
   int max_rounds = 200;        // rounds of (find folded faces, smooth their neighbourhood)
   int sweeps_per_round = 2;    // Jacobi sweeps of the displacement per round
   int ring = 1;                // rings of neighbours around folded faces smoothed with them
 };
 
 struct FoldRepairReport {
-  uint64_t folded_before = 0;   // faces turned past fold_degrees before the repair
-  uint64_t folded_after = 0;    // and after it
+  uint64_t turned_before = 0;   // faces turned past fold_degrees before the repair
+  uint64_t turned_after = 0;    // and after it (the budget ran out on them)
   uint64_t vertices_moved = 0;  // vertices whose displacement the repair changed
   int rounds = 0;               // rounds run
 };
