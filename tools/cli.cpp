@@ -20,7 +20,9 @@ void register_command(Command command) {
   registry().emplace(std::move(name), std::move(command));
 }
 
-const std::map<std::string, Command>& commands() { return registry(); }
+const std::map<std::string, Command>& commands() {
+  return registry();
+}
 
 Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& spec,
            std::size_t min_positional, std::size_t max_positional) {
@@ -68,8 +70,12 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& 
     throw UsageError("unexpected argument '" + positional_[max_positional] + "' (see --help)");
 }
 
-bool Args::flag(const std::string& name) const { return values_.count(name) > 0; }
-bool Args::has(const std::string& name) const { return values_.count(name) > 0; }
+bool Args::flag(const std::string& name) const {
+  return values_.count(name) > 0;
+}
+bool Args::has(const std::string& name) const {
+  return values_.count(name) > 0;
+}
 
 std::optional<std::string> Args::value(const std::string& name) const {
   auto it = values_.find(name);
@@ -123,7 +129,9 @@ void register_bench_stage(BenchStage stage) {
   std::string name = stage.name;
   bench_registry().emplace(std::move(name), std::move(stage));
 }
-const std::map<std::string, BenchStage>& bench_stages() { return bench_registry(); }
+const std::map<std::string, BenchStage>& bench_stages() {
+  return bench_registry();
+}
 std::array<uint32_t, 4> parse_corners(const std::string& option, const std::string& text) {
   const std::string usage = "--" + option + " takes exactly 4 vertex indices a,b,c,d (got '" + text + "')";
   std::array<uint32_t, 4> corners{};

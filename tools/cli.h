@@ -26,8 +26,8 @@ struct OptionSpec {
 // missing values, wrong positional counts or malformed numbers.
 class Args {
  public:
-  Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& spec,
-       std::size_t min_positional, std::size_t max_positional);
+  Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& spec, std::size_t min_positional,
+       std::size_t max_positional);
   bool flag(const std::string& name) const;
   bool has(const std::string& name) const;
   std::optional<std::string> value(const std::string& name) const;
@@ -44,10 +44,10 @@ class Args {
 
 struct Command {
   std::string name;
-  std::string summary;                // one line for `meshwave --help`
-  std::string usage;                  // "meshwave info IN [--json]"
-  std::string description;            // paragraph(s) for `meshwave info --help`
-  std::vector<OptionSpec> options;    // documented in --help
+  std::string summary;              // one line for `meshwave --help`
+  std::string usage;                // "meshwave info IN [--json]"
+  std::string description;          // paragraph(s) for `meshwave info --help`
+  std::vector<OptionSpec> options;  // documented in --help
   std::size_t min_positional = 0;
   std::size_t max_positional = 0;
   std::function<int(const Args&)> run;

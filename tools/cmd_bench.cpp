@@ -23,7 +23,8 @@ int run_bench(const Args& args) {
 const CommandRegistrar registrar({
     "bench",
     "benchmark one stage (medians over repeated runs)",
-    "meshwave bench --stage STAGE [IN] [--resolution N] [--wavelet W] [--backend gpu|cpu] [--runs K] [--json]",
+    "meshwave bench --stage STAGE [IN] [--resolution N] [--wavelet W] [--backend gpu|cpu] [--runs K] "
+    "[--json]",
     "Each stage reports the median of --runs timed runs after a warm-up, on fresh data.\n"
     "Stages: see --stage with an unknown name for the list compiled in.",
     {

@@ -1,6 +1,5 @@
 // `meshwave devices`: the Vulkan devices meshwave can use, and which it picks.
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
 #include "host/gpu/context.h"
@@ -23,9 +22,9 @@ int run_devices(const Args& args) {
                    {"validation", context.validation_enabled()}};
     print_json(j.dump());
   } else {
-    std::printf("device: %s (Vulkan %u.%u.%u)%s\n", context.device_name().c_str(), VK_VERSION_MAJOR(p.apiVersion),
-                VK_VERSION_MINOR(p.apiVersion), VK_VERSION_PATCH(p.apiVersion),
-                context.unified_memory() ? ", unified memory" : "");
+    std::printf("device: %s (Vulkan %u.%u.%u)%s\n", context.device_name().c_str(),
+                VK_VERSION_MAJOR(p.apiVersion), VK_VERSION_MINOR(p.apiVersion),
+                VK_VERSION_PATCH(p.apiVersion), context.unified_memory() ? ", unified memory" : "");
   }
   return 0;
 }

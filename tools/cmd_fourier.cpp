@@ -25,7 +25,8 @@ namespace meshwave::cli {
 namespace {
 
 // log10 of each vertex's displacement relative to `peak`, floored at -6.
-std::vector<double> log_displacement(const Mesh& mesh, const std::vector<glm::dvec3>& positions, double peak) {
+std::vector<double> log_displacement(const Mesh& mesh, const std::vector<glm::dvec3>& positions,
+                                     double peak) {
   std::vector<double> values(mesh.positions.size());
   for (std::size_t v = 0; v < values.size(); ++v)
     values[v] = std::log10(std::max(glm::length(positions[v] - mesh.positions[v]) / peak, 1e-6));
@@ -33,7 +34,8 @@ std::vector<double> log_displacement(const Mesh& mesh, const std::vector<glm::dv
 }
 
 nlohmann::json measures_json(const pipeline::FourierComparison::Measures& m) {
-  return {{"max_displacement", m.max_displacement}, {"far_max", m.far_max}, {"far_rms", m.far_rms}, {"ms", m.ms}};
+  return {
+      {"max_displacement", m.max_displacement}, {"far_max", m.far_max}, {"far_rms", m.far_rms}, {"ms", m.ms}};
 }
 
 int run_fourier(const Args& args) {
@@ -55,7 +57,8 @@ int run_fourier(const Args& args) {
   progress("fourier", "synthesizing with wavelets (" + session->wavelet() + ") and with the 2D DFT");
   pipeline::FourierCompareOptions compare;
   compare.far_distance = far_distance;
-  const pipeline::FourierComparison c = pipeline::compare_with_fourier(*session, proxy_positions, filter, compare);
+  const pipeline::FourierComparison c =
+      pipeline::compare_with_fourier(*session, proxy_positions, filter, compare);
 
   const std::filesystem::path dir = *output;
   std::filesystem::create_directories(dir);
@@ -67,7 +70,8 @@ int run_fourier(const Args& args) {
   wavelet_mesh.positions = c.wavelet_positions;
   fourier_mesh.positions = c.fourier_positions;
   const render::Panel panels[] = {
-      {&wavelet_mesh, log_displacement(loaded.mesh, c.wavelet_positions, peak), "wavelets (" + session->wavelet() + ")"},
+      {&wavelet_mesh, log_displacement(loaded.mesh, c.wavelet_positions, peak),
+       "wavelets (" + session->wavelet() + ")"},
       {&fourier_mesh, log_displacement(loaded.mesh, c.fourier_positions, peak), "fourier (2D DFT)"}};
   render::RenderOptions view;
   view.width = 720;
@@ -107,7 +111,8 @@ int run_fourier(const Args& args) {
 std::vector<OptionSpec> fourier_options() {
   std::vector<OptionSpec> specs = {
       {"output", "DIR", "folder for wavelet.glb, fourier.glb and compare.png"},
-      {"far-distance", "D", "uv distance from the edit beyond which a move counts as spreading (default 0.15)"},
+      {"far-distance", "D",
+       "uv distance from the edit beyond which a move counts as spreading (default 0.15)"},
       {"up", "y|z", "the world's up axis of the picture (default y)"},
   };
   for (const OptionSpec& s : proxy_edit_option_specs()) specs.push_back(s);

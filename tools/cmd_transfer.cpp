@@ -1,6 +1,7 @@
 // `meshwave transfer BASE DETAIL -o OUT [...]`: detail transfer between two
 // meshes (paper §4; host/pipeline/transfer.h): BASE keeps its shape and gains
 // the finest wavelet levels of DETAIL.
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +10,7 @@
 #include "host/common/files.h"
 #include "host/common/progress.h"
 #include "host/mesh/io.h"
+#include "host/mesh/surface_change.h"
 #include "host/pipeline/transfer.h"
 #include "host/wavelet/dwt.h"
 #include "tools/cli.h"
@@ -56,9 +58,24 @@ int run_transfer(const Args& args) {
   write.as_morph_target = args.flag("as-morph-target");
   write_asset(base_asset, base.index, result.positions, *output, write);
   progress("transfer", "wrote " + *output);
+  const SurfaceChange change = measure_surface_change(base.mesh, result.positions);
+  if (change.folded > 0)
+    std::fprintf(stderr, "meshwave: warning: transfer folded %llu of %llu faces (%.3g %%)\n",
+                 static_cast<unsigned long long>(change.folded),
+                 static_cast<unsigned long long>(change.faces), 100.0 * change.folded_share);
   if (args.flag("json")) {
     nlohmann::json j;
     auto& t = j["transfer"];
+    t["surface"] = {{"faces", change.faces},
+                    {"folded", change.folded},
+                    {"folded_share", change.folded_share},
+                    {"turned_45", change.turned},
+                    {"turned_45_share", change.turned_share},
+                    {"roughness_ratio", change.roughness_ratio}};
+    t["fold_repair"] = {{"threshold_degrees", options.fold_repair.fold_degrees},
+                        {"turned_before", result.fold_repair.turned_before},
+                        {"turned_after", result.fold_repair.turned_after},
+                        {"vertices_moved", result.fold_repair.vertices_moved}};
     t["vertices"] = result.positions.size();
     t["detail_vertices"] = detail.mesh.positions.size();
     t["max_displacement"] = result.max_displacement;

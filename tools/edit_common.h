@@ -183,7 +183,11 @@ inline void write_edit_result(const Args& args, const std::string& command, cons
   write_asset(asset, loaded.index, positions, output, write);
   progress(command, "wrote " + output);
   const SurfaceChange change = measure_surface_change(session.mesh(), positions);
-  if (change.folded > 0)
+  // Measured against the input: for `filter` (the proxy unmoved) every fold
+  // is damage; an edit may turn faces on purpose, so it warns only of faces
+  // the fold guard could not repair.
+  const auto& repair = session.last_fold_repair();
+  if ((command == "filter" && change.folded > 0) || repair.turned_after > 0)
     std::fprintf(stderr,
                  "meshwave: warning: %s folded %llu of %llu faces (%.3g %%; %.3g %% turned past 45 degrees); "
                  "a higher --resolution resolves more of the mesh\n",

@@ -7,8 +7,8 @@
 #include <set>
 
 #include "host/common/errors.h"
-#include "host/common/json_reader.h"
 #include "host/common/files.h"
+#include "host/common/json_reader.h"
 #include "host/mesh/io.h"
 
 namespace meshwave::pipeline {
@@ -126,7 +126,6 @@ class Reader : public JsonFieldReader {
     }
     return t;
   }
-
 };
 
 bool selected(const Selection& s, const glm::dvec3& p) {

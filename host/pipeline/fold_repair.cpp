@@ -32,9 +32,11 @@ VertexAdjacency vertex_adjacency(const Mesh& mesh) {
   return adjacency;
 }
 
-FoldRepairReport repair_folds(std::span<glm::dvec3> positions, const Mesh& mesh,
-                              const VertexAdjacency& adjacency, const FoldRepairOptions& options) {
-  if (positions.size() != mesh.positions.size() || adjacency.offsets.size() != mesh.positions.size() + 1)
+FoldRepairReport repair_folds(std::span<glm::dvec3> positions, std::span<const glm::dvec3> reference,
+                              const Mesh& mesh, const VertexAdjacency& adjacency,
+                              const FoldRepairOptions& options) {
+  if (positions.size() != mesh.positions.size() || reference.size() != mesh.positions.size() ||
+      adjacency.offsets.size() != mesh.positions.size() + 1)
     throw InputError("fold repair: " + std::to_string(positions.size()) + " positions for a mesh of " +
                      std::to_string(mesh.positions.size()) + " vertices");
   FoldRepairReport report;
@@ -46,7 +48,7 @@ FoldRepairReport repair_folds(std::span<glm::dvec3> positions, const Mesh& mesh,
   };
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     const glm::uvec3 t = mesh.triangles[f];
-    normal_before[f] = face_normal(mesh.positions[t.x], mesh.positions[t.y], mesh.positions[t.z]);
+    normal_before[f] = face_normal(reference[t.x], reference[t.y], reference[t.z]);
   }
   auto folded = [&](std::size_t f) {
     const glm::uvec3 t = mesh.triangles[f];
@@ -69,7 +71,7 @@ FoldRepairReport repair_folds(std::span<glm::dvec3> positions, const Mesh& mesh,
   if (!options.enabled || folded_faces.empty()) return report;
 
   std::vector<glm::dvec3> displacement(n), next(n);
-  for (std::size_t v = 0; v < n; ++v) displacement[v] = positions[v] - mesh.positions[v];
+  for (std::size_t v = 0; v < n; ++v) displacement[v] = positions[v] - reference[v];
   std::vector<char> marked(n, 0), ever(n, 0);
   std::vector<uint32_t> active;
   for (int round = 0; round < options.max_rounds && !folded_faces.empty(); ++round) {
@@ -98,7 +100,7 @@ FoldRepairReport repair_folds(std::span<glm::dvec3> positions, const Mesh& mesh,
       }
       for (uint32_t v : active) {
         displacement[v] = next[v];
-        positions[v] = mesh.positions[v] + displacement[v];
+        positions[v] = reference[v] + displacement[v];
         ever[v] = 1;
       }
     }

@@ -56,9 +56,15 @@ struct VertexAdjacency {
 };
 VertexAdjacency vertex_adjacency(const Mesh& mesh);
 
-// Repairs `positions` (one per vertex of `mesh`, the result of an edit of
-// mesh.positions) in place.
-FoldRepairReport repair_folds(std::span<glm::dvec3> positions, const Mesh& mesh,
-                              const VertexAdjacency& adjacency, const FoldRepairOptions& options = {});
+// Repairs `positions` (one per vertex of `mesh`) in place, against
+// `reference`: a face is repaired when its normal in `positions` turned past
+// fold_degrees from its normal in `reference`, and what is smoothed is the
+// displacement positions - reference. The edit session passes the result of
+// the proxy's deformation alone as the reference, so only the filter's own
+// change of M is guarded (an edit may turn faces as far as it likes);
+// transfer passes the base.
+FoldRepairReport repair_folds(std::span<glm::dvec3> positions, std::span<const glm::dvec3> reference,
+                              const Mesh& mesh, const VertexAdjacency& adjacency,
+                              const FoldRepairOptions& options = {});
 
 }  // namespace meshwave::pipeline

@@ -15,7 +15,8 @@ namespace {
 
 // Per vertex: true when its uv is farther than `distance` from every uv in
 // `support` (a bucket grid of cell size `distance`, 3 x 3 cells searched).
-std::vector<bool> far_from(std::span<const glm::dvec2> uv, std::span<const glm::dvec2> support, double distance) {
+std::vector<bool> far_from(std::span<const glm::dvec2> uv, std::span<const glm::dvec2> support,
+                           double distance) {
   const int cells = std::max(1, static_cast<int>(std::ceil(1.0 / distance)));
   auto cell_of = [&](const glm::dvec2& p) {
     return glm::ivec2(std::clamp(static_cast<int>(p.x / distance), 0, cells - 1),

@@ -31,15 +31,16 @@ struct FourierComparison {
     double ms = 0;                // wall time of this synthesis
   };
   std::vector<glm::dvec3> wavelet_positions, fourier_positions;
-  Measures raw;      // the proxy's own deformation interpolated (the identity filter)
-  Measures wavelet;  // the session's synthesis with the filter
-  Measures fourier;  // the Fourier synthesis with the same gains
+  Measures raw;                  // the proxy's own deformation interpolated (the identity filter)
+  Measures wavelet;              // the session's synthesis with the filter
+  Measures fourier;              // the Fourier synthesis with the same gains
   std::size_t far_vertices = 0;  // vertices counted as far
 };
 
 // Runs both on `proxy_positions` with `filter` (the session's current filter
 // is replaced by it). Throws InputError as EditSession::edit does.
 FourierComparison compare_with_fourier(EditSession& session, std::span<const glm::dvec3> proxy_positions,
-                                       const synth::Filter& filter, const FourierCompareOptions& options = {});
+                                       const synth::Filter& filter,
+                                       const FourierCompareOptions& options = {});
 
 }  // namespace meshwave::pipeline

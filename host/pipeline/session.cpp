@@ -330,11 +330,18 @@ std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_posi
     edit_gpu(delta, positions);
   else
     edit_cpu(delta, positions);
+  // The filter's own change of M (computed in double once per filter,
+  // compute_offset), guarded against the deformation's result alone.
   Stopwatch repair;
   fold_repair_ = {};
-  if (options_.fold_repair.enabled) {
-    if (adjacency_.offsets.empty()) adjacency_ = vertex_adjacency(mesh_);
-    fold_repair_ = repair_folds(positions, mesh_, adjacency_, options_.fold_repair);
+  if (!vertex_offset_.empty()) {
+    std::vector<glm::dvec3> deformed;
+    if (options_.fold_repair.enabled) deformed = positions;
+    for (std::size_t i = 0; i < positions.size(); ++i) positions[i] += vertex_offset_[i];
+    if (options_.fold_repair.enabled) {
+      if (adjacency_.offsets.empty()) adjacency_ = vertex_adjacency(mesh_);
+      fold_repair_ = repair_folds(positions, deformed, mesh_, adjacency_, options_.fold_repair);
+    }
   }
   timings_.repair = repair.ms();
   timings_.total = total.ms();
@@ -418,8 +425,6 @@ void EditSession::edit_cpu(std::span<const glm::dvec3> proxy_delta, std::span<gl
   const double* d = cpu.vertex_displacement.data();
   for (std::size_t i = 0; i < positions.size(); ++i)
     positions[i] = mesh_.positions[i] + glm::dvec3(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
-  if (!vertex_offset_.empty())
-    for (std::size_t i = 0; i < positions.size(); ++i) positions[i] += vertex_offset_[i];
   timings_.displace = watch.ms();
 }
 
@@ -535,8 +540,6 @@ void EditSession::edit_gpu(std::span<const glm::dvec3> proxy_delta, std::span<gl
   const float* d = g.staging_displacement.data();
   for (std::size_t i = 0; i < positions.size(); ++i)
     positions[i] = mesh_.positions[i] + glm::dvec3(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
-  if (!vertex_offset_.empty())  // the filter's own change, in double, once per filter (compute_offset)
-    for (std::size_t i = 0; i < positions.size(); ++i) positions[i] += vertex_offset_[i];
   timings_.gather = recorder.elapsed_ms(t_begin, t_gather);
   timings_.boundary = recorder.elapsed_ms(t_gather, t_boundary);
   timings_.analyse = recorder.elapsed_ms(t_boundary, t_analyse);

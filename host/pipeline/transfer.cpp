@@ -194,10 +194,14 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
   const std::vector<glm::dvec3> vertex_displacement =
       sampling::gather(vertices_in_grid, grid_triangles, displacement);
   result.positions.resize(base.positions.size());
-  for (std::size_t v = 0; v < base.positions.size(); ++v) {
+  for (std::size_t v = 0; v < base.positions.size(); ++v)
     result.positions[v] = base.positions[v] + vertex_displacement[v];
-    result.max_displacement = std::max(result.max_displacement, glm::length(vertex_displacement[v]));
-  }
+  if (options.fold_repair.enabled)
+    result.fold_repair =
+        repair_folds(result.positions, base.positions, base, vertex_adjacency(base), options.fold_repair);
+  for (std::size_t v = 0; v < base.positions.size(); ++v)
+    result.max_displacement =
+        std::max(result.max_displacement, glm::length(result.positions[v] - base.positions[v]));
   result.ms.displace = watch.ms();
   result.ms.total = total.ms();
   return result;

@@ -34,6 +34,7 @@
 #include "host/common/backend.h"
 #include "host/mesh/mesh.h"
 #include "host/param/parameterize.h"
+#include "host/pipeline/fold_repair.h"
 #include "host/sampling/sample.h"
 
 namespace meshwave::pipeline {
@@ -59,11 +60,15 @@ struct TransferOptions {
   bool match_scale = true;                     // scale A's detail by diag(B) / diag(A) (bounding boxes)
   DetailFrames frames = DetailFrames::normal;  // how detail vectors move from A to B
   Backend backend = Backend::gpu;              // where sampling, location and transforms run
+  // The fold guard on B's moved vertices: folds only (90 degrees), since
+  // transferred detail may tilt faces steeply by design.
+  FoldRepairOptions fold_repair{true, 90.0};
 };
 
 struct TransferResult {
   std::vector<glm::dvec3> positions;  // B's vertices, moved
   double max_displacement = 0;        // largest vertex move
+  FoldRepairReport fold_repair;       // what the fold guard did
   double scale = 1;                   // the factor applied to A's detail (match_scale)
   Parameterization base_param, detail_param;
   uint32_t resolution = 0;  // N
