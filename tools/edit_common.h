@@ -151,6 +151,7 @@ inline nlohmann::json edit_report(const pipeline::EditSession& session,
   nlohmann::json j;
   j["vertices"] = positions.size();
   j["max_displacement"] = pipeline::max_displacement(session.mesh().positions, positions);
+  j["diagonal"] = pipeline::bounding_box_diagonal(session.mesh().positions);
   j["backend"] = to_string(session.edit_backend());
   j["ms"] = {{"gather", t.gather},         {"boundary", t.boundary}, {"analyse", t.analyse},
              {"synthesize", t.synthesize}, {"inverse", t.inverse},   {"displace", t.displace},
