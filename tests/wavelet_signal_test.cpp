@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <glm/geometric.hpp>
 #include <numbers>
 #include <string>
@@ -87,6 +88,11 @@ TEST_F(WaveletSignalTest, ZeroingTheFinestLevelOnAFlatSquareMovesNoSampleMoreTha
         options.dwt = dwt;
         options.backend = backend;
         const double move = finest_level_removal_move(square, n, width, options);
+        options.boundary = BoundaryHandling::coons_residual;
+        const double coons = finest_level_removal_move(square, n, width, options);
+        std::printf("%s/%s %s on %s: odd extension %.3g, Coons residual %.3g\n",
+                    wavelet::to_string(dwt.family), wavelet::to_string(dwt.mode),
+                    warped ? "warped" : "regular", to_string(backend), move, coons);
         EXPECT_LE(move, 0.01) << wavelet::to_string(dwt.family) << "/" << wavelet::to_string(dwt.mode)
                               << (warped ? " warped" : " regular") << " on " << to_string(backend);
         if (warped) {

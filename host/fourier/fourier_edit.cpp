@@ -24,17 +24,21 @@ FourierBand fourier_band(int resolution, int levels, int kx, int ky) {
   while (level < levels && peak <= (resolution >> (level + 1))) ++level;
   const int edge = resolution >> (level + 1);
   result.level = static_cast<uint32_t>(level);
-  result.band = fx > edge && fy > edge ? synth::Subband::HH : fx > edge ? synth::Subband::HL : synth::Subband::LH;
+  result.band = fx > edge && fy > edge ? synth::Subband::HH
+                : fx > edge            ? synth::Subband::HL
+                                       : synth::Subband::LH;
   return result;
 }
 
 std::vector<glm::dvec3> fourier_displacement(std::span<const glm::dvec3> original,
                                              std::span<const glm::dvec3> proxy,
                                              std::span<const glm::dvec3> edited, int resolution,
-                                             const synth::BandGains& gains, const FourierEditOptions& options) {
+                                             const synth::BandGains& gains,
+                                             const FourierEditOptions& options) {
   const std::size_t plane = std::size_t(resolution) * resolution;
   if (resolution < 4 || resolution > 4096 || (resolution & (resolution - 1)) != 0)
-    throw InputError("fourier edit: resolution " + std::to_string(resolution) + " is not a power of two in 4..4096");
+    throw InputError("fourier edit: resolution " + std::to_string(resolution) +
+                     " is not a power of two in 4..4096");
   if (original.size() != plane || proxy.size() != plane || edited.size() != plane)
     throw InputError("fourier edit: the grid signals need " + std::to_string(plane) + " samples each");
   int max_levels = 0;
@@ -45,49 +49,69 @@ std::vector<glm::dvec3> fourier_displacement(std::span<const glm::dvec3> origina
     throw InputError("fourier edit: gains for " + std::to_string(gains.levels) + " levels do not fit an " +
                      std::to_string(resolution) + "^2 grid (1.." + std::to_string(max_levels) + ")");
 
-  // Residuals r = s - Coons(s) of M and of the deformation M'_i - M_i (linear).
+  // Residuals r = s - B(s) (or s - Coons(s)) of M and of the deformation
+  // M'_i - M_i (linear), extended to the transformed grid.
   const std::vector<double> original_planar = wavelet::to_planar(original);
   std::vector<double> delta_planar(3 * plane);
   for (std::size_t i = 0; i < plane; ++i)
     for (int c = 0; c < 3; ++c) delta_planar[c * plane + i] = edited[i][c] - proxy[i][c];
-  std::vector<double> original_patch(3 * plane), delta_patch(3 * plane);
-  wavelet::coons_patch(original_patch, original_planar, resolution);
-  wavelet::coons_patch(delta_patch, delta_planar, resolution);
+  const int side = wavelet::transform_side(options.boundary, resolution);
+  const std::size_t side_plane = std::size_t(side) * side;
+  std::vector<double> original_patch(3 * plane, 0.0), delta_patch(3 * plane, 0.0);
+  std::vector<double> original_residual(3 * side_plane), delta_residual(3 * side_plane);
+  if (options.boundary == wavelet::BoundaryHandling::odd_extension) {
+    wavelet::odd_extension_cpu(original_residual, original_patch, original_planar, resolution);
+    wavelet::odd_extension_cpu(delta_residual, delta_patch, delta_planar, resolution);
+  } else {
+    if (options.boundary == wavelet::BoundaryHandling::coons_residual) {
+      wavelet::coons_patch(original_patch, original_planar, resolution);
+      wavelet::coons_patch(delta_patch, delta_planar, resolution);
+    }
+    for (std::size_t k = 0; k < 3 * plane; ++k) {
+      original_residual[k] = original_planar[k] - original_patch[k];
+      delta_residual[k] = delta_planar[k] - delta_patch[k];
+    }
+  }
 
   // Six channels in one batch: r_M (x, y, z), then r_D.
-  std::vector<std::complex<float>> signal(6 * plane), spectrum(6 * plane);
-  for (std::size_t k = 0; k < 3 * plane; ++k) {
-    signal[k] = float(original_planar[k] - original_patch[k]);
-    signal[3 * plane + k] = float(delta_planar[k] - delta_patch[k]);
+  std::vector<std::complex<float>> signal(6 * side_plane), spectrum(6 * side_plane);
+  for (std::size_t k = 0; k < 3 * side_plane; ++k) {
+    signal[k] = float(original_residual[k]);
+    signal[3 * side_plane + k] = float(delta_residual[k]);
   }
   const bool gpu = options.backend == Backend::gpu;
   if (gpu)
-    fft2_gpu(gpu::Context::shared(), spectrum, signal, resolution, 6, FftDirection::forward);
+    fft2_gpu(gpu::Context::shared(), spectrum, signal, side, 6, FftDirection::forward);
   else
-    fft2_cpu(spectrum, signal, resolution, 6, FftDirection::forward);
+    fft2_cpu(spectrum, signal, side, 6, FftDirection::forward);
 
   // f = (g_M - 1) F(r_M) + g_D F(r_D), per bin and channel.
   const int levels = static_cast<int>(gains.levels);
-  std::vector<std::complex<float>> combined(3 * plane);
-  for (int ky = 0; ky < resolution; ++ky)
-    for (int kx = 0; kx < resolution; ++kx) {
-      const FourierBand b = fourier_band(resolution, levels, kx, ky);
-      const std::size_t bin = std::size_t(ky) * resolution + kx;
+  std::vector<std::complex<float>> combined(3 * side_plane);
+  for (int ky = 0; ky < side; ++ky)
+    for (int kx = 0; kx < side; ++kx) {
+      const FourierBand b = fourier_band(side, levels, kx, ky);
+      const std::size_t bin = std::size_t(ky) * side + kx;
       for (uint32_t c = 0; c < 3; ++c) {
         const std::size_t g = synth::BandGains::index(b.level, b.band, c);
-        combined[c * plane + bin] = (gains.original[g] - 1.0f) * spectrum[c * plane + bin] +
-                                    gains.deformation[g] * spectrum[(3 + c) * plane + bin];
+        combined[c * side_plane + bin] = (gains.original[g] - 1.0f) * spectrum[c * side_plane + bin] +
+                                         gains.deformation[g] * spectrum[(3 + c) * side_plane + bin];
       }
     }
-  std::vector<std::complex<float>> back(3 * plane);
+  std::vector<std::complex<float>> back(3 * side_plane);
   if (gpu)
-    fft2_gpu(gpu::Context::shared(), back, combined, resolution, 3, FftDirection::inverse);
+    fft2_gpu(gpu::Context::shared(), back, combined, side, 3, FftDirection::inverse);
   else
-    fft2_cpu(back, combined, resolution, 3, FftDirection::inverse);
+    fft2_cpu(back, combined, side, 3, FftDirection::inverse);
 
+  const std::size_t origin = (std::size_t(side) - resolution) / 2;
   std::vector<glm::dvec3> displacement(plane);
-  for (std::size_t i = 0; i < plane; ++i)
-    for (int c = 0; c < 3; ++c) displacement[i][c] = double(back[c * plane + i].real()) + delta_patch[c * plane + i];
+  for (std::size_t y = 0; y < std::size_t(resolution); ++y)
+    for (std::size_t x = 0; x < std::size_t(resolution); ++x) {
+      const std::size_t i = y * resolution + x, e = (y + origin) * side + x + origin;
+      for (int c = 0; c < 3; ++c)
+        displacement[i][c] = double(back[c * side_plane + e].real()) + delta_patch[c * plane + i];
+    }
   return displacement;
 }
 

@@ -12,12 +12,15 @@
 // Coefficient-domain regions of a filter have no Fourier counterpart (a DFT
 // coefficient has no position) and are not applied.
 //
-// Boundary handling is the wavelet path's (host/wavelet/signal.h): the DFT
-// sees the signal minus its Coons boundary patch, which is periodic-safe, and
-// the patch is carried with gain 1. Everything is linear, so the displacement
-// on the grid is
-//   d = IDFT((g_M - 1) F(r_M) + g_D F(r_M'i - r_Mi)) + (C_M'i - C_Mi),
-// r = s - Coons(s), C = Coons(s); the identity filter gives d = s_M'i - s_Mi.
+// Boundary handling is the wavelet path's (host/wavelet/signal.h): by default
+// the DFT sees the 2N x 2N odd extension of the signal minus its corners'
+// bilinear B, which is periodic and smooth, keeps the middle N x N and adds B
+// with gain 1 (or, with BoundaryHandling::coons_residual, the N x N signal
+// minus its Coons patch C). Everything is linear, so the displacement on the
+// grid is
+//   d = R IDFT((g_M - 1) F(E r_M) + g_D F(E (r_M'i - r_Mi))) + (B_M'i - B_Mi),
+// r = s - B(s); the identity filter gives d = s_M'i - s_Mi. On the 2N grid
+// level l holds the same scales (frequencies 2N / 2^(l+1) .. 2N / 2^l).
 #pragma once
 
 #include <glm/vec3.hpp>
@@ -27,11 +30,12 @@
 #include "host/common/backend.h"
 #include "host/synth/filter.h"
 #include "host/synth/spectrum_layout.h"
+#include "host/wavelet/signal.h"
 
 namespace meshwave::fourier {
 
 struct FourierBand {
-  uint32_t level = 1;                      // 1 = finest
+  uint32_t level = 1;                        // 1 = finest
   synth::Subband band = synth::Subband::LL;  // LL only on the coarsest level
 };
 // The band of DFT bin (kx, ky), 0 <= kx, ky < N, for `levels` dyadic levels.
@@ -39,6 +43,8 @@ FourierBand fourier_band(int resolution, int levels, int kx, int ky);
 
 struct FourierEditOptions {
   Backend backend = Backend::gpu;  // where the two forward DFTs and the inverse run (the per-bin gains: CPU)
+  // As the wavelet path's (odd extension or Coons residual; none: the raw signal).
+  wavelet::BoundaryHandling boundary = wavelet::BoundaryHandling::odd_extension;
 };
 
 // The displacement d on the N x N grid (sample y * N + x) for the grid
@@ -48,6 +54,7 @@ struct FourierEditOptions {
 std::vector<glm::dvec3> fourier_displacement(std::span<const glm::dvec3> original,
                                              std::span<const glm::dvec3> proxy,
                                              std::span<const glm::dvec3> edited, int resolution,
-                                             const synth::BandGains& gains, const FourierEditOptions& options = {});
+                                             const synth::BandGains& gains,
+                                             const FourierEditOptions& options = {});
 
 }  // namespace meshwave::fourier

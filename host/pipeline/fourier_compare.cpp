@@ -93,6 +93,7 @@ FourierComparison compare_with_fourier(EditSession& session, std::span<const glm
   const synth::BandGains& gains = session.plan().tables.at(0);
   fourier::FourierEditOptions fourier_options;
   fourier_options.backend = backend;
+  fourier_options.boundary = session.options().boundary;  // the wavelet path's boundary handling
   const std::vector<glm::dvec3> grid_displacement =
       fourier::fourier_displacement(grid.positions, proxy_samples, edited_samples,
                                     static_cast<int>(grid.resolution), gains, fourier_options);
