@@ -155,6 +155,17 @@ TEST(CliEdit, FilterAndMorphTarget) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["edit"]["max_displacement"].get<double>(), 1e-4);
   EXPECT_EQ(test::validate_gltf(output).errors, 0);
+  // The damage report (issue 14): a smooth bumpy disc smoothed folds nothing
+  // and loses roughness; the guard's report is there.
+  const auto& surface = j["edit"]["surface"];
+  EXPECT_EQ(surface["folded"].get<int>(), 0);
+  EXPECT_EQ(surface["folded_share"].get<double>(), 0.0);
+  EXPECT_GT(surface["faces"].get<int>(), 500);
+  EXPECT_LT(surface["roughness_ratio"].get<double>(), 1.0);
+  EXPECT_GT(surface["roughness_before"].get<double>(), 0.0);
+  EXPECT_EQ(j["edit"]["fold_repair"]["threshold_degrees"].get<double>(), 45.0);
+  EXPECT_GT(j["edit"]["diagonal"].get<double>(), 0.0);
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
   const fs::path morph = dir / "morph.glb";
   r = test::run_tool(with_fast({"filter", input.string(), "--filter", "enhance-details=2", "-o",
                                 morph.string(), "--as-morph-target"}));

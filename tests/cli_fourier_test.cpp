@@ -20,30 +20,63 @@ TEST(CliFourier, WritesBothResultsAndReportsTheirSpread) {
   std::ofstream(dir / "lift.json")
       << R"({"operations": [{"select": {"sphere": {"center": [0, 0, 0], "radius": 0.3}}, "translate": [0, 0, 0.3]}]})";
   const auto out = dir / "compare";
-  const test::ToolResult r = test::run_tool({"fourier", (dir / "disc.glb").string(), "--edits",
-                                             (dir / "lift.json").string(), "-o", out.string(), "--resolution",
-                                             "128", "--sampling", "regular", "--proxy-vertices", "120",
-                                             "--backend", "cpu", "--json", "--quiet"});
+  const test::ToolResult r =
+      test::run_tool({"fourier", (dir / "disc.glb").string(), "--edits", (dir / "lift.json").string(), "-o",
+                      out.string(), "--resolution", "128", "--sampling", "regular", "--proxy-vertices", "120",
+                      "--backend", "cpu", "--json", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out)["fourier"];
   EXPECT_GT(j["far_vertices"].get<int>(), 300);
   EXPECT_EQ(j["raw"]["far_max"].get<double>(), 0.0);
-  EXPECT_GT(j["fourier_synthesis"]["far_rms"].get<double>(), 10 * j["wavelet_synthesis"]["far_rms"].get<double>());
+  EXPECT_GT(j["fourier_synthesis"]["far_rms"].get<double>(),
+            10 * j["wavelet_synthesis"]["far_rms"].get<double>());
   EXPECT_EQ(test::validate_gltf(out / "wavelet.glb").errors, 0);
   EXPECT_EQ(test::validate_gltf(out / "fourier.glb").errors, 0);
   EXPECT_GT(std::filesystem::file_size(out / "compare.png"), 1000u);
 
   const auto never = dir / "never";
-  const test::ToolResult both = test::run_tool({"fourier", (dir / "disc.glb").string(), "--edits",
-                                                (dir / "lift.json").string(), "--proxy", "x.glb", "-o",
-                                                never.string(), "--quiet"});
+  const test::ToolResult both =
+      test::run_tool({"fourier", (dir / "disc.glb").string(), "--edits", (dir / "lift.json").string(),
+                      "--proxy", "x.glb", "-o", never.string(), "--quiet"});
   EXPECT_EQ(both.exit_code, 2) << both.err;
   EXPECT_NE(both.err.find("exactly one of"), std::string::npos) << both.err;
-  const test::ToolResult far = test::run_tool({"fourier", (dir / "disc.glb").string(), "--edits",
-                                               (dir / "lift.json").string(), "--far-distance", "2", "-o",
-                                               never.string(), "--quiet"});
+  const test::ToolResult far =
+      test::run_tool({"fourier", (dir / "disc.glb").string(), "--edits", (dir / "lift.json").string(),
+                      "--far-distance", "2", "-o", never.string(), "--quiet"});
   EXPECT_EQ(far.exit_code, 2) << far.err;
   EXPECT_FALSE(std::filesystem::exists(never));
+}
+
+// --probe (issue 15): a border and an interior lift of a generated disc; with
+// the odd extension the border edit's far field is no worse than 10x the
+// interior one's plus float rounding, and the DFT spreads farther than both;
+// with the Coons residual the border edit spreads (the check can fail).
+TEST(CliFourier, ProbeReportsABorderAndAnInteriorEdit) {
+  const auto dir = test::temp_dir("fourier_probe");
+  write_plain_mesh(dir / "disc.glb", generate::bumpy_disc(24, 72, 6, 11));
+  auto probe = [&](const char* boundary) {
+    const auto out = dir / boundary;
+    const test::ToolResult r =
+        test::run_tool({"fourier", (dir / "disc.glb").string(), "--probe", "-o", out.string(), "--resolution",
+                        "128", "--sampling", "regular", "--proxy-vertices", "120", "--boundary", boundary,
+                        "--backend", "cpu", "--json", "--quiet"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(test::validate_gltf(out / "border-wavelet.glb").errors, 0);
+    EXPECT_GT(std::filesystem::file_size(out / "interior-compare.png"), 1000u);
+    return nlohmann::json::parse(r.out)["fourier"];
+  };
+  const auto odd = probe("odd");
+  EXPECT_EQ(odd["boundary"], "odd");
+  const double border = odd["border"]["wavelet_synthesis"]["far_rms"].get<double>();
+  const double interior = odd["interior"]["wavelet_synthesis"]["far_rms"].get<double>();
+  EXPECT_NE(odd["border"]["proxy_vertex"], odd["interior"]["proxy_vertex"]);
+  EXPECT_LE(border, 10 * interior + 1e-6);
+  EXPECT_GT(odd["border"]["fourier_synthesis"]["far_rms"].get<double>(), 10 * border);
+  const auto coons = probe("coons");
+  EXPECT_GT(coons["border"]["wavelet_synthesis"]["far_rms"].get<double>(), 10 * border + 1e-6);
+  const test::ToolResult both = test::run_tool({"fourier", (dir / "disc.glb").string(), "--probe", "--edits",
+                                                "x.json", "-o", (dir / "never").string(), "--quiet"});
+  EXPECT_EQ(both.exit_code, 2) << both.err;
 }
 
 }  // namespace

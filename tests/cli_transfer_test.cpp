@@ -21,9 +21,10 @@ TEST(CliTransfer, WritesAValidGltfAndReports) {
   write_plain_mesh(dir / "base.glb", generate::square_grid(65));
   write_plain_mesh(dir / "detail.glb", test::wavy_saddle());
   const auto out = dir / "out.glb";
-  const test::ToolResult r = test::run_tool({"transfer", (dir / "base.glb").string(), (dir / "detail.glb").string(),
-                                             "-o", out.string(), "--resolution", "128", "--sampling", "regular",
-                                             "--detail-levels", "3", "--backend", "cpu", "--json", "--quiet"});
+  const test::ToolResult r =
+      test::run_tool({"transfer", (dir / "base.glb").string(), (dir / "detail.glb").string(), "-o",
+                      out.string(), "--resolution", "128", "--sampling", "regular", "--detail-levels", "3",
+                      "--backend", "cpu", "--json", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto report = nlohmann::json::parse(r.out);
   EXPECT_EQ(report["transfer"]["vertices"], 65 * 65);
@@ -34,15 +35,15 @@ TEST(CliTransfer, WritesAValidGltfAndReports) {
 
   // Bad input: exit 1 (or 2 for usage), one line, nothing written.
   const auto missing = dir / "never.glb";
-  const test::ToolResult bad = test::run_tool({"transfer", (dir / "base.glb").string(),
-                                               (dir / "detail.glb").string(), "-o", missing.string(),
-                                               "--detail-levels", "0", "--quiet"});
+  const test::ToolResult bad =
+      test::run_tool({"transfer", (dir / "base.glb").string(), (dir / "detail.glb").string(), "-o",
+                      missing.string(), "--detail-levels", "0", "--quiet"});
   EXPECT_EQ(bad.exit_code, 1) << bad.err;
   EXPECT_NE(bad.err.find("detail_levels"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(missing));
-  const test::ToolResult corners = test::run_tool({"transfer", (dir / "base.glb").string(),
-                                                   (dir / "detail.glb").string(), "-o", missing.string(),
-                                                   "--base-corners", "1,2,3", "--quiet"});
+  const test::ToolResult corners =
+      test::run_tool({"transfer", (dir / "base.glb").string(), (dir / "detail.glb").string(), "-o",
+                      missing.string(), "--base-corners", "1,2,3", "--quiet"});
   EXPECT_EQ(corners.exit_code, 2) << corners.err;
   EXPECT_FALSE(std::filesystem::exists(missing));
 }

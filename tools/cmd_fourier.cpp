@@ -174,7 +174,8 @@ int run_fourier(const Args& args) {
   write_comparison(c, asset, loaded, *session, args, options.backend, dir, "");
 
   if (args.flag("json")) {
-    for (const auto& [key, value] : comparison_json(c).items()) j["fourier"][key] = value;
+    const nlohmann::json measured = comparison_json(c);
+    for (auto item = measured.begin(); item != measured.end(); ++item) j["fourier"][item.key()] = item.value();
     j["output"] = dir.string();
     print_json(j.dump());
   } else if (!args.flag("quiet")) {
