@@ -33,6 +33,7 @@ const CommandRegistrar registrar({
         {"wavelet", "W", "wavelet family (haar, db2, db3, db4, cdf97)"},
         {"mode", "MODE", "wavelet boundary mode (periodization, symmetric)"},
         {"levels", "L", "wavelet levels (default: down to an 8x8 LL band)"},
+        {"boundary", "odd|coons", "edit stage: the transform's border treatment (default odd; docs/WAVELETS.md)"},
         {"sampling", "MODE", "sampling mode (regular, zhou, adaptive, adaptive-literal)"},
         {"backend", "gpu|cpu", "which implementation to time (default gpu)"},
         {"runs", "K", "timed runs (default 10, at least 10 for reported medians)"},

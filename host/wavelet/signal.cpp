@@ -89,6 +89,7 @@ const gpu::ComputePipeline& coons_pipeline(gpu::Context& context) {
 }
 
 constexpr uint32_t kExtendLocalSize = 64;  // local_size_x of shaders/wavelet_signal_extend.comp
+constexpr uint32_t kExtendRows = 16;       // its kRows: output rows per workgroup
 
 void check_extension_sizes(std::size_t extended, std::size_t patch, std::size_t samples, int resolution) {
   const std::size_t n = resolution > 0 ? std::size_t(resolution) : 0;
@@ -208,7 +209,7 @@ void record_odd_extension(gpu::CommandRecorder& recorder, const gpu::Buffer& ext
   const uint32_t side = static_cast<uint32_t>(extended_side(resolution));
   recorder.dispatch(extend_pipeline(recorder.context()),
                     {extended, patch, gpu::Binding::texels(samples, VK_FORMAT_R32_SFLOAT, 0, bytes)}, push,
-                    gpu::group_count(side, kExtendLocalSize), side);
+                    gpu::group_count(side, kExtendLocalSize), (side + kExtendRows - 1) / kExtendRows);
 }
 
 void odd_extension_gpu(gpu::Context& context, std::span<float> extended, std::span<float> patch,
