@@ -40,6 +40,21 @@ void run_transform(std::span<double> out, std::span<const double> in, int resolu
   std::copy(staging.begin(), staging.end(), out.begin());
 }
 
+// Uploads `samples`, runs `record(recorder, first, second, samples)` in one
+// submission and downloads both outputs (the *_gpu test entry points).
+template <class Record>
+void run_two_output_kernel(gpu::Context& context, std::span<float> first, std::span<float> second,
+                           std::span<const float> samples, Record record) {
+  gpu::Buffer sample_buffer(context, samples.size_bytes()), first_buffer(context, first.size_bytes()),
+      second_buffer(context, second.size_bytes());
+  sample_buffer.upload(samples);
+  gpu::CommandRecorder recorder(context, 0);
+  record(recorder, first_buffer, second_buffer, sample_buffer);
+  recorder.submit();
+  first_buffer.download(first);
+  second_buffer.download(second);
+}
+
 constexpr uint32_t kCoonsLocalSize = 64;  // local_size_x of shaders/wavelet_signal_coons.comp
 
 void check_coons_sizes(std::size_t residual, std::size_t patch, std::size_t samples, std::size_t per_sample,
@@ -215,14 +230,9 @@ void record_odd_extension(gpu::CommandRecorder& recorder, const gpu::Buffer& ext
 void odd_extension_gpu(gpu::Context& context, std::span<float> extended, std::span<float> patch,
                        std::span<const float> samples, int resolution) {
   check_extension_sizes(extended.size(), patch.size(), samples.size(), resolution);
-  gpu::Buffer sample_buffer(context, samples.size_bytes()), extended_buffer(context, extended.size_bytes()),
-      patch_buffer(context, patch.size_bytes());
-  sample_buffer.upload(samples);
-  gpu::CommandRecorder recorder(context, 0);
-  record_odd_extension(recorder, extended_buffer, patch_buffer, sample_buffer, resolution);
-  recorder.submit();
-  extended_buffer.download(extended);
-  patch_buffer.download(patch);
+  run_two_output_kernel(context, extended, patch, samples,
+                        [&](gpu::CommandRecorder& recorder, const gpu::Buffer& a, const gpu::Buffer& b,
+                            const gpu::Buffer& in) { record_odd_extension(recorder, a, b, in, resolution); });
 }
 
 void restrict_to_grid(std::span<double> samples, std::span<const double> extended, int resolution, int side) {
@@ -281,14 +291,11 @@ void record_coons_residual(gpu::CommandRecorder& recorder, const gpu::Buffer& re
 void coons_residual_gpu(gpu::Context& context, std::span<float> residual, std::span<float> patch,
                         std::span<const float> samples, int resolution) {
   check_coons_sizes(residual.size(), patch.size(), samples.size(), 3, resolution);
-  gpu::Buffer sample_buffer(context, samples.size_bytes()), residual_buffer(context, residual.size_bytes()),
-      patch_buffer(context, patch.size_bytes());
-  sample_buffer.upload(samples);
-  gpu::CommandRecorder recorder(context, 0);
-  record_coons_residual(recorder, residual_buffer, patch_buffer, sample_buffer, resolution);
-  recorder.submit();
-  residual_buffer.download(residual);
-  patch_buffer.download(patch);
+  run_two_output_kernel(
+      context, residual, patch, samples,
+      [&](gpu::CommandRecorder& recorder, const gpu::Buffer& a, const gpu::Buffer& b, const gpu::Buffer& in) {
+        record_coons_residual(recorder, a, b, in, resolution);
+      });
 }
 
 const char* to_string(BoundaryHandling boundary) {
