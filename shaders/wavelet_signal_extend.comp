@@ -10,22 +10,26 @@
 // band (extension_terms), so an output sample is a sum of at most 16 input
 // samples; inside, one. The input is read through an R32F texel view.
 //
-// An invocation computes one output column of 16 rows, every channel; a
-// workgroup covers 64 columns x 16 rows (gl_WorkGroupID.y: the row block). Mirrors meshwave::gpu::WaveletExtendPush.
+// An invocation computes 4 consecutive output columns of 16 rows, every
+// channel; a workgroup covers 256 columns x 16 rows (gl_WorkGroupID.y: the
+// row block). The real samples start at column N/2, a multiple of 4, so 4
+// columns are either all inside (their row reads are one RGBA32F texel each)
+// or all in the band (R32F fetches, term by term). Needs N % 8 == 0. Mirrors meshwave::gpu::WaveletExtendPush.
 layout(local_size_x = 64) in;
 const int kRows = 16;  // output rows per workgroup (host: kExtendRows)
 
 layout(std430, binding = 0) writeonly buffer Extended { float extended[]; };
 layout(std430, binding = 1) writeonly buffer Patch { float patch_values[]; };
-layout(binding = 2) uniform samplerBuffer samples;  // R32F, planar 3 N^2
+layout(binding = 2) uniform samplerBuffer samples;   // R32F, planar 3 N^2
+layout(binding = 3) uniform samplerBuffer samples4;  // RGBA32F over the same floats
 
 layout(push_constant) uniform Push {
   uint resolution;
 } pc;
 
 // One axis of the extension: extended index m is sum_k weight[k] * x[index[k]]
-// (extension_terms on the host). Unused terms get weight 0 and index 0, so
-// every loop below has a fixed trip count; the weights sum to 1.
+// (extension_terms on the host). Unused terms get weight 0 and index 0; the
+// weights sum to 1.
 void terms_of(int m, int n, out ivec4 index, out vec4 weight, out bool inside) {
   const int origin = n / 2, side = 2 * n;
   index = ivec4(0);
@@ -53,14 +57,17 @@ void terms_of(int m, int n, out ivec4 index, out vec4 weight, out bool inside) {
 
 void main() {
   const int n = int(pc.resolution), side = 2 * n;
-  const int x = int(gl_GlobalInvocationID.x);
-  if (x >= side) return;
-  ivec4 ix;
-  vec4 wx;
-  bool inside_x;
-  terms_of(x, n, ix, wx, inside_x);
+  const int x0 = int(gl_GlobalInvocationID.x) * 4;
+  if (x0 >= side) return;
+  ivec4 ix[4];
+  vec4 wx[4];
+  bool inside_x = false;
+  vec4 u;  // per column: B's weighted mean column / (N - 1)
   const float last = float(n - 1);
-  const float u = dot(wx, vec4(ix)) / last;
+  for (int k = 0; k < 4; ++k) {
+    terms_of(x0 + k, n, ix[k], wx[k], inside_x);
+    u[k] = dot(wx[k], vec4(ix[k])) / last;
+  }
   const int plane = n * n, extended_plane = side * side;
   vec4 corners[3];  // f00, f10, f01, f11 per channel
   for (int c = 0; c < 3; ++c) {
@@ -68,7 +75,6 @@ void main() {
     corners[c] = vec4(texelFetch(samples, o).x, texelFetch(samples, o + n - 1).x,
                       texelFetch(samples, o + plane - n).x, texelFetch(samples, o + plane - 1).x);
   }
-  // kRows consecutive output rows per workgroup (llvmpipe pays per workgroup).
   for (int r = 0; r < kRows; ++r) {
     const int y = int(gl_WorkGroupID.y) * kRows + r;
     if (y >= side) break;
@@ -79,29 +85,36 @@ void main() {
     // B is bilinear and the weights sum to 1 along each axis, so the
     // extension of B is B at the weighted mean index: E(s - B) = E(s) - B(X, Y).
     const float t = dot(wy, vec4(iy)) / last;
-    const vec4 blend = vec4((1.0 - u) * (1.0 - t), u * (1.0 - t), (1.0 - u) * t, u * t);
     for (int c = 0; c < 3; ++c) {
       const int o = c * plane;
-      const float bilinear = dot(blend, corners[c]);
-      float value;
-      if (inside_x && inside_y) {
-        value = texelFetch(samples, o + iy.x * n + ix.x).x;
-        patch_values[o + iy.x * n + ix.x] = bilinear;
+      const vec4 f = corners[c];
+      const vec4 bilinear = (1.0 - u) * (1.0 - t) * f.x + u * (1.0 - t) * f.y + (1.0 - u) * t * f.z + u * t * f.w;
+      vec4 value = vec4(0.0);
+      if (inside_x) {
+        // 4 real columns: one texel per row term (y is uniform over the
+        // workgroup, so the zero-weight skip does not diverge).
+        for (int a = 0; a < 4; ++a)
+          if (wy[a] != 0.0) value += wy[a] * texelFetch(samples4, (o + iy[a] * n + ix[0].x) >> 2);
+        if (inside_y) {
+          const int i = o + iy.x * n + ix[0].x;
+          for (int k = 0; k < 4; ++k) patch_values[i + k] = bilinear[k];
+        }
       } else {
-        // Zero-weight terms are skipped: y is uniform over the workgroup,
-        // and its columns mostly fall in one zone (inside, a pure reflection
-        // with 2 terms, or the blend with 4).
-        value = 0.0;
-        for (int a = 0; a < 4; ++a) {
-          if (wy[a] == 0.0) continue;
-          const int row = o + iy[a] * n;
-          float along = 0.0;
-          for (int k = 0; k < 4; ++k)
-            if (wx[k] != 0.0) along += wx[k] * texelFetch(samples, row + ix[k]).x;
-          value += wy[a] * along;
+        for (int k = 0; k < 4; ++k) {
+          float sum = 0.0;
+          for (int a = 0; a < 4; ++a) {
+            if (wy[a] == 0.0) continue;
+            const int row = o + iy[a] * n;
+            float along = 0.0;
+            for (int b = 0; b < 4; ++b)
+              if (wx[k][b] != 0.0) along += wx[k][b] * texelFetch(samples, row + ix[k][b]).x;
+            sum += wy[a] * along;
+          }
+          value[k] = sum;
         }
       }
-      extended[c * extended_plane + y * side + x] = value - bilinear;
+      const int out_index = c * extended_plane + y * side + x0;
+      for (int k = 0; k < 4; ++k) extended[out_index + k] = value[k] - bilinear[k];
     }
   }
 }

@@ -108,12 +108,12 @@ constexpr uint32_t kExtendRows = 16;       // its kRows: output rows per workgro
 
 void check_extension_sizes(std::size_t extended, std::size_t patch, std::size_t samples, int resolution) {
   const std::size_t n = resolution > 0 ? std::size_t(resolution) : 0;
-  if (resolution < 8 || resolution > 8192 || resolution % 4 != 0 || samples != 3 * n * n ||
+  if (resolution < 8 || resolution > 8192 || resolution % 8 != 0 || samples != 3 * n * n ||
       patch != 3 * n * n || extended != 12 * n * n)
     throw InputError("odd extension: " + std::to_string(samples) + " sample values and " +
                      std::to_string(extended) + " extended values for a " + std::to_string(resolution) + "x" +
                      std::to_string(resolution) +
-                     " grid (expected 3 N^2 and 3 (2N)^2, N >= 8 a multiple of 4, at most 8192)");
+                     " grid (expected 3 N^2 and 3 (2N)^2, N >= 8 a multiple of 8, at most 8192)");
 }
 
 template <class T>
@@ -158,10 +158,10 @@ void odd_extension(std::span<T> extended, std::span<T> patch, std::span<const T>
 
 const gpu::ComputePipeline& extend_pipeline(gpu::Context& context) {
   using gpu::BindingKind;
-  return gpu::cached_pipeline(
-      context, wavelet_signal_extend_comp,
-      {BindingKind::storage_buffer, BindingKind::storage_buffer, BindingKind::uniform_texel_buffer},
-      sizeof(gpu::WaveletExtendPush));
+  return gpu::cached_pipeline(context, wavelet_signal_extend_comp,
+                              {BindingKind::storage_buffer, BindingKind::storage_buffer,
+                               BindingKind::uniform_texel_buffer, BindingKind::uniform_texel_buffer},
+                              sizeof(gpu::WaveletExtendPush));
 }
 
 }  // namespace
@@ -223,8 +223,10 @@ void record_odd_extension(gpu::CommandRecorder& recorder, const gpu::Buffer& ext
   const std::size_t bytes = 3 * std::size_t(resolution) * resolution * sizeof(float);
   const uint32_t side = static_cast<uint32_t>(extended_side(resolution));
   recorder.dispatch(extend_pipeline(recorder.context()),
-                    {extended, patch, gpu::Binding::texels(samples, VK_FORMAT_R32_SFLOAT, 0, bytes)}, push,
-                    gpu::group_count(side, kExtendLocalSize), (side + kExtendRows - 1) / kExtendRows);
+                    {extended, patch, gpu::Binding::texels(samples, VK_FORMAT_R32_SFLOAT, 0, bytes),
+                     gpu::Binding::texels(samples, VK_FORMAT_R32G32B32A32_SFLOAT, 0, bytes)},
+                    push, gpu::group_count(side / 4, kExtendLocalSize),
+                    (side + kExtendRows - 1) / kExtendRows);
 }
 
 void odd_extension_gpu(gpu::Context& context, std::span<float> extended, std::span<float> patch,

@@ -95,7 +95,7 @@ int extension_source(int extended_index, int resolution);
 // (patch = B(s), 3 N^2) and the odd extension of s - B(s) into three planar
 // 2N x 2N channels. CPU reference of shaders/wavelet_signal_extend.comp
 // (float), and the same in double. Throws InputError on sizes that do not fit
-// (N >= 8, a multiple of 4, at most 8192).
+// (N >= 8, a multiple of 8, at most 8192).
 void odd_extension_cpu(std::span<float> extended, std::span<float> patch, std::span<const float> samples,
                        int resolution);
 void odd_extension_cpu(std::span<double> extended, std::span<double> patch, std::span<const double> samples,
