@@ -12,6 +12,7 @@
 #include "host/generate/generate.h"
 #include "host/pipeline/session.h"
 #include "host/pipeline/transfer.h"
+#include "host/synth/filter.h"
 #include "tests/support/test_support.h"
 #include "tests/transfer_test_meshes.h"
 
@@ -225,6 +226,66 @@ TEST_P(TransferKnownAnswer, BasePlusKnownBumpsGivesTheBumps) {
 
 INSTANTIATE_TEST_SUITE_P(Backends, TransferKnownAnswer, ::testing::Values(Backend::cpu, Backend::gpu),
                          [](const auto& info) { return std::string(to_string(info.param)); });
+
+// Transfer goes through the synthesizer (paper §4): g_D on the transferred
+// detail, per band and per region, g_M on the base's own spectrum.
+TEST_P(TransferKnownAnswer, TheFilterScalesAndConfinesTheTransfer) {
+  const double sigma = 1.0 / 16, height = 0.005;
+  const Mesh base = generate::square_grid(97);
+  Mesh detail = generate::square_grid(257);
+  for (auto& p : detail.positions) p.z += bumps_at(p.x, p.y, sigma, height);
+  pipeline::TransferOptions options = fast_options(GetParam());
+  options.sampling.resolution = 256;
+  options.detail_levels = 3;
+  options.fold_repair.enabled = false;
+  const auto plain = pipeline::transfer_details(base, detail, options);
+  // Half the gain on every band: half the displacement (linear, exact up to rounding).
+  options.filter = synth::parse_filter_json(R"({"deformation": [{"gain": 0.5}]})", "half.json");
+  const auto half = pipeline::transfer_details(base, detail, options);
+  double worst = 0;
+  for (std::size_t v = 0; v < base.positions.size(); ++v) {
+    const glm::dvec3 expected = base.positions[v] + 0.5 * (plain.positions[v] - base.positions[v]);
+    worst = std::max(worst, glm::length(half.positions[v] - expected));
+  }
+  EXPECT_LT(worst, 1e-6 * height) << "g_D = 0.5 must halve the transfer";
+  // A disc region with g_D = 0 outside it: nothing moves away from the disc.
+  options.filter = synth::parse_filter_json(
+      R"({"deformation": [{"gain": 0}],
+          "regions": [{"disc": {"center": [0.5, 0.5], "radius": 0.2}, "soft_edge": 0.05, "deformation": 1}]})",
+      "region.json");
+  const auto confined = pipeline::transfer_details(base, detail, options);
+  double inside = 0, outside = 0;
+  for (std::size_t v = 0; v < base.positions.size(); ++v) {
+    const double d = glm::length(confined.positions[v] - base.positions[v]);
+    const double r = glm::length(glm::dvec2(base.positions[v]) - glm::dvec2(0.5));
+    if (r < 0.15) inside = std::max(inside, d);
+    // The region's soft edge ends at 0.25; a level-3 coefficient's synthesis
+    // reaches about 28 samples (0.11) past the block its mask value is taken over.
+    if (r > 0.4) outside = std::max(outside, d);
+  }
+  std::printf("region transfer: largest move inside %.3g, outside %.3g (ripple height %.3g)\n", inside,
+              outside, height);
+  EXPECT_GT(inside, 0.5 * height);
+  EXPECT_LT(outside, 1e-3 * height);
+  // g_M on the base: smoothing its own details removes a ripple the base has.
+  Mesh rippled_base = generate::square_grid(97);
+  for (auto& p : rippled_base.positions) p.z += bumps_at(p.x, p.y, sigma, height);
+  options.filter = synth::preset_filter("smooth-details=3");
+  const Mesh flat = generate::square_grid(64);
+  const auto smoothed = pipeline::transfer_details(rippled_base, flat, options);
+  double left = 0, before = 0;
+  for (std::size_t v = 0; v < rippled_base.positions.size(); ++v) {
+    left += smoothed.positions[v].z * smoothed.positions[v].z;
+    before += rippled_base.positions[v].z * rippled_base.positions[v].z;
+  }
+  std::printf("g_M = 0 on 3 levels: %.3g of the base's ripple left\n", std::sqrt(left / before));
+  EXPECT_LT(std::sqrt(left / before), 0.3);
+  // A region in another wavelet is refused with its label.
+  options.filter = synth::parse_filter_json(R"({"regions": [{"disc": {"center": [0.5, 0.5], "radius": 0.2},
+                                                             "wavelet": "haar"}]})",
+                                            "haar.json");
+  EXPECT_THROW(pipeline::transfer_details(base, detail, options), InputError);
+}
 
 }  // namespace
 }  // namespace meshwave

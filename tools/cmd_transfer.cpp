@@ -12,6 +12,7 @@
 #include "host/mesh/io.h"
 #include "host/mesh/surface_change.h"
 #include "host/pipeline/transfer.h"
+#include "host/synth/filter.h"
 #include "host/wavelet/dwt.h"
 #include "tools/cli.h"
 #include "tools/edit_common.h"
@@ -44,6 +45,7 @@ int run_transfer(const Args& args) {
   options.replace = args.flag("replace");
   options.match_scale = !args.flag("no-match-scale");
   options.frames = pipeline::parse_detail_frames(args.value_or("frames", "normal"));
+  options.filter = synth::load_filter(args.value_or("filter", "identity"));
   if (auto c = args.value("base-corners")) options.base.corners = parse_corners("base-corners", *c);
   if (auto c = args.value("detail-corners")) options.detail.corners = parse_corners("detail-corners", *c);
 
@@ -88,6 +90,7 @@ int run_transfer(const Args& args) {
     t["gain"] = options.gain;
     t["replace"] = options.replace;
     t["frames"] = pipeline::to_string(options.frames);
+    t["filter"] = options.filter.name;
     t["backend"] = to_string(options.backend);
     t["flipped"] = {{"base", result.base_param.flipped}, {"detail", result.detail_param.flipped}};
     t["ms"] = {{"parameterize", result.ms.parameterize},
@@ -107,7 +110,8 @@ const CommandRegistrar registrar({
     "transfer",
     "transfer the fine wavelet detail of one mesh onto another",
     "meshwave transfer BASE DETAIL -o OUT [--detail-levels K] [--gain G] [--replace] "
-    "[--frames normal|local|world] [--base-corners a,b,c,d] [--detail-corners a,b,c,d] [--resolution N] "
+    "[--frames normal|local|world] [--filter F.json|PRESET] [--base-corners a,b,c,d] [--detail-corners "
+    "a,b,c,d] [--resolution N] "
     "[--sampling MODE] [--wavelet W] [--backend gpu|cpu] [--json]",
     "Maps both disc meshes onto the unit square, samples BASE on an N x N grid and DETAIL at the\n"
     "same uv, and adds DETAIL's K finest wavelet levels to BASE (paper §4: the synthesizer with\n"
@@ -120,6 +124,9 @@ const CommandRegistrar registrar({
         {"detail-levels", "K", "how many of the finest levels are transferred (default 2)"},
         {"gain", "G", "gain on the transferred detail (default 1)"},
         {"replace", "", "also remove the base's own detail in those levels"},
+        {"filter", "F",
+         "filter JSON or preset: g_D on DETAIL's transferred detail, g_M on BASE's own spectrum, per band "
+         "and region (default identity; docs/FILTERS.md, docs/TRANSFER.md)"},
         {"frames", "normal|local|world",
          "carry detail along the normals (default), in tangent frames, or in xyz"},
         {"no-match-scale", "", "do not scale the detail by the ratio of bounding-box diagonals"},

@@ -10,6 +10,7 @@
 #include "host/common/errors.h"
 #include "host/common/progress.h"
 #include "host/mesh/topology.h"
+#include "host/synth/synthesize.h"
 #include "host/wavelet/dwt.h"
 #include "host/wavelet/signal.h"
 
@@ -26,11 +27,26 @@ double diagonal(const std::vector<glm::dvec3>& points) {
 }
 
 // h = IDWT of the `detail_levels` finest levels of the boundary-safe analysis
-// of `samples` (every other coefficient and the boundary interpolant zeroed).
-std::vector<glm::dvec3> high_part(const std::vector<glm::dvec3>& samples, int n,
-                                  const wavelet::SignalTransformOptions& transform, int detail_levels,
-                                  Backend backend) {
+// of `samples` (every other coefficient and the boundary interpolant zeroed);
+// with `plan`, also h' = the same with the plan's g_D on each coefficient
+// (the transferred detail, paper §4: g_D (f_A - f_lowpass(A))), and with
+// `change` the plan's own change of the signal, IDWT((g_M - 1) f).
+struct HighParts {
+  std::vector<glm::dvec3> high, filtered, change;
+};
+HighParts high_part(const std::vector<glm::dvec3>& samples, int n,
+                    const wavelet::SignalTransformOptions& transform, int detail_levels, Backend backend,
+                    const synth::SynthesisPlan* plan = nullptr, bool change = false) {
   wavelet::WaveletSignal signal = wavelet::analyse(samples, n, transform);
+  HighParts out;
+  if (change && plan && synth::changes_original(*plan)) {
+    wavelet::WaveletSignal changed = signal;
+    synth::synthesize_spectrum_cpu<double>(changed.coefficients, signal.coefficients, signal.coefficients,
+                                           signal.coefficients, synth::original_change_plan(*plan));
+    std::fill(changed.boundary_interpolant.begin(), changed.boundary_interpolant.end(), 0.0);
+    out.change.resize(samples.size());
+    wavelet::synthesise(out.change, changed, backend);
+  }
   const int side = signal.side;              // the transformed grid (2N with the odd extension)
   const int coarse = side >> detail_levels;  // side of the block the finer levels surround
   const std::size_t plane = std::size_t(side) * side;
@@ -38,9 +54,16 @@ std::vector<glm::dvec3> high_part(const std::vector<glm::dvec3>& samples, int n,
     for (int y = 0; y < coarse; ++y)
       for (int x = 0; x < coarse; ++x) signal.coefficients[c * plane + std::size_t(y) * side + x] = 0.0;
   std::fill(signal.boundary_interpolant.begin(), signal.boundary_interpolant.end(), 0.0);
-  std::vector<glm::dvec3> high(samples.size());
-  wavelet::synthesise(high, signal, backend);
-  return high;
+  out.high.resize(samples.size());
+  wavelet::synthesise(out.high, signal, backend);
+  if (plan && !plan->is_identity()) {
+    synth::synthesize_deformation_cpu<double>(signal.coefficients, signal.coefficients, *plan);
+    out.filtered.resize(samples.size());
+    wavelet::synthesise(out.filtered, signal, backend);
+  } else {
+    out.filtered = out.high;
+  }
+  return out;
 }
 
 // Orthonormal frame (tangent along u, tangent along v, normal) of the grid
@@ -141,12 +164,31 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
 
   progress("transfer", "analysing both (" + options.wavelet + ", " + std::to_string(options.detail_levels) +
                            " of " + std::to_string(result.levels) + " levels are detail)");
-  const std::vector<glm::dvec3> detail_high =
-      high_part(detail_samples, n, transform, options.detail_levels, options.backend);
-  std::vector<glm::dvec3> base_high;
+  // The filter over the transformed grid (paper §4: the edit's synthesizer,
+  // g_M on BASE, g_D on DETAIL's detail); region masks take the uv of the
+  // sample they mirror in the odd extension's band.
+  const int side = wavelet::transform_side(transform.boundary, n);
+  const std::vector<glm::dvec2> side_uv =
+      side == n ? grid.uv : wavelet::extend_evenly<glm::dvec2>(grid.uv, n);
+  const synth::RegionGeometry geometry{static_cast<uint32_t>(side), side_uv, {}, {}};
+  synth::SynthesisOptions synthesis;
+  synthesis.wavelet = options.wavelet;
+  const synth::SynthesisPlan plan = synth::plan_synthesis(
+      options.filter, synth::SpectrumLayout::planar(uint32_t(side), uint32_t(result.levels)), geometry,
+      synthesis);
+  if (!plan.separate.empty())
+    throw InputError("transfer: " + plan.separate.front().label + " names the wavelet " +
+                     plan.separate.front().wavelet +
+                     "; a region in another wavelet is not supported by transfer (use --wavelet)");
+  const HighParts detail_parts =
+      high_part(detail_samples, n, transform, options.detail_levels, options.backend, &plan);
+  const std::vector<glm::dvec3>& detail_high = detail_parts.high;
+  const std::vector<glm::dvec3>& detail_transferred = detail_parts.filtered;
   const bool framed = options.frames != DetailFrames::world;
-  if (options.replace || framed)
-    base_high = high_part(grid.positions, n, transform, options.detail_levels, options.backend);
+  HighParts base_parts;
+  if (options.replace || framed || synth::changes_original(plan))
+    base_parts = high_part(grid.positions, n, transform, options.detail_levels, options.backend, &plan, true);
+  const std::vector<glm::dvec3>& base_high = base_parts.high;
   result.ms.analyse = watch.ms();
   watch.reset();
 
@@ -169,7 +211,7 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
       const std::size_t i = std::size_t(y) * n + x;
-      glm::dvec3 moved = detail_high[i];
+      glm::dvec3 moved = detail_transferred[i];
       glm::dvec3 from[3], to[3];
       if (framed && frame_at(detail_low, n, x, y, from) && frame_at(base_low, n, x, y, to)) {
         const glm::dvec3 in_frame(glm::dot(moved, from[0]), glm::dot(moved, from[1]),
@@ -187,6 +229,7 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
           removed = frame_at(base_low, n, x, y, to) ? glm::dot(removed, to[2]) * to[2] : glm::dvec3(0.0);
       }
       displacement[i] = factor * moved - removed;
+      if (!base_parts.change.empty()) displacement[i] += base_parts.change[i];  // (g_M - 1) f_B
     }
   result.ms.combine = watch.ms();
   watch.reset();

@@ -20,7 +20,8 @@
 //      its diagonal); with local, the whole vector is expressed in the frame
 //      of L_A (tangents along the grid's u and v, normal) and rebuilt in
 //      L_B's frame; with world, the xyz vectors are added as is;
-//   5. s' = s_B - replace * h_B + gain * scale * h_A', and every vertex of B
+//   5. s' = s_B - replace * h_B + gain * scale * h_A' + IDWT((g_M - 1) f_B),
+//      h_A' the detail with the filter's g_D per coefficient (and region), and every vertex of B
 //      moves by d = s' - s_B interpolated at its uv in R (inverse sampling,
 //      as in the edit: B's own finer-than-grid detail is kept exactly).
 // Everything outside the chosen levels is B's: its boundary and coarse shape
@@ -36,6 +37,7 @@
 #include "host/param/parameterize.h"
 #include "host/pipeline/fold_repair.h"
 #include "host/sampling/sample.h"
+#include "host/synth/filter.h"
 
 namespace meshwave::pipeline {
 
@@ -63,6 +65,11 @@ struct TransferOptions {
   // The fold guard on B's moved vertices: folds only (90 degrees), since
   // transferred detail may tilt faces steeply by design.
   FoldRepairOptions fold_repair{true, 90.0};
+  // The synthesizer's gains (docs/FILTERS.md), as the paper's §4 uses them:
+  // g_D ("deformation") on DETAIL's transferred detail, g_M ("original") on
+  // BASE's own spectrum; per band and per region (regions in another wavelet
+  // are refused). Default: the identity.
+  synth::Filter filter = synth::preset_filter("identity");
 };
 
 struct TransferResult {
