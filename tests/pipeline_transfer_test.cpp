@@ -287,5 +287,51 @@ TEST_P(TransferKnownAnswer, TheFilterScalesAndConfinesTheTransfer) {
   EXPECT_THROW(pipeline::transfer_details(base, detail, options), InputError);
 }
 
+// The paper's Fig. 6d: the same transfer through the DFT's dyadic bands. A
+// ripple confined to a disc of DETAIL arrives in both, but the DFT rings far
+// from the disc and the wavelets do not; a flat DETAIL moves nothing in both.
+TEST_P(TransferKnownAnswer, FourierTransferRingsWhereTheWaveletOneStaysLocal) {
+  const double sigma = 1.0 / 16, height = 0.005;
+  const Mesh base = generate::square_grid(97);
+  Mesh detail = generate::square_grid(257);
+  for (auto& p : detail.positions) {
+    const double r = glm::length(glm::dvec2(p) - glm::dvec2(0.5));
+    const double window = r < 0.15  ? 1.0
+                          : r < 0.2 ? 0.5 + 0.5 * std::cos(3.14159265358979 * (r - 0.15) / 0.05)
+                                    : 0.0;
+    p.z += window * bumps_at(p.x, p.y, sigma, height);
+  }
+  pipeline::TransferOptions options = fast_options(GetParam());
+  options.sampling.resolution = 256;
+  options.detail_levels = 3;
+  options.fold_repair.enabled = false;
+  auto measure = [&](pipeline::DetailTransform transform, double& inside, double& far) {
+    options.transform = transform;
+    const auto result = pipeline::transfer_details(base, detail, options);
+    inside = far = 0;
+    for (std::size_t v = 0; v < base.positions.size(); ++v) {
+      const double d = glm::length(result.positions[v] - base.positions[v]);
+      const double r = glm::length(glm::dvec2(base.positions[v]) - glm::dvec2(0.5));
+      if (r < 0.1) inside = std::max(inside, d);
+      if (r > 0.35) far = std::max(far, d);
+    }
+  };
+  double wavelet_inside, wavelet_far, fourier_inside, fourier_far;
+  measure(pipeline::DetailTransform::wavelet, wavelet_inside, wavelet_far);
+  measure(pipeline::DetailTransform::fourier, fourier_inside, fourier_far);
+  std::printf("windowed ripple: wavelets inside %.3g far %.3g; Fourier inside %.3g far %.3g (height %.3g)\n",
+              wavelet_inside, wavelet_far, fourier_inside, fourier_far, height);
+  EXPECT_GT(wavelet_inside, 0.5 * height);
+  // The ripple's frequency (16 samples a period) sits on the edge of level 3
+  // and 4 of the DFT's bands, so the DFT keeps less of it (measured 0.49).
+  EXPECT_GT(fourier_inside, 0.3 * height);
+  EXPECT_LT(wavelet_far, 1e-3 * height);
+  EXPECT_GT(fourier_far, 10 * wavelet_far + 1e-6 * height);
+  // A flat DETAIL: nothing, through either.
+  const Mesh flat = generate::square_grid(64);
+  options.transform = pipeline::DetailTransform::fourier;
+  EXPECT_LE(pipeline::transfer_details(base, flat, options).max_displacement, 1e-12);
+}
+
 }  // namespace
 }  // namespace meshwave

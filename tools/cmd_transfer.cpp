@@ -46,6 +46,7 @@ int run_transfer(const Args& args) {
   options.match_scale = !args.flag("no-match-scale");
   options.frames = pipeline::parse_detail_frames(args.value_or("frames", "normal"));
   options.filter = synth::load_filter(args.value_or("filter", "identity"));
+  options.transform = pipeline::parse_detail_transform(args.value_or("transform", "wavelet"));
   if (auto c = args.value("base-corners")) options.base.corners = parse_corners("base-corners", *c);
   if (auto c = args.value("detail-corners")) options.detail.corners = parse_corners("detail-corners", *c);
 
@@ -91,6 +92,7 @@ int run_transfer(const Args& args) {
     t["replace"] = options.replace;
     t["frames"] = pipeline::to_string(options.frames);
     t["filter"] = options.filter.name;
+    t["transform"] = pipeline::to_string(options.transform);
     t["backend"] = to_string(options.backend);
     t["flipped"] = {{"base", result.base_param.flipped}, {"detail", result.detail_param.flipped}};
     t["ms"] = {{"parameterize", result.ms.parameterize},
@@ -110,7 +112,8 @@ const CommandRegistrar registrar({
     "transfer",
     "transfer the fine wavelet detail of one mesh onto another",
     "meshwave transfer BASE DETAIL -o OUT [--detail-levels K] [--gain G] [--replace] "
-    "[--frames normal|local|world] [--filter F.json|PRESET] [--base-corners a,b,c,d] [--detail-corners "
+    "[--frames normal|local|world] [--filter F.json|PRESET] [--transform wavelet|fourier] [--base-corners "
+    "a,b,c,d] [--detail-corners "
     "a,b,c,d] [--resolution N] "
     "[--sampling MODE] [--wavelet W] [--backend gpu|cpu] [--json]",
     "Maps both disc meshes onto the unit square, samples BASE on an N x N grid and DETAIL at the\n"
@@ -124,6 +127,9 @@ const CommandRegistrar registrar({
         {"detail-levels", "K", "how many of the finest levels are transferred (default 2)"},
         {"gain", "G", "gain on the transferred detail (default 1)"},
         {"replace", "", "also remove the base's own detail in those levels"},
+        {"transform", "wavelet|fourier",
+         "separate the detail by wavelet levels (default) or by the same dyadic bands of a 2D DFT (the "
+         "paper's Fig. 6d comparison)"},
         {"filter", "F",
          "filter JSON or preset: g_D on DETAIL's transferred detail, g_M on BASE's own spectrum, per band "
          "and region (default identity; docs/FILTERS.md, docs/TRANSFER.md)"},

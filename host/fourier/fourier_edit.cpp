@@ -115,4 +115,59 @@ std::vector<glm::dvec3> fourier_displacement(std::span<const glm::dvec3> origina
   return displacement;
 }
 
+std::vector<glm::dvec3> fourier_detail(std::span<const glm::dvec3> samples, int resolution,
+                                       const synth::BandGains& gains, int detail_levels,
+                                       const FourierEditOptions& options) {
+  const std::size_t plane = std::size_t(resolution) * resolution;
+  if (resolution < 8 || resolution > 4096 || (resolution & (resolution - 1)) != 0)
+    throw InputError("fourier detail: resolution " + std::to_string(resolution) +
+                     " is not a power of two in 8..4096");
+  if (samples.size() != plane)
+    throw InputError("fourier detail: the grid signal needs " + std::to_string(plane) + " samples");
+  if (gains.levels < 1 || gains.deformation.size() != synth::BandGains::size(gains.levels) ||
+      detail_levels < 1 || detail_levels > int(gains.levels))
+    throw InputError("fourier detail: " + std::to_string(detail_levels) + " detail levels of " +
+                     std::to_string(gains.levels));
+  const std::vector<double> planar = wavelet::to_planar(samples);
+  const int side = wavelet::transform_side(options.boundary, resolution);
+  const std::size_t side_plane = std::size_t(side) * side;
+  std::vector<double> patch(3 * plane, 0.0), residual(3 * side_plane);
+  if (options.boundary == wavelet::BoundaryHandling::odd_extension) {
+    wavelet::odd_extension_cpu(residual, patch, planar, resolution);
+  } else {
+    if (options.boundary == wavelet::BoundaryHandling::coons_residual)
+      wavelet::coons_patch(patch, planar, resolution);
+    for (std::size_t k = 0; k < 3 * plane; ++k) residual[k] = planar[k] - patch[k];
+  }
+  std::vector<std::complex<float>> signal(3 * side_plane), spectrum(3 * side_plane), back(3 * side_plane);
+  for (std::size_t k = 0; k < signal.size(); ++k) signal[k] = float(residual[k]);
+  const bool gpu = options.backend == Backend::gpu;
+  if (gpu)
+    fft2_gpu(gpu::Context::shared(), spectrum, signal, side, 3, FftDirection::forward);
+  else
+    fft2_cpu(spectrum, signal, side, 3, FftDirection::forward);
+  const int levels = static_cast<int>(gains.levels);
+  for (int ky = 0; ky < side; ++ky)
+    for (int kx = 0; kx < side; ++kx) {
+      const FourierBand b = fourier_band(side, levels, kx, ky);
+      const bool detail = b.band != synth::Subband::LL && int(b.level) <= detail_levels;
+      const std::size_t bin = std::size_t(ky) * side + kx;
+      for (uint32_t c = 0; c < 3; ++c)
+        spectrum[c * side_plane + bin] *=
+            detail ? gains.deformation[synth::BandGains::index(b.level, b.band, c)] : 0.0f;
+    }
+  if (gpu)
+    fft2_gpu(gpu::Context::shared(), back, spectrum, side, 3, FftDirection::inverse);
+  else
+    fft2_cpu(back, spectrum, side, 3, FftDirection::inverse);
+  const std::size_t origin = (std::size_t(side) - resolution) / 2;
+  std::vector<glm::dvec3> detail(plane);
+  for (std::size_t y = 0; y < std::size_t(resolution); ++y)
+    for (std::size_t x = 0; x < std::size_t(resolution); ++x)
+      for (int c = 0; c < 3; ++c)
+        detail[y * resolution + x][c] =
+            double(back[c * side_plane + (y + origin) * side + x + origin].real());
+  return detail;
+}
+
 }  // namespace meshwave::fourier

@@ -57,4 +57,16 @@ std::vector<glm::dvec3> fourier_displacement(std::span<const glm::dvec3> origina
                                              const synth::BandGains& gains,
                                              const FourierEditOptions& options = {});
 
+// The detail transfer's high part over the DFT (paper §4, Fig. 6d: "detail
+// transfer ... in the Fourier domain" for comparison): the part of the grid
+// signal `samples` in the `detail_levels` finest dyadic frequency levels of
+// `gains.levels` (the bands of fourier_band), each bin scaled by its g_D
+// ("deformation") gain, through the same boundary handling as
+// fourier_displacement (its bilinear or patch is not part of the detail).
+// Throws InputError as fourier_displacement does, or on detail_levels
+// outside 1..gains.levels.
+std::vector<glm::dvec3> fourier_detail(std::span<const glm::dvec3> samples, int resolution,
+                                       const synth::BandGains& gains, int detail_levels,
+                                       const FourierEditOptions& options = {});
+
 }  // namespace meshwave::fourier

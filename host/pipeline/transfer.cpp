@@ -9,6 +9,7 @@
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
+#include "host/fourier/fourier_edit.h"
 #include "host/mesh/topology.h"
 #include "host/synth/synthesize.h"
 #include "host/wavelet/dwt.h"
@@ -96,6 +97,16 @@ const char* to_string(DetailFrames frames) {
   return "?";
 }
 
+const char* to_string(DetailTransform transform) {
+  return transform == DetailTransform::fourier ? "fourier" : "wavelet";
+}
+
+DetailTransform parse_detail_transform(const std::string& name) {
+  if (name == "wavelet") return DetailTransform::wavelet;
+  if (name == "fourier") return DetailTransform::fourier;
+  throw UsageError("unknown detail transform \"" + name + "\" (choices: wavelet, fourier)");
+}
+
 DetailFrames parse_detail_frames(const std::string& name) {
   if (name == "normal") return DetailFrames::normal;
   if (name == "local") return DetailFrames::local;
@@ -180,14 +191,35 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
     throw InputError("transfer: " + plan.separate.front().label + " names the wavelet " +
                      plan.separate.front().wavelet +
                      "; a region in another wavelet is not supported by transfer (use --wavelet)");
-  const HighParts detail_parts =
+  HighParts detail_parts =
       high_part(detail_samples, n, transform, options.detail_levels, options.backend, &plan);
+  if (options.transform == DetailTransform::fourier) {
+    if (plan.region_count() > 0)
+      throw InputError(
+          "transfer: a filter with regions has no Fourier counterpart (a DFT bin has no position)");
+    fourier::FourierEditOptions fourier_options;
+    fourier_options.backend = options.backend;
+    fourier_options.boundary = transform.boundary;
+    const synth::BandGains ones = synth::BandGains::ones(uint32_t(result.levels));
+    detail_parts.high =
+        fourier::fourier_detail(detail_samples, n, ones, options.detail_levels, fourier_options);
+    detail_parts.filtered =
+        fourier::fourier_detail(detail_samples, n, plan.tables.at(0), options.detail_levels, fourier_options);
+  }
   const std::vector<glm::dvec3>& detail_high = detail_parts.high;
   const std::vector<glm::dvec3>& detail_transferred = detail_parts.filtered;
   const bool framed = options.frames != DetailFrames::world;
   HighParts base_parts;
   if (options.replace || framed || synth::changes_original(plan))
     base_parts = high_part(grid.positions, n, transform, options.detail_levels, options.backend, &plan, true);
+  if (options.transform == DetailTransform::fourier && !base_parts.high.empty()) {
+    fourier::FourierEditOptions fourier_options;
+    fourier_options.backend = options.backend;
+    fourier_options.boundary = transform.boundary;
+    base_parts.high =
+        fourier::fourier_detail(grid.positions, n, synth::BandGains::ones(uint32_t(result.levels)),
+                                options.detail_levels, fourier_options);
+  }
   const std::vector<glm::dvec3>& base_high = base_parts.high;
   result.ms.analyse = watch.ms();
   watch.reset();

@@ -47,6 +47,15 @@ enum class DetailFrames {
   world,   // detail vectors added in xyz as they are
 };
 const char* to_string(DetailFrames frames);
+
+// Where the detail is separated from the shape.
+enum class DetailTransform {
+  wavelet,  // the K finest wavelet levels (default; paper §4)
+  fourier,  // the K finest dyadic frequency levels of a 2D DFT (the paper's Fig. 6d comparison)
+};
+const char* to_string(DetailTransform transform);
+// "wavelet" or "fourier"; throws UsageError naming the choices.
+DetailTransform parse_detail_transform(const std::string& name);
 // "normal", "local" or "world"; throws UsageError naming the choices.
 DetailFrames parse_detail_frames(const std::string& name);
 
@@ -70,6 +79,10 @@ struct TransferOptions {
   // BASE's own spectrum; per band and per region (regions in another wavelet
   // are refused). Default: the identity.
   synth::Filter filter = synth::preset_filter("identity");
+  // The wavelet levels, or (for the comparison) the same dyadic bands of a
+  // DFT; the filter's per-band g_D applies to both, its regions and g_M to
+  // the wavelet transform only.
+  DetailTransform transform = DetailTransform::wavelet;
 };
 
 struct TransferResult {
