@@ -47,6 +47,10 @@ int run_transfer(const Args& args) {
   options.frames = pipeline::parse_detail_frames(args.value_or("frames", "normal"));
   options.filter = synth::load_filter(args.value_or("filter", "identity"));
   options.transform = pipeline::parse_detail_transform(args.value_or("transform", "wavelet"));
+  if (auto path = args.value("landmarks")) {
+    const auto bytes = read_file_bytes(*path);
+    options.landmarks = pipeline::parse_landmarks_json(std::string(bytes.begin(), bytes.end()), *path);
+  }
   if (auto c = args.value("base-corners")) options.base.corners = parse_corners("base-corners", *c);
   if (auto c = args.value("detail-corners")) options.detail.corners = parse_corners("detail-corners", *c);
 
@@ -93,6 +97,10 @@ int run_transfer(const Args& args) {
     t["frames"] = pipeline::to_string(options.frames);
     t["filter"] = options.filter.name;
     t["transform"] = pipeline::to_string(options.transform);
+    t["landmarks"] = {{"pairs", options.landmarks.size()},
+                      {"largest_offset", result.landmarks.largest_offset},
+                      {"largest_error", result.landmarks.largest_error},
+                      {"flipped", result.landmarks.flipped}};
     t["backend"] = to_string(options.backend);
     t["flipped"] = {{"base", result.base_param.flipped}, {"detail", result.detail_param.flipped}};
     t["ms"] = {{"parameterize", result.ms.parameterize},
@@ -112,7 +120,8 @@ const CommandRegistrar registrar({
     "transfer",
     "transfer the fine wavelet detail of one mesh onto another",
     "meshwave transfer BASE DETAIL -o OUT [--detail-levels K] [--gain G] [--replace] "
-    "[--frames normal|local|world] [--filter F.json|PRESET] [--transform wavelet|fourier] [--base-corners "
+    "[--frames normal|local|world] [--filter F.json|PRESET] [--transform wavelet|fourier] [--landmarks "
+    "PAIRS.json] [--base-corners "
     "a,b,c,d] [--detail-corners "
     "a,b,c,d] [--resolution N] "
     "[--sampling MODE] [--wavelet W] [--backend gpu|cpu] [--json]",
@@ -127,6 +136,10 @@ const CommandRegistrar registrar({
         {"detail-levels", "K", "how many of the finest levels are transferred (default 2)"},
         {"gain", "G", "gain on the transferred detail (default 1)"},
         {"replace", "", "also remove the base's own detail in those levels"},
+        {"landmarks", "PAIRS.json",
+         "landmark vertex pairs {\"pairs\": [[base_vertex, detail_vertex], ...]}: BASE's map is warped so "
+         "each "
+         "lands on its partner's uv (interior vertices; docs/TRANSFER.md)"},
         {"transform", "wavelet|fourier",
          "separate the detail by wavelet levels (default) or by the same dyadic bands of a 2D DFT (the "
          "paper's Fig. 6d comparison)"},

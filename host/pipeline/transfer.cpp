@@ -140,6 +140,24 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
                            " vertices)");
   result.base_param = parameterize(base, options.base);
   result.detail_param = parameterize(detail, options.detail);
+  if (!options.landmarks.empty()) {
+    std::vector<uint32_t> vertices;
+    std::vector<glm::dvec2> targets;
+    for (std::size_t k = 0; k < options.landmarks.size(); ++k) {
+      const LandmarkPair& pair = options.landmarks[k];
+      if (pair.detail_vertex >= detail.positions.size())
+        throw InputError("landmark " + std::to_string(k) + ": detail vertex " +
+                         std::to_string(pair.detail_vertex) + " of " +
+                         std::to_string(detail.positions.size()));
+      vertices.push_back(pair.base_vertex);
+      targets.push_back(result.detail_param.uv[pair.detail_vertex]);
+    }
+    result.landmarks =
+        warp_to_landmarks(result.base_param.uv, base, vertices, targets, options.landmark_warp);
+    progress("transfer", "warped the base's map onto " + std::to_string(vertices.size()) +
+                             " landmarks (largest move " + std::to_string(result.landmarks.largest_offset) +
+                             " in uv)");
+  }
   result.ms.parameterize = watch.ms();
   watch.reset();
 

@@ -36,6 +36,7 @@
 #include "host/mesh/mesh.h"
 #include "host/param/parameterize.h"
 #include "host/pipeline/fold_repair.h"
+#include "host/pipeline/landmarks.h"
 #include "host/sampling/sample.h"
 #include "host/synth/filter.h"
 
@@ -83,12 +84,17 @@ struct TransferOptions {
   // DFT; the filter's per-band g_D applies to both, its regions and g_M to
   // the wavelet transform only.
   DetailTransform transform = DetailTransform::wavelet;
+  // Landmark vertex pairs: BASE's map is warped so each base vertex lands on
+  // its detail partner's uv (host/pipeline/landmarks.h).
+  std::vector<LandmarkPair> landmarks;
+  LandmarkWarpOptions landmark_warp{};
 };
 
 struct TransferResult {
   std::vector<glm::dvec3> positions;  // B's vertices, moved
   double max_displacement = 0;        // largest vertex move
   FoldRepairReport fold_repair;       // what the fold guard did
+  LandmarkWarpReport landmarks;       // the warp of BASE's map onto the landmarks
   double scale = 1;                   // the factor applied to A's detail (match_scale)
   Parameterization base_param, detail_param;
   uint32_t resolution = 0;  // N
