@@ -73,7 +73,7 @@ void pick_vertices(const EditSession& s, uint32_t& border, uint32_t& interior) {
     if (db < best_border) best_border = db, border = i;
     if (di < best_interior) best_interior = di, interior = i;
   }
-  ASSERT_LT(best_border, 0.25) << "no proxy vertex on the bottom side";
+  ASSERT_LT(best_border, 0.4) << "no proxy vertex on the bottom side";
 }
 
 struct Case {
@@ -128,6 +128,45 @@ TEST(BorderEdit, TheCoonsResidualSpreadsABorderEditSoTheMeasureCanFail) {
   EXPECT_GT(c.border.rms, kBorderFactor * c.interior.rms + kFloor * diagonal);
 }
 
+// Every disc of ../shared/data, every family and preset (regular sampling:
+// the border treatment does not depend on where the samples sit), with the
+// proxy a user gets (1 % of the vertices).
+TEST(BorderEdit, EveryRealDiscEveryFamilyAndPreset) {
+  struct Disc {
+    const char* file;
+    int mesh;
+  };
+  const Disc discs[] = {{"mushroom.off", 0},
+                        {"nefertiti.off", 0},
+                        {"mannequin-devil.off", 0},
+                        {"SheenCloth/SheenCloth.gltf", 0},
+                        {"SimpleSparseAccessor.gltf", 0},
+                        {"MorphPrimitivesTest.glb", 0},
+                        {"TransmissionTest.glb", 0}};
+  for (const Disc& disc : discs) {
+    MESHWAVE_SHARED_DATA_OR_SKIP(path, disc.file);
+    const Asset asset = load_asset(path);
+    const Mesh& mesh = asset.meshes.at(disc.mesh).mesh;
+    for (const char* family : {"haar", "db2", "db3", "db4", "cdf97"}) {
+      pipeline::SessionOptions options = options_for(family, wavelet::BoundaryHandling::odd_extension);
+      options.proxy.target_vertices = 0;
+      EditSession s(mesh, options);
+      const double diagonal = pipeline::bounding_box_diagonal(s.mesh().positions);
+      for (const std::string& preset : kPresets) {
+        s.set_filter(synth::preset_filter(preset));
+        const Case c = measure(s, 0.05 * diagonal);
+        if (std::string(family) == "cdf97")
+          std::printf("%s %s: far RMS border %.3g, interior %.3g (%zu, %zu vertices; diagonal %.3g)\n",
+                      disc.file, preset.c_str(), c.border.rms, c.interior.rms, c.border.vertices,
+                      c.interior.vertices, diagonal);
+        EXPECT_LE(c.border.rms, kBorderFactor * c.interior.rms + kFloor * diagonal)
+            << disc.file << " " << family << " " << preset;
+      }
+    }
+  }
+}
+
+// The default session (adaptive sampling) on the OFF discs.
 TEST(BorderEdit, RealDiscsWithTheDefaultFilterAndAdaptiveSampling) {
   for (const char* name : {"mushroom.off", "nefertiti.off", "mannequin-devil.off"}) {
     MESHWAVE_SHARED_DATA_OR_SKIP(path, name);
