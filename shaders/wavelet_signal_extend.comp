@@ -14,7 +14,8 @@
 // channel; a workgroup covers 256 columns x 16 rows (gl_WorkGroupID.y: the
 // row block). The real samples start at column N/2, a multiple of 4, so 4
 // columns are either all inside (their row reads are one RGBA32F texel each)
-// or all in the band (R32F fetches, term by term). Needs N % 8 == 0. Mirrors meshwave::gpu::WaveletExtendPush.
+// or all in the band (two runs of 4 reflected samples, 2 texels each, per
+// row term). Needs N % 8 == 0. Mirrors meshwave::gpu::WaveletExtendPush.
 layout(local_size_x = 64) in;
 const int kRows = 16;  // output rows per workgroup (host: kExtendRows)
 
@@ -64,10 +65,16 @@ void main() {
   bool inside_x = false;
   vec4 u;  // per column: B's weighted mean column / (N - 1)
   const float last = float(n - 1);
+  vec4 wr, wl;  // band columns: the right and the left reflection's weight
   for (int k = 0; k < 4; ++k) {
     terms_of(x0 + k, n, ix[k], wx[k], inside_x);
     u[k] = dot(wx[k], vec4(ix[k])) / last;
+    wr[k] = -wx[k].y;  // terms_of: (2w, -w) of the right reflection in .xy
+    wl[k] = -wx[k].w;  // and of the left one in .zw
   }
+  // The first sample of each run for column x0 (q: steps past the last sample).
+  const int q0 = ((x0 - (n / 2 + n - 1)) % side + side) % side;
+  const int top_r = n - 1 - q0, top_l = n + 1 - q0;
   const int plane = n * n, extended_plane = side * side;
   vec4 corners[3];  // f00, f10, f01, f11 per channel
   for (int c = 0; c < 3; ++c) {
@@ -100,17 +107,29 @@ void main() {
           for (int k = 0; k < 4; ++k) patch_values[i + k] = bilinear[k];
         }
       } else {
-        for (int k = 0; k < 4; ++k) {
-          float sum = 0.0;
-          for (int a = 0; a < 4; ++a) {
-            if (wy[a] == 0.0) continue;
-            const int row = o + iy[a] * n;
-            float along = 0.0;
-            for (int b = 0; b < 4; ++b)
-              if (wx[k][b] != 0.0) along += wx[k][b] * texelFetch(samples, row + ix[k][b]).x;
-            sum += wy[a] * along;
+        // 4 band columns: column k is wr[k] (2 x(N-1) - x(top_r - k)) +
+        // wl[k] (2 x(0) - x(top_l - k)) along each row term. top_r = 2 and
+        // top_l = 0 (mod 4) for every group (N % 8 == 0, x0 % 4 == 0), so each
+        // run of 4 is two RGBA32F texels with fixed components. Where a
+        // column's weight is 0 its run may leave the row: the texel index is
+        // clamped and the value multiplied by 0.
+        for (int a = 0; a < 4; ++a) {
+          if (wy[a] == 0.0) continue;
+          const int row = o + iy[a] * n;
+          const int row_first = row >> 2, row_last = (row + n - 1) >> 2;
+          const float first = texelFetch(samples4, row_first).x, final = texelFetch(samples4, row_last).w;
+          vec4 sum = vec4(0.0);
+          if (any(notEqual(wr, vec4(0.0)))) {
+            const vec4 lo = texelFetch(samples4, clamp((row + top_r - 3) >> 2, row_first, row_last));
+            const vec4 hi = texelFetch(samples4, clamp((row + top_r) >> 2, row_first, row_last));
+            sum += wr * (2.0 * final - vec4(hi.z, hi.y, hi.x, lo.w));
           }
-          value[k] = sum;
+          if (any(notEqual(wl, vec4(0.0)))) {
+            const vec4 lo = texelFetch(samples4, clamp((row + top_l - 3) >> 2, row_first, row_last));
+            const vec4 hi = texelFetch(samples4, clamp((row + top_l) >> 2, row_first, row_last));
+            sum += wl * (2.0 * first - vec4(hi.x, lo.w, lo.z, lo.y));
+          }
+          value += wy[a] * sum;
         }
       }
       const int out_index = c * extended_plane + y * side + x0;
