@@ -115,11 +115,34 @@ section_transfer() {
   local args=(transfer "$DATA/mushroom.off" "$DATA/SheenCloth/SheenCloth.gltf" -o "$WORK/mushroom_cloth.glb"
     --resolution 256 --detail-levels 3)
   "$MESHWAVE" "${args[@]}" --quiet >/dev/null || return 1
-  run transfer_mushroom_sheencloth.png "detail transfer: mushroom.off (left) and with the 3 finest wavelet levels of SheenCloth added in local frames (right), made by \`meshwave $(shown_command "${args[@]}")\`" -- \
+  run transfer_mushroom_sheencloth.png "detail transfer: mushroom.off (left) and with the 3 finest wavelet levels of SheenCloth added along the normals (right), made by \`meshwave $(shown_command "${args[@]}")\`" -- \
     render "$DATA/mushroom.off" --compare "$WORK/mushroom_cloth.glb" --label mushroom.off \
     --label "+ 3 finest levels of SheenCloth" -o "$OUT/transfer_mushroom_sheencloth.png" --size 500x300 --up z --view 30,35
 }
 if has_command transfer; then section_transfer || FAILED+=(transfer); fi
+
+# What the filters do to a surface (docs/FILTERS.md): the input, today's build
+# with the former border treatment and no fold guard, and the default.
+section_filters() {
+  local spec name path filter view
+  for spec in "filter_mannequin-devil|$DATA/mannequin-devil.off|smooth-details=2|30,20" \
+              "filter_sheencloth|$DATA/SheenCloth/SheenCloth.gltf|smooth-details=3|30,35" \
+              "filter_half_cylinder|$WORK/surfaces/half_cylinder.off|smooth-details=3|200,30"; do
+    IFS='|' read -r name path filter view <<<"$spec"
+    if [[ "$path" == "$WORK/surfaces/"* && ! -f "$path" ]]; then
+      python3 tools/make_test_surfaces.py "$WORK/surfaces" || return 1
+    fi
+    echo "gallery.sh: meshwave filter ($name)" >&2
+    "$MESHWAVE" filter "$path" --filter "$filter" -o "$WORK/$name-default.glb" --quiet >/dev/null 2>&1 || return 1
+    "$MESHWAVE" filter "$path" --filter "$filter" --boundary coons --no-fold-repair -o "$WORK/$name-coons.glb" \
+      --quiet >/dev/null 2>&1 || return 1
+    run "$name.png" "\`meshwave filter $(shown_command "$path") --filter $filter\`: the input, with \`--boundary coons --no-fold-repair\` (middle), and the default (right)" -- \
+      render "$path" --compare "$WORK/$name-coons.glb" --compare "$WORK/$name-default.glb" --label input \
+      --label "coons, no guard" --label default -o "$OUT/$name.png" --size 1500x520 --view "$view" \
+      --shading flat || return 1
+  done
+}
+if has_command filter; then section_filters || FAILED+=(filters); fi
 
 # Wavelets against Fourier on the demo's edit (the paper's Fig. 5j).
 section_fourier() {
