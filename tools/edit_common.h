@@ -37,6 +37,9 @@ inline std::vector<OptionSpec> session_option_specs() {
       {"resolution", "N", "sampling grid N x N, a power of two in 64..4096 (default 256)"},
       {"levels", "L", "wavelet levels (default: down to an 8x8 LL band)"},
       {"no-fold-repair", "", "leave folded faces as the synthesis gives them (no fold guard)"},
+      {"filter-shifts", "S",
+       "circular shifts per axis the filter's change of the mesh is averaged over (cycle spinning; default 2, "
+       "1: none; docs/FILTERS.md)"},
       {"boundary", "odd|coons",
        "how the transform treats the square's border: odd extension (default, local) or the Coons "
        "residual (for comparison; docs/WAVELETS.md)"},
@@ -82,6 +85,9 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
     throw UsageError("--boundary " + boundary + ": expected odd or coons");
   options.boundary = wavelet::parse_boundary_handling(boundary);
   options.fold_repair.enabled = !args.flag("no-fold-repair");
+  const long long shifts = args.int_or("filter-shifts", 2);
+  if (shifts < 1 || shifts > 64) throw UsageError("--filter-shifts must be in 1..64");
+  options.filter_shifts = static_cast<int>(shifts);
   options.wavelet =
       args.value_or("wavelet", filter.wavelet.empty() ? synth::kDefaultWavelet : filter.wavelet);
   wavelet::parse_family(options.wavelet);  // a clear error naming the families, before preparing

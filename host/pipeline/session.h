@@ -66,7 +66,7 @@ struct SessionOptions {
   // Step 6: circular shifts per axis over which the filter's change of M
   // itself is averaged (cycle spinning; 1: none). Costs shifts^2 transforms
   // per filter, once.
-  int filter_shifts = 4;
+  int filter_shifts = 2;
 };
 
 // Milliseconds of the last edit, per stage. GPU backend: the stages' kernel
