@@ -135,5 +135,28 @@ TEST(FilterQuality, RealDiscs) {
   }
 }
 
+// Cycle spinning: a crease crossing the 2^K blocks obliquely comes out lumpy
+// from one decimated projection and smooth from the average over shifts.
+TEST(FilterQuality, CycleSpinningSmoothsAnObliqueCrease) {
+  Mesh crease = generate::square_grid(97);
+  const double c = std::cos(0.5), s = std::sin(0.5);
+  for (auto& p : crease.positions) p.z = 0.15 * std::abs(c * (p.x - 0.5) + s * (p.y - 0.5));
+  double ratio[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    pipeline::SessionOptions o = options();
+    o.sampling.resolution = 128;
+    o.filter_shifts = k == 0 ? 1 : 2;
+    EditSession session(crease, o);
+    const SurfaceChange change = filtered(session, "smooth-details=3");
+    ratio[k] = change.roughness_ratio;
+    EXPECT_EQ(change.folded, 0u);
+  }
+  std::printf(
+      "oblique crease, smooth-details=3 at N = 128: roughness x%.3g without cycle spinning, x%.3g with\n",
+      ratio[0], ratio[1]);
+  EXPECT_LT(ratio[1], ratio[0]);
+  EXPECT_LT(ratio[1], 1.0);
+}
+
 }  // namespace
 }  // namespace meshwave

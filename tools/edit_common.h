@@ -38,7 +38,8 @@ inline std::vector<OptionSpec> session_option_specs() {
       {"levels", "L", "wavelet levels (default: down to an 8x8 LL band)"},
       {"no-fold-repair", "", "leave folded faces as the synthesis gives them (no fold guard)"},
       {"filter-shifts", "S",
-       "circular shifts per axis the filter's change of the mesh is averaged over (cycle spinning; default 2, "
+       "circular shifts per axis the filter's change of the mesh is averaged over (cycle spinning; default "
+       "2, "
        "1: none; docs/FILTERS.md)"},
       {"boundary", "odd|coons",
        "how the transform treats the square's border: odd extension (default, local) or the Coons "
