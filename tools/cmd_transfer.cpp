@@ -73,12 +73,7 @@ int run_transfer(const Args& args) {
   if (args.flag("json")) {
     nlohmann::json j;
     auto& t = j["transfer"];
-    t["surface"] = {{"faces", change.faces},
-                    {"folded", change.folded},
-                    {"folded_share", change.folded_share},
-                    {"turned_45", change.turned},
-                    {"turned_45_share", change.turned_share},
-                    {"roughness_ratio", change.roughness_ratio}};
+    t["surface"] = surface_change_json(change);
     t["fold_repair"] = {{"threshold_degrees", options.fold_repair.fold_degrees},
                         {"turned_before", result.fold_repair.turned_before},
                         {"turned_after", result.fold_repair.turned_after},

@@ -151,6 +151,19 @@ inline std::vector<OptionSpec> proxy_edit_option_specs() {
           {"proxy", "EDITED.glb", "an edited copy of DIR/proxy.glb (same vertex order)"}};
 }
 
+// What an edit did to the surface (host/mesh/surface_change.h), for --json.
+inline nlohmann::json surface_change_json(const SurfaceChange& change) {
+  return {{"faces", change.faces},
+          {"folded", change.folded},
+          {"folded_share", change.folded_share},
+          {"turned_45", change.turned},
+          {"turned_45_share", change.turned_share},
+          {"roughness_before", change.roughness_before},
+          {"roughness_after", change.roughness_after},
+          {"roughness_ratio", change.roughness_ratio},
+          {"rms_move", change.rms_move}};
+}
+
 // The contract's "edit" object.
 inline nlohmann::json edit_report(const pipeline::EditSession& session,
                                   std::span<const glm::dvec3> positions) {
@@ -206,15 +219,7 @@ inline void write_edit_result(const Args& args, const std::string& command, cons
     nlohmann::json j;
     j["edit"] = edit_report(session, positions);
     j["edit"]["filter"] = filter_name;
-    j["edit"]["surface"] = {{"faces", change.faces},
-                            {"folded", change.folded},
-                            {"folded_share", change.folded_share},
-                            {"turned_45", change.turned},
-                            {"turned_45_share", change.turned_share},
-                            {"roughness_before", change.roughness_before},
-                            {"roughness_after", change.roughness_after},
-                            {"roughness_ratio", change.roughness_ratio},
-                            {"rms_move", change.rms_move}};
+    j["edit"]["surface"] = surface_change_json(change);
     j["output"] = output;
     print_json(j.dump());
   }

@@ -11,6 +11,51 @@
 
 namespace meshwave::fourier {
 
+namespace {
+
+// The signal's residual over the transformed grid (3 side^2: the odd
+// extension of s - B, or s - Coons(s), or s) and its patch (3 N^2; zero
+// for BoundaryHandling::none).
+void boundary_residual(std::vector<double>& residual, std::vector<double>& patch,
+                       std::span<const double> planar, int resolution, wavelet::BoundaryHandling boundary) {
+  const std::size_t plane = std::size_t(resolution) * resolution;
+  const int side = wavelet::transform_side(boundary, resolution);
+  patch.assign(3 * plane, 0.0);
+  residual.assign(3 * std::size_t(side) * side, 0.0);
+  if (boundary == wavelet::BoundaryHandling::odd_extension) {
+    wavelet::odd_extension_cpu(residual, patch, planar, resolution);
+    return;
+  }
+  if (boundary == wavelet::BoundaryHandling::coons_residual) wavelet::coons_patch(patch, planar, resolution);
+  for (std::size_t k = 0; k < 3 * plane; ++k) residual[k] = planar[k] - patch[k];
+}
+
+void dft(std::span<std::complex<float>> out, std::span<const std::complex<float>> in, int side, int channels,
+         FftDirection direction, Backend backend) {
+  if (backend == Backend::gpu)
+    fft2_gpu(gpu::Context::shared(), out, in, side, channels, direction);
+  else
+    fft2_cpu(out, in, side, channels, direction);
+}
+
+// The real part of the middle N x N of three planar side x side channels,
+// plus `patch` (3 N^2, may be empty), as one dvec3 per sample.
+std::vector<glm::dvec3> middle(std::span<const std::complex<float>> back, int side, int resolution,
+                               std::span<const double> patch) {
+  const std::size_t plane = std::size_t(resolution) * resolution, side_plane = std::size_t(side) * side;
+  const std::size_t origin = (std::size_t(side) - resolution) / 2;
+  std::vector<glm::dvec3> out(plane);
+  for (std::size_t y = 0; y < std::size_t(resolution); ++y)
+    for (std::size_t x = 0; x < std::size_t(resolution); ++x) {
+      const std::size_t i = y * resolution + x, e = (y + origin) * side + x + origin;
+      for (int c = 0; c < 3; ++c)
+        out[i][c] = double(back[c * side_plane + e].real()) + (patch.empty() ? 0.0 : patch[c * plane + i]);
+    }
+  return out;
+}
+
+}  // namespace
+
 FourierBand fourier_band(int resolution, int levels, int kx, int ky) {
   const int fx = std::min(kx, resolution - kx), fy = std::min(ky, resolution - ky);
   const int peak = std::max(fx, fy);
@@ -57,21 +102,9 @@ std::vector<glm::dvec3> fourier_displacement(std::span<const glm::dvec3> origina
     for (int c = 0; c < 3; ++c) delta_planar[c * plane + i] = edited[i][c] - proxy[i][c];
   const int side = wavelet::transform_side(options.boundary, resolution);
   const std::size_t side_plane = std::size_t(side) * side;
-  std::vector<double> original_patch(3 * plane, 0.0), delta_patch(3 * plane, 0.0);
-  std::vector<double> original_residual(3 * side_plane), delta_residual(3 * side_plane);
-  if (options.boundary == wavelet::BoundaryHandling::odd_extension) {
-    wavelet::odd_extension_cpu(original_residual, original_patch, original_planar, resolution);
-    wavelet::odd_extension_cpu(delta_residual, delta_patch, delta_planar, resolution);
-  } else {
-    if (options.boundary == wavelet::BoundaryHandling::coons_residual) {
-      wavelet::coons_patch(original_patch, original_planar, resolution);
-      wavelet::coons_patch(delta_patch, delta_planar, resolution);
-    }
-    for (std::size_t k = 0; k < 3 * plane; ++k) {
-      original_residual[k] = original_planar[k] - original_patch[k];
-      delta_residual[k] = delta_planar[k] - delta_patch[k];
-    }
-  }
+  std::vector<double> original_residual, original_patch, delta_residual, delta_patch;
+  boundary_residual(original_residual, original_patch, original_planar, resolution, options.boundary);
+  boundary_residual(delta_residual, delta_patch, delta_planar, resolution, options.boundary);
 
   // Six channels in one batch: r_M (x, y, z), then r_D.
   std::vector<std::complex<float>> signal(6 * side_plane), spectrum(6 * side_plane);
@@ -79,11 +112,7 @@ std::vector<glm::dvec3> fourier_displacement(std::span<const glm::dvec3> origina
     signal[k] = float(original_residual[k]);
     signal[3 * side_plane + k] = float(delta_residual[k]);
   }
-  const bool gpu = options.backend == Backend::gpu;
-  if (gpu)
-    fft2_gpu(gpu::Context::shared(), spectrum, signal, side, 6, FftDirection::forward);
-  else
-    fft2_cpu(spectrum, signal, side, 6, FftDirection::forward);
+  dft(spectrum, signal, side, 6, FftDirection::forward, options.backend);
 
   // f = (g_M - 1) F(r_M) + g_D F(r_D), per bin and channel.
   const int levels = static_cast<int>(gains.levels);
@@ -99,19 +128,8 @@ std::vector<glm::dvec3> fourier_displacement(std::span<const glm::dvec3> origina
       }
     }
   std::vector<std::complex<float>> back(3 * side_plane);
-  if (gpu)
-    fft2_gpu(gpu::Context::shared(), back, combined, side, 3, FftDirection::inverse);
-  else
-    fft2_cpu(back, combined, side, 3, FftDirection::inverse);
-
-  const std::size_t origin = (std::size_t(side) - resolution) / 2;
-  std::vector<glm::dvec3> displacement(plane);
-  for (std::size_t y = 0; y < std::size_t(resolution); ++y)
-    for (std::size_t x = 0; x < std::size_t(resolution); ++x) {
-      const std::size_t i = y * resolution + x, e = (y + origin) * side + x + origin;
-      for (int c = 0; c < 3; ++c)
-        displacement[i][c] = double(back[c * side_plane + e].real()) + delta_patch[c * plane + i];
-    }
+  dft(back, combined, side, 3, FftDirection::inverse, options.backend);
+  const std::vector<glm::dvec3> displacement = middle(back, side, resolution, delta_patch);
   return displacement;
 }
 
@@ -128,24 +146,13 @@ std::vector<glm::dvec3> fourier_detail(std::span<const glm::dvec3> samples, int 
       detail_levels < 1 || detail_levels > int(gains.levels))
     throw InputError("fourier detail: " + std::to_string(detail_levels) + " detail levels of " +
                      std::to_string(gains.levels));
-  const std::vector<double> planar = wavelet::to_planar(samples);
   const int side = wavelet::transform_side(options.boundary, resolution);
   const std::size_t side_plane = std::size_t(side) * side;
-  std::vector<double> patch(3 * plane, 0.0), residual(3 * side_plane);
-  if (options.boundary == wavelet::BoundaryHandling::odd_extension) {
-    wavelet::odd_extension_cpu(residual, patch, planar, resolution);
-  } else {
-    if (options.boundary == wavelet::BoundaryHandling::coons_residual)
-      wavelet::coons_patch(patch, planar, resolution);
-    for (std::size_t k = 0; k < 3 * plane; ++k) residual[k] = planar[k] - patch[k];
-  }
+  std::vector<double> residual, patch;
+  boundary_residual(residual, patch, wavelet::to_planar(samples), resolution, options.boundary);
   std::vector<std::complex<float>> signal(3 * side_plane), spectrum(3 * side_plane), back(3 * side_plane);
   for (std::size_t k = 0; k < signal.size(); ++k) signal[k] = float(residual[k]);
-  const bool gpu = options.backend == Backend::gpu;
-  if (gpu)
-    fft2_gpu(gpu::Context::shared(), spectrum, signal, side, 3, FftDirection::forward);
-  else
-    fft2_cpu(spectrum, signal, side, 3, FftDirection::forward);
+  dft(spectrum, signal, side, 3, FftDirection::forward, options.backend);
   const int levels = static_cast<int>(gains.levels);
   for (int ky = 0; ky < side; ++ky)
     for (int kx = 0; kx < side; ++kx) {
@@ -156,17 +163,8 @@ std::vector<glm::dvec3> fourier_detail(std::span<const glm::dvec3> samples, int 
         spectrum[c * side_plane + bin] *=
             detail ? gains.deformation[synth::BandGains::index(b.level, b.band, c)] : 0.0f;
     }
-  if (gpu)
-    fft2_gpu(gpu::Context::shared(), back, spectrum, side, 3, FftDirection::inverse);
-  else
-    fft2_cpu(back, spectrum, side, 3, FftDirection::inverse);
-  const std::size_t origin = (std::size_t(side) - resolution) / 2;
-  std::vector<glm::dvec3> detail(plane);
-  for (std::size_t y = 0; y < std::size_t(resolution); ++y)
-    for (std::size_t x = 0; x < std::size_t(resolution); ++x)
-      for (int c = 0; c < 3; ++c)
-        detail[y * resolution + x][c] =
-            double(back[c * side_plane + (y + origin) * side + x + origin].real());
+  dft(back, spectrum, side, 3, FftDirection::inverse, options.backend);
+  const std::vector<glm::dvec3> detail = middle(back, side, resolution, {});
   return detail;
 }
 
