@@ -18,7 +18,7 @@ TEST(FoldRepair, AnEditThatFoldsNothingIsLeftBitForBit) {
   std::vector<glm::dvec3> after = m.positions;
   for (auto& p : after) p.z += 0.05 * std::sin(6 * p.x) * std::cos(5 * p.y);
   const std::vector<glm::dvec3> copy = after;
-  const auto report = pipeline::repair_folds(after, m.positions, m, pipeline::vertex_adjacency(m));
+  const auto report = pipeline::repair_folds(after, m.positions, m, vertex_adjacency(m));
   EXPECT_EQ(report.turned_before, 0u);
   EXPECT_EQ(report.rounds, 0);
   for (std::size_t v = 0; v < after.size(); ++v) ASSERT_EQ(after[v], copy[v]) << "vertex " << v;
@@ -43,7 +43,7 @@ TEST(FoldRepair, AliasedJitterIsUnfoldedLocally) {
   }
   const std::vector<glm::dvec3> before_repair = after;
   ASSERT_GT(measure_surface_change(m, after).folded, 0u);
-  const auto report = pipeline::repair_folds(after, m.positions, m, pipeline::vertex_adjacency(m));
+  const auto report = pipeline::repair_folds(after, m.positions, m, vertex_adjacency(m));
   EXPECT_GT(report.turned_before, 0u);
   EXPECT_EQ(report.turned_after, 0u);
   EXPECT_EQ(measure_surface_change(m, after).folded, 0u);

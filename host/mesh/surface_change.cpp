@@ -11,61 +11,19 @@
 #include "host/mesh/normals.h"
 
 namespace meshwave {
-namespace {
-
-// Vertices on a boundary edge (an edge used by one triangle).
-std::vector<char> boundary_vertices(const Mesh& mesh) {
-  std::vector<std::pair<uint64_t, int>> edges;
-  edges.reserve(3 * mesh.triangles.size());
-  for (const glm::uvec3& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = t[k], b = t[(k + 1) % 3];
-      edges.push_back({(uint64_t(std::min(a, b)) << 32) | std::max(a, b), 1});
-    }
-  std::sort(edges.begin(), edges.end());
-  std::vector<char> on_boundary(mesh.positions.size(), 0);
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j].first == edges[i].first) ++j;
-    if (j - i == 1) {
-      on_boundary[edges[i].first >> 32] = 1;
-      on_boundary[edges[i].first & 0xffffffffu] = 1;
-    }
-    i = j;
-  }
-  return on_boundary;
+double roughness(const Mesh& mesh) {
+  return roughness(mesh, vertex_adjacency(mesh));
 }
 
-}  // namespace
-
-double roughness(const Mesh& mesh) {
-  const std::size_t n = mesh.positions.size();
-  std::vector<glm::dvec3> sum(n, glm::dvec3(0.0));
-  std::vector<uint32_t> count(n, 0);
-  // Each undirected edge once: the uniform Laplacian over distinct neighbours.
-  std::vector<uint64_t> edges;
-  edges.reserve(3 * mesh.triangles.size());
-  for (const glm::uvec3& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = t[k], b = t[(k + 1) % 3];
-      edges.push_back((uint64_t(std::min(a, b)) << 32) | std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  for (uint64_t e : edges) {
-    const uint32_t a = uint32_t(e >> 32), b = uint32_t(e & 0xffffffffu);
-    sum[a] += mesh.positions[b];
-    sum[b] += mesh.positions[a];
-    ++count[a];
-    ++count[b];
-  }
-  const std::vector<char> on_boundary = boundary_vertices(mesh);
+double roughness(const Mesh& mesh, const VertexAdjacency& adjacency) {
   const std::vector<glm::dvec3> normals = angle_weighted_normals(mesh);
   double energy = 0;
-  for (std::size_t v = 0; v < n; ++v) {
-    if (on_boundary[v] || count[v] == 0) continue;
-    const glm::dvec3 laplacian = sum[v] / double(count[v]) - mesh.positions[v];
-    const double along = glm::dot(laplacian, normals[v]);
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    const uint32_t begin = adjacency.offsets[v], end = adjacency.offsets[v + 1];
+    if (adjacency.on_boundary[v] || begin == end) continue;
+    glm::dvec3 sum(0.0);
+    for (uint32_t k = begin; k < end; ++k) sum += mesh.positions[adjacency.neighbours[k]];
+    const double along = glm::dot(sum / double(end - begin) - mesh.positions[v], normals[v]);
     energy += along * along;
   }
   return energy;
@@ -95,9 +53,11 @@ SurfaceChange measure_surface_change(const Mesh& before, std::span<const glm::dv
     out.folded_share = double(out.folded) / double(out.faces);
     out.turned_share = double(out.turned) / double(out.faces);
   }
-  Mesh moved{std::vector<glm::dvec3>(after.begin(), after.end()), before.triangles};
-  out.roughness_before = roughness(before);
-  out.roughness_after = roughness(moved);
+  // One adjacency for both states: the connectivity is the same.
+  const VertexAdjacency adjacency = vertex_adjacency(before);
+  const Mesh moved{std::vector<glm::dvec3>(after.begin(), after.end()), before.triangles};
+  out.roughness_before = roughness(before, adjacency);
+  out.roughness_after = roughness(moved, adjacency);
   out.roughness_ratio = out.roughness_before > 0 ? out.roughness_after / out.roughness_before
                                                  : (out.roughness_after > 0 ? INFINITY : 1.0);
   double squares = 0;

@@ -15,6 +15,7 @@
 #include <glm/vec3.hpp>
 #include <span>
 
+#include "host/mesh/adjacency.h"
 #include "host/mesh/mesh.h"
 
 namespace meshwave {
@@ -42,7 +43,9 @@ struct SurfaceChange {
 SurfaceChange measure_surface_change(const Mesh& before, std::span<const glm::dvec3> after,
                                      const SurfaceChangeOptions& options = {});
 
-// The roughness of one state (see above).
+// The roughness of one state (see above); the second form reuses an
+// adjacency of the same connectivity.
 double roughness(const Mesh& mesh);
+double roughness(const Mesh& mesh, const VertexAdjacency& adjacency);
 
 }  // namespace meshwave

@@ -9,29 +9,6 @@
 
 namespace meshwave::pipeline {
 
-VertexAdjacency vertex_adjacency(const Mesh& mesh) {
-  const std::size_t n = mesh.positions.size();
-  std::vector<uint64_t> edges;
-  edges.reserve(6 * mesh.triangles.size());
-  for (const glm::uvec3& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = t[k], b = t[(k + 1) % 3];
-      edges.push_back((uint64_t(a) << 32) | b);
-      edges.push_back((uint64_t(b) << 32) | a);
-    }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  VertexAdjacency adjacency;
-  adjacency.offsets.assign(n + 1, 0);
-  adjacency.neighbours.resize(edges.size());
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    ++adjacency.offsets[(edges[i] >> 32) + 1];
-    adjacency.neighbours[i] = uint32_t(edges[i] & 0xffffffffu);
-  }
-  for (std::size_t v = 0; v < n; ++v) adjacency.offsets[v + 1] += adjacency.offsets[v];
-  return adjacency;
-}
-
 FoldRepairReport repair_folds(std::span<glm::dvec3> positions, std::span<const glm::dvec3> reference,
                               const Mesh& mesh, const VertexAdjacency& adjacency,
                               const FoldRepairOptions& options) {

@@ -29,6 +29,7 @@
 #include <span>
 #include <vector>
 
+#include "host/mesh/adjacency.h"
 #include "host/mesh/mesh.h"
 
 namespace meshwave::pipeline {
@@ -47,14 +48,6 @@ struct FoldRepairReport {
   uint64_t vertices_moved = 0;  // vertices whose displacement the repair changed
   int rounds = 0;               // rounds run
 };
-
-// Vertex adjacency of a mesh (CSR: the neighbours of v are
-// neighbours[offsets[v] .. offsets[v+1])), built once and reused per edit.
-struct VertexAdjacency {
-  std::vector<uint32_t> offsets;
-  std::vector<uint32_t> neighbours;
-};
-VertexAdjacency vertex_adjacency(const Mesh& mesh);
 
 // Repairs `positions` (one per vertex of `mesh`) in place, against
 // `reference`: a face is repaired when its normal in `positions` turned past

@@ -184,13 +184,12 @@ int EditSession::coarsest_changed_level(const synth::SynthesisPlan& plan) const 
   return coarsest;
 }
 
-int EditSession::filter_shift_count(const synth::SynthesisPlan& plan) const {
+int EditSession::filter_shift_count(const synth::SynthesisPlan& plan, int coarsest_level) const {
   // Only on the periodic odd extension, and only without per-coefficient
   // regions (their masks are laid on the unshifted coefficients).
   if (options_.boundary != wavelet::BoundaryHandling::odd_extension || plan.region_count() > 0) return 1;
-  const int level = coarsest_changed_level(plan);
-  if (level <= 0 || level >= 31) return 1;
-  return std::clamp(options_.filter_shifts, 1, 1 << level);
+  if (coarsest_level <= 0 || coarsest_level >= 31) return 1;
+  return std::clamp(options_.filter_shifts, 1, 1 << coarsest_level);
 }
 
 void EditSession::compute_offset() {
@@ -214,9 +213,10 @@ void EditSession::compute_offset() {
     }
     const Spectra& s = spectra(plan.wavelet);
     const synth::SynthesisPlan change_plan = synth::original_change_plan(plan);
-    const int shifts = filter_shift_count(plan);
+    const int coarsest = coarsest_changed_level(plan);
+    const int shifts = filter_shift_count(plan, coarsest);
+    const std::vector<double>& f = s.original.coefficients;  // DWT of the unshifted extension
     if (shifts <= 1) {
-      const std::vector<double>& f = s.original.coefficients;
       synth::synthesize_spectrum_cpu<double>(change, f, f, f, change_plan);
       wavelet::dwt2_inverse_cpu(out, change, side_, s.transform.dwt);
       return;
@@ -228,19 +228,23 @@ void EditSession::compute_offset() {
     // The extended signal is periodic, so it is filtered under `shifts` x
     // `shifts` circular shifts spread over one 2^K block and the results,
     // shifted back, are averaged.
-    const int block = 1 << coarsest_changed_level(plan), stride = std::max(1, block / shifts);
+    const int block = 1 << coarsest, stride = std::max(1, block / shifts);
     std::vector<double> rolled(count), spectrum(count), filtered(count);
     std::fill(out.begin(), out.end(), 0.0);
     const std::size_t m = std::size_t(side_);
     for (int sy = 0; sy < shifts; ++sy)
       for (int sx = 0; sx < shifts; ++sx) {
         const std::size_t dx = std::size_t(sx * stride) % m, dy = std::size_t(sy * stride) % m;
-        for (std::size_t c = 0; c < 3; ++c)
-          for (std::size_t y = 0; y < m; ++y)
-            for (std::size_t x = 0; x < m; ++x)
-              rolled[c * m * m + ((y + dy) % m) * m + (x + dx) % m] =
-                  extended_original_[c * m * m + y * m + x];
-        wavelet::dwt2_forward_cpu(spectrum, rolled, side_, s.transform.dwt);
+        if (dx == 0 && dy == 0) {
+          spectrum = f;  // the unshifted spectrum is f_M itself
+        } else {
+          for (std::size_t c = 0; c < 3; ++c)
+            for (std::size_t y = 0; y < m; ++y)
+              for (std::size_t x = 0; x < m; ++x)
+                rolled[c * m * m + ((y + dy) % m) * m + (x + dx) % m] =
+                    extended_original_[c * m * m + y * m + x];
+          wavelet::dwt2_forward_cpu(spectrum, rolled, side_, s.transform.dwt);
+        }
         synth::synthesize_spectrum_cpu<double>(change, spectrum, spectrum, spectrum, change_plan);
         wavelet::dwt2_inverse_cpu(filtered, change, side_, s.transform.dwt);
         for (std::size_t c = 0; c < 3; ++c)

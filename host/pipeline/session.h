@@ -16,12 +16,16 @@
 // gain 1). The first term depends on the filter only and is computed once
 // per filter in double (the offset); per edit the session gathers delta at
 // the samples, extends it, transforms it, applies g_D (host/synth), inverts,
-// and interpolates inverse (+ patch) + offset at every original vertex (host/pipeline/inverse_sampling.h:
-// interpolating the displacement, not positions, keeps every detail finer than the grid, so an identity edit
-// is exact). Working on delta keeps float precision on the small differences, and needs neither f_Mi nor
-// IDWT(f_M) at edit time. A region in another wavelet (paper Fig. 5f-h) adds one transform, synthesis and
-// inverse in that wavelet, blended by its mask; C(delta) is common to both and the offsets are blended once
-// per filter.
+// and interpolates inverse + patch at every original vertex
+// (host/pipeline/inverse_sampling.h: interpolating the displacement, not
+// positions, keeps every detail finer than the grid, so an identity edit is
+// exact); the offset, averaged over each vertex's footprint once per filter,
+// is added on the host and guarded against folds (host/pipeline/
+// fold_repair.h). Working on delta keeps float precision on the small
+// differences, and needs neither f_Mi nor IDWT(f_M) at edit time. A region
+// in another wavelet (paper Fig. 5f-h) adds one transform, synthesis and
+// inverse in that wavelet, blended by its mask; the patch is common to both
+// and the offsets are blended once per filter.
 //
 // GPU backend: one command buffer per edit, data resident on the device:
 // upload D (16 bytes per proxy vertex) -> gather -> odd extension -> forward
@@ -140,7 +144,7 @@ class EditSession {
   // The coarsest level whose g_M differs from 1 (0: none), and the shifts per
   // axis of the cycle spinning for a plan.
   int coarsest_changed_level(const synth::SynthesisPlan& plan) const;
-  int filter_shift_count(const synth::SynthesisPlan& plan) const;
+  int filter_shift_count(const synth::SynthesisPlan& plan, int coarsest_level) const;
   void edit_cpu(std::span<const glm::dvec3> proxy_delta, std::span<glm::dvec3> positions);
   void edit_gpu(std::span<const glm::dvec3> proxy_delta, std::span<glm::dvec3> positions);
   GpuState& gpu_state();

@@ -209,34 +209,41 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
     throw InputError("transfer: " + plan.separate.front().label + " names the wavelet " +
                      plan.separate.front().wavelet +
                      "; a region in another wavelet is not supported by transfer (use --wavelet)");
-  HighParts detail_parts =
-      high_part(detail_samples, n, transform, options.detail_levels, options.backend, &plan);
-  if (options.transform == DetailTransform::fourier) {
-    if (plan.region_count() > 0)
-      throw InputError(
-          "transfer: a filter with regions has no Fourier counterpart (a DFT bin has no position)");
-    fourier::FourierEditOptions fourier_options;
-    fourier_options.backend = options.backend;
-    fourier_options.boundary = transform.boundary;
-    const synth::BandGains ones = synth::BandGains::ones(uint32_t(result.levels));
+  const bool fourier_bands = options.transform == DetailTransform::fourier;
+  if (fourier_bands && plan.region_count() > 0)
+    throw InputError(
+        "transfer: a filter with regions has no Fourier counterpart (a DFT bin has no position)");
+  fourier::FourierEditOptions fourier_options;
+  fourier_options.backend = options.backend;
+  fourier_options.boundary = transform.boundary;
+  const synth::BandGains ones = synth::BandGains::ones(uint32_t(result.levels));
+  HighParts detail_parts;
+  if (fourier_bands) {
     detail_parts.high =
         fourier::fourier_detail(detail_samples, n, ones, options.detail_levels, fourier_options);
-    detail_parts.filtered =
-        fourier::fourier_detail(detail_samples, n, plan.tables.at(0), options.detail_levels, fourier_options);
+    detail_parts.filtered = plan.is_identity()
+                                ? detail_parts.high
+                                : fourier::fourier_detail(detail_samples, n, plan.tables.at(0),
+                                                          options.detail_levels, fourier_options);
+  } else {
+    detail_parts = high_part(detail_samples, n, transform, options.detail_levels, options.backend, &plan);
   }
   const std::vector<glm::dvec3>& detail_high = detail_parts.high;
   const std::vector<glm::dvec3>& detail_transferred = detail_parts.filtered;
   const bool framed = options.frames != DetailFrames::world;
   HighParts base_parts;
-  if (options.replace || framed || synth::changes_original(plan))
-    base_parts = high_part(grid.positions, n, transform, options.detail_levels, options.backend, &plan, true);
-  if (options.transform == DetailTransform::fourier && !base_parts.high.empty()) {
-    fourier::FourierEditOptions fourier_options;
-    fourier_options.backend = options.backend;
-    fourier_options.boundary = transform.boundary;
-    base_parts.high =
-        fourier::fourier_detail(grid.positions, n, synth::BandGains::ones(uint32_t(result.levels)),
-                                options.detail_levels, fourier_options);
+  if (options.replace || framed || synth::changes_original(plan)) {
+    if (fourier_bands) {  // B's change by g_M stays a wavelet one (docs/TRANSFER.md)
+      if (synth::changes_original(plan))
+        base_parts.change =
+            high_part(grid.positions, n, transform, options.detail_levels, options.backend, &plan, true)
+                .change;
+      base_parts.high =
+          fourier::fourier_detail(grid.positions, n, ones, options.detail_levels, fourier_options);
+    } else {
+      base_parts =
+          high_part(grid.positions, n, transform, options.detail_levels, options.backend, &plan, true);
+    }
   }
   const std::vector<glm::dvec3>& base_high = base_parts.high;
   result.ms.analyse = watch.ms();

@@ -263,7 +263,6 @@ std::vector<T> extend_evenly(std::span<const T> values, int resolution) {
       out[std::size_t(y) * side + x] = values[std::size_t(source[y]) * n + source[x]];
   return out;
 }
-template std::vector<float> extend_evenly<float>(std::span<const float>, int);
 template std::vector<glm::dvec2> extend_evenly<glm::dvec2>(std::span<const glm::dvec2>, int);
 
 void coons_residual_cpu(std::span<float> residual, std::span<float> patch, std::span<const float> samples,
