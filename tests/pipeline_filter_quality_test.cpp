@@ -158,5 +158,37 @@ TEST(FilterQuality, CycleSpinningSmoothsAnObliqueCrease) {
   EXPECT_LT(ratio[1], 1.0);
 }
 
+// The footprint average: on a mesh much coarser than the grid, a filter that
+// rounds a crease within a few samples must not move the crease's vertices
+// by the full rounding while their neighbours, several cells away, stay put.
+TEST(FilterQuality, ACoarseCreaseIsRoundedEvenly) {
+  Mesh crease = generate::square_grid(17);  // 16 cells across: 16 grid samples per mesh edge at N = 256
+  for (auto& p : crease.positions) p.z = 0.2 * std::abs(p.x - 0.5);
+  pipeline::SessionOptions o = options();
+  o.sampling.mode = sampling::SamplingMode::regular;
+  o.filter_shifts = 1;
+  o.fold_repair.enabled = false;
+  EditSession s(crease, o);
+  std::vector<glm::dvec3> out;
+  filtered(s, "smooth-details=3", &out);
+  // Mean move of the crease's interior vertices against their neighbours one column away.
+  double on_crease = 0, beside = 0;
+  int count = 0;
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    const glm::dvec3 p = s.mesh().positions[v];
+    if (p.y <= 0 || p.y >= 1) continue;
+    const double d = glm::length(out[v] - p);
+    if (std::abs(p.x - 0.5) < 1e-9) on_crease += d, ++count;
+    if (std::abs(std::abs(p.x - 0.5) - 1.0 / 16) < 1e-9) beside += d;
+  }
+  on_crease /= count;
+  beside /= 2 * count;
+  std::printf("coarse crease: mean move on the crease %.3g, one column beside it %.3g\n", on_crease, beside);
+  EXPECT_GT(on_crease, 0.0);
+  // Measured: 3.4e-6 on the crease, 8.8e-7 beside it (a ratio of 0.26); read
+  // at the vertices alone, 4.3e-4 against 1.8e-5 (0.04).
+  EXPECT_GT(beside, 0.1 * on_crease);
+}
+
 }  // namespace
 }  // namespace meshwave
