@@ -607,6 +607,10 @@ Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOp
   }
   if (options.guard_uv)
     for (uint32_t c : param.corners) om.status(OMesh::VertexHandle(int(c))).set_locked(true);
+  for (uint32_t v : options.locked_vertices) {
+    if (v >= n) throw InputError("build_proxy: locked vertex " + std::to_string(v) + " is out of range");
+    om.status(OMesh::VertexHandle(int(v))).set_locked(true);
+  }
 
   // Vertex and face indices stay those of `mesh` while decimating (deleted ones are only
   // flagged), so uv and quadric inputs are plain arrays indexed like the mesh.

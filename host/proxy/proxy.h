@@ -47,6 +47,10 @@ struct ProxyOptions {
   bool guard_uv = true;
   // Also locate every original vertex in the proxy's uv triangulation (Proxy::locations).
   bool locate_vertices = true;
+  // Vertices no collapse may remove (indices into the mesh), besides the corners: the seam
+  // copies of a cut closed mesh (host/mesh/cut.h), so that both sides of a seam keep the same
+  // vertices and the welded proxy is watertight.
+  std::vector<uint32_t> locked_vertices;
 };
 
 // Where a uv point lies in a triangulation: the triangle that contains it and the

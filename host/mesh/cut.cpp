@@ -1,0 +1,420 @@
+#include "host/mesh/cut.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <span>
+
+#include "host/common/errors.h"
+
+namespace meshwave {
+namespace {
+
+class UnionFind {
+ public:
+  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
+  uint32_t find(uint32_t x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  bool unite(uint32_t a, uint32_t b) {
+    a = find(a), b = find(b);
+    if (a == b) return false;
+    parent_[std::max(a, b)] = std::min(a, b);
+    return true;
+  }
+
+ private:
+  std::vector<uint32_t> parent_;
+};
+
+constexpr uint32_t kNone = 0xffffffffu;
+
+// The undirected edges of a mesh with their (at most two, when manifold) faces.
+struct Edge {
+  uint32_t a = 0, b = 0;             // a < b
+  uint32_t face[2] = {kNone, kNone};  // faces in order of appearance
+  uint32_t count = 0;                 // triangles using the edge
+  bool forward[2] = {false, false};   // face k traverses a -> b
+};
+
+struct EdgeTable {
+  std::vector<Edge> edges;
+  std::vector<uint32_t> face_edges;  // 3 per face: edge of face corner k -> k+1
+};
+
+EdgeTable edge_table(const Mesh& mesh) {
+  const std::size_t nf = mesh.triangles.size();
+  std::vector<std::pair<uint64_t, uint32_t>> half(nf * 3);
+  for (std::size_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = mesh.triangles[f][k], b = mesh.triangles[f][(k + 1) % 3];
+      half[f * 3 + k] = {uint64_t(std::min(a, b)) << 32 | std::max(a, b), uint32_t(f * 3 + k)};
+    }
+  std::sort(half.begin(), half.end());
+  EdgeTable table;
+  table.face_edges.resize(nf * 3);
+  for (std::size_t i = 0; i < half.size();) {
+    std::size_t j = i;
+    Edge e;
+    e.a = uint32_t(half[i].first >> 32);
+    e.b = uint32_t(half[i].first & 0xffffffffu);
+    for (; j < half.size() && half[j].first == half[i].first; ++j) {
+      const uint32_t f = half[j].second / 3, k = half[j].second % 3;
+      if (e.count < 2) {
+        e.face[e.count] = f;
+        e.forward[e.count] = mesh.triangles[f][k] == e.a;
+      }
+      ++e.count;
+      table.face_edges[half[j].second] = uint32_t(table.edges.size());
+    }
+    table.edges.push_back(e);
+    i = j;
+  }
+  return table;
+}
+
+// Corner index of vertex v in face f.
+uint32_t corner_of(const Mesh& mesh, uint32_t f, uint32_t v) {
+  const glm::uvec3 t = mesh.triangles[f];
+  return f * 3 + (t.x == v ? 0 : t.y == v ? 1 : 2);
+}
+
+std::string edge_name(const Edge& e) { return "(" + std::to_string(e.a) + ", " + std::to_string(e.b) + ")"; }
+
+// Union of the corners around each vertex across the interior edges `joined`
+// accepts: each class is one wedge (one vertex of the cut mesh).
+UnionFind corner_wedges(const Mesh& mesh, const EdgeTable& table, const std::function<bool(uint32_t)>& joined) {
+  UnionFind corners(mesh.triangles.size() * 3);
+  for (uint32_t e = 0; e < table.edges.size(); ++e) {
+    const Edge& edge = table.edges[e];
+    if (edge.count != 2 || !joined(e)) continue;
+    for (uint32_t v : {edge.a, edge.b})
+      corners.unite(corner_of(mesh, edge.face[0], v), corner_of(mesh, edge.face[1], v));
+  }
+  return corners;
+}
+
+// Per vertex, the number of distinct corner classes (fans) around it.
+std::vector<uint32_t> fans_per_vertex(const Mesh& mesh, UnionFind& corners) {
+  std::vector<uint32_t> fans(mesh.positions.size(), 0);
+  for (uint32_t c = 0; c < mesh.triangles.size() * 3; ++c)
+    if (corners.find(c) == c) ++fans[mesh.triangles[c / 3][c % 3]];
+  return fans;
+}
+
+std::string manifold_problem(const Mesh& mesh, const EdgeTable& table) {
+  for (const Edge& e : table.edges)
+    if (e.count > 2)
+      return "non-manifold edge " + edge_name(e) + ": " + std::to_string(e.count) +
+             " triangles share it (at most two may)";
+  for (const Edge& e : table.edges)
+    if (e.count == 2 && e.forward[0] == e.forward[1])
+      return "inconsistent orientation at edge " + edge_name(e) + ": triangles " + std::to_string(e.face[0]) +
+             " and " + std::to_string(e.face[1]) + " both traverse it the same way";
+  UnionFind corners = corner_wedges(mesh, table, [](uint32_t) { return true; });
+  const std::vector<uint32_t> fans = fans_per_vertex(mesh, corners);
+  for (uint32_t v = 0; v < fans.size(); ++v)
+    if (fans[v] > 1)
+      return "non-manifold vertex " + std::to_string(v) + ": its triangles form " + std::to_string(fans[v]) +
+             " separate fans";
+  return {};
+}
+
+// Vertex -> incident edges (CSR).
+struct VertexEdges {
+  std::vector<uint32_t> offsets, edges;
+  std::span<const uint32_t> of(uint32_t v) const {
+    return {edges.data() + offsets[v], edges.data() + offsets[v + 1]};
+  }
+};
+
+VertexEdges vertex_edges(std::size_t vertices, const std::vector<Edge>& edges) {
+  VertexEdges ve;
+  ve.offsets.assign(vertices + 1, 0);
+  for (const Edge& e : edges) ++ve.offsets[e.a + 1], ++ve.offsets[e.b + 1];
+  for (std::size_t v = 0; v < vertices; ++v) ve.offsets[v + 1] += ve.offsets[v];
+  ve.edges.resize(ve.offsets.back());
+  std::vector<uint32_t> fill(ve.offsets.begin(), ve.offsets.end() - 1);
+  for (uint32_t i = 0; i < edges.size(); ++i) ve.edges[fill[edges[i].a]++] = i, ve.edges[fill[edges[i].b]++] = i;
+  return ve;
+}
+
+// Dijkstra from every vertex with source[v] over edge weights; returns
+// distances and, per vertex, the edge it was reached through (kNone at sources).
+void dijkstra(const std::vector<Edge>& edges, const VertexEdges& ve, const std::vector<double>& weight,
+              const std::vector<char>& source, std::vector<double>& dist, std::vector<uint32_t>& via) {
+  const std::size_t n = ve.offsets.size() - 1;
+  dist.assign(n, std::numeric_limits<double>::infinity());
+  via.assign(n, kNone);
+  using Item = std::pair<double, uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (uint32_t v = 0; v < n; ++v)
+    if (source[v]) dist[v] = 0, queue.push({0.0, v});
+  while (!queue.empty()) {
+    auto [d, v] = queue.top();
+    queue.pop();
+    if (d > dist[v]) continue;
+    for (uint32_t e : ve.of(v)) {
+      const uint32_t w = edges[e].a == v ? edges[e].b : edges[e].a;
+      const double nd = d + weight[e];
+      if (nd < dist[w]) dist[w] = nd, via[w] = e, queue.push({nd, w});
+    }
+  }
+}
+
+uint32_t farthest(const std::vector<double>& dist, const std::vector<char>& referenced) {
+  uint32_t best = 0;
+  double best_d = -1;
+  for (uint32_t v = 0; v < dist.size(); ++v)
+    if (referenced[v] && std::isfinite(dist[v]) && dist[v] > best_d) best_d = dist[v], best = v;
+  return best;
+}
+
+// Splits every interior edge of `disc` whose ends are both on its boundary at
+// its midpoint; returns the number of vertices inserted.
+std::size_t split_chords(Mesh& disc, std::vector<uint32_t>& original_of) {
+  std::size_t inserted = 0;
+  for (int round = 0; round < 64; ++round) {
+    const EdgeTable table = edge_table(disc);
+    std::vector<char> on_boundary(disc.positions.size(), 0);
+    for (const Edge& e : table.edges)
+      if (e.count == 1) on_boundary[e.a] = on_boundary[e.b] = 1;
+    std::vector<char> face_used(disc.triangles.size(), 0);
+    std::size_t split = 0, pending = 0;
+    for (const Edge& e : table.edges) {
+      if (e.count != 2 || !on_boundary[e.a] || !on_boundary[e.b]) continue;
+      if (face_used[e.face[0]] || face_used[e.face[1]]) {
+        ++pending;
+        continue;
+      }
+      const uint32_t m = uint32_t(disc.positions.size());
+      disc.positions.push_back(0.5 * (disc.positions[e.a] + disc.positions[e.b]));
+      original_of.push_back(kNoVertex);
+      for (int s = 0; s < 2; ++s) {
+        const uint32_t f = e.face[s];
+        face_used[f] = 1;
+        glm::uvec3 t = disc.triangles[f];
+        // Rotate so that the edge is t.x -> t.y, then (x, m, z) and (m, y, z).
+        while (!((t.x == e.a || t.x == e.b) && (t.y == e.a || t.y == e.b))) t = glm::uvec3(t.y, t.z, t.x);
+        disc.triangles[f] = glm::uvec3(t.x, m, t.z);
+        disc.triangles.push_back(glm::uvec3(m, t.y, t.z));
+      }
+      ++split;
+    }
+    inserted += split;
+    if (split == 0 && pending == 0) break;
+  }
+  return inserted;
+}
+
+}  // namespace
+
+std::vector<MeshPart> split_parts(const Mesh& mesh) {
+  const std::size_t n = mesh.positions.size();
+  UnionFind sets(n);
+  for (const glm::uvec3& t : mesh.triangles) {
+    if (t.x >= n || t.y >= n || t.z >= n) throw InputError("split_parts: a triangle index is out of range");
+    sets.unite(t.x, t.y), sets.unite(t.x, t.z);
+  }
+  std::vector<uint32_t> part_of_root(n, kNone);
+  std::vector<MeshPart> parts;
+  std::vector<uint32_t> local(n, kNone);
+  for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
+    const glm::uvec3 t = mesh.triangles[f];
+    const uint32_t root = sets.find(t.x);
+    if (part_of_root[root] == kNone) part_of_root[root] = uint32_t(parts.size()), parts.emplace_back();
+    MeshPart& part = parts[part_of_root[root]];
+    glm::uvec3 lt;
+    for (int k = 0; k < 3; ++k) {
+      if (local[t[k]] == kNone) {
+        local[t[k]] = uint32_t(part.vertex_of.size());
+        part.vertex_of.push_back(t[k]);
+        part.mesh.positions.push_back(mesh.positions[t[k]]);
+      }
+      lt[k] = local[t[k]];
+    }
+    part.mesh.triangles.push_back(lt);
+    part.triangle_of.push_back(f);
+  }
+  return parts;
+}
+
+std::string first_manifold_problem(const Mesh& mesh) { return manifold_problem(mesh, edge_table(mesh)); }
+
+DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t n = part.positions.size(), nf = part.triangles.size();
+  if (nf == 0) throw TopologyError("cut_to_disc: the part has no triangles");
+  const EdgeTable table = edge_table(part);
+  if (std::string problem = manifold_problem(part, table); !problem.empty()) throw TopologyError(problem);
+  const std::vector<Edge>& edges = table.edges;
+
+  std::vector<char> referenced(n, 0);
+  for (const glm::uvec3& t : part.triangles) referenced[t.x] = referenced[t.y] = referenced[t.z] = 1;
+  {
+    UnionFind faces(nf);
+    for (const Edge& e : edges)
+      if (e.count == 2) faces.unite(e.face[0], e.face[1]);
+    for (uint32_t f = 1; f < nf; ++f)
+      if (faces.find(f) != 0)
+        throw TopologyError("cut_to_disc: the part is not connected through edges (triangle " +
+                            std::to_string(f) + " is in another piece)");
+  }
+
+  DiscCut cut;
+  // Boundary loops: components of the boundary-edge graph (every boundary
+  // vertex has two boundary edges on a manifold mesh).
+  const std::size_t vertices = std::size_t(std::count(referenced.begin(), referenced.end(), 1));
+  std::size_t boundary_edges = 0;
+  UnionFind loops(n);
+  std::vector<char> on_boundary(n, 0);
+  for (const Edge& e : edges)
+    if (e.count == 1) ++boundary_edges, loops.unite(e.a, e.b), on_boundary[e.a] = on_boundary[e.b] = 1;
+  for (uint32_t v = 0; v < n; ++v)
+    if (on_boundary[v] && loops.find(v) == v) ++cut.boundary_loops;
+  const long long euler = (long long)vertices - (long long)edges.size() + (long long)nf;
+  cut.genus = int((2 - (long long)cut.boundary_loops - euler) / 2);
+  (void)boundary_edges;
+
+  if (cut.boundary_loops == 1 && cut.genus == 0) {
+    cut.disc = part;
+    cut.original_of.resize(n);
+    std::iota(cut.original_of.begin(), cut.original_of.end(), 0u);
+    cut.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return cut;
+  }
+  cut.was_cut = true;
+
+  // Face normals, edge lengths and seam costs.
+  std::vector<glm::dvec3> normal(nf);
+  double area = 0;
+  for (uint32_t f = 0; f < nf; ++f) {
+    const glm::uvec3 t = part.triangles[f];
+    const glm::dvec3 c = glm::cross(part.positions[t.y] - part.positions[t.x], part.positions[t.z] - part.positions[t.x]);
+    const double l = glm::length(c);
+    area += 0.5 * l;
+    normal[f] = l > 0 ? c / l : glm::dvec3(0);
+  }
+  std::vector<double> length(edges.size()), cost(edges.size());
+  for (uint32_t e = 0; e < edges.size(); ++e) {
+    length[e] = glm::length(part.positions[edges[e].a] - part.positions[edges[e].b]);
+    const double cos_theta = edges[e].count == 2 ? glm::dot(normal[edges[e].face[0]], normal[edges[e].face[1]]) : 1.0;
+    cost[e] = length[e] * (0.1 + 0.5 * (1.0 + std::clamp(cos_theta, -1.0, 1.0)));
+  }
+
+  // The dual maximum spanning tree: the edges it crosses are not cut.
+  std::vector<uint32_t> order;
+  for (uint32_t e = 0; e < edges.size(); ++e)
+    if (edges[e].count == 2) order.push_back(e);
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return cost[x] > cost[y]; });
+  std::vector<char> in_cut(edges.size(), 0);  // interior edges of the cut graph
+  {
+    UnionFind faces(nf);
+    for (uint32_t e : order)
+      if (!faces.unite(edges[e].face[0], edges[e].face[1])) in_cut[e] = 1;
+  }
+  const VertexEdges ve = vertex_edges(n, edges);
+  // Prune dangling branches (the boundary edges always stay).
+  std::vector<uint32_t> degree(n, 0);
+  for (uint32_t e = 0; e < edges.size(); ++e)
+    if (in_cut[e] || edges[e].count == 1) ++degree[edges[e].a], ++degree[edges[e].b];
+  {
+    std::vector<uint32_t> stack;
+    for (uint32_t v = 0; v < n; ++v)
+      if (degree[v] == 1) stack.push_back(v);
+    while (!stack.empty()) {
+      const uint32_t v = stack.back();
+      stack.pop_back();
+      if (degree[v] != 1) continue;
+      for (uint32_t e : ve.of(v)) {
+        if (!in_cut[e]) continue;
+        in_cut[e] = 0;
+        const uint32_t w = edges[e].a == v ? edges[e].b : edges[e].a;
+        --degree[v];
+        if (--degree[w] == 1) stack.push_back(w);
+        break;
+      }
+    }
+  }
+  std::vector<double> dist;
+  std::vector<uint32_t> via;
+  auto add_path_to = [&](uint32_t target) {
+    for (uint32_t v = target; via[v] != kNone;) {
+      const uint32_t e = via[v];
+      in_cut[e] = 1;
+      ++degree[edges[e].a], ++degree[edges[e].b];
+      v = edges[e].a == v ? edges[e].b : edges[e].a;
+      ++cut.seam_edges;
+    }
+  };
+  bool any_cut = std::any_of(degree.begin(), degree.end(), [](uint32_t d) { return d > 0; });
+  if (!any_cut) {
+    // Closed genus 0: the path between the ends of the approximate diameter.
+    std::vector<char> source(n, 0);
+    source[part.triangles[0].x] = 1;
+    dijkstra(edges, ve, length, source, dist, via);
+    const uint32_t a = farthest(dist, referenced);
+    std::fill(source.begin(), source.end(), 0);
+    source[a] = 1;
+    dijkstra(edges, ve, length, source, dist, via);
+    const uint32_t b = farthest(dist, referenced);
+    dijkstra(edges, ve, cost, source, dist, via);
+    add_path_to(b);
+  }
+  // Branches towards far vertices.
+  const double reach = options.branch_reach * std::sqrt(area);
+  for (int branch = 0; options.branch_reach > 0 && branch < options.max_branches; ++branch) {
+    std::vector<char> source(n, 0);
+    for (uint32_t v = 0; v < n; ++v) source[v] = degree[v] > 0;
+    dijkstra(edges, ve, length, source, dist, via);
+    const uint32_t far = farthest(dist, referenced);
+    if (!(dist[far] > reach)) break;
+    dijkstra(edges, ve, cost, source, dist, via);
+    add_path_to(far);
+    ++cut.branches;
+  }
+  cut.seam_edges = 0;
+  for (uint32_t e = 0; e < edges.size(); ++e)
+    if (in_cut[e]) ++cut.seam_edges, cut.seam_length += length[e];
+
+  // Wedges: corners joined across the interior edges off the cut.
+  UnionFind corners = corner_wedges(part, table, [&](uint32_t e) { return !in_cut[e]; });
+  std::vector<uint32_t> vertex_of_root(nf * 3, kNone);
+  std::vector<uint32_t> copies(n, 0);
+  cut.disc.triangles.resize(nf);
+  for (uint32_t c = 0; c < nf * 3; ++c) {
+    const uint32_t root = corners.find(c);
+    const uint32_t v = part.triangles[c / 3][c % 3];
+    if (vertex_of_root[root] == kNone) {
+      vertex_of_root[root] = uint32_t(cut.disc.positions.size());
+      cut.disc.positions.push_back(part.positions[v]);
+      cut.original_of.push_back(v);
+      ++copies[v];
+    }
+    cut.disc.triangles[c / 3][c % 3] = vertex_of_root[root];
+  }
+  cut.seam_vertices = std::size_t(std::count_if(copies.begin(), copies.end(), [](uint32_t k) { return k > 1; }));
+  {
+    std::vector<char> on_seam(n, 0);
+    for (uint32_t e = 0; e < edges.size(); ++e)
+      if (in_cut[e]) on_seam[edges[e].a] = on_seam[edges[e].b] = 1;
+    for (uint32_t d = 0; d < cut.original_of.size(); ++d)
+      if (on_seam[cut.original_of[d]]) cut.seam_copies.push_back(d);
+  }
+  cut.chords_split = split_chords(cut.disc, cut.original_of);
+
+  const TopologyReport report = topology(cut.disc);
+  if (!report.is_disc)
+    throw TopologyError("cut_to_disc: cutting along " + std::to_string(cut.seam_edges) +
+                        " edges did not give a disc (" + describe(report) + ")");
+  cut.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return cut;
+}
+
+}  // namespace meshwave

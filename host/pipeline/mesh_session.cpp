@@ -1,0 +1,313 @@
+#include "host/pipeline/mesh_session.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <glm/geometric.hpp>
+#include <limits>
+#include <queue>
+#include <unordered_map>
+
+#include "host/common/errors.h"
+#include "host/common/progress.h"
+
+namespace meshwave::pipeline {
+namespace {
+
+double surface_area(const Mesh& mesh) {
+  double area = 0;
+  for (const glm::uvec3& t : mesh.triangles)
+    area += 0.5 * glm::length(glm::cross(mesh.positions[t.y] - mesh.positions[t.x],
+                                         mesh.positions[t.z] - mesh.positions[t.x]));
+  return area;
+}
+
+uint32_t power_of_two_near(double n) {
+  const double e = std::round(std::log2(std::max(n, 1.0)));
+  return uint32_t(1) << int(std::clamp(e, 0.0, 30.0));
+}
+
+void add(EditTimings& sum, const EditTimings& t) {
+  sum.gather += t.gather, sum.boundary += t.boundary, sum.analyse += t.analyse;
+  sum.synthesize += t.synthesize, sum.inverse += t.inverse, sum.displace += t.displace;
+  sum.repair += t.repair, sum.host += t.host, sum.total += t.total;
+}
+
+}  // namespace
+
+const char* to_string(PartAction action) {
+  switch (action) {
+    case PartAction::edited: return "edited";
+    case PartAction::follows_proxy: return "follows_proxy";
+    case PartAction::not_selected: return "not_selected";
+  }
+  return "?";
+}
+
+PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOptions& options) {
+  PreparedMesh prepared;
+  if (std::string problem = first_manifold_problem(mesh); !problem.empty())
+    throw TopologyError(problem + " (the mesh must be manifold and consistently oriented to be cut)");
+  std::vector<MeshPart> parts = split_parts(mesh);
+  if (parts.empty()) throw InputError("the mesh has no triangles");
+  if (options.only_part >= int(parts.size()))
+    throw InputError("--part " + std::to_string(options.only_part) + ": the mesh has " +
+                     std::to_string(parts.size()) + " part(s), numbered from 0");
+  double total_area = 0;
+  std::vector<double> areas;
+  for (const MeshPart& part : parts) areas.push_back(surface_area(part.mesh)), total_area += areas.back();
+  Stopwatch watch;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    PreparedPart p;
+    p.part = std::move(parts[k]);
+    p.area = areas[k];
+    p.topology = topology(p.part.mesh);
+    if (options.only_part >= 0 && int(k) != options.only_part) {
+      p.action = PartAction::not_selected;
+      p.reason = "not selected (--part " + std::to_string(options.only_part) + ")";
+    } else if (p.part.mesh.triangles.size() < options.min_faces) {
+      p.action = PartAction::follows_proxy;
+      p.reason = std::to_string(p.part.mesh.triangles.size()) + " triangles, fewer than " +
+                 std::to_string(options.min_faces) +
+                 ": too small to filter, it is its own proxy (moves with its proxy vertices)";
+    } else {
+      p.cut = cut_to_disc(p.part.mesh, options.cut);
+      const double share = total_area > 0 ? p.area / total_area : 1.0;
+      const uint32_t lowest = std::max<uint32_t>(64, options.min_resolution);
+      p.resolution = std::clamp(power_of_two_near(resolution * std::sqrt(share)), std::min(lowest, resolution),
+                                resolution);
+    }
+    prepared.parts.push_back(std::move(p));
+  }
+  prepared.cut_ms = watch.ms();
+  return prepared;
+}
+
+ProxyOptions part_proxy_options(const PreparedMesh& prepared, std::size_t part, const ProxyOptions& proxy) {
+  const PreparedPart& p = prepared.parts.at(part);
+  ProxyOptions options = proxy;
+  options.locked_vertices = p.cut.seam_copies;
+  const uint32_t disc_vertices = uint32_t(p.cut.disc.positions.size());
+  if (proxy.target_vertices == 0) {
+    options.target_vertices =
+        std::min<uint32_t>(disc_vertices, default_proxy_vertices(uint32_t(p.part.mesh.positions.size())) +
+                                              uint32_t(p.cut.seam_copies.size()));
+  } else {
+    std::size_t edited_vertices = 0;
+    for (const PreparedPart& q : prepared.parts)
+      if (q.action == PartAction::edited) edited_vertices += q.part.mesh.positions.size();
+    const double share = double(p.part.mesh.positions.size()) / double(std::max<std::size_t>(edited_vertices, 1));
+    options.target_vertices =
+        std::clamp<uint32_t>(uint32_t(std::llround(proxy.target_vertices * share)), 8u, disc_vertices);
+  }
+  options.target_vertices = std::max<uint32_t>(options.target_vertices, 4);
+  return options;
+}
+
+void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param, const ProxyOptions& proxy) {
+  for (std::size_t k = 0; k < prepared.parts.size(); ++k) {
+    PreparedPart& p = prepared.parts[k];
+    if (p.action != PartAction::edited) continue;
+    if (param.corners && p.cut.was_cut)
+      throw InputError("--corners names boundary vertices of a disc; part " + std::to_string(k) +
+                       " is cut open automatically, so its corners are automatic");
+    Stopwatch watch;
+    p.param = parameterize(p.cut.disc, param);
+    prepared.parameterize_ms += watch.ms();
+    watch.reset();
+    p.proxy = build_proxy(p.cut.disc, p.param, part_proxy_options(prepared, k, proxy));
+    prepared.proxy_ms += watch.ms();
+    progress("prepare", "part " + std::to_string(k) + ": " + std::to_string(p.part.mesh.positions.size()) +
+                            " V, proxy of " + std::to_string(p.proxy.mesh.positions.size()) + " V" +
+                            (p.cut.was_cut ? ", cut along " + std::to_string(p.cut.seam_edges) + " edges" : ""));
+  }
+}
+
+// Per edited part: where the seam copies are and each disc vertex's blend.
+struct MeshSession::SeamBlend {
+  std::vector<uint32_t> copies;   // per part vertex: number of disc copies
+  std::vector<uint32_t> nearest;  // per disc vertex: its nearest seam copy (kNoVertex: none within reach)
+  std::vector<double> weight;     // per disc vertex: phi(s / w)
+};
+
+MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionOptions& options,
+                         const MeshPartsOptions& parts_options)
+    : mesh_(mesh), prepared_(std::move(prepared)), options_(options), parts_options_(parts_options) {
+  const std::size_t parts = prepared_.parts.size();
+  sessions_.resize(parts);
+  disc_proxy_to_welded_.resize(parts);
+  proxy_offset_.resize(parts);
+  blends_.resize(parts);
+  for (std::size_t k = 0; k < parts; ++k) {
+    const PreparedPart& p = prepared_.parts[k];
+    proxy_offset_[k] = uint32_t(proxy_.positions.size());
+    if (p.action == PartAction::follows_proxy) {
+      for (uint32_t v = 0; v < p.part.mesh.positions.size(); ++v) {
+        proxy_.positions.push_back(p.part.mesh.positions[v]);
+        proxy_vertex_.push_back({uint32_t(k), v});
+      }
+      for (const glm::uvec3& t : p.part.mesh.triangles) proxy_.triangles.push_back(t + glm::uvec3(proxy_offset_[k]));
+      continue;
+    }
+    if (p.action != PartAction::edited) continue;
+    SessionOptions part_options = options_;
+    part_options.sampling.resolution = p.resolution;
+    if (parts > 1 || p.cut.was_cut)
+      progress("prepare", "part " + std::to_string(k) + ": sampling at " + std::to_string(p.resolution) + "^2");
+    sessions_[k] = std::make_unique<EditSession>(p.cut.disc, p.param, p.proxy, part_options);
+    // The welded proxy of this part.
+    std::unordered_map<uint32_t, uint32_t> welded_of_part_vertex;
+    auto& to_welded = disc_proxy_to_welded_[k];
+    to_welded.resize(p.proxy.mesh.positions.size());
+    for (uint32_t i = 0; i < p.proxy.mesh.positions.size(); ++i) {
+      const uint32_t disc_vertex = p.proxy.original_vertex[i];
+      const uint32_t part_vertex = p.cut.original_of[disc_vertex];
+      if (part_vertex != kNoVertex) {
+        auto [it, added] = welded_of_part_vertex.try_emplace(part_vertex, uint32_t(proxy_.positions.size()));
+        to_welded[i] = it->second;
+        if (!added) continue;
+      } else {
+        to_welded[i] = uint32_t(proxy_.positions.size());
+      }
+      proxy_.positions.push_back(p.cut.disc.positions[disc_vertex]);
+      proxy_vertex_.push_back({uint32_t(k), part_vertex});
+    }
+    for (const glm::uvec3& t : p.proxy.mesh.triangles) {
+      const glm::uvec3 w(to_welded[t.x], to_welded[t.y], to_welded[t.z]);
+      if (w.x == w.y || w.y == w.z || w.x == w.z)
+        throw Error("mesh session: internal: a proxy triangle of part " + std::to_string(k) +
+                    " joins two copies of one seam vertex");
+      proxy_.triangles.push_back(w);
+    }
+    if (!p.cut.was_cut) continue;
+    // The seam blend: distances along the disc from the seam copies.
+    auto blend = std::make_unique<SeamBlend>();
+    blend->copies.assign(p.part.mesh.positions.size(), 0);
+    for (uint32_t v : p.cut.original_of)
+      if (v != kNoVertex) ++blend->copies[v];
+    const Mesh& disc = p.cut.disc;
+    const std::size_t n = disc.positions.size();
+    std::vector<std::vector<std::pair<uint32_t, double>>> neighbours(n);
+    for (const glm::uvec3& t : disc.triangles)
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t a = t[e], b = t[(e + 1) % 3];
+        const double l = glm::length(disc.positions[a] - disc.positions[b]);
+        neighbours[a].push_back({b, l});
+        neighbours[b].push_back({a, l});
+      }
+    const double width = parts_options_.seam_blend_cells * std::sqrt(p.area) / double(p.resolution);
+    std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+    blend->nearest.assign(n, kNoVertex);
+    using Item = std::pair<double, uint32_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    for (uint32_t c : p.cut.seam_copies) dist[c] = 0, blend->nearest[c] = c, queue.push({0.0, c});
+    while (!queue.empty()) {
+      auto [d, v] = queue.top();
+      queue.pop();
+      if (d > dist[v]) continue;
+      for (auto [w, l] : neighbours[v])
+        if (d + l < dist[w] && d + l < width) dist[w] = d + l, blend->nearest[w] = blend->nearest[v], queue.push({d + l, w});
+    }
+    blend->weight.assign(n, 0.0);
+    for (uint32_t v = 0; v < n; ++v)
+      if (blend->nearest[v] != kNoVertex) {
+        const double t = std::min(dist[v] / width, 1.0);
+        blend->weight[v] = (1 - t) * (1 - t) * (1 + 2 * t);
+      }
+    blends_[k] = std::move(blend);
+  }
+}
+
+MeshSession::~MeshSession() = default;
+
+void MeshSession::set_filter(const synth::Filter& filter) {
+  for (auto& s : sessions_)
+    if (s) s->set_filter(filter);
+}
+
+void MeshSession::set_edit_backend(Backend backend) {
+  for (auto& s : sessions_)
+    if (s) s->set_edit_backend(backend);
+}
+
+PrepareTimings MeshSession::prepare_timings() const {
+  PrepareTimings sum;
+  for (const auto& s : sessions_)
+    if (s) {
+      const PrepareTimings& t = s->prepare_timings();
+      sum.parameterize += t.parameterize, sum.proxy += t.proxy, sum.sampling += t.sampling;
+      sum.locate += t.locate, sum.analyse += t.analyse, sum.total += t.total;
+    }
+  return sum;
+}
+
+std::vector<glm::dvec3> MeshSession::edit(std::span<const glm::dvec3> proxy_positions,
+                                          const synth::Filter& filter) {
+  set_filter(filter);
+  return edit(proxy_positions);
+}
+
+std::vector<glm::dvec3> MeshSession::edit(std::span<const glm::dvec3> proxy_positions) {
+  if (proxy_positions.size() != proxy_.positions.size())
+    throw InputError("edit: " + std::to_string(proxy_positions.size()) + " proxy positions for a proxy of " +
+                     std::to_string(proxy_.positions.size()) + " vertices");
+  for (std::size_t i = 0; i < proxy_positions.size(); ++i)
+    if (!std::isfinite(proxy_positions[i].x) || !std::isfinite(proxy_positions[i].y) ||
+        !std::isfinite(proxy_positions[i].z))
+      throw InputError("edit: proxy vertex " + std::to_string(i) + " is not finite");
+  report_ = {};
+  std::vector<glm::dvec3> positions = mesh_.positions;
+  for (std::size_t k = 0; k < prepared_.parts.size(); ++k) {
+    const PreparedPart& p = prepared_.parts[k];
+    if (p.action == PartAction::follows_proxy) {
+      for (uint32_t v = 0; v < p.part.mesh.positions.size(); ++v)
+        positions[p.part.vertex_of[v]] = proxy_positions[proxy_offset_[k] + v];
+      continue;
+    }
+    if (p.action != PartAction::edited) continue;
+    EditSession& session = *sessions_[k];
+    const auto& to_welded = disc_proxy_to_welded_[k];
+    std::vector<glm::dvec3> disc_proxy(to_welded.size());
+    for (std::size_t i = 0; i < to_welded.size(); ++i) disc_proxy[i] = proxy_positions[to_welded[i]];
+    const std::vector<glm::dvec3> disc_out = session.edit(disc_proxy);
+    add(report_.timings, session.last_timings());
+    const FoldRepairReport& r = session.last_fold_repair();
+    report_.fold_repair.turned_before += r.turned_before, report_.fold_repair.turned_after += r.turned_after;
+    report_.fold_repair.vertices_moved += r.vertices_moved;
+    report_.fold_repair.rounds = std::max(report_.fold_repair.rounds, r.rounds);
+
+    Stopwatch watch;
+    const Mesh& disc = p.cut.disc;
+    std::vector<glm::dvec3> disp(disc.positions.size());
+    for (std::size_t c = 0; c < disc.positions.size(); ++c) disp[c] = disc_out[c] - disc.positions[c];
+    if (const SeamBlend* blend = blends_[k].get()) {
+      // Mean over the copies, then the blend of each seam copy's gap into its side.
+      std::vector<glm::dvec3> mean(p.part.mesh.positions.size(), glm::dvec3(0));
+      for (std::size_t c = 0; c < disp.size(); ++c)
+        if (p.cut.original_of[c] != kNoVertex) mean[p.cut.original_of[c]] += disp[c];
+      for (std::size_t v = 0; v < mean.size(); ++v)
+        if (blend->copies[v] > 0) mean[v] /= double(blend->copies[v]);
+      std::vector<glm::dvec3> gap(disp.size(), glm::dvec3(0));
+      for (uint32_t c : p.cut.seam_copies) {
+        gap[c] = mean[p.cut.original_of[c]] - disp[c];
+        report_.largest_seam_gap = std::max(report_.largest_seam_gap, glm::length(gap[c]));
+      }
+      for (std::size_t c = 0; c < disp.size(); ++c)
+        if (blend->nearest[c] != kNoVertex) disp[c] += blend->weight[c] * gap[blend->nearest[c]];
+      // Every copy of a seam vertex has weight 1 and now holds the mean; a
+      // vertex's displacement is that of its copies (the first is taken, so
+      // copies end bit for bit at one position).
+    }
+    std::vector<char> written(p.part.mesh.positions.size(), 0);
+    for (std::size_t c = 0; c < disp.size(); ++c) {
+      const uint32_t v = p.cut.original_of[c];
+      if (v == kNoVertex || written[v]) continue;
+      written[v] = 1;
+      positions[p.part.vertex_of[v]] = p.part.mesh.positions[v] + disp[c];
+    }
+    report_.seam_blend_ms += watch.ms();
+  }
+  return positions;
+}
+
+}  // namespace meshwave::pipeline

@@ -1,0 +1,146 @@
+// Editing every mesh of a real asset, not only discs (docs/CLOSED_MESHES.md).
+//
+// A mesh is split into its connected parts (host/mesh/cut.h). Each part that
+// is large enough is cut to a disc (a disc part is used as it is) and gets
+// its own EditSession (paper §2 steps 1-7 on the disc) with a grid whose side
+// follows its share of the surface area. A part with fewer than
+// `min_faces` triangles (a quad, a 12-triangle box) is its own proxy: it
+// follows its proxy vertices exactly and a filter leaves it as it is.
+//
+// The proxy a user edits is the welded one: the proxies of the cut discs with
+// their seam copies merged back (the seam copies are locked in the
+// decimation, so both sides of a seam keep the same vertices and the welded
+// proxy closes up without a crack). An edit moves every copy of a welded
+// proxy vertex alike.
+//
+// Back to the original topology: every copy of an input vertex gets the mean
+// displacement of its copies, so copies end at one position, bit for bit, and
+// the result is watertight. The two sides of a seam are filtered separately
+// (each at a border of the square), so their displacements differ a little
+// near it; the difference r_c = mean - d_c at each seam copy is blended into
+// its side, r_c * phi(s / w) with s the distance along the surface to the
+// nearest seam copy, phi the smooth step (1 - t)^2 (1 + 2t) and w a few grid
+// cells, so the surface neither cracks nor steps along the seam. Since
+// r_A = -r_B on the two sides, the blend adds no kink across the seam.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "host/mesh/cut.h"
+#include "host/mesh/mesh.h"
+#include "host/pipeline/session.h"
+
+namespace meshwave::pipeline {
+
+struct MeshPartsOptions {
+  CutOptions cut{};             // where non-disc parts are cut
+  uint32_t min_faces = 64;      // parts with fewer triangles follow their proxy (themselves)
+  uint32_t min_resolution = 64;  // the smallest grid side a part gets (a power of two >= 64)
+  // Width of the seam blend, in grid cells of the part's grid (its sample
+  // spacing on the surface, sqrt(area) / N).
+  double seam_blend_cells = 6.0;
+  // Only this part is edited (-1: every part); the others stay as they are
+  // and have no proxy vertices.
+  int only_part = -1;
+};
+
+enum class PartAction {
+  edited,         // cut if needed, parameterized, sampled, filtered and edited
+  follows_proxy,  // too small to filter: the part is its own proxy
+  not_selected,   // left as it is (MeshPartsOptions::only_part)
+};
+const char* to_string(PartAction action);
+
+struct PreparedPart {
+  MeshPart part;  // the part's vertices and triangles, and where they are in the mesh
+  PartAction action = PartAction::edited;
+  std::string reason;            // why it is not edited (empty when edited)
+  double area = 0;               // surface area
+  uint32_t resolution = 0;       // grid side N of its session (edited parts)
+  DiscCut cut;                   // edited parts: the disc (the part itself when it was one)
+  Parameterization param;        // edited parts: of cut.disc
+  Proxy proxy;                   // edited parts: of cut.disc, seam copies locked
+  TopologyReport topology;       // of the part
+};
+
+struct PreparedMesh {
+  std::vector<PreparedPart> parts;
+  double cut_ms = 0, parameterize_ms = 0, proxy_ms = 0;
+};
+
+// Splits `mesh` into parts, picks each part's action and grid side (from the
+// requested `resolution`), and cuts the edited ones to discs. Throws
+// TopologyError naming the first non-manifold edge or vertex, or the first
+// inconsistently oriented edge (with the mesh's vertex indices).
+PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOptions& options = {});
+
+// The proxy options of one edited part: the seam copies locked, and a
+// requested proxy size shared out by the parts' vertex counts.
+ProxyOptions part_proxy_options(const PreparedMesh& prepared, std::size_t part, const ProxyOptions& proxy);
+
+// Steps 1-2 of every edited part (parameterization and proxy of its disc).
+void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param, const ProxyOptions& proxy);
+
+// Milliseconds of the last edit summed over the parts' sessions.
+struct MeshEditReport {
+  EditTimings timings;           // summed over parts
+  FoldRepairReport fold_repair;  // summed over parts
+  double seam_blend_ms = 0;      // folding copies back and blending
+  double largest_seam_gap = 0;   // largest |d_c - d_mean| over seam copies before the blend
+};
+
+class MeshSession {
+ public:
+  // Builds one EditSession per edited part (sampling and f_M, step 4-5).
+  MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionOptions& options,
+              const MeshPartsOptions& parts_options = {});
+  ~MeshSession();
+  MeshSession(const MeshSession&) = delete;
+  MeshSession& operator=(const MeshSession&) = delete;
+
+  // The welded proxy of every part, parts in order; its vertex i is proxy_vertex(i).
+  const Mesh& proxy() const { return proxy_; }
+  // Per welded proxy vertex: the part and, within it, the part vertex it is
+  // (or kNoVertex for a vertex the cut inserted).
+  struct ProxyVertex {
+    uint32_t part = 0;
+    uint32_t part_vertex = kNoVertex;
+  };
+  const std::vector<ProxyVertex>& proxy_vertices() const { return proxy_vertex_; }
+
+  void set_filter(const synth::Filter& filter);
+  // New positions of every vertex of the mesh for welded proxy positions
+  // (one per proxy().positions). Throws InputError on a wrong count.
+  std::vector<glm::dvec3> edit(std::span<const glm::dvec3> proxy_positions);
+  std::vector<glm::dvec3> edit(std::span<const glm::dvec3> proxy_positions, const synth::Filter& filter);
+
+  void set_edit_backend(Backend backend);
+  const Mesh& mesh() const { return mesh_; }
+  const PreparedMesh& prepared() const { return prepared_; }
+  // The session of part k (null when the part is not edited).
+  const EditSession* part_session(std::size_t k) const { return sessions_[k].get(); }
+  const MeshEditReport& last_report() const { return report_; }
+  const SessionOptions& options() const { return options_; }
+  // Sum of the parts' prepare timings.
+  PrepareTimings prepare_timings() const;
+
+ private:
+  struct SeamBlend;  // per edited part: the seam copies and each disc vertex's nearest one
+  Mesh mesh_;
+  PreparedMesh prepared_;
+  SessionOptions options_;
+  MeshPartsOptions parts_options_;
+  std::vector<std::unique_ptr<EditSession>> sessions_;  // per part
+  std::vector<std::vector<uint32_t>> disc_proxy_to_welded_;  // per part: disc proxy vertex -> welded proxy vertex
+  std::vector<uint32_t> proxy_offset_;                       // per part: its first welded proxy vertex
+  std::vector<std::unique_ptr<SeamBlend>> blends_;
+  Mesh proxy_;
+  std::vector<ProxyVertex> proxy_vertex_;
+  MeshEditReport report_;
+};
+
+}  // namespace meshwave::pipeline
