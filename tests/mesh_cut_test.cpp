@@ -71,8 +71,9 @@ TEST(MeshCut, EveryGeneratedKindBecomesADiscWithItsGenusAndLoops) {
     EXPECT_EQ(cut.boundary_loops, kind.loops) << kind.name;
     EXPECT_GT(cut.seam_edges, 0u) << kind.name;
     expect_cut_is_consistent(kind.mesh, cut, kind.name);
-    std::printf("%-13s V %6zu  seam edges %4zu  seam vertices %4zu  branches %zu  chords %zu  %.1f ms\n", kind.name,
-                kind.mesh.positions.size(), cut.seam_edges, cut.seam_vertices, cut.branches, cut.chords_split, cut.ms);
+    std::printf("%-13s V %6zu  seam edges %4zu  seam vertices %4zu  branches %zu  chords %zu  %.1f ms\n",
+                kind.name, kind.mesh.positions.size(), cut.seam_edges, cut.seam_vertices, cut.branches,
+                cut.chords_split, cut.ms);
   }
 }
 
@@ -123,7 +124,8 @@ TEST(MeshCut, NonManifoldInputNamesTheFirstOffender) {
     cut_to_disc(fin);
     FAIL() << "no error";
   } catch (const TopologyError& e) {
-    EXPECT_NE(std::string(e.what()).find("non-manifold edge (0, 1): 3 triangles"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("non-manifold edge (0, 1): 3 triangles"), std::string::npos)
+        << e.what();
   }
   // Two cones meeting at vertex 0 (a bow tie of fans).
   Mesh bow;
@@ -148,9 +150,12 @@ TEST(MeshCut, ClosedMeshesOfSharedData) {
       if (part.mesh.triangles.size() < 64) continue;
       const DiscCut cut = cut_to_disc(part.mesh);
       expect_cut_is_consistent(part.mesh, cut, name);
-      std::printf("%-28s V %6zu genus %d loops %zu seam edges %4zu (%.3g of the edges) branches %zu chords %zu %.1f ms\n",
-                  name, part.mesh.positions.size(), cut.genus, cut.boundary_loops, cut.seam_edges,
-                  double(cut.seam_edges) / (1.5 * part.mesh.triangles.size()), cut.branches, cut.chords_split, cut.ms);
+      std::printf(
+          "%-28s V %6zu genus %d loops %zu seam edges %4zu (%.3g of the edges) branches %zu chords %zu %.1f "
+          "ms\n",
+          name, part.mesh.positions.size(), cut.genus, cut.boundary_loops, cut.seam_edges,
+          double(cut.seam_edges) / (1.5 * part.mesh.triangles.size()), cut.branches, cut.chords_split,
+          cut.ms);
     }
   }
 }

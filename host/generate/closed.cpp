@@ -23,7 +23,8 @@ void require(bool ok, const std::string& what) {
 
 // A grid of nu x nv vertices wrapped in u (and in v when wrap_v): quads split
 // along one diagonal, CCW seen from the side `place` bulges to.
-Mesh wrapped_grid(uint32_t nu, uint32_t nv, bool wrap_v, const std::function<glm::dvec3(double, double)>& place) {
+Mesh wrapped_grid(uint32_t nu, uint32_t nv, bool wrap_v,
+                  const std::function<glm::dvec3(double, double)>& place) {
   Mesh mesh;
   const uint32_t rows = wrap_v ? nv : nv;
   for (uint32_t j = 0; j < rows; ++j)
@@ -47,7 +48,8 @@ Mesh compact(const Mesh& mesh) {
   for (const glm::uvec3& t : mesh.triangles) {
     glm::uvec3 r;
     for (int k = 0; k < 3; ++k) {
-      if (index[t[k]] == 0xffffffffu) index[t[k]] = uint32_t(out.positions.size()), out.positions.push_back(mesh.positions[t[k]]);
+      if (index[t[k]] == 0xffffffffu)
+        index[t[k]] = uint32_t(out.positions.size()), out.positions.push_back(mesh.positions[t[k]]);
       r[k] = index[t[k]];
     }
     out.triangles.push_back(r);
@@ -81,7 +83,8 @@ Mesh uv_sphere(uint32_t rings, uint32_t segments, uint32_t bumps, uint64_t seed,
     const double theta = kPi * r / (rings + 1);
     for (uint32_t k = 0; k < segments; ++k) {
       const double phi = 2 * kPi * (k + 0.5 * (r % 2)) / segments;
-      mesh.positions.push_back(place({std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)}));
+      mesh.positions.push_back(
+          place({std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)}));
     }
   }
   mesh.positions.push_back(place({0, 0, -1}));
@@ -98,16 +101,19 @@ Mesh uv_sphere(uint32_t rings, uint32_t segments, uint32_t bumps, uint64_t seed,
 }
 
 Mesh torus(uint32_t segments, uint32_t tube, double major, double minor, double ripple) {
-  require(segments >= 3 && tube >= 3 && minor > 0 && major > minor, "torus needs segments, tube >= 3 and major > minor > 0");
+  require(segments >= 3 && tube >= 3 && minor > 0 && major > minor,
+          "torus needs segments, tube >= 3 and major > minor > 0");
   return wrapped_grid(segments, tube, true, [=](double s, double t) {
     const double u = 2 * kPi * s, v = 2 * kPi * t;
     const double r = minor * (1 + ripple * std::sin(5 * u) * std::sin(3 * v));
-    return glm::dvec3((major + r * std::cos(v)) * std::cos(u), (major + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+    return glm::dvec3((major + r * std::cos(v)) * std::cos(u), (major + r * std::cos(v)) * std::sin(u),
+                      r * std::sin(v));
   });
 }
 
 Mesh annulus(uint32_t rings, uint32_t segments, double inner, double ripple) {
-  require(rings >= 2 && segments >= 3 && inner > 0 && inner < 1, "annulus needs rings >= 2, segments >= 3, 0 < inner < 1");
+  require(rings >= 2 && segments >= 3 && inner > 0 && inner < 1,
+          "annulus needs rings >= 2, segments >= 3, 0 < inner < 1");
   return wrapped_grid(segments, rings, false, [=](double s, double t) {
     const double a = 2 * kPi * s, r = inner + (1 - inner) * t;
     return glm::dvec3(r * std::cos(a), r * std::sin(a), ripple * std::sin(3 * a) * std::sin(kPi * t));
@@ -120,16 +126,18 @@ Mesh pants(uint32_t rings, uint32_t segments, double hole_angle) {
   Mesh cut;
   cut.positions = sphere.positions;
   for (const glm::uvec3& t : sphere.triangles) {
-    const glm::dvec3 c = glm::normalize(sphere.positions[t.x] + sphere.positions[t.y] + sphere.positions[t.z]);
+    const glm::dvec3 c =
+        glm::normalize(sphere.positions[t.x] + sphere.positions[t.y] + sphere.positions[t.z]);
     bool keep = true;
-    for (const glm::dvec3& h : holes) keep = keep && std::acos(std::clamp(glm::dot(c, h), -1.0, 1.0)) > hole_angle;
+    for (const glm::dvec3& h : holes)
+      keep = keep && std::acos(std::clamp(glm::dot(c, h), -1.0, 1.0)) > hole_angle;
     if (keep) cut.triangles.push_back(t);
   }
   return compact(cut);
 }
 
-Mesh voxel_surface(uint32_t nx, uint32_t ny, uint32_t nz, const std::vector<char>& filled, uint32_t subdivisions,
-                   uint32_t smoothing) {
+Mesh voxel_surface(uint32_t nx, uint32_t ny, uint32_t nz, const std::vector<char>& filled,
+                   uint32_t subdivisions, uint32_t smoothing) {
   require(filled.size() == std::size_t(nx) * ny * nz && subdivisions >= 1, "voxel_surface: bad voxel grid");
   auto full = [&](int x, int y, int z) {
     return x >= 0 && y >= 0 && z >= 0 && x < int(nx) && y < int(ny) && z < int(nz) &&
@@ -144,9 +152,9 @@ Mesh voxel_surface(uint32_t nx, uint32_t ny, uint32_t nz, const std::vector<char
     return it->second;
   };
   // Outward normal n and face axes (a, b) with a x b = n.
-  const glm::ivec3 dirs[6][3] = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}},  {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
-                                 {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}},  {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
-                                 {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}}};
+  const glm::ivec3 dirs[6][3] = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
+                                 {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}}, {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+                                 {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}}, {{0, 0, -1}, {0, 1, 0}, {1, 0, 0}}};
   for (int z = 0; z < int(nz); ++z)
     for (int y = 0; y < int(ny); ++y)
       for (int x = 0; x < int(nx); ++x) {
@@ -160,7 +168,8 @@ Mesh voxel_surface(uint32_t nx, uint32_t ny, uint32_t nz, const std::vector<char
           for (int j = 0; j < s; ++j)
             for (int i = 0; i < s; ++i) {
               const uint32_t p00 = vertex(origin + a * i + b * j), p10 = vertex(origin + a * (i + 1) + b * j);
-              const uint32_t p11 = vertex(origin + a * (i + 1) + b * (j + 1)), p01 = vertex(origin + a * i + b * (j + 1));
+              const uint32_t p11 = vertex(origin + a * (i + 1) + b * (j + 1)),
+                             p01 = vertex(origin + a * i + b * (j + 1));
               mesh.triangles.push_back({p00, p10, p11});
               mesh.triangles.push_back({p00, p11, p01});
             }
@@ -186,7 +195,9 @@ Mesh voxel_surface(uint32_t nx, uint32_t ny, uint32_t nz, const std::vector<char
   return mesh;
 }
 
-Mesh sharp_cube(uint32_t subdivisions) { return voxel_surface(1, 1, 1, {1}, subdivisions, 0); }
+Mesh sharp_cube(uint32_t subdivisions) {
+  return voxel_surface(1, 1, 1, {1}, subdivisions, 0);
+}
 
 Mesh double_torus(uint32_t subdivisions, uint32_t smoothing) {
   std::vector<char> filled(5 * 3, 1);

@@ -54,7 +54,8 @@ namespace meshwave::generate {
 // Unit sphere, `rings` latitude rings of `segments` vertices plus two poles,
 // radially displaced by `bumps` seeded Gaussian bumps (relative height
 // `amplitude`; 0 bumps: the plain sphere). Closed, genus 0.
-Mesh uv_sphere(uint32_t rings, uint32_t segments, uint32_t bumps = 0, uint64_t seed = 1, double amplitude = 0.1);
+Mesh uv_sphere(uint32_t rings, uint32_t segments, uint32_t bumps = 0, uint64_t seed = 1,
+               double amplitude = 0.1);
 
 // Torus of major radius `major` and tube radius `minor`, `segments` x `tube`
 // vertices, the tube rippled by `ripple` x minor along both angles. Genus 1.

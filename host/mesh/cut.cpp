@@ -37,7 +37,7 @@ constexpr uint32_t kNone = 0xffffffffu;
 
 // The undirected edges of a mesh with their (at most two, when manifold) faces.
 struct Edge {
-  uint32_t a = 0, b = 0;             // a < b
+  uint32_t a = 0, b = 0;              // a < b
   uint32_t face[2] = {kNone, kNone};  // faces in order of appearance
   uint32_t count = 0;                 // triangles using the edge
   bool forward[2] = {false, false};   // face k traverses a -> b
@@ -85,11 +85,14 @@ uint32_t corner_of(const Mesh& mesh, uint32_t f, uint32_t v) {
   return f * 3 + (t.x == v ? 0 : t.y == v ? 1 : 2);
 }
 
-std::string edge_name(const Edge& e) { return "(" + std::to_string(e.a) + ", " + std::to_string(e.b) + ")"; }
+std::string edge_name(const Edge& e) {
+  return "(" + std::to_string(e.a) + ", " + std::to_string(e.b) + ")";
+}
 
 // Union of the corners around each vertex across the interior edges `joined`
 // accepts: each class is one wedge (one vertex of the cut mesh).
-UnionFind corner_wedges(const Mesh& mesh, const EdgeTable& table, const std::function<bool(uint32_t)>& joined) {
+UnionFind corner_wedges(const Mesh& mesh, const EdgeTable& table,
+                        const std::function<bool(uint32_t)>& joined) {
   UnionFind corners(mesh.triangles.size() * 3);
   for (uint32_t e = 0; e < table.edges.size(); ++e) {
     const Edge& edge = table.edges[e];
@@ -141,7 +144,8 @@ VertexEdges vertex_edges(std::size_t vertices, const std::vector<Edge>& edges) {
   for (std::size_t v = 0; v < vertices; ++v) ve.offsets[v + 1] += ve.offsets[v];
   ve.edges.resize(ve.offsets.back());
   std::vector<uint32_t> fill(ve.offsets.begin(), ve.offsets.end() - 1);
-  for (uint32_t i = 0; i < edges.size(); ++i) ve.edges[fill[edges[i].a]++] = i, ve.edges[fill[edges[i].b]++] = i;
+  for (uint32_t i = 0; i < edges.size(); ++i)
+    ve.edges[fill[edges[i].a]++] = i, ve.edges[fill[edges[i].b]++] = i;
   return ve;
 }
 
@@ -245,7 +249,9 @@ std::vector<MeshPart> split_parts(const Mesh& mesh) {
   return parts;
 }
 
-std::string first_manifold_problem(const Mesh& mesh) { return manifold_problem(mesh, edge_table(mesh)); }
+std::string first_manifold_problem(const Mesh& mesh) {
+  return manifold_problem(mesh, edge_table(mesh));
+}
 
 DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -296,7 +302,8 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
   double area = 0;
   for (uint32_t f = 0; f < nf; ++f) {
     const glm::uvec3 t = part.triangles[f];
-    const glm::dvec3 c = glm::cross(part.positions[t.y] - part.positions[t.x], part.positions[t.z] - part.positions[t.x]);
+    const glm::dvec3 c =
+        glm::cross(part.positions[t.y] - part.positions[t.x], part.positions[t.z] - part.positions[t.x]);
     const double l = glm::length(c);
     area += 0.5 * l;
     normal[f] = l > 0 ? c / l : glm::dvec3(0);
@@ -304,20 +311,44 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
   std::vector<double> length(edges.size()), cost(edges.size());
   for (uint32_t e = 0; e < edges.size(); ++e) {
     length[e] = glm::length(part.positions[edges[e].a] - part.positions[edges[e].b]);
-    const double cos_theta = edges[e].count == 2 ? glm::dot(normal[edges[e].face[0]], normal[edges[e].face[1]]) : 1.0;
+    const double cos_theta =
+        edges[e].count == 2 ? glm::dot(normal[edges[e].face[0]], normal[edges[e].face[1]]) : 1.0;
     cost[e] = length[e] * (0.1 + 0.5 * (1.0 + std::clamp(cos_theta, -1.0, 1.0)));
   }
 
-  // The dual maximum spanning tree: the edges it crosses are not cut.
-  std::vector<uint32_t> order;
-  for (uint32_t e = 0; e < edges.size(); ++e)
-    if (edges[e].count == 2) order.push_back(e);
-  std::stable_sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return cost[x] > cost[y]; });
+  // The dual tree: grown from face 0 by shortest distance between face centroids, crossing a
+  // crease costs up to 1.8x a flat edge; the edges it crosses are not cut. Where its fronts
+  // meet (the edges left) lie the handles' loops and the paths between boundary loops.
   std::vector<char> in_cut(edges.size(), 0);  // interior edges of the cut graph
   {
-    UnionFind faces(nf);
-    for (uint32_t e : order)
-      if (!faces.unite(edges[e].face[0], edges[e].face[1])) in_cut[e] = 1;
+    std::vector<glm::dvec3> centroid(nf);
+    for (uint32_t f = 0; f < nf; ++f) {
+      const glm::uvec3 t = part.triangles[f];
+      centroid[f] = (part.positions[t.x] + part.positions[t.y] + part.positions[t.z]) / 3.0;
+    }
+    std::vector<double> face_dist(nf, std::numeric_limits<double>::infinity());
+    std::vector<char> done(nf, 0);
+    using Item = std::pair<double, uint32_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    face_dist[0] = 0;
+    queue.push({0.0, 0});
+    std::vector<uint32_t> via_edge(nf, kNone);
+    while (!queue.empty()) {
+      auto [d, f] = queue.top();
+      queue.pop();
+      if (done[f]) continue;
+      done[f] = 1;
+      if (via_edge[f] != kNone) in_cut[via_edge[f]] = 2;  // crossed by the tree
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t e = table.face_edges[f * 3 + k];
+        if (edges[e].count != 2) continue;
+        const uint32_t g = edges[e].face[0] == f ? edges[e].face[1] : edges[e].face[0];
+        if (done[g]) continue;
+        const double w = glm::length(centroid[g] - centroid[f]) * length[e] / std::max(cost[e], 1e-300) / 1.1;
+        if (d + w < face_dist[g]) face_dist[g] = d + w, via_edge[g] = e, queue.push({d + w, g});
+      }
+    }
+    for (uint32_t e = 0; e < edges.size(); ++e) in_cut[e] = edges[e].count == 2 && in_cut[e] != 2;
   }
   const VertexEdges ve = vertex_edges(n, edges);
   // Prune dangling branches (the boundary edges always stay).
@@ -381,7 +412,8 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
   }
   cut.seam_edges = 0;
   for (uint32_t e = 0; e < edges.size(); ++e)
-    if (in_cut[e]) ++cut.seam_edges, cut.seam_length += length[e];
+    if (in_cut[e])
+      ++cut.seam_edges, cut.seam_length += length[e], cut.seam.push_back({edges[e].a, edges[e].b});
 
   // Wedges: corners joined across the interior edges off the cut.
   UnionFind corners = corner_wedges(part, table, [&](uint32_t e) { return !in_cut[e]; });
@@ -399,7 +431,8 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
     }
     cut.disc.triangles[c / 3][c % 3] = vertex_of_root[root];
   }
-  cut.seam_vertices = std::size_t(std::count_if(copies.begin(), copies.end(), [](uint32_t k) { return k > 1; }));
+  cut.seam_vertices =
+      std::size_t(std::count_if(copies.begin(), copies.end(), [](uint32_t k) { return k > 1; }));
   {
     std::vector<char> on_seam(n, 0);
     for (uint32_t e = 0; e < edges.size(); ++e)

@@ -29,6 +29,7 @@
 #pragma once
 
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <string>
 #include <vector>
 
@@ -39,8 +40,8 @@ namespace meshwave {
 
 // One connected part of a mesh (connected through shared vertices).
 struct MeshPart {
-  Mesh mesh;                       // the part's own vertices and triangles
-  std::vector<uint32_t> vertex_of;  // per part vertex: its index in the whole mesh
+  Mesh mesh;                          // the part's own vertices and triangles
+  std::vector<uint32_t> vertex_of;    // per part vertex: its index in the whole mesh
   std::vector<uint32_t> triangle_of;  // per part triangle: its index in the whole mesh
 };
 
@@ -57,19 +58,20 @@ struct CutOptions {
 };
 
 struct DiscCut {
-  Mesh disc;                         // the cut mesh: a topological disc (the input when it was one)
+  Mesh disc;                          // the cut mesh: a topological disc (the input when it was one)
   std::vector<uint32_t> original_of;  // per disc vertex: the input vertex it copies, or kNoVertex
   // Disc vertices that copy a vertex on the seam (every copy, path ends included).
   std::vector<uint32_t> seam_copies;
-  bool was_cut = false;               // false: the input was a disc and is returned as it is
-  int genus = 0;                      // of the input
-  std::size_t boundary_loops = 0;     // of the input
-  std::size_t seam_edges = 0;         // input edges the cut runs along (not counting the boundary)
-  std::size_t seam_vertices = 0;      // input vertices with more than one copy
-  std::size_t branches = 0;           // paths added towards far vertices
-  std::size_t chords_split = 0;       // vertices inserted to split chords
-  double seam_length = 0.0;           // total 3D length of the seam edges
-  double ms = 0.0;                    // wall time
+  std::vector<glm::uvec2> seam;    // the input's edges the cut runs along (vertex pairs, lower first)
+  bool was_cut = false;            // false: the input was a disc and is returned as it is
+  int genus = 0;                   // of the input
+  std::size_t boundary_loops = 0;  // of the input
+  std::size_t seam_edges = 0;      // input edges the cut runs along (not counting the boundary)
+  std::size_t seam_vertices = 0;   // input vertices with more than one copy
+  std::size_t branches = 0;        // paths added towards far vertices
+  std::size_t chords_split = 0;    // vertices inserted to split chords
+  double seam_length = 0.0;        // total 3D length of the seam edges
+  double ms = 0.0;                 // wall time
 };
 
 // Cuts one connected, manifold, orientable part into a disc. Throws

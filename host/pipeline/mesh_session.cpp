@@ -10,6 +10,7 @@
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
+#include "host/mesh/adjacency.h"
 
 namespace meshwave::pipeline {
 namespace {
@@ -37,9 +38,12 @@ void add(EditTimings& sum, const EditTimings& t) {
 
 const char* to_string(PartAction action) {
   switch (action) {
-    case PartAction::edited: return "edited";
-    case PartAction::follows_proxy: return "follows_proxy";
-    case PartAction::not_selected: return "not_selected";
+    case PartAction::edited:
+      return "edited";
+    case PartAction::follows_proxy:
+      return "follows_proxy";
+    case PartAction::not_selected:
+      return "not_selected";
   }
   return "?";
 }
@@ -74,8 +78,8 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
       p.cut = cut_to_disc(p.part.mesh, options.cut);
       const double share = total_area > 0 ? p.area / total_area : 1.0;
       const uint32_t lowest = std::max<uint32_t>(64, options.min_resolution);
-      p.resolution = std::clamp(power_of_two_near(resolution * std::sqrt(share)), std::min(lowest, resolution),
-                                resolution);
+      p.resolution = std::clamp(power_of_two_near(resolution * std::sqrt(share)),
+                                std::min(lowest, resolution), resolution);
     }
     prepared.parts.push_back(std::move(p));
   }
@@ -87,6 +91,12 @@ ProxyOptions part_proxy_options(const PreparedMesh& prepared, std::size_t part, 
   const PreparedPart& p = prepared.parts.at(part);
   ProxyOptions options = proxy;
   options.locked_vertices = p.cut.seam_copies;
+  if (p.cut.was_cut) {
+    const uint32_t part_vertices = uint32_t(p.part.mesh.positions.size());
+    options.weld_of.resize(p.cut.original_of.size());
+    for (uint32_t d = 0; d < p.cut.original_of.size(); ++d)
+      options.weld_of[d] = p.cut.original_of[d] != kNoVertex ? p.cut.original_of[d] : part_vertices + d;
+  }
   const uint32_t disc_vertices = uint32_t(p.cut.disc.positions.size());
   if (proxy.target_vertices == 0) {
     options.target_vertices =
@@ -96,7 +106,8 @@ ProxyOptions part_proxy_options(const PreparedMesh& prepared, std::size_t part, 
     std::size_t edited_vertices = 0;
     for (const PreparedPart& q : prepared.parts)
       if (q.action == PartAction::edited) edited_vertices += q.part.mesh.positions.size();
-    const double share = double(p.part.mesh.positions.size()) / double(std::max<std::size_t>(edited_vertices, 1));
+    const double share =
+        double(p.part.mesh.positions.size()) / double(std::max<std::size_t>(edited_vertices, 1));
     options.target_vertices =
         std::clamp<uint32_t>(uint32_t(std::llround(proxy.target_vertices * share)), 8u, disc_vertices);
   }
@@ -117,17 +128,20 @@ void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param
     watch.reset();
     p.proxy = build_proxy(p.cut.disc, p.param, part_proxy_options(prepared, k, proxy));
     prepared.proxy_ms += watch.ms();
-    progress("prepare", "part " + std::to_string(k) + ": " + std::to_string(p.part.mesh.positions.size()) +
-                            " V, proxy of " + std::to_string(p.proxy.mesh.positions.size()) + " V" +
-                            (p.cut.was_cut ? ", cut along " + std::to_string(p.cut.seam_edges) + " edges" : ""));
+    progress("prepare",
+             "part " + std::to_string(k) + ": " + std::to_string(p.part.mesh.positions.size()) +
+                 " V, proxy of " + std::to_string(p.proxy.mesh.positions.size()) + " V" +
+                 (p.cut.was_cut ? ", cut along " + std::to_string(p.cut.seam_edges) + " edges" : ""));
   }
 }
 
 // Per edited part: where the seam copies are and each disc vertex's blend.
 struct MeshSession::SeamBlend {
-  std::vector<uint32_t> copies;   // per part vertex: number of disc copies
-  std::vector<uint32_t> nearest;  // per disc vertex: its nearest seam copy (kNoVertex: none within reach)
-  std::vector<double> weight;     // per disc vertex: phi(s / w)
+  std::vector<uint32_t> copies;       // per part vertex: number of disc copies
+  std::vector<uint32_t> nearest;      // per disc vertex: its nearest seam copy (kNoVertex: none within reach)
+  std::vector<double> weight;         // per disc vertex: phi(s / w)
+  std::vector<double> vertex_weight;  // per part vertex: the largest weight of its copies
+  VertexAdjacency adjacency;          // of the welded part
 };
 
 MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionOptions& options,
@@ -146,14 +160,16 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
         proxy_.positions.push_back(p.part.mesh.positions[v]);
         proxy_vertex_.push_back({uint32_t(k), v});
       }
-      for (const glm::uvec3& t : p.part.mesh.triangles) proxy_.triangles.push_back(t + glm::uvec3(proxy_offset_[k]));
+      for (const glm::uvec3& t : p.part.mesh.triangles)
+        proxy_.triangles.push_back(t + glm::uvec3(proxy_offset_[k]));
       continue;
     }
     if (p.action != PartAction::edited) continue;
     SessionOptions part_options = options_;
     part_options.sampling.resolution = p.resolution;
     if (parts > 1 || p.cut.was_cut)
-      progress("prepare", "part " + std::to_string(k) + ": sampling at " + std::to_string(p.resolution) + "^2");
+      progress("prepare",
+               "part " + std::to_string(k) + ": sampling at " + std::to_string(p.resolution) + "^2");
     sessions_[k] = std::make_unique<EditSession>(p.cut.disc, p.param, p.proxy, part_options);
     // The welded proxy of this part.
     std::unordered_map<uint32_t, uint32_t> welded_of_part_vertex;
@@ -206,7 +222,8 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
       queue.pop();
       if (d > dist[v]) continue;
       for (auto [w, l] : neighbours[v])
-        if (d + l < dist[w] && d + l < width) dist[w] = d + l, blend->nearest[w] = blend->nearest[v], queue.push({d + l, w});
+        if (d + l < dist[w] && d + l < width)
+          dist[w] = d + l, blend->nearest[w] = blend->nearest[v], queue.push({d + l, w});
     }
     blend->weight.assign(n, 0.0);
     for (uint32_t v = 0; v < n; ++v)
@@ -214,6 +231,12 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
         const double t = std::min(dist[v] / width, 1.0);
         blend->weight[v] = (1 - t) * (1 - t) * (1 + 2 * t);
       }
+    blend->vertex_weight.assign(p.part.mesh.positions.size(), 0.0);
+    for (uint32_t v = 0; v < n; ++v)
+      if (p.cut.original_of[v] != kNoVertex)
+        blend->vertex_weight[p.cut.original_of[v]] =
+            std::max(blend->vertex_weight[p.cut.original_of[v]], blend->weight[v]);
+    blend->adjacency = vertex_adjacency(p.part.mesh);
     blends_[k] = std::move(blend);
   }
 }
@@ -298,13 +321,34 @@ std::vector<glm::dvec3> MeshSession::edit(std::span<const glm::dvec3> proxy_posi
       // vertex's displacement is that of its copies (the first is taken, so
       // copies end bit for bit at one position).
     }
+    std::vector<glm::dvec3> vertex_disp(p.part.mesh.positions.size(), glm::dvec3(0));
     std::vector<char> written(p.part.mesh.positions.size(), 0);
     for (std::size_t c = 0; c < disp.size(); ++c) {
       const uint32_t v = p.cut.original_of[c];
       if (v == kNoVertex || written[v]) continue;
       written[v] = 1;
-      positions[p.part.vertex_of[v]] = p.part.mesh.positions[v] + disp[c];
+      vertex_disp[v] = disp[c];
     }
+    if (const SeamBlend* blend = blends_[k].get()) {
+      const VertexAdjacency& adjacency = blend->adjacency;
+      std::vector<uint32_t> band;
+      for (uint32_t v = 0; v < vertex_disp.size(); ++v)
+        if (blend->vertex_weight[v] > 0) band.push_back(v);
+      std::vector<glm::dvec3> next(band.size());
+      for (int round = 0; round < parts_options_.seam_smoothing; ++round) {
+        for (std::size_t i = 0; i < band.size(); ++i) {
+          const uint32_t v = band[i];
+          glm::dvec3 mean(0);
+          const uint32_t begin = adjacency.offsets[v], end = adjacency.offsets[v + 1];
+          for (uint32_t j = begin; j < end; ++j) mean += vertex_disp[adjacency.neighbours[j]];
+          mean /= double(std::max<uint32_t>(end - begin, 1));
+          next[i] = vertex_disp[v] + blend->vertex_weight[v] * (mean - vertex_disp[v]);
+        }
+        for (std::size_t i = 0; i < band.size(); ++i) vertex_disp[band[i]] = next[i];
+      }
+    }
+    for (uint32_t v = 0; v < vertex_disp.size(); ++v)
+      if (written[v]) positions[p.part.vertex_of[v]] = p.part.mesh.positions[v] + vertex_disp[v];
     report_.seam_blend_ms += watch.ms();
   }
   return positions;

@@ -37,12 +37,17 @@
 namespace meshwave::pipeline {
 
 struct MeshPartsOptions {
-  CutOptions cut{};             // where non-disc parts are cut
-  uint32_t min_faces = 64;      // parts with fewer triangles follow their proxy (themselves)
+  CutOptions cut{};              // where non-disc parts are cut
+  uint32_t min_faces = 64;       // parts with fewer triangles follow their proxy (themselves)
   uint32_t min_resolution = 64;  // the smallest grid side a part gets (a power of two >= 64)
   // Width of the seam blend, in grid cells of the part's grid (its sample
   // spacing on the surface, sqrt(area) / N).
   double seam_blend_cells = 6.0;
+  // Rounds of Laplacian smoothing of the displacement across the seam, on the
+  // welded part, each vertex weighted by its blend weight (0: none). The two
+  // sides' displacements differ in slope at the seam (each side sees the
+  // square's border), which creases the surface there; this removes it.
+  int seam_smoothing = 8;
   // Only this part is edited (-1: every part); the others stay as they are
   // and have no proxy vertices.
   int only_part = -1;
@@ -58,13 +63,13 @@ const char* to_string(PartAction action);
 struct PreparedPart {
   MeshPart part;  // the part's vertices and triangles, and where they are in the mesh
   PartAction action = PartAction::edited;
-  std::string reason;            // why it is not edited (empty when edited)
-  double area = 0;               // surface area
-  uint32_t resolution = 0;       // grid side N of its session (edited parts)
-  DiscCut cut;                   // edited parts: the disc (the part itself when it was one)
-  Parameterization param;        // edited parts: of cut.disc
-  Proxy proxy;                   // edited parts: of cut.disc, seam copies locked
-  TopologyReport topology;       // of the part
+  std::string reason;       // why it is not edited (empty when edited)
+  double area = 0;          // surface area
+  uint32_t resolution = 0;  // grid side N of its session (edited parts)
+  DiscCut cut;              // edited parts: the disc (the part itself when it was one)
+  Parameterization param;   // edited parts: of cut.disc
+  Proxy proxy;              // edited parts: of cut.disc, seam copies locked
+  TopologyReport topology;  // of the part
 };
 
 struct PreparedMesh {
@@ -135,8 +140,9 @@ class MeshSession {
   SessionOptions options_;
   MeshPartsOptions parts_options_;
   std::vector<std::unique_ptr<EditSession>> sessions_;  // per part
-  std::vector<std::vector<uint32_t>> disc_proxy_to_welded_;  // per part: disc proxy vertex -> welded proxy vertex
-  std::vector<uint32_t> proxy_offset_;                       // per part: its first welded proxy vertex
+  std::vector<std::vector<uint32_t>>
+      disc_proxy_to_welded_;            // per part: disc proxy vertex -> welded proxy vertex
+  std::vector<uint32_t> proxy_offset_;  // per part: its first welded proxy vertex
   std::vector<std::unique_ptr<SeamBlend>> blends_;
   Mesh proxy_;
   std::vector<ProxyVertex> proxy_vertex_;

@@ -194,6 +194,7 @@ int EditSession::filter_shift_count(const synth::SynthesisPlan& plan, int coarse
 
 void EditSession::compute_offset() {
   offset_.clear();
+  vertex_offset_.clear();  // a filter that keeps f_M leaves no offset of the one before
   bool changes = false;
   for (std::size_t slot = 0; slot < slot_count(); ++slot) changes |= synth::changes_original(slot_plan(slot));
   if (!changes) return;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -152,7 +153,8 @@ class LazyDecimator {
  public:
   // `m`, `uv` (per vertex) and `quadric_source` (the triangles, in the order they were added to
   // `m`) describe the same mesh.
-  LazyDecimator(OMesh& m, const Mesh& quadric_source, const glm::dvec2* uv, bool guard, double min_shape)
+  LazyDecimator(OMesh& m, const Mesh& quadric_source, const glm::dvec2* uv, bool guard, double min_shape,
+                std::vector<uint32_t> weld_of = {})
       : m_(m),
         uv_(uv),
         guard_(guard),
@@ -182,7 +184,21 @@ class LazyDecimator {
     // A vertex's side never changes: collapses keep boundary vertices on the boundary (a
     // boundary vertex moves only along it) and interior ones inside.
     for (auto vh : m_.vertices()) on_boundary_[vh.idx()] = m_.is_boundary(vh);
+    weld_of_ = std::move(weld_of);
+    if (!weld_of_.empty()) {
+      const uint32_t ids = *std::max_element(weld_of_.begin(), weld_of_.end()) + 1;
+      copy_offsets_.assign(ids + 1, 0);
+      for (uint32_t w : weld_of_) ++copy_offsets_[w + 1];
+      for (uint32_t i = 0; i < ids; ++i) copy_offsets_[i + 1] += copy_offsets_[i];
+      copies_.resize(weld_of_.size());
+      std::vector<uint32_t> fill(copy_offsets_.begin(), copy_offsets_.end() - 1);
+      for (uint32_t v = 0; v < weld_of_.size(); ++v) copies_[fill[weld_of_[v]]++] = v;
+    }
   }
+  std::span<const uint32_t> copies_of(uint32_t weld) const {
+    return {copies_.data() + copy_offsets_[weld], copies_.data() + copy_offsets_[weld + 1]};
+  }
+  bool has_copies(int v) const { return copies_of(weld_of_[v]).size() > 1; }
 
   // Entries are lower bounds: a vertex's cheapest collapse is queued without testing it (most
   // entries go stale before they reach the top). A popped untested entry whose collapse is
@@ -443,6 +459,36 @@ class LazyDecimator {
       if (tag_[vv.idx()] == tag_id_ && vv != vl && vv != vr) return false;
       g = m_.cw_rotated_halfedge_handle(g);
     } while (g != start1);
+    // A cut closed mesh (weld_of given): no collapse may give the welded proxy an edge twice,
+    // or an edge between two copies of one vertex (both sides of a seam would join there).
+    if (!weld_of_.empty()) {
+      ++tag_id_;
+      const auto start1b = m_.halfedge_handle(v1);
+      auto g1 = start1b;
+      do {
+        tag_[m_.to_vertex_handle(g1).idx()] = tag_id_;
+        g1 = m_.cw_rotated_halfedge_handle(g1);
+      } while (g1 != start1b);
+      auto g0 = start0;
+      do {
+        const auto u = m_.to_vertex_handle(g0);
+        g0 = m_.cw_rotated_halfedge_handle(g0);
+        if (u == v1 || tag_[u.idx()] == tag_id_) continue;  // not a new edge of v1
+        const uint32_t wu = weld_of_[u.idx()], w1 = weld_of_[v1.idx()];
+        if (wu == w1) return false;
+        if (!has_copies(u.idx()) && !has_copies(v1.idx())) continue;
+        for (uint32_t x : copies_of(w1)) {
+          const auto xh = OMesh::VertexHandle(int(x));
+          if (vertex_status_[x].deleted()) continue;
+          const auto sx = m_.halfedge_handle(xh);
+          auto gx = sx;
+          do {
+            if (weld_of_[m_.to_vertex_handle(gx).idx()] == wu) return false;
+            gx = m_.cw_rotated_halfedge_handle(gx);
+          } while (gx != sx);
+        }
+      } while (g0 != start0);
+    }
     // A tetrahedron-like configuration (vl, vr of valence 3 joined by an edge).
     if (has_l && has_r && valence_is_3(vl) && valence_is_3(vr) && outgoing(vl, vr.idx()).is_valid())
       return false;
@@ -542,6 +588,9 @@ class LazyDecimator {
   OMesh& m_;
   const glm::dvec2* uv_;
   bool guard_;
+  // Per vertex: its vertex in the welded proxy (copies of a seam vertex share one); empty: none.
+  std::vector<uint32_t> weld_of_;
+  std::vector<uint32_t> copy_offsets_, copies_;  // CSR: the vertices of each welded vertex
   double min_shape_;
   OpenMesh::Attributes::StatusInfo* vertex_status_;
   OpenMesh::Attributes::StatusInfo* edge_status_;
@@ -615,9 +664,15 @@ Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOp
   // Vertex and face indices stay those of `mesh` while decimating (deleted ones are only
   // flagged), so uv and quadric inputs are plain arrays indexed like the mesh.
   if (target < n && options.driver == ProxyDriver::lazy_queue) {
-    LazyDecimator decimator(om, mesh, param.uv.data(), options.guard_uv, options.min_uv_shape);
+    if (!options.weld_of.empty() && options.weld_of.size() != n)
+      throw InputError("build_proxy: weld_of has " + std::to_string(options.weld_of.size()) +
+                       " entries for " + std::to_string(n) + " vertices");
+    LazyDecimator decimator(om, mesh, param.uv.data(), options.guard_uv, options.min_uv_shape,
+                            options.weld_of);
     decimator.decimate_to(target);
   } else if (target < n) {
+    if (!options.weld_of.empty())
+      throw InputError("build_proxy: a welded proxy (weld_of) needs the lazy_queue driver");
     OpenMesh::Decimater::DecimaterT<OMesh> decimater(om);
     OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
     ModUvGuardT<OMesh>::Handle guard;

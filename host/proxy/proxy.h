@@ -51,6 +51,10 @@ struct ProxyOptions {
   // copies of a cut closed mesh (host/mesh/cut.h), so that both sides of a seam keep the same
   // vertices and the welded proxy is watertight.
   std::vector<uint32_t> locked_vertices;
+  // Per vertex (empty: none): its vertex in a welded proxy, equal for the copies of one seam
+  // vertex. No collapse may then give the welded proxy an edge twice or an edge between two
+  // copies (lazy_queue driver only).
+  std::vector<uint32_t> weld_of;
 };
 
 // Where a uv point lies in a triangulation: the triangle that contains it and the
