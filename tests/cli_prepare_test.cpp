@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "host/common/files.h"
@@ -74,18 +75,28 @@ TEST(CliPrepare, OptionsReachTheResult) {
 }
 
 TEST(CliPrepare, BadInputIsOneClearLineAndExit1) {
-  MESHWAVE_SHARED_DATA_OR_SKIP(bunny, "bunny00.off");
   MESHWAVE_SHARED_DATA_OR_SKIP(nefertiti, "nefertiti.off");
-  MESHWAVE_SHARED_DATA_OR_SKIP(duck, "Duck.glb");
   const auto dir = test::temp_dir("cli_prepare_bad");
+  // Three triangles on edge (0, 1): non-manifold.
+  const auto fin = dir / "fin.off";
+  {
+    std::ofstream f(fin);
+    f << "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n";
+  }
+  // One triangle flipped against its neighbour: inconsistent orientation.
+  const auto flipped = dir / "flipped.off";
+  {
+    std::ofstream f(flipped);
+    f << "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 3 2\n";
+  }
   struct Case {
     std::vector<std::string> args;
     int code;
     std::string needle;
   };
   const std::vector<Case> cases = {
-      {{"prepare", bunny.string(), "-o", dir.string()}, 1, "boundary"},
-      {{"prepare", duck.string(), "-o", dir.string()}, 1, "disc"},
+      {{"prepare", fin.string(), "-o", (dir / "fin").string()}, 1, "non-manifold edge (0, 1)"},
+      {{"prepare", flipped.string(), "-o", (dir / "flipped").string()}, 1, "orientation"},
       {{"prepare", nefertiti.string(), "-o", dir.string(), "--proxy-vertices", "2"}, 1, "out of range"},
       {{"prepare", nefertiti.string(), "-o", dir.string(), "--proxy-vertices", "100000"}, 1, "out of range"},
       {{"prepare", nefertiti.string(), "-o", dir.string(), "--corners", "0,1,2,3"}, 1, "not on the boundary"},
@@ -98,6 +109,9 @@ TEST(CliPrepare, BadInputIsOneClearLineAndExit1) {
     EXPECT_EQ(r.exit_code, c.code) << c.args.back() << ": " << r.err;
     EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args.back() << ": " << r.err;
   }
+  // Nothing was written for the non-manifold input.
+  EXPECT_FALSE(std::filesystem::exists(dir / "fin"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "flipped"));
 }
 
 }  // namespace

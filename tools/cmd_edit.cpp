@@ -39,15 +39,20 @@ int run_edit(const Args& args) {
 
   progress("edit", "reading " + input.string());
   const Asset asset = load_asset(input);
-  const LoadedMesh& loaded = select_mesh(asset, mesh_index_from(args));
-  auto session = session_from(args, asset, loaded, options);
-  session->set_filter(filter);
-
-  const std::vector<glm::dvec3> proxy_positions = edited_proxy_positions(edit_source, *session);
-  progress("edit", "synthesizing (" + filter.name + ", " + session->wavelet() + ")");
-  const std::vector<glm::dvec3> positions = session->edit(proxy_positions);
-
-  write_edit_result(args, "edit", asset, loaded, *session, positions, filter.name, *output);
+  const std::vector<const LoadedMesh*> meshes = meshes_from(args, asset);
+  std::vector<MeshResult> results;
+  for (const LoadedMesh* loaded : meshes) {
+    MeshResult r;
+    r.loaded = loaded;
+    r.session = mesh_session_from(args, asset, *loaded, options);
+    r.session->set_filter(filter);
+    const std::vector<glm::dvec3> proxy_positions =
+        edited_proxy_positions(edit_source, *r.session, meshes.size());
+    progress("edit", "synthesizing mesh " + std::to_string(loaded->index) + " (" + filter.name + ")");
+    r.positions = r.session->edit(proxy_positions);
+    results.push_back(std::move(r));
+  }
+  write_mesh_results(args, "edit", asset, results, filter.name, *output);
   return 0;
 }
 

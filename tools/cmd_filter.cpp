@@ -31,12 +31,16 @@ int run_filter(const Args& args) {
 
   progress("filter", "reading " + input.string());
   const Asset asset = load_asset(input);
-  const LoadedMesh& loaded = select_mesh(asset, mesh_index_from(args));
-  auto session = session_from(args, asset, loaded, options);
-  progress("filter", "synthesizing (" + filter.name + ", " + session->wavelet() + ")");
-  const std::vector<glm::dvec3> positions = session->edit(session->proxy().mesh.positions, filter);
-
-  write_edit_result(args, "filter", asset, loaded, *session, positions, filter.name, *output);
+  std::vector<MeshResult> results;
+  for (const LoadedMesh* loaded : meshes_from(args, asset)) {
+    MeshResult r;
+    r.loaded = loaded;
+    r.session = mesh_session_from(args, asset, *loaded, options);
+    progress("filter", "synthesizing mesh " + std::to_string(loaded->index) + " (" + filter.name + ")");
+    r.positions = r.session->edit(r.session->proxy().positions, filter);
+    results.push_back(std::move(r));
+  }
+  write_mesh_results(args, "filter", asset, results, filter.name, *output);
   return 0;
 }
 
@@ -44,8 +48,9 @@ const CommandRegistrar registrar({
     "filter",
     "filter a mesh's own wavelet spectrum (enhance or smooth details)",
     "meshwave filter IN --filter F.json|PRESET -o OUT [--prep DIR] [--wavelet W] [--sampling MODE] "
-    "[--resolution N] [--backend gpu|cpu] [--mesh I] [--as-morph-target] [--json]",
-    "Samples mesh IN on its parameterization, scales its wavelet spectrum by the filter's g_M\n"
+    "[--resolution N] [--backend gpu|cpu] [--mesh I] [--part K] [--as-morph-target] [--json]",
+    "Samples every mesh of IN (or --mesh I; closed and multi-part meshes are cut to discs part by\n"
+    "part, docs/CLOSED_MESHES.md) on its parameterization, scales its wavelet spectrum by the filter's g_M\n"
     "(docs/FILTERS.md: presets enhance-details[=K], smooth-details[=K], or a JSON file with per\n"
     "level, band, channel and region gains) and moves every vertex by the resulting displacement.",
     session_option_specs(),

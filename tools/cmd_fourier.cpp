@@ -175,7 +175,8 @@ int run_fourier(const Args& args) {
 
   if (args.flag("json")) {
     const nlohmann::json measured = comparison_json(c);
-    for (auto item = measured.begin(); item != measured.end(); ++item) j["fourier"][item.key()] = item.value();
+    for (auto item = measured.begin(); item != measured.end(); ++item)
+      j["fourier"][item.key()] = item.value();
     j["output"] = dir.string();
     print_json(j.dump());
   } else if (!args.flag("quiet")) {

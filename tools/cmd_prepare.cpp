@@ -24,6 +24,7 @@
 #include "host/proxy/param_plot.h"
 #include "host/proxy/proxy.h"
 #include "tools/cli.h"
+#include "tools/edit_common.h"
 
 namespace meshwave::cli {
 namespace {
@@ -34,8 +35,6 @@ int run_prepare(const Args& args) {
   const auto output = args.value("output");
   if (!output) throw UsageError("prepare needs an output folder: -o DIR");
   const std::filesystem::path dir = *output;
-  const long long mesh_arg = args.int_or("mesh", -1);
-  if (mesh_arg < -1 || mesh_arg > 1000000) throw UsageError("--mesh must be a mesh index >= 0");
 
   ParameterizeOptions param_options;
   param_options.method = parse_param_method(args.value_or("param", "meanvalue"));
@@ -51,99 +50,158 @@ int run_prepare(const Args& args) {
 
   progress("prepare", "reading " + input.string());
   const Asset asset = load_asset(input);
-  const LoadedMesh& loaded = select_mesh(asset, int(mesh_arg));
-  const Mesh& mesh = loaded.mesh;
-
-  progress("prepare", "parameterizing mesh " + std::to_string(loaded.index) + " (" +
-                          std::to_string(mesh.positions.size()) + " V, " +
-                          std::to_string(mesh.triangles.size()) + " F, " + to_string(param_options.method) +
-                          ")");
-  Parameterization param;
-  try {
-    param = parameterize(mesh, param_options);
-  } catch (const TopologyError& e) {
-    throw TopologyError(
-        input.string() + " mesh " + std::to_string(loaded.index) + ": " + e.what() +
-        " (prepare needs a disc: pick another mesh with --mesh I, or cut this one open first)");
-  } catch (const InputError& e) {
-    throw InputError(input.string() + " mesh " + std::to_string(loaded.index) + ": " + e.what());
+  const pipeline::MeshPartsOptions parts = parts_options_from(args);
+  const std::vector<const LoadedMesh*> meshes = meshes_from(args, asset);
+  std::vector<pipeline::PreparedMesh> prepared;
+  for (const LoadedMesh* loaded : meshes) {
+    progress("prepare", "mesh " + std::to_string(loaded->index) + " (" +
+                            std::to_string(loaded->mesh.positions.size()) + " V, " +
+                            std::to_string(loaded->mesh.triangles.size()) + " F, " +
+                            to_string(param_options.method) + ")");
+    prepared.push_back(pipeline::prepare_mesh(asset, *loaded, param_options, proxy_options, parts));
+    for (const pipeline::PreparedPart& p : prepared.back().parts) {
+      if (p.param.flipped > 0)
+        progress("prepare", "warning: " + std::to_string(p.param.flipped) +
+                                " triangles have non-positive uv area with " + to_string(p.param.method) +
+                                " weights (the map is not bijective)");
+      if (p.proxy.located_by_fallback > 0)
+        progress("prepare", "warning: " + std::to_string(p.proxy.located_by_fallback) +
+                                " vertices were located in the proxy by the nearest-triangle fallback");
+    }
   }
-  if (param.flipped > 0)
-    progress("prepare", "warning: " + std::to_string(param.flipped) +
-                            " triangles have non-positive uv area with " + to_string(param.method) +
-                            " weights (the map is not bijective)");
-  progress("prepare", "building the proxy");
-  Proxy proxy;
-  try {
-    proxy = build_proxy(mesh, param, proxy_options);
-  } catch (const InputError& e) {
-    throw InputError(input.string() + " mesh " + std::to_string(loaded.index) + ": " + e.what());
-  }
-  if (proxy.located_by_fallback > 0)
-    progress("prepare", "warning: " + std::to_string(proxy.located_by_fallback) +
-                            " vertices were located in the proxy by the nearest-triangle fallback");
 
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
     throw IoError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
 
-  PlainMeshOptions glb;
-  glb.name = "meshwave proxy of " + (loaded.name.empty() ? input.filename().string() : loaded.name);
-  glb.uv = proxy.uv;  // TEXCOORD_0 = the proxy's uv: an edited copy can be matched back by it
-  write_plain_mesh(dir / "proxy.glb", proxy.mesh, glb);
-  // Vertex order of proxy.glb: proxy vertex i is original (welded) vertex original_vertex[i].
+  const bool one = meshes.size() == 1;
+  nlohmann::json mesh_reports = nlohmann::json::array(), files = nlohmann::json::array();
+  nlohmann::json order_meshes = nlohmann::json::array();
+  std::vector<std::pair<int, const pipeline::PreparedMesh*>> cache_entries;
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const LoadedMesh& loaded = *meshes[m];
+    const pipeline::PreparedMesh& prep = prepared[m];
+    cache_entries.push_back({loaded.index, &prep});
+    const std::string suffix = one ? "" : "_mesh" + std::to_string(loaded.index);
+    std::vector<uint32_t> mesh_vertex;
+    const Mesh proxy = pipeline::welded_proxy(prep, &mesh_vertex);
+    const std::filesystem::path proxy_file = dir / ("proxy" + suffix + ".glb");
+    if (!proxy.triangles.empty()) {
+      PlainMeshOptions glb;
+      glb.name = "meshwave proxy of " + (loaded.name.empty() ? input.filename().string() : loaded.name);
+      // TEXCOORD_0 = the proxy's uv when the mesh is one disc (a cut mesh's seam vertices have two).
+      if (prep.parts.size() == 1 && !prep.parts[0].cut.was_cut &&
+          prep.parts[0].action == pipeline::PartAction::edited)
+        glb.uv = prep.parts[0].proxy.uv;
+      write_plain_mesh(proxy_file, proxy, glb);
+    }
+    nlohmann::json order;
+    order["mesh"] = loaded.index;
+    order["proxy"] = proxy_file.filename().string();
+    nlohmann::json original = nlohmann::json::array();
+    for (uint32_t v : mesh_vertex) original.push_back(v == kNoVertex ? -1 : int64_t(v));
+    order["original_vertex"] = original;
+    if (prep.parts.size() == 1 && !prep.parts[0].cut.was_cut &&
+        prep.parts[0].action == pipeline::PartAction::edited)
+      order["corners"] = prep.parts[0].proxy.corners;
+    order_meshes.push_back(order);
+    for (std::size_t k = 0; k < prep.parts.size(); ++k) {
+      const pipeline::PreparedPart& p = prep.parts[k];
+      if (p.action != pipeline::PartAction::edited) continue;
+      const std::string picture = one && prep.parts.size() == 1
+                                      ? "param.png"
+                                      : "param" + suffix + "_part" + std::to_string(k) + ".png";
+      draw_parameterization(p.param.uv, p.cut.disc.triangles, &p.proxy).write_png(dir / picture);
+      files.push_back((dir / picture).string());
+    }
+    nlohmann::json report;
+    report["mesh"] = loaded.index;
+    report["proxy"] = {{"vertices", proxy.positions.size()},
+                       {"faces", proxy.triangles.size()},
+                       {"file", proxy_file.string()}};
+    report["parts"] = parts_json(prep);
+    report["ms"] = {{"cut", prep.cut_ms}, {"parameterize", prep.parameterize_ms}, {"proxy", prep.proxy_ms}};
+    mesh_reports.push_back(report);
+  }
+  // Vertex order of each proxy: proxy vertex i is welded input vertex original_vertex[i]
+  // (-1: a vertex the cut inserted to split a chord).
   nlohmann::json order;
   order["format"] = "meshwave proxy vertex order";
-  order["version"] = 1;
+  order["version"] = 2;
   order["input"] = input.string();
-  order["mesh"] = loaded.index;
-  order["original_vertex"] = proxy.original_vertex;
-  order["corners"] = proxy.corners;
+  if (one) {
+    for (auto& [key, value] : order_meshes[0].items()) order[key] = value;
+  } else {
+    order["meshes"] = order_meshes;
+  }
   write_file_atomic(dir / "proxy_vertices.json", order.dump() + "\n");
-
-  draw_parameterization(param.uv, mesh.triangles, &proxy).write_png(dir / "param.png");
-
-  PrepareCacheKey key{hash_input(asset, loaded.index), prepare_options_text(param_options, proxy_options)};
-  write_prepare_cache(dir / kPrepareCacheFile, key, mesh, param, proxy);
+  pipeline::write_mesh_preparations(dir / kPrepareCacheFile,
+                                    pipeline::prepare_cache_key(asset, param_options, proxy_options, parts),
+                                    cache_entries);
 
   nlohmann::json out;
   out["input"] = input.string();
-  out["mesh"] = loaded.index;
-  out["parameterization"] = {{"method", to_string(param.method)},
-                             {"vertices", mesh.positions.size()},
-                             {"faces", mesh.triangles.size()},
-                             {"flipped", param.flipped},
-                             {"stretch_l2", param.stretch_l2},
-                             {"stretch_l2_initial", param.stretch_l2_initial},
-                             {"corners", param.corners},
-                             {"corners_moved_for_ears", param.corners_moved},
-                             {"uv_area_sum", param.uv_area_sum},
-                             {"residual", param.residual},
-                             {"solver", to_string(param_options.solver)},
-                             {"ms", param.ms}};
-  out["proxy"] = {{"vertices", proxy.mesh.positions.size()},
-                  {"faces", proxy.mesh.triangles.size()},
-                  {"flipped", proxy.flipped},
-                  {"target_vertices", proxy.target_vertices},
-                  {"uv_area_sum", proxy.uv_area_sum},
-                  {"located_by_fallback", proxy.located_by_fallback},
-                  {"ms", proxy.ms},
-                  {"locate_ms", proxy.locate_ms}};
-  out["files"] = {{"proxy", (dir / "proxy.glb").string()},
+  out["meshes"] = mesh_reports;
+  // One mesh of one part: its parameterization and proxy at the top level too.
+  const pipeline::PreparedPart* single = nullptr;
+  if (one && prepared[0].parts.size() == 1 && prepared[0].parts[0].action == pipeline::PartAction::edited)
+    single = &prepared[0].parts[0];
+  if (one) out["mesh"] = meshes[0]->index;
+  if (single) {
+    const Parameterization& param = single->param;
+    const Proxy& proxy = single->proxy;
+    out["parameterization"] = {{"method", to_string(param.method)},
+                               {"vertices", single->cut.disc.positions.size()},
+                               {"faces", single->cut.disc.triangles.size()},
+                               {"flipped", param.flipped},
+                               {"stretch_l2", param.stretch_l2},
+                               {"stretch_l2_initial", param.stretch_l2_initial},
+                               {"corners", param.corners},
+                               {"corners_moved_for_ears", param.corners_moved},
+                               {"uv_area_sum", param.uv_area_sum},
+                               {"residual", param.residual},
+                               {"solver", to_string(param_options.solver)},
+                               {"ms", param.ms}};
+    out["proxy"] = {{"vertices", mesh_reports[0]["proxy"]["vertices"]},
+                    {"faces", mesh_reports[0]["proxy"]["faces"]},
+                    {"flipped", proxy.flipped},
+                    {"target_vertices", proxy.target_vertices},
+                    {"uv_area_sum", proxy.uv_area_sum},
+                    {"located_by_fallback", proxy.located_by_fallback},
+                    {"ms", proxy.ms},
+                    {"locate_ms", proxy.locate_ms}};
+  }
+  out["files"] = {{"proxy", one ? (dir / "proxy.glb").string() : dir.string() + "/proxy_mesh<I>.glb"},
                   {"proxy_vertices", (dir / "proxy_vertices.json").string()},
-                  {"picture", (dir / "param.png").string()},
+                  {"pictures", files},
+                  {"picture", files.empty() ? std::string() : files[0].get<std::string>()},
                   {"cache", (dir / kPrepareCacheFile).string()}};
   if (args.flag("json")) {
     print_json(out.dump());
   } else {
-    std::printf("parameterization: %s, %zu V, %zu F, %d flipped, L2 stretch %.4g, %.1f ms\n",
-                to_string(param.method), mesh.positions.size(), mesh.triangles.size(), param.flipped,
-                param.stretch_l2, param.ms);
-    std::printf("proxy: %zu V, %zu F, %d flipped, %.1f ms\n", proxy.mesh.positions.size(),
-                proxy.mesh.triangles.size(), proxy.flipped, proxy.ms);
-    std::printf("wrote %s, %s, %s, %s\n", (dir / "proxy.glb").string().c_str(),
-                (dir / "proxy_vertices.json").string().c_str(), (dir / "param.png").string().c_str(),
+    for (std::size_t m = 0; m < meshes.size(); ++m) {
+      const auto& prep = prepared[m];
+      for (std::size_t k = 0; k < prep.parts.size(); ++k) {
+        const auto& p = prep.parts[k];
+        std::printf("mesh %d part %zu: %zu V, %zu F, ", meshes[m]->index, k, p.part.mesh.positions.size(),
+                    p.part.mesh.triangles.size());
+        if (p.action != pipeline::PartAction::edited) {
+          std::printf("%s\n", p.reason.c_str());
+          continue;
+        }
+        if (p.cut.was_cut)
+          std::printf("cut along %zu seam edges (genus %d, %zu boundary loops), ", p.cut.seam_edges,
+                      p.cut.genus, p.cut.boundary_loops);
+        std::printf(
+            "parameterization %s, %d flipped, L2 stretch %.4g, %.1f ms; proxy %zu V, %d flipped, %.1f ms\n",
+            to_string(p.param.method), p.param.flipped, p.param.stretch_l2, p.param.ms,
+            p.proxy.mesh.positions.size(), p.proxy.flipped, p.proxy.ms);
+      }
+    }
+    std::printf("wrote %s, %s, %zu picture(s), %s\n",
+                (one ? (dir / "proxy.glb").string() : dir.string() + "/proxy_mesh<I>.glb").c_str(),
+                (dir / "proxy_vertices.json").string().c_str(), files.size(),
                 (dir / kPrepareCacheFile).string().c_str());
   }
   return 0;
@@ -151,7 +209,8 @@ int run_prepare(const Args& args) {
 
 const CommandRegistrar registrar({
     "prepare",
-    "parameterize a disc mesh onto the square and build its editable proxy (steps 1-2)",
+    "parameterize every mesh onto the square (closed and multi-part meshes cut to discs) and build its "
+    "editable proxy (steps 1-2)",
     "meshwave prepare IN -o DIR [--mesh I] [--proxy-vertices N] [--corners a,b,c,d] "
     "[--param meanvalue|uniform|cotangent|stretch] [--solver amg|umfpack|sparselu] [--json] [--quiet]",
     "Maps the disc mesh of IN onto [0,1]^2 (Floater mean-value weights by default; the\n"
@@ -163,7 +222,8 @@ const CommandRegistrar registrar({
     "triangulation with the proxy's edges) and DIR/prepare.cache (versioned; later\n"
     "stages refuse it for another input or other options).",
     {{"output", "DIR", "output folder (created when missing); -o DIR"},
-     {"mesh", "I", "glTF mesh index; default: the only disc mesh"},
+     {"mesh", "I", "glTF mesh index; default: every mesh"},
+     {"part", "K", "only part K (a connected component) of the mesh"},
      {"proxy-vertices", "N", "proxy vertex count; default 1% of the vertices, at least 64"},
      {"corners", "a,b,c,d", "boundary vertices (welded indices, boundary order) at (0,0),(1,0),(1,1),(0,1)"},
      {"param", "METHOD", "meanvalue (default), uniform, cotangent or stretch (Yoshizawa 2004)"},

@@ -18,6 +18,7 @@
 #include "host/mesh/io.h"
 #include "host/mesh/surface_change.h"
 #include "host/pipeline/edits.h"
+#include "host/pipeline/mesh_session.h"
 #include "host/pipeline/session.h"
 #include "host/synth/filter.h"
 #include "tools/cli.h"
@@ -51,7 +52,10 @@ inline std::vector<OptionSpec> session_option_specs() {
       {"solver", "NAME",
        "linear solver when preparing: amg (default), umfpack or sparselu (as meshwave prepare)"},
       {"backend", "gpu|cpu", "where the edit runs (default gpu)"},
-      {"mesh", "I", "glTF mesh index (default: the only disc-shaped mesh)"},
+      {"mesh", "I", "glTF mesh index (default: every mesh of the asset)"},
+      {"part", "K",
+       "only part K of the mesh (its connected components, numbered as `meshwave info` lists them); "
+       "needs --mesh when the asset has several meshes"},
       {"as-morph-target", "", "write the displacement as a new morph target instead of moving POSITION"},
       {"json", "", "print one JSON object"},
       {"quiet", "", "no progress on stderr"},
@@ -220,6 +224,196 @@ inline void write_edit_result(const Args& args, const std::string& command, cons
     j["edit"] = edit_report(session, positions);
     j["edit"]["filter"] = filter_name;
     j["edit"]["surface"] = surface_change_json(change);
+    j["output"] = output;
+    print_json(j.dump());
+  }
+}
+
+// ---- every mesh, every part (host/pipeline/mesh_session.h) ---------------------
+
+// The meshes a command works on: --mesh I, or every mesh with triangles.
+inline std::vector<const LoadedMesh*> meshes_from(const Args& args, const Asset& asset) {
+  const int index = mesh_index_from(args);
+  std::vector<const LoadedMesh*> meshes;
+  if (index >= 0) {
+    meshes.push_back(&select_mesh(asset, index));
+  } else {
+    for (const LoadedMesh& lm : asset.meshes)
+      if (!lm.mesh.triangles.empty()) meshes.push_back(&lm);
+  }
+  if (meshes.empty()) throw InputError(asset.path.string() + ": no mesh has triangles");
+  if (args.has("part") && index < 0 && meshes.size() > 1)
+    throw UsageError("--part K needs --mesh I: " + asset.path.string() + " has " +
+                     std::to_string(meshes.size()) + " meshes");
+  return meshes;
+}
+
+inline pipeline::MeshPartsOptions parts_options_from(const Args& args) {
+  pipeline::MeshPartsOptions parts;
+  const long long part = args.int_or("part", -1);
+  if (args.has("part") && (part < 0 || part > 100000000))
+    throw UsageError("--part must be a part index >= 0");
+  parts.only_part = static_cast<int>(part);
+  return parts;
+}
+
+inline std::unique_ptr<pipeline::MeshSession> mesh_session_from(const Args& args, const Asset& asset,
+                                                                const LoadedMesh& loaded,
+                                                                const pipeline::SessionOptions& options) {
+  const std::filesystem::path prep = args.value_or("prep", "");
+  return pipeline::open_mesh_session(asset, loaded, args.has("prep") ? &prep : nullptr, options,
+                                     parts_options_from(args));
+}
+
+// The edited welded proxy of one mesh. With several meshes an edits script
+// runs on each mesh's proxy (in that mesh's space), so it may not name
+// vertices by index.
+inline std::vector<glm::dvec3> edited_proxy_positions(const ProxyEditSource& source,
+                                                      const pipeline::MeshSession& session,
+                                                      std::size_t meshes) {
+  if (!source.script) {
+    if (meshes > 1)
+      throw UsageError(
+          "--proxy EDITED.glb edits one mesh: add --mesh I (meshwave prepare wrote "
+          "DIR/proxy_mesh<I>.glb for each mesh)");
+    return pipeline::read_edited_proxy(source.edited_proxy, session.proxy());
+  }
+  if (meshes > 1)
+    for (const auto& op : source.script->operations)
+      if (op.selection.kind == pipeline::SelectionKind::indices)
+        throw UsageError(source.script->source + ": " + op.label +
+                         " selects proxy vertices by index, which names one mesh's proxy: add --mesh I");
+  pipeline::EditReport report;
+  auto positions = pipeline::apply_edit_script(*source.script, session.proxy().positions, {}, &report);
+  for (const auto& w : report.warnings) std::fprintf(stderr, "meshwave: warning: %s\n", w.c_str());
+  return positions;
+}
+
+// What was done to each part, for --json and `info`.
+inline nlohmann::json parts_json(const pipeline::PreparedMesh& prepared) {
+  nlohmann::json parts = nlohmann::json::array();
+  for (std::size_t k = 0; k < prepared.parts.size(); ++k) {
+    const pipeline::PreparedPart& p = prepared.parts[k];
+    nlohmann::json j;
+    j["part"] = k;
+    j["action"] = pipeline::to_string(p.action);
+    if (!p.reason.empty()) j["reason"] = p.reason;
+    j["vertices"] = p.part.mesh.positions.size();
+    j["faces"] = p.part.mesh.triangles.size();
+    j["genus"] = p.topology.genus ? nlohmann::json(*p.topology.genus) : nlohmann::json(nullptr);
+    j["boundary_loops"] = p.topology.boundary_loops;
+    j["area"] = p.area;
+    if (p.action == pipeline::PartAction::edited) {
+      j["shape"] = p.cut.was_cut ? "cut" : "disc";
+      j["resolution"] = p.resolution;
+      if (p.cut.was_cut)
+        j["cut"] = {{"seam_edges", p.cut.seam_edges},     {"seam_vertices", p.cut.seam_vertices},
+                    {"seam_length", p.cut.seam_length},   {"branches", p.cut.branches},
+                    {"chords_split", p.cut.chords_split}, {"ms", p.cut.ms}};
+      if (!p.proxy.mesh.positions.empty())
+        j["proxy"] = {{"vertices", p.proxy.mesh.positions.size()},
+                      {"faces", p.proxy.mesh.triangles.size()},
+                      {"flipped", p.proxy.flipped}};
+      if (!p.param.uv.empty())
+        j["parameterization"] = {
+            {"flipped", p.param.flipped}, {"stretch_l2", p.param.stretch_l2}, {"ms", p.param.ms}};
+    }
+    parts.push_back(j);
+  }
+  return parts;
+}
+
+// The contract's "edit" object of one mesh's session.
+inline nlohmann::json mesh_edit_report(const pipeline::MeshSession& session,
+                                       std::span<const glm::dvec3> positions) {
+  const auto& report = session.last_report();
+  const auto& t = report.timings;
+  nlohmann::json j;
+  j["vertices"] = positions.size();
+  j["max_displacement"] = pipeline::max_displacement(session.mesh().positions, positions);
+  j["diagonal"] = pipeline::bounding_box_diagonal(session.mesh().positions);
+  j["backend"] = to_string(session.options().backend);
+  j["ms"] = {{"gather", t.gather},
+             {"boundary", t.boundary},
+             {"analyse", t.analyse},
+             {"synthesize", t.synthesize},
+             {"inverse", t.inverse},
+             {"displace", t.displace},
+             {"repair", t.repair},
+             {"host", t.host},
+             {"seams", report.seam_blend_ms},
+             {"total", t.total + report.seam_blend_ms}};
+  const auto& r = report.fold_repair;
+  j["fold_repair"] = {{"threshold_degrees", session.options().fold_repair.fold_degrees},
+                      {"enabled", session.options().fold_repair.enabled},
+                      {"turned_before", r.turned_before},
+                      {"turned_after", r.turned_after},
+                      {"vertices_moved", r.vertices_moved},
+                      {"rounds", r.rounds}};
+  uint32_t resolution = 0;
+  std::string wavelet;
+  for (std::size_t k = 0; k < session.prepared().parts.size(); ++k)
+    if (const auto* s = session.part_session(k)) {
+      resolution = std::max(resolution, s->grid().resolution);
+      if (wavelet.empty()) wavelet = s->wavelet();
+    }
+  j["resolution"] = resolution;
+  j["wavelet"] = wavelet.empty() ? session.options().wavelet : wavelet;
+  j["proxy_vertices"] = session.proxy().positions.size();
+  j["largest_seam_gap"] = report.largest_seam_gap;
+  const pipeline::PrepareTimings p = session.prepare_timings();
+  j["prepare_ms"] = {{"cut", session.prepared().cut_ms},
+                     {"parameterize", p.parameterize},
+                     {"proxy", p.proxy},
+                     {"sampling", p.sampling},
+                     {"locate", p.locate},
+                     {"analyse", p.analyse},
+                     {"total", p.total}};
+  j["parts"] = parts_json(session.prepared());
+  return j;
+}
+
+// One mesh's result.
+struct MeshResult {
+  const LoadedMesh* loaded = nullptr;
+  std::unique_ptr<pipeline::MeshSession> session;
+  std::vector<glm::dvec3> positions;
+};
+
+// Writes the edited asset (every mesh's POSITION, or morph targets with
+// --as-morph-target) and, with --json, the report: "meshes" lists every
+// mesh; "edit" is the mesh's report when there is one mesh.
+inline void write_mesh_results(const Args& args, const std::string& command, const Asset& asset,
+                               const std::vector<MeshResult>& results, const std::string& filter_name,
+                               const std::string& output) {
+  WriteOptions write;
+  write.as_morph_target = args.flag("as-morph-target");
+  std::vector<MeshPositions> edits;
+  for (const MeshResult& r : results) edits.push_back({r.loaded->index, r.positions});
+  write_asset(asset, edits, output, write);
+  progress(command, "wrote " + output);
+  nlohmann::json meshes = nlohmann::json::array();
+  for (const MeshResult& r : results) {
+    const SurfaceChange change = measure_surface_change(r.session->mesh(), r.positions);
+    const auto& repair = r.session->last_report().fold_repair;
+    if ((command == "filter" && change.folded > 0) || repair.turned_after > 0)
+      std::fprintf(
+          stderr,
+          "meshwave: warning: %s folded %llu of %llu faces of mesh %d (%.3g %%; %.3g %% turned past 45 "
+          "degrees); a higher --resolution resolves more of the mesh\n",
+          command.c_str(), static_cast<unsigned long long>(change.folded),
+          static_cast<unsigned long long>(change.faces), r.loaded->index, 100.0 * change.folded_share,
+          100.0 * change.turned_share);
+    nlohmann::json j = mesh_edit_report(*r.session, r.positions);
+    j["filter"] = filter_name;
+    j["surface"] = surface_change_json(change);
+    j["mesh"] = r.loaded->index;
+    meshes.push_back(j);
+  }
+  if (args.flag("json")) {
+    nlohmann::json j;
+    if (results.size() == 1) j["edit"] = meshes[0];
+    j["meshes"] = meshes;
     j["output"] = output;
     print_json(j.dump());
   }

@@ -226,26 +226,30 @@ std::vector<MeshPart> split_parts(const Mesh& mesh) {
     if (t.x >= n || t.y >= n || t.z >= n) throw InputError("split_parts: a triangle index is out of range");
     sets.unite(t.x, t.y), sets.unite(t.x, t.z);
   }
+  // Parts in the order of their first triangle; each part's vertices in ascending order (so a
+  // mesh of one part, every vertex referenced, is its own part vertex for vertex).
   std::vector<uint32_t> part_of_root(n, kNone);
   std::vector<MeshPart> parts;
-  std::vector<uint32_t> local(n, kNone);
   for (uint32_t f = 0; f < mesh.triangles.size(); ++f) {
-    const glm::uvec3 t = mesh.triangles[f];
-    const uint32_t root = sets.find(t.x);
+    const uint32_t root = sets.find(mesh.triangles[f].x);
     if (part_of_root[root] == kNone) part_of_root[root] = uint32_t(parts.size()), parts.emplace_back();
-    MeshPart& part = parts[part_of_root[root]];
-    glm::uvec3 lt;
-    for (int k = 0; k < 3; ++k) {
-      if (local[t[k]] == kNone) {
-        local[t[k]] = uint32_t(part.vertex_of.size());
-        part.vertex_of.push_back(t[k]);
-        part.mesh.positions.push_back(mesh.positions[t[k]]);
-      }
-      lt[k] = local[t[k]];
-    }
-    part.mesh.triangles.push_back(lt);
-    part.triangle_of.push_back(f);
+    parts[part_of_root[root]].triangle_of.push_back(f);
   }
+  std::vector<char> referenced(n, 0);
+  for (const glm::uvec3& t : mesh.triangles) referenced[t.x] = referenced[t.y] = referenced[t.z] = 1;
+  std::vector<uint32_t> local(n, kNone);
+  for (uint32_t v = 0; v < n; ++v) {
+    if (!referenced[v]) continue;
+    MeshPart& part = parts[part_of_root[sets.find(v)]];
+    local[v] = uint32_t(part.vertex_of.size());
+    part.vertex_of.push_back(v);
+    part.mesh.positions.push_back(mesh.positions[v]);
+  }
+  for (MeshPart& part : parts)
+    for (uint32_t f : part.triangle_of) {
+      const glm::uvec3 t = mesh.triangles[f];
+      part.mesh.triangles.push_back(glm::uvec3(local[t.x], local[t.y], local[t.z]));
+    }
   return parts;
 }
 

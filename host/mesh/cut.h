@@ -45,8 +45,10 @@ struct MeshPart {
   std::vector<uint32_t> triangle_of;  // per part triangle: its index in the whole mesh
 };
 
-// The connected parts of `mesh`, in the order of their first triangle.
-// Vertices no triangle references belong to no part.
+// The connected parts of `mesh`, in the order of their first triangle, each
+// part's vertices in ascending order of their mesh index and its triangles in
+// mesh order (a mesh of one part whose every vertex is referenced is that part,
+// index for index). Vertices no triangle references belong to no part.
 std::vector<MeshPart> split_parts(const Mesh& mesh);
 
 struct CutOptions {

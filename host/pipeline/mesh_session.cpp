@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <glm/geometric.hpp>
 #include <limits>
@@ -116,9 +117,18 @@ ProxyOptions part_proxy_options(const PreparedMesh& prepared, std::size_t part, 
 }
 
 void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param, const ProxyOptions& proxy) {
+  std::size_t edited_vertices = 0;
+  for (const PreparedPart& p : prepared.parts)
+    if (p.action == PartAction::edited) edited_vertices += p.part.mesh.positions.size();
+  if (proxy.target_vertices != 0 && (proxy.target_vertices < 4 || proxy.target_vertices > edited_vertices))
+    throw InputError("--proxy-vertices " + std::to_string(proxy.target_vertices) +
+                     " is out of range (a vertex count in [4, " + std::to_string(edited_vertices) + "])");
   for (std::size_t k = 0; k < prepared.parts.size(); ++k) {
     PreparedPart& p = prepared.parts[k];
     if (p.action != PartAction::edited) continue;
+    progress("prepare", "parameterizing part " + std::to_string(k) + " (" +
+                            std::to_string(p.cut.disc.positions.size()) + " V" +
+                            (p.cut.was_cut ? ", cut open" : "") + ")");
     if (param.corners && p.cut.was_cut)
       throw InputError("--corners names boundary vertices of a disc; part " + std::to_string(k) +
                        " is cut open automatically, so its corners are automatic");
@@ -352,6 +362,132 @@ std::vector<glm::dvec3> MeshSession::edit(std::span<const glm::dvec3> proxy_posi
     report_.seam_blend_ms += watch.ms();
   }
   return positions;
+}
+
+std::string parts_options_text(const MeshPartsOptions& options) {
+  char text[160];
+  std::snprintf(text, sizeof text, ";parts=min_faces:%u,branch_reach:%.17g,max_branches:%d",
+                options.min_faces, options.cut.branch_reach, options.cut.max_branches);
+  return text;
+}
+
+PrepareCacheKey prepare_cache_key(const Asset& asset, const ParameterizeOptions& param,
+                                  const ProxyOptions& proxy, const MeshPartsOptions& parts) {
+  return {hash_input(asset, -1), prepare_options_text(param, proxy) + parts_options_text(parts)};
+}
+
+namespace {
+
+std::string mesh_name(const Asset& asset, const LoadedMesh& loaded) {
+  return asset.path.string() + " mesh " + std::to_string(loaded.index);
+}
+
+PreparedMesh cut_mesh(const Asset& asset, const LoadedMesh& loaded, uint32_t resolution,
+                      const MeshPartsOptions& parts) {
+  try {
+    return cut_parts(loaded.mesh, resolution, parts);
+  } catch (const TopologyError& e) {
+    throw TopologyError(mesh_name(asset, loaded) + ": " + e.what());
+  } catch (const InputError& e) {
+    throw InputError(mesh_name(asset, loaded) + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+PreparedMesh prepare_mesh(const Asset& asset, const LoadedMesh& loaded, const ParameterizeOptions& param,
+                          const ProxyOptions& proxy, const MeshPartsOptions& parts) {
+  PreparedMesh prepared = cut_mesh(asset, loaded, 256, parts);
+  try {
+    parameterize_parts(prepared, param, proxy);
+  } catch (const TopologyError& e) {
+    throw TopologyError(mesh_name(asset, loaded) + ": " + e.what());
+  } catch (const InputError& e) {
+    throw InputError(mesh_name(asset, loaded) + ": " + e.what());
+  }
+  return prepared;
+}
+
+std::unique_ptr<MeshSession> open_mesh_session(const Asset& asset, const LoadedMesh& loaded,
+                                               const std::filesystem::path* prep_dir,
+                                               const SessionOptions& options, const MeshPartsOptions& parts) {
+  PreparedMesh prepared = cut_mesh(asset, loaded, options.sampling.resolution, parts);
+  if (!prep_dir) {
+    try {
+      parameterize_parts(prepared, options.param, options.proxy);
+    } catch (const TopologyError& e) {
+      throw TopologyError(mesh_name(asset, loaded) + ": " + e.what());
+    } catch (const InputError& e) {
+      throw InputError(mesh_name(asset, loaded) + ": " + e.what());
+    }
+  } else {
+    const std::filesystem::path file = *prep_dir / kPrepareCacheFile;
+    const std::vector<PreparedEntry> entries =
+        read_prepare_cache_entries(file, prepare_cache_key(asset, options.param, options.proxy, parts));
+    for (std::size_t k = 0; k < prepared.parts.size(); ++k) {
+      PreparedPart& p = prepared.parts[k];
+      if (p.action != PartAction::edited) continue;
+      const auto it = std::find_if(entries.begin(), entries.end(), [&](const PreparedEntry& e) {
+        return e.mesh_index == loaded.index && e.part == k;
+      });
+      if (it == entries.end())
+        throw InputError(file.string() + " has no preparation of mesh " + std::to_string(loaded.index) +
+                         " part " + std::to_string(k) +
+                         " (it was prepared for other meshes: re-run meshwave prepare)");
+      PreparedData data = decode_prepared(*it, p.cut.disc, file.string());
+      p.param = std::move(data.param);
+      p.proxy = std::move(data.proxy);
+    }
+    progress("prepare", "read " + file.string());
+  }
+  return std::make_unique<MeshSession>(loaded.mesh, std::move(prepared), options, parts);
+}
+
+void write_mesh_preparations(const std::filesystem::path& file, const PrepareCacheKey& key,
+                             const std::vector<std::pair<int, const PreparedMesh*>>& meshes) {
+  std::vector<PreparedEntryRef> entries;
+  for (const auto& [index, prepared] : meshes)
+    for (std::size_t k = 0; k < prepared->parts.size(); ++k) {
+      const PreparedPart& p = prepared->parts[k];
+      if (p.action == PartAction::edited)
+        entries.push_back({index, uint32_t(k), &p.cut.disc, &p.param, &p.proxy});
+    }
+  write_prepare_cache(file, key, entries);
+}
+
+Mesh welded_proxy(const PreparedMesh& prepared, std::vector<uint32_t>* mesh_vertex) {
+  Mesh proxy;
+  std::vector<uint32_t> vertex;
+  for (const PreparedPart& p : prepared.parts) {
+    const uint32_t offset = uint32_t(proxy.positions.size());
+    if (p.action == PartAction::follows_proxy) {
+      proxy.positions.insert(proxy.positions.end(), p.part.mesh.positions.begin(),
+                             p.part.mesh.positions.end());
+      for (const glm::uvec3& t : p.part.mesh.triangles) proxy.triangles.push_back(t + glm::uvec3(offset));
+      vertex.insert(vertex.end(), p.part.vertex_of.begin(), p.part.vertex_of.end());
+      continue;
+    }
+    if (p.action != PartAction::edited) continue;
+    std::unordered_map<uint32_t, uint32_t> welded;
+    std::vector<uint32_t> to_welded(p.proxy.mesh.positions.size());
+    for (uint32_t i = 0; i < to_welded.size(); ++i) {
+      const uint32_t disc_vertex = p.proxy.original_vertex[i];
+      const uint32_t part_vertex = p.cut.original_of[disc_vertex];
+      if (part_vertex != kNoVertex) {
+        auto [it, added] = welded.try_emplace(part_vertex, uint32_t(proxy.positions.size()));
+        to_welded[i] = it->second;
+        if (!added) continue;
+      } else {
+        to_welded[i] = uint32_t(proxy.positions.size());
+      }
+      proxy.positions.push_back(p.cut.disc.positions[disc_vertex]);
+      vertex.push_back(part_vertex == kNoVertex ? kNoVertex : p.part.vertex_of[part_vertex]);
+    }
+    for (const glm::uvec3& t : p.proxy.mesh.triangles)
+      proxy.triangles.push_back(glm::uvec3(to_welded[t.x], to_welded[t.y], to_welded[t.z]));
+  }
+  if (mesh_vertex) *mesh_vertex = std::move(vertex);
+  return proxy;
 }
 
 }  // namespace meshwave::pipeline

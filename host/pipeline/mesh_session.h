@@ -24,6 +24,7 @@
 // r_A = -r_B on the two sides, the blend adds no kink across the seam.
 #pragma once
 
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <span>
@@ -31,7 +32,9 @@
 #include <vector>
 
 #include "host/mesh/cut.h"
+#include "host/mesh/io.h"
 #include "host/mesh/mesh.h"
+#include "host/pipeline/prepare_cache.h"
 #include "host/pipeline/session.h"
 
 namespace meshwave::pipeline {
@@ -148,5 +151,33 @@ class MeshSession {
   std::vector<ProxyVertex> proxy_vertex_;
   MeshEditReport report_;
 };
+
+// The canonical text of the part options that change a preparation (for the cache key).
+std::string parts_options_text(const MeshPartsOptions& options);
+
+// The key of a prepare cache for `asset` (every mesh; entries carry their mesh index).
+PrepareCacheKey prepare_cache_key(const Asset& asset, const ParameterizeOptions& param,
+                                  const ProxyOptions& proxy, const MeshPartsOptions& parts);
+
+// Steps 1-2 of mesh `loaded` (its parts cut; parameterization and proxy
+// computed, or read from prep_dir/prepare.cache when prep_dir is given) and
+// the session over them. Errors name the file and mesh.
+std::unique_ptr<MeshSession> open_mesh_session(const Asset& asset, const LoadedMesh& loaded,
+                                               const std::filesystem::path* prep_dir,
+                                               const SessionOptions& options,
+                                               const MeshPartsOptions& parts = {});
+
+// Cuts and prepares mesh `loaded` (no sampling): what `meshwave prepare` writes.
+PreparedMesh prepare_mesh(const Asset& asset, const LoadedMesh& loaded, const ParameterizeOptions& param,
+                          const ProxyOptions& proxy, const MeshPartsOptions& parts = {});
+
+// Writes the prepare cache of several meshes' preparations (mesh index, preparation).
+void write_mesh_preparations(const std::filesystem::path& file, const PrepareCacheKey& key,
+                             const std::vector<std::pair<int, const PreparedMesh*>>& meshes);
+
+// The welded proxy of a preparation, without building sessions (for proxy.glb):
+// positions, triangles and per proxy vertex the mesh vertex it is (kNoVertex
+// for a vertex the cut inserted).
+Mesh welded_proxy(const PreparedMesh& prepared, std::vector<uint32_t>* mesh_vertex = nullptr);
 
 }  // namespace meshwave::pipeline

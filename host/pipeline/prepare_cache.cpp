@@ -120,8 +120,9 @@ std::string prepare_options_text(const ParameterizeOptions& param, const ProxyOp
   return text;
 }
 
-void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key, const Mesh& mesh,
-                         const Parameterization& param, const Proxy& proxy) {
+namespace {
+
+std::vector<uint8_t> prepared_payload(const Mesh& mesh, const Parameterization& param, const Proxy& proxy) {
   Writer payload;
   payload.put(uint32_t(mesh.positions.size()));
   payload.put(uint32_t(mesh.triangles.size()));
@@ -155,20 +156,38 @@ void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKe
     payload.put(l.barycentric);
   }
 
+  return std::move(payload.bytes);
+}
+
+}  // namespace
+
+void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key,
+                         const std::vector<PreparedEntryRef>& entries) {
   Writer out;
   out.bytes.insert(out.bytes.end(), kMagic, kMagic + 8);
   out.put(kPrepareCacheVersion);
   out.put(key.hash());
   out.put(uint32_t(key.options.size()));
   out.bytes.insert(out.bytes.end(), key.options.begin(), key.options.end());
-  out.put(uint64_t(payload.bytes.size()));
-  out.bytes.insert(out.bytes.end(), payload.bytes.begin(), payload.bytes.end());
-  out.put(fnv1a64(payload.bytes));
+  out.put(uint32_t(entries.size()));
+  for (const PreparedEntryRef& e : entries) {
+    const std::vector<uint8_t> payload = prepared_payload(*e.mesh, *e.param, *e.proxy);
+    out.put(int32_t(e.mesh_index));
+    out.put(uint32_t(e.part));
+    out.put(uint64_t(payload.size()));
+    out.bytes.insert(out.bytes.end(), payload.begin(), payload.end());
+    out.put(fnv1a64(payload));
+  }
   write_file_atomic(file, out.bytes);
 }
 
-PreparedData read_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& expect,
-                                const Mesh& mesh) {
+void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key, const Mesh& mesh,
+                         const Parameterization& param, const Proxy& proxy) {
+  write_prepare_cache(file, key, {PreparedEntryRef{0, 0, &mesh, &param, &proxy}});
+}
+
+std::vector<PreparedEntry> read_prepare_cache_entries(const std::filesystem::path& file,
+                                                      const PrepareCacheKey& expect) {
   const std::vector<uint8_t> bytes = read_file_bytes(file);
   const std::string name = file.string();
   Reader in(bytes, name);
@@ -189,12 +208,26 @@ PreparedData read_prepare_cache(const std::filesystem::path& file, const Prepare
   if (key != expect.hash())
     throw InputError(
         name + ": the cache was made from another input (content hash differs); re-run meshwave prepare");
-  const uint64_t payload_size = in.get<uint64_t>();
-  const auto payload_bytes = in.take(payload_size);
-  const uint64_t checksum = in.get<uint64_t>();
-  if (checksum != fnv1a64(payload_bytes))
-    throw InputError(name + ": corrupt prepare cache (checksum mismatch)");
+  const uint32_t count = in.get<uint32_t>();
+  std::vector<PreparedEntry> entries;
+  for (uint32_t i = 0; i < count; ++i) {
+    PreparedEntry e;
+    e.mesh_index = in.get<int32_t>();
+    e.part = in.get<uint32_t>();
+    const uint64_t payload_size = in.get<uint64_t>();
+    const auto payload_bytes = in.take(payload_size);
+    const uint64_t checksum = in.get<uint64_t>();
+    if (checksum != fnv1a64(payload_bytes))
+      throw InputError(name + ": corrupt prepare cache (checksum mismatch)");
+    e.payload.assign(payload_bytes.begin(), payload_bytes.end());
+    entries.push_back(std::move(e));
+  }
+  if (in.remaining() != 0) throw InputError(name + ": corrupt prepare cache (trailing bytes)");
+  return entries;
+}
 
+PreparedData decode_prepared(const PreparedEntry& entry, const Mesh& mesh, const std::string& name) {
+  const std::span<const uint8_t> payload_bytes(entry.payload);
   Reader p(payload_bytes, name);
   const uint32_t n = p.get<uint32_t>(), nt = p.get<uint32_t>();
   if (n != mesh.positions.size() || nt != mesh.triangles.size())
@@ -242,6 +275,15 @@ PreparedData read_prepare_cache(const std::filesystem::path& file, const Prepare
   d.proxy.mesh.positions.resize(pn);
   for (uint32_t i = 0; i < pn; ++i) d.proxy.mesh.positions[i] = mesh.positions[d.proxy.original_vertex[i]];
   return d;
+}
+
+PreparedData read_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& expect,
+                                const Mesh& mesh) {
+  const std::vector<PreparedEntry> entries = read_prepare_cache_entries(file, expect);
+  if (entries.size() != 1)
+    throw InputError(file.string() + ": the cache holds " + std::to_string(entries.size()) +
+                     " prepared parts, not one");
+  return decode_prepared(entries[0], mesh, file.string());
 }
 
 }  // namespace meshwave

@@ -7,8 +7,10 @@
 //   version  u32
 //   key      u64      hash of the input's bytes (file + every buffer it loads) and the options
 //   options  u32 length + UTF-8: the options the key covers, canonical text (for messages)
+//   entries  u32 count, then per prepared part (a disc, or a part cut to one, host/pipeline/
+//            mesh_session.h): i32 glTF mesh index, u32 part index,
 //   payload  u64 length + bytes, followed by u64 FNV-1a-64 of the payload:
-//     mesh:  u32 vertices, u32 triangles (of the welded input mesh, to cross-check)
+//     mesh:  u32 vertices, u32 triangles (of the part's disc, to cross-check)
 //     param: u32 method, f64 uv[vertices][2], u32 corners[4], u32 boundary count + u32[],
 //            i32 flipped, f64 uv_area_sum, boundary_offset, residual, stretch_l2,
 //            stretch_l2_initial, i32 stretch_rounds, i32 corners_moved, f64 ms
@@ -23,6 +25,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "host/mesh/io.h"
 #include "host/param/parameterize.h"
@@ -30,7 +33,7 @@
 
 namespace meshwave {
 
-inline constexpr uint32_t kPrepareCacheVersion = 1;
+inline constexpr uint32_t kPrepareCacheVersion = 2;
 inline constexpr const char* kPrepareCacheFile = "prepare.cache";
 
 // What a cache is made from: the input's content hash and the options.
@@ -58,11 +61,37 @@ struct PreparedData {
   Proxy proxy;
 };
 
+// One prepared part to write: the disc it was made for, its parameterization and proxy.
+struct PreparedEntryRef {
+  int mesh_index = 0;
+  uint32_t part = 0;
+  const Mesh* mesh = nullptr;
+  const Parameterization* param = nullptr;
+  const Proxy* proxy = nullptr;
+};
+
+// One prepared part as read (decode it with decode_prepared).
+struct PreparedEntry {
+  int mesh_index = 0;
+  uint32_t part = 0;
+  std::vector<uint8_t> payload;
+};
+
 // Writes the cache atomically. Throws IoError.
+void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key,
+                         const std::vector<PreparedEntryRef>& entries);
+// One entry (mesh 0, part 0).
 void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key, const Mesh& mesh,
                          const Parameterization& param, const Proxy& proxy);
 
-// Reads a cache made with `expect` for `mesh`. Throws IoError (unreadable) or InputError
+// Reads every entry of a cache made with `expect`. Throws IoError or InputError (not a
+// cache, other version, corrupt, another input, other options).
+std::vector<PreparedEntry> read_prepare_cache_entries(const std::filesystem::path& file,
+                                                      const PrepareCacheKey& expect);
+// Decodes one entry for `mesh` (the disc it was made for); `name` names the file in errors.
+PreparedData decode_prepared(const PreparedEntry& entry, const Mesh& mesh, const std::string& name);
+
+// Reads a cache of one entry made with `expect` for `mesh`. Throws IoError (unreadable) or InputError
 // (not a cache, other version, corrupt, another input, other options, other mesh).
 PreparedData read_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& expect,
                                 const Mesh& mesh);

@@ -13,6 +13,7 @@
 #include "host/gpu/resources.h"
 #include "host/pipeline/deformation_gather.h"
 #include "host/pipeline/inverse_sampling.h"
+#include "host/pipeline/mesh_session.h"
 #include "host/pipeline/prepare_cache.h"
 #include "host/sampling/locate.h"
 #include "host/wavelet/dwt_gpu.h"
@@ -558,10 +559,19 @@ std::unique_ptr<EditSession> open_session(const Asset& asset, const LoadedMesh& 
                                           const std::filesystem::path* prep_dir,
                                           const SessionOptions& options) {
   if (!prep_dir) return std::make_unique<EditSession>(loaded.mesh, options);
-  const PrepareCacheKey key{hash_input(asset, loaded.index),
-                            prepare_options_text(options.param, options.proxy)};
-  PreparedData prepared = read_prepare_cache(*prep_dir / kPrepareCacheFile, key, loaded.mesh);
-  progress("prepare", "read " + (*prep_dir / kPrepareCacheFile).string());
+  // `meshwave prepare` writes one entry per prepared part (host/pipeline/mesh_session.h); a
+  // disc mesh is its own part 0, vertex for vertex.
+  const std::filesystem::path file = *prep_dir / kPrepareCacheFile;
+  const std::vector<PreparedEntry> entries =
+      read_prepare_cache_entries(file, prepare_cache_key(asset, options.param, options.proxy, {}));
+  const auto it = std::find_if(entries.begin(), entries.end(), [&](const PreparedEntry& e) {
+    return e.mesh_index == loaded.index && e.part == 0;
+  });
+  if (it == entries.end())
+    throw InputError(file.string() + " has no preparation of mesh " + std::to_string(loaded.index) +
+                     " (re-run meshwave prepare for it)");
+  PreparedData prepared = decode_prepared(*it, loaded.mesh, file.string());
+  progress("prepare", "read " + file.string());
   return std::make_unique<EditSession>(loaded.mesh, std::move(prepared.param), std::move(prepared.proxy),
                                        options);
 }
