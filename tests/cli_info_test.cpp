@@ -116,5 +116,25 @@ TEST(CliInfo, UsageErrorsExitTwo) {
   EXPECT_NE(help.out.find("--weld-tolerance"), std::string::npos);
 }
 
+TEST(CliInfo, SaysWhatTheToolWillDoWithEachMesh) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(duck, "Duck.glb");
+  MESHWAVE_SHARED_DATA_OR_SKIP(cloth, "SheenCloth/SheenCloth.gltf");
+  MESHWAVE_SHARED_DATA_OR_SKIP(parts, "NegativeScaleTest.glb");
+  auto r = test::run_tool({"info", duck.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["meshes"][0]["plan"]["summary"]["cut"], 1);
+  EXPECT_EQ(j["meshes"][0]["plan"]["parts"][0]["genus"], 0);
+  EXPECT_GT(j["meshes"][0]["plan"]["summary"]["seam_edges"].get<int>(), 0);
+  r = test::run_tool({"info", duck.string()});
+  EXPECT_NE(r.out.find("meshwave will: cut along"), std::string::npos) << r.out;
+  r = test::run_tool({"info", cloth.string()});
+  EXPECT_NE(r.out.find("meshwave will: edited as it is (a disc)"), std::string::npos) << r.out;
+  r = test::run_tool({"info", parts.string(), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["meshes"][0]["plan"]["summary"]["too_small"], j["meshes"][0]["plan"]["parts"].size());
+}
+
 }  // namespace
 }  // namespace meshwave

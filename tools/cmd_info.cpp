@@ -6,7 +6,9 @@
 #include "host/common/errors.h"
 #include "host/mesh/io.h"
 #include "host/mesh/topology.h"
+#include "host/pipeline/mesh_session.h"
 #include "tools/cli.h"
+#include "tools/edit_common.h"
 
 namespace meshwave::cli {
 namespace {
@@ -79,12 +81,48 @@ int run_info(const Args& args) {
                    {"dropped_faces", lm.dropped_triangles},
                    {"orientable", r.orientable},
                    {"is_disc", r.is_disc}};
+    // What prepare, edit and filter will do with it (docs/CLOSED_MESHES.md).
+    nlohmann::json plan;
+    std::string plan_line;
+    if (!lm.mesh.triangles.empty()) {
+      try {
+        const pipeline::PreparedMesh prepared = pipeline::cut_parts(lm.mesh, 256);
+        plan["parts"] = parts_json(prepared);
+        std::size_t cut = 0, discs = 0, small = 0, seam = 0;
+        for (const auto& p : prepared.parts) {
+          if (p.action == pipeline::PartAction::follows_proxy)
+            ++small;
+          else if (p.cut.was_cut)
+            ++cut, seam += p.cut.seam_edges;
+          else
+            ++discs;
+        }
+        plan["summary"] = {{"discs", discs}, {"cut", cut}, {"seam_edges", seam}, {"too_small", small}};
+        if (prepared.parts.size() == 1 && discs == 1) {
+          plan_line = "edited as it is (a disc)";
+        } else if (prepared.parts.size() == 1 && cut == 1) {
+          const auto& p = prepared.parts[0];
+          plan_line = "cut along " + std::to_string(p.cut.seam_edges) + " seam edges (genus " +
+                      std::to_string(p.cut.genus) + ", " + std::to_string(p.cut.boundary_loops) +
+                      " boundary loops), then edited";
+        } else {
+          plan_line = std::to_string(prepared.parts.size()) + " parts: " + std::to_string(discs) +
+                      " discs, " + std::to_string(cut) + " cut (" + std::to_string(seam) + " seam edges), " +
+                      std::to_string(small) + " too small to filter (they follow their proxy)";
+        }
+      } catch (const InputError& e) {
+        plan["error"] = e.what();
+        plan_line = std::string("cannot be edited: ") + e.what();
+      }
+      m["plan"] = plan;
+    }
     out["meshes"].push_back(std::move(m));
     if (!args.flag("json")) {
       std::printf("mesh %d%s: %zu primitive%s, raw %zu V / %zu F, welded %s\n", lm.index,
                   lm.name.empty() ? "" : (" \"" + lm.name + "\"").c_str(), lm.primitives.size(),
                   lm.primitives.size() == 1 ? "" : "s", lm.raw_vertices, lm.raw_triangles,
                   describe(r).c_str());
+      if (!plan_line.empty()) std::printf("  meshwave will: %s\n", plan_line.c_str());
       for (std::size_t p = 0; p < lm.primitives.size(); ++p)
         if (!lm.primitives[p].used)
           std::printf("  primitive %zu skipped: %s\n", p, lm.primitives[p].skipped_reason.c_str());
@@ -113,7 +151,9 @@ const CommandRegistrar registrar({
     "mesh's local space, and prints per mesh: primitives (non-triangle ones are listed\n"
     "as skipped), raw and welded vertex/face counts, edges, connected components,\n"
     "boundary loops, Euler characteristic, genus, non-manifold edges and vertices,\n"
-    "degenerate faces and whether it is a disc. Bad input: one line on stderr, exit 1.",
+    "degenerate faces and whether it is a disc, and what prepare/edit/filter will do with it\n"
+    "(edit a disc as it is; cut a closed or higher-genus part along N seam edges; leave parts\n"
+    "too small to filter following their proxy). Bad input: one line on stderr, exit 1.",
     {{"json", "", "print one JSON object {\"meshes\": [{index, name, primitives, welded: {...}}]}"},
      {"weld-tolerance", "T", "weld vertices closer than T (local units); default 0 = exact position match"}},
     1,
