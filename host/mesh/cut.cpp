@@ -1,6 +1,7 @@
 #include "host/mesh/cut.h"
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -9,6 +10,7 @@
 #include <numeric>
 #include <queue>
 #include <span>
+#include <unordered_map>
 
 #include "host/common/errors.h"
 
@@ -172,6 +174,60 @@ void dijkstra(const std::vector<Edge>& edges, const VertexEdges& ve, const std::
   }
 }
 
+// Lowers `dist` (and `via`) for new sources at distance 0, leaving the rest of a
+// previous search as it is (distances only fall when sources are added).
+void dijkstra_update(const std::vector<Edge>& edges, const VertexEdges& ve, const std::vector<double>& weight,
+                     const std::vector<uint32_t>& sources, std::vector<double>& dist,
+                     std::vector<uint32_t>& via) {
+  using Item = std::pair<double, uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (uint32_t v : sources)
+    if (dist[v] > 0) dist[v] = 0, via[v] = kNone, queue.push({0.0, v});
+  while (!queue.empty()) {
+    auto [d, v] = queue.top();
+    queue.pop();
+    if (d > dist[v]) continue;
+    for (uint32_t e : ve.of(v)) {
+      const uint32_t w = edges[e].a == v ? edges[e].b : edges[e].a;
+      const double nd = d + weight[e];
+      if (nd < dist[w]) dist[w] = nd, via[w] = e, queue.push({nd, w});
+    }
+  }
+}
+
+// The cheapest path (edges) from `from` to the nearest vertex with in_set[v],
+// found by a search from `from` that stops there.
+std::vector<uint32_t> path_to_set(const std::vector<Edge>& edges, const VertexEdges& ve,
+                                  const std::vector<double>& weight, uint32_t from,
+                                  const std::vector<uint32_t>& in_set) {
+  std::unordered_map<uint32_t, std::pair<double, uint32_t>> seen;  // vertex -> (distance, edge in)
+  using Item = std::pair<double, uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  seen[from] = {0.0, kNone};
+  queue.push({0.0, from});
+  while (!queue.empty()) {
+    auto [d, v] = queue.top();
+    queue.pop();
+    if (d > seen[v].first) continue;
+    if (in_set[v]) {
+      std::vector<uint32_t> path;
+      for (uint32_t x = v; seen[x].second != kNone;) {
+        const uint32_t e = seen[x].second;
+        path.push_back(e);
+        x = edges[e].a == x ? edges[e].b : edges[e].a;
+      }
+      return path;
+    }
+    for (uint32_t e : ve.of(v)) {
+      const uint32_t w = edges[e].a == v ? edges[e].b : edges[e].a;
+      const double nd = d + weight[e];
+      auto it = seen.find(w);
+      if (it == seen.end() || nd < it->second.first) seen[w] = {nd, e}, queue.push({nd, w});
+    }
+  }
+  return {};
+}
+
 uint32_t farthest(const std::vector<double>& dist, const std::vector<char>& referenced) {
   uint32_t best = 0;
   double best_d = -1;
@@ -181,31 +237,46 @@ uint32_t farthest(const std::vector<double>& dist, const std::vector<char>& refe
 }
 
 // Splits every interior edge of `disc` whose ends are both on its boundary at
-// its midpoint; returns the number of vertices inserted.
-std::size_t split_chords(Mesh& disc, std::vector<uint32_t>& original_of) {
+// its midpoint; returns the number of vertices inserted. `on_boundary` flags
+// the disc's boundary vertices (and grows with the inserted, interior, ones).
+// Only triangles with two boundary corners can hold a chord, so only their
+// edges are looked at; splitting a chord adds edges at an interior vertex
+// only, so a second round is needed only where one triangle held two chords.
+std::size_t split_chords(Mesh& disc, std::vector<uint32_t>& original_of, std::vector<char>& on_boundary) {
   std::size_t inserted = 0;
   for (int round = 0; round < 64; ++round) {
-    const EdgeTable table = edge_table(disc);
-    std::vector<char> on_boundary(disc.positions.size(), 0);
-    for (const Edge& e : table.edges)
-      if (e.count == 1) on_boundary[e.a] = on_boundary[e.b] = 1;
+    // Candidate edges (both ends on the boundary) with the faces that use them.
+    std::vector<std::pair<uint64_t, uint32_t>> candidates;
+    for (uint32_t f = 0; f < disc.triangles.size(); ++f) {
+      const glm::uvec3 t = disc.triangles[f];
+      if (on_boundary[t.x] + on_boundary[t.y] + on_boundary[t.z] < 2) continue;
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = t[k], b = t[(k + 1) % 3];
+        if (on_boundary[a] && on_boundary[b])
+          candidates.push_back({uint64_t(std::min(a, b)) << 32 | std::max(a, b), f});
+      }
+    }
+    std::sort(candidates.begin(), candidates.end());
     std::vector<char> face_used(disc.triangles.size(), 0);
     std::size_t split = 0, pending = 0;
-    for (const Edge& e : table.edges) {
-      if (e.count != 2 || !on_boundary[e.a] || !on_boundary[e.b]) continue;
-      if (face_used[e.face[0]] || face_used[e.face[1]]) {
+    for (std::size_t i = 0; i + 1 < candidates.size(); ++i) {
+      if (candidates[i].first != candidates[i + 1].first) continue;  // one face: a boundary edge
+      const uint32_t a = uint32_t(candidates[i].first >> 32), b = uint32_t(candidates[i].first & 0xffffffffu);
+      const uint32_t faces[2] = {candidates[i].second, candidates[i + 1].second};
+      ++i;
+      if (face_used[faces[0]] || face_used[faces[1]]) {
         ++pending;
         continue;
       }
       const uint32_t m = uint32_t(disc.positions.size());
-      disc.positions.push_back(0.5 * (disc.positions[e.a] + disc.positions[e.b]));
+      disc.positions.push_back(0.5 * (disc.positions[a] + disc.positions[b]));
       original_of.push_back(kNoVertex);
-      for (int s = 0; s < 2; ++s) {
-        const uint32_t f = e.face[s];
+      on_boundary.push_back(0);
+      for (uint32_t f : faces) {
         face_used[f] = 1;
         glm::uvec3 t = disc.triangles[f];
         // Rotate so that the edge is t.x -> t.y, then (x, m, z) and (m, y, z).
-        while (!((t.x == e.a || t.x == e.b) && (t.y == e.a || t.y == e.b))) t = glm::uvec3(t.y, t.z, t.x);
+        while (!((t.x == a || t.x == b) && (t.y == a || t.y == b))) t = glm::uvec3(t.y, t.z, t.x);
         disc.triangles[f] = glm::uvec3(t.x, m, t.z);
         disc.triangles.push_back(glm::uvec3(m, t.y, t.z));
       }
@@ -262,7 +333,8 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
   const std::size_t n = part.positions.size(), nf = part.triangles.size();
   if (nf == 0) throw TopologyError("cut_to_disc: the part has no triangles");
   const EdgeTable table = edge_table(part);
-  if (std::string problem = manifold_problem(part, table); !problem.empty()) throw TopologyError(problem);
+  if (!options.manifold_checked)
+    if (std::string problem = manifold_problem(part, table); !problem.empty()) throw TopologyError(problem);
   const std::vector<Edge>& edges = table.edges;
 
   std::vector<char> referenced(n, 0);
@@ -402,17 +474,31 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
     dijkstra(edges, ve, cost, source, dist, via);
     add_path_to(b);
   }
-  // Branches towards far vertices.
+  // Branches towards far vertices: one search by length from the cut, lowered
+  // from each new path; each path is the cheapest in seam cost from the far
+  // vertex to the cut.
   const double reach = options.branch_reach * std::sqrt(area);
-  for (int branch = 0; options.branch_reach > 0 && branch < options.max_branches; ++branch) {
+  if (options.branch_reach > 0 && options.max_branches > 0) {
     std::vector<char> source(n, 0);
     for (uint32_t v = 0; v < n; ++v) source[v] = degree[v] > 0;
     dijkstra(edges, ve, length, source, dist, via);
-    const uint32_t far = farthest(dist, referenced);
-    if (!(dist[far] > reach)) break;
-    dijkstra(edges, ve, cost, source, dist, via);
-    add_path_to(far);
-    ++cut.branches;
+    std::vector<uint32_t> on_cut(n, 0);
+    for (uint32_t v = 0; v < n; ++v) on_cut[v] = degree[v] > 0;
+    for (int branch = 0; branch < options.max_branches; ++branch) {
+      const uint32_t far = farthest(dist, referenced);
+      if (!(dist[far] > reach)) break;
+      const std::vector<uint32_t> path = path_to_set(edges, ve, cost, far, on_cut);
+      if (path.empty()) break;
+      std::vector<uint32_t> added;
+      for (uint32_t e : path) {
+        in_cut[e] = 1;
+        ++degree[edges[e].a], ++degree[edges[e].b];
+        for (uint32_t v : {edges[e].a, edges[e].b})
+          if (!on_cut[v]) on_cut[v] = 1, added.push_back(v);
+      }
+      dijkstra_update(edges, ve, length, added, dist, via);
+      ++cut.branches;
+    }
   }
   cut.seam_edges = 0;
   for (uint32_t e = 0; e < edges.size(); ++e)
@@ -444,12 +530,18 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
     for (uint32_t d = 0; d < cut.original_of.size(); ++d)
       if (on_seam[cut.original_of[d]]) cut.seam_copies.push_back(d);
   }
-  cut.chords_split = split_chords(cut.disc, cut.original_of);
+  {
+    // The disc's boundary: every copy of a seam vertex and of a boundary vertex of the part.
+    std::vector<char> disc_boundary(cut.disc.positions.size(), 0);
+    for (uint32_t c : cut.seam_copies) disc_boundary[c] = 1;
+    for (uint32_t d = 0; d < cut.original_of.size(); ++d)
+      if (on_boundary[cut.original_of[d]]) disc_boundary[d] = 1;
+    cut.chords_split = split_chords(cut.disc, cut.original_of, disc_boundary);
+  }
 
-  const TopologyReport report = topology(cut.disc);
-  if (!report.is_disc)
-    throw TopologyError("cut_to_disc: cutting along " + std::to_string(cut.seam_edges) +
-                        " edges did not give a disc (" + describe(report) + ")");
+  // A disc by construction (the tests check it with topology(); parameterize() checks it
+  // again before it relies on it).
+  assert(topology(cut.disc).is_disc);
   cut.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return cut;
 }

@@ -17,7 +17,8 @@
 //
 // Seam cost of an edge: length x (0.1 + (1 + cos theta) / 2), theta the angle
 // between the normals of its two faces. Seams therefore prefer short edges and
-// creases, where a seam hides.
+// creases, where a seam hides. Paths (the diameter, the branches) are shortest
+// in this cost; "far" is measured in length.
 //
 // Cutting duplicates every seam vertex once per wedge (the fan of triangles
 // between two seam edges). The cut mesh is a disc; `original_of` maps each of
@@ -57,6 +58,9 @@ struct CutOptions {
   double branch_reach = 0.35;
   // At most this many such paths.
   int max_branches = 4;
+  // The caller has checked that the part is manifold and consistently oriented
+  // (first_manifold_problem), so cut_to_disc skips that check.
+  bool manifold_checked = false;
 };
 
 struct DiscCut {

@@ -66,17 +66,22 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
     PreparedPart p;
     p.part = std::move(parts[k]);
     p.area = areas[k];
-    p.topology = topology(p.part.mesh);
     if (options.only_part >= 0 && int(k) != options.only_part) {
       p.action = PartAction::not_selected;
+      p.topology = topology(p.part.mesh);
       p.reason = "not selected (--part " + std::to_string(options.only_part) + ")";
     } else if (p.part.mesh.triangles.size() < options.min_faces) {
       p.action = PartAction::follows_proxy;
+      p.topology = topology(p.part.mesh);
       p.reason = std::to_string(p.part.mesh.triangles.size()) + " triangles, fewer than " +
                  std::to_string(options.min_faces) +
                  ": too small to filter, it is its own proxy (moves with its proxy vertices)";
     } else {
-      p.cut = cut_to_disc(p.part.mesh, options.cut);
+      CutOptions cut = options.cut;
+      cut.manifold_checked = true;  // checked on the whole mesh above, naming its vertex indices
+      p.cut = cut_to_disc(p.part.mesh, cut);
+      p.topology.genus = p.cut.genus;
+      p.topology.boundary_loops = p.cut.boundary_loops;
       const double share = total_area > 0 ? p.area / total_area : 1.0;
       const uint32_t lowest = std::max<uint32_t>(64, options.min_resolution);
       p.resolution = std::clamp(power_of_two_near(resolution * std::sqrt(share)),

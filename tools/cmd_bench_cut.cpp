@@ -1,0 +1,106 @@
+// `meshwave bench --stage cut [IN]`: cutting closed parts to discs
+// (host/mesh/cut.h) against the parameterization and proxy of the cut disc,
+// medians over --runs, on IN's meshes or on generated closed meshes.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "host/common/progress.h"
+#include "host/generate/generate.h"
+#include "host/mesh/cut.h"
+#include "host/mesh/io.h"
+#include "host/param/parameterize.h"
+#include "host/pipeline/mesh_session.h"
+#include "host/proxy/proxy.h"
+#include "tools/cli.h"
+
+namespace meshwave::cli {
+namespace {
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+}
+
+int bench_cut(const Args& args) {
+  const int runs = int(std::max(1LL, args.int_or("runs", 5)));
+  std::vector<std::pair<std::string, Mesh>> meshes;
+  if (!args.positional().empty()) {
+    const Asset asset = load_asset(args.positional()[0]);
+    for (const LoadedMesh& lm : asset.meshes)
+      if (!lm.mesh.triangles.empty())
+        meshes.push_back({std::filesystem::path(args.positional()[0]).filename().string() + " mesh " +
+                              std::to_string(lm.index),
+                          lm.mesh});
+  } else {
+    const uint32_t n = uint32_t(args.int_or("vertices", 40000));
+    const uint32_t side = uint32_t(std::lround(std::sqrt(n / 2.0)));
+    meshes.push_back({"uv_sphere", generate::uv_sphere(side, 2 * side, 8, 1)});
+    meshes.push_back({"torus", generate::torus(2 * side, side, 1.0, 0.4, 0.1)});
+    meshes.push_back({"double_torus", generate::double_torus(uint32_t(std::lround(std::sqrt(n / 62.0))))});
+  }
+  nlohmann::json results = nlohmann::json::array();
+  for (const auto& [name, mesh] : meshes) {
+    const std::string problem = first_manifold_problem(mesh);
+    if (!problem.empty()) {
+      std::fprintf(stderr, "cut %s: skipped (%s)\n", name.c_str(), problem.c_str());
+      continue;
+    }
+    for (const MeshPart& part : split_parts(mesh)) {
+      if (part.mesh.triangles.size() < pipeline::MeshPartsOptions{}.min_faces) continue;
+      std::vector<double> cut_ms, param_ms, proxy_ms;
+      DiscCut cut;
+      Proxy proxy;
+      for (int r = 0; r < runs; ++r) {
+        cut = cut_to_disc(part.mesh);
+        cut_ms.push_back(cut.ms);
+        const Parameterization param = parameterize(cut.disc);
+        param_ms.push_back(param.ms);
+        ProxyOptions options;
+        options.locked_vertices = cut.seam_copies;
+        if (cut.was_cut) {
+          options.weld_of.resize(cut.original_of.size());
+          for (uint32_t d = 0; d < cut.original_of.size(); ++d)
+            options.weld_of[d] = cut.original_of[d] != kNoVertex ? cut.original_of[d]
+                                                                 : uint32_t(part.mesh.positions.size()) + d;
+        }
+        options.target_vertices = std::min<uint32_t>(
+            uint32_t(cut.disc.positions.size()),
+            default_proxy_vertices(uint32_t(part.mesh.positions.size())) + uint32_t(cut.seam_copies.size()));
+        Stopwatch watch;
+        proxy = build_proxy(cut.disc, param, options);
+        proxy_ms.push_back(watch.ms());
+      }
+      const double c = median_of(cut_ms), p = median_of(param_ms), x = median_of(proxy_ms);
+      results.push_back({{"mesh", name},
+                         {"vertices", part.mesh.positions.size()},
+                         {"faces", part.mesh.triangles.size()},
+                         {"genus", cut.genus},
+                         {"boundary_loops", cut.boundary_loops},
+                         {"seam_edges", cut.seam_edges},
+                         {"cut_median_ms", c},
+                         {"parameterize_median_ms", p},
+                         {"proxy_median_ms", x},
+                         {"cut_over_parameterize", p > 0 ? c / p : 0.0},
+                         {"runs", runs}});
+      if (!args.flag("quiet"))
+        std::fprintf(
+            stderr,
+            "cut %-22s %7zu V genus %d loops %zu: seam %5zu edges, cut %7.1f ms, parameterize %7.1f ms "
+            "(cut/param %.2f), proxy %7.1f ms\n",
+            name.c_str(), part.mesh.positions.size(), cut.genus, cut.boundary_loops, cut.seam_edges, c, p,
+            p > 0 ? c / p : 0.0, x);
+    }
+  }
+  if (args.flag("json")) print_json(nlohmann::json({{"stage", "cut"}, {"results", results}}).dump());
+  return 0;
+}
+
+const BenchRegistrar bench_cut_registrar(
+    {"cut",
+     "cutting closed and higher-genus parts to discs, against parameterizing and decimating the cut disc",
+     bench_cut});
+
+}  // namespace
+}  // namespace meshwave::cli
