@@ -47,35 +47,27 @@ int bench_cut(const Args& args) {
       std::fprintf(stderr, "cut %s: skipped (%s)\n", name.c_str(), problem.c_str());
       continue;
     }
-    for (const MeshPart& part : split_parts(mesh)) {
-      if (part.mesh.triangles.size() < pipeline::MeshPartsOptions{}.min_faces) continue;
+    const pipeline::PreparedMesh prepared = pipeline::cut_parts(mesh, 256);
+    for (std::size_t k = 0; k < prepared.parts.size(); ++k) {
+      const pipeline::PreparedPart& part = prepared.parts[k];
+      if (part.action != pipeline::PartAction::edited) continue;
+      const ProxyOptions proxy_options = pipeline::part_proxy_options(prepared, k, {});
       std::vector<double> cut_ms, param_ms, proxy_ms;
       DiscCut cut;
-      Proxy proxy;
       for (int r = 0; r < runs; ++r) {
-        cut = cut_to_disc(part.mesh);
+        cut = cut_to_disc(part.part.mesh);
         cut_ms.push_back(cut.ms);
         const Parameterization param = parameterize(cut.disc);
         param_ms.push_back(param.ms);
-        ProxyOptions options;
-        options.locked_vertices = cut.seam_copies;
-        if (cut.was_cut) {
-          options.weld_of.resize(cut.original_of.size());
-          for (uint32_t d = 0; d < cut.original_of.size(); ++d)
-            options.weld_of[d] = cut.original_of[d] != kNoVertex ? cut.original_of[d]
-                                                                 : uint32_t(part.mesh.positions.size()) + d;
-        }
-        options.target_vertices = std::min<uint32_t>(
-            uint32_t(cut.disc.positions.size()),
-            default_proxy_vertices(uint32_t(part.mesh.positions.size())) + uint32_t(cut.seam_copies.size()));
         Stopwatch watch;
-        proxy = build_proxy(cut.disc, param, options);
+        build_proxy(cut.disc, param, proxy_options);
         proxy_ms.push_back(watch.ms());
       }
       const double c = median_of(cut_ms), p = median_of(param_ms), x = median_of(proxy_ms);
       results.push_back({{"mesh", name},
-                         {"vertices", part.mesh.positions.size()},
-                         {"faces", part.mesh.triangles.size()},
+                         {"part", k},
+                         {"vertices", part.part.mesh.positions.size()},
+                         {"faces", part.part.mesh.triangles.size()},
                          {"genus", cut.genus},
                          {"boundary_loops", cut.boundary_loops},
                          {"seam_edges", cut.seam_edges},
@@ -89,7 +81,7 @@ int bench_cut(const Args& args) {
             stderr,
             "cut %-22s %7zu V genus %d loops %zu: seam %5zu edges, cut %7.1f ms, parameterize %7.1f ms "
             "(cut/param %.2f), proxy %7.1f ms\n",
-            name.c_str(), part.mesh.positions.size(), cut.genus, cut.boundary_loops, cut.seam_edges, c, p,
+            name.c_str(), part.part.mesh.positions.size(), cut.genus, cut.boundary_loops, cut.seam_edges, c, p,
             p > 0 ? c / p : 0.0, x);
     }
   }

@@ -35,6 +35,35 @@ void add(EditTimings& sum, const EditTimings& t) {
   sum.repair += t.repair, sum.host += t.host, sum.total += t.total;
 }
 
+// Appends part p's welded proxy (its disc proxy with the seam copies merged) to
+// `proxy`: `to_welded` receives, per disc proxy vertex, its welded proxy vertex,
+// and `part_vertex` (one per new welded vertex) the part vertex it is, or
+// kNoVertex for a vertex the cut inserted.
+void append_welded_proxy(const PreparedPart& p, Mesh& proxy, std::vector<uint32_t>& to_welded,
+                         std::vector<uint32_t>& part_vertex) {
+  std::unordered_map<uint32_t, uint32_t> welded_of_part_vertex;
+  to_welded.resize(p.proxy.mesh.positions.size());
+  for (uint32_t i = 0; i < p.proxy.mesh.positions.size(); ++i) {
+    const uint32_t disc_vertex = p.proxy.original_vertex[i];
+    const uint32_t v = p.cut.original_of[disc_vertex];
+    if (v != kNoVertex) {
+      auto [it, added] = welded_of_part_vertex.try_emplace(v, uint32_t(proxy.positions.size()));
+      to_welded[i] = it->second;
+      if (!added) continue;
+    } else {
+      to_welded[i] = uint32_t(proxy.positions.size());
+    }
+    proxy.positions.push_back(p.cut.disc.positions[disc_vertex]);
+    part_vertex.push_back(v);
+  }
+  for (const glm::uvec3& t : p.proxy.mesh.triangles) {
+    const glm::uvec3 w(to_welded[t.x], to_welded[t.y], to_welded[t.z]);
+    if (w.x == w.y || w.y == w.z || w.x == w.z)
+      throw Error("mesh session: internal: a proxy triangle joins two copies of one seam vertex");
+    proxy.triangles.push_back(w);
+  }
+}
+
 }  // namespace
 
 const char* to_string(PartAction action) {
@@ -187,29 +216,9 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
                "part " + std::to_string(k) + ": sampling at " + std::to_string(p.resolution) + "^2");
     sessions_[k] = std::make_unique<EditSession>(p.cut.disc, p.param, p.proxy, part_options);
     // The welded proxy of this part.
-    std::unordered_map<uint32_t, uint32_t> welded_of_part_vertex;
-    auto& to_welded = disc_proxy_to_welded_[k];
-    to_welded.resize(p.proxy.mesh.positions.size());
-    for (uint32_t i = 0; i < p.proxy.mesh.positions.size(); ++i) {
-      const uint32_t disc_vertex = p.proxy.original_vertex[i];
-      const uint32_t part_vertex = p.cut.original_of[disc_vertex];
-      if (part_vertex != kNoVertex) {
-        auto [it, added] = welded_of_part_vertex.try_emplace(part_vertex, uint32_t(proxy_.positions.size()));
-        to_welded[i] = it->second;
-        if (!added) continue;
-      } else {
-        to_welded[i] = uint32_t(proxy_.positions.size());
-      }
-      proxy_.positions.push_back(p.cut.disc.positions[disc_vertex]);
-      proxy_vertex_.push_back({uint32_t(k), part_vertex});
-    }
-    for (const glm::uvec3& t : p.proxy.mesh.triangles) {
-      const glm::uvec3 w(to_welded[t.x], to_welded[t.y], to_welded[t.z]);
-      if (w.x == w.y || w.y == w.z || w.x == w.z)
-        throw Error("mesh session: internal: a proxy triangle of part " + std::to_string(k) +
-                    " joins two copies of one seam vertex");
-      proxy_.triangles.push_back(w);
-    }
+    std::vector<uint32_t> part_vertex;
+    append_welded_proxy(p, proxy_, disc_proxy_to_welded_[k], part_vertex);
+    for (uint32_t v : part_vertex) proxy_vertex_.push_back({uint32_t(k), v});
     if (!p.cut.was_cut) continue;
     // The seam blend: distances along the disc from the seam copies.
     auto blend = std::make_unique<SeamBlend>();
@@ -473,23 +482,9 @@ Mesh welded_proxy(const PreparedMesh& prepared, std::vector<uint32_t>* mesh_vert
       continue;
     }
     if (p.action != PartAction::edited) continue;
-    std::unordered_map<uint32_t, uint32_t> welded;
-    std::vector<uint32_t> to_welded(p.proxy.mesh.positions.size());
-    for (uint32_t i = 0; i < to_welded.size(); ++i) {
-      const uint32_t disc_vertex = p.proxy.original_vertex[i];
-      const uint32_t part_vertex = p.cut.original_of[disc_vertex];
-      if (part_vertex != kNoVertex) {
-        auto [it, added] = welded.try_emplace(part_vertex, uint32_t(proxy.positions.size()));
-        to_welded[i] = it->second;
-        if (!added) continue;
-      } else {
-        to_welded[i] = uint32_t(proxy.positions.size());
-      }
-      proxy.positions.push_back(p.cut.disc.positions[disc_vertex]);
-      vertex.push_back(part_vertex == kNoVertex ? kNoVertex : p.part.vertex_of[part_vertex]);
-    }
-    for (const glm::uvec3& t : p.proxy.mesh.triangles)
-      proxy.triangles.push_back(glm::uvec3(to_welded[t.x], to_welded[t.y], to_welded[t.z]));
+    std::vector<uint32_t> to_welded, part_vertex;
+    append_welded_proxy(p, proxy, to_welded, part_vertex);
+    for (uint32_t v : part_vertex) vertex.push_back(v == kNoVertex ? kNoVertex : p.part.vertex_of[v]);
   }
   if (mesh_vertex) *mesh_vertex = std::move(vertex);
   return proxy;
