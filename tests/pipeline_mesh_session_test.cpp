@@ -251,5 +251,42 @@ TEST_F(MeshSessionTest, ClosedMeshesOfSharedData) {
   }
 }
 
+TEST_F(MeshSessionTest, MoreKindsThanTheSuiteWasBuiltOn) {
+  // Shapes the rest of the suite does not use: genus 3, a sharp frame
+  // (genus 1), an L-shaped block, seeded bumpy spheres, a thin torus and a
+  // thin annulus. The welded proxy keeps the topology; identity and
+  // translation are exact.
+  std::vector<Kind> more;
+  {
+    std::vector<char> slab(7 * 3, 1);
+    slab[1 + 7] = slab[3 + 7] = slab[5 + 7] = 0;
+    more.push_back({"genus 3", generate::voxel_surface(7, 3, 1, slab, 6, 10)});
+    std::vector<char> frame(9, 1);
+    frame[4] = 0;
+    more.push_back({"frame", generate::voxel_surface(3, 3, 1, frame, 6, 0)});
+    std::vector<char> block(8, 1);
+    block[1 + 2 * (1 + 2 * 1)] = 0;
+    more.push_back({"L block", generate::voxel_surface(2, 2, 2, block, 8, 0)});
+  }
+  for (uint64_t seed : {11u, 12u}) more.push_back({"bumpy sphere", generate::uv_sphere(30, 50, 12, seed, 0.25)});
+  more.push_back({"thin torus", generate::torus(120, 12, 1.0, 0.1, 0.2)});
+  more.push_back({"thin annulus", generate::annulus(4, 200, 0.9, 0.02)});
+  for (const Kind& kind : more) {
+    auto session = open(kind.mesh, Backend::cpu);
+    const TopologyReport before = topology(kind.mesh), proxy = topology(session->proxy());
+    EXPECT_EQ(proxy.genus, before.genus) << kind.name;
+    EXPECT_EQ(proxy.boundary_loops, before.boundary_loops) << kind.name;
+    const double diagonal = pipeline::bounding_box_diagonal(kind.mesh.positions);
+    const auto same = session->edit(session->proxy().positions, synth::load_filter("smooth-deformation"));
+    EXPECT_LE(max_error(same, kind.mesh.positions), 1e-9 * diagonal) << kind.name;
+    std::vector<glm::dvec3> moved = session->proxy().positions, expected = kind.mesh.positions;
+    for (auto& p : moved) p += glm::dvec3(1, 2, 3);
+    for (auto& p : expected) p += glm::dvec3(1, 2, 3);
+    EXPECT_LE(max_error(session->edit(moved), expected), 1e-9 * diagonal) << kind.name;
+    const auto filtered = session->edit(session->proxy().positions, synth::load_filter("smooth-details=2"));
+    EXPECT_EQ(measure_surface_change(kind.mesh, filtered).folded, 0u) << kind.name;
+  }
+}
+
 }  // namespace
 }  // namespace meshwave

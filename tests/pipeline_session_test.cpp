@@ -67,6 +67,16 @@ TEST_P(SessionTest, IdentityEditWithIdentityFilterGivesTheMeshBack) {
   EXPECT_LE(max_error(smooth, s.mesh().positions), 1e-5 * diagonal(s));
 }
 
+TEST_P(SessionTest, AFilterThatKeepsTheMeshForgetsThePreviousFiltersChange) {
+  // Regression: after a filter that changes f_M, one that keeps it (every
+  // g_M = 1) used to keep the old filter's per-vertex offset.
+  EditSession& s = session(GetParam());
+  const auto smoothed = s.edit(s.proxy().mesh.positions, synth::preset_filter("smooth-details=2"));
+  EXPECT_GT(max_error(smoothed, s.mesh().positions), 1e-4 * diagonal(s));
+  const auto back = s.edit(s.proxy().mesh.positions, synth::preset_filter("smooth-deformation"));
+  EXPECT_LE(max_error(back, s.mesh().positions), 1e-5 * diagonal(s));
+}
+
 TEST_P(SessionTest, TranslatingTheProxyTranslatesEveryVertex) {
   EditSession& s = session(GetParam());
   const glm::dvec3 t(0.05, -0.12, 0.3);
