@@ -226,5 +226,55 @@ TEST(CliClosed, BunnyOffIsCutAndWrittenBack) {
   expect_same_topology(in, result, "bunny");
 }
 
+// Blender's report line of tests/support/blender_proxy.py.
+nlohmann::json run_blender(const std::string& mode, const fs::path& in, const fs::path& out = {}) {
+  const fs::path script = fs::path(MESHWAVE_SOURCE_DIR) / "tests" / "support" / "blender_proxy.py";
+  const auto r = test::run_shell("blender -b --factory-startup --python '" + script.string() + "' -- " +
+                                 mode + " '" + in.string() + "' '" + out.string() + "' 2>&1");
+  const auto at = r.out.find("MESHWAVE_JSON ");
+  if (r.exit_code != 0 || at == std::string::npos) {
+    ADD_FAILURE() << "blender (installed by tools/setup.sh) failed: " << r.out << r.err;
+    return nullptr;
+  }
+  return nlohmann::json::parse(r.out.substr(at + 14, r.out.find('\n', at) - at - 14));
+}
+
+TEST(CliClosed, BlenderSeesAClosedProxyAndItsEditComesBack) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(duck, "Duck.glb");
+  const fs::path dir = test::temp_dir("cli_closed_blender");
+  auto r = test::run_tool({"prepare", duck.string(), "-o", (dir / "prep").string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Blender imports the welded proxy as one closed manifold mesh: no tear.
+  const nlohmann::json seen = run_blender("check", dir / "prep" / "proxy.glb");
+  ASSERT_TRUE(seen.is_array() && seen.size() == 1) << seen.dump();
+  EXPECT_EQ(seen[0]["boundary_edges"], 0) << seen.dump();
+  EXPECT_EQ(seen[0]["non_manifold_edges"], 0) << seen.dump();
+  const Asset proxy = load_asset(dir / "prep" / "proxy.glb");
+  EXPECT_EQ(seen[0]["vertices"], proxy.meshes[0].mesh.positions.size());
+  // Moved in Blender and exported by Blender's glTF exporter, it edits the Duck.
+  ASSERT_FALSE(run_blender("lift", dir / "prep" / "proxy.glb", dir / "lifted.glb").is_null());
+  const fs::path out = dir / "lifted_duck.glb";
+  r = test::run_tool(with_fast({"edit", duck.string(), "--prep", (dir / "prep").string(), "--proxy",
+                                (dir / "lifted.glb").string(), "-o", out.string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Asset in = load_asset(duck), result = load_asset(out);
+  expect_same_topology(in, result, "blender");
+  expect_copies_together(in, result, "blender");
+  EXPECT_EQ(test::validate_gltf(out).errors, 0);
+  // The top rose (local +Y is the Duck's up), the bottom stayed.
+  const Mesh& before = in.meshes[0].mesh;
+  const Mesh& after = result.meshes[0].mesh;
+  double top = -1e300, low = 1e300;
+  for (const auto& p : before.positions) top = std::max(top, p.y), low = std::min(low, p.y);
+  double top_rise = 0, bottom_move = 0;
+  for (std::size_t v = 0; v < before.positions.size(); ++v) {
+    const double t = (before.positions[v].y - low) / (top - low);
+    if (t > 0.97) top_rise = std::max(top_rise, after.positions[v].y - before.positions[v].y);
+    if (t < 0.2) bottom_move = std::max(bottom_move, glm::length(after.positions[v] - before.positions[v]));
+  }
+  EXPECT_GT(top_rise, 0.05 * (top - low));
+  EXPECT_LT(bottom_move, 0.01 * (top - low));
+}
+
 }  // namespace
 }  // namespace meshwave

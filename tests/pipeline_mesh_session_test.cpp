@@ -268,7 +268,8 @@ TEST_F(MeshSessionTest, MoreKindsThanTheSuiteWasBuiltOn) {
     block[1 + 2 * (1 + 2 * 1)] = 0;
     more.push_back({"L block", generate::voxel_surface(2, 2, 2, block, 8, 0)});
   }
-  for (uint64_t seed : {11u, 12u}) more.push_back({"bumpy sphere", generate::uv_sphere(30, 50, 12, seed, 0.25)});
+  for (uint64_t seed : {11u, 12u})
+    more.push_back({"bumpy sphere", generate::uv_sphere(30, 50, 12, seed, 0.25)});
   more.push_back({"thin torus", generate::torus(120, 12, 1.0, 0.1, 0.2)});
   more.push_back({"thin annulus", generate::annulus(4, 200, 0.9, 0.02)});
   for (const Kind& kind : more) {

@@ -13,6 +13,7 @@ packages=(
   libmetis-dev
   googletest libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-pywt
+  blender
 )
 # Node.js may come from elsewhere (e.g. a nodesource build that bundles npm):
 # only ask Debian for it when the commands are missing.
