@@ -51,6 +51,10 @@ int run_prepare(const Args& args) {
   progress("prepare", "reading " + input.string());
   const Asset asset = load_asset(input);
   const pipeline::MeshPartsOptions parts = parts_options_from(args);
+  // Step 4 at prepare time: the relaxed grid is kept in the cache, so an edit with
+  // --prep at this resolution and sampling does not relax again.
+  const sampling::SamplingOptions sampling = sampling_options_from(args);
+  const Backend backend = parse_backend(args.value_or("backend", "gpu"));
   const std::vector<const LoadedMesh*> meshes = meshes_from(args, asset);
   std::vector<pipeline::PreparedMesh> prepared;
   for (const LoadedMesh* loaded : meshes) {
@@ -58,7 +62,7 @@ int run_prepare(const Args& args) {
                             std::to_string(loaded->mesh.positions.size()) + " V, " +
                             std::to_string(loaded->mesh.triangles.size()) + " F, " +
                             to_string(param_options.method) + ")");
-    prepared.push_back(pipeline::prepare_mesh(asset, *loaded, param_options, proxy_options, parts));
+    prepared.push_back(pipeline::prepare_mesh(asset, *loaded, param_options, proxy_options, sampling, backend, parts));
     for (const pipeline::PreparedPart& p : prepared.back().parts) {
       if (p.param.flipped > 0)
         progress("prepare", "warning: " + std::to_string(p.param.flipped) +
@@ -224,6 +228,11 @@ const CommandRegistrar registrar({
     {{"output", "DIR", "output folder (created when missing); -o DIR"},
      {"mesh", "I", "glTF mesh index; default: every mesh"},
      {"part", "K", "only part K (a connected component) of the mesh"},
+     {"sampling", "MODE",
+      "the sampling grid relaxed now and kept in the cache: adaptive (default), zhou, adaptive-literal, or regular "
+      "(nothing to keep)"},
+     {"resolution", "N", "grid side of the kept grid (default 256; each part gets its share of the area)"},
+     {"backend", "gpu|cpu", "where the relaxation runs (default gpu; edits on the other backend relax again)"},
      {"proxy-vertices", "N", "proxy vertex count; default 1% of the vertices, at least 64"},
      {"corners", "a,b,c,d", "boundary vertices (welded indices, boundary order) at (0,0),(1,0),(1,1),(0,1)"},
      {"param", "METHOD", "meanvalue (default), uniform, cotangent or stretch (Yoshizawa 2004)"},

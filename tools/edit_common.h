@@ -317,6 +317,20 @@ inline nlohmann::json parts_json(const pipeline::PreparedMesh& prepared) {
       if (!p.param.uv.empty())
         j["parameterization"] = {
             {"flipped", p.param.flipped}, {"stretch_l2", p.param.stretch_l2}, {"ms", p.param.ms}};
+      nlohmann::json grids = nlohmann::json::array();
+      for (const auto& g : p.grids) {
+        uint32_t iterations = 0;
+        bool converged = true;
+        double criterion = 0;
+        for (const auto& l : g.levels)
+          iterations += l.iterations, converged = converged && l.converged, criterion = l.error;
+        grids.push_back({{"resolution", g.resolution},
+                         {"iterations", iterations},
+                         {"converged", converged},
+                         {"criterion", criterion},
+                         {"key", g.key}});
+      }
+      if (!grids.empty()) j["kept_grids"] = grids;
     }
     parts.push_back(j);
   }
@@ -361,6 +375,9 @@ inline nlohmann::json mesh_edit_report(const pipeline::MeshSession& session,
   j["wavelet"] = wavelet.empty() ? session.options().wavelet : wavelet;
   j["proxy_vertices"] = session.proxy().positions.size();
   j["largest_seam_gap"] = report.largest_seam_gap;
+  j["sampling"] = {{"relaxation_iterations", session.relaxation_iterations()},
+                   {"grids_reused", session.grids_reused()},
+                   {"grids_added_to_cache", session.grids_added()}};
   const pipeline::PrepareTimings p = session.prepare_timings();
   j["prepare_ms"] = {{"cut", session.prepared().cut_ms},
                      {"parameterize", p.parameterize},

@@ -211,10 +211,18 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
     if (p.action != PartAction::edited) continue;
     SessionOptions part_options = options_;
     part_options.sampling.resolution = p.resolution;
+    const std::string key = sampling::grid_key(part_options.sampling, part_options.backend);
+    for (const sampling::GridSamples& kept : p.grids)
+      if (kept.key == key) part_options.grid = std::make_shared<const sampling::GridSamples>(kept);
     if (parts > 1 || p.cut.was_cut)
       progress("prepare",
                "part " + std::to_string(k) + ": sampling at " + std::to_string(p.resolution) + "^2");
     sessions_[k] = std::make_unique<EditSession>(p.cut.disc, p.param, p.proxy, part_options);
+    if (!sessions_[k]->grid_reused() && part_options.sampling.mode != sampling::SamplingMode::regular) {
+      prepared_.parts[k].grids.push_back(
+          sampling::keep_grid(sessions_[k]->grid(), part_options.sampling, part_options.backend));
+      grids_added_ = true;
+    }
     // The welded proxy of this part.
     std::vector<uint32_t> part_vertex;
     append_welded_proxy(p, proxy_, disc_proxy_to_welded_[k], part_vertex);
@@ -275,6 +283,19 @@ void MeshSession::set_filter(const synth::Filter& filter) {
 void MeshSession::set_edit_backend(Backend backend) {
   for (auto& s : sessions_)
     if (s) s->set_edit_backend(backend);
+}
+
+uint32_t MeshSession::relaxation_iterations() const {
+  uint32_t sum = 0;
+  for (const auto& s : sessions_)
+    if (s && !s->grid_reused()) sum += s->grid().iterations();
+  return sum;
+}
+
+std::size_t MeshSession::grids_reused() const {
+  std::size_t count = 0;
+  for (const auto& s : sessions_) count += s && s->grid_reused();
+  return count;
 }
 
 PrepareTimings MeshSession::prepare_timings() const {
@@ -410,8 +431,9 @@ PreparedMesh cut_mesh(const Asset& asset, const LoadedMesh& loaded, uint32_t res
 }  // namespace
 
 PreparedMesh prepare_mesh(const Asset& asset, const LoadedMesh& loaded, const ParameterizeOptions& param,
-                          const ProxyOptions& proxy, const MeshPartsOptions& parts) {
-  PreparedMesh prepared = cut_mesh(asset, loaded, 256, parts);
+                          const ProxyOptions& proxy, const sampling::SamplingOptions& sampling, Backend backend,
+                          const MeshPartsOptions& parts) {
+  PreparedMesh prepared = cut_mesh(asset, loaded, sampling.resolution, parts);
   try {
     parameterize_parts(prepared, param, proxy);
   } catch (const TopologyError& e) {
@@ -419,6 +441,18 @@ PreparedMesh prepare_mesh(const Asset& asset, const LoadedMesh& loaded, const Pa
   } catch (const InputError& e) {
     throw InputError(mesh_name(asset, loaded) + ": " + e.what());
   }
+  if (sampling.mode != sampling::SamplingMode::regular)
+    for (std::size_t k = 0; k < prepared.parts.size(); ++k) {
+      PreparedPart& p = prepared.parts[k];
+      if (p.action != PartAction::edited) continue;
+      sampling::SamplingOptions part_sampling = sampling;
+      part_sampling.resolution = p.resolution;
+      progress("prepare", "part " + std::to_string(k) + ": relaxing the " + std::to_string(p.resolution) + "^2 grid");
+      const sampling::SampledSurface surface{p.param.uv, p.cut.disc.positions, p.cut.disc.triangles};
+      const sampling::SamplingGrid grid = sampling::sample(surface, part_sampling, backend);
+      for (const auto& w : grid.warnings) progress("prepare", "sampling: " + w);
+      p.grids.push_back(sampling::keep_grid(grid, part_sampling, backend));
+    }
   return prepared;
 }
 
@@ -451,8 +485,20 @@ std::unique_ptr<MeshSession> open_mesh_session(const Asset& asset, const LoadedM
       PreparedData data = decode_prepared(*it, p.cut.disc, file.string());
       p.param = std::move(data.param);
       p.proxy = std::move(data.proxy);
+      p.grids = it->grids;
     }
     progress("prepare", "read " + file.string());
+    auto session = std::make_unique<MeshSession>(loaded.mesh, std::move(prepared), options, parts);
+    if (session->grids_added()) {
+      // Keep the new grids: the next edit at this resolution and sampling does not relax.
+      std::vector<PreparedEntry> updated = entries;
+      for (PreparedEntry& e : updated)
+        if (e.mesh_index == loaded.index && e.part < session->prepared().parts.size())
+          e.grids = session->prepared().parts[e.part].grids;
+      write_prepare_cache_entries(file, prepare_cache_key(asset, options.param, options.proxy, parts), updated);
+      progress("prepare", "kept the relaxed grid in " + file.string());
+    }
+    return session;
   }
   return std::make_unique<MeshSession>(loaded.mesh, std::move(prepared), options, parts);
 }
@@ -464,7 +510,7 @@ void write_mesh_preparations(const std::filesystem::path& file, const PrepareCac
     for (std::size_t k = 0; k < prepared->parts.size(); ++k) {
       const PreparedPart& p = prepared->parts[k];
       if (p.action == PartAction::edited)
-        entries.push_back({index, uint32_t(k), &p.cut.disc, &p.param, &p.proxy});
+        entries.push_back({index, uint32_t(k), &p.cut.disc, &p.param, &p.proxy, &p.grids});
     }
   write_prepare_cache(file, key, entries);
 }

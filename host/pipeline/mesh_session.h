@@ -72,7 +72,8 @@ struct PreparedPart {
   DiscCut cut;              // edited parts: the disc (the part itself when it was one)
   Parameterization param;   // edited parts: of cut.disc
   Proxy proxy;              // edited parts: of cut.disc, seam copies locked
-  TopologyReport topology;  // of the part
+  std::vector<sampling::GridSamples> grids;  // edited parts: relaxed grids kept (the prepare cache)
+  TopologyReport topology;  // of the part (edited parts: genus and boundary_loops only, from the cut)
 };
 
 struct PreparedMesh {
@@ -135,6 +136,13 @@ class MeshSession {
   const SessionOptions& options() const { return options_; }
   // Sum of the parts' prepare timings.
   PrepareTimings prepare_timings() const;
+  // Relaxation steps run to build the sessions (0 when every grid came from
+  // PreparedPart::grids), and how many parts' grids were reused.
+  uint32_t relaxation_iterations() const;
+  std::size_t grids_reused() const;
+  // True when some part relaxed a grid that PreparedPart::grids did not have
+  // (it is added there, for the cache).
+  bool grids_added() const { return grids_added_; }
 
  private:
   struct SeamBlend;  // per edited part: the seam copies and each disc vertex's nearest one
@@ -150,6 +158,7 @@ class MeshSession {
   Mesh proxy_;
   std::vector<ProxyVertex> proxy_vertex_;
   MeshEditReport report_;
+  bool grids_added_ = false;
 };
 
 // The canonical text of the part options that change a preparation (for the cache key).
@@ -167,9 +176,12 @@ std::unique_ptr<MeshSession> open_mesh_session(const Asset& asset, const LoadedM
                                                const SessionOptions& options,
                                                const MeshPartsOptions& parts = {});
 
-// Cuts and prepares mesh `loaded` (no sampling): what `meshwave prepare` writes.
+// Cuts and prepares mesh `loaded`, and relaxes each edited part's grid with
+// `sampling` on `backend` (its resolution each part's share; none for regular
+// sampling): what `meshwave prepare` writes.
 PreparedMesh prepare_mesh(const Asset& asset, const LoadedMesh& loaded, const ParameterizeOptions& param,
-                          const ProxyOptions& proxy, const MeshPartsOptions& parts = {});
+                          const ProxyOptions& proxy, const sampling::SamplingOptions& sampling, Backend backend,
+                          const MeshPartsOptions& parts = {});
 
 // Writes the prepare cache of several meshes' preparations (mesh index, preparation).
 void write_mesh_preparations(const std::filesystem::path& file, const PrepareCacheKey& key,

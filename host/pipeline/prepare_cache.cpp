@@ -161,8 +161,17 @@ std::vector<uint8_t> prepared_payload(const Mesh& mesh, const Parameterization& 
 
 }  // namespace
 
-void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key,
-                         const std::vector<PreparedEntryRef>& entries) {
+namespace {
+
+struct RawEntry {
+  int mesh_index;
+  uint32_t part;
+  const std::vector<uint8_t>* payload;
+  const std::vector<sampling::GridSamples>* grids;
+};
+
+void write_raw_entries(const std::filesystem::path& file, const PrepareCacheKey& key,
+                       const std::vector<RawEntry>& entries) {
   Writer out;
   out.bytes.insert(out.bytes.end(), kMagic, kMagic + 8);
   out.put(kPrepareCacheVersion);
@@ -170,15 +179,56 @@ void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKe
   out.put(uint32_t(key.options.size()));
   out.bytes.insert(out.bytes.end(), key.options.begin(), key.options.end());
   out.put(uint32_t(entries.size()));
-  for (const PreparedEntryRef& e : entries) {
-    const std::vector<uint8_t> payload = prepared_payload(*e.mesh, *e.param, *e.proxy);
+  for (const RawEntry& e : entries) {
+    const std::vector<uint8_t>& payload = *e.payload;
     out.put(int32_t(e.mesh_index));
     out.put(uint32_t(e.part));
     out.put(uint64_t(payload.size()));
     out.bytes.insert(out.bytes.end(), payload.begin(), payload.end());
     out.put(fnv1a64(payload));
+    const std::size_t grids = e.grids ? e.grids->size() : 0;
+    out.put(uint32_t(grids));
+    for (std::size_t g = 0; g < grids; ++g) {
+      const sampling::GridSamples& grid = (*e.grids)[g];
+      Writer w;
+      w.put(uint32_t(grid.key.size()));
+      w.bytes.insert(w.bytes.end(), grid.key.begin(), grid.key.end());
+      w.put(grid.resolution);
+      w.put_array(grid.uv);
+      w.put(uint32_t(grid.levels.size()));
+      for (const sampling::LevelReport& l : grid.levels) {
+        w.put(l.resolution);
+        w.put(l.iterations);
+        for (bool b : {l.converged, l.stalled, l.budget}) w.put(uint8_t(b));
+        w.put(uint8_t(l.backend == Backend::gpu));
+        for (double d : {l.first_error, l.error, l.max_step, l.ms}) w.put(d);
+        w.put(l.submissions);
+      }
+      out.put(uint64_t(w.bytes.size()));
+      out.bytes.insert(out.bytes.end(), w.bytes.begin(), w.bytes.end());
+      out.put(fnv1a64(w.bytes));
+    }
   }
   write_file_atomic(file, out.bytes);
+}
+
+}  // namespace
+
+void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key,
+                         const std::vector<PreparedEntryRef>& entries) {
+  std::vector<std::vector<uint8_t>> payloads;
+  for (const PreparedEntryRef& e : entries) payloads.push_back(prepared_payload(*e.mesh, *e.param, *e.proxy));
+  std::vector<RawEntry> raw;
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    raw.push_back({entries[i].mesh_index, entries[i].part, &payloads[i], entries[i].grids});
+  write_raw_entries(file, key, raw);
+}
+
+void write_prepare_cache_entries(const std::filesystem::path& file, const PrepareCacheKey& key,
+                                 const std::vector<PreparedEntry>& entries) {
+  std::vector<RawEntry> raw;
+  for (const PreparedEntry& e : entries) raw.push_back({e.mesh_index, e.part, &e.payload, &e.grids});
+  write_raw_entries(file, key, raw);
 }
 
 void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key, const Mesh& mesh,
@@ -220,6 +270,38 @@ std::vector<PreparedEntry> read_prepare_cache_entries(const std::filesystem::pat
     if (checksum != fnv1a64(payload_bytes))
       throw InputError(name + ": corrupt prepare cache (checksum mismatch)");
     e.payload.assign(payload_bytes.begin(), payload_bytes.end());
+    const uint32_t grids = in.get<uint32_t>();
+    for (uint32_t g = 0; g < grids; ++g) {
+      const uint64_t size = in.get<uint64_t>();
+      const auto bytes = in.take(size);
+      if (in.get<uint64_t>() != fnv1a64(bytes)) throw InputError(name + ": corrupt prepare cache (grid checksum)");
+      Reader r(bytes, name);
+      sampling::GridSamples grid;
+      const auto key = r.take(r.get<uint32_t>());
+      grid.key.assign(key.begin(), key.end());
+      grid.resolution = r.get<uint32_t>();
+      if (grid.resolution == 0 || grid.resolution > 4096) throw InputError(name + ": corrupt prepare cache (grid size)");
+      r.get_array(grid.uv, std::size_t(grid.resolution) * grid.resolution);
+      const uint32_t levels = r.get<uint32_t>();
+      if (levels > 16) throw InputError(name + ": corrupt prepare cache (grid levels)");
+      for (uint32_t l = 0; l < levels; ++l) {
+        sampling::LevelReport level;
+        level.resolution = r.get<uint32_t>();
+        level.iterations = r.get<uint32_t>();
+        level.converged = r.get<uint8_t>() != 0;
+        level.stalled = r.get<uint8_t>() != 0;
+        level.budget = r.get<uint8_t>() != 0;
+        level.backend = r.get<uint8_t>() ? Backend::gpu : Backend::cpu;
+        level.first_error = r.get<double>();
+        level.error = r.get<double>();
+        level.max_step = r.get<double>();
+        level.ms = r.get<double>();
+        level.submissions = r.get<uint32_t>();
+        grid.levels.push_back(level);
+      }
+      if (r.remaining() != 0) throw InputError(name + ": corrupt prepare cache (grid trailing bytes)");
+      e.grids.push_back(std::move(grid));
+    }
     entries.push_back(std::move(e));
   }
   if (in.remaining() != 0) throw InputError(name + ": corrupt prepare cache (trailing bytes)");

@@ -17,6 +17,11 @@
 //     proxy: u32 vertices, u32 triangles, u32 original_vertex[], u32 triangles[][3],
 //            f64 uv[][2], u32 corners[4], i32 flipped, f64 uv_area_sum, u32 target, f64 ms,
 //            u32 located_by_fallback, per original vertex: u32 triangle + f64 barycentric[3]
+//   grids    u32 count, then per relaxed sampling grid of the part (host/sampling/sample.h
+//            GridSamples): u64 length + bytes, followed by u64 FNV-1a-64 of the bytes:
+//            u32 key length + UTF-8 key, u32 N, f32 uv[N*N][2], u32 levels, per level:
+//            u32 resolution, u32 iterations, u8 converged, stalled, budget, backend,
+//            f64 first_error, error, max_step, ms, u32 submissions
 // A reader refuses (InputError) a file with another magic, another version, a bad checksum,
 // or a key made from another input or with other options.
 #pragma once
@@ -30,10 +35,11 @@
 #include "host/mesh/io.h"
 #include "host/param/parameterize.h"
 #include "host/proxy/proxy.h"
+#include "host/sampling/sample.h"
 
 namespace meshwave {
 
-inline constexpr uint32_t kPrepareCacheVersion = 2;
+inline constexpr uint32_t kPrepareCacheVersion = 3;
 inline constexpr const char* kPrepareCacheFile = "prepare.cache";
 
 // What a cache is made from: the input's content hash and the options.
@@ -68,6 +74,7 @@ struct PreparedEntryRef {
   const Mesh* mesh = nullptr;
   const Parameterization* param = nullptr;
   const Proxy* proxy = nullptr;
+  const std::vector<sampling::GridSamples>* grids = nullptr;  // relaxed grids to keep (or none)
 };
 
 // One prepared part as read (decode it with decode_prepared).
@@ -75,11 +82,15 @@ struct PreparedEntry {
   int mesh_index = 0;
   uint32_t part = 0;
   std::vector<uint8_t> payload;
+  std::vector<sampling::GridSamples> grids;  // the part's kept grids
 };
 
 // Writes the cache atomically. Throws IoError.
 void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key,
                          const std::vector<PreparedEntryRef>& entries);
+// Rewrites a cache from entries as read (their payloads and grids), e.g. with a grid added.
+void write_prepare_cache_entries(const std::filesystem::path& file, const PrepareCacheKey& key,
+                                 const std::vector<PreparedEntry>& entries);
 // One entry (mesh 0, part 0).
 void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key, const Mesh& mesh,
                          const Parameterization& param, const Proxy& proxy);

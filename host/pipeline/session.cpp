@@ -109,11 +109,16 @@ void EditSession::prepare() {
   const Backend backend = options_.backend;
   Stopwatch watch;
   sampling::SampledSurface surface{param_.uv, mesh_.positions, mesh_.triangles};
-  grid_ = sampling::sample(surface, options_.sampling, backend);
+  if (options_.grid && options_.grid->key == sampling::grid_key(options_.sampling, backend)) {
+    grid_ = sampling::grid_from_samples(surface, *options_.grid, options_.sampling, backend);
+    grid_reused_ = true;
+  } else {
+    grid_ = sampling::sample(surface, options_.sampling, backend);
+  }
   prepare_timings_.sampling = watch.ms();
   for (const auto& w : grid_.warnings) progress("prepare", "sampling: " + w);
-  progress("prepare", "sampled " + std::to_string(grid_.resolution) + "x" + std::to_string(grid_.resolution) +
-                          " (" + sampling::to_string(grid_.mode) + ")");
+  progress("prepare", std::string(grid_reused_ ? "read the kept " : "sampled ") + std::to_string(grid_.resolution) +
+                          "x" + std::to_string(grid_.resolution) + " grid (" + sampling::to_string(grid_.mode) + ")");
   watch.reset();
   samples_in_proxy_ = sampling::locate(grid_.uv, proxy_.uv, proxy_.mesh.triangles, backend);
   for (std::size_t i = 0; i < samples_in_proxy_.size(); ++i)

@@ -71,6 +71,9 @@ struct SessionOptions {
   // itself is averaged (cycle spinning; 1: none). Costs shifts^2 transforms
   // per filter, once.
   int filter_shifts = 2;
+  // Step 4: a grid kept from an earlier relaxation (the prepare cache); used
+  // instead of relaxing when its key is grid_key(sampling, backend).
+  std::shared_ptr<const sampling::GridSamples> grid;
 };
 
 // Milliseconds of the last edit, per stage. GPU backend: the stages' kernel
@@ -124,6 +127,8 @@ class EditSession {
   // What the fold guard did in the last edit.
   const FoldRepairReport& last_fold_repair() const { return fold_repair_; }
   const PrepareTimings& prepare_timings() const { return prepare_timings_; }
+  // True when the grid came from SessionOptions::grid (no relaxation ran).
+  bool grid_reused() const { return grid_reused_; }
   const synth::SynthesisPlan& plan() const { return plan_; }
 
  private:
@@ -174,6 +179,7 @@ class EditSession {
   PrepareTimings prepare_timings_;
   VertexAdjacency adjacency_;  // of mesh_, for the fold guard (built on the first edit)
   FoldRepairReport fold_repair_;
+  bool grid_reused_ = false;
 };
 
 // A session for mesh `loaded` of `asset`. With `prep_dir`, the

@@ -392,4 +392,62 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
   return grid;
 }
 
+std::string grid_key(const SamplingOptions& o, Backend backend) {
+  std::ostringstream key;
+  key.precision(17);
+  key << "mode=" << to_string(o.mode) << ";n=" << o.resolution << ";backend=" << to_string(backend);
+  if (o.mode == SamplingMode::regular) return key.str();
+  key << ";levels=" << o.levels << ";patch=" << o.patch_density << "," << o.patch_samples
+      << ";coarse=" << o.coarse_stall_window << "," << o.coarse_stall_improvement << "," << o.coarse_iteration_cap
+      << ";lambda=" << o.lambda << ";beta=" << o.beta << ";p=" << o.p_relative << ";epsilon=" << o.epsilon
+      << ";clip=" << o.weight_clip << ";rho=" << o.rho_max << ";halvings=" << o.max_halvings
+      << ";step=" << o.step_shrink << "," << o.step_grow << "," << o.step_scale_min << "," << o.step_control_after
+      << ";cap=" << o.iteration_cap << ";literal_tolerance=" << o.literal_step_tolerance
+      << ";gpu_min=" << o.gpu_min_resolution;
+  return key.str();
+}
+
+GridSamples keep_grid(const SamplingGrid& grid, const SamplingOptions& options, Backend backend) {
+  GridSamples kept;
+  kept.key = grid_key(options, backend);
+  kept.resolution = grid.resolution;
+  kept.uv.resize(grid.uv.size());
+  for (std::size_t i = 0; i < grid.uv.size(); ++i) kept.uv[i] = glm::vec2(grid.uv[i]);
+  kept.levels = grid.levels;
+  return kept;
+}
+
+SamplingGrid grid_from_samples(const SampledSurface& surface, const GridSamples& samples,
+                               const SamplingOptions& options, Backend backend) {
+  validate(surface, options);
+  Stopwatch total;
+  const uint32_t n = options.resolution;
+  if (samples.resolution != n || samples.uv.size() != std::size_t(n) * n)
+    throw InputError("kept grid: " + std::to_string(samples.resolution) + "^2 samples, wanted " + std::to_string(n) +
+                     "^2");
+  for (std::size_t i = 0; i < samples.uv.size(); ++i) {
+    const glm::vec2 u = samples.uv[i];
+    if (!std::isfinite(u.x) || !std::isfinite(u.y) || u.x < 0 || u.y < 0 || u.x > 1 || u.y > 1)
+      throw InputError("kept grid: sample " + std::to_string(i) + " is not in [0,1]^2");
+  }
+  SamplingGrid grid;
+  grid.resolution = n;
+  grid.mode = options.mode;
+  grid.backend = backend;
+  grid.levels = samples.levels;
+  for (const LevelReport& level : grid.levels) grid.converged = grid.converged && level.converged;
+  const SurfaceData data = prepare_surface(surface);
+  std::vector<Location> locations(samples.uv.size(), Location{kNoTriangle, 0, 0, 0});
+  if (backend == Backend::gpu)
+    locate_gpu(gpu::Context::shared(), locations, samples.uv, data.index, false);
+  else
+    locate_cpu(locations, samples.uv, data.index, false);
+  grid.uv.resize(samples.uv.size());
+  for (std::size_t i = 0; i < samples.uv.size(); ++i) grid.uv[i] = glm::dvec2(samples.uv[i]);
+  grid.locations = std::move(locations);
+  grid.positions = gather(grid.locations, surface.triangles, surface.positions);
+  grid.ms = total.ms();
+  return grid;
+}
+
 }  // namespace meshwave::sampling

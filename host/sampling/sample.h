@@ -164,6 +164,30 @@ uint32_t level_count(const SamplingOptions& options);
 // check_every iterations). A level that reaches its cap adds a warning.
 SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& options, Backend backend);
 
+// A relaxed grid kept for later (the prepare cache, host/pipeline/prepare_cache.h): the
+// samples as the relaxation left them (float, exactly SamplingGrid::uv), what each level
+// did, and the key of every option and the backend that made it.
+struct GridSamples {
+  std::string key;                   // grid_key() of the options and backend
+  uint32_t resolution = 0;           // N
+  std::vector<glm::vec2> uv;         // N*N samples
+  std::vector<LevelReport> levels;   // the relaxation's levels
+};
+
+// Canonical text of everything that changes a grid: the mode, N and every
+// relaxation option (not check_every, which only paces GPU submissions), and the
+// backend (the GPU grid agrees with the CPU one to a tolerance, not bit for bit).
+std::string grid_key(const SamplingOptions& options, Backend backend);
+
+// The kept form of a grid (made with `options` on `backend`).
+GridSamples keep_grid(const SamplingGrid& grid, const SamplingOptions& options, Backend backend);
+
+// A grid rebuilt from kept samples without relaxing: the samples located in
+// `surface` and M's positions gathered at them. Throws InputError when the
+// samples do not fit (another N, not finite, outside [0,1]^2).
+SamplingGrid grid_from_samples(const SampledSurface& surface, const GridSamples& samples,
+                               const SamplingOptions& options, Backend backend);
+
 // The surface prepared for the relaxation (normalized positions + D_M).
 SurfaceData prepare_surface(const SampledSurface& surface);
 
