@@ -79,7 +79,8 @@ void expect_copies_together(const Asset& in, const Asset& out, const std::string
 TEST(CliClosed, DuckIdentityThroughProxyGlbAndTranslationByScript) {
   MESHWAVE_SHARED_DATA_OR_SKIP(duck, "Duck.glb");
   const fs::path dir = test::temp_dir("cli_closed_duck");
-  auto r = test::run_tool({"prepare", duck.string(), "-o", (dir / "prep").string(), "--json", "--quiet"});
+  auto r = test::run_tool({"prepare", duck.string(), "-o", (dir / "prep").string(), "--json", "--quiet",
+                           "--sampling", "regular"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json prep = nlohmann::json::parse(r.out);
   EXPECT_EQ(prep["meshes"][0]["parts"][0]["shape"], "cut");
@@ -146,8 +147,11 @@ TEST(CliClosed, FoxKeepsSkinAndAnimationAndEveryOutputValidates) {
 }
 
 TEST(CliClosed, ManyMeshesAndPartsAreEachReported) {
+  std::size_t found = 0;
   for (const char* name : {"TransmissionTest.glb", "NegativeScaleTest.glb"}) {
-    MESHWAVE_SHARED_DATA_OR_SKIP(path, name);
+    const auto path = test::shared_data(name);
+    if (path.empty()) continue;
+    ++found;
     const fs::path dir = test::temp_dir("cli_closed_parts");
     const fs::path out = dir / "out.glb";
     const auto r = test::run_tool(
@@ -174,6 +178,9 @@ TEST(CliClosed, ManyMeshesAndPartsAreEachReported) {
     expect_same_topology(in, load_asset(out), name);
     EXPECT_EQ(test::validate_gltf(out).errors, 0) << name;
   }
+  if (found == 0)
+    GTEST_SKIP()
+        << "needs ../shared/data (TransmissionTest.glb, NegativeScaleTest.glb; absent in a fresh clone)";
 }
 
 TEST(CliClosed, GeneratedClosedMeshesAndPartSelection) {
@@ -242,7 +249,8 @@ nlohmann::json run_blender(const std::string& mode, const fs::path& in, const fs
 TEST(CliClosed, BlenderSeesAClosedProxyAndItsEditComesBack) {
   MESHWAVE_SHARED_DATA_OR_SKIP(duck, "Duck.glb");
   const fs::path dir = test::temp_dir("cli_closed_blender");
-  auto r = test::run_tool({"prepare", duck.string(), "-o", (dir / "prep").string(), "--quiet"});
+  auto r = test::run_tool(
+      {"prepare", duck.string(), "-o", (dir / "prep").string(), "--quiet", "--sampling", "regular"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Blender imports the welded proxy as one closed manifold mesh: no tear.
   const nlohmann::json seen = run_blender("check", dir / "prep" / "proxy.glb");
@@ -274,6 +282,85 @@ TEST(CliClosed, BlenderSeesAClosedProxyAndItsEditComesBack) {
   }
   EXPECT_GT(top_rise, 0.05 * (top - low));
   EXPECT_LT(bottom_move, 0.01 * (top - low));
+}
+
+TEST(CliClosed, OnePrepareServesEveryPartAndKeepsItsGrid) {
+  const fs::path dir = test::temp_dir("cli_closed_prep_parts");
+  Mesh torus = generate::torus(64, 24, 1.0, 0.4, 0.1), sphere = generate::uv_sphere(24, 48, 4, 5);
+  for (auto& p : sphere.positions) p += glm::dvec3(3, 0, 0);
+  const fs::path input = dir / "two.glb";
+  write_plain_mesh(input, generate::concatenate({torus, sphere}), {});
+  const fs::path prep = dir / "prep";
+  // The grid relaxed at prepare is kept: an edit at that resolution and sampling does not relax.
+  auto r = test::run_tool({"prepare", input.string(), "-o", prep.string(), "--proxy-vertices", "200",
+                           "--resolution", "64", "--quiet", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json prepared = nlohmann::json::parse(r.out);
+  ASSERT_EQ(prepared["meshes"][0]["parts"][1]["kept_grids"].size(), 1u);
+  const auto shift = write_text(dir / "shift.json", R"([{"select": "all", "translate": [0, 0, 1]}])");
+  auto edit = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"edit",
+                                     input.string(),
+                                     "--prep",
+                                     prep.string(),
+                                     "--edits",
+                                     shift,
+                                     "-o",
+                                     (dir / "out.glb").string(),
+                                     "--proxy-vertices",
+                                     "200",
+                                     "--quiet",
+                                     "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto result = test::run_tool(args);
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    return result.exit_code == 0 ? nlohmann::json::parse(result.out)["edit"] : nlohmann::json();
+  };
+  nlohmann::json j = edit({"--resolution", "64"});
+  EXPECT_EQ(j["sampling"]["relaxation_iterations"], 0);
+  EXPECT_EQ(j["sampling"]["grids_reused"], 2);
+  // Another resolution relaxes once, is added to the cache, and is then reused.
+  j = edit({"--resolution", "128"});
+  EXPECT_GT(j["sampling"]["relaxation_iterations"].get<int>(), 0);
+  EXPECT_EQ(j["sampling"]["grids_added_to_cache"], true);
+  j = edit({"--resolution", "128"});
+  EXPECT_EQ(j["sampling"]["relaxation_iterations"], 0);
+  // --part 1 reads the same preparation: the same proxy as without --prep.
+  const nlohmann::json cached = edit({"--resolution", "64", "--part", "1"});
+  r = test::run_tool({"edit", input.string(), "--edits", shift, "-o", (dir / "fresh.glb").string(),
+                      "--proxy-vertices", "200", "--part", "1", "--resolution", "64", "--quiet", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json fresh = nlohmann::json::parse(r.out)["edit"];
+  EXPECT_EQ(cached["proxy_vertices"], fresh["proxy_vertices"]);
+  EXPECT_EQ(cached["parts"][1]["disc_proxy"]["vertices"], fresh["parts"][1]["disc_proxy"]["vertices"]);
+}
+
+TEST(CliClosed, CornersNameTheMeshsVerticesInTheirPart) {
+  const fs::path dir = test::temp_dir("cli_closed_corners");
+  Mesh a = generate::square_grid(12), b = generate::square_grid(12);
+  for (auto& p : b.positions) p += glm::dvec3(2, 0, 0);
+  const fs::path input = dir / "two_discs.glb";
+  write_plain_mesh(input, generate::concatenate({a, b}), {});
+  // The corners of each grid, in the mesh's welded indices (found by position).
+  const Asset loaded = load_asset(input);
+  const Mesh& welded = loaded.meshes[0].mesh;
+  auto index_of = [&](glm::dvec3 p) {
+    for (std::size_t v = 0; v < welded.positions.size(); ++v)
+      if (glm::length(welded.positions[v] - p) < 1e-9) return std::to_string(v);
+    ADD_FAILURE() << "no vertex at " << p.x << "," << p.y;
+    return std::string("0");
+  };
+  const std::string corners =
+      index_of({2, 0, 0}) + "," + index_of({3, 0, 0}) + "," + index_of({3, 1, 0}) + "," + index_of({2, 1, 0});
+  const std::string mixed =
+      index_of({0, 0, 0}) + "," + index_of({1, 0, 0}) + "," + index_of({3, 1, 0}) + "," + index_of({2, 1, 0});
+  auto r = test::run_tool({"prepare", input.string(), "-o", (dir / "prep").string(), "--corners", corners,
+                           "--part", "1", "--sampling", "regular", "--quiet", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::run_tool({"prepare", input.string(), "-o", (dir / "bad").string(), "--corners", mixed,
+                      "--sampling", "regular", "--quiet"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("not all in one part"), std::string::npos) << r.err;
 }
 
 }  // namespace

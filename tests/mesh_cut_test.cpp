@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <set>
 
 #include "host/common/errors.h"
@@ -98,6 +99,7 @@ TEST(MeshCut, TheSeamPrefersTheCubesEdges) {
     for (int k = 0; k < 3; ++k) extreme += std::abs(std::abs(p[k]) - 0.5) < 1e-12;
     return extreme >= 2;
   };
+  ASSERT_FALSE(cut.seam_copies.empty());
   for (uint32_t c : cut.seam_copies) on_edges += on_cube_edge(cut.disc.positions[c]);
   EXPECT_EQ(on_edges, cut.seam_copies.size()) << "seam copies off the cube's edges";
 }
@@ -141,9 +143,44 @@ TEST(MeshCut, NonManifoldInputNamesTheFirstOffender) {
       << first_manifold_problem(flipped);
 }
 
+TEST(MeshCut, TheSmallestClosedMeshesAreCutToo) {
+  // A tetrahedron's diameter is one edge, which alone would leave it closed.
+  Mesh tetrahedron;
+  tetrahedron.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  tetrahedron.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {0, 3, 2}};
+  ASSERT_EQ(topology(tetrahedron).genus, std::optional<int>(0));
+  for (double reach : {0.0, 0.35}) {
+    CutOptions options;
+    options.branch_reach = reach;
+    const DiscCut cut = cut_to_disc(tetrahedron, options);
+    EXPECT_TRUE(topology(cut.disc).is_disc) << describe(topology(cut.disc));
+    EXPECT_GE(cut.seam_edges, 2u);
+  }
+  const DiscCut sphere = cut_to_disc(generate::uv_sphere(3, 4));
+  EXPECT_TRUE(topology(sphere.disc).is_disc) << describe(topology(sphere.disc));
+}
+
+TEST(MeshCut, BadIndicesAreInputErrors) {
+  Mesh bad = generate::uv_sphere(4, 6);
+  bad.triangles[5].y = 999;
+  EXPECT_THROW(cut_to_disc(bad), InputError);
+  EXPECT_THROW(first_manifold_problem(bad), InputError);
+  Mesh repeated = generate::uv_sphere(4, 6);
+  repeated.triangles[2].z = repeated.triangles[2].x;
+  try {
+    first_manifold_problem(repeated);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("triangle 2 repeats vertex"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MeshCut, ClosedMeshesOfSharedData) {
+  std::size_t found = 0;
   for (const char* name : {"bunny00.off", "Duck.glb", "Fox.glb"}) {
-    MESHWAVE_SHARED_DATA_OR_SKIP(path, name);
+    const auto path = test::shared_data(name);
+    if (path.empty()) continue;
+    ++found;
     const Asset asset = load_asset(path);
     const Mesh& mesh = asset.meshes.at(0).mesh;
     for (const MeshPart& part : split_parts(mesh)) {

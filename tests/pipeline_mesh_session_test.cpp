@@ -92,6 +92,7 @@ SeamFigures seam_figures(const MeshSession& session, std::span<const glm::dvec3>
   };
   SeamFigures f;
   f.seam_edges = on.size();
+  EXPECT_GT(on.size(), 0u) << "no seam edge to measure";
   f.seam_max = on.empty() ? 0 : *std::max_element(on.begin(), on.end());
   f.away_max = off.empty() ? 0 : *std::max_element(off.begin(), off.end());
   f.seam_p90 = p90(on), f.away_p90 = p90(off);
@@ -221,12 +222,16 @@ TEST_F(MeshSessionTest, SeveralPartsEachOnItsOwnAndSmallPartsFollowTheirProxy) {
   only.only_part = 2;
   auto one = open(all, Backend::cpu, 64, only);
   EXPECT_EQ(one->prepared().parts[0].action, pipeline::PartAction::not_selected);
+  ASSERT_FALSE(one->proxy_vertices().empty());
   for (const auto& pv : one->proxy_vertices()) EXPECT_EQ(pv.part, 2u);
 }
 
 TEST_F(MeshSessionTest, ClosedMeshesOfSharedData) {
+  std::size_t found = 0;
   for (const char* name : {"bunny00.off", "Duck.glb", "Fox.glb"}) {
-    MESHWAVE_SHARED_DATA_OR_SKIP(path, name);
+    const auto path = test::shared_data(name);
+    if (path.empty()) continue;
+    ++found;
     const Asset asset = load_asset(path);
     const Mesh& mesh = asset.meshes.at(0).mesh;
     auto session = open(mesh, Backend::gpu, 128);
@@ -249,6 +254,8 @@ TEST_F(MeshSessionTest, ClosedMeshesOfSharedData) {
       EXPECT_LE(f.seam_p90, 2.0 * f.away_p90 + 1e-6) << name << " " << preset;
     }
   }
+  if (found == 0)
+    GTEST_SKIP() << "needs ../shared/data (bunny00.off, Duck.glb, Fox.glb; absent in a fresh clone)";
 }
 
 TEST_F(MeshSessionTest, MoreKindsThanTheSuiteWasBuiltOn) {

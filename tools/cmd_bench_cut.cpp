@@ -81,8 +81,8 @@ int bench_cut(const Args& args) {
             stderr,
             "cut %-22s %7zu V genus %d loops %zu: seam %5zu edges, cut %7.1f ms, parameterize %7.1f ms "
             "(cut/param %.2f), proxy %7.1f ms\n",
-            name.c_str(), part.part.mesh.positions.size(), cut.genus, cut.boundary_loops, cut.seam_edges, c, p,
-            p > 0 ? c / p : 0.0, x);
+            name.c_str(), part.part.mesh.positions.size(), cut.genus, cut.boundary_loops, cut.seam_edges, c,
+            p, p > 0 ? c / p : 0.0, x);
     }
   }
   if (args.flag("json")) print_json(nlohmann::json({{"stage", "cut"}, {"results", results}}).dump());

@@ -42,17 +42,15 @@ int run_edit(const Args& args) {
   const std::vector<const LoadedMesh*> meshes = meshes_from(args, asset);
   std::vector<MeshResult> results;
   for (const LoadedMesh* loaded : meshes) {
-    MeshResult r;
-    r.loaded = loaded;
-    r.session = mesh_session_from(args, asset, *loaded, options);
-    r.session->set_filter(filter);
+    auto session = mesh_session_from(args, asset, *loaded, options);
+    session->set_filter(filter);
     const std::vector<glm::dvec3> proxy_positions =
-        edited_proxy_positions(edit_source, *r.session, meshes.size());
+        edited_proxy_positions(edit_source, *session, meshes.size());
     progress("edit", "synthesizing mesh " + std::to_string(loaded->index) + " (" + filter.name + ")");
-    r.positions = r.session->edit(proxy_positions);
-    results.push_back(std::move(r));
+    std::vector<glm::dvec3> positions = session->edit(proxy_positions);
+    results.push_back(mesh_result("edit", *loaded, *session, std::move(positions), filter.name));
   }
-  write_mesh_results(args, "edit", asset, results, filter.name, *output);
+  write_mesh_results(args, "edit", asset, results, *output);
   return 0;
 }
 

@@ -33,14 +33,12 @@ int run_filter(const Args& args) {
   const Asset asset = load_asset(input);
   std::vector<MeshResult> results;
   for (const LoadedMesh* loaded : meshes_from(args, asset)) {
-    MeshResult r;
-    r.loaded = loaded;
-    r.session = mesh_session_from(args, asset, *loaded, options);
+    auto session = mesh_session_from(args, asset, *loaded, options);
     progress("filter", "synthesizing mesh " + std::to_string(loaded->index) + " (" + filter.name + ")");
-    r.positions = r.session->edit(r.session->proxy().positions, filter);
-    results.push_back(std::move(r));
+    std::vector<glm::dvec3> positions = session->edit(session->proxy().positions, filter);
+    results.push_back(mesh_result("filter", *loaded, *session, std::move(positions), filter.name));
   }
-  write_mesh_results(args, "filter", asset, results, filter.name, *output);
+  write_mesh_results(args, "filter", asset, results, *output);
   return 0;
 }
 

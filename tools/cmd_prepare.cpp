@@ -62,7 +62,8 @@ int run_prepare(const Args& args) {
                             std::to_string(loaded->mesh.positions.size()) + " V, " +
                             std::to_string(loaded->mesh.triangles.size()) + " F, " +
                             to_string(param_options.method) + ")");
-    prepared.push_back(pipeline::prepare_mesh(asset, *loaded, param_options, proxy_options, sampling, backend, parts));
+    prepared.push_back(
+        pipeline::prepare_mesh(asset, *loaded, param_options, proxy_options, sampling, backend, parts));
     for (const pipeline::PreparedPart& p : prepared.back().parts) {
       if (p.param.flipped > 0)
         progress("prepare", "warning: " + std::to_string(p.param.flipped) +
@@ -147,9 +148,11 @@ int run_prepare(const Args& args) {
   nlohmann::json out;
   out["input"] = input.string();
   out["meshes"] = mesh_reports;
-  // One mesh of one part: its parameterization and proxy at the top level too.
+  // One mesh that is one disc: its parameterization and proxy at the top level too
+  // (a cut mesh's are in meshes[].parts[], in the cut disc's indices).
   const pipeline::PreparedPart* single = nullptr;
-  if (one && prepared[0].parts.size() == 1 && prepared[0].parts[0].action == pipeline::PartAction::edited)
+  if (one && prepared[0].parts.size() == 1 && prepared[0].parts[0].action == pipeline::PartAction::edited &&
+      !prepared[0].parts[0].cut.was_cut)
     single = &prepared[0].parts[0];
   if (one) out["mesh"] = meshes[0]->index;
   if (single) {
@@ -229,10 +232,12 @@ const CommandRegistrar registrar({
      {"mesh", "I", "glTF mesh index; default: every mesh"},
      {"part", "K", "only part K (a connected component) of the mesh"},
      {"sampling", "MODE",
-      "the sampling grid relaxed now and kept in the cache: adaptive (default), zhou, adaptive-literal, or regular "
+      "the sampling grid relaxed now and kept in the cache: adaptive (default), zhou, adaptive-literal, or "
+      "regular "
       "(nothing to keep)"},
      {"resolution", "N", "grid side of the kept grid (default 256; each part gets its share of the area)"},
-     {"backend", "gpu|cpu", "where the relaxation runs (default gpu; edits on the other backend relax again)"},
+     {"backend", "gpu|cpu",
+      "where the relaxation runs (default gpu; edits on the other backend relax again)"},
      {"proxy-vertices", "N", "proxy vertex count; default 1% of the vertices, at least 64"},
      {"corners", "a,b,c,d", "boundary vertices (welded indices, boundary order) at (0,0),(1,0),(1,1),(0,1)"},
      {"param", "METHOD", "meanvalue (default), uniform, cotangent or stretch (Yoshizawa 2004)"},

@@ -311,9 +311,11 @@ inline nlohmann::json parts_json(const pipeline::PreparedMesh& prepared) {
                     {"seam_length", p.cut.seam_length},   {"branches", p.cut.branches},
                     {"chords_split", p.cut.chords_split}, {"ms", p.cut.ms}};
       if (!p.proxy.mesh.positions.empty())
-        j["proxy"] = {{"vertices", p.proxy.mesh.positions.size()},
-                      {"faces", p.proxy.mesh.triangles.size()},
-                      {"flipped", p.proxy.flipped}};
+        // Of the cut disc: a seam vertex counts once per copy.
+        j["disc_proxy"] = {{"vertices", p.proxy.mesh.positions.size()},
+                           {"faces", p.proxy.mesh.triangles.size()},
+                           {"flipped", p.proxy.flipped},
+                           {"target_vertices", p.proxy.target_vertices}};
       if (!p.param.uv.empty())
         j["parameterization"] = {
             {"flipped", p.param.flipped}, {"stretch_l2", p.param.stretch_l2}, {"ms", p.param.ms}};
@@ -379,55 +381,65 @@ inline nlohmann::json mesh_edit_report(const pipeline::MeshSession& session,
                    {"grids_reused", session.grids_reused()},
                    {"grids_added_to_cache", session.grids_added()}};
   const pipeline::PrepareTimings p = session.prepare_timings();
-  j["prepare_ms"] = {{"cut", session.prepared().cut_ms},
-                     {"parameterize", p.parameterize},
-                     {"proxy", p.proxy},
+  // Parameterization and proxy: made before the parts' sessions (0 when read from --prep).
+  const auto& prepared = session.prepared();
+  j["prepare_ms"] = {{"cut", prepared.cut_ms},
+                     {"parameterize", prepared.parameterize_ms},
+                     {"proxy", prepared.proxy_ms},
                      {"sampling", p.sampling},
                      {"locate", p.locate},
                      {"analyse", p.analyse},
-                     {"total", p.total}};
+                     {"total", prepared.cut_ms + prepared.parameterize_ms + prepared.proxy_ms + p.total}};
   j["parts"] = parts_json(session.prepared());
   return j;
 }
 
-// One mesh's result.
+// One mesh's result: its new positions and its report (the session is freed
+// before the next mesh is prepared).
 struct MeshResult {
-  const LoadedMesh* loaded = nullptr;
-  std::unique_ptr<pipeline::MeshSession> session;
+  int mesh_index = 0;
   std::vector<glm::dvec3> positions;
+  nlohmann::json report;
 };
+
+// The result of one mesh's session; warns on stderr of folds.
+inline MeshResult mesh_result(const std::string& command, const LoadedMesh& loaded,
+                              const pipeline::MeshSession& session, std::vector<glm::dvec3> positions,
+                              const std::string& filter_name) {
+  MeshResult r;
+  r.mesh_index = loaded.index;
+  const SurfaceChange change = measure_surface_change(session.mesh(), positions);
+  const auto& repair = session.last_report().fold_repair;
+  if ((command == "filter" && change.folded > 0) || repair.turned_after > 0)
+    std::fprintf(
+        stderr,
+        "meshwave: warning: %s folded %llu of %llu faces of mesh %d (%.3g %%; %.3g %% turned past 45 "
+        "degrees); a higher --resolution resolves more of the mesh\n",
+        command.c_str(), static_cast<unsigned long long>(change.folded),
+        static_cast<unsigned long long>(change.faces), loaded.index, 100.0 * change.folded_share,
+        100.0 * change.turned_share);
+  r.report = mesh_edit_report(session, positions);
+  r.report["filter"] = filter_name;
+  r.report["surface"] = surface_change_json(change);
+  r.report["mesh"] = loaded.index;
+  r.positions = std::move(positions);
+  return r;
+}
 
 // Writes the edited asset (every mesh's POSITION, or morph targets with
 // --as-morph-target) and, with --json, the report: "meshes" lists every
 // mesh; "edit" is the mesh's report when there is one mesh.
 inline void write_mesh_results(const Args& args, const std::string& command, const Asset& asset,
-                               const std::vector<MeshResult>& results, const std::string& filter_name,
-                               const std::string& output) {
+                               const std::vector<MeshResult>& results, const std::string& output) {
   WriteOptions write;
   write.as_morph_target = args.flag("as-morph-target");
   std::vector<MeshPositions> edits;
-  for (const MeshResult& r : results) edits.push_back({r.loaded->index, r.positions});
+  for (const MeshResult& r : results) edits.push_back({r.mesh_index, r.positions});
   write_asset(asset, edits, output, write);
   progress(command, "wrote " + output);
-  nlohmann::json meshes = nlohmann::json::array();
-  for (const MeshResult& r : results) {
-    const SurfaceChange change = measure_surface_change(r.session->mesh(), r.positions);
-    const auto& repair = r.session->last_report().fold_repair;
-    if ((command == "filter" && change.folded > 0) || repair.turned_after > 0)
-      std::fprintf(
-          stderr,
-          "meshwave: warning: %s folded %llu of %llu faces of mesh %d (%.3g %%; %.3g %% turned past 45 "
-          "degrees); a higher --resolution resolves more of the mesh\n",
-          command.c_str(), static_cast<unsigned long long>(change.folded),
-          static_cast<unsigned long long>(change.faces), r.loaded->index, 100.0 * change.folded_share,
-          100.0 * change.turned_share);
-    nlohmann::json j = mesh_edit_report(*r.session, r.positions);
-    j["filter"] = filter_name;
-    j["surface"] = surface_change_json(change);
-    j["mesh"] = r.loaded->index;
-    meshes.push_back(j);
-  }
   if (args.flag("json")) {
+    nlohmann::json meshes = nlohmann::json::array();
+    for (const MeshResult& r : results) meshes.push_back(r.report);
     nlohmann::json j;
     if (results.size() == 1) j["edit"] = meshes[0];
     j["meshes"] = meshes;

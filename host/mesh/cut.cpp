@@ -288,6 +288,21 @@ std::size_t split_chords(Mesh& disc, std::vector<uint32_t>& original_of, std::ve
   return inserted;
 }
 
+// Throws InputError on a triangle index out of range or a triangle that repeats a vertex.
+void check_indices(const Mesh& mesh) {
+  const std::size_t n = mesh.positions.size();
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const glm::uvec3 t = mesh.triangles[f];
+    for (int k = 0; k < 3; ++k)
+      if (t[k] >= n)
+        throw InputError("triangle " + std::to_string(f) + " references vertex " + std::to_string(t[k]) +
+                         " of " + std::to_string(n));
+    if (t.x == t.y || t.y == t.z || t.x == t.z)
+      throw InputError("triangle " + std::to_string(f) + " repeats vertex " +
+                       std::to_string(t.x == t.y || t.x == t.z ? t.x : t.y));
+  }
+}
+
 }  // namespace
 
 std::vector<MeshPart> split_parts(const Mesh& mesh) {
@@ -325,6 +340,7 @@ std::vector<MeshPart> split_parts(const Mesh& mesh) {
 }
 
 std::string first_manifold_problem(const Mesh& mesh) {
+  check_indices(mesh);
   return manifold_problem(mesh, edge_table(mesh));
 }
 
@@ -332,6 +348,7 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = part.positions.size(), nf = part.triangles.size();
   if (nf == 0) throw TopologyError("cut_to_disc: the part has no triangles");
+  if (!options.manifold_checked) check_indices(part);
   const EdgeTable table = edge_table(part);
   if (!options.manifold_checked)
     if (std::string problem = manifold_problem(part, table); !problem.empty()) throw TopologyError(problem);
@@ -473,6 +490,16 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
     const uint32_t b = farthest(dist, referenced);
     dijkstra(edges, ve, cost, source, dist, via);
     add_path_to(b);
+    // A path of one edge duplicates no vertex (the part stays closed): go on to a
+    // neighbour of b off the path (a tetrahedron's diameter is one edge).
+    if (cut.seam_edges == 1)
+      for (uint32_t e : ve.of(b)) {
+        const uint32_t w = edges[e].a == b ? edges[e].b : edges[e].a;
+        if (w == a || in_cut[e]) continue;
+        in_cut[e] = 1;
+        ++degree[b], ++degree[w];
+        break;
+      }
   }
   // Branches towards far vertices: one search by length from the cut, lowered
   // from each new path; each path is the cheapest in seam cost from the far
@@ -539,8 +566,18 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
     cut.chords_split = split_chords(cut.disc, cut.original_of, disc_boundary);
   }
 
-  // A disc by construction (the tests check it with topology(); parameterize() checks it
-  // again before it relies on it).
+  // A disc by construction, checked cheaply: a connected surface with a boundary is a disc
+  // when V - E + F = 1. Each seam edge became two edges, each split chord added one vertex,
+  // three edges and two faces (so chords leave V - E + F as it was).
+  {
+    const long long v = (long long)cut.original_of.size() - (long long)cut.chords_split;
+    const long long e = (long long)edges.size() + (long long)cut.seam_edges;
+    const bool has_boundary = cut.seam_edges > 0 || cut.boundary_loops > 0;
+    if (!has_boundary || v - e + (long long)nf != 1)
+      throw TopologyError("cut_to_disc: cutting along " + std::to_string(cut.seam_edges) +
+                          " edges did not give a disc (V - E + F = " + std::to_string(v - e + (long long)nf) +
+                          "; a part this small cannot be cut)");
+  }
   assert(topology(cut.disc).is_disc);
   cut.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return cut;

@@ -1,6 +1,7 @@
 #include "host/pipeline/mesh_session.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -100,6 +101,7 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
       p.topology = topology(p.part.mesh);
       p.reason = "not selected (--part " + std::to_string(options.only_part) + ")";
     } else if (p.part.mesh.triangles.size() < options.min_faces) {
+      // (counted below: too small)
       p.action = PartAction::follows_proxy;
       p.topology = topology(p.part.mesh);
       p.reason = std::to_string(p.part.mesh.triangles.size()) + " triangles, fewer than " +
@@ -116,6 +118,8 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
       p.resolution = std::clamp(power_of_two_near(resolution * std::sqrt(share)),
                                 std::min(lowest, resolution), resolution);
     }
+    if (p.part.mesh.triangles.size() >= options.min_faces)
+      prepared.editable_vertices += p.part.mesh.positions.size();
     prepared.parts.push_back(std::move(p));
   }
   prepared.cut_ms = watch.ms();
@@ -138,44 +142,72 @@ ProxyOptions part_proxy_options(const PreparedMesh& prepared, std::size_t part, 
         std::min<uint32_t>(disc_vertices, default_proxy_vertices(uint32_t(p.part.mesh.positions.size())) +
                                               uint32_t(p.cut.seam_copies.size()));
   } else {
-    std::size_t edited_vertices = 0;
-    for (const PreparedPart& q : prepared.parts)
-      if (q.action == PartAction::edited) edited_vertices += q.part.mesh.positions.size();
+    // Shared out over every part large enough to edit, selected or not, so that a part's
+    // proxy does not depend on --part (one prepare cache serves every --part).
     const double share =
-        double(p.part.mesh.positions.size()) / double(std::max<std::size_t>(edited_vertices, 1));
-    options.target_vertices =
-        std::clamp<uint32_t>(uint32_t(std::llround(proxy.target_vertices * share)), 8u, disc_vertices);
+        double(p.part.mesh.positions.size()) / double(std::max<std::size_t>(prepared.editable_vertices, 1));
+    options.target_vertices = std::clamp<uint32_t>(uint32_t(std::llround(proxy.target_vertices * share)),
+                                                   std::min(8u, disc_vertices), disc_vertices);
   }
   options.target_vertices = std::max<uint32_t>(options.target_vertices, 4);
   return options;
 }
 
 void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param, const ProxyOptions& proxy) {
-  std::size_t edited_vertices = 0;
-  for (const PreparedPart& p : prepared.parts)
-    if (p.action == PartAction::edited) edited_vertices += p.part.mesh.positions.size();
-  if (proxy.target_vertices != 0 && (proxy.target_vertices < 4 || proxy.target_vertices > edited_vertices))
+  if (proxy.target_vertices != 0 && prepared.editable_vertices > 0 &&
+      (proxy.target_vertices < 4 || proxy.target_vertices > prepared.editable_vertices))
     throw InputError("--proxy-vertices " + std::to_string(proxy.target_vertices) +
-                     " is out of range (a vertex count in [4, " + std::to_string(edited_vertices) + "])");
+                     " is out of range (a vertex count in [4, " + std::to_string(prepared.editable_vertices) +
+                     "])");
+  // --corners name welded mesh vertices: they belong to the part that holds all four.
+  std::size_t corner_part = prepared.parts.size();
+  std::array<uint32_t, 4> corners{};
+  if (param.corners) {
+    for (std::size_t k = 0; k < prepared.parts.size() && corner_part == prepared.parts.size(); ++k) {
+      const std::vector<uint32_t>& of = prepared.parts[k].part.vertex_of;  // ascending
+      bool all = true;
+      for (int c = 0; c < 4 && all; ++c) {
+        const auto it = std::lower_bound(of.begin(), of.end(), (*param.corners)[c]);
+        all = it != of.end() && *it == (*param.corners)[c];
+        if (all) corners[c] = uint32_t(it - of.begin());
+      }
+      if (all) corner_part = k;
+    }
+    if (corner_part == prepared.parts.size())
+      throw InputError("--corners: the four vertices are not all in one part of the mesh");
+    const PreparedPart& p = prepared.parts[corner_part];
+    if (p.action != PartAction::edited)
+      throw InputError("--corners: their part " + std::to_string(corner_part) + " is not edited (" +
+                       p.reason + ")");
+    if (p.cut.was_cut)
+      throw InputError("--corners names boundary vertices of a disc; part " + std::to_string(corner_part) +
+                       " is cut open automatically, so its corners are automatic");
+  }
   for (std::size_t k = 0; k < prepared.parts.size(); ++k) {
     PreparedPart& p = prepared.parts[k];
     if (p.action != PartAction::edited) continue;
     progress("prepare", "parameterizing part " + std::to_string(k) + " (" +
                             std::to_string(p.cut.disc.positions.size()) + " V" +
                             (p.cut.was_cut ? ", cut open" : "") + ")");
-    if (param.corners && p.cut.was_cut)
-      throw InputError("--corners names boundary vertices of a disc; part " + std::to_string(k) +
-                       " is cut open automatically, so its corners are automatic");
+    ParameterizeOptions part_param = param;
+    part_param.corners.reset();
+    if (k == corner_part) part_param.corners = corners;
     Stopwatch watch;
-    p.param = parameterize(p.cut.disc, param);
+    p.param = parameterize(p.cut.disc, part_param);
     prepared.parameterize_ms += watch.ms();
     watch.reset();
-    p.proxy = build_proxy(p.cut.disc, p.param, part_proxy_options(prepared, k, proxy));
+    const ProxyOptions options = part_proxy_options(prepared, k, proxy);
+    p.proxy = build_proxy(p.cut.disc, p.param, options);
     prepared.proxy_ms += watch.ms();
     progress("prepare",
              "part " + std::to_string(k) + ": " + std::to_string(p.part.mesh.positions.size()) +
                  " V, proxy of " + std::to_string(p.proxy.mesh.positions.size()) + " V" +
                  (p.cut.was_cut ? ", cut along " + std::to_string(p.cut.seam_edges) + " edges" : ""));
+    if (p.proxy.mesh.positions.size() > std::size_t(options.target_vertices) + 4)
+      progress("prepare", "warning: part " + std::to_string(k) + "'s proxy has " +
+                              std::to_string(p.proxy.mesh.positions.size()) + " vertices, more than the " +
+                              std::to_string(options.target_vertices) + " asked for: its " +
+                              std::to_string(p.cut.seam_copies.size()) + " seam copies are all kept");
   }
 }
 
@@ -260,7 +292,7 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
     blend->weight.assign(n, 0.0);
     for (uint32_t v = 0; v < n; ++v)
       if (blend->nearest[v] != kNoVertex) {
-        const double t = std::min(dist[v] / width, 1.0);
+        const double t = width > 0 ? std::min(dist[v] / width, 1.0) : (dist[v] > 0 ? 1.0 : 0.0);
         blend->weight[v] = (1 - t) * (1 - t) * (1 + 2 * t);
       }
     blend->vertex_weight.assign(p.part.mesh.positions.size(), 0.0);
@@ -431,8 +463,8 @@ PreparedMesh cut_mesh(const Asset& asset, const LoadedMesh& loaded, uint32_t res
 }  // namespace
 
 PreparedMesh prepare_mesh(const Asset& asset, const LoadedMesh& loaded, const ParameterizeOptions& param,
-                          const ProxyOptions& proxy, const sampling::SamplingOptions& sampling, Backend backend,
-                          const MeshPartsOptions& parts) {
+                          const ProxyOptions& proxy, const sampling::SamplingOptions& sampling,
+                          Backend backend, const MeshPartsOptions& parts) {
   PreparedMesh prepared = cut_mesh(asset, loaded, sampling.resolution, parts);
   try {
     parameterize_parts(prepared, param, proxy);
@@ -447,7 +479,8 @@ PreparedMesh prepare_mesh(const Asset& asset, const LoadedMesh& loaded, const Pa
       if (p.action != PartAction::edited) continue;
       sampling::SamplingOptions part_sampling = sampling;
       part_sampling.resolution = p.resolution;
-      progress("prepare", "part " + std::to_string(k) + ": relaxing the " + std::to_string(p.resolution) + "^2 grid");
+      progress("prepare",
+               "part " + std::to_string(k) + ": relaxing the " + std::to_string(p.resolution) + "^2 grid");
       const sampling::SampledSurface surface{p.param.uv, p.cut.disc.positions, p.cut.disc.triangles};
       const sampling::SamplingGrid grid = sampling::sample(surface, part_sampling, backend);
       for (const auto& w : grid.warnings) progress("prepare", "sampling: " + w);
@@ -479,9 +512,11 @@ std::unique_ptr<MeshSession> open_mesh_session(const Asset& asset, const LoadedM
         return e.mesh_index == loaded.index && e.part == k;
       });
       if (it == entries.end())
-        throw InputError(file.string() + " has no preparation of mesh " + std::to_string(loaded.index) +
-                         " part " + std::to_string(k) +
-                         " (it was prepared for other meshes: re-run meshwave prepare)");
+        throw InputError(
+            file.string() + " has no preparation of mesh " + std::to_string(loaded.index) + " part " +
+            std::to_string(k) +
+            " (it was prepared with another --mesh or --part: re-run meshwave prepare without them, or "
+            "with these)");
       PreparedData data = decode_prepared(*it, p.cut.disc, file.string());
       p.param = std::move(data.param);
       p.proxy = std::move(data.proxy);
@@ -495,7 +530,8 @@ std::unique_ptr<MeshSession> open_mesh_session(const Asset& asset, const LoadedM
       for (PreparedEntry& e : updated)
         if (e.mesh_index == loaded.index && e.part < session->prepared().parts.size())
           e.grids = session->prepared().parts[e.part].grids;
-      write_prepare_cache_entries(file, prepare_cache_key(asset, options.param, options.proxy, parts), updated);
+      write_prepare_cache_entries(file, prepare_cache_key(asset, options.param, options.proxy, parts),
+                                  updated);
       progress("prepare", "kept the relaxed grid in " + file.string());
     }
     return session;

@@ -41,7 +41,7 @@ namespace meshwave::pipeline {
 
 struct MeshPartsOptions {
   CutOptions cut{};              // where non-disc parts are cut
-  uint32_t min_faces = 64;       // parts with fewer triangles follow their proxy (themselves)
+  uint32_t min_faces = 16;       // parts with fewer triangles follow their proxy (themselves)
   uint32_t min_resolution = 64;  // the smallest grid side a part gets (a power of two >= 64)
   // Width of the seam blend, in grid cells of the part's grid (its sample
   // spacing on the surface, sqrt(area) / N).
@@ -66,18 +66,21 @@ const char* to_string(PartAction action);
 struct PreparedPart {
   MeshPart part;  // the part's vertices and triangles, and where they are in the mesh
   PartAction action = PartAction::edited;
-  std::string reason;       // why it is not edited (empty when edited)
-  double area = 0;          // surface area
-  uint32_t resolution = 0;  // grid side N of its session (edited parts)
-  DiscCut cut;              // edited parts: the disc (the part itself when it was one)
-  Parameterization param;   // edited parts: of cut.disc
-  Proxy proxy;              // edited parts: of cut.disc, seam copies locked
+  std::string reason;                        // why it is not edited (empty when edited)
+  double area = 0;                           // surface area
+  uint32_t resolution = 0;                   // grid side N of its session (edited parts)
+  DiscCut cut;                               // edited parts: the disc (the part itself when it was one)
+  Parameterization param;                    // edited parts: of cut.disc
+  Proxy proxy;                               // edited parts: of cut.disc, seam copies locked
   std::vector<sampling::GridSamples> grids;  // edited parts: relaxed grids kept (the prepare cache)
   TopologyReport topology;  // of the part (edited parts: genus and boundary_loops only, from the cut)
 };
 
 struct PreparedMesh {
   std::vector<PreparedPart> parts;
+  // Vertices of the parts large enough to edit (MeshPartsOptions::min_faces),
+  // selected or not: a requested proxy size is shared out over these.
+  std::size_t editable_vertices = 0;
   double cut_ms = 0, parameterize_ms = 0, proxy_ms = 0;
 };
 
@@ -180,8 +183,8 @@ std::unique_ptr<MeshSession> open_mesh_session(const Asset& asset, const LoadedM
 // `sampling` on `backend` (its resolution each part's share; none for regular
 // sampling): what `meshwave prepare` writes.
 PreparedMesh prepare_mesh(const Asset& asset, const LoadedMesh& loaded, const ParameterizeOptions& param,
-                          const ProxyOptions& proxy, const sampling::SamplingOptions& sampling, Backend backend,
-                          const MeshPartsOptions& parts = {});
+                          const ProxyOptions& proxy, const sampling::SamplingOptions& sampling,
+                          Backend backend, const MeshPartsOptions& parts = {});
 
 // Writes the prepare cache of several meshes' preparations (mesh index, preparation).
 void write_mesh_preparations(const std::filesystem::path& file, const PrepareCacheKey& key,

@@ -73,6 +73,18 @@ class Reader {
 
 }  // namespace
 
+namespace {
+uint64_t fnv1a64_bytes(const void* data, std::size_t size, uint64_t h = 0xcbf29ce484222325ull) {
+  const auto* b = static_cast<const uint8_t*>(data);
+  for (std::size_t i = 0; i < size; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
+  return h;
+}
+// The triangles a preparation was made for (the cut disc's, in order).
+uint64_t triangles_hash(const Mesh& mesh) {
+  return fnv1a64_bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
+}
+}  // namespace
+
 uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed) {
   uint64_t h = seed;
   for (uint8_t b : bytes) {
@@ -126,6 +138,7 @@ std::vector<uint8_t> prepared_payload(const Mesh& mesh, const Parameterization& 
   Writer payload;
   payload.put(uint32_t(mesh.positions.size()));
   payload.put(uint32_t(mesh.triangles.size()));
+  payload.put(triangles_hash(mesh));
   payload.put(uint32_t(param.method));
   payload.put_array(param.uv);
   payload.put(param.corners);
@@ -274,13 +287,15 @@ std::vector<PreparedEntry> read_prepare_cache_entries(const std::filesystem::pat
     for (uint32_t g = 0; g < grids; ++g) {
       const uint64_t size = in.get<uint64_t>();
       const auto bytes = in.take(size);
-      if (in.get<uint64_t>() != fnv1a64(bytes)) throw InputError(name + ": corrupt prepare cache (grid checksum)");
+      if (in.get<uint64_t>() != fnv1a64(bytes))
+        throw InputError(name + ": corrupt prepare cache (grid checksum)");
       Reader r(bytes, name);
       sampling::GridSamples grid;
       const auto key = r.take(r.get<uint32_t>());
       grid.key.assign(key.begin(), key.end());
       grid.resolution = r.get<uint32_t>();
-      if (grid.resolution == 0 || grid.resolution > 4096) throw InputError(name + ": corrupt prepare cache (grid size)");
+      if (grid.resolution == 0 || grid.resolution > 4096)
+        throw InputError(name + ": corrupt prepare cache (grid size)");
       r.get_array(grid.uv, std::size_t(grid.resolution) * grid.resolution);
       const uint32_t levels = r.get<uint32_t>();
       if (levels > 16) throw InputError(name + ": corrupt prepare cache (grid levels)");
@@ -312,10 +327,15 @@ PreparedData decode_prepared(const PreparedEntry& entry, const Mesh& mesh, const
   const std::span<const uint8_t> payload_bytes(entry.payload);
   Reader p(payload_bytes, name);
   const uint32_t n = p.get<uint32_t>(), nt = p.get<uint32_t>();
+  const uint64_t triangles = p.get<uint64_t>();
   if (n != mesh.positions.size() || nt != mesh.triangles.size())
     throw InputError(name + ": the cache is for a mesh of " + std::to_string(n) + " vertices / " +
                      std::to_string(nt) + " triangles, not " + std::to_string(mesh.positions.size()) + " / " +
                      std::to_string(mesh.triangles.size()));
+  if (triangles != triangles_hash(mesh))
+    throw InputError(name +
+                     ": the cache is for a mesh of the same size but other triangles (another cut or "
+                     "input); re-run meshwave prepare");
   PreparedData d;
   const uint32_t method = p.get<uint32_t>();
   if (method > uint32_t(ParamMethod::stretch)) throw InputError(name + ": corrupt prepare cache (method)");

@@ -10,7 +10,8 @@
 //   entries  u32 count, then per prepared part (a disc, or a part cut to one, host/pipeline/
 //            mesh_session.h): i32 glTF mesh index, u32 part index,
 //   payload  u64 length + bytes, followed by u64 FNV-1a-64 of the payload:
-//     mesh:  u32 vertices, u32 triangles (of the part's disc, to cross-check)
+//     mesh:  u32 vertices, u32 triangles, u64 FNV-1a-64 of the triangles (of the part's disc,
+//            to cross-check)
 //     param: u32 method, f64 uv[vertices][2], u32 corners[4], u32 boundary count + u32[],
 //            i32 flipped, f64 uv_area_sum, boundary_offset, residual, stretch_l2,
 //            stretch_l2_initial, i32 stretch_rounds, i32 corners_moved, f64 ms

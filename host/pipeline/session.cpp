@@ -117,8 +117,9 @@ void EditSession::prepare() {
   }
   prepare_timings_.sampling = watch.ms();
   for (const auto& w : grid_.warnings) progress("prepare", "sampling: " + w);
-  progress("prepare", std::string(grid_reused_ ? "read the kept " : "sampled ") + std::to_string(grid_.resolution) +
-                          "x" + std::to_string(grid_.resolution) + " grid (" + sampling::to_string(grid_.mode) + ")");
+  progress("prepare", std::string(grid_reused_ ? "read the kept " : "sampled ") +
+                          std::to_string(grid_.resolution) + "x" + std::to_string(grid_.resolution) +
+                          " grid (" + sampling::to_string(grid_.mode) + ")");
   watch.reset();
   samples_in_proxy_ = sampling::locate(grid_.uv, proxy_.uv, proxy_.mesh.triangles, backend);
   for (std::size_t i = 0; i < samples_in_proxy_.size(); ++i)

@@ -398,12 +398,12 @@ std::string grid_key(const SamplingOptions& o, Backend backend) {
   key << "mode=" << to_string(o.mode) << ";n=" << o.resolution << ";backend=" << to_string(backend);
   if (o.mode == SamplingMode::regular) return key.str();
   key << ";levels=" << o.levels << ";patch=" << o.patch_density << "," << o.patch_samples
-      << ";coarse=" << o.coarse_stall_window << "," << o.coarse_stall_improvement << "," << o.coarse_iteration_cap
-      << ";lambda=" << o.lambda << ";beta=" << o.beta << ";p=" << o.p_relative << ";epsilon=" << o.epsilon
-      << ";clip=" << o.weight_clip << ";rho=" << o.rho_max << ";halvings=" << o.max_halvings
-      << ";step=" << o.step_shrink << "," << o.step_grow << "," << o.step_scale_min << "," << o.step_control_after
-      << ";cap=" << o.iteration_cap << ";literal_tolerance=" << o.literal_step_tolerance
-      << ";gpu_min=" << o.gpu_min_resolution;
+      << ";coarse=" << o.coarse_stall_window << "," << o.coarse_stall_improvement << ","
+      << o.coarse_iteration_cap << ";lambda=" << o.lambda << ";beta=" << o.beta << ";p=" << o.p_relative
+      << ";epsilon=" << o.epsilon << ";clip=" << o.weight_clip << ";rho=" << o.rho_max
+      << ";halvings=" << o.max_halvings << ";step=" << o.step_shrink << "," << o.step_grow << ","
+      << o.step_scale_min << "," << o.step_control_after << ";cap=" << o.iteration_cap
+      << ";literal_tolerance=" << o.literal_step_tolerance << ";gpu_min=" << o.gpu_min_resolution;
   return key.str();
 }
 
@@ -423,8 +423,8 @@ SamplingGrid grid_from_samples(const SampledSurface& surface, const GridSamples&
   Stopwatch total;
   const uint32_t n = options.resolution;
   if (samples.resolution != n || samples.uv.size() != std::size_t(n) * n)
-    throw InputError("kept grid: " + std::to_string(samples.resolution) + "^2 samples, wanted " + std::to_string(n) +
-                     "^2");
+    throw InputError("kept grid: " + std::to_string(samples.resolution) + "^2 samples, wanted " +
+                     std::to_string(n) + "^2");
   for (std::size_t i = 0; i < samples.uv.size(); ++i) {
     const glm::vec2 u = samples.uv[i];
     if (!std::isfinite(u.x) || !std::isfinite(u.y) || u.x < 0 || u.y < 0 || u.x > 1 || u.y > 1)

@@ -168,10 +168,10 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
 // samples as the relaxation left them (float, exactly SamplingGrid::uv), what each level
 // did, and the key of every option and the backend that made it.
 struct GridSamples {
-  std::string key;                   // grid_key() of the options and backend
-  uint32_t resolution = 0;           // N
-  std::vector<glm::vec2> uv;         // N*N samples
-  std::vector<LevelReport> levels;   // the relaxation's levels
+  std::string key;                  // grid_key() of the options and backend
+  uint32_t resolution = 0;          // N
+  std::vector<glm::vec2> uv;        // N*N samples
+  std::vector<LevelReport> levels;  // the relaxation's levels
 };
 
 // Canonical text of everything that changes a grid: the mode, N and every
