@@ -168,67 +168,6 @@ inline nlohmann::json surface_change_json(const SurfaceChange& change) {
           {"rms_move", change.rms_move}};
 }
 
-// The contract's "edit" object.
-inline nlohmann::json edit_report(const pipeline::EditSession& session,
-                                  std::span<const glm::dvec3> positions) {
-  const auto& t = session.last_timings();
-  nlohmann::json j;
-  j["vertices"] = positions.size();
-  j["max_displacement"] = pipeline::max_displacement(session.mesh().positions, positions);
-  j["diagonal"] = pipeline::bounding_box_diagonal(session.mesh().positions);
-  j["backend"] = to_string(session.edit_backend());
-  j["ms"] = {{"gather", t.gather},         {"boundary", t.boundary}, {"analyse", t.analyse},
-             {"synthesize", t.synthesize}, {"inverse", t.inverse},   {"displace", t.displace},
-             {"repair", t.repair},         {"host", t.host},         {"total", t.total}};
-  const auto& r = session.last_fold_repair();
-  j["fold_repair"] = {{"threshold_degrees", session.options().fold_repair.fold_degrees},
-                      {"enabled", session.options().fold_repair.enabled},
-                      {"turned_before", r.turned_before},
-                      {"turned_after", r.turned_after},
-                      {"vertices_moved", r.vertices_moved},
-                      {"rounds", r.rounds}};
-  j["resolution"] = session.grid().resolution;
-  j["wavelet"] = session.wavelet();
-  j["proxy_vertices"] = session.proxy().mesh.positions.size();
-  const auto& p = session.prepare_timings();
-  j["prepare_ms"] = {{"parameterize", p.parameterize}, {"proxy", p.proxy},
-                     {"sampling", p.sampling},         {"locate", p.locate},
-                     {"analyse", p.analyse},           {"total", p.total}};
-  return j;
-}
-
-// Writes the edited asset (POSITION, or a morph target with
-// --as-morph-target) and, with --json, the contract's report.
-inline void write_edit_result(const Args& args, const std::string& command, const Asset& asset,
-                              const LoadedMesh& loaded, const pipeline::EditSession& session,
-                              const std::vector<glm::dvec3>& positions, const std::string& filter_name,
-                              const std::string& output) {
-  WriteOptions write;
-  write.as_morph_target = args.flag("as-morph-target");
-  write_asset(asset, loaded.index, positions, output, write);
-  progress(command, "wrote " + output);
-  const SurfaceChange change = measure_surface_change(session.mesh(), positions);
-  // Measured against the input: for `filter` (the proxy unmoved) every fold
-  // is damage; an edit may turn faces on purpose, so it warns only of faces
-  // the fold guard could not repair.
-  const auto& repair = session.last_fold_repair();
-  if ((command == "filter" && change.folded > 0) || repair.turned_after > 0)
-    std::fprintf(stderr,
-                 "meshwave: warning: %s folded %llu of %llu faces (%.3g %%; %.3g %% turned past 45 degrees); "
-                 "a higher --resolution resolves more of the mesh\n",
-                 command.c_str(), static_cast<unsigned long long>(change.folded),
-                 static_cast<unsigned long long>(change.faces), 100.0 * change.folded_share,
-                 100.0 * change.turned_share);
-  if (args.flag("json")) {
-    nlohmann::json j;
-    j["edit"] = edit_report(session, positions);
-    j["edit"]["filter"] = filter_name;
-    j["edit"]["surface"] = surface_change_json(change);
-    j["output"] = output;
-    print_json(j.dump());
-  }
-}
-
 // ---- every mesh, every part (host/pipeline/mesh_session.h) ---------------------
 
 // The meshes a command works on: --mesh I, or every mesh with triangles.

@@ -13,27 +13,10 @@
 #include <unordered_map>
 
 #include "host/common/errors.h"
+#include "host/mesh/union_find.h"
 
 namespace meshwave {
 namespace {
-
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
-  uint32_t find(uint32_t x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-    return x;
-  }
-  bool unite(uint32_t a, uint32_t b) {
-    a = find(a), b = find(b);
-    if (a == b) return false;
-    parent_[std::max(a, b)] = std::min(a, b);
-    return true;
-  }
-
- private:
-  std::vector<uint32_t> parent_;
-};
 
 constexpr uint32_t kNone = 0xffffffffu;
 
@@ -151,29 +134,6 @@ VertexEdges vertex_edges(std::size_t vertices, const std::vector<Edge>& edges) {
   return ve;
 }
 
-// Dijkstra from every vertex with source[v] over edge weights; returns
-// distances and, per vertex, the edge it was reached through (kNone at sources).
-void dijkstra(const std::vector<Edge>& edges, const VertexEdges& ve, const std::vector<double>& weight,
-              const std::vector<char>& source, std::vector<double>& dist, std::vector<uint32_t>& via) {
-  const std::size_t n = ve.offsets.size() - 1;
-  dist.assign(n, std::numeric_limits<double>::infinity());
-  via.assign(n, kNone);
-  using Item = std::pair<double, uint32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  for (uint32_t v = 0; v < n; ++v)
-    if (source[v]) dist[v] = 0, queue.push({0.0, v});
-  while (!queue.empty()) {
-    auto [d, v] = queue.top();
-    queue.pop();
-    if (d > dist[v]) continue;
-    for (uint32_t e : ve.of(v)) {
-      const uint32_t w = edges[e].a == v ? edges[e].b : edges[e].a;
-      const double nd = d + weight[e];
-      if (nd < dist[w]) dist[w] = nd, via[w] = e, queue.push({nd, w});
-    }
-  }
-}
-
 // Lowers `dist` (and `via`) for new sources at distance 0, leaving the rest of a
 // previous search as it is (distances only fall when sources are added).
 void dijkstra_update(const std::vector<Edge>& edges, const VertexEdges& ve, const std::vector<double>& weight,
@@ -193,6 +153,19 @@ void dijkstra_update(const std::vector<Edge>& edges, const VertexEdges& ve, cons
       if (nd < dist[w]) dist[w] = nd, via[w] = e, queue.push({nd, w});
     }
   }
+}
+
+// Dijkstra from every vertex with source[v] over edge weights; returns
+// distances and, per vertex, the edge it was reached through (kNone at sources).
+void dijkstra(const std::vector<Edge>& edges, const VertexEdges& ve, const std::vector<double>& weight,
+              const std::vector<char>& source, std::vector<double>& dist, std::vector<uint32_t>& via) {
+  const std::size_t n = ve.offsets.size() - 1;
+  dist.assign(n, std::numeric_limits<double>::infinity());
+  via.assign(n, kNone);
+  std::vector<uint32_t> sources;
+  for (uint32_t v = 0; v < n; ++v)
+    if (source[v]) sources.push_back(v);
+  dijkstra_update(edges, ve, weight, sources, dist, via);
 }
 
 // The cheapest path (edges) from `from` to the nearest vertex with in_set[v],
