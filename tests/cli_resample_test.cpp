@@ -43,7 +43,8 @@ TEST(CliResample, BadInputExitCodes) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("adaptive-literal"), std::string::npos) << r.err;
   r = test::run_tool({"resample", "/nonexistent/mesh.off", "--resolution", "64", "--quiet"});
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
 }
 
 TEST(CliResample, ClosedMeshIsNotADisc) {
