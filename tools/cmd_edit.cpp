@@ -67,7 +67,8 @@ const CommandRegistrar registrar({
     "meshwave edit IN (--edits E.json | --proxy EDITED.glb) -o OUT [--prep DIR] [--filter F.json|PRESET] "
     "[--wavelet W] [--sampling MODE] [--resolution N] [--backend gpu|cpu] [--mesh I] [--as-morph-target] "
     "[--json]",
-    "Prepares (or reads with --prep) the parameterization, proxy and sampling grid of mesh IN, moves\n"
+    "Prepares (or reads with --prep) the parameterization, proxy and sampling grid of every mesh of IN\n"
+    "(closed and multi-part meshes are cut to discs part by part; docs/CLOSED_MESHES.md), moves\n"
     "the proxy (an edits script, docs/EDITS.md, or an edited proxy.glb matched by vertex order), and\n"
     "transfers the deformation to every vertex: f_M' = g_M f_M + g_D (f_M'i - f_Mi) in the wavelet\n"
     "domain (docs/FILTERS.md; default filter smooth-deformation), inverse transform, displacement\n"

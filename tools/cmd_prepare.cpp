@@ -220,14 +220,18 @@ const CommandRegistrar registrar({
     "editable proxy (steps 1-2)",
     "meshwave prepare IN -o DIR [--mesh I] [--proxy-vertices N] [--corners a,b,c,d] "
     "[--param meanvalue|uniform|cotangent|stretch] [--solver amg|umfpack|sparselu] [--json] [--quiet]",
-    "Maps the disc mesh of IN onto [0,1]^2 (Floater mean-value weights by default; the\n"
-    "boundary by arc length onto the perimeter, four corners automatic or given), then\n"
-    "decimates it to the proxy (OpenMesh quadric decimation that never flips a uv\n"
-    "triangle), and locates every vertex in the proxy's uv triangulation. Writes\n"
-    "DIR/proxy.glb (the proxy to edit; TEXCOORD_0 is its uv), DIR/proxy_vertices.json\n"
-    "(proxy vertex i = welded input vertex original_vertex[i]), DIR/param.png (the uv\n"
-    "triangulation with the proxy's edges) and DIR/prepare.cache (versioned; later\n"
-    "stages refuse it for another input or other options).",
+    "For every mesh of IN (or --mesh I): splits it into its connected parts, cuts each part\n"
+    "that is not a disc open along a cut graph (docs/CLOSED_MESHES.md), maps each disc onto\n"
+    "[0,1]^2 (Floater mean-value weights by default; the boundary by arc length onto the\n"
+    "perimeter, four corners automatic or given), decimates it to the proxy (quadric\n"
+    "decimation that never flips a uv triangle and keeps every seam vertex), locates every\n"
+    "vertex in the proxy's uv triangulation, and relaxes the sampling grid (--sampling,\n"
+    "--resolution). Writes DIR/proxy.glb (the welded proxy to edit; proxy_mesh<I>.glb per mesh\n"
+    "when there are several; TEXCOORD_0 is its uv when the mesh is one disc),\n"
+    "DIR/proxy_vertices.json (proxy vertex i = welded input vertex original_vertex[i]),\n"
+    "DIR/param*.png (each disc's uv triangulation with the proxy's edges) and\n"
+    "DIR/prepare.cache (versioned, with the relaxed grid; later stages refuse it for another\n"
+    "input or other options).",
     {{"output", "DIR", "output folder (created when missing); -o DIR"},
      {"mesh", "I", "glTF mesh index; default: every mesh"},
      {"part", "K", "only part K (a connected component) of the mesh"},

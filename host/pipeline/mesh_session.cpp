@@ -100,12 +100,13 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
       p.action = PartAction::not_selected;
       p.topology = topology(p.part.mesh);
       p.reason = "not selected (--part " + std::to_string(options.only_part) + ")";
-    } else if (p.part.mesh.triangles.size() < options.min_faces) {
-      // (counted below: too small)
+    } else if (const std::size_t faces = p.part.mesh.triangles.size();
+               faces < options.min_faces &&
+               faces < ((p.topology = topology(p.part.mesh)).is_disc ? options.min_disc_faces
+                                                                     : options.min_faces)) {
       p.action = PartAction::follows_proxy;
-      p.topology = topology(p.part.mesh);
-      p.reason = std::to_string(p.part.mesh.triangles.size()) + " triangles, fewer than " +
-                 std::to_string(options.min_faces) +
+      p.reason = std::to_string(faces) + " triangles, fewer than " +
+                 std::to_string(p.topology.is_disc ? options.min_disc_faces : options.min_faces) +
                  ": too small to filter, it is its own proxy (moves with its proxy vertices)";
     } else {
       CutOptions cut = options.cut;
@@ -118,8 +119,12 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
       p.resolution = std::clamp(power_of_two_near(resolution * std::sqrt(share)),
                                 std::min(lowest, resolution), resolution);
     }
-    if (p.part.mesh.triangles.size() >= options.min_faces)
-      prepared.editable_vertices += p.part.mesh.positions.size();
+    const std::size_t faces = p.part.mesh.triangles.size();
+    const bool editable =
+        p.action == PartAction::edited ||
+        (p.action == PartAction::not_selected &&
+         (faces >= options.min_faces || (p.topology.is_disc && faces >= options.min_disc_faces)));
+    if (editable) prepared.editable_vertices += p.part.mesh.positions.size();
     prepared.parts.push_back(std::move(p));
   }
   prepared.cut_ms = watch.ms();
@@ -433,8 +438,9 @@ std::vector<glm::dvec3> MeshSession::edit(std::span<const glm::dvec3> proxy_posi
 
 std::string parts_options_text(const MeshPartsOptions& options) {
   char text[160];
-  std::snprintf(text, sizeof text, ";parts=min_faces:%u,branch_reach:%.17g,max_branches:%d",
-                options.min_faces, options.cut.branch_reach, options.cut.max_branches);
+  std::snprintf(text, sizeof text, ";parts=min_faces:%u,%u,branch_reach:%.17g,max_branches:%d",
+                options.min_faces, options.min_disc_faces, options.cut.branch_reach,
+                options.cut.max_branches);
   return text;
 }
 

@@ -3,9 +3,10 @@
 // A mesh is split into its connected parts (host/mesh/cut.h). Each part that
 // is large enough is cut to a disc (a disc part is used as it is) and gets
 // its own EditSession (paper §2 steps 1-7 on the disc) with a grid whose side
-// follows its share of the surface area. A part with fewer than
-// `min_faces` triangles (a quad, a 12-triangle box) is its own proxy: it
-// follows its proxy vertices exactly and a filter leaves it as it is.
+// follows its share of the surface area. A part with fewer than `min_faces`
+// triangles (`min_disc_faces` for a disc: a quad, a 12-triangle box) is its
+// own proxy: it follows its proxy vertices exactly and a filter leaves it as
+// it is.
 //
 // The proxy a user edits is the welded one: the proxies of the cut discs with
 // their seam copies merged back (the seam copies are locked in the
@@ -41,7 +42,8 @@ namespace meshwave::pipeline {
 
 struct MeshPartsOptions {
   CutOptions cut{};              // where non-disc parts are cut
-  uint32_t min_faces = 16;       // parts with fewer triangles follow their proxy (themselves)
+  uint32_t min_faces = 16;       // parts to cut with fewer triangles follow their proxy (themselves)
+  uint32_t min_disc_faces = 8;   // the same for discs (a quad follows; a 12-triangle disc is edited)
   uint32_t min_resolution = 64;  // the smallest grid side a part gets (a power of two >= 64)
   // Width of the seam blend, in grid cells of the part's grid (its sample
   // spacing on the surface, sqrt(area) / N).
