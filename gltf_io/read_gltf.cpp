@@ -91,6 +91,8 @@ class Reader {
     if (!j_.is_object()) fail("bad JSON: the top level is not an object");
     check_asset_and_extensions();
     read_buffers(bin);
+    input_bytes_ = bytes.size();
+    for (const auto& buffer : asset_.buffers) input_bytes_ += buffer.size();
     read_buffer_views();
     read_accessors();
     check_references();
@@ -100,6 +102,11 @@ class Reader {
 
  private:
   [[noreturn]] void fail(const std::string& message) const { throw InputError(file_ + ": " + message); }
+
+  // The most elements an accessor without a bufferView may have.
+  std::size_t view_less_limit() const {
+    return std::max<std::size_t>(std::size_t(1) << 20, 16 * input_bytes_);
+  }
 
   const json& array(const json& object, const char* key, const std::string& what) const {
     static const json empty = json::array();
@@ -273,6 +280,12 @@ class Reader {
                std::to_string(info.buffer_view) + " of " + std::to_string(view.length) + " bytes");
       } else if (info.offset != 0) {
         fail(what + ": byteOffset without a bufferView");
+      } else if (info.count > view_less_limit()) {
+        // An accessor without a bufferView is all zeros (plus its sparse values): it costs
+        // memory the file does not hold, so its count is bounded by the input's size.
+        fail(what + ": count " + std::to_string(info.count) + " without a bufferView is more than a " +
+             std::to_string(input_bytes_) + "-byte input can justify (limit " +
+             std::to_string(view_less_limit()) + " elements: the larger of 2^20 and 16 per input byte)");
       }
       if (a.contains("sparse")) read_sparse(a["sparse"], info, what);
     }
@@ -664,6 +677,7 @@ class Reader {
   std::vector<BufferViewInfo> views_;
   std::vector<AccessorInfo> accessors_;
   std::vector<int> parent_;
+  std::size_t input_bytes_ = 0;  // the file's bytes and every buffer it loads
 };
 
 }  // namespace

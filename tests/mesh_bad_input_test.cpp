@@ -5,6 +5,8 @@
 // files load.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "gltf_io/write.h"
 #include "host/common/errors.h"
 #include "host/mesh/io.h"
@@ -55,6 +57,33 @@ TEST(MeshBadInput, EveryCorpusFileFailsWithOneLineNamingFileAndFault) {
         << c.name << ": expected '" << c.expect << "' in: " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << c.name << ": not one line: " << message;
   }
+}
+
+TEST(MeshBadInput, AnAccessorWithoutABufferViewCannotAskForGigabytes) {
+  // 2^27 zero positions from a 300-byte file: refused before any allocation, in one line.
+  const auto dir = test::temp_dir("bad_input_viewless");
+  const auto path = dir / "huge.gltf";
+  std::ofstream(path)
+      << R"({"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "accessors": [{"componentType": 5126, "count": 134217728, "type": "VEC3", "min": [0, 0, 0], "max": [0, 0, 0]}]})";
+  try {
+    load_asset(path);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("accessor 0: count 134217728 without a bufferView"),
+              std::string::npos)
+        << e.what();
+  }
+  const auto r = test::run_tool({"info", path.string()});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  // A view-less accessor the limit allows still loads (all zeros: one welded point, no triangle).
+  const auto small = dir / "small.gltf";
+  std::ofstream(small)
+      << R"({"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "accessors": [{"componentType": 5126, "count": 3000, "type": "VEC3", "min": [0, 0, 0], "max": [0, 0, 0]}]})";
+  LoadOptions options;
+  options.require_triangles = false;
+  EXPECT_NO_THROW(load_asset(small, options));
 }
 
 TEST(MeshBadInput, WritingToAnUncreatableFileThrowsAndWritesNothing) {
