@@ -27,7 +27,9 @@
 // of range, accessors overrunning their buffer view, views overrunning their
 // buffer, wrong componentTypes, unresolved references, NaN/Inf positions,
 // unknown extensionsRequired, short or truncated .glb chunks, missing buffer
-// files. Every fault throws InputError (or IoError for unreadable files) with
+// files, and accessors without a bufferView (all zeros) of more elements than
+// the input justifies (the larger of 2^20 and 16 per byte of the file and its
+// buffers), so a small file cannot make the loader allocate gigabytes. Every fault throws InputError (or IoError for unreadable files) with
 // one line naming the file, mesh, primitive, accessor and index.
 #pragma once
 
