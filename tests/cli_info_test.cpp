@@ -3,6 +3,8 @@
 // line on stderr and exit 1.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "tests/mesh_test_gltf.h"
@@ -134,6 +136,19 @@ TEST(CliInfo, SaysWhatTheToolWillDoWithEachMesh) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["meshes"][0]["plan"]["summary"]["too_small"], j["meshes"][0]["plan"]["parts"].size());
+}
+
+TEST(CliInfo, AHugeViewlessAccessorIsOneLineAndExit1) {
+  // 2^27 zero positions asked for by a 300-byte file (tests/mesh_bad_input_test.cpp has the loader's side).
+  const auto dir = test::temp_dir("cli_info_viewless");
+  const auto path = dir / "huge.gltf";
+  std::ofstream(path)
+      << R"({"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "accessors": [{"componentType": 5126, "count": 134217728, "type": "VEC3", "min": [0, 0, 0], "max": [0, 0, 0]}]})";
+  const auto r = test::run_tool({"info", path.string()});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("without a bufferView"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 }  // namespace

@@ -74,8 +74,6 @@ TEST(MeshBadInput, AnAccessorWithoutABufferViewCannotAskForGigabytes) {
               std::string::npos)
         << e.what();
   }
-  const auto r = test::run_tool({"info", path.string()});
-  EXPECT_EQ(r.exit_code, 1) << r.err;
   // A view-less accessor the limit allows still loads (all zeros: one welded point, no triangle).
   const auto small = dir / "small.gltf";
   std::ofstream(small)
