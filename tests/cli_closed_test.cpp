@@ -363,5 +363,25 @@ TEST(CliClosed, CornersNameTheMeshsVerticesInTheirPart) {
   EXPECT_NE(r.err.find("not all in one part"), std::string::npos) << r.err;
 }
 
+TEST(CliClosed, TheFoldWarningSaysWhatWasLeft) {
+  // The quantized Duck at N = 128, regular: the fold guard leaves a few faces turned; the
+  // warning names them as such, not as "folded 0 of ..." (none folds against the input).
+  MESHWAVE_SHARED_DATA_OR_SKIP(duck, "Duck-Quantized-Embedded.gltf");
+  const fs::path dir = test::temp_dir("cli_closed_fold_warning");
+  const auto r =
+      test::run_tool({"filter", duck.string(), "--filter", "smooth-details=2", "--sampling", "regular",
+                      "--resolution", "128", "--quiet", "--json", "-o", (dir / "out.glb").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out)["edit"];
+  const int left = j["fold_repair"]["turned_after"].get<int>(), folded = j["surface"]["folded"].get<int>();
+  if (left > 0 && folded == 0)
+    EXPECT_NE(r.err.find("the fold guard left " + std::to_string(left) + " faces"), std::string::npos)
+        << r.err;
+  if (folded > 0)
+    EXPECT_NE(r.err.find("folded " + std::to_string(folded) + " of"), std::string::npos) << r.err;
+  if (left == 0 && folded == 0) EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("folded 0 of"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace meshwave

@@ -349,7 +349,7 @@ inline MeshResult mesh_result(const std::string& command, const LoadedMesh& load
   r.mesh_index = loaded.index;
   const SurfaceChange change = measure_surface_change(session.mesh(), positions);
   const auto& repair = session.last_report().fold_repair;
-  if ((command == "filter" && change.folded > 0) || repair.turned_after > 0)
+  if (command == "filter" && change.folded > 0)
     std::fprintf(
         stderr,
         "meshwave: warning: %s folded %llu of %llu faces of mesh %d (%.3g %%; %.3g %% turned past 45 "
@@ -357,6 +357,13 @@ inline MeshResult mesh_result(const std::string& command, const LoadedMesh& load
         command.c_str(), static_cast<unsigned long long>(change.folded),
         static_cast<unsigned long long>(change.faces), loaded.index, 100.0 * change.folded_share,
         100.0 * change.turned_share);
+  else if (repair.turned_after > 0)
+    std::fprintf(stderr,
+                 "meshwave: warning: %s: the fold guard left %llu faces of mesh %d turned past %g degrees "
+                 "against the deformation alone (%llu folded past 90 against the input); a higher "
+                 "--resolution resolves more of the mesh\n",
+                 command.c_str(), static_cast<unsigned long long>(repair.turned_after), loaded.index,
+                 session.options().fold_repair.fold_degrees, static_cast<unsigned long long>(change.folded));
   r.report = mesh_edit_report(session, positions);
   r.report["filter"] = filter_name;
   r.report["surface"] = surface_change_json(change);
