@@ -142,9 +142,7 @@ TEST(CliInfo, AHugeViewlessAccessorIsOneLineAndExit1) {
   // 2^27 zero positions asked for by a 300-byte file (tests/mesh_bad_input_test.cpp has the loader's side).
   const auto dir = test::temp_dir("cli_info_viewless");
   const auto path = dir / "huge.gltf";
-  std::ofstream(path)
-      << R"({"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
-    "accessors": [{"componentType": 5126, "count": 134217728, "type": "VEC3", "min": [0, 0, 0], "max": [0, 0, 0]}]})";
+  test::write_viewless_gltf(path, 134217728);
   const auto r = test::run_tool({"info", path.string()});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("without a bufferView"), std::string::npos) << r.err;

@@ -63,9 +63,7 @@ TEST(MeshBadInput, AnAccessorWithoutABufferViewCannotAskForGigabytes) {
   // 2^27 zero positions from a 300-byte file: refused before any allocation, in one line.
   const auto dir = test::temp_dir("bad_input_viewless");
   const auto path = dir / "huge.gltf";
-  std::ofstream(path)
-      << R"({"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
-    "accessors": [{"componentType": 5126, "count": 134217728, "type": "VEC3", "min": [0, 0, 0], "max": [0, 0, 0]}]})";
+  test::write_viewless_gltf(path, 134217728);
   try {
     load_asset(path);
     FAIL() << "no error";
@@ -76,9 +74,7 @@ TEST(MeshBadInput, AnAccessorWithoutABufferViewCannotAskForGigabytes) {
   }
   // A view-less accessor the limit allows still loads (all zeros: one welded point, no triangle).
   const auto small = dir / "small.gltf";
-  std::ofstream(small)
-      << R"({"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
-    "accessors": [{"componentType": 5126, "count": 3000, "type": "VEC3", "min": [0, 0, 0], "max": [0, 0, 0]}]})";
+  test::write_viewless_gltf(small, 3000);
   LoadOptions options;
   options.require_triangles = false;
   EXPECT_NO_THROW(load_asset(small, options));

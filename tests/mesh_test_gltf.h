@@ -330,4 +330,13 @@ inline std::vector<BadInput> write_bad_input_corpus(const std::filesystem::path&
   return cases;
 }
 
+// A glTF whose only POSITION accessor has `count` elements and no bufferView
+// (all zeros): a small file asking for as much memory as it likes.
+inline void write_viewless_gltf(const std::filesystem::path& path, std::size_t count) {
+  write_text(path,
+             R"({"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "accessors": [{"componentType": 5126, "count": )" +
+                 std::to_string(count) + R"(, "type": "VEC3", "min": [0, 0, 0], "max": [0, 0, 0]}]})");
+}
+
 }  // namespace meshwave::test

@@ -36,12 +36,24 @@ void add(EditTimings& sum, const EditTimings& t) {
   sum.repair += t.repair, sum.host += t.host, sum.total += t.total;
 }
 
-// Appends part p's welded proxy (its disc proxy with the seam copies merged) to
-// `proxy`: `to_welded` receives, per disc proxy vertex, its welded proxy vertex,
-// and `part_vertex` (one per new welded vertex) the part vertex it is, or
-// kNoVertex for a vertex the cut inserted.
-void append_welded_proxy(const PreparedPart& p, Mesh& proxy, std::vector<uint32_t>& to_welded,
-                         std::vector<uint32_t>& part_vertex) {
+// Appends part p's share of the welded proxy to `proxy`: an edited part's disc
+// proxy with the seam copies merged, a part that follows its proxy as it is, a
+// part not selected not at all. `to_welded` receives the welded proxy vertex of
+// each of the part's proxy vertices (disc proxy vertices; a following part's own
+// vertices), and `part_vertex` (one per new welded vertex) the part vertex it
+// is, or kNoVertex for a vertex the cut inserted.
+void append_part_proxy(const PreparedPart& p, Mesh& proxy, std::vector<uint32_t>& to_welded,
+                       std::vector<uint32_t>& part_vertex) {
+  const uint32_t offset = uint32_t(proxy.positions.size());
+  to_welded.clear();
+  if (p.action == PartAction::follows_proxy) {
+    proxy.positions.insert(proxy.positions.end(), p.part.mesh.positions.begin(), p.part.mesh.positions.end());
+    for (uint32_t v = 0; v < p.part.mesh.positions.size(); ++v)
+      to_welded.push_back(offset + v), part_vertex.push_back(v);
+    for (const glm::uvec3& t : p.part.mesh.triangles) proxy.triangles.push_back(t + glm::uvec3(offset));
+    return;
+  }
+  if (p.action != PartAction::edited) return;
   std::unordered_map<uint32_t, uint32_t> welded_of_part_vertex;
   to_welded.resize(p.proxy.mesh.positions.size());
   for (uint32_t i = 0; i < p.proxy.mesh.positions.size(); ++i) {
@@ -230,21 +242,13 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
     : mesh_(mesh), prepared_(std::move(prepared)), options_(options), parts_options_(parts_options) {
   const std::size_t parts = prepared_.parts.size();
   sessions_.resize(parts);
-  disc_proxy_to_welded_.resize(parts);
-  proxy_offset_.resize(parts);
+  part_proxy_to_welded_.resize(parts);
   blends_.resize(parts);
   for (std::size_t k = 0; k < parts; ++k) {
     const PreparedPart& p = prepared_.parts[k];
-    proxy_offset_[k] = uint32_t(proxy_.positions.size());
-    if (p.action == PartAction::follows_proxy) {
-      for (uint32_t v = 0; v < p.part.mesh.positions.size(); ++v) {
-        proxy_.positions.push_back(p.part.mesh.positions[v]);
-        proxy_vertex_.push_back({uint32_t(k), v});
-      }
-      for (const glm::uvec3& t : p.part.mesh.triangles)
-        proxy_.triangles.push_back(t + glm::uvec3(proxy_offset_[k]));
-      continue;
-    }
+    std::vector<uint32_t> part_vertex;
+    append_part_proxy(p, proxy_, part_proxy_to_welded_[k], part_vertex);
+    for (uint32_t v : part_vertex) proxy_vertex_.push_back({uint32_t(k), v});
     if (p.action != PartAction::edited) continue;
     SessionOptions part_options = options_;
     part_options.sampling.resolution = p.resolution;
@@ -260,10 +264,6 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
           sampling::keep_grid(sessions_[k]->grid(), part_options.sampling, part_options.backend));
       grids_added_ = true;
     }
-    // The welded proxy of this part.
-    std::vector<uint32_t> part_vertex;
-    append_welded_proxy(p, proxy_, disc_proxy_to_welded_[k], part_vertex);
-    for (uint32_t v : part_vertex) proxy_vertex_.push_back({uint32_t(k), v});
     if (!p.cut.was_cut) continue;
     // The seam blend: distances along the disc from the seam copies.
     auto blend = std::make_unique<SeamBlend>();
@@ -272,14 +272,7 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
       if (v != kNoVertex) ++blend->copies[v];
     const Mesh& disc = p.cut.disc;
     const std::size_t n = disc.positions.size();
-    std::vector<std::vector<std::pair<uint32_t, double>>> neighbours(n);
-    for (const glm::uvec3& t : disc.triangles)
-      for (int e = 0; e < 3; ++e) {
-        const uint32_t a = t[e], b = t[(e + 1) % 3];
-        const double l = glm::length(disc.positions[a] - disc.positions[b]);
-        neighbours[a].push_back({b, l});
-        neighbours[b].push_back({a, l});
-      }
+    const VertexAdjacency disc_adjacency = vertex_adjacency(disc);
     const double width = parts_options_.seam_blend_cells * std::sqrt(p.area) / double(p.resolution);
     std::vector<double> dist(n, std::numeric_limits<double>::infinity());
     blend->nearest.assign(n, kNoVertex);
@@ -290,9 +283,11 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
       auto [d, v] = queue.top();
       queue.pop();
       if (d > dist[v]) continue;
-      for (auto [w, l] : neighbours[v])
-        if (d + l < dist[w] && d + l < width)
-          dist[w] = d + l, blend->nearest[w] = blend->nearest[v], queue.push({d + l, w});
+      for (uint32_t j = disc_adjacency.offsets[v]; j < disc_adjacency.offsets[v + 1]; ++j) {
+        const uint32_t w = disc_adjacency.neighbours[j];
+        const double e = d + glm::length(disc.positions[w] - disc.positions[v]);
+        if (e < dist[w] && e < width) dist[w] = e, blend->nearest[w] = blend->nearest[v], queue.push({e, w});
+      }
     }
     blend->weight.assign(n, 0.0);
     for (uint32_t v = 0; v < n; ++v)
@@ -366,12 +361,12 @@ std::vector<glm::dvec3> MeshSession::edit(std::span<const glm::dvec3> proxy_posi
     const PreparedPart& p = prepared_.parts[k];
     if (p.action == PartAction::follows_proxy) {
       for (uint32_t v = 0; v < p.part.mesh.positions.size(); ++v)
-        positions[p.part.vertex_of[v]] = proxy_positions[proxy_offset_[k] + v];
+        positions[p.part.vertex_of[v]] = proxy_positions[part_proxy_to_welded_[k][v]];
       continue;
     }
     if (p.action != PartAction::edited) continue;
     EditSession& session = *sessions_[k];
-    const auto& to_welded = disc_proxy_to_welded_[k];
+    const auto& to_welded = part_proxy_to_welded_[k];
     std::vector<glm::dvec3> disc_proxy(to_welded.size());
     for (std::size_t i = 0; i < to_welded.size(); ++i) disc_proxy[i] = proxy_positions[to_welded[i]];
     const std::vector<glm::dvec3> disc_out = session.edit(disc_proxy);
@@ -559,19 +554,10 @@ void write_mesh_preparations(const std::filesystem::path& file, const PrepareCac
 
 Mesh welded_proxy(const PreparedMesh& prepared, std::vector<uint32_t>* mesh_vertex) {
   Mesh proxy;
-  std::vector<uint32_t> vertex;
+  std::vector<uint32_t> vertex, to_welded, part_vertex;
   for (const PreparedPart& p : prepared.parts) {
-    const uint32_t offset = uint32_t(proxy.positions.size());
-    if (p.action == PartAction::follows_proxy) {
-      proxy.positions.insert(proxy.positions.end(), p.part.mesh.positions.begin(),
-                             p.part.mesh.positions.end());
-      for (const glm::uvec3& t : p.part.mesh.triangles) proxy.triangles.push_back(t + glm::uvec3(offset));
-      vertex.insert(vertex.end(), p.part.vertex_of.begin(), p.part.vertex_of.end());
-      continue;
-    }
-    if (p.action != PartAction::edited) continue;
-    std::vector<uint32_t> to_welded, part_vertex;
-    append_welded_proxy(p, proxy, to_welded, part_vertex);
+    part_vertex.clear();
+    append_part_proxy(p, proxy, to_welded, part_vertex);
     for (uint32_t v : part_vertex) vertex.push_back(v == kNoVertex ? kNoVertex : p.part.vertex_of[v]);
   }
   if (mesh_vertex) *mesh_vertex = std::move(vertex);

@@ -156,9 +156,9 @@ class MeshSession {
   SessionOptions options_;
   MeshPartsOptions parts_options_;
   std::vector<std::unique_ptr<EditSession>> sessions_;  // per part
-  std::vector<std::vector<uint32_t>>
-      disc_proxy_to_welded_;            // per part: disc proxy vertex -> welded proxy vertex
-  std::vector<uint32_t> proxy_offset_;  // per part: its first welded proxy vertex
+  // Per part: the welded proxy vertex of each of its proxy vertices (an edited
+  // part's disc proxy vertices, a following part's own vertices).
+  std::vector<std::vector<uint32_t>> part_proxy_to_welded_;
   std::vector<std::unique_ptr<SeamBlend>> blends_;
   Mesh proxy_;
   std::vector<ProxyVertex> proxy_vertex_;
