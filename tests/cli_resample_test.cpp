@@ -56,8 +56,8 @@ TEST(CliResample, ClosedMeshIsNotADisc) {
 
 TEST(CliResample, CapReachedWarnsWithFigures) {
   MESHWAVE_SHARED_DATA_OR_SKIP(input, "nefertiti.off");
-  const auto r = test::run_tool({"resample", input.string(), "--resolution", "64", "--iterations", "2",
-                                 "--backend", "cpu", "--json", "--quiet"});
+  const auto r = test::run_tool({"resample", input.string(), "--resolution", "64", "--method", "relaxation",
+                                 "--iterations", "2", "--backend", "cpu", "--json", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: level 16x16 did not converge within 2 iterations"), std::string::npos)
       << r.err;
@@ -69,8 +69,8 @@ TEST(CliResample, CapReachedWarnsWithFigures) {
 TEST(CliResample, CoarseBudgetStopsWithoutWarning) {
   MESHWAVE_SHARED_DATA_OR_SKIP(input, "nefertiti.off");
   // nefertiti's 16^2 level needs ~100 iterations to its criterion; a budget of 5 stops it early.
-  const auto r = test::run_tool({"resample", input.string(), "--resolution", "64", "--coarse-iterations", "5",
-                                 "--backend", "cpu", "--json", "--quiet"});
+  const auto r = test::run_tool({"resample", input.string(), "--resolution", "64", "--method", "relaxation",
+                                 "--coarse-iterations", "5", "--backend", "cpu", "--json", "--quiet"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
   const auto j = nlohmann::json::parse(r.out);

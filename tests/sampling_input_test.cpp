@@ -88,6 +88,7 @@ TEST(SamplingInput, CapReachedIsAWarningWithTheFigures) {
   const SampledSurface s = make_test_surface(TestSurface::bump, 21, 1, 0.0);
   SamplingOptions options;
   options.resolution = 64;
+  options.flow = false;  // the relaxation's cap
   options.iteration_cap = 3;
   const SamplingGrid grid = sample(s, options, Backend::cpu);
   EXPECT_FALSE(grid.converged);

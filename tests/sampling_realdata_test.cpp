@@ -53,6 +53,34 @@ TEST_P(SamplingRealDataTest, AdaptiveIsUniformAndNeverWorse) {
   }
 }
 
+// Issue #18's bar at working resolutions: adaptive (the density flow) stops on its criterion
+// at N = 128 and 256 (and 512 on SheenCloth), below regular, with no folded cell, in at most 3 s
+// at 256 (wall time, asserted loosely at 3x for a loaded machine; docs/SAMPLING.md has the figures).
+TEST_P(SamplingRealDataTest, AdaptiveConvergesAtWorkingResolutions) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(path, GetParam().file);
+  const LoadedSurface loaded = load_sampled_surface(path, GetParam().mesh);
+  std::vector<uint32_t> resolutions = {128, 256};
+  if (std::string(GetParam().file).find("SheenCloth") != std::string::npos) resolutions.push_back(512);
+  for (uint32_t n : resolutions) {
+    SamplingOptions options;
+    options.resolution = n;
+    const SamplingGrid grid = sample(loaded.surface, options, Backend::gpu);
+    const SamplingMeasures m = measure(loaded.surface, grid, false);
+    SamplingOptions regular_options = options;
+    regular_options.mode = SamplingMode::regular;
+    const SamplingMeasures regular =
+        measure(loaded.surface, sample(loaded.surface, regular_options, Backend::gpu), false);
+    std::printf("%-26s N = %4u adaptive %.4f (regular %.4f), folded %llu, %u rounds and sweeps, %.0f ms\n",
+                GetParam().file, n, m.uniformity, regular.uniformity, (unsigned long long)m.folded_cells,
+                grid.iterations(), grid.ms);
+    EXPECT_TRUE(grid.converged) << "N = " << n;
+    EXPECT_LE(m.uniformity, 0.01) << "N = " << n;
+    EXPECT_LE(m.uniformity, regular.uniformity + 1e-4) << "N = " << n;  // flat: both ~1e-6
+    EXPECT_EQ(m.folded_cells, 0u) << "N = " << n;
+    if (n == 256) EXPECT_LT(grid.ms, 9000.0);
+  }
+}
+
 // Every disc of ../shared/data (README.md there): the seven of docs/SAMPLING.md's table.
 INSTANTIATE_TEST_SUITE_P(Discs, SamplingRealDataTest,
                          ::testing::Values(Disc{"nefertiti.off"}, Disc{"mushroom.off"},

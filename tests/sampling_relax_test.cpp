@@ -213,6 +213,7 @@ TEST_F(SamplingRelaxTest, GpuAndCpuSampleTheSameGrid) {
   const SampledSurface surface = make_test_surface(TestSurface::cap, 33, 5, 0.3);
   SamplingOptions options;
   options.resolution = 64;
+  options.flow = false;            // the relaxation's kernels
   options.gpu_min_resolution = 0;  // every level on the GPU
   const SamplingGrid cpu = sample(surface, options, Backend::cpu);
   const SamplingGrid gpu_grid = sample(surface, options, Backend::gpu);
@@ -237,6 +238,7 @@ TEST_F(SamplingRelaxTest, GpuBackendRunsLevelsBelowItsMinimumOnTheCpu) {
   const SampledSurface surface = make_test_surface(TestSurface::cap, 33, 5, 0.3);
   SamplingOptions options;
   options.resolution = 64;
+  options.flow = false;  // the relaxation's levels
   options.gpu_min_resolution = 32;
   const SamplingGrid hybrid = sample(surface, options, Backend::gpu);
   options.gpu_min_resolution = 0;

@@ -132,6 +132,12 @@ void register_bench_stage(BenchStage stage) {
 const std::map<std::string, BenchStage>& bench_stages() {
   return bench_registry();
 }
+bool parse_adaptive_method(const std::string& text) {
+  if (text == "flow") return true;
+  if (text == "relaxation") return false;
+  throw UsageError("--method '" + text + "': expected flow or relaxation");
+}
+
 std::array<uint32_t, 4> parse_corners(const std::string& option, const std::string& text) {
   const std::string usage = "--" + option + " takes exactly 4 vertex indices a,b,c,d (got '" + text + "')";
   std::array<uint32_t, 4> corners{};

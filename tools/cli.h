@@ -67,6 +67,9 @@ void print_json(const std::string& text);
 // parameterization, in boundary order); throws UsageError naming the option.
 std::array<uint32_t, 4> parse_corners(const std::string& option, const std::string& text);
 
+// `--method` of adaptive sampling: "flow" (true) or "relaxation" (false); throws UsageError.
+bool parse_adaptive_method(const std::string& text);
+
 }  // namespace meshwave::cli
 
 namespace meshwave::cli {

@@ -13,6 +13,7 @@
 
 #include "host/common/errors.h"
 #include "host/common/files.h"
+#include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
 #include "host/sampling/measures.h"
@@ -49,6 +50,7 @@ int run_bench_sampling(const Args& args) {
   sampling::SamplingOptions options;
   options.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
   options.resolution = uint32_t(std::clamp<long long>(args.int_or("resolution", 512), 0, 1 << 20));
+  options.flow = parse_adaptive_method(args.value_or("method", "flow"));
   const long long cap = args.int_or("iterations", options.iteration_cap);
   if (cap < 0 || cap > 10'000'000) throw UsageError("--iterations must be an iteration cap per level >= 0");
   options.iteration_cap = uint32_t(cap);
@@ -67,6 +69,8 @@ int run_bench_sampling(const Args& args) {
   report["vertices"] = loaded.surface.positions.size();
   report["triangles"] = loaded.surface.triangles.size();
   report["mode"] = sampling::to_string(options.mode);
+  report["method"] = options.mode == sampling::SamplingMode::adaptive && options.flow ? "flow" : "relaxation";
+  report["host_threads"] = host_threads();
   report["resolution"] = options.resolution;
   report["runs"] = runs;
   report["iteration_cap"] = options.iteration_cap;
@@ -110,7 +114,8 @@ int run_bench_sampling(const Args& args) {
     const sampling::SamplingMeasures m = sampling::measure(loaded.surface, grid, false);
     nlohmann::json levels = nlohmann::json::array();
     for (const auto& l : grid.levels)
-      levels.push_back({{"resolution", l.resolution},
+      levels.push_back({{"method", sampling::to_string(l.method)},
+                        {"resolution", l.resolution},
                         {"iterations", l.iterations},
                         {"converged", l.converged},
                         {"backend", to_string(l.backend)},
@@ -155,7 +160,7 @@ int run_bench_sampling(const Args& args) {
 
 const BenchRegistrar registrar({
     "sampling",
-    "whole adaptive relaxation (all levels), GPU vs single-threaded CPU reference",
+    "whole adaptive sampling (flow or relaxation, all levels), GPU vs CPU reference",
     run_bench_sampling,
 });
 

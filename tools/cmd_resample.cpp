@@ -44,6 +44,16 @@ int run_resample(const Args& args) {
   if (levels < 0 || levels > 12) throw UsageError("--levels must be in [0, 12] (0: from 16 x 16 up)");
   options.levels = uint32_t(levels);
   if (args.flag("chord-coarse")) options.patch_density = false;
+  options.flow = parse_adaptive_method(args.value_or("method", "flow"));
+  const long long flow_rounds = args.int_or("flow-rounds", options.flow_options.max_rounds);
+  if (flow_rounds < 0 || flow_rounds > 10000) throw UsageError("--flow-rounds must be in [0, 10000]");
+  options.flow_options.max_rounds = uint32_t(flow_rounds);
+  options.flow_options.damping = args.double_or("flow-damping", options.flow_options.damping);
+  options.flow_options.smoothing_step = args.double_or("smoothing-step", options.flow_options.smoothing_step);
+  options.flow_options.smoothing_sweeps =
+      uint32_t(args.int_or("smoothing-sweeps", options.flow_options.smoothing_sweeps));
+  if (!(options.flow_options.damping > 0 && options.flow_options.damping <= 1))
+    throw UsageError("--flow-damping must be in (0, 1]");
   const long long stall = args.int_or("coarse-stall", options.coarse_stall_window);
   if (stall < 0 || stall > 10'000'000) throw UsageError("--coarse-stall must be a window of iterations >= 0");
   options.coarse_stall_window = uint32_t(stall);
@@ -106,8 +116,10 @@ int run_resample(const Args& args) {
   if (args.flag("json")) {
     nlohmann::json levels_json = nlohmann::json::array();
     for (const auto& l : grid.levels)
-      levels_json.push_back({{"resolution", l.resolution},
+      levels_json.push_back({{"method", sampling::to_string(l.method)},
+                             {"resolution", l.resolution},
                              {"iterations", l.iterations},
+                             {"retries", l.retries},
                              {"converged", l.converged},
                              {"stalled", l.stalled},
                              {"coarse_budget", l.budget},
@@ -162,7 +174,13 @@ const CommandRegistrar registrar({
     {
         {"sampling", "MODE", "regular, zhou, adaptive (default) or adaptive-literal"},
         {"resolution", "N", "grid side, a power of two in [64, 4096] (default 256)"},
-        {"iterations", "K", "iteration cap per level (default 1500)"},
+        {"method", "flow|relaxation",
+         "adaptive: the density flow (default) or the relaxation coarse to fine (docs/SAMPLING.md)"},
+        {"flow-rounds", "K", "flow: rounds at most in each cycle of the finest level (default 8)"},
+        {"flow-damping", "X", "flow: step of the finest level's rounds after its first (default 0.5)"},
+        {"smoothing-step", "X", "flow: step factor of the finest level's area sweeps (default 1.3)"},
+        {"smoothing-sweeps", "K", "flow: area sweeps at most on the finest level (default 64)"},
+        {"iterations", "K", "relaxation: iteration cap per level (default 1500)"},
         {"levels", "L", "coarse-to-fine levels (default 0: from 16 x 16 up, log2(N/16)+1 levels)"},
         {"chord-coarse", "", "coarse levels on chord quads instead of the patch density (comparison)"},
         {"coarse-stall", "K",

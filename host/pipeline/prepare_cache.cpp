@@ -214,8 +214,10 @@ void write_raw_entries(const std::filesystem::path& file, const PrepareCacheKey&
         w.put(l.iterations);
         for (bool b : {l.converged, l.stalled, l.budget}) w.put(uint8_t(b));
         w.put(uint8_t(l.backend == Backend::gpu));
+        w.put(uint8_t(l.method == sampling::LevelMethod::flow));
         for (double d : {l.first_error, l.error, l.max_step, l.ms}) w.put(d);
         w.put(l.submissions);
+        w.put(l.retries);
       }
       out.put(uint64_t(w.bytes.size()));
       out.bytes.insert(out.bytes.end(), w.bytes.begin(), w.bytes.end());
@@ -307,11 +309,13 @@ std::vector<PreparedEntry> read_prepare_cache_entries(const std::filesystem::pat
         level.stalled = r.get<uint8_t>() != 0;
         level.budget = r.get<uint8_t>() != 0;
         level.backend = r.get<uint8_t>() ? Backend::gpu : Backend::cpu;
+        level.method = r.get<uint8_t>() ? sampling::LevelMethod::flow : sampling::LevelMethod::relaxation;
         level.first_error = r.get<double>();
         level.error = r.get<double>();
         level.max_step = r.get<double>();
         level.ms = r.get<double>();
         level.submissions = r.get<uint32_t>();
+        level.retries = r.get<uint32_t>();
         grid.levels.push_back(level);
       }
       if (r.remaining() != 0) throw InputError(name + ": corrupt prepare cache (grid trailing bytes)");

@@ -40,7 +40,7 @@
 
 namespace meshwave {
 
-inline constexpr uint32_t kPrepareCacheVersion = 3;
+inline constexpr uint32_t kPrepareCacheVersion = 4;
 inline constexpr const char* kPrepareCacheFile = "prepare.cache";
 
 // What a cache is made from: the input's content hash and the options.

@@ -90,6 +90,10 @@ const char* to_string(SamplingMode mode) {
   return "?";
 }
 
+const char* to_string(LevelMethod method) {
+  return method == LevelMethod::flow ? "flow" : "relaxation";
+}
+
 uint32_t SamplingGrid::iterations() const {
   uint32_t total = 0;
   for (const auto& level : levels) total += level.iterations;
@@ -289,7 +293,48 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
       locate_gpu(gpu::Context::shared(), locations, u, data.index, false);
     else
       locate_cpu(locations, u, data.index, false);
-  } else {
+  }
+  // adaptive: the flow first; where it does not reach the criterion the relaxation runs too,
+  // and the better grid is kept.
+  bool relax = options.mode != SamplingMode::regular;
+  std::vector<glm::vec2> flow_u;
+  std::vector<Location> flow_locations;
+  double flow_error = 0;
+  std::size_t flow_level = 0;
+  if (options.mode == SamplingMode::adaptive && options.flow) {
+    u.assign(std::size_t(n) * n, glm::vec2(0.0f));
+    locations.assign(u.size(), Location{kNoTriangle, 0, 0, 0});
+    EqualizeOptions flow = options.flow_options;
+    flow.epsilon = options.epsilon;
+    const EqualizeResult r = equalize_density(u, locations, data, n, flow);
+    for (const EqualizeLevel& level : r.levels) {
+      LevelReport report;
+      report.method = LevelMethod::flow;
+      report.backend = Backend::cpu;
+      report.resolution = level.nodes;
+      report.iterations = level.rounds + level.sweeps;
+      report.retries = level.halvings;
+      report.first_error = level.first_error;
+      report.error = level.error;
+      report.ms = level.ms;
+      report.converged = level.nodes < n || r.converged;
+      grid.levels.push_back(report);
+    }
+    relax = !r.converged;
+    if (relax) {
+      // The relaxation's levels carry the verdict unless the flow's grid is kept (below).
+      grid.levels.back().converged = true;
+      flow_level = grid.levels.size() - 1;
+      flow_u = u;
+      flow_locations = locations;
+      flow_error = r.error;
+      std::ostringstream line;
+      line << "the density flow stopped at criterion " << r.error << " (threshold " << options.epsilon
+           << "); the relaxation runs too and the better grid is kept";
+      progress("sampling", line.str());
+    }
+  }
+  if (relax) {
     const uint32_t levels = level_count(options);
     uint32_t level_n = n >> (levels - 1);
     const bool patch = options.patch_density && levels > 1 && options.mode != SamplingMode::adaptive_literal;
@@ -384,6 +429,20 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
       }
     }
   }
+  if (!flow_u.empty()) {
+    const double relaxed_error = grid.levels.back().error;
+    if (flow_error <= relaxed_error) {
+      u = std::move(flow_u);
+      locations = std::move(flow_locations);
+      grid.converged = false;
+      grid.levels[flow_level].converged = false;
+      grid.warnings.clear();
+      std::ostringstream warning;
+      warning << "the density flow stopped at criterion " << flow_error << " (threshold " << options.epsilon
+              << "), the relaxation at " << relaxed_error << "; the flow's grid is kept";
+      grid.warnings.push_back(warning.str());
+    }
+  }
   grid.uv.resize(u.size());
   for (std::size_t i = 0; i < u.size(); ++i) grid.uv[i] = glm::dvec2(u[i]);
   grid.locations = std::move(locations);
@@ -397,6 +456,13 @@ std::string grid_key(const SamplingOptions& o, Backend backend) {
   key.precision(17);
   key << "mode=" << to_string(o.mode) << ";n=" << o.resolution << ";backend=" << to_string(backend);
   if (o.mode == SamplingMode::regular) return key.str();
+  if (o.mode == SamplingMode::adaptive && o.flow) {
+    const EqualizeOptions& f = o.flow_options;
+    key << ";flow=" << f.first_nodes << "," << f.coarse_rounds << "," << f.max_rounds << "," << f.damping
+        << "," << f.min_gain << "," << f.max_raster << "," << f.max_cells_per_step << "," << f.max_steps
+        << "," << f.max_halvings << ";epsilon=" << o.epsilon;
+    return key.str();
+  }
   key << ";levels=" << o.levels << ";patch=" << o.patch_density << "," << o.patch_samples
       << ";coarse=" << o.coarse_stall_window << "," << o.coarse_stall_improvement << ","
       << o.coarse_iteration_cap << ";lambda=" << o.lambda << ";beta=" << o.beta << ";p=" << o.p_relative

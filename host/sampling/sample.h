@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "host/common/backend.h"
+#include "host/sampling/equalize.h"
 #include "host/sampling/locate.h"
 #include "host/sampling/relax.h"
 
@@ -51,6 +52,12 @@ struct SamplingOptions {
   SamplingMode mode = SamplingMode::adaptive;
   // Grid side N: a power of two in [64, 4096].
   uint32_t resolution = 256;
+  // adaptive: equalize the density by the flow of host/sampling/equalize.h (the default: it
+  // reaches the criterion at N = 128..512 where the relaxation ended on its cap,
+  // docs/SAMPLING.md "The flow"); false: the relaxation below, coarse to fine.
+  bool flow = true;
+  // The flow's options (its epsilon is `epsilon` below).
+  EqualizeOptions flow_options;
   // Number of coarse-to-fine levels (N / 2^(levels-1) ... N); 0: automatic,
   // from a 16 x 16 grid up (levels = log2(N / 16) + 1: 3 at N = 64, 6 at N = 512).
   uint32_t levels = 0;
@@ -117,10 +124,16 @@ struct SamplingOptions {
   uint32_t gpu_min_resolution = 64;
 };
 
+// How a level moved its grid.
+enum class LevelMethod { relaxation, flow };
+const char* to_string(LevelMethod method);
+
 // What one level did.
 struct LevelReport {
-  uint32_t resolution = 0;
-  uint32_t iterations = 0;         // relaxation steps taken
+  LevelMethod method = LevelMethod::relaxation;
+  uint32_t resolution = 0;         // grid side (flow: the map's nodes per side)
+  uint32_t iterations = 0;         // relaxation steps taken (flow: rounds kept)
+  uint32_t retries = 0;            // flow: rounds retried because their grid folded
   bool converged = true;           // stopped on its criterion, stall or budget (false: on the cap)
   bool stalled = false;            // a coarse level that stopped on its stall criterion (converged too)
   bool budget = false;             // a coarse level that stopped on coarse_iteration_cap (converged too)

@@ -1,0 +1,141 @@
+// Density-equalizing flow of the sampling grid: adaptive sampling's default (DESIGN.md §4,
+// the paper's §3 aim — samples uniform on the surface; docs/SAMPLING.md "The flow").
+//
+// The relaxation (relax.h) moves each sample towards a weighted mean of its four
+// neighbours. It removes a density error a few cells wide in a few steps, one that spans the
+// square in O(N^2) steps: at N = 256 on a scan with ears it ended on its cap
+// (mannequin-devil: 0.027). The flow corrects the whole error at once.
+//
+// The grid is a map Phi from the index square (node i at xi_i = i / (N-1)) to uv, piecewise
+// linear over the grid's triangles (diagonal (x,y)-(x+1,y+1)). Let a(xi) be the surface area
+// per unit xi-area, piecewise constant over the N x N lattice's chord quads, g = a / mean(a).
+// The map Psi that pushes the uniform density onto g (Moser's deformation method; Liao and
+// Anderson 1992, "A new approach to grid generation") is the time-1 flow of
+//     dx/dt = -grad psi(x) / ((1 - t) + t g(x)),   Laplace(psi) = g - 1,   d psi/dn = 0,
+// and a(Psi(xi)) det DPsi(xi) = mean(a): the grid Phi(Psi(xi_i)) cuts every cell to the same
+// area, up to how the surface curves inside a cell. A round solves psi on an R x R raster by
+// cosine transforms, integrates every node with RK4 (steps sized per node), composes, and
+// re-measures. The map runs coarse to fine (32, 64, ..., N nodes, each level measured on the
+// N x N lattice, so a coarse map already equalizes what the finest grid will measure); the
+// finest level's later rounds take a damped step (the surface answers a move more strongly
+// than the piecewise-linear map predicts: undamped, mannequin-devil stalled at 0.0077).
+// Fold-free by construction: the flow of a Lipschitz field is a bijection that keeps the
+// square's sides (zero normal velocity), and a round whose discrete grid folds anyway is
+// retried with g moved halfway towards 1 (never kept folded).
+#pragma once
+
+#include <cstdint>
+#include <glm/vec2.hpp>
+#include <span>
+#include <vector>
+
+#include "host/sampling/locate.h"
+#include "host/sampling/relax.h"
+
+namespace meshwave::sampling {
+
+struct EqualizeOptions {
+  // Stop once the criterion |R|^-1 sum |D - mean D| / mean D (paper Eq. 3 on the quad
+  // density, DESIGN.md §4) is below this.
+  double epsilon = 0.005;
+  // The map's first level has first_nodes^2 nodes (doubled up to N).
+  uint32_t first_nodes = 32;
+  // Rounds at most on each coarse level, and in each cycle of the finest.
+  uint32_t coarse_rounds = 3;
+  uint32_t max_rounds = 8;
+  // A round whose full field folds at every step or does not lower the criterion is retried
+  // with g clipped to [1/(2 clip), 2 clip], then to [1/clip, clip] (a bounded change): where
+  // the surface is stretched thousands of times (a cut closed surface: the bunny's g spans
+  // 0.006..113 at N = 256) the whole map in one round folds, and its halvings made it worse.
+  // 0: never clipped (the default: with clipping on, mushroom and mannequin-devil lost rounds at
+  // the coarse levels and SimpleSparseAccessor at 128 did not reach the criterion).
+  double round_clip = 0.0;
+  // Step of the finest level's rounds after its first: g moved to 1 + damping (g - 1).
+  double damping = 0.5;
+  // A level ends when a round lowers the criterion by less than this fraction.
+  double min_gain = 0.02;
+  // Poisson raster side: 2 x the map's nodes per side (a power of two), at most max_raster.
+  uint32_t max_raster = 2048;
+  // RK4: a node moves at most this many node spacings per step, in at most max_steps steps.
+  double max_cells_per_step = 0.5;
+  uint32_t max_steps = 512;
+  // Retries of a round whose grid folds, each with g moved halfway towards 1; also the
+  // halvings of a smoothing step that would fold.
+  uint32_t max_halvings = 4;
+  // Then, on the finest level, Gauss-Newton sweeps on the cells' areas (smooth_areas), at
+  // most smoothing_sweeps, checked every sweeps_per_check, with this step factor.
+  uint32_t smoothing_sweeps = 64;
+  uint32_t sweeps_per_check = 2;
+  double smoothing_step = 1.3;
+  // The sweeps of a cycle end when a check gains less than this fraction.
+  double smoothing_min_gain = 0.01;
+  // Cycles (flow rounds, then sweeps) at most on the finest level; they end when a cycle gains
+  // less than min_gain.
+  uint32_t max_cycles = 8;
+};
+
+// What one level of the map did.
+struct EqualizeLevel {
+  uint32_t nodes = 0;      // the map's nodes per side
+  uint32_t raster = 0;     // Poisson raster side
+  uint32_t rounds = 0;     // rounds kept
+  uint32_t halvings = 0;   // rounds retried because their grid folded
+  uint32_t sweeps = 0;     // smoothing sweeps (finest level)
+  double first_error = 0;  // criterion before the level's first round
+  double error = 0;        // criterion after its last kept round
+  double ms = 0;
+};
+
+struct EqualizeResult {
+  std::vector<EqualizeLevel> levels;
+  double first_error = 0;  // criterion of the regular grid
+  double error = 0;        // criterion of the final grid
+  bool converged = false;  // error <= epsilon
+  uint32_t rounds() const;
+};
+
+// The flow's field on an r x r raster of the index square: psi's gradient at the (r+1)^2
+// nodes and g at the r^2 cell centres, both interpolated bilinearly.
+struct FlowField {
+  uint32_t r = 0;
+  std::vector<glm::dvec2> gradient;  // node (k, l) at l*(r+1) + k, position (k/r, l/r)
+  std::vector<double> g;             // cell (k, l) at l*r + k, centre ((k+1/2)/r, (l+1/2)/r)
+  double min_g = 1;
+  glm::dvec2 gradient_at(glm::dvec2 p) const;
+  double g_at(glm::dvec2 p) const;
+};
+
+// Neumann Poisson solve on an r x r cell-centred raster of [0,1]^2 (r a power of two >= 2):
+// out = psi with Laplace(psi) = rhs - mean(rhs) (5-point, spacing 1/r), mean(psi) = 0.
+// Exact to rounding (cosine transforms, double).
+void solve_neumann_poisson(std::span<double> out, std::span<const double> rhs, uint32_t r);
+
+// The field of a lattice whose (m-1)^2 cells have areas `area` (row-major), on an r x r raster,
+// g clipped to [1/clip, clip] and renormalized to mean 1 (clip <= 1: not clipped).
+FlowField flow_field(std::span<const double> area, uint32_t m, uint32_t r, double clip = 0);
+
+// One round's nodes: every node xi_i of the n x n map `nodes` flowed to eta_i through `field`
+// with g moved to 1 + alpha (g - 1) (RK4, each node's steps sized by its own speed), mapped
+// through `nodes` (piecewise linear). Border nodes stay on their side, corners stay.
+void flow_nodes(std::span<glm::vec2> out, std::span<const glm::vec2> nodes, uint32_t n,
+                const FlowField& field, double alpha, const EqualizeOptions& options);
+
+// Gauss-Seidel sweeps over the n x n grid `u` (with its `locations` and 3D `points`, all
+// in/out): each sample takes a Gauss-Newton step (times lambda) on the squared deviation of its
+// four quads' chord areas from their mean, through the surface's Jacobian at the sample, within
+// a third of its nearest neighbour's distance and halved against folds; border samples move
+// along their side, corners stay. Returns the criterion after the sweeps.
+double smooth_areas(std::span<glm::vec2> u, std::span<Location> locations, std::span<glm::vec4> points,
+                    const SurfaceData& surface, uint32_t n, uint32_t sweeps, double lambda,
+                    uint32_t max_halvings);
+
+// The criterion of an n x n grid of 3D points (xyz of each vec4): the relaxation's with T = mean D.
+double density_criterion(std::span<const glm::vec4> points, uint32_t n);
+
+// Equalizes the n x n grid: `u` (out, index y*n + x) and `locations` (out: the samples in
+// `surface`). Starts from the regular grid. Host code, the same for both backends;
+// deterministic whatever the thread count.
+EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> locations,
+                                const SurfaceData& surface, uint32_t n, const EqualizeOptions& options);
+
+}  // namespace meshwave::sampling

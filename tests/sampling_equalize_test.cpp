@@ -1,0 +1,164 @@
+// The density-equalizing flow (host/sampling/equalize.h): its Poisson solver against the
+// 5-point Neumann Laplacian it inverts, and the grid it finds against the equal-area grid
+// known in closed form for a separable map.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+#include "host/common/errors.h"
+#include "host/common/parallel.h"
+#include "host/sampling/equalize.h"
+#include "host/sampling/measures.h"
+#include "host/sampling/sample.h"
+#include "tests/support/test_support.h"
+
+namespace meshwave::sampling {
+namespace {
+
+uint32_t test_seed() {
+  if (const char* replay = std::getenv("MESHWAVE_TEST_SEED"))
+    return uint32_t(std::strtoul(replay, nullptr, 10));
+  return 20261218u;
+}
+
+TEST(SamplingEqualizeTest, PoissonInvertsTheNeumannLaplacian) {
+  const uint32_t seed = test_seed();
+  SCOPED_TRACE("MESHWAVE_TEST_SEED=" + std::to_string(seed));
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> value(0.0, 4.0);
+  for (uint32_t r : {2u, 8u, 64u}) {
+    std::vector<double> rhs(std::size_t(r) * r), psi(rhs.size());
+    double mean = 0;
+    for (double& v : rhs) mean += (v = value(rng));
+    mean /= double(rhs.size());
+    solve_neumann_poisson(psi, rhs, r);
+    double psi_mean = 0, max_error = 0;
+    std::size_t first_bad = SIZE_MAX;
+    for (uint32_t y = 0; y < r; ++y)
+      for (uint32_t x = 0; x < r; ++x) {
+        auto at = [&](int xx, int yy) {
+          xx = std::clamp(xx, 0, int(r) - 1);  // ghost cells mirror the border (zero flux)
+          yy = std::clamp(yy, 0, int(r) - 1);
+          return psi[std::size_t(yy) * r + xx];
+        };
+        const double laplacian = (at(x + 1, y) + at(x - 1, y) + at(x, y + 1) + at(x, y - 1) - 4 * at(x, y)) *
+                                 double(r) * double(r);
+        const double error = std::abs(laplacian - (rhs[std::size_t(y) * r + x] - mean));
+        if (error > 1e-8 && first_bad == SIZE_MAX) first_bad = std::size_t(y) * r + x;
+        max_error = std::max(max_error, error);
+        psi_mean += at(x, y);
+      }
+    EXPECT_LT(max_error, 1e-8) << "r = " << r << ", first cell over: " << first_bad;
+    EXPECT_NEAR(psi_mean / double(rhs.size()), 0.0, 1e-12) << "r = " << r;
+  }
+  std::vector<double> bad(12), out(12);
+  EXPECT_THROW(solve_neumann_poisson(out, bad, 3), InputError);
+}
+
+// A plane over the square whose map compresses one axis: x = phi(u), y = v, phi(t) =
+// (e^{k t} - 1) / (e^k - 1) sampled at the mesh's vertices (piecewise linear in between). The
+// surface area per uv area is phi'(u), so the equal-area grid is known: node (i, j) at
+// (phi^-1(i / (N-1)), j / (N-1)), phi^-1 of the piecewise linear phi. (With both axes
+// compressed the equal-area grid is not unique: the flow finds another than the separable one.)
+struct SeparableSheet {
+  SampledSurface surface;
+  std::vector<double> knots;  // phi at the mesh's vertex coordinates t_k = k / (side - 1)
+  double inverse(double value) const {
+    const std::size_t side = knots.size();
+    const auto it = std::upper_bound(knots.begin(), knots.end(), value);
+    const std::size_t k = std::clamp<std::size_t>(std::size_t(it - knots.begin()), 1, side - 1) - 1;
+    const double t = (value - knots[k]) / (knots[k + 1] - knots[k]);
+    return (double(k) + t) / double(side - 1);
+  }
+};
+
+SeparableSheet separable_sheet(uint32_t side, double k) {
+  SeparableSheet sheet;
+  for (uint32_t i = 0; i < side; ++i) {
+    const double t = double(i) / double(side - 1);
+    sheet.knots.push_back((std::exp(k * t) - 1) / (std::exp(k) - 1));
+  }
+  for (uint32_t y = 0; y < side; ++y)
+    for (uint32_t x = 0; x < side; ++x) {
+      sheet.surface.uv.push_back({double(x) / (side - 1), double(y) / (side - 1)});
+      sheet.surface.positions.push_back({sheet.knots[x], double(y) / (side - 1), 0.0});
+    }
+  for (uint32_t y = 0; y + 1 < side; ++y)
+    for (uint32_t x = 0; x + 1 < side; ++x) {
+      const uint32_t a = y * side + x, b = a + 1, c = a + side + 1, d = a + side;
+      sheet.surface.triangles.push_back({a, b, c});
+      sheet.surface.triangles.push_back({a, c, d});
+    }
+  return sheet;
+}
+
+TEST(SamplingEqualizeTest, FlowFindsTheKnownEqualAreaGrid) {
+  const SeparableSheet sheet = separable_sheet(48, 3.0);  // phi' spans 20x: cells of 1/20 the area at u = 0
+  SamplingOptions options;
+  options.resolution = 64;
+  const SamplingGrid regular = [&] {
+    SamplingOptions o = options;
+    o.mode = SamplingMode::regular;
+    return sample(sheet.surface, o, Backend::cpu);
+  }();
+  const SamplingGrid grid = sample(sheet.surface, options, Backend::cpu);
+  const uint32_t n = options.resolution;
+  const SamplingMeasures m = measure(sheet.surface, grid, false);
+  const SamplingMeasures m_regular = measure(sheet.surface, regular, false);
+  std::printf("separable sheet N = %u: uniformity regular %.4f, flow %.4f, %u rounds and sweeps\n", n,
+              m_regular.uniformity, m.uniformity, grid.iterations());
+  EXPECT_TRUE(grid.converged);
+  EXPECT_GT(m_regular.uniformity, 0.3);
+  EXPECT_LE(m.uniformity, options.epsilon);
+  EXPECT_EQ(m.folded_cells, 0u);
+  ASSERT_FALSE(grid.levels.empty());
+  EXPECT_EQ(grid.levels.front().method, LevelMethod::flow);
+  // Every node within a tenth of a cell of the known grid; border nodes on their side.
+  const double cell = 1.0 / double(n - 1);
+  double max_error = 0;
+  std::size_t worst = 0;
+  for (uint32_t y = 0; y < n; ++y)
+    for (uint32_t x = 0; x < n; ++x) {
+      const std::size_t i = std::size_t(y) * n + x;
+      const glm::dvec2 expected(sheet.inverse(x * cell), y * cell);
+      const double error = std::max(std::abs(grid.uv[i].x - expected.x), std::abs(grid.uv[i].y - expected.y));
+      if (error > max_error) max_error = error, worst = i;
+      if (x == 0) EXPECT_EQ(grid.uv[i].x, 0.0) << i;
+      if (x == n - 1) EXPECT_EQ(grid.uv[i].x, 1.0) << i;
+      if (y == 0) EXPECT_EQ(grid.uv[i].y, 0.0) << i;
+      if (y == n - 1) EXPECT_EQ(grid.uv[i].y, 1.0) << i;
+    }
+  std::printf("largest distance from the known grid: %.3f cells at node %zu\n", max_error / cell, worst);
+  EXPECT_LT(max_error, 0.1 * cell) << "node " << worst;
+}
+
+TEST(SamplingEqualizeTest, SameGridForEveryThreadCount) {
+  const SeparableSheet sheet = separable_sheet(40, 2.0);
+  SamplingOptions options;
+  options.resolution = 128;
+  setenv("MESHWAVE_THREADS", "1", 1);
+  const SamplingGrid one = sample(sheet.surface, options, Backend::cpu);
+  setenv("MESHWAVE_THREADS", "3", 1);
+  const SamplingGrid three = sample(sheet.surface, options, Backend::cpu);
+  unsetenv("MESHWAVE_THREADS");
+  ASSERT_EQ(one.uv.size(), three.uv.size());
+  std::size_t first = SIZE_MAX;
+  for (std::size_t i = 0; i < one.uv.size() && first == SIZE_MAX; ++i)
+    if (one.uv[i] != three.uv[i]) first = i;
+  EXPECT_EQ(first, SIZE_MAX) << "first differing sample " << first;
+}
+
+TEST(SamplingEqualizeTest, RejectsMismatchedSizes) {
+  const SeparableSheet sheet = separable_sheet(8, 1.0);
+  const SurfaceData data = prepare_surface(sheet.surface);
+  std::vector<glm::vec2> u(10);
+  std::vector<Location> locations(10);
+  EXPECT_THROW(equalize_density(u, locations, data, 4, EqualizeOptions{}), InputError);
+}
+
+}  // namespace
+}  // namespace meshwave::sampling
