@@ -2,7 +2,9 @@
 // resampled.glb through the Khronos validator), and bad input exit codes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "tests/support/test_support.h"
@@ -101,6 +103,64 @@ TEST(CliResample, BadRelaxationParameters) {
   r = test::run_tool({"resample", input.string(), "--resolution", "64", "--step-shrink", "1", "--quiet"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("step shrink"), std::string::npos) << r.err;
+}
+
+// --feature-filter: the paper's claim in the JSON report. A tall bump near a corner of a flat
+// sheet (written here as OBJ), smooth-details=3 at N = 128: regular sampling flattens it,
+// adaptive sampling keeps most of it (host/pipeline/feature_loss.h; docs/SAMPLING.md).
+TEST(CliResample, FeatureFilterReportsThePeakLostPerMode) {
+  const auto dir = test::temp_dir("resample_feature");
+  const auto obj = dir / "bump_sheet.obj";
+  {
+    std::ofstream out(obj);
+    const int n = 97;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double x = double(i) / (n - 1), y = double(j) / (n - 1);
+        out << "v " << x << " " << y << " "
+            << 0.3 * std::exp(-((x - 0.75) * (x - 0.75) + (y - 0.75) * (y - 0.75)) / (2 * 0.05 * 0.05))
+            << "\n";
+      }
+    for (int j = 0; j + 1 < n; ++j)
+      for (int i = 0; i + 1 < n; ++i) {
+        const int a = j * n + i + 1, b = a + 1, c = a + n + 1, d = a + n;
+        out << "f " << a << " " << b << " " << c << "\nf " << a << " " << c << " " << d << "\n";
+      }
+  }
+  double lost[2] = {0, 0};
+  const char* modes[2] = {"regular", "adaptive"};
+  for (int m = 0; m < 2; ++m) {
+    const auto r =
+        test::run_tool({"resample", obj.string(), "--sampling", modes[m], "--resolution", "128",
+                        "--feature-filter", "smooth-details=3", "--backend", "cpu", "--json", "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_TRUE(j.contains("feature")) << r.out;
+    EXPECT_EQ(j["feature"]["filter"], "smooth-details=3");
+    EXPECT_GT(j["feature"]["height_before"].get<double>(), 0.25);
+    lost[m] = j["feature"]["lost"].get<double>();
+  }
+  std::printf("peak lost: regular %.3f, adaptive %.3f\n", lost[0], lost[1]);
+  EXPECT_GT(lost[0], 0.1);
+  EXPECT_LT(lost[1], 0.5 * lost[0]);
+}
+
+// A --resolution whose buffers do not fit in the memory available is refused before any
+// work, with both figures and exit code 1 (the figure is forced low through the variable).
+TEST(CliResample, ResolutionBeyondMemoryIsRefusedWithTheFigures) {
+  const auto dir = test::temp_dir("resample_memory");
+  setenv("MESHWAVE_AVAILABLE_MEMORY", "100000000", 1);
+  const auto r =
+      test::run_tool({"resample", (dir / "absent.obj").string(), "--resolution", "1024", "--quiet"});
+  const auto f = test::run_tool({"filter", (dir / "absent.obj").string(), "--filter", "smooth-details=2",
+                                 "--resolution", "1024", "-o", (dir / "out.glb").string(), "--quiet"});
+  unsetenv("MESHWAVE_AVAILABLE_MEMORY");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("--resolution 1024 needs about 0.2 GB"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("0.1 GB available"), std::string::npos) << r.err;
+  EXPECT_EQ(f.exit_code, 1) << f.err;
+  EXPECT_NE(f.err.find("needs about 1.0 GB"), std::string::npos) << f.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.glb"));
 }
 
 }  // namespace

@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "gltf_io/write.h"
 #include "host/common/backend.h"
 #include "host/common/errors.h"
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
+#include "host/pipeline/feature_loss.h"
 #include "host/sampling/measures.h"
 #include "host/sampling/sample.h"
 #include "host/sampling/samples_plot.h"
@@ -65,6 +67,9 @@ int run_resample(const Args& args) {
   const long long mesh_arg = args.int_or("mesh", -1);
   if (mesh_arg < -1 || mesh_arg > 1000000) throw UsageError("--mesh must be a mesh index >= 0");
   const auto output = args.value("output");
+  const auto feature_filter = args.value("feature-filter");
+  // resample keeps uv, locations and positions per sample (a session's ~1 KB with --feature-filter).
+  check_resolution_memory(options.resolution, args.value("feature-filter") ? kSessionBytesPerSample : 200.0);
   const sampling::SamplingOptions checked = options;  // validated before any work
   sampling::validate(
       sampling::SampledSurface{{{0, 0}, {1, 0}, {0, 1}}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}},
@@ -113,6 +118,22 @@ int run_resample(const Args& args) {
              "wrote " + (dir / "samples.png").string() + " and " + (dir / "resampled.glb").string());
   }
 
+  // The paper's claim (host/pipeline/feature_loss.h): how much of M's peak the filter removes here.
+  std::optional<pipeline::FeatureLoss> feature;
+  if (feature_filter) {
+    progress("resample", "filtering with " + *feature_filter + " to measure the peak's loss");
+    pipeline::FeatureLossOptions feature_options;
+    feature_options.filter = *feature_filter;
+    feature_options.session.sampling = options;
+    feature_options.session.backend = backend;
+    feature =
+        pipeline::feature_loss(Mesh{loaded.surface.positions, loaded.surface.triangles}, feature_options);
+    if (!args.flag("json"))
+      std::printf("feature: %s removes %.1f %% of the peak (vertex %u, height %.4g -> %.4g)\n",
+                  feature_filter->c_str(), 100 * feature->lost, feature->peak_vertex, feature->height_before,
+                  feature->height_after);
+  }
+
   if (args.flag("json")) {
     nlohmann::json levels_json = nlohmann::json::array();
     for (const auto& l : grid.levels)
@@ -128,6 +149,13 @@ int run_resample(const Args& args) {
                              {"max_step", l.max_step},
                              {"ms", l.ms}});
     nlohmann::json j;
+    if (feature) {
+      j["feature"] = {{"filter", *feature_filter},
+                      {"peak_vertex", feature->peak_vertex},
+                      {"height_before", feature->height_before},
+                      {"height_after", feature->height_after},
+                      {"lost", feature->lost}};
+    }
     j["input"] = input.string();
     j["mesh"] = loaded.mesh_index;
     j["sampling"] = {{"mode", sampling::to_string(options.mode)},
@@ -181,6 +209,8 @@ const CommandRegistrar registrar({
         {"smoothing-step", "X", "flow: step factor of the finest level's area sweeps (default 1.3)"},
         {"smoothing-sweeps", "K", "flow: area sweeps at most on the finest level (default 64)"},
         {"iterations", "K", "relaxation: iteration cap per level (default 1500)"},
+        {"feature-filter", "F",
+         "also filter the mesh with F (e.g. smooth-details=3) and report how much of its peak it removes"},
         {"levels", "L", "coarse-to-fine levels (default 0: from 16 x 16 up, log2(N/16)+1 levels)"},
         {"chord-coarse", "", "coarse levels on chord quads instead of the patch density (comparison)"},
         {"coarse-stall", "K",

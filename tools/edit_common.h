@@ -77,6 +77,7 @@ inline sampling::SamplingOptions sampling_options_from(const Args& args) {
   if (n < 64 || n > 4096 || (n & (n - 1)) != 0)
     throw UsageError("--resolution " + std::to_string(n) + ": expected a power of two in 64..4096");
   options.resolution = static_cast<uint32_t>(n);
+  check_resolution_memory(options.resolution, kSessionBytesPerSample);
   return options;
 }
 
