@@ -22,6 +22,17 @@ if(MESHWAVE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The libFuzzer harnesses of tests/fuzz (tools/fuzz.sh): clang only; every
+# library is built with the fuzzer's coverage instrumentation, ASan and UBSan.
+option(MESHWAVE_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang)" OFF)
+if(MESHWAVE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MESHWAVE_FUZZ needs clang (CXX=clang++): libFuzzer is part of clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # ---- dependencies: Debian packages only, nothing downloaded ----------------
 find_package(Vulkan REQUIRED)
@@ -74,6 +85,9 @@ meshwave_module(pipeline DEPS meshwave_fourier meshwave_synth meshwave_proxy mes
 meshwave_module(render DEPS meshwave_gpu meshwave_mesh meshwave_plot)
 
 add_subdirectory(tools)
+if(MESHWAVE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(MESHWAVE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

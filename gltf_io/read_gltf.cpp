@@ -5,6 +5,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
+#include <limits>
 #include <set>
 
 #include "gltf_io/gltf_common.h"
@@ -127,6 +128,14 @@ class Reader {
     if (value < 0) fail(what + "." + key + " is negative (" + std::to_string(value) + ")");
     return value;
   }
+  // integer() for a code that must fit an int (componentType, mode): a larger
+  // value would otherwise wrap into a valid code (2^32 + 5126 into FLOAT).
+  int code(const json& object, const char* key, const std::string& what, long long fallback = -1) const {
+    const long long value = integer(object, key, what, fallback);
+    if (value > std::numeric_limits<int>::max())
+      fail(what + "." + key + " = " + std::to_string(value) + " is out of range");
+    return static_cast<int>(value);
+  }
   // Index member: -1 when absent, error when it does not resolve.
   int reference(const json& object, const char* key, const std::string& what, const char* target) const {
     const long long value = integer(object, key, what);
@@ -245,7 +254,7 @@ class Reader {
       const std::string what = "accessor " + std::to_string(i);
       const json& a = object_at("accessors", i);
       AccessorInfo& info = accessors_[i];
-      info.component_type = static_cast<int>(integer(a, "componentType", what));
+      info.component_type = code(a, "componentType", what);
       if (component_size(info.component_type) == 0)
         fail(what + ": componentType " + std::to_string(info.component_type) +
              " is not a glTF component type");
@@ -303,7 +312,7 @@ class Reader {
     if (!s.contains("values") || !s["values"].is_object()) fail(what + ".values is missing");
     const json& indices = s["indices"];
     const json& values = s["values"];
-    info.sparse_index_type = static_cast<int>(integer(indices, "componentType", what + ".indices"));
+    info.sparse_index_type = code(indices, "componentType", what + ".indices");
     if (info.sparse_index_type != kUnsignedByte && info.sparse_index_type != kUnsignedShort &&
         info.sparse_index_type != kUnsignedInt)
       fail(what + ".indices: componentType " + std::to_string(info.sparse_index_type) +
@@ -534,7 +543,7 @@ class Reader {
         PrimitiveInfo& info = lm.primitives[p];
         const std::string what = mesh_what + " primitive " + std::to_string(p);
         const json& prim = primitives[p];
-        info.mode = static_cast<int>(integer(prim, "mode", what, 4));
+        info.mode = code(prim, "mode", what, 4);
         if (info.mode > 6)
           fail(what + ": mode " + std::to_string(info.mode) + " is not a glTF primitive mode");
         static const char* kModes[] = {"POINTS",    "LINES",          "LINE_LOOP",   "LINE_STRIP",

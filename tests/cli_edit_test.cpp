@@ -197,6 +197,14 @@ TEST(CliEdit, BadInputExitsOneAndWritesNothing) {
              1, "original[0].bands");
   expect_bad({"edit", input.string(), "--edits", fine_edits, "--filter", "sharpen", "-o", output.string()}, 1,
              "sharpen");
+  // A number too large for a double (found by tests/fuzz): exit 1 with the file's name, not 3.
+  const auto overflow = write_text(dir / "huge.json", R"([{"select": "all", "translate": [1e999, 0, 1]}])");
+  expect_bad({"edit", input.string(), "--edits", overflow, "-o", output.string()}, 1,
+             "huge.json: not valid JSON (number overflow");
+  const auto overflow_filter = write_text(dir / "huge_filter.json", R"({"original": 1e400})");
+  expect_bad(
+      {"edit", input.string(), "--edits", fine_edits, "--filter", overflow_filter, "-o", output.string()}, 1,
+      "huge_filter.json: not valid JSON (number overflow");
   const auto out_of_range =
       write_text(dir / "range.json", R"([{"select": {"indices": [99999]}, "translate": [0, 0, 1]}])");
   expect_bad({"edit", input.string(), "--edits", out_of_range, "-o", output.string()}, 1, "index 99999");

@@ -5,10 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <random>
-
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
+#include <random>
+#include <tuple>
 
 #include "host/common/errors.h"
 #include "host/mesh/io.h"
@@ -177,7 +177,7 @@ TEST(MeshIo, TriangleStripsAndFansBecomeTriangles) {
   const auto dir = test::temp_dir("strips");
   const std::vector<std::vector<std::uint16_t>> index_lists = {
       {3, 0, 4, 1, 5, 2, 2, 6, 6, 3, 7, 4, 8, 5},  // mode 5
-      {4, 0, 1, 2, 5, 8, 7, 6, 3, 0},             // mode 6
+      {4, 0, 1, 2, 5, 8, 7, 6, 3, 0},              // mode 6
   };
   for (int k = 0; k < 2; ++k) {
     const int mode = 5 + k;
@@ -201,7 +201,8 @@ TEST(MeshIo, TriangleStripsAndFansBecomeTriangles) {
     EXPECT_TRUE(r.is_disc) << "mode " << mode;
     for (std::size_t t = 0; t < lm.mesh.triangles.size(); ++t) {
       const glm::uvec3 tri = lm.mesh.triangles[t];
-      const glm::dvec3 a = lm.mesh.positions[tri.x], b = lm.mesh.positions[tri.y], c = lm.mesh.positions[tri.z];
+      const glm::dvec3 a = lm.mesh.positions[tri.x], b = lm.mesh.positions[tri.y],
+                       c = lm.mesh.positions[tri.z];
       const double twice_area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
       EXPECT_GT(twice_area, 0.5) << "mode " << mode << " triangle " << t << " is not counter-clockwise";
     }
@@ -219,7 +220,7 @@ TEST(MeshIo, TriangleStripsAndFansBecomeTriangles) {
   }
 }
 
-// OpenMesh's OFF reader rejects `#` comments; the loader strips them first.
+// OFF comments (`#` to the end of a line) are allowed anywhere.
 TEST(MeshIo, OffCommentsAreAllowed) {
   const auto dir = test::temp_dir("off_comments");
   test::write_text(dir / "commented.off",
@@ -231,6 +232,111 @@ TEST(MeshIo, OffCommentsAreAllowed) {
   EXPECT_EQ(r.faces, 2u);
   EXPECT_TRUE(r.is_disc);
   EXPECT_EQ(asset.meshes[0].mesh.positions[3], glm::dvec3(0, 1, 0));
+}
+
+// The same square (4 corners and a raised centre, 4 triangles) in every form
+// the OFF, OBJ and PLY readers take: ASCII and binary, both PLY byte orders,
+// extra properties, elements and list properties read past, CRLF line ends,
+// OBJ references with texture and normal indices, negative and forward ones.
+TEST(MeshIo, OffObjPlyReadTheSameSquare) {
+  const auto dir = test::temp_dir("off_obj_ply");
+  const std::vector<glm::dvec3> corners = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 0.25}};
+  const std::string vertices = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 0.5 0.25\n";
+  test::write_text(dir / "ascii.off", "OFF\n5 4 0\n" + vertices + "3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n");
+  test::write_text(dir / "normals.off",
+                   "NOFF\n5 4 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n1 1 0 0 0 1\n0 1 0 0 0 1\n"
+                   "0.5 0.5 0.25 0 0 1\n3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n");
+  {
+    std::string bin = "OFF BINARY\n";
+    auto u32 = [&](std::uint32_t v) { bin.append(reinterpret_cast<const char*>(&v), 4); };
+    u32(5), u32(4), u32(0);
+    for (const auto& c : corners)
+      for (int k = 0; k < 3; ++k) {
+        const float f = float(c[k]);
+        bin.append(reinterpret_cast<const char*>(&f), 4);
+      }
+    for (std::uint32_t f : {0u, 1u, 2u, 3u}) u32(3), u32(f), u32((f + 1) % 4), u32(4);
+    test::write_text(dir / "binary.off", bin);
+  }
+  test::write_text(
+      dir / "square.obj",
+      "# square\r\no square\r\nvt 0 0\r\nvn 0 0 1\r\nf 1/1/1 2/1/1 5/1/1\r\n"  // a forward reference
+      "v 0 0 0\r\nv 1 0 0\r\nv 1 1 0\r\nv 0 1 0\r\nv 0.5 0.5 0.25 1\r\n"
+      "g quads\r\nusemtl none\r\nf 2//1 3//1 5//1\r\nf -3 -2 -1\r\nf 4/1 1/1 5/1\r\n");
+  const std::string header =
+      "comment a square\nelement vertex 5\nproperty double x\nproperty double y\nproperty double z\n"
+      "property uchar red\nelement edge 1\nproperty int a\nproperty int b\n"
+      "element face 4\nproperty list uchar float texcoord\nproperty list uchar uint "
+      "vertex_indices\nend_header\n";
+  test::write_text(dir / "ascii.ply", "ply\r\nformat ascii 1.0\r\n" + header +
+                                          "0 0 0 1\n1 0 0 2\n1 1 0 3\n0 1 0 4\n0.5 0.5 0.25 5\n0 1\n"
+                                          "0 3 0 1 4\n2 0.5 0.5 3 1 2 4\n0 3 2 3 4\n0 3 3 0 4\n");
+  for (const bool big : {false, true}) {
+    std::string ply =
+        std::string("ply\nformat binary_") + (big ? "big" : "little") + "_endian 1.0\n" + header;
+    auto put = [&](const void* p, std::size_t n) {
+      const char* c = static_cast<const char*>(p);
+      for (std::size_t k = 0; k < n; ++k) ply.push_back(c[big ? n - 1 - k : k]);
+    };
+    for (const auto& c : corners) {
+      for (int k = 0; k < 3; ++k) put(&c[k], 8);
+      ply.push_back(char(7));
+    }
+    const std::int32_t edge[2] = {0, 1};
+    put(&edge[0], 4), put(&edge[1], 4);
+    for (std::uint32_t f : {0u, 1u, 2u, 3u}) {
+      ply.push_back(char(1));
+      const float t = 0.5f;
+      put(&t, 4);
+      ply.push_back(char(3));
+      const std::uint32_t face[3] = {f, (f + 1) % 4, 4};
+      for (std::uint32_t i : face) put(&i, 4);
+    }
+    test::write_text(dir / (big ? "big.ply" : "little.ply"), ply);
+  }
+  for (const char* name :
+       {"ascii.off", "normals.off", "binary.off", "square.obj", "ascii.ply", "little.ply", "big.ply"}) {
+    SCOPED_TRACE(name);
+    const Asset asset = load_asset(dir / name);
+    ASSERT_EQ(asset.meshes.size(), 1u);
+    const Mesh& mesh = asset.meshes[0].mesh;
+    const TopologyReport r = topology(mesh);
+    EXPECT_EQ(r.vertices, 5u);
+    EXPECT_EQ(r.faces, 4u);
+    EXPECT_TRUE(r.is_disc);
+    std::vector<glm::dvec3> sorted = mesh.positions, expected = corners;
+    const auto less = [](const glm::dvec3& a, const glm::dvec3& b) {
+      return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
+    };
+    std::sort(sorted.begin(), sorted.end(), less);
+    std::sort(expected.begin(), expected.end(), less);
+    EXPECT_EQ(sorted, expected);
+    // Every triangle keeps the centre (the square is a fan around it).
+    for (const glm::uvec3& t : mesh.triangles)
+      EXPECT_TRUE(mesh.positions[t.x].z > 0 || mesh.positions[t.y].z > 0 || mesh.positions[t.z].z > 0);
+  }
+}
+
+// OpenMesh's OFF reader, used before, kept the header options of the last
+// file it read: after a binary OFF it read a commented ASCII OFF (handed to it
+// as text) as binary, and reserved what its bytes said (found by tests/fuzz:
+// the harness reads one file after another, as `meshwave transfer` does).
+TEST(MeshIo, ACommentedOffAfterABinaryOffIsReadAsText) {
+  const auto dir = test::temp_dir("off_after_binary");
+  std::string bin = "OFF BINARY\n";
+  auto u32 = [&](std::uint32_t v) { bin.append(reinterpret_cast<const char*>(&v), 4); };
+  u32(3), u32(1), u32(0);
+  for (float f : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f})
+    bin.append(reinterpret_cast<const char*>(&f), 4);
+  u32(3), u32(0), u32(1), u32(2);
+  test::write_text(dir / "binary.off", bin);
+  test::write_text(dir / "commented.off",
+                   "OFF\n# a comment\n6 2 0\n0 0 0\n1 0 0\n2 0 0\n0 1 0\n1 1 0\n2 1 0\n"
+                   "4 0 1 4 3 # quad\n4 1 2 5 4\n");
+  EXPECT_EQ(topology(load_asset(dir / "binary.off").meshes[0].mesh).faces, 1u);
+  const TopologyReport r = topology(load_asset(dir / "commented.off").meshes[0].mesh);
+  EXPECT_EQ(r.vertices, 6u);
+  EXPECT_EQ(r.faces, 4u);
 }
 
 TEST(MeshIo, NonTriangleModesAreSkippedAndMeshesWeldSeparately) {

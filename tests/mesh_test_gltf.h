@@ -183,7 +183,7 @@ inline std::vector<BadInput> write_bad_input_corpus(const std::filesystem::path&
     TestGltf g = grid_gltf();
     g.bin.clear();
     std::vector<std::uint8_t> bytes = glb_bytes(g);
-    bytes.resize(bytes.size() - 8);  // drop the (empty) BIN chunk header
+    bytes.erase(bytes.end() - 8, bytes.end());  // drop the (empty) BIN chunk header
     bytes[8] = std::uint8_t(bytes.size());
     bytes[9] = std::uint8_t(bytes.size() >> 8);
     glb_case("no_bin.glb", "no BIN chunk", bytes);
@@ -233,6 +233,11 @@ inline std::vector<BadInput> write_bad_input_corpus(const std::filesystem::path&
   gltf_case("bad_component_type.gltf", "componentType 1234",
             [](TestGltf& g) { g.json["accessors"][0]["componentType"] = 1234; });
   gltf_case("bad_type.gltf", "VEC7", [](TestGltf& g) { g.json["accessors"][0]["type"] = "VEC7"; });
+  // Codes past 2^31 used to wrap into valid ones (2^32 + 5126 into FLOAT, 2^32 + 4 into TRIANGLES).
+  gltf_case("component_type_wraps.gltf", "componentType = 4294972422 is out of range",
+            [](TestGltf& g) { g.json["accessors"][0]["componentType"] = 4294972422ll; });
+  gltf_case("mode_wraps.gltf", "mode = 4294967300 is out of range",
+            [](TestGltf& g) { g.json["meshes"][0]["primitives"][0]["mode"] = 4294967300ll; });
   gltf_case("position_ushort_without_quantization.gltf", "KHR_mesh_quantization",
             [](TestGltf& g) { g.json["accessors"][0]["componentType"] = 5123; });
   gltf_case("position_vec2.gltf", "need VEC3", [](TestGltf& g) { g.json["accessors"][0]["type"] = "VEC2"; });
@@ -314,6 +319,49 @@ inline std::vector<BadInput> write_bad_input_corpus(const std::filesystem::path&
   cases.push_back({"nan.off", "nan.off"});
   write_text(dir / "no_faces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n");
   cases.push_back({"no_faces.off", "no triangles"});
+  // Headers and faces that claim more than the file holds (found by tests/fuzz): OpenMesh's
+  // readers, used before, reserved or pushed what they claimed (gigabytes from a few bytes),
+  // looped forever or aborted.
+  {
+    std::string be = "OFF BINARY\n";  // binary OFF is little-endian here: 3 read as 50331648
+    for (std::uint32_t v : {3u, 1u, 0u})
+      for (int k = 3; k >= 0; --k) be.push_back(char(v >> (8 * k)));
+    be.append(48, '\0');
+    write_text(dir / "binary_off_huge_counts.off", be);
+    cases.push_back({"binary_off_huge_counts.off", "declares 50331648 vertices of 12 bytes"});
+    std::string valence = "OFF BINARY\n";
+    auto u32 = [&](std::uint32_t v) {
+      for (int k = 0; k < 4; ++k) valence.push_back(char(v >> (8 * k)));
+    };
+    u32(3), u32(1), u32(0);
+    valence.append(36, '\0');
+    u32(0x47474747u), u32(0), u32(1), u32(2);
+    write_text(dir / "binary_off_huge_face.off", valence);
+    cases.push_back({"binary_off_huge_face.off", "face 0 has 1195853639 vertices, the file ends first"});
+  }
+  write_text(dir / "off_negative_count.off", "OFF\n4-1 2 0\n0 0 0\n1 0 0\n");
+  cases.push_back({"off_negative_count.off", "truncated or malformed OFF"});
+  const std::string ply_vertex =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  write_text(dir / "ply_no_end_header.ply",
+             ply_vertex + "element face 1\nproperty list uchar int vertex_indices\n");
+  cases.push_back({"ply_no_end_header.ply", "no end_header"});
+  write_text(dir / "ply_property_first.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n");
+  cases.push_back({"ply_property_first.ply", "a property before any element"});
+  write_text(
+      dir / "ply_huge_count.ply",
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n" +
+          std::string(24, '\0'));
+  cases.push_back({"ply_huge_count.ply", "the file ends before vertex 2 of 1000000000"});
+  write_text(dir / "ply_huge_list.ply",
+             ply_vertex +
+                 "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
+                 "4000000000 0 1 2\n");
+  cases.push_back({"ply_huge_list.ply", "has 4000000000 items, the file ends first"});
+  write_text(dir / "obj_bad_reference.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf /1/ 2/5/1 /5/1\n");
+  cases.push_back(
+      {"obj_bad_reference.obj", "line 4: face reference '/1/' does not start with a vertex index"});
   write_text(dir / "mesh.stl", "solid x\n");
   cases.push_back({"mesh.stl", "unknown file type"});
   cases.push_back({"does_not_exist.glb", "no such file"});

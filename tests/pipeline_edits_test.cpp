@@ -149,6 +149,10 @@ TEST(PipelineEdits, OutOfRangeIndexIsAnError) {
 
 TEST(PipelineEdits, MalformedScriptsNameTheKey) {
   expect_error("{\"operations\": [", {"e.json", "not valid JSON"});
+  // nlohmann::json throws out_of_range, not parse_error, for a number too large for a double
+  // (found by tests/fuzz: it escaped as an internal error, exit 3).
+  expect_error(R"([{"select": "all", "translate": [1e999, 0, 0]}])",
+               {"e.json: not valid JSON (number overflow parsing '1e999')"});
   expect_error("{}", {"\"operations\"", "missing"});
   expect_error(R"({"operations": {}})", {"\"operations\"", "a list of operations"});
   expect_error(R"({"ops": []})", {"(top level).ops", "unknown key"});

@@ -72,6 +72,9 @@ TEST(Landmarks, BadLandmarksAreRefusedWithTheirIndex) {
   EXPECT_THROW(pipeline::parse_landmarks_json(R"({"pairs": [[1]]})", "l.json"), InputError);
   EXPECT_THROW(pipeline::parse_landmarks_json(R"([1, 2])", "l.json"), InputError);
   EXPECT_THROW(pipeline::parse_landmarks_json("{", "l.json"), InputError);
+  // The edits and filter parsers' fuzz finding, in the third parser of user JSON: a number
+  // too large for a double is an InputError, not nlohmann's out_of_range.
+  EXPECT_THROW(pipeline::parse_landmarks_json(R"({"pairs": [[1e999, 2]]})", "l.json"), InputError);
 }
 
 // DETAIL carries a narrow bump at (0.6, 0.5); a landmark pairing BASE's

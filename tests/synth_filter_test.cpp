@@ -162,6 +162,8 @@ TEST(SynthFilter, PresetKeyAndRegions) {
 
 TEST(SynthFilter, MalformedJsonNamesTheKey) {
   expect_error("{", {"f.json", "not valid JSON"});
+  // A number too large for a double: out_of_range in nlohmann::json (found by tests/fuzz).
+  expect_error(R"({"original": -18446741e308})", {"f.json: not valid JSON (number overflow parsing"});
   expect_error("[1]", {"top level", "an object"});
   expect_error(R"({"orginal": 1})", {"\"orginal\"", "unknown key"});
   expect_error(R"({"original": "high"})", {"\"original\"", "a gain (number) or a list of rules"});

@@ -13,6 +13,7 @@ packages=(
   libmetis-dev
   googletest libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-pywt
+  clang libclang-rt-14-dev llvm  # tools/fuzz.sh: clang, its libFuzzer + ASan/UBSan runtimes, llvm-symbolizer
   blender
 )
 # Node.js may come from elsewhere (e.g. a nodesource build that bundles npm):

@@ -4,15 +4,32 @@
 #pragma once
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <utility>
 
-#include <nlohmann/json.hpp>
-
 #include "host/common/errors.h"
 
 namespace meshwave {
+
+// Parses a user-written JSON document. Every way the text can fail is an
+// InputError naming `source`: malformed JSON (with the byte offset), and a
+// number too large for a double (`1e999`), which nlohmann::json reports as an
+// out_of_range error, not a parse_error.
+inline nlohmann::json parse_json_document(const std::string& text, const std::string& source) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(source + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+  } catch (const nlohmann::json::exception& e) {
+    std::string what = e.what();  // "[json.exception.out_of_range.406] number overflow parsing '1e999'"
+    if (const std::size_t end = what.find("] ");
+        what.rfind("[json.exception.", 0) == 0 && end != std::string::npos)
+      what = what.substr(end + 2);
+    throw InputError(source + ": not valid JSON (" + what + ")");
+  }
+}
 
 class JsonFieldReader {
  public:
@@ -22,7 +39,8 @@ class JsonFieldReader {
   explicit JsonFieldReader(std::string source) : source_(std::move(source)) {}
 
   // Throws InputError naming `key`, the expected form, and what was there.
-  [[noreturn]] void fail(const std::string& key, const std::string& expected, const json* got = nullptr) const {
+  [[noreturn]] void fail(const std::string& key, const std::string& expected,
+                         const json* got = nullptr) const {
     std::string message = source_ + ": \"" + key + "\": expected " + expected;
     if (got) {
       std::string shown = got->dump();

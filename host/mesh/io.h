@@ -1,5 +1,6 @@
 // Reading meshes: glTF 2.0 (.gltf with external files or base64 data URIs,
-// .glb) and OFF/OBJ/PLY (through OpenMesh's reader). DESIGN.md "The pipeline":
+// .glb) and OFF/OBJ/PLY (meshwave's own bounded readers; OpenMesh's importer
+// builds the mesh, so faces are kept or dropped as OpenMesh's readers did). DESIGN.md "The pipeline":
 // the first arrow, glTF -> Mesh M (welded, checked).
 //
 // Semantics (decided here, relied on by every later stage):
@@ -18,8 +19,11 @@
 //   triangles that weld to fewer than three distinct vertices (counted in
 //   dropped_triangles).
 // - An OFF/OBJ/PLY file is one mesh with index 0 and one "primitive" 0. OFF
-//   comments (`#` to the end of a line) are allowed anywhere (OpenMesh's
-//   reader rejects them, so they are stripped before it reads).
+//   comments (`#` to the end of a line) are allowed anywhere. Positions are
+//   read at single precision (as OpenMesh's readers, used before, read them).
+//   Every element a header declares must be in the file (a truncated file is
+//   an InputError naming the element), and memory grows only with what the
+//   file holds, never with what a header or a face's vertex count claims.
 //
 // Unlike tinygltf 2.7 (which this reader does not use for parsing, because
 // write-back must edit the input's own JSON and tinygltf silently accepts
@@ -29,14 +33,15 @@
 // unknown extensionsRequired, short or truncated .glb chunks, missing buffer
 // files, and accessors without a bufferView (all zeros) of more elements than
 // the input justifies (the larger of 2^20 and 16 per byte of the file and its
-// buffers), so a small file cannot make the loader allocate gigabytes. Every fault throws InputError (or IoError for unreadable files) with
-// one line naming the file, mesh, primitive, accessor and index.
+// buffers), so a small file cannot make the loader allocate gigabytes. Every fault throws InputError (or
+// IoError for unreadable files) with one line naming the file, mesh, primitive, accessor and index.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <glm/mat4x4.hpp>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -124,6 +129,13 @@ struct LoadOptions {
 
 // Reads, checks and welds every mesh of `path`. Throws InputError / IoError.
 Asset load_asset(const std::filesystem::path& path, const LoadOptions& options = {});
+
+// As load_asset, on the bytes of a .gltf or .glb held in memory: `path` names
+// it in messages, is where its relative buffer URIs resolve, and its
+// extension (.gltf or .glb, else InputError) is checked as a file's would be.
+// OFF/OBJ/PLY are read from files only (OpenMesh's readers take a path).
+Asset load_gltf_bytes(std::span<const std::uint8_t> bytes, const std::filesystem::path& path,
+                      const LoadOptions& options = {});
 
 // Picks one mesh of an asset: mesh_index >= 0 selects it (error when out of
 // range or without triangles); -1 selects the only mesh whose welded

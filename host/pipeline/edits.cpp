@@ -168,12 +168,7 @@ glm::dvec3 rotate(const glm::dvec3& v, const glm::dvec3& axis, double radians) {
 }  // namespace
 
 EditScript parse_edit_script(const std::string& text, const std::string& source) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(source + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
-  }
+  json root = parse_json_document(text, source);
   Reader reader(source);
   const json* operations = &root;
   if (root.is_object()) {

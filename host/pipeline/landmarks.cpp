@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "host/common/errors.h"
+#include "host/common/json_reader.h"
 
 namespace meshwave::pipeline {
 namespace {
@@ -101,12 +102,7 @@ LandmarkWarpReport warp_to_landmarks(std::span<glm::dvec2> uv, const Mesh& mesh,
 }
 
 std::vector<LandmarkPair> parse_landmarks_json(const std::string& text, const std::string& source) {
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(source + ": not JSON (" + std::string(e.what()) + ")");
-  }
+  nlohmann::json root = parse_json_document(text, source);
   if (!root.is_object() || !root.contains("pairs") || !root["pairs"].is_array())
     throw InputError(source + ": expected {\"pairs\": [[base_vertex, detail_vertex], ...]}");
   std::vector<LandmarkPair> pairs;

@@ -253,8 +253,12 @@ void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKe
 
 std::vector<PreparedEntry> read_prepare_cache_entries(const std::filesystem::path& file,
                                                       const PrepareCacheKey& expect) {
-  const std::vector<uint8_t> bytes = read_file_bytes(file);
-  const std::string name = file.string();
+  return parse_prepare_cache_entries(read_file_bytes(file), file.string(), expect);
+}
+
+std::vector<PreparedEntry> parse_prepare_cache_entries(std::span<const uint8_t> bytes,
+                                                       const std::string& name,
+                                                       const PrepareCacheKey& expect) {
   Reader in(bytes, name);
   const auto magic = in.take(8);
   if (std::memcmp(magic.data(), kMagic, 8) != 0) throw InputError(name + ": not a meshwave prepare cache");

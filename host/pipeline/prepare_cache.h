@@ -100,6 +100,10 @@ void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKe
 // cache, other version, corrupt, another input, other options).
 std::vector<PreparedEntry> read_prepare_cache_entries(const std::filesystem::path& file,
                                                       const PrepareCacheKey& expect);
+// The same on a cache held in memory; `name` names it in errors.
+std::vector<PreparedEntry> parse_prepare_cache_entries(std::span<const uint8_t> bytes,
+                                                       const std::string& name,
+                                                       const PrepareCacheKey& expect);
 // Decodes one entry for `mesh` (the disc it was made for); `name` names the file in errors.
 PreparedData decode_prepared(const PreparedEntry& entry, const Mesh& mesh, const std::string& name);
 

@@ -8,8 +8,8 @@
 #include <set>
 
 #include "host/common/errors.h"
-#include "host/common/json_reader.h"
 #include "host/common/files.h"
+#include "host/common/json_reader.h"
 
 namespace meshwave::synth {
 
@@ -230,7 +230,6 @@ class JsonReader : public JsonFieldReader {
     if (value.contains("wavelet")) region.wavelet = wavelet(value["wavelet"], where + ".wavelet");
     return region;
   }
-
 };
 
 }  // namespace
@@ -273,12 +272,7 @@ Filter preset_filter(const std::string& spec) {
 }
 
 Filter parse_filter_json(const std::string& text, const std::string& source) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(source + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
-  }
+  json root = parse_json_document(text, source);
   JsonReader reader(source);
   if (!root.is_object())
     reader.fail("(top level)",
