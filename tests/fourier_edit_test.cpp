@@ -1,6 +1,8 @@
 // The Fourier synthesizer (host/fourier/fourier_edit.h): the dyadic band of
 // DFT bins, the identity filter giving the raw deformation, a translation
 // passing through any filter exactly, and the GPU and CPU backends agreeing.
+#include "host/fourier/fourier_edit.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include <vector>
 
 #include "host/common/errors.h"
-#include "host/fourier/fourier_edit.h"
 #include "host/synth/filter.h"
 #include "tests/support/test_support.h"
 
@@ -26,10 +27,11 @@ TEST(FourierBand, DyadicBandsAsTheWaveletLevels) {
     int kx, ky;
     uint32_t level;
     Subband band;
-  } cases[] = {{0, 0, 3, Subband::LL},  {4, 4, 3, Subband::LL},   {60, 4, 3, Subband::LL},
-               {5, 0, 3, Subband::HL},  {0, 8, 3, Subband::LH},   {6, 7, 3, Subband::HH},
-               {9, 16, 2, Subband::HH}, {3, 16, 2, Subband::LH}, {10, 10, 2, Subband::HH}, {32, 0, 1, Subband::HL},
-               {47, 3, 1, Subband::HL}, {17, 17, 1, Subband::HH}, {3, 63, 3, Subband::LL}};
+  } cases[] = {{0, 0, 3, Subband::LL},  {4, 4, 3, Subband::LL},  {60, 4, 3, Subband::LL},
+               {5, 0, 3, Subband::HL},  {0, 8, 3, Subband::LH},  {6, 7, 3, Subband::HH},
+               {9, 16, 2, Subband::HH}, {3, 16, 2, Subband::LH}, {10, 10, 2, Subband::HH},
+               {32, 0, 1, Subband::HL}, {47, 3, 1, Subband::HL}, {17, 17, 1, Subband::HH},
+               {3, 63, 3, Subband::LL}};
   for (const auto& c : cases) {
     const fourier::FourierBand b = fourier_band(64, 3, c.kx, c.ky);
     EXPECT_EQ(b.level, c.level) << "bin (" << c.kx << ", " << c.ky << ")";
@@ -66,23 +68,24 @@ synth::BandGains preset_gains(const char* preset, uint32_t levels) {
 
 TEST(FourierEdit, IdentityFilterGivesTheRawDeformation) {
   const int n = 64;
-  const Signals s = signals(n, 1);
+  const Signals s = signals(n, test::seed(1));
   fourier::FourierEditOptions options;
   options.backend = Backend::cpu;
-  const auto d = fourier::fourier_displacement(s.original, s.proxy, s.edited, n, preset_gains("identity", 3), options);
+  const auto d =
+      fourier::fourier_displacement(s.original, s.proxy, s.edited, n, preset_gains("identity", 3), options);
   for (std::size_t i = 0; i < d.size(); ++i)
     ASSERT_LT(glm::length(d[i] - (s.edited[i] - s.proxy[i])), 1e-6) << "first failing sample " << i;
 }
 
 TEST(FourierEdit, TranslationPassesThroughAnyFilterExactly) {
   const int n = 64;
-  Signals s = signals(n, 2);
+  Signals s = signals(n, test::seed(2));
   const glm::dvec3 t(0.1, -0.2, 0.3);
   for (std::size_t i = 0; i < s.edited.size(); ++i) s.edited[i] = s.proxy[i] + t;
   fourier::FourierEditOptions options;
   options.backend = Backend::cpu;
-  const auto d =
-      fourier::fourier_displacement(s.original, s.proxy, s.edited, n, preset_gains("smooth-deformation", 3), options);
+  const auto d = fourier::fourier_displacement(s.original, s.proxy, s.edited, n,
+                                               preset_gains("smooth-deformation", 3), options);
   for (std::size_t i = 0; i < d.size(); ++i)
     ASSERT_LT(glm::length(d[i] - t), 1e-6) << "first failing sample " << i;
 }
@@ -91,7 +94,7 @@ class FourierEditGpu : public test::GpuTest {};
 
 TEST_F(FourierEditGpu, BackendsAgree) {
   const int n = 128;
-  const Signals s = signals(n, 3);
+  const Signals s = signals(n, test::seed(3));
   for (const char* preset : {"smooth-deformation", "enhance-details=2", "smooth-details=2"}) {
     fourier::FourierEditOptions cpu, gpu;
     cpu.backend = Backend::cpu;
@@ -107,13 +110,14 @@ TEST_F(FourierEditGpu, BackendsAgree) {
       sum += e;
       if (e > 1e-5 && first_bad == SIZE_MAX) first_bad = i;
     }
-    EXPECT_EQ(first_bad, SIZE_MAX) << preset << ": first sample beyond 1e-5: " << first_bad << " (max " << worst << ")";
+    EXPECT_EQ(first_bad, SIZE_MAX) << preset << ": first sample beyond 1e-5: " << first_bad << " (max "
+                                   << worst << ")";
     EXPECT_LT(sum / a.size(), 2e-6) << preset;
   }
 }
 
 TEST(FourierEdit, RefusesBadInput) {
-  const Signals s = signals(64, 4);
+  const Signals s = signals(64, test::seed(4));
   EXPECT_THROW(fourier::fourier_displacement(s.original, s.proxy, s.edited, 32, preset_gains("identity", 3)),
                InputError);
   EXPECT_THROW(fourier::fourier_displacement(s.original, s.proxy, s.edited, 64, preset_gains("identity", 9)),

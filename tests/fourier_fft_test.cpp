@@ -42,7 +42,8 @@ void expect_close(const std::vector<Complex>& a, const std::vector<Complex>& b, 
   double worst = 0, sum = 0;
   std::size_t first_bad = SIZE_MAX;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    const double e = std::abs(std::complex<double>(a[i]) - std::complex<double>(b[i])) / std::max(peak, 1e-30);
+    const double e =
+        std::abs(std::complex<double>(a[i]) - std::complex<double>(b[i])) / std::max(peak, 1e-30);
     worst = std::max(worst, e);
     sum += e;
     if (e > tolerance && first_bad == SIZE_MAX) first_bad = i;
@@ -53,7 +54,7 @@ void expect_close(const std::vector<Complex>& a, const std::vector<Complex>& b, 
 }
 
 TEST_F(FourierFftTest, GpuMatchesKissFftForwardAndInverse) {
-  uint32_t seed = 100;
+  uint32_t seed = test::seed(100);
   for (const int n : {2, 8, 64, 256}) {
     for (const FftDirection direction : {FftDirection::forward, FftDirection::inverse}) {
       const std::vector<Complex> in = random_grid(n, 3, seed++);
@@ -61,15 +62,16 @@ TEST_F(FourierFftTest, GpuMatchesKissFftForwardAndInverse) {
       fourier::fft2_cpu(cpu, in, n, 3, direction);
       fourier::fft2_gpu(test::gpu(), gpu, in, n, 3, direction);
       // float FFTs: error ~ log2(N) eps relative to the largest coefficient.
-      expect_close(gpu, cpu, 2e-6 * std::log2(2.0 * n),
-                   "N = " + std::to_string(n) + (direction == FftDirection::forward ? " forward" : " inverse"));
+      expect_close(
+          gpu, cpu, 2e-6 * std::log2(2.0 * n),
+          "N = " + std::to_string(n) + (direction == FftDirection::forward ? " forward" : " inverse"));
     }
   }
 }
 
 TEST_F(FourierFftTest, RoundTripIsTheIdentity) {
   const int n = 128;
-  const std::vector<Complex> in = random_grid(n, 3, 7);
+  const std::vector<Complex> in = random_grid(n, 3, test::seed(7));
   std::vector<Complex> spectrum(in.size()), back(in.size());
   fourier::fft2_gpu(test::gpu(), spectrum, in, n, 3, FftDirection::forward);
   fourier::fft2_gpu(test::gpu(), back, spectrum, n, 3, FftDirection::inverse);
@@ -82,14 +84,16 @@ TEST_F(FourierFftTest, RoundTripIsTheIdentity) {
 TEST_F(FourierFftTest, BothMatchNumpyFft2) {
   const auto dir = test::temp_dir("numpy_fft2");
   const int n = 64;
-  const std::vector<Complex> in = random_grid(n, 1, 42);
+  const std::vector<Complex> in = random_grid(n, 1, test::seed(42));
   {
     std::ofstream f(dir / "in.bin", std::ios::binary);
     f.write(reinterpret_cast<const char*>(in.data()), std::streamsize(in.size() * sizeof(Complex)));
   }
   std::ofstream(dir / "fft2.py") << "import sys\nimport numpy as np\n"
                                     "x = np.fromfile(sys.argv[1], dtype=np.complex64).astype(np.complex128)"
-                                    ".reshape(" << n << ", " << n << ")\n"
+                                    ".reshape("
+                                 << n << ", " << n
+                                 << ")\n"
                                     "np.fft.fft2(x).astype(np.complex64).tofile(sys.argv[2])\n";
   const test::ToolResult r = test::run_shell(test::python() + " " + (dir / "fft2.py").string() + " " +
                                              (dir / "in.bin").string() + " " + (dir / "out.bin").string());

@@ -24,7 +24,7 @@ std::vector<float> random_values(std::size_t n, std::uint32_t seed) {
 
 TEST_F(ReduceTest, MatchesCpuReferenceOnManySizes) {
   const std::size_t sizes[] = {0, 1, 255, 256, 4095, 4096, 4097, 100003, 1 << 20, 10'000'000};
-  std::uint32_t seed = 12345;
+  std::uint32_t seed = test::seed(12345);
   for (std::size_t n : sizes) {
     const auto values = random_values(n, seed++);
     double expected = 0, actual = 0, abs_sum = 0;
@@ -46,7 +46,7 @@ TEST_F(ReduceTest, ExactOnIntegers) {
 
 TEST_F(ReduceTest, RecordsIntoOneSubmissionAndKeepsInput) {
   auto& context = test::gpu();
-  const auto values = random_values(50'000, 7);
+  const auto values = random_values(50'000, test::seed(7));
   gpu::Buffer input(context, values.size() * 4);
   input.upload(values);
   gpu::Buffer scratch(context, gpu::reduce_scratch_floats(values.size()) * 4);

@@ -15,7 +15,7 @@ namespace {
 class TexelGatherTest : public test::GpuTest {};
 
 TEST_F(TexelGatherTest, MatchesCpuReferenceAtOffsets) {
-  std::mt19937 rng(20261214);
+  std::mt19937 rng(test::seed(20261214));
   for (const std::size_t count : {1u, 63u, 64u, 1000u, 70001u}) {
     for (const std::size_t offset_texels : {0u, 1u, 17u}) {
       std::vector<float> values(4 * count);

@@ -466,7 +466,7 @@ TEST(MeshIo, ToleranceWeldingIsTransitiveAndOrderIndependent) {
   for (int i = 0; i < 5; ++i) chain.push_back({0.6e-3 * i, 0.0, 0.0});
   chain.push_back({1.0, 0.0, 0.0});  // far away: its own vertex
   std::vector<std::size_t> order = {0, 1, 2, 3, 4, 5};
-  std::mt19937 rng(7);
+  std::mt19937 rng(test::seed(7));
   for (int trial = 0; trial < 20; ++trial) {
     std::shuffle(order.begin(), order.end(), rng);
     std::vector<glm::dvec3> points;

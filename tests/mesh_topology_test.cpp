@@ -10,6 +10,7 @@
 #include "host/mesh/io.h"
 #include "host/mesh/normals.h"
 #include "host/mesh/topology.h"
+#include "tests/support/test_support.h"
 
 namespace meshwave {
 namespace {
@@ -201,7 +202,7 @@ TEST(MeshWeld, ExactWeldMergesSignedZerosAndKeepsFirstPosition) {
 }
 
 TEST(MeshWeld, ToleranceWeldMatchesBruteForceOnRandomPoints) {
-  std::mt19937 rng(7);
+  std::mt19937 rng(test::seed(7));
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<glm::dvec3> p(2000);
   for (auto& x : p) x = {u(rng), u(rng), u(rng) * 0.01};

@@ -17,6 +17,7 @@
 #include "host/param/amg.h"
 #include "host/param/parameterize.h"
 #include "tests/param_test_checks.h"
+#include "tests/support/test_support.h"
 
 namespace meshwave {
 namespace {
@@ -151,7 +152,7 @@ RandomSystem random_m_matrix(int side, uint64_t seed) {
 
 TEST(Amg, SolvesSeededRandomMMatricesAsSparseLuDoes) {
   for (uint64_t seed : {1u, 2u, 3u}) {
-    const RandomSystem s = random_m_matrix(50, seed);
+    const RandomSystem s = random_m_matrix(50, test::seed(seed));
     const CsrMatrixView a{s.n, s.row_start, s.column, s.value};
     std::vector<double> xu(s.n, 0.0), xv(s.n, 0.0);
     const AmgReport report = amg_solve(xu, xv, a, s.b_u, s.b_v);
@@ -184,7 +185,7 @@ TEST(Amg, SolvesSeededRandomMMatricesAsSparseLuDoes) {
 }
 
 TEST(Amg, UnsortedRowsSolveAsSortedOnes) {
-  RandomSystem s = random_m_matrix(40, 6);
+  RandomSystem s = random_m_matrix(40, test::seed(6));
   const CsrMatrixView sorted{s.n, s.row_start, s.column, s.value};
   std::vector<double> xu(s.n, 0.0), xv(s.n, 0.0);
   ASSERT_TRUE(amg_solve(xu, xv, sorted, s.b_u, s.b_v).converged);
@@ -211,7 +212,7 @@ TEST(Amg, NoStrongConnectionStillCoarsensAndReportsHonestly) {
   // A threshold no connection passes: aggregation retries with every connection strong, which
   // ignores this matrix's 1000:1 anisotropy, so it may not converge; what it reports must be
   // true either way.
-  const RandomSystem s = random_m_matrix(40, 8);
+  const RandomSystem s = random_m_matrix(40, test::seed(8));
   const CsrMatrixView a{s.n, s.row_start, s.column, s.value};
   AmgOptions options;
   options.strength_threshold = 1e9;
@@ -240,7 +241,7 @@ TEST(Amg, NoStrongConnectionStillCoarsensAndReportsHonestly) {
 }
 
 TEST(Amg, InitialGuessIsUsed) {
-  const RandomSystem s = random_m_matrix(40, 9);
+  const RandomSystem s = random_m_matrix(40, test::seed(9));
   const CsrMatrixView a{s.n, s.row_start, s.column, s.value};
   std::vector<double> xu(s.n, 0.0), xv(s.n, 0.0);
   const AmgReport first = amg_solve(xu, xv, a, s.b_u, s.b_v);
@@ -251,7 +252,7 @@ TEST(Amg, InitialGuessIsUsed) {
 }
 
 TEST(Amg, ReportsNotConvergedWhenOutOfIterations) {
-  const RandomSystem s = random_m_matrix(40, 4);
+  const RandomSystem s = random_m_matrix(40, test::seed(4));
   const CsrMatrixView a{s.n, s.row_start, s.column, s.value};
   std::vector<double> xu(s.n, 0.0), xv(s.n, 0.0);
   AmgOptions options;
@@ -263,7 +264,7 @@ TEST(Amg, ReportsNotConvergedWhenOutOfIterations) {
 }
 
 TEST(Amg, RejectsBadInput) {
-  const RandomSystem s = random_m_matrix(10, 1);
+  const RandomSystem s = random_m_matrix(10, test::seed(1));
   const CsrMatrixView a{s.n, s.row_start, s.column, s.value};
   std::vector<double> xu(s.n, 0.0), xv(s.n, 0.0), short_x(s.n - 1, 0.0);
   EXPECT_THROW(amg_solve(short_x, xv, a, s.b_u, s.b_v), InputError);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "host/param/huge_pages.h"
+#include "tests/support/test_support.h"
 
 namespace meshwave {
 namespace {
@@ -34,8 +35,8 @@ TEST(HugePages, AllocateIsAlignedAndWritable) {
     void* p = pm::allocate(bytes);
     ASSERT_NE(p, nullptr) << bytes;
     EXPECT_EQ(reinterpret_cast<uintptr_t>(p) % 64, 0u) << bytes;
-    fill(p, bytes, 7);
-    EXPECT_EQ(first_mismatch(p, bytes, 7), SIZE_MAX) << bytes;
+    fill(p, bytes, test::seed(7));
+    EXPECT_EQ(first_mismatch(p, bytes, test::seed(7)), SIZE_MAX) << bytes;
     pm::release(p);
   }
   pm::release(nullptr);  // like free(nullptr)
@@ -60,13 +61,13 @@ TEST(HugePages, ReallocateKeepsContentsAcrossTheThreshold) {
   const size_t steps[] = {100, 5000, size_t(3) << 20, size_t(9) << 20, size_t(1) << 21, 2000};
   size_t bytes = 64;
   void* p = pm::allocate(bytes);
-  fill(p, bytes, 1);
+  fill(p, bytes, test::seed(1));
   for (size_t next : steps) {
     void* q = pm::reallocate(p, next);
     ASSERT_NE(q, nullptr) << next;
     const size_t kept = std::min(bytes, next);
-    EXPECT_EQ(first_mismatch(q, kept, 1), SIZE_MAX) << bytes << " -> " << next;
-    fill(q, next, 1);
+    EXPECT_EQ(first_mismatch(q, kept, test::seed(1)), SIZE_MAX) << bytes << " -> " << next;
+    fill(q, next, test::seed(1));
     p = q;
     bytes = next;
   }

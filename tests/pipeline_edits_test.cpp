@@ -96,7 +96,7 @@ TEST(PipelineEdits, RotateAndScaleAboutPivots) {
 }
 
 TEST(PipelineEdits, RigidMotionsKeepDistances) {
-  std::mt19937 rng(17);
+  std::mt19937 rng(test::seed(17));
   std::uniform_real_distribution<double> unit(-1, 1);
   std::vector<glm::dvec3> input(50);
   for (auto& p : input) p = {unit(rng), unit(rng), unit(rng)};

@@ -9,6 +9,7 @@
 #include "host/generate/generate.h"
 #include "host/mesh/surface_change.h"
 #include "host/pipeline/fold_repair.h"
+#include "tests/support/test_support.h"
 
 namespace meshwave {
 namespace {
@@ -33,7 +34,7 @@ TEST(FoldRepair, AliasedJitterIsUnfoldedLocally) {
   const double spacing = 1.0 / (n - 1);
   std::vector<glm::dvec3> after = m.positions;
   for (auto& p : after) p.z += 0.1 * std::sin(3 * p.x);
-  std::mt19937 rng(5);
+  std::mt19937 rng(test::seed(5));
   std::uniform_int_distribution<uint32_t> pick(n + 1, n * (n - 1) - 2);
   std::vector<uint32_t> jittered;
   for (int k = 0; k < 12; ++k) {

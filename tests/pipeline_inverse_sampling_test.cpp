@@ -61,7 +61,7 @@ Difference compare(const std::vector<float>& a, const std::vector<float>& b, dou
 class InverseSamplingGpuTest : public test::GpuTest {};
 
 TEST_F(InverseSamplingGpuTest, KernelMatchesCpuReference) {
-  uint32_t seed = 700;
+  uint32_t seed = test::seed(700);
   for (uint32_t n : {2u, 64u, 256u}) {
     for (bool with_offset : {false, true}) {
       const std::size_t plane = std::size_t(n) * n, vertices = 5000 + n;  // not a multiple of 64
@@ -87,7 +87,7 @@ TEST_F(InverseSamplingGpuTest, KernelMatchesCpuReference) {
 
 TEST_F(InverseSamplingGpuTest, DeformationGatherMatchesCpuReference) {
   // A random triangulation's table over fresh seeded values.
-  uint32_t seed = 800;
+  uint32_t seed = test::seed(800);
   for (std::size_t samples : {1u, 1000u, 65536u}) {
     const std::size_t vertices = 97;
     std::mt19937 rng(seed++);
@@ -130,8 +130,8 @@ TEST(InverseSamplingCpu, ImplicitTrianglesAreTheGridsTriangles) {
   const auto triangles = grid.triangles();
   const std::size_t plane = std::size_t(n) * n;
   const auto locations = random_locations(2000, n, 9);
-  const auto a = random_values(3 * plane, 10), b = random_values(3 * plane, 11),
-             c = random_values(3 * plane, 12);
+  const auto a = random_values(3 * plane, test::seed(10)), b = random_values(3 * plane, test::seed(11)),
+             c = random_values(3 * plane, test::seed(12));
   const std::vector<double> inverse(a.begin(), a.end()), patch(b.begin(), b.end()),
       offset(c.begin(), c.end());
   std::vector<glm::dvec3> sum(plane);

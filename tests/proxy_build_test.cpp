@@ -17,6 +17,7 @@
 #include "host/proxy/locate.h"
 #include "host/proxy/proxy.h"
 #include "tests/param_test_checks.h"
+#include "tests/support/test_support.h"
 
 namespace meshwave {
 namespace {
@@ -205,7 +206,7 @@ int64_t lowest_containing(std::span<const glm::dvec2> uv, std::span<const glm::u
 TEST(Locate, MatchesBruteForceIncludingVerticesAndEdges) {
   const Mesh mesh = generate::sliver_disc(10, 60, 10, 3);
   const Parameterization param = parameterize(mesh);
-  std::mt19937_64 rng(1234);
+  std::mt19937_64 rng(test::seed(1234));
   std::vector<glm::dvec2> points = param.uv;  // every vertex: ties between many triangles
   for (int i = 0; i < 2000; ++i)
     points.push_back({double(rng() >> 11) * 0x1.0p-53, double(rng() >> 11) * 0x1.0p-53});

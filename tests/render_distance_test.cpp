@@ -8,6 +8,7 @@
 
 #include "host/common/errors.h"
 #include "host/render/surface_distance.h"
+#include "tests/support/test_support.h"
 
 namespace meshwave::render {
 namespace {
@@ -29,7 +30,7 @@ Mesh random_grid(int n, std::mt19937_64& rng) {
 }
 
 TEST(SurfaceDistance, HierarchyMatchesBruteForce) {
-  const uint64_t seed = std::random_device{}();
+  const uint64_t seed = test::seed(0);
   SCOPED_TRACE("seed " + std::to_string(seed));
   std::mt19937_64 rng(seed);
   const Mesh surface = random_grid(30, rng);

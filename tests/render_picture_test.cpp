@@ -201,7 +201,7 @@ TEST_F(RenderTest, SupersampledAreaStillMatches) {
 }
 
 TEST_F(RenderTest, IdenticalAcrossRuns) {
-  const Mesh sphere = uv_sphere(24, 48, 1.0, glm::dvec3(0.0), 0.05, 7);
+  const Mesh sphere = uv_sphere(24, 48, 1.0, glm::dvec3(0.0), 0.05, test::seed(7));
   RenderOptions o = small_options(200);
   o.wireframe = true;
   o.supersample = 2;
@@ -215,7 +215,7 @@ TEST_F(RenderTest, IdenticalAcrossRuns) {
 // The Vulkan pipeline against the CPU reference, on fresh seeded meshes, for
 // flat and smooth shading with and without the wireframe.
 TEST_F(RenderTest, GpuMatchesCpuReference) {
-  const uint64_t seed = std::random_device{}();
+  const uint64_t seed = test::seed(0);
   SCOPED_TRACE("seed " + std::to_string(seed));
   const Mesh sphere = uv_sphere(20, 40, 1.0, glm::dvec3(0.0), 0.08, seed);
   for (Shading shading : {Shading::flat, Shading::smooth})

@@ -11,6 +11,7 @@
 #include "host/sampling/area_density.h"
 #include "host/sampling/sample.h"
 #include "host/sampling/surfaces.h"
+#include "tests/support/test_support.h"
 
 namespace meshwave::sampling {
 namespace {
@@ -58,8 +59,7 @@ TEST(SamplingAreaDensity, TiltedPlaneHasItsConstantSigma) {
 }
 
 TEST(SamplingAreaDensity, ResamplingKeepsTheMeanAndInterpolatesBilinearly) {
-  std::random_device device;
-  const uint32_t seed = device();
+  const uint32_t seed = test::seed(0);
   SCOPED_TRACE("seed " + std::to_string(seed));
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> value(0.5f, 2.0f);

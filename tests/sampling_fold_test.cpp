@@ -18,7 +18,7 @@ namespace {
 
 TEST(SamplingFoldGuard, CountsTheSamplesOfAFold) {
   const uint32_t n = 16;
-  std::vector<glm::vec2> u = jittered_sampling_grid(n, 3, 0.2f);
+  std::vector<glm::vec2> u = jittered_sampling_grid(n, test::seed(3), 0.2f);
   EXPECT_EQ(grid_samples_on_folds(u, n), 0u);
   // Push sample (7,7) past its right neighbour: its triangles and theirs fold.
   u[7 * n + 7].x = u[7 * n + 9].x;
@@ -28,8 +28,7 @@ TEST(SamplingFoldGuard, CountsTheSamplesOfAFold) {
 }
 
 TEST(SamplingFoldGuard, UntangleRemovesFoldsAndKeepsTheRest) {
-  std::random_device device;
-  const uint32_t seed = device(), n = 32;
+  const uint32_t seed = test::seed(0), n = 32;
   SCOPED_TRACE("seed " + std::to_string(seed));
   std::mt19937 rng(seed);
   const std::vector<glm::vec2> fold_free = jittered_sampling_grid(n, seed, 0.2f);
@@ -66,7 +65,7 @@ TEST(SamplingFoldGuard, UntangleRemovesFoldsAndKeepsTheRest) {
 
 TEST(SamplingFoldGuard, UntangleLeavesAFoldFreeGridAsItIs) {
   const uint32_t n = 32;
-  const std::vector<glm::vec2> fold_free = jittered_sampling_grid(n, 11, 0.2f);
+  const std::vector<glm::vec2> fold_free = jittered_sampling_grid(n, test::seed(11), 0.2f);
   std::vector<glm::vec2> u = fold_free;
   EXPECT_EQ(untangle_grid(u, n), 0u);
   EXPECT_EQ(u, fold_free);
@@ -77,8 +76,7 @@ TEST(SamplingFoldGuard, UntangleLeavesAFoldFreeGridAsItIs) {
 class SamplingFoldRelaxTest : public test::GpuTest {};
 
 TEST_F(SamplingFoldRelaxTest, LongStepsNeverFoldTheGrid) {
-  std::random_device device;
-  const uint32_t seed = device();
+  const uint32_t seed = test::seed(0);
   SCOPED_TRACE("seed " + std::to_string(seed));
   const SampledSurface surface = make_test_surface(TestSurface::bumpy, 29, seed, 0.5);
   const SurfaceData data = prepare_surface(surface);

@@ -37,7 +37,7 @@ double min_barycentric(const SampledSurface& s, uint32_t t, glm::dvec2 p) {
 TEST_F(SamplingLocateTest, CpuFindsTheContainingTriangle) {
   const SampledSurface s = make_test_surface(TestSurface::bumpy, 23, 11, 0.5);
   const LocateIndex index = build_locate_index(s.uv, s.triangles);
-  const auto points = random_points(5000, 5, 0.0f, 1.0f);
+  const auto points = random_points(5000, test::seed(5), 0.0f, 1.0f);
   std::vector<Location> loc(points.size(), Location{kNoTriangle, 0, 0, 0});
   locate_cpu(loc, points, index, false);
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -65,8 +65,7 @@ TEST_F(SamplingLocateTest, OutsidePointsGoToTheNearestTriangleClamped) {
 }
 
 TEST_F(SamplingLocateTest, GpuMatchesCpuWithAndWithoutWalk) {
-  std::random_device device;
-  const uint32_t seed = device();
+  const uint32_t seed = test::seed(0);
   SCOPED_TRACE("seed " + std::to_string(seed));
   const SampledSurface s = make_test_surface(TestSurface::bumpy, 37, seed, 0.5);
   validate(s, SamplingOptions{});  // a valid triangulation: no flipped triangle
@@ -116,8 +115,7 @@ TEST_F(SamplingLocateTest, GpuMatchesCpuWithAndWithoutWalk) {
 }
 
 TEST_F(SamplingLocateTest, GatherGpuMatchesCpu) {
-  std::random_device device;
-  const uint32_t seed = device();
+  const uint32_t seed = test::seed(0);
   SCOPED_TRACE("seed " + std::to_string(seed));
   const SampledSurface s = make_test_surface(TestSurface::bumpy, 31, seed, 0.5);
   const LocateIndex index = build_locate_index(s.uv, s.triangles);

@@ -47,12 +47,11 @@ Difference compare(const std::vector<glm::vec2>& a, const std::vector<glm::vec2>
   return d;
 }
 
-// A fresh seed per run (printed with every comparison); MESHWAVE_TEST_SEED=S replays one.
+// The seed of the surface and start grid (printed with every comparison):
+// test::seed(0), so MESHWAVE_TEST_SEED=S runs seed S and MESHWAVE_TEST_SEED=random
+// a fresh one.
 uint32_t fresh_seed() {
-  if (const char* replay = std::getenv("MESHWAVE_TEST_SEED"))
-    return uint32_t(std::strtoul(replay, nullptr, 10));
-  std::random_device device;
-  return device();
+  return test::seed(0);
 }
 
 // The GPU's small-grid variant (RelaxParameters::fused_finish_max_samples and

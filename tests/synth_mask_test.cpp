@@ -11,6 +11,7 @@
 #include "host/common/errors.h"
 #include "host/synth/region_mask.h"
 #include "host/synth/spectrum_layout.h"
+#include "tests/support/test_support.h"
 
 namespace meshwave {
 namespace {
@@ -106,7 +107,7 @@ std::vector<glm::dvec2> jittered_grid(uint32_t n, uint32_t seed) {
 
 TEST(SynthMask, DiscMaskFollowsTheSampleUvs) {
   const uint32_t n = 32;
-  const auto uv = jittered_grid(n, 11);
+  const auto uv = jittered_grid(n, test::seed(11));
   synth::Region disc;
   disc.center = {0.25, 0.75};
   disc.radius = 0.1;
@@ -136,7 +137,7 @@ TEST(SynthMask, ProxyVertexRegionIsTheUnionOfIncidentTriangles) {
       triangles.push_back({a, d, c});
     }
   const uint32_t n = 16;
-  const auto uv = jittered_grid(n, 5);
+  const auto uv = jittered_grid(n, test::seed(5));
   synth::Region region;
   region.shape = synth::RegionShape::proxy_vertices;
   region.proxy_vertices = {0};  // corner (0,0): triangles {0,1,4} and {0,4,3}: the cell [0,.5]^2
@@ -175,7 +176,7 @@ TEST(SynthMask, ProxyVertexRegionIsTheUnionOfIncidentTriangles) {
 
 TEST(SynthMask, PyramidIsTheBlockMeanAtEachLevel) {
   const uint32_t n = 32, levels = 4;
-  std::mt19937 rng(3);
+  std::mt19937 rng(test::seed(3));
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   std::vector<float> mask(n * n);
   for (float& m : mask) m = unit(rng);

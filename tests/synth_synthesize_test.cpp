@@ -103,9 +103,9 @@ TEST(SynthPlan, GainsAndMasksActWhereTheySay) {
       "regions": [{"polygon": [[0.5, 0.5], [1, 0.5], [1, 1], [0.5, 1]], "soft_edge": 0, "original": 0}]})",
                                                "quarter.json");
   const auto plan = synth::plan_synthesis(filter, layout, {n, uv, {}, {}}, {});
-  const auto original = random_values(layout.element_count, 1);
-  const auto proxy = random_values(layout.element_count, 2);
-  const auto edited = random_values(layout.element_count, 3);
+  const auto original = random_values(layout.element_count, test::seed(1));
+  const auto proxy = random_values(layout.element_count, test::seed(2));
+  const auto edited = random_values(layout.element_count, test::seed(3));
   std::vector<float> out(layout.element_count);
   synth::synthesize_spectrum_cpu<float>(out, original, proxy, edited, plan);
   for (uint32_t row = 0; row < n; ++row)
@@ -125,9 +125,9 @@ TEST(SynthPlan, IdentityPlanAddsTheDeformation) {
   const uint32_t n = 32;
   const auto layout = synth::SpectrumLayout::interleaved(n, 4, 4);
   const auto plan = synth::plan_synthesis(synth::preset_filter("identity"), layout, {}, {});
-  const auto original = random_values(layout.element_count, 4);
-  const auto proxy = random_values(layout.element_count, 5);
-  const auto edited = random_values(layout.element_count, 6);
+  const auto original = random_values(layout.element_count, test::seed(4));
+  const auto proxy = random_values(layout.element_count, test::seed(5));
+  const auto edited = random_values(layout.element_count, test::seed(6));
   std::vector<double> out(layout.element_count, 7.0);
   const std::vector<double> o(original.begin(), original.end()), p(proxy.begin(), proxy.end()),
       e(edited.begin(), edited.end());
@@ -150,7 +150,7 @@ TEST_F(SynthGpuTest, SpectrumKernelMatchesCpuReference) {
   struct Case {
     uint32_t n, levels, lanes;  // lanes 0 = planar
   };
-  uint32_t seed = 100;
+  uint32_t seed = test::seed(100);
   for (const Case& k : {Case{16, 1, 0}, Case{64, 3, 0}, Case{128, 4, 4}, Case{256, 5, 0}, Case{32, 5, 3}}) {
     const auto layout = k.lanes ? synth::SpectrumLayout::interleaved(k.n, k.levels, k.lanes)
                                 : synth::SpectrumLayout::planar(k.n, k.levels);
@@ -183,7 +183,7 @@ TEST_F(SynthGpuTest, DeformationKernelMatchesCpuReference) {
   struct Case {
     uint32_t n, levels, lanes;  // lanes 0 = planar
   };
-  uint32_t seed = 500;
+  uint32_t seed = test::seed(500);
   for (const Case& k : {Case{4, 2, 0}, Case{16, 1, 0}, Case{64, 3, 0}, Case{64, 1, 0}, Case{128, 4, 0},
                         Case{256, 5, 0}, Case{512, 6, 0}, Case{32, 5, 0}}) {
     const auto layout = k.lanes ? synth::SpectrumLayout::interleaved(k.n, k.levels, k.lanes)
@@ -224,9 +224,9 @@ TEST(SynthPlan, LinearFormSplitsTheSynthesisExactly) {
   EXPECT_FALSE(synth::changes_original(
       synth::plan_synthesis(synth::preset_filter("smooth-deformation"), layout, {n, uv, {}, {}}, {})));
   const auto to_double = [](const std::vector<float>& v) { return std::vector<double>(v.begin(), v.end()); };
-  const auto original = to_double(random_values(layout.element_count, 61));
-  const auto proxy = to_double(random_values(layout.element_count, 62));
-  const auto edited = to_double(random_values(layout.element_count, 63));
+  const auto original = to_double(random_values(layout.element_count, test::seed(61)));
+  const auto proxy = to_double(random_values(layout.element_count, test::seed(62)));
+  const auto edited = to_double(random_values(layout.element_count, test::seed(63)));
   std::vector<double> full(layout.element_count), change(layout.element_count),
       deformation(layout.element_count), term(layout.element_count);
   synth::synthesize_spectrum_cpu<double>(full, original, proxy, edited, plan);
@@ -246,7 +246,7 @@ TEST(SynthPlan, LinearFormSplitsTheSynthesisExactly) {
 }
 
 TEST_F(SynthGpuTest, BlendKernelMatchesCpuReference) {
-  uint32_t seed = 900;
+  uint32_t seed = test::seed(900);
   for (uint32_t n : {16u, 64u, 512u}) {
     const auto layout = synth::SpectrumLayout::planar(n, 1);
     synth::Region disc;
@@ -284,12 +284,12 @@ TEST_F(SynthGpuTest, RecordedSynthesizerReusesItsUploadsAcrossEdits) {
   const synth::GpuSynthesizer synthesizer(context, plan);
   const std::size_t bytes = layout.element_count * sizeof(float);
   gpu::Buffer original(context, bytes), proxy(context, bytes), edited(context, bytes), out(context, bytes);
-  const auto f_original = random_values(layout.element_count, 41);
-  const auto f_proxy = random_values(layout.element_count, 42);
+  const auto f_original = random_values(layout.element_count, test::seed(41));
+  const auto f_proxy = random_values(layout.element_count, test::seed(42));
   original.upload(f_original);
   proxy.upload(f_proxy);
   for (uint32_t edit = 0; edit < 3; ++edit) {
-    const auto f_edited = random_values(layout.element_count, 50 + edit);
+    const auto f_edited = random_values(layout.element_count, test::seed(50 + edit));
     edited.upload(f_edited);
     gpu::CommandRecorder recorder(context, 0);
     synthesizer.record(recorder, out, original, proxy, edited);

@@ -82,7 +82,7 @@ TEST_F(WaveletPywtTest, OrthogonalFamiliesMatchWavedec2BandByBand) {
   const int sizes[] = {64, 256, 1024};
   std::string jobs;
   std::vector<std::vector<double>> inputs;
-  std::uint32_t seed = 20261213;
+  std::uint32_t seed = test::seed(20261213);
   for (int n : sizes) {
     const auto path = dir / ("x" + std::to_string(n) + ".f32");
     inputs.push_back(write_random_floats(path, std::size_t(n) * n, seed++));
@@ -134,7 +134,7 @@ TEST_F(WaveletPywtTest, OrthogonalFamiliesMatchWavedec2BandByBand) {
 TEST_F(WaveletPywtTest, Cdf97IsBior44UpToShiftAndSign) {
   const auto dir = test::temp_dir("wavelet_bior");
   const int n = 64;
-  const auto x = write_random_floats(dir / "x.f32", std::size_t(n) * n, 99);
+  const auto x = write_random_floats(dir / "x.f32", std::size_t(n) * n, test::seed(99));
   run_pywt(dir, "bior4.4 64 1 " + (dir / "x.f32").string() + " " + (dir / "b.f64").string() + "\n");
   if (HasFatalFailure()) return;
   const auto expected = read_doubles(dir / "b.f64");

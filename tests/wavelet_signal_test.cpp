@@ -116,7 +116,7 @@ TEST(WaveletSignalCpu, RawPeriodizationMovesTheBorderSoTheCheckCanFail) {
 
 TEST_F(WaveletSignalTest, IdentityRoundTripCpuAndGpu) {
   const int n = 128;
-  const auto planar = test::ramp_bumps_signal(n, 8);
+  const auto planar = test::ramp_bumps_signal(n, test::seed(8));
   std::vector<glm::dvec3> samples(std::size_t(n) * n);
   wavelet::from_planar(samples, planar);
   for (Backend backend : {Backend::cpu, Backend::gpu})
@@ -137,7 +137,7 @@ TEST_F(WaveletSignalTest, IdentityRoundTripCpuAndGpu) {
 
 TEST(WaveletSignalCpu, CoonsPatchMatchesTheBorderAndReproducesBilinearSignals) {
   const int n = 16;
-  const auto x = test::random_signal(2ull * n * n, 4);
+  const auto x = test::random_signal(2ull * n * n, test::seed(4));
   std::vector<double> patch(x.size());
   wavelet::coons_patch(patch, x, n);
   for (int c = 0; c < 2; ++c)
@@ -173,7 +173,7 @@ std::vector<float> random_planar_samples(int n, uint32_t seed) {
 }
 
 TEST_F(WaveletSignalTest, CoonsResidualKernelMatchesCpuReference) {
-  uint32_t seed = 300;
+  uint32_t seed = test::seed(300);
   for (int n : {4, 8, 64, 100, 512}) {  // 100: a row that does not fill the last workgroup
     const auto samples = random_planar_samples(n, seed++);
     const std::size_t count = 3ull * n * n;
@@ -207,7 +207,7 @@ TEST_F(WaveletSignalTest, CoonsResidualKernelMatchesCpuReference) {
 TEST(WaveletSignalCpu, CoonsResidualIsSignalMinusCoonsPatch) {
   // The double overload against coons_patch() on planar data.
   const int n = 32;
-  const auto planar = test::random_signal(3ull * n * n, 12);
+  const auto planar = test::random_signal(3ull * n * n, test::seed(12));
   std::vector<glm::dvec3> samples(std::size_t(n) * n);
   wavelet::from_planar(samples, planar);
   std::vector<double> residual(planar.size()), patch(planar.size()), expected_patch(planar.size());
@@ -252,7 +252,7 @@ namespace meshwave {
 namespace {
 
 TEST_F(WaveletSignalTest, OddExtensionKernelMatchesCpuReference) {
-  uint32_t seed = 700;
+  uint32_t seed = test::seed(700);
   for (int n : {8, 16, 64, 104, 256}) {  // 8, 16, 104: rows that do not fill the last workgroup
     const auto samples = random_planar_samples(n, seed++);
     const std::size_t side = 2ull * n, count = 3 * side * side, plane = 3ull * n * n;
@@ -279,7 +279,7 @@ TEST_F(WaveletSignalTest, OddExtensionKernelMatchesCpuReference) {
 TEST(WaveletSignalCpu, OddExtensionReflectsThroughEachBorderSampleAndKeepsPlanes) {
   const int n = 32, side = 2 * n, origin = n / 2;
   std::vector<double> samples(3ull * n * n), patch(samples.size()), extended(3ull * side * side);
-  const auto noise = test::random_signal(samples.size(), 9);
+  const auto noise = test::random_signal(samples.size(), test::seed(9));
   for (std::size_t i = 0; i < samples.size(); ++i) samples[i] = noise[i];
   wavelet::odd_extension_cpu(extended, patch, samples, n);
   auto residual = [&](int c, int y, int x) {

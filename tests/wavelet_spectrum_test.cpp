@@ -16,7 +16,7 @@ using wavelet::Band;
 
 TEST(WaveletSpectrum, EnergiesCoverEveryBandAndSumToTheSignalEnergy) {
   const int n = 64;
-  const auto x = test::random_signal(3ull * n * n, 21);
+  const auto x = test::random_signal(3ull * n * n, test::seed(21));
   std::vector<double> c(x.size());
   const wavelet::DwtOptions options{wavelet::Family::db3};
   wavelet::dwt2_forward_cpu(c, x, n, options);
@@ -58,7 +58,7 @@ TEST(WaveletSpectrum, OneBandSignal) {
 
 TEST(WaveletSpectrum, PictureHasOnePanelPerChannelAndWritesPng) {
   const int n = 128;
-  const auto x = test::ramp_bumps_signal(n, 2);
+  const auto x = test::ramp_bumps_signal(n, test::seed(2));
   std::vector<double> c(x.size());
   wavelet::dwt2_forward_cpu(c, x, n, {wavelet::Family::db3});
   wavelet::CoefficientPictureOptions options;

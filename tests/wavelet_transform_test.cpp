@@ -38,7 +38,7 @@ std::string name(const DwtOptions& o) {
 }
 
 TEST(WaveletTransformCpu, PerfectReconstructionEveryFamilyAndMode) {
-  std::uint32_t seed = 1;
+  std::uint32_t seed = test::seed(1);
   for (int n : {8, 64, 256}) {
     for (const DwtOptions& o : every_family_and_mode()) {
       for (int kind = 0; kind < 2; ++kind) {
@@ -58,7 +58,7 @@ TEST(WaveletTransformCpu, PerfectReconstructionEveryFamilyAndMode) {
 
 TEST(WaveletTransformCpu, OrthogonalFamiliesPreserveEnergy) {
   const int n = 64;
-  const auto x = test::random_signal(std::size_t(n) * n, 5);
+  const auto x = test::random_signal(std::size_t(n) * n, test::seed(5));
   double ex = 0;
   for (double v : x) ex += v * v;
   for (Family f : {Family::haar, Family::db2, Family::db3, Family::db4}) {
@@ -95,7 +95,7 @@ TEST(WaveletTransformCpu, PolyphaseTapsReproduceTheOneDimensionalTransform) {
                                               : 4)
         << wavelet::to_string(f);
     const int n = 16;
-    const auto x = test::random_signal(n, 77);
+    const auto x = test::random_signal(n, test::seed(77));
     std::vector<double> lo(n / 2), hi(n / 2), back(n);
     wavelet::dwt1_forward(lo, hi, x, f, Mode::periodization);
     for (int p = 0; p < n; ++p) {
@@ -121,7 +121,7 @@ TEST(WaveletTransformCpu, PolyphaseTapsReproduceTheOneDimensionalTransform) {
 // one strip per column block), 3 channels and non-default depths.
 TEST_F(WaveletTransformTest, GpuMatchesCpuOnEveryBandFamilyAndMode) {
   auto& context = test::gpu();
-  std::uint32_t seed = 100;
+  std::uint32_t seed = test::seed(100);
   struct Case {
     int n, levels;
   };
@@ -163,7 +163,7 @@ TEST_F(WaveletTransformTest, GpuMatchesCpuOnEveryBandFamilyAndMode) {
 
 TEST_F(WaveletTransformTest, GpuPerfectReconstructionOnGeometryImageLikeSignal) {
   const int n = 256;
-  const auto x = test::ramp_bumps_signal(n, 3);
+  const auto x = test::ramp_bumps_signal(n, test::seed(3));
   const std::vector<float> xf(x.begin(), x.end());
   for (const DwtOptions& o : every_family_and_mode()) {
     std::vector<float> c(x.size()), back(x.size());
@@ -179,7 +179,7 @@ TEST_F(WaveletTransformTest, RecordsWholeTransformIntoOneCommandBuffer) {
   auto& context = test::gpu();
   const int n = 128;
   const wavelet::Dwt2Gpu dwt(context, n, 3, {Family::db3});
-  const auto x = test::random_signal(3ull * n * n, 11);
+  const auto x = test::random_signal(3ull * n * n, test::seed(11));
   const std::vector<float> xf(x.begin(), x.end());
   gpu::Buffer signal(context, dwt.buffer_bytes()), coefficients(context, dwt.buffer_bytes()),
       back(context, dwt.buffer_bytes());
@@ -213,7 +213,7 @@ TEST_F(WaveletTransformTest, RecordsWholeTransformIntoOneCommandBuffer) {
 // where the device has them, as lavapipe does).
 TEST_F(WaveletTransformTest, Vec4StoresMatchCpuAndTheDefaultStores) {
   auto& context = test::gpu();
-  std::uint32_t seed = 300;
+  std::uint32_t seed = test::seed(300);
   for (int n : {64, 128}) {
     for (DwtOptions o :
          {DwtOptions{Family::db3, Mode::periodization, 0}, DwtOptions{Family::cdf97, Mode::symmetric, 0}}) {

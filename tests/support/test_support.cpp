@@ -4,24 +4,51 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 namespace meshwave::test {
 
 std::filesystem::path shared_data(const std::string& name) {
   std::filesystem::path dir;
-  if (const char* env = std::getenv("MESHWAVE_SHARED_DATA"); env && *env) dir = env;
-  else dir = std::filesystem::path(MESHWAVE_SOURCE_DIR) / ".." / "shared" / "data";
+  if (const char* env = std::getenv("MESHWAVE_SHARED_DATA"); env && *env)
+    dir = env;
+  else
+    dir = std::filesystem::path(MESHWAVE_SOURCE_DIR) / ".." / "shared" / "data";
   std::error_code ec;
   const auto path = dir / name;
   if (!std::filesystem::exists(path, ec)) return {};
   return path;
 }
 
-gpu::Context& gpu() { return gpu::Context::shared(); }
+std::uint32_t base_seed() {
+  static const std::uint32_t base = [] {
+    const char* env = std::getenv("MESHWAVE_TEST_SEED");
+    if (!env || !*env) return std::uint32_t(0);
+    if (std::string(env) == "random") {
+      const std::uint32_t fresh = std::random_device{}();
+      std::fprintf(stderr, "MESHWAVE_TEST_SEED=random: this run's base seed is %u\n", fresh);
+      return fresh;
+    }
+    char* end = nullptr;
+    const unsigned long long value = std::strtoull(env, &end, 10);
+    if (*end != '\0' || value > 0xffffffffull || env[0] == '-') {
+      std::fprintf(stderr, "MESHWAVE_TEST_SEED='%s' is neither a number in [0, 2^32) nor \"random\"\n", env);
+      std::abort();
+    }
+    return std::uint32_t(value);
+  }();
+  return base;
+}
+
+std::uint32_t seed(std::uint32_t stream) {
+  return base_seed() + stream;
+}
+
+gpu::Context& gpu() {
+  return gpu::Context::shared();
+}
 
 void GpuTest::SetUp() {
   // Discard messages from before this test so each test answers for its own.
@@ -35,6 +62,7 @@ void GpuTest::TearDown() {
 }
 
 std::filesystem::path temp_dir(const std::string& tag) {
+  // Not test data: a random suffix keeps the folders of reruns apart.
   static std::mt19937_64 rng(std::random_device{}());
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = tag;
@@ -51,8 +79,10 @@ namespace {
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -68,7 +98,8 @@ std::string slurp(const std::filesystem::path& p) {
 ToolResult run_shell(const std::string& command) {
   const auto dir = temp_dir("shell");
   const auto out = dir / "stdout", err = dir / "stderr";
-  const std::string full = command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string()) + " </dev/null";
+  const std::string full =
+      command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string()) + " </dev/null";
   const int status = std::system(full.c_str());
   ToolResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

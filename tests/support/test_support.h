@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,10 +19,10 @@ namespace meshwave::test {
 std::filesystem::path shared_data(const std::string& name);
 
 // Skips the test with a message naming ../shared/data when it is missing.
-#define MESHWAVE_SHARED_DATA_OR_SKIP(var, name)                                           \
-  const std::filesystem::path var = ::meshwave::test::shared_data(name);                  \
-  if (var.empty())                                                                         \
-  GTEST_SKIP() << "needs ../shared/data/" << (name)                                        \
+#define MESHWAVE_SHARED_DATA_OR_SKIP(var, name)                          \
+  const std::filesystem::path var = ::meshwave::test::shared_data(name); \
+  if (var.empty())                                                       \
+  GTEST_SKIP() << "needs ../shared/data/" << (name)                      \
                << " (the shared test data beside the checkout; absent in a fresh clone)"
 
 // The process-wide GPU context (validation on under ctest). Fails the test
@@ -35,6 +36,19 @@ class GpuTest : public ::testing::Test {
   void SetUp() override;
   void TearDown() override;
 };
+
+// Every seed of random test data comes from here, so that a failure can be
+// replayed. The run's base seed is MESHWAVE_TEST_SEED (a decimal number, or
+// "random" for a fresh one per test process) and 0 when it is unset, so a
+// plain run uses the same data every time; seed(stream) is base + stream
+// (mod 2^32): a test names its streams (the numbers it used to seed with), and
+// MESHWAVE_TEST_SEED=S moves every stream of every test at once. A failing
+// test prints the base (tests/support/test_main.cpp): rerun it with
+// MESHWAVE_TEST_SEED set to that value. (The procedural meshes of
+// host/generate take a seed as part of the shape, like a size: bumpy_disc(14,
+// 40, 5, 3) is one fixture mesh, and tests pass those literally.)
+std::uint32_t base_seed();
+std::uint32_t seed(std::uint32_t stream);
 
 // A fresh empty directory under the build tree, removed at exit unless the
 // test failed.

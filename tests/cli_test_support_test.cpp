@@ -1,0 +1,70 @@
+// The test support itself (tests/support): seeds of random test data come
+// from MESHWAVE_TEST_SEED and a failing test prints its base seed. Each case
+// runs this executable again in a child process with the environment it
+// needs, so the parent's own seed and results are left alone.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "tests/support/test_support.h"
+
+namespace meshwave {
+namespace {
+
+// This test executable, run with `environment` and a gtest filter.
+test::ToolResult run_self(const std::string& environment, const std::string& filter) {
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
+  return test::run_shell(environment + " '" + self.string() + "' --gtest_filter=" + filter);
+}
+
+// Helpers of the cases below: they only do something in a child process.
+TEST(TestSupportChild, PrintsSeeds) {
+  if (!std::getenv("MESHWAVE_TEST_SUPPORT_CHILD")) GTEST_SKIP() << "run by TestSupport.* in a child process";
+  std::printf("seed(0)=%u seed(3)=%u\n", test::seed(0), test::seed(3));
+}
+TEST(TestSupportChild, Fails) {
+  if (!std::getenv("MESHWAVE_TEST_SUPPORT_CHILD")) GTEST_SKIP() << "run by TestSupport.* in a child process";
+  ADD_FAILURE() << "failing on purpose";
+}
+
+TEST(TestSupport, SeedsComeFromMeshwaveTestSeed) {
+  auto r = run_self("MESHWAVE_TEST_SUPPORT_CHILD=1 MESHWAVE_TEST_SEED=", "TestSupportChild.PrintsSeeds");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("seed(0)=0 seed(3)=3"), std::string::npos) << "unset: base 0\n" << r.out;
+  r = run_self("MESHWAVE_TEST_SUPPORT_CHILD=1 MESHWAVE_TEST_SEED=1000", "TestSupportChild.PrintsSeeds");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("seed(0)=1000 seed(3)=1003"), std::string::npos) << r.out;
+  r = run_self("MESHWAVE_TEST_SUPPORT_CHILD=1 MESHWAVE_TEST_SEED=4294967295", "TestSupportChild.PrintsSeeds");
+  EXPECT_NE(r.out.find("seed(0)=4294967295 seed(3)=2"), std::string::npos) << "mod 2^32\n" << r.out;
+  // "random": a fresh base, printed, and used.
+  r = run_self("MESHWAVE_TEST_SUPPORT_CHILD=1 MESHWAVE_TEST_SEED=random", "TestSupportChild.PrintsSeeds");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  unsigned base = 0, s0 = 1, s3 = 0;
+  const std::size_t at = r.err.find("base seed is ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  ASSERT_EQ(std::sscanf(r.err.c_str() + at, "base seed is %u", &base), 1) << r.err;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + r.out.find("seed(0)="), "seed(0)=%u seed(3)=%u", &s0, &s3), 2)
+      << r.out;
+  EXPECT_EQ(s0, base);
+  EXPECT_EQ(s3, base + 3u);
+  // Anything else is refused loudly rather than read as 0.
+  r = run_self("MESHWAVE_TEST_SUPPORT_CHILD=1 MESHWAVE_TEST_SEED=12x", "TestSupportChild.PrintsSeeds");
+  EXPECT_EQ(r.exit_code, 128 + 6) << "abort\n" << r.out << r.err;
+  EXPECT_NE(r.err.find("MESHWAVE_TEST_SEED='12x'"), std::string::npos) << r.err;
+}
+
+TEST(TestSupport, AFailingTestPrintsItsSeed) {
+  const auto r = run_self("MESHWAVE_TEST_SUPPORT_CHILD=1 MESHWAVE_TEST_SEED=77", "TestSupportChild.Fails");
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("[TestSupportChild.Fails] failed with MESHWAVE_TEST_SEED=77"), std::string::npos)
+      << r.err;
+  const auto ok =
+      run_self("MESHWAVE_TEST_SUPPORT_CHILD=1 MESHWAVE_TEST_SEED=77", "TestSupportChild.PrintsSeeds");
+  EXPECT_EQ(ok.err.find("failed with"), std::string::npos) << "only failures print it\n" << ok.err;
+}
+
+}  // namespace
+}  // namespace meshwave
