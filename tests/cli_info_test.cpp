@@ -129,13 +129,52 @@ TEST(CliInfo, SaysWhatTheToolWillDoWithEachMesh) {
   EXPECT_EQ(j["meshes"][0]["plan"]["parts"][0]["genus"], 0);
   EXPECT_GT(j["meshes"][0]["plan"]["summary"]["seam_edges"].get<int>(), 0);
   r = test::run_tool({"info", duck.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("meshwave will: cut along"), std::string::npos) << r.out;
   r = test::run_tool({"info", cloth.string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("meshwave will: edited as it is (a disc)"), std::string::npos) << r.out;
   r = test::run_tool({"info", parts.string(), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["meshes"][0]["plan"]["summary"]["too_small"], j["meshes"][0]["plan"]["parts"].size());
+}
+
+// The tool's exit codes (tools/meshwave.cpp, host/common/errors.h exit_code_for): 0 ok, 1 bad
+// input, 2 usage, 3 device or internal error; each exactly, so that a crash (128 + signal,
+// tests/support run_shell) fails the test.
+TEST(CliInfo, ExitCodesOfTheTool) {
+  const auto dir = test::temp_dir("cli_exit_codes");
+  test::write_gltf(dir / "grid.gltf", test::grid_gltf());
+  const std::string grid = (dir / "grid.gltf").string();
+  struct Case {
+    std::vector<std::string> args;
+    int code;
+  };
+  const Case cases[] = {
+      {{"info", grid}, 0},
+      {{"--version"}, 0},
+      {{"--help"}, 0},
+      {{"info", "--help"}, 0},
+      {{}, 2},                                         // no command: the overview, usage
+      {{"frobnicate"}, 2},                             // unknown command
+      {{"info"}, 2},                                   // missing input
+      {{"info", grid, grid}, 2},                       // one input too many
+      {{"info", grid, "--weld-tolerance"}, 2},         // option without its value
+      {{"info", (dir / "missing.gltf").string()}, 1},  // no such file
+      {{"info", dir.string()}, 1},                     // a folder
+  };
+  for (const Case& c : cases) {
+    std::string joined;
+    for (const auto& a : c.args) joined += " " + a;
+    const auto r = test::run_tool(c.args);
+    EXPECT_EQ(r.exit_code, c.code) << "meshwave" << joined << "\n" << r.err;
+  }
+  // A device error: no Vulkan device has this name.
+  const auto r =
+      test::run_shell(std::string("MESHWAVE_DEVICE=no-such-device '") + MESHWAVE_TOOL + "' devices");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("MESHWAVE_DEVICE=no-such-device"), std::string::npos) << r.err;
 }
 
 TEST(CliInfo, AHugeViewlessAccessorIsOneLineAndExit1) {

@@ -1,9 +1,11 @@
 // The test support itself (tests/support): seeds of random test data come
-// from MESHWAVE_TEST_SEED and a failing test prints its base seed. Each case
+// from MESHWAVE_TEST_SEED and a failing test prints its base seed (each case
 // runs this executable again in a child process with the environment it
-// needs, so the parent's own seed and results are left alone.
+// needs, so the parent's own seed and results are left alone), and a crashed
+// process is an exit code no test expects.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -64,6 +66,15 @@ TEST(TestSupport, AFailingTestPrintsItsSeed) {
   const auto ok =
       run_self("MESHWAVE_TEST_SUPPORT_CHILD=1 MESHWAVE_TEST_SEED=77", "TestSupportChild.PrintsSeeds");
   EXPECT_EQ(ok.err.find("failed with"), std::string::npos) << "only failures print it\n" << ok.err;
+}
+
+// The tool's exit code as a test sees it: a process killed by a signal is
+// 128 + the signal, which no test expects, so a crash always fails its test.
+TEST(TestSupport, ACrashIsAnExitCodeNoTestExpects) {
+  EXPECT_EQ(test::run_shell("kill -SEGV $$").exit_code, 128 + SIGSEGV);
+  EXPECT_EQ(test::run_shell("kill -ABRT $$").exit_code, 128 + SIGABRT);
+  EXPECT_EQ(test::run_shell("exit 3").exit_code, 3);
+  EXPECT_EQ(test::run_shell("true").exit_code, 0);
 }
 
 }  // namespace
