@@ -12,6 +12,7 @@
 
 #include "host/common/errors.h"
 #include "host/synth/filter.h"
+#include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave {
@@ -102,17 +103,9 @@ TEST_F(FourierEditGpu, BackendsAgree) {
     const auto gains = preset_gains(preset, 4);
     const auto a = fourier::fourier_displacement(s.original, s.proxy, s.edited, n, gains, cpu);
     const auto b = fourier::fourier_displacement(s.original, s.proxy, s.edited, n, gains, gpu);
-    double worst = 0, sum = 0;
-    std::size_t first_bad = SIZE_MAX;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      const double e = glm::length(a[i] - b[i]);
-      worst = std::max(worst, e);
-      sum += e;
-      if (e > 1e-5 && first_bad == SIZE_MAX) first_bad = i;
-    }
-    EXPECT_EQ(first_bad, SIZE_MAX) << preset << ": first sample beyond 1e-5: " << first_bad << " (max "
-                                   << worst << ")";
-    EXPECT_LT(sum / a.size(), 2e-6) << preset;
+    const test::Comparison d = test::compare(a, b, 1e-5, test::EuclideanDistance{});
+    EXPECT_TRUE(d.ok()) << preset << ": " << d.describe();
+    EXPECT_LT(d.mean_error, 2e-6) << preset << ": " << d.describe();
   }
 }
 

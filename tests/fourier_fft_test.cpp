@@ -14,6 +14,7 @@
 
 #include "host/common/errors.h"
 #include "host/fourier/fft.h"
+#include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave {
@@ -39,18 +40,11 @@ void expect_close(const std::vector<Complex>& a, const std::vector<Complex>& b, 
   ASSERT_EQ(a.size(), b.size()) << what;
   double peak = 0;
   for (const Complex& x : b) peak = std::max(peak, double(std::abs(x)));
-  double worst = 0, sum = 0;
-  std::size_t first_bad = SIZE_MAX;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double e =
-        std::abs(std::complex<double>(a[i]) - std::complex<double>(b[i])) / std::max(peak, 1e-30);
-    worst = std::max(worst, e);
-    sum += e;
-    if (e > tolerance && first_bad == SIZE_MAX) first_bad = i;
-  }
-  EXPECT_EQ(first_bad, SIZE_MAX) << what << ": first element beyond " << tolerance << " is " << first_bad
-                                 << " (max " << worst << ", mean " << sum / a.size() << ")";
-  EXPECT_LE(sum / a.size(), tolerance / 4) << what;
+  // Errors relative to the peak: an absolute tolerance of tolerance * peak.
+  const double scale = std::max(peak, 1e-30);
+  const test::Comparison d = test::compare(a, b, tolerance * scale);
+  EXPECT_TRUE(d.ok()) << what << " (errors relative to the peak " << scale << "): " << d.describe();
+  EXPECT_LE(d.mean_error / scale, tolerance / 4) << what << ": " << d.describe();
 }
 
 TEST_F(FourierFftTest, GpuMatchesKissFftForwardAndInverse) {

@@ -7,6 +7,7 @@
 
 #include "host/common/errors.h"
 #include "host/gpu/texel_gather.h"
+#include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave {
@@ -28,9 +29,9 @@ TEST_F(TexelGatherTest, MatchesCpuReferenceAtOffsets) {
       gpu::texel_gather_cpu(expected, values, indices);
       gpu::texel_gather_gpu(test::gpu(), actual, values, indices, offset_texels);
       // A gather copies bits: exact.
-      for (std::size_t i = 0; i < expected.size(); ++i)
-        ASSERT_EQ(actual[i], expected[i]) << "first failing float " << i << " (count " << count
-                                          << ", view offset " << offset_texels << " texels)";
+      const test::Comparison d = test::compare(expected, actual, 0.0);
+      ASSERT_TRUE(d.ok()) << "count " << count << ", view offset " << offset_texels
+                          << " texels: " << d.describe();
     }
   }
 }

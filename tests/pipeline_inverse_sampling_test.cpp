@@ -12,6 +12,7 @@
 #include "host/pipeline/deformation_gather.h"
 #include "host/pipeline/inverse_sampling.h"
 #include "host/sampling/sample.h"
+#include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave {
@@ -42,22 +43,6 @@ std::vector<Location> random_locations(std::size_t count, uint32_t n, uint32_t s
   return out;
 }
 
-struct Difference {
-  double max = 0, mean = 0;
-  std::ptrdiff_t first_bad = -1;
-};
-Difference compare(const std::vector<float>& a, const std::vector<float>& b, double tolerance) {
-  Difference d;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double e = std::abs(double(a[i]) - double(b[i]));
-    d.max = std::max(d.max, e);
-    d.mean += e;
-    if (!(e <= tolerance) && d.first_bad < 0) d.first_bad = static_cast<std::ptrdiff_t>(i);
-  }
-  d.mean /= std::max<std::size_t>(1, a.size());
-  return d;
-}
-
 class InverseSamplingGpuTest : public test::GpuTest {};
 
 TEST_F(InverseSamplingGpuTest, KernelMatchesCpuReference) {
@@ -75,11 +60,9 @@ TEST_F(InverseSamplingGpuTest, KernelMatchesCpuReference) {
       pipeline::displace_at_vertices_cpu<float>(cpu, locations, inverse, patch, offset, options);
       pipeline::displace_at_vertices_gpu(test::gpu(), gpu, locations, inverse, patch, offset, options);
       const double tolerance = 2e-6;  // |sum| <= 3: a few float roundings
-      const Difference d = compare(cpu, gpu, tolerance);
-      EXPECT_LT(d.max, tolerance) << "N " << n << (with_offset ? " offset" : "") << ": first failing index "
-                                  << d.first_bad << " (cpu " << (d.first_bad >= 0 ? cpu[d.first_bad] : 0)
-                                  << ", gpu " << (d.first_bad >= 0 ? gpu[d.first_bad] : 0) << ")";
-      EXPECT_LT(d.mean, 3e-7) << "N " << n;
+      const test::Comparison d = test::compare(cpu, gpu, tolerance);
+      EXPECT_TRUE(d.ok()) << "N " << n << (with_offset ? " offset" : "") << ": " << d.describe();
+      EXPECT_LT(d.mean_error, 3e-7) << "N " << n << ": " << d.describe();
       for (std::size_t v = 5; v < vertices; v += 97) ASSERT_EQ(gpu[3 * v], 0.0f) << "vertex " << v;
     }
   }
@@ -107,9 +90,9 @@ TEST_F(InverseSamplingGpuTest, DeformationGatherMatchesCpuReference) {
     pipeline::gather_planar_cpu(cpu, table, values);
     pipeline::gather_planar_gpu(test::gpu(), gpu, table, values);
     const double tolerance = 1e-6;  // |values| <= 1, weights sum to 1
-    const Difference d = compare(cpu, gpu, tolerance);
-    EXPECT_LT(d.max, tolerance) << samples << " samples: first failing index " << d.first_bad;
-    EXPECT_LT(d.mean, 2e-7) << samples << " samples";
+    const test::Comparison d = test::compare(cpu, gpu, tolerance);
+    EXPECT_TRUE(d.ok()) << samples << " samples: " << d.describe();
+    EXPECT_LT(d.mean_error, 2e-7) << samples << " samples: " << d.describe();
   }
   // Bad input names the sample or triangle.
   std::vector<glm::uvec3> triangles = {{0, 1, 2}};

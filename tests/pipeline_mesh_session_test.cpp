@@ -18,6 +18,7 @@
 #include "host/mesh/topology.h"
 #include "host/pipeline/mesh_session.h"
 #include "host/synth/filter.h"
+#include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave {
@@ -36,10 +37,9 @@ std::unique_ptr<MeshSession> open(const Mesh& mesh, Backend backend, uint32_t re
   return std::make_unique<MeshSession>(mesh, std::move(prepared), options, parts);
 }
 
+// The largest vertex distance (+inf when a position is NaN; tests/support/compare.h).
 double max_error(std::span<const glm::dvec3> a, std::span<const glm::dvec3> b) {
-  double m = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, glm::length(a[i] - b[i]));
-  return m;
+  return test::compare(a, b, 0.0, test::EuclideanDistance{}).max_error;
 }
 
 struct Kind {
@@ -179,15 +179,9 @@ TEST_F(MeshSessionTest, BothBackendsAgreeOnAClosedMesh) {
   const synth::Filter filter = synth::load_filter("enhance-details=2");
   const auto a = cpu->edit(moved, filter), b = gpu->edit(moved, filter);
   const double diagonal = pipeline::bounding_box_diagonal(torus.positions);
-  double worst = 0, mean = 0;
-  std::size_t worst_index = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double e = glm::length(a[i] - b[i]);
-    mean += e / a.size();
-    if (e > worst) worst = e, worst_index = i;
-  }
-  EXPECT_LE(worst, 1e-4 * diagonal) << "first worst vertex " << worst_index;
-  EXPECT_LE(mean, 1e-5 * diagonal);
+  const test::Comparison d = test::compare(a, b, 1e-4 * diagonal, test::EuclideanDistance{});
+  EXPECT_TRUE(d.ok()) << d.describe();
+  EXPECT_LE(d.mean_error, 1e-5 * diagonal) << d.describe();
 }
 
 TEST_F(MeshSessionTest, SeveralPartsEachOnItsOwnAndSmallPartsFollowTheirProxy) {

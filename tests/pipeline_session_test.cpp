@@ -17,6 +17,7 @@
 #include "host/generate/generate.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/session.h"
+#include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave {
@@ -42,16 +43,11 @@ double diagonal(const EditSession& s) {
   return pipeline::bounding_box_diagonal(s.mesh().positions);
 }
 
+// The largest vertex distance (+inf when a position is NaN; tests/support/compare.h).
 double max_error(std::span<const glm::dvec3> a, std::span<const glm::dvec3> b, std::size_t* worst = nullptr) {
-  double m = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double e = glm::length(a[i] - b[i]);
-    if (e > m) {
-      m = e;
-      if (worst) *worst = i;
-    }
-  }
-  return m;
+  const test::Comparison c = test::compare(a, b, 0.0, test::EuclideanDistance{});
+  if (worst) *worst = c.argmax;
+  return c.max_error;
 }
 
 class SessionTest : public test::GpuTest, public ::testing::WithParamInterface<Backend> {};

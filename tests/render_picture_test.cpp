@@ -14,6 +14,7 @@
 #include "host/common/errors.h"
 #include "host/render/rasterize.h"
 #include "host/render/render.h"
+#include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave::render {
@@ -231,27 +232,13 @@ TEST_F(RenderTest, GpuMatchesCpuReference) {
       const RenderResult cpu = render_mesh(sphere, o);
       // Pixel centres on edges, depth ties and float rounding may differ by a
       // few pixels; colours elsewhere agree to rounding.
-      std::size_t differing = 0, first_differing = SIZE_MAX;
-      double sum = 0.0;
-      int max_error = 0;
-      const auto& a = gpu.image.pixels();
-      const auto& b = cpu.image.pixels();
-      for (std::size_t i = 0; i < a.size(); ++i) {
-        const int e = std::abs(int(a[i]) - int(b[i]));
-        sum += e;
-        max_error = std::max(max_error, e);
-        if (e > 2) {
-          ++differing;
-          if (first_differing == SIZE_MAX) first_differing = i / 3;
-        }
-      }
-      const double mean = sum / a.size();
+      const auto& a = cpu.image.pixels();
+      const auto& b = gpu.image.pixels();
+      const test::Comparison d = test::compare(a, b, 2.0);  // channel values; pixel = index / 3
       const std::string what =
           std::string(shading == Shading::flat ? "flat" : "smooth") + (wireframe ? " + wireframe" : "");
-      EXPECT_LT(differing, a.size() / 200)
-          << what << ": " << differing << " channel values differ by > 2, first at pixel " << first_differing
-          << " (max error " << max_error << ")";
-      EXPECT_LT(mean, 0.5) << what << ": mean error " << mean;
+      EXPECT_LT(d.failures, a.size() / 200) << what << ": " << d.describe();
+      EXPECT_LT(d.mean_error, 0.5) << what << ": " << d.describe();
     }
 }
 

@@ -11,6 +11,7 @@
 #include "host/sampling/locate.h"
 #include "host/sampling/sample.h"
 #include "host/sampling/surfaces.h"
+#include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave::sampling {
@@ -97,18 +98,15 @@ TEST_F(SamplingLocateTest, GpuMatchesCpuWithAndWithoutWalk) {
     std::vector<glm::vec4> va(points.size()), vb(points.size());
     gather_cpu(va, *pair.a, index, attribute);
     gather_cpu(vb, *pair.b, index, attribute);
-    double max_error = 0, sum = 0;
-    std::size_t first_bad = SIZE_MAX, same_triangle = 0;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      // Positions are continuous across edges: compare xyz (w jumps between triangles).
-      const double e = glm::length(glm::vec3(va[i]) - glm::vec3(vb[i]));
-      max_error = std::max(max_error, e);
-      sum += e;
-      if (e > 1e-5 && first_bad == SIZE_MAX) first_bad = i;
+    // Positions are continuous across edges: compare xyz (w jumps between triangles).
+    const test::Comparison d = test::compare(va, vb, 1e-5, [](const glm::vec4& a, const glm::vec4& b) {
+      return test::EuclideanDistance{}(glm::vec3(a), glm::vec3(b));
+    });
+    EXPECT_TRUE(d.ok()) << pair.name << ": " << d.describe();
+    EXPECT_LE(d.mean_error, 1e-6) << pair.name << ": " << d.describe();
+    std::size_t same_triangle = 0;
+    for (std::size_t i = 0; i < points.size(); ++i)
       same_triangle += (*pair.a)[i].triangle == (*pair.b)[i].triangle;
-    }
-    EXPECT_LE(max_error, 1e-5) << pair.name << ": first failing point " << first_bad;
-    EXPECT_LE(sum / points.size(), 1e-6) << pair.name;
     // Only points within float rounding of an edge may differ in triangle.
     EXPECT_GE(same_triangle, points.size() - points.size() / 200) << pair.name;
   }
@@ -129,18 +127,10 @@ TEST_F(SamplingLocateTest, GatherGpuMatchesCpu) {
   std::vector<glm::vec4> cpu(points.size()), gpu_values(points.size());
   gather_cpu(cpu, loc, index, attribute);
   gather_gpu(test::gpu(), gpu_values, loc, index, attribute);
-  double max_error = 0, sum = 0;
-  std::size_t first_bad = SIZE_MAX;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const glm::vec4 d = cpu[i] - gpu_values[i];
-    const double e = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z), std::abs(d.w)});
-    max_error = std::max(max_error, e);
-    sum += e;
-    if (e > 1e-5 && first_bad == SIZE_MAX) first_bad = i;
-  }
   // |values| <= 10: a few float ulps.
-  EXPECT_LE(max_error, 1e-5) << "first failing point " << first_bad;
-  EXPECT_LE(sum / points.size(), 1e-6);
+  const test::Comparison d = test::compare(cpu, gpu_values, 1e-5);
+  EXPECT_TRUE(d.ok()) << d.describe();
+  EXPECT_LE(d.mean_error, 1e-6) << d.describe();
 }
 
 TEST_F(SamplingLocateTest, LocatesInTheSamplingGridsOwnTriangulation) {

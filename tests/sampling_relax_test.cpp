@@ -15,37 +15,13 @@
 #include "host/sampling/relax.h"
 #include "host/sampling/sample.h"
 #include "host/sampling/surfaces.h"
+#include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave::sampling {
 namespace {
 
 class SamplingRelaxTest : public test::GpuTest {};
-
-struct Difference {
-  double max = 0, mean = 0;
-  std::size_t first_over = SIZE_MAX;
-  std::size_t argmax = 0;  // the sample of the largest difference
-  std::size_t over = 0;    // samples over the tolerance
-};
-
-Difference compare(const std::vector<glm::vec2>& a, const std::vector<glm::vec2>& b, double tolerance) {
-  Difference d;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double e = std::max(std::abs(a[i].x - b[i].x), std::abs(a[i].y - b[i].y));
-    if (e > d.max) {
-      d.max = e;
-      d.argmax = i;
-    }
-    d.mean += e;
-    if (e > tolerance) {
-      if (d.first_over == SIZE_MAX) d.first_over = i;
-      ++d.over;
-    }
-  }
-  d.mean /= double(a.size());
-  return d;
-}
 
 // The seed of the surface and start grid (printed with every comparison):
 // test::seed(0), so MESHWAVE_TEST_SEED=S runs seed S and MESHWAVE_TEST_SEED=random
@@ -99,7 +75,7 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
   EXPECT_EQ(gpu_result.iterations, iterations);
   EXPECT_EQ(cpu.status, 2u);
   EXPECT_EQ(gpu_result.status, 2u);
-  const Difference d = compare(u_cpu, u_gpu, tolerance);
+  const test::Comparison d = test::compare(u_cpu, u_gpu, tolerance);
   // The locations the relax passes left (each moved sample re-located in its pass): the same
   // triangle, except a sample on an edge within float rounding, which either side may hold; and
   // barycentrics as close as the uv allow (triangles ~1/28 wide: a uv difference d moves them by
@@ -120,10 +96,10 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
       "locations: %zu in another triangle, barycentrics max diff %.3g; criterion cpu %.6f gpu %.6f; "
       "seed %u\n",
       to_string(mode), patch ? " patch" : "", step_control ? " step-control" : "", n,
-      finish == Finish::fused ? "fused" : "dispatched", iterations, d.max, d.argmax, d.over, tolerance,
-      d.mean, other_triangle, barycentric_max, cpu.error, gpu_result.error, seed);
+      finish == Finish::fused ? "fused" : "dispatched", iterations, d.max_error, d.argmax, d.failures,
+      tolerance, d.mean_error, other_triangle, barycentric_max, cpu.error, gpu_result.error, seed);
   if (iterations == 1) {
-    EXPECT_LE(d.max, tolerance) << "first sample over: " << d.first_over;
+    EXPECT_TRUE(d.ok()) << d.describe();
   } else {
     // J_T, the Jacobian of the triangle of M that holds u_i, enters the step (the literal mode's
     // Eq. 9 step J_T^+ (vbar - v_i); the corrected modes' rho): a sample that lands on an edge of
@@ -132,11 +108,11 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
     // corrected modes' max 9.7e-6, never over 1e-5 but close; adaptive-literal over 1e-5 in 2 % of
     // the runs, at most 42 samples of 37^2 and 1e-4 apart (seed 1146232116: 3.5e-4). Every other
     // sample must agree to the tolerance, and none by more than a fraction of a cell.
-    EXPECT_LE(d.over, std::max<std::size_t>(2, u_cpu.size() / 16)) << "first sample over: " << d.first_over;
-    EXPECT_LE(d.max, 2e-3) << "sample " << d.argmax;
+    EXPECT_LE(d.failures, std::max<std::size_t>(2, u_cpu.size() / 16)) << d.describe();
+    EXPECT_LE(d.max_error, 2e-3) << d.describe();
   }
   EXPECT_LE(other_triangle, 2u);
-  EXPECT_LE(barycentric_max, 1e-4 + 100 * d.max);
+  EXPECT_LE(barycentric_max, 1e-4 + 100 * d.max_error);
   if (step_control && iterations > 1) {
     // The control is at work: without it the grid ends elsewhere (the first step never scales:
     // there is no previous step to reverse).
@@ -146,7 +122,7 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
     std::vector<float> w_off(start.size(), 0.0f);
     std::vector<Location> l_off(start.size(), Location{kNoTriangle, 0, 0, 0});
     relax_level_cpu(u_off, w_off, l_off, data, off);
-    const double changed = compare(u_cpu, u_off, tolerance).max;
+    const double changed = test::compare(u_cpu, u_off, tolerance).max_error;
     std::printf("  step control moved the grid by up to %.3g against no control\n", changed);
     EXPECT_GT(changed, 2e-5);
   }

@@ -9,6 +9,7 @@
 
 #include "host/common/errors.h"
 #include "host/synth/synthesize.h"
+#include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave {
@@ -46,23 +47,6 @@ synth::Filter busy_filter() {
         {"disc": {"center": [0.8, 0.2], "radius": 0.1}, "wavelet": "haar", "deformation": 0}
       ]})",
                                   "busy.json");
-}
-
-// Max and mean absolute difference, and the first index over `tolerance`.
-struct Difference {
-  double max = 0, mean = 0;
-  std::ptrdiff_t first_bad = -1;
-};
-Difference compare(const std::vector<float>& a, const std::vector<float>& b, double tolerance) {
-  Difference d;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double e = std::abs(double(a[i]) - double(b[i]));
-    d.max = std::max(d.max, e);
-    d.mean += e;
-    if (e > tolerance && d.first_bad < 0) d.first_bad = static_cast<std::ptrdiff_t>(i);
-  }
-  d.mean /= std::max<std::size_t>(1, a.size());
-  return d;
 }
 
 TEST(SynthPlan, BuildsTablesMasksAndSeparateSyntheses) {
@@ -168,12 +152,9 @@ TEST_F(SynthGpuTest, SpectrumKernelMatchesCpuReference) {
     synth::synthesize_spectrum_gpu(test::gpu(), gpu, original, proxy, edited, plan);
     // |values| <= 1, gains <= 3: float rounding of a few products, ~1e-6.
     const double tolerance = 4e-6;
-    const Difference d = compare(cpu, gpu, tolerance);
-    EXPECT_LT(d.max, tolerance) << "N " << k.n << " L " << k.levels << " lanes " << k.lanes
-                                << ": first failing index " << d.first_bad << " (cpu "
-                                << (d.first_bad >= 0 ? cpu[d.first_bad] : 0) << ", gpu "
-                                << (d.first_bad >= 0 ? gpu[d.first_bad] : 0) << ")";
-    EXPECT_LT(d.mean, 5e-7) << "N " << k.n;
+    const test::Comparison d = test::compare(cpu, gpu, tolerance);
+    EXPECT_TRUE(d.ok()) << "N " << k.n << " L " << k.levels << " lanes " << k.lanes << ": " << d.describe();
+    EXPECT_LT(d.mean_error, 5e-7) << "N " << k.n << ": " << d.describe();
   }
 }
 
@@ -199,12 +180,9 @@ TEST_F(SynthGpuTest, DeformationKernelMatchesCpuReference) {
     synth::synthesize_deformation_cpu<float>(cpu, deformation, plan);
     synth::synthesize_deformation_gpu(test::gpu(), gpu, deformation, plan);
     const double tolerance = 2e-6;
-    const Difference d = compare(cpu, gpu, tolerance);
-    EXPECT_LT(d.max, tolerance) << "N " << k.n << " L " << k.levels << " lanes " << k.lanes
-                                << ": first failing index " << d.first_bad << " (cpu "
-                                << (d.first_bad >= 0 ? cpu[d.first_bad] : 0) << ", gpu "
-                                << (d.first_bad >= 0 ? gpu[d.first_bad] : 0) << ")";
-    EXPECT_LT(d.mean, 2e-7) << "N " << k.n;
+    const test::Comparison d = test::compare(cpu, gpu, tolerance);
+    EXPECT_TRUE(d.ok()) << "N " << k.n << " L " << k.levels << " lanes " << k.lanes << ": " << d.describe();
+    EXPECT_LT(d.mean_error, 2e-7) << "N " << k.n << ": " << d.describe();
   }
   // Interleaved storage is refused by the GPU kernel, with the reason.
   const auto interleaved = synth::SpectrumLayout::interleaved(32, 3, 3);
@@ -261,9 +239,9 @@ TEST_F(SynthGpuTest, BlendKernelMatchesCpuReference) {
     synth::blend_signals_cpu<float>(cpu, base, region, mask, layout);
     synth::blend_signals_gpu(test::gpu(), gpu, base, region, mask, layout);
     const double tolerance = 1e-6;
-    const Difference d = compare(cpu, gpu, tolerance);
-    EXPECT_LT(d.max, tolerance) << "N " << n << ": first failing index " << d.first_bad;
-    EXPECT_LT(d.mean, 2e-7) << "N " << n;
+    const test::Comparison d = test::compare(cpu, gpu, tolerance);
+    EXPECT_TRUE(d.ok()) << "N " << n << ": " << d.describe();
+    EXPECT_LT(d.mean_error, 2e-7) << "N " << n << ": " << d.describe();
     // Where the mask is 1 the region's signal, where 0 the base's, exactly.
     for (std::size_t s = 0; s < mask.size(); ++s) {
       if (mask[s] == 1.0f) {
@@ -297,8 +275,8 @@ TEST_F(SynthGpuTest, RecordedSynthesizerReusesItsUploadsAcrossEdits) {
     const auto gpu_out = out.download_vector<float>(layout.element_count);
     std::vector<float> cpu_out(layout.element_count);
     synth::synthesize_spectrum_cpu<float>(cpu_out, f_original, f_proxy, f_edited, plan);
-    const Difference d = compare(cpu_out, gpu_out, 4e-6);
-    EXPECT_LT(d.max, 4e-6) << "edit " << edit << ": first failing index " << d.first_bad;
+    const test::Comparison d = test::compare(cpu_out, gpu_out, 4e-6);
+    EXPECT_TRUE(d.ok()) << "edit " << edit << ": " << d.describe();
   }
 }
 

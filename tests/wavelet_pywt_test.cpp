@@ -121,9 +121,9 @@ TEST_F(WaveletPywtTest, OrthogonalFamiliesMatchWavedec2BandByBand) {
           const double scale = std::max(test::max_abs(e), 1e-30);
           // CPU in double: rounding only. GPU in float32: relative error <= 1e-5 of the band's peak.
           const auto sc = test::compare<double, double>(e, c, 1e-10 * scale);
-          EXPECT_LT(sc.first_failure, 0) << "CPU: " << sc.describe(e, c);
+          EXPECT_LT(sc.first_failure, 0) << "CPU: " << sc.describe();
           const auto sg = test::compare<double, double>(e, g, 1e-5 * scale);
-          EXPECT_LT(sg.first_failure, 0) << "GPU: " << sg.describe(e, g);
+          EXPECT_LT(sg.first_failure, 0) << "GPU: " << sg.describe();
         }
     }
   }

@@ -153,7 +153,7 @@ TEST(WaveletSignalCpu, CoonsPatchMatchesTheBorderAndReproducesBilinearSignals) {
     for (int xx = 0; xx < n; ++xx) bilinear[y * n + xx] = 1 + 2.0 * xx - 3.0 * y + 0.5 * xx * y;
   wavelet::coons_patch(p2, bilinear, n);
   const auto st = test::compare<double, double>(bilinear, p2, 1e-11);
-  EXPECT_LT(st.first_failure, 0) << st.describe(bilinear, p2);
+  EXPECT_LT(st.first_failure, 0) << st.describe();
 }
 
 // Three planar N x N channels: a smooth ramp-and-bump field plus seeded noise.
@@ -188,8 +188,8 @@ TEST_F(WaveletSignalTest, CoonsResidualKernelMatchesCpuReference) {
     const std::vector<double> rc(residual_cpu.begin(), residual_cpu.end()),
         rg(residual_gpu.begin(), residual_gpu.end());
     const std::vector<double> pc(patch_cpu.begin(), patch_cpu.end()), pg(patch_gpu.begin(), patch_gpu.end());
-    EXPECT_LT(r.first_failure, 0) << "N " << n << " residual: " << r.describe(rc, rg);
-    EXPECT_LT(p.first_failure, 0) << "N " << n << " patch: " << p.describe(pc, pg);
+    EXPECT_LT(r.first_failure, 0) << "N " << n << " residual: " << r.describe();
+    EXPECT_LT(p.first_failure, 0) << "N " << n << " patch: " << p.describe();
     EXPECT_LT(r.mean_error, 3e-7) << "N " << n;
     EXPECT_LT(p.mean_error, 3e-7) << "N " << n;
     // The residual is exactly zero on the border on both.
@@ -214,11 +214,11 @@ TEST(WaveletSignalCpu, CoonsResidualIsSignalMinusCoonsPatch) {
   wavelet::coons_residual_cpu(residual, patch, samples, n);
   wavelet::coons_patch(expected_patch, planar, n);
   const auto p = test::compare<double, double>(expected_patch, patch, 1e-14);
-  EXPECT_LT(p.first_failure, 0) << p.describe(expected_patch, patch);
+  EXPECT_LT(p.first_failure, 0) << p.describe();
   std::vector<double> sum(planar.size());
   for (std::size_t i = 0; i < sum.size(); ++i) sum[i] = residual[i] + patch[i];
   const auto r = test::compare<double, double>(planar, sum, 1e-15);
-  EXPECT_LT(r.first_failure, 0) << r.describe(planar, sum);
+  EXPECT_LT(r.first_failure, 0) << r.describe();
   // Bad sizes name the grid.
   std::vector<double> short_residual(residual.size() - 1);
   EXPECT_THROW(wavelet::coons_residual_cpu(short_residual, patch, samples, n), InputError);
@@ -267,8 +267,8 @@ TEST_F(WaveletSignalTest, OddExtensionKernelMatchesCpuReference) {
     const std::vector<double> ec(extended_cpu.begin(), extended_cpu.end()),
         eg(extended_gpu.begin(), extended_gpu.end());
     const std::vector<double> pc(patch_cpu.begin(), patch_cpu.end()), pg(patch_gpu.begin(), patch_gpu.end());
-    EXPECT_LT(e.first_failure, 0) << "N " << n << " extension: " << e.describe(ec, eg);
-    EXPECT_LT(p.first_failure, 0) << "N " << n << " patch: " << p.describe(pc, pg);
+    EXPECT_LT(e.first_failure, 0) << "N " << n << " extension: " << e.describe();
+    EXPECT_LT(p.first_failure, 0) << "N " << n << " patch: " << p.describe();
     EXPECT_LT(e.mean_error, 1e-6) << "N " << n;
   }
 }

@@ -1,5 +1,5 @@
-// Helpers shared by the wavelet tests: seeded signals and error statistics
-// that name the first failing index.
+// Helpers shared by the wavelet tests: seeded signals, band extraction (the
+// comparisons are tests/support/compare.h).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "host/wavelet/dwt.h"
+#include "tests/support/compare.h"
 
 namespace meshwave::test {
 
@@ -42,36 +43,6 @@ inline std::vector<double> ramp_bumps_signal(int n, std::uint32_t seed) {
                          0.1 * std::sin(12 * s) * std::cos(9 * t) + noise(rng);
     }
   return v;
-}
-
-struct ErrorStats {
-  double max_error = 0.0;
-  double mean_error = 0.0;
-  long first_failure = -1;  // first index above the tolerance, -1 when none
-  std::string describe(std::span<const double> expected, std::span<const double> actual) const {
-    std::ostringstream s;
-    s << "max error " << max_error << ", mean error " << mean_error;
-    if (first_failure >= 0)
-      s << ", first failing index " << first_failure << " (expected " << expected[first_failure] << ", got "
-        << actual[first_failure] << ")";
-    return s.str();
-  }
-};
-
-template <class A, class B>
-ErrorStats compare(std::span<const A> expected, std::span<const B> actual, double tolerance) {
-  ErrorStats st;
-  EXPECT_EQ(expected.size(), actual.size());
-  const std::size_t n = std::min(expected.size(), actual.size());
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double e = std::abs(double(expected[i]) - double(actual[i]));
-    if (!(e <= tolerance) && st.first_failure < 0) st.first_failure = static_cast<long>(i);
-    st.max_error = std::max(st.max_error, std::isnan(e) ? INFINITY : e);
-    sum += e;
-  }
-  st.mean_error = n ? sum / n : 0.0;
-  return st;
 }
 
 // Extracts one band of one channel from a Mallat coefficient array.

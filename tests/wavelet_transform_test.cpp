@@ -48,7 +48,7 @@ TEST(WaveletTransformCpu, PerfectReconstructionEveryFamilyAndMode) {
         wavelet::dwt2_forward_cpu(c, x, n, o);
         wavelet::dwt2_inverse_cpu(back, c, n, o);
         const auto st = test::compare<double, double>(x, back, 1e-12 * test::max_abs(x));
-        EXPECT_LT(st.first_failure, 0) << st.describe(x, back);
+        EXPECT_LT(st.first_failure, 0) << st.describe();
         // Not the identity: the transform did change the array.
         EXPECT_GT((test::compare<double, double>(x, c, 0.0).max_error), 1e-3);
       }
@@ -144,19 +144,17 @@ TEST_F(WaveletTransformTest, GpuMatchesCpuOnEveryBandFamilyAndMode) {
             const auto g = test::band_values<float>(gpu, n, c, level, b);
             const auto st = test::compare<double, double>(e, g, 2e-6 * std::max(1.0, test::max_abs(e)));
             EXPECT_LT(st.first_failure, 0) << "forward channel " << c << " level " << level << " "
-                                           << wavelet::to_string(b) << ": " << st.describe(e, g);
+                                           << wavelet::to_string(b) << ": " << st.describe();
           }
       // Inverse of the CPU coefficients on the GPU, and the GPU round trip.
       const std::vector<float> cf(cpu.begin(), cpu.end());
       std::vector<float> back(x.size()), round(x.size());
       wavelet::dwt2_inverse_gpu(context, back, cf, n, o);
       const auto si = test::compare<double, float>(x, back, 2e-6);
-      EXPECT_LT(si.first_failure, 0) << "inverse: "
-                                     << si.describe(x, std::vector<double>(back.begin(), back.end()));
+      EXPECT_LT(si.first_failure, 0) << "inverse: " << si.describe();
       wavelet::dwt2_inverse_gpu(context, round, gpu, n, o);
       const auto sr = test::compare<double, float>(x, round, 1e-5);
-      EXPECT_LT(sr.first_failure, 0) << "round trip: "
-                                     << sr.describe(x, std::vector<double>(round.begin(), round.end()));
+      EXPECT_LT(sr.first_failure, 0) << "round trip: " << sr.describe();
     }
   }
 }
@@ -170,8 +168,7 @@ TEST_F(WaveletTransformTest, GpuPerfectReconstructionOnGeometryImageLikeSignal) 
     wavelet::dwt2_forward_gpu(test::gpu(), c, xf, n, o);
     wavelet::dwt2_inverse_gpu(test::gpu(), back, c, n, o);
     const auto st = test::compare<float, float>(xf, back, 1e-5 * 1.2);  // |x| <= 1.2: 1e-5 relative
-    EXPECT_LT(st.first_failure, 0) << name(o) << ": "
-                                   << st.describe(x, std::vector<double>(back.begin(), back.end()));
+    EXPECT_LT(st.first_failure, 0) << name(o) << ": " << st.describe();
   }
 }
 
@@ -190,7 +187,7 @@ TEST_F(WaveletTransformTest, RecordsWholeTransformIntoOneCommandBuffer) {
   recorder.submit();
   const auto result = back.download_vector<float>(xf.size());
   const auto st = test::compare<float, float>(xf, result, 1e-5);
-  EXPECT_LT(st.first_failure, 0) << st.describe(x, std::vector<double>(result.begin(), result.end()));
+  EXPECT_LT(st.first_failure, 0) << st.describe();
   EXPECT_EQ(signal.download_vector<float>(xf.size()), xf) << "the forward pass must not change its input";
 
   // The inverse leaves its coefficients alone, and one Dwt2Gpu (one scratch
@@ -239,12 +236,9 @@ TEST_F(WaveletTransformTest, Vec4StoresMatchCpuAndTheDefaultStores) {
       }
       const auto sc =
           test::compare<double, float>(cpu, coefficients[1], 2e-6 * std::max(1.0, test::max_abs(cpu)));
-      EXPECT_LT(sc.first_failure, 0) << "vec4 forward: "
-                                     << sc.describe(cpu, std::vector<double>(coefficients[1].begin(),
-                                                                             coefficients[1].end()));
+      EXPECT_LT(sc.first_failure, 0) << "vec4 forward: " << sc.describe();
       const auto sb = test::compare<double, float>(x, back[1], 1e-5);
-      EXPECT_LT(sb.first_failure, 0) << "vec4 round trip: "
-                                     << sb.describe(x, std::vector<double>(back[1].begin(), back[1].end()));
+      EXPECT_LT(sb.first_failure, 0) << "vec4 round trip: " << sb.describe();
       EXPECT_EQ(coefficients[0], coefficients[1]);
       EXPECT_EQ(back[0], back[1]);
     }
