@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "host/param/amg.h"
 #include "host/param/parameterize.h"
 #include "tests/param_test_checks.h"
+#include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave {
@@ -171,16 +173,12 @@ TEST(Amg, SolvesSeededRandomMMatricesAsSparseLuDoes) {
     ASSERT_EQ(lu.info(), Eigen::Success);
     const Eigen::VectorXd ru = lu.solve(Eigen::Map<const Eigen::VectorXd>(s.b_u.data(), s.n));
     const Eigen::VectorXd rv = lu.solve(Eigen::Map<const Eigen::VectorXd>(s.b_v.data(), s.n));
-    double worst = 0.0, sum = 0.0;
-    int first_bad = -1;
-    for (int i = 0; i < s.n; ++i) {
-      const double e = std::max(std::abs(xu[i] - ru[i]), std::abs(xv[i] - rv[i]));
-      sum += e;
-      worst = std::max(worst, e);
-      if (e > 1e-9 && first_bad < 0) first_bad = i;
-    }
-    EXPECT_LE(worst, 1e-9) << "seed " << seed << ": first index over 1e-9: " << first_bad;
-    EXPECT_LE(sum / s.n, 1e-11) << "seed " << seed;
+    // Both right-hand sides at once, as (u, v) pairs.
+    std::vector<glm::dvec2> amg(s.n), reference(s.n);
+    for (int i = 0; i < s.n; ++i) amg[i] = {xu[i], xv[i]}, reference[i] = {ru[i], rv[i]};
+    const test::Comparison d = test::compare(reference, amg, 1e-9);
+    EXPECT_TRUE(d.ok()) << "seed " << seed << ": " << d.describe();
+    EXPECT_LE(d.mean_error, 1e-11) << "seed " << seed << ": " << d.describe();
   }
 }
 
