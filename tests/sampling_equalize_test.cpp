@@ -26,9 +26,7 @@ uint32_t test_seed() {
 }
 
 TEST(SamplingEqualizeTest, PoissonInvertsTheNeumannLaplacian) {
-  const uint32_t seed = test_seed();
-  SCOPED_TRACE("MESHWAVE_TEST_SEED=" + std::to_string(seed));
-  std::mt19937 rng(seed);
+  std::mt19937 rng(test::seed(1));
   std::uniform_real_distribution<double> value(0.0, 4.0);
   for (uint32_t r : {2u, 8u, 64u}) {
     std::vector<double> rhs(std::size_t(r) * r), psi(rhs.size());
