@@ -58,6 +58,7 @@ FeatureLoss find_peak(const Mesh& mesh) {
       for (int c = 0; c < 3; ++c) covariance[r][c] += d[r] * d[c];
   }
   FeatureLoss loss;
+  loss.centroid = centroid;
   loss.normal = smallest_axis(covariance);
   double best = -1;
   for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
@@ -72,20 +73,16 @@ FeatureLoss find_peak(const Mesh& mesh) {
     loss.normal = -loss.normal;
     loss.height_before = -loss.height_before;
   }
-  // Heights from the plane through the centroid.
   loss.height_after = loss.height_before;
   return loss;
 }
 
 FeatureLoss feature_loss(const Mesh& mesh, const FeatureLossOptions& options) {
   FeatureLoss loss = find_peak(mesh);
-  glm::dvec3 centroid(0.0);
-  for (const glm::dvec3& p : mesh.positions) centroid += p;
-  centroid /= double(mesh.positions.size());
   EditSession session(mesh, options.session);
   const synth::Filter filter = synth::load_filter(options.filter);
   const std::vector<glm::dvec3> filtered = session.edit(session.proxy().mesh.positions, filter);
-  loss.height_after = glm::dot(filtered.at(loss.peak_vertex) - centroid, loss.normal);
+  loss.height_after = glm::dot(filtered.at(loss.peak_vertex) - loss.centroid, loss.normal);
   loss.lost = loss.height_before > 0 ? 1 - loss.height_after / loss.height_before : 0.0;
   return loss;
 }

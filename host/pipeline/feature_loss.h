@@ -29,6 +29,7 @@ struct FeatureLossOptions {
 
 struct FeatureLoss {
   uint32_t peak_vertex = 0;          // M's vertex farthest from its least-squares plane
+  glm::dvec3 centroid{0.0};          // the plane's point: M's vertex centroid
   glm::dvec3 normal{0.0, 0.0, 1.0};  // the plane's unit normal (pointing to the peak)
   double height_before = 0;          // the peak's height above the plane
   double height_after = 0;           // the same vertex's height after the filter

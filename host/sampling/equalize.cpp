@@ -13,6 +13,7 @@
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/sampling/fold_guard.h"
+#include "host/sampling/measures.h"
 
 namespace meshwave::sampling {
 namespace {
@@ -166,31 +167,6 @@ std::vector<double> quad_areas(std::span<const glm::vec4> v, uint32_t n) {
   return area;
 }
 
-// measures.h's uniformity on the quad areas: D(j) = q(j) / A_q(j) x (A_Q / |Q|).
-double criterion_of_areas(std::span<const double> area, uint32_t n) {
-  double total = 0;
-  for (double a : area) total += a;
-  const double scale = total / double(area.size());
-  std::vector<double> density(std::size_t(n) * n);
-  double mean = 0;
-  for (uint32_t y = 0; y < n; ++y)
-    for (uint32_t x = 0; x < n; ++x) {
-      double sum = 0, quads = 0;
-      for (uint32_t cy = y ? y - 1 : 0; cy <= std::min(y, n - 2); ++cy)
-        for (uint32_t cx = x ? x - 1 : 0; cx <= std::min(x, n - 2); ++cx) {
-          sum += area[std::size_t(cy) * (n - 1) + cx];
-          quads += 1;
-        }
-      const double d = quads / std::max(sum, 1e-300) * scale;
-      density[std::size_t(y) * n + x] = d;
-      mean += d;
-    }
-  mean /= double(density.size());
-  double error = 0;
-  for (double d : density) error += std::abs(d - mean);
-  return error / double(density.size()) / mean;
-}
-
 // The map of an n x n node grid (piecewise linear over its triangles) at p in [0,1]^2.
 glm::dvec2 map_point(std::span<const glm::vec2> u, uint32_t n, glm::dvec2 p) {
   const double side = double(n - 1);
@@ -337,7 +313,7 @@ double smooth_areas(std::span<glm::vec2> u, std::span<Location> locations, std::
           }
       }
   }
-  return criterion_of_areas(area, n);
+  return uniformity_of_areas(area, n);
 }
 
 uint32_t EqualizeResult::rounds() const {
@@ -477,7 +453,7 @@ double density_criterion(std::span<const glm::vec4> points, uint32_t n) {
   if (n < 2 || points.size() != std::size_t(n) * n)
     throw InputError("density criterion: " + std::to_string(points.size()) + " points for a " +
                      std::to_string(n) + "^2 grid");
-  return criterion_of_areas(quad_areas(points, n), n);
+  return uniformity_of_areas(quad_areas(points, n), n);
 }
 
 EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> locations,
@@ -504,7 +480,7 @@ EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> loca
     locate_cpu(where, lattice, surface.index, true);
     gather_cpu(points, where, surface.index, surface.vertex_values);
     areas = quad_areas(points, n);
-    return criterion_of_areas(areas, n);
+    return uniformity_of_areas(areas, n);
   };
   double error = measure(nodes, nodes_n, locations, area);
   result.first_error = error;

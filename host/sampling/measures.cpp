@@ -9,22 +9,14 @@
 
 namespace meshwave::sampling {
 
-std::vector<double> quad_density(std::span<const glm::dvec3> v, uint32_t n) {
-  if (n < 2 || v.size() != std::size_t(n) * n)
-    throw InputError("quad density: " + std::to_string(v.size()) + " points for a " + std::to_string(n) +
-                     "^2 grid");
-  const std::size_t cells = std::size_t(n - 1) * (n - 1);
-  std::vector<double> quad_area(cells);
+std::vector<double> quad_density_of_areas(std::span<const double> quad_area, uint32_t n) {
+  if (n < 2 || quad_area.size() != std::size_t(n - 1) * (n - 1))
+    throw InputError("quad density: " + std::to_string(quad_area.size()) + " quad areas for a " +
+                     std::to_string(n) + "^2 grid");
   double total = 0;
-  for (uint32_t y = 0; y + 1 < n; ++y)
-    for (uint32_t x = 0; x + 1 < n; ++x) {
-      const std::size_t a = std::size_t(y) * n + x, b = a + 1, c = a + n + 1, d = a + n;
-      const double area = 0.5 * glm::length(glm::cross(v[c] - v[a], v[d] - v[b]));
-      quad_area[std::size_t(y) * (n - 1) + x] = area;
-      total += area;
-    }
-  std::vector<double> density(v.size());
-  const double scale = total / double(cells);
+  for (double a : quad_area) total += a;
+  std::vector<double> density(std::size_t(n) * n);
+  const double scale = total / double(quad_area.size());
   for (uint32_t y = 0; y < n; ++y)
     for (uint32_t x = 0; x < n; ++x) {
       double area = 0, quads = 0;
@@ -39,14 +31,39 @@ std::vector<double> quad_density(std::span<const glm::dvec3> v, uint32_t n) {
   return density;
 }
 
-double uniformity(std::span<const glm::dvec3> v, uint32_t n) {
-  const std::vector<double> d = quad_density(v, n);
+double uniformity_of_areas(std::span<const double> quad_area, uint32_t n) {
+  const std::vector<double> d = quad_density_of_areas(quad_area, n);
   double mean = 0;
   for (double x : d) mean += x;
   mean /= double(d.size());
   double sum = 0;
   for (double x : d) sum += std::abs(x - mean);
   return sum / double(d.size()) / mean;
+}
+
+namespace {
+
+std::vector<double> chord_quad_areas(std::span<const glm::dvec3> v, uint32_t n) {
+  if (n < 2 || v.size() != std::size_t(n) * n)
+    throw InputError("quad density: " + std::to_string(v.size()) + " points for a " + std::to_string(n) +
+                     "^2 grid");
+  std::vector<double> quad_area(std::size_t(n - 1) * (n - 1));
+  for (uint32_t y = 0; y + 1 < n; ++y)
+    for (uint32_t x = 0; x + 1 < n; ++x) {
+      const std::size_t a = std::size_t(y) * n + x, b = a + 1, c = a + n + 1, d = a + n;
+      quad_area[std::size_t(y) * (n - 1) + x] = 0.5 * glm::length(glm::cross(v[c] - v[a], v[d] - v[b]));
+    }
+  return quad_area;
+}
+
+}  // namespace
+
+std::vector<double> quad_density(std::span<const glm::dvec3> v, uint32_t n) {
+  return quad_density_of_areas(chord_quad_areas(v, n), n);
+}
+
+double uniformity(std::span<const glm::dvec3> v, uint32_t n) {
+  return uniformity_of_areas(chord_quad_areas(v, n), n);
 }
 
 double edge_cv(std::span<const glm::dvec3> v, uint32_t n) {

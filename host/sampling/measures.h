@@ -28,6 +28,10 @@ struct SamplingMeasures {
 
 // Quad density of DESIGN.md §4 at every sample of an n x n grid of 3D points.
 std::vector<double> quad_density(std::span<const glm::dvec3> grid_positions, uint32_t n);
+// The same from the chord-quad areas of the (n-1)^2 cells (row-major): the density, and the
+// uniformity |R|^-1 sum |D - mean D| / mean D (also the flow's criterion, equalize.h).
+std::vector<double> quad_density_of_areas(std::span<const double> quad_area, uint32_t n);
+double uniformity_of_areas(std::span<const double> quad_area, uint32_t n);
 // Uniformity of an n x n grid of 3D points.
 double uniformity(std::span<const glm::dvec3> grid_positions, uint32_t n);
 // Coefficient of variation of the axis-edge lengths.
