@@ -8,6 +8,7 @@
 #include <limits>
 #include <set>
 
+#include "gltf_io/decompress.h"
 #include "gltf_io/gltf_common.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
@@ -41,6 +42,9 @@ const std::set<std::string> kSupportedRequired = {
     "EXT_texture_avif",
     "KHR_xmp_json_ld",
     "EXT_mesh_gpu_instancing",
+    // Decoded when read (gltf_io/decompress.h); the asset is uncompressed after.
+    "KHR_draco_mesh_compression",
+    "EXT_meshopt_compression",
 };
 
 struct BufferViewInfo {
@@ -94,6 +98,11 @@ class Reader {
     read_buffers(bin);
     input_bytes_ = bytes.size();
     for (const auto& buffer : asset_.buffers) input_bytes_ += buffer.size();
+    const DecompressLimits limits{input_bytes_};
+    if (decompress_meshopt(j_, asset_.buffers, file_, limits))
+      asset_.decoded_extensions.push_back("EXT_meshopt_compression");
+    if (decompress_draco(j_, asset_.buffers, file_, limits))
+      asset_.decoded_extensions.push_back("KHR_draco_mesh_compression");
     read_buffer_views();
     read_accessors();
     check_references();
@@ -187,6 +196,10 @@ class Reader {
       const long long length = integer(b, "byteLength", what);
       if (length < 1) fail(what + ": byteLength is missing or zero");
       std::vector<std::uint8_t> data;
+      if (!b.contains("uri") && is_meshopt_fallback_buffer(b)) {
+        // Filled by decompress_meshopt from the compressed views.
+        continue;
+      }
       if (b.contains("uri")) {
         if (!b["uri"].is_string()) fail(what + ": uri is not a string");
         const std::string uri = b["uri"].get<std::string>();
@@ -601,6 +614,45 @@ class Reader {
           info.normals.resize(na.count);
           for (std::size_t v = 0; v < na.count; ++v)
             info.normals[v] = {n3[3 * v], n3[3 * v + 1], n3[3 * v + 2]};
+        }
+        if (attributes.contains("TANGENT")) {
+          info.tangent_accessor = attributes["TANGENT"].get<int>();
+          const AccessorInfo& ta = accessors_[info.tangent_accessor];
+          const std::string twhat = what + " TANGENT accessor " + std::to_string(info.tangent_accessor);
+          if (ta.type != "VEC4") fail(twhat + ": type is " + ta.type + " (need VEC4)");
+          const bool tangent_type_ok =
+              ta.component_type == kFloat ||
+              (quantized && ta.normalized && (ta.component_type == kByte || ta.component_type == kShort));
+          if (!tangent_type_ok)
+            fail(twhat + ": componentType " + component_type_name(ta.component_type) +
+                 (ta.normalized ? " normalized" : "") + " is not allowed for TANGENT");
+          const std::vector<double> t4 = decode(info.tangent_accessor, twhat);
+          info.tangents.resize(ta.count);
+          for (std::size_t v = 0; v < ta.count; ++v)
+            info.tangents[v] = {t4[4 * v], t4[4 * v + 1], t4[4 * v + 2], t4[4 * v + 3]};
+          // The texture coordinates the tangents follow (glTF 2.0 §3.9.3: the
+          // normal texture's), for carrying them through an edit.
+          long long set = 0;
+          const int material = prim.contains("material") ? prim["material"].get<int>() : -1;
+          if (material >= 0) {
+            const json& m = j_["materials"][material];
+            if (m.is_object() && m.contains("normalTexture") && m["normalTexture"].is_object())
+              set = integer(m["normalTexture"], "texCoord",
+                            "material " + std::to_string(material) + ".normalTexture", 0);
+          }
+          const std::string uv_name = "TEXCOORD_" + std::to_string(set);
+          if (attributes.contains(uv_name)) {
+            const int uv_accessor = attributes[uv_name].get<int>();
+            const AccessorInfo& ua = accessors_[uv_accessor];
+            const bool uv_type_ok = ua.type == "VEC2" && (ua.component_type == kFloat || ua.normalized ||
+                                                          (quantized && ua.component_type != kUnsignedInt));
+            if (uv_type_ok) {
+              const std::vector<double> u2 =
+                  decode(uv_accessor, what + " " + uv_name + " accessor " + std::to_string(uv_accessor));
+              info.tangent_uv.resize(ua.count);
+              for (std::size_t v = 0; v < ua.count; ++v) info.tangent_uv[v] = {u2[2 * v], u2[2 * v + 1]};
+            }
+          }
         }
         std::vector<std::uint32_t> corners;
         if (info.indices_accessor >= 0) {

@@ -1,14 +1,13 @@
 #include "gltf_io/write.h"
 
-#include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
-#include <OpenMesh/Core/System/omstream.hh>
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
 #include <limits>
-#include <random>
 
 #include "gltf_io/gltf_common.h"
 #include "host/common/errors.h"
@@ -158,6 +157,129 @@ std::vector<std::vector<glm::dvec3>> recompute_normals(
   return normals;
 }
 
+// The rotation nearest to the linear map that takes a vertex's neighbourhood
+// before the edit to after it: R = polar factor of H = sum_e a_e b_e^T over
+// the edges e of the vertex's triangles (b before, a after) plus the normals'
+// pair weighted by the mean squared edge length (Kabsch's fit, by SVD). It
+// captures the turn of the tangent plane and the twist about the normal,
+// which the rotation of the normal alone misses.
+glm::dmat3 local_rotation(const Eigen::Matrix3d& h) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1;
+  const Eigen::Matrix3d r = svd.matrixU() * d * svd.matrixV().transpose();
+  glm::dmat3 out;
+  for (int c = 0; c < 3; ++c)
+    for (int k = 0; k < 3; ++k) out[c][k] = r(k, c);
+  return out;
+}
+
+// Per-vertex direction of increasing u on the surface (dP/du of every
+// triangle, weighted by its corner angle at the vertex), made orthogonal to
+// the vertex's normal: the direction MikkTSpace's tangent takes, up to its
+// splitting rules. Zero where the uv are degenerate.
+std::vector<glm::dvec3> uv_tangents(const std::vector<glm::dvec3>& x, const std::vector<glm::dvec2>& uv,
+                                    const std::vector<glm::uvec3>& triangles,
+                                    const std::vector<glm::dvec3>& normals) {
+  std::vector<glm::dvec3> sum(x.size(), glm::dvec3(0.0));
+  for (const glm::uvec3& t : triangles) {
+    const glm::dvec3 e1 = x[t.y] - x[t.x], e2 = x[t.z] - x[t.x];
+    const glm::dvec2 d1 = uv[t.y] - uv[t.x], d2 = uv[t.z] - uv[t.x];
+    const double det = d1.x * d2.y - d2.x * d1.y;
+    if (!(std::abs(det) > 0)) continue;
+    const glm::dvec3 dpdu = (e1 * d2.y - e2 * d1.y) / det;
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 a = x[t[(k + 1) % 3]] - x[t[k]], b = x[t[(k + 2) % 3]] - x[t[k]];
+      const double la = glm::length(a), lb = glm::length(b);
+      if (!(la > 0 && lb > 0)) continue;
+      const double angle = std::acos(std::clamp(glm::dot(a, b) / (la * lb), -1.0, 1.0));
+      sum[t[k]] += angle * dpdu;
+    }
+  }
+  for (std::size_t v = 0; v < x.size(); ++v) {
+    glm::dvec3 t = sum[v] - glm::dot(sum[v], normals[v]) * normals[v];
+    const double length = glm::length(t);
+    sum[v] = length > 1e-12 * (glm::length(sum[v]) + 1e-300) ? t / length : glm::dvec3(0.0);
+  }
+  return sum;
+}
+
+// TANGENT after the edit (gltf_io/write.h: WriteOptions::update_tangents).
+std::vector<std::vector<glm::dvec4>> carried_tangents(
+    const LoadedMesh& lm, const std::vector<std::vector<glm::dvec3>>& out_positions,
+    const std::vector<std::vector<glm::dvec3>>& written_normals) {
+  std::vector<std::vector<glm::dvec4>> tangents(lm.primitives.size());
+  bool any = false;
+  for (const PrimitiveInfo& info : lm.primitives)
+    any = any || (info.used && !info.tangents.empty() && info.normal_accessor >= 0);
+  if (!any) return tangents;
+  std::vector<std::vector<glm::dvec3>> in_positions(lm.primitives.size());
+  for (std::size_t p = 0; p < lm.primitives.size(); ++p)
+    if (lm.primitives[p].used) in_positions[p] = lm.primitives[p].positions;
+  const std::vector<std::vector<glm::dvec3>> before = recompute_normals(lm, in_positions);
+  const std::vector<std::vector<glm::dvec3>> after =
+      written_normals.empty() ? recompute_normals(lm, out_positions) : written_normals;
+  for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
+    const PrimitiveInfo& info = lm.primitives[p];
+    // Without NORMAL a client computes flat normals and ignores TANGENT (glTF 2.0 §3.7.2.1).
+    if (!info.used || info.tangents.empty() || info.normal_accessor < 0) continue;
+    const std::vector<glm::dvec3>& x0 = info.positions;
+    const std::vector<glm::dvec3>& x1 = out_positions[p];
+    std::vector<Eigen::Matrix3d> h(x0.size(), Eigen::Matrix3d::Zero());
+    std::vector<double> edge_sum(x0.size(), 0.0);
+    std::vector<int> edge_count(x0.size(), 0);
+    for (const glm::uvec3& t : info.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t i = t[k], j = t[(k + 1) % 3];
+        const glm::dvec3 b = x0[j] - x0[i], a = x1[j] - x1[i];
+        const Eigen::Matrix3d term =
+            Eigen::Vector3d(a.x, a.y, a.z) * Eigen::Vector3d(b.x, b.y, b.z).transpose();
+        for (const std::uint32_t v : {i, j}) {
+          h[v] += term;
+          edge_sum[v] += glm::dot(b, b);
+          ++edge_count[v];
+        }
+      }
+    // With the tangents' texture coordinates, the frame (uv tangent, normal)
+    // before and after gives the turn; elsewhere the neighbourhood's Kabsch fit.
+    const bool have_uv = info.tangent_uv.size() == x0.size();
+    std::vector<glm::dvec3> uv_before, uv_after;
+    if (have_uv) {
+      uv_before = uv_tangents(x0, info.tangent_uv, info.triangles, before[p]);
+      uv_after = uv_tangents(x1, info.tangent_uv, info.triangles, after[p]);
+    }
+    tangents[p].resize(info.tangents.size());
+    for (std::size_t v = 0; v < info.tangents.size(); ++v) {
+      glm::dvec3 normal = written_normals.empty() ? info.normals[v] : written_normals[p][v];
+      const double normal_length = glm::length(normal);
+      normal = normal_length > 0 ? normal / normal_length : after[p][v];
+      const glm::dvec3 nb = before[p][v], na = after[p][v];
+      glm::dmat3 rotation;
+      if (have_uv && glm::length(uv_before[v]) > 0 && glm::length(uv_after[v]) > 0) {
+        // R = F_after F_before^T with F = [t, n x t, n] orthonormal.
+        const glm::dmat3 f0(uv_before[v], glm::cross(nb, uv_before[v]), nb);
+        const glm::dmat3 f1(uv_after[v], glm::cross(na, uv_after[v]), na);
+        rotation = f1 * glm::transpose(f0);
+      } else {
+        const double weight = edge_count[v] ? edge_sum[v] / edge_count[v] : 1.0;
+        const Eigen::Matrix3d pair =
+            weight * Eigen::Vector3d(na.x, na.y, na.z) * Eigen::Vector3d(nb.x, nb.y, nb.z).transpose();
+        rotation = local_rotation(h[v] + pair);
+      }
+      glm::dvec3 t = rotation * glm::dvec3(info.tangents[v]);
+      t -= glm::dot(t, normal) * normal;
+      double length = glm::length(t);
+      if (!(length > 1e-12)) {
+        // The tangent was along the normal: any direction in the tangent plane.
+        t = glm::cross(normal, std::abs(normal.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0));
+        length = glm::length(t);
+      }
+      tangents[p][v] = glm::dvec4(t / length, info.tangents[v].w);
+    }
+  }
+  return tangents;
+}
+
 std::vector<float> to_floats(const std::vector<glm::dvec3>& v) {
   std::vector<float> out(v.size() * 3);
   for (std::size_t i = 0; i < v.size(); ++i)
@@ -165,48 +287,45 @@ std::vector<float> to_floats(const std::vector<glm::dvec3>& v) {
   return out;
 }
 
-std::filesystem::path temp_beside(const std::filesystem::path& path) {
-  std::random_device rd;
-  return path.parent_path() /
-         ("." + path.stem().string() + ".tmp-" + std::to_string(rd() % 1000000) + path.extension().string());
-}
-
-struct DoubleTraits : OpenMesh::DefaultTraits {
-  typedef OpenMesh::Vec3d Point;
-};
-using OmMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
-
-void write_openmesh(const std::filesystem::path& output, const Mesh& mesh) {
-  OmMesh om;
-  std::vector<OmMesh::VertexHandle> handles;
-  handles.reserve(mesh.positions.size());
-  for (const glm::dvec3& p : mesh.positions) handles.push_back(om.add_vertex(OmMesh::Point(p.x, p.y, p.z)));
-  {
-    omerr().disable();
-    for (const glm::uvec3& t : mesh.triangles) om.add_face(handles[t.x], handles[t.y], handles[t.z]);
-    omerr().enable();
+// OFF, OBJ or PLY (ASCII) with the vertices and triangles exactly as given:
+// unreferenced and coincident vertices are kept, and a triangle fan that is
+// not manifold is written as it is. %.17g round-trips every double (and so
+// every float an input held) exactly.
+void write_text_mesh(const std::filesystem::path& output, const Mesh& mesh, const std::string& ext) {
+  std::string text;
+  text.reserve(mesh.positions.size() * 64 + mesh.triangles.size() * 24);
+  char line[128];
+  auto vertex_line = [&](const char* prefix, const glm::dvec3& p) {
+    std::snprintf(line, sizeof line, "%s%.17g %.17g %.17g\n", prefix, p.x, p.y, p.z);
+    text += line;
+  };
+  if (ext == ".off") {
+    text += "OFF\n" + std::to_string(mesh.positions.size()) + " " + std::to_string(mesh.triangles.size()) +
+            " 0\n";
+    for (const glm::dvec3& p : mesh.positions) vertex_line("", p);
+    for (const glm::uvec3& t : mesh.triangles) {
+      std::snprintf(line, sizeof line, "3 %u %u %u\n", t.x, t.y, t.z);
+      text += line;
+    }
+  } else if (ext == ".obj") {
+    text += "# written by meshwave\n";
+    for (const glm::dvec3& p : mesh.positions) vertex_line("v ", p);
+    for (const glm::uvec3& t : mesh.triangles) {
+      std::snprintf(line, sizeof line, "f %u %u %u\n", t.x + 1, t.y + 1, t.z + 1);
+      text += line;
+    }
+  } else {
+    text += "ply\nformat ascii 1.0\ncomment written by meshwave\nelement vertex " +
+            std::to_string(mesh.positions.size()) +
+            "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
+            std::to_string(mesh.triangles.size()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (const glm::dvec3& p : mesh.positions) vertex_line("", p);
+    for (const glm::uvec3& t : mesh.triangles) {
+      std::snprintf(line, sizeof line, "3 %u %u %u\n", t.x, t.y, t.z);
+      text += line;
+    }
   }
-  if (om.n_faces() != mesh.triangles.size())
-    throw InputError(output.string() + ": the mesh is not manifold, OpenMesh cannot store " +
-                     std::to_string(mesh.triangles.size() - om.n_faces()) +
-                     " of its triangles; write .glb instead");
-  const std::filesystem::path tmp = temp_beside(output);
-  bool ok;
-  {
-    omerr().disable();
-    ok = OpenMesh::IO::write_mesh(om, tmp.string(), OpenMesh::IO::Options(), 17);
-    omerr().enable();
-  }
-  std::error_code ec;
-  if (!ok || !std::filesystem::exists(tmp, ec)) {
-    std::filesystem::remove(tmp, ec);
-    throw IoError(output.string() + ": cannot write (OpenMesh writer failed)");
-  }
-  std::filesystem::rename(tmp, output, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw IoError(output.string() + ": cannot rename temporary file into place: " + ec.message());
-  }
+  write_file_atomic(output, text);
 }
 
 void check_output(const Asset& asset, const std::filesystem::path& output, bool force) {
@@ -250,9 +369,21 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
   const bool mesh_format = asset.format == AssetFormat::off || asset.format == AssetFormat::obj ||
                            asset.format == AssetFormat::ply;
   if (mesh_format) {
-    Mesh mesh = asset.meshes.at(0).mesh;
-    for (const MeshPositions& e : edits) mesh.positions = e.positions;
-    if (ext == ".off" || ext == ".obj" || ext == ".ply") return write_openmesh(output, mesh);
+    // The file's own vertices, in its order and number (host/mesh/io.h), each
+    // moved as its welded vertex moved; the triangles as read.
+    const LoadedMesh& lm = asset.meshes.at(0);
+    const PrimitiveInfo& info = lm.primitives.at(0);
+    Mesh mesh;
+    mesh.positions = info.positions;
+    mesh.triangles = info.triangles;
+    for (const MeshPositions& e : edits)
+      for (std::size_t v = 0; v < info.positions.size(); ++v) {
+        const std::uint32_t w = lm.source.welded_of[0][v];
+        if (w == kUnreferencedVertex) continue;
+        const glm::dvec3 x = info.positions[v], old = lm.mesh.positions[w];
+        mesh.positions[v] = (x == old) ? e.positions[w] : x + (e.positions[w] - old);
+      }
+    if (ext == ".off" || ext == ".obj" || ext == ".ply") return write_text_mesh(output, mesh, ext);
     if (ext == ".glb" || ext == ".gltf") {
       PlainMeshOptions plain;
       plain.name = asset.meshes[0].name;
@@ -302,6 +433,9 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
     const std::vector<std::vector<glm::dvec3>> normals = options.recompute_normals
                                                              ? recompute_normals(lm, out_positions)
                                                              : std::vector<std::vector<glm::dvec3>>{};
+    const std::vector<std::vector<glm::dvec4>> tangents =
+        options.update_tangents ? carried_tangents(lm, out_positions, normals)
+                                : std::vector<std::vector<glm::dvec4>>(lm.primitives.size());
 
     json& mesh_json = j["meshes"][e.mesh_index];
     json& primitives = mesh_json["primitives"];
@@ -360,6 +494,14 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
           prim["attributes"]["NORMAL"] = add_accessor(
               nview, {{"componentType", kFloat}, {"count", info.positions.size()}, {"type", "VEC3"}});
         }
+        if (!tangents[p].empty()) {
+          std::vector<float> t(4 * tangents[p].size());
+          for (std::size_t v = 0; v < tangents[p].size(); ++v)
+            for (int k = 0; k < 4; ++k) t[4 * v + k] = static_cast<float>(tangents[p][v][k]);
+          const std::size_t tview = blob.add_floats(t, kArrayBuffer);
+          prim["attributes"]["TANGENT"] = add_accessor(
+              tview, {{"componentType", kFloat}, {"count", info.positions.size()}, {"type", "VEC4"}});
+        }
       } else {
         // Displacement = written position - input position, in float.
         std::vector<float> delta(pos.size());
@@ -380,6 +522,17 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
           const std::size_t nview = blob.add_floats(ndelta, kArrayBuffer);
           target["NORMAL"] = add_accessor(
               nview, {{"componentType", kFloat}, {"count", info.positions.size()}, {"type", "VEC3"}});
+        }
+        if (!tangents[p].empty()) {
+          // A morph target's TANGENT is the xyz displacement of the tangent (glTF 2.0 §3.7.2.2).
+          std::vector<float> tdelta(3 * tangents[p].size());
+          for (std::size_t v = 0; v < tangents[p].size(); ++v)
+            for (int k = 0; k < 3; ++k)
+              tdelta[3 * v + k] =
+                  static_cast<float>(tangents[p][v][k]) - static_cast<float>(info.tangents[v][k]);
+          const std::size_t tview = blob.add_floats(tdelta, kArrayBuffer);
+          target["TANGENT"] = add_accessor(
+              tview, {{"componentType", kFloat}, {"count", info.positions.size()}, {"type", "VEC3"}});
         }
         if (!prim.contains("targets")) prim["targets"] = json::array();
         prim["targets"].push_back(std::move(target));
@@ -459,7 +612,8 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
           const std::vector<std::uint8_t> bytes =
               is_data_uri(uri) ? decode_data_uri(uri) : read_file_bytes(resource_path(asset, uri));
           while (bin.size() % 4) bin.push_back(0);
-          j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes.size()}});
+          j["bufferViews"].push_back(
+              {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes.size()}});
           bin.insert(bin.end(), bytes.begin(), bytes.end());
           image["mimeType"] = mime_for(uri, image);
           image["bufferView"] = j["bufferViews"].size() - 1;
@@ -469,6 +623,11 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
     j["buffers"][0]["byteLength"] = bin.size();
   } else {
     if (input_bin) j["buffers"][0]["uri"] = data_uri("application/octet-stream", asset.buffers[0]);
+    // Buffers without a uri of their own (decoded Draco or meshopt data,
+    // gltf_io/decompress.h) are embedded too.
+    for (std::size_t b = 0; b < j["buffers"].size() && b < asset.buffers.size(); ++b)
+      if (!j["buffers"][b].contains("uri"))
+        j["buffers"][b]["uri"] = data_uri("application/octet-stream", asset.buffers[b]);
     if (!blob.bytes.empty()) {
       blob_buffer = static_cast<int>(j["buffers"].size());
       j["buffers"].push_back(

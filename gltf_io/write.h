@@ -6,7 +6,8 @@
 // (tinygltf 2.7's writer drops extensions and unknown members): for every
 // triangle primitive of an edited mesh it appends a float VEC3 POSITION
 // accessor (min/max exact) and, when the primitive had NORMAL, a recomputed
-// angle-weighted NORMAL accessor, and repoints the attributes. Every other
+// angle-weighted NORMAL accessor (and a TANGENT carried with the edit,
+// WriteOptions::update_tangents), and repoints the attributes. Every other
 // JSON member and every existing buffer byte is kept (the old accessors stay,
 // unused). Positions are in the mesh's local space (host/mesh/io.h).
 //
@@ -21,7 +22,8 @@
 //   buffer becomes a data: URI; external files the input references
 //   (buffers, images) are copied beside the output when it is in another
 //   folder.
-// - .off/.obj/.ply (only for OFF/OBJ/PLY inputs): OpenMesh's writer.
+// - .off/.obj/.ply (only for OFF/OBJ/PLY inputs): ASCII, the file's own vertices in its
+//   order and number, %.17g (round-trips every value exactly).
 // Every file is written to a temporary name and renamed; the input is never
 // overwritten unless `force`.
 #pragma once
@@ -50,6 +52,16 @@ struct WriteOptions {
   // Recompute NORMAL (angle-weighted, split where the input's normals were
   // split) for primitives that have one; false keeps the input's NORMAL.
   bool recompute_normals = true;
+  // Carry TANGENT with the edit, for primitives that have TANGENT and NORMAL:
+  // each input tangent is turned by the rotation that best maps the vertex's
+  // neighbourhood (the edges of its triangles and its normal) before the
+  // edit onto after it (a Kabsch fit: the turn of the tangent plane and the
+  // twist about the normal), then made orthogonal to the written NORMAL and
+  // unit length; the handedness w is kept. Carrying, rather than recomputing
+  // MikkTSpace tangents, keeps whatever convention the asset's normal maps
+  // were baked with, and turns the tangent frames of a rigidly moved region
+  // rigidly. false keeps the input's TANGENT.
+  bool update_tangents = true;
 };
 
 // New welded positions for one mesh: positions[w] replaces

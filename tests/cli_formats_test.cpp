@@ -136,6 +136,78 @@ TEST(CliFormats, FilterReadsObjAndPlyAndWritesEveryFormat) {
   EXPECT_FALSE(fs::exists(dir / "smooth.stl"));
 }
 
+// An OFF file whose vertex order welding would change: an unreferenced
+// vertex first, and a vertex split into two coincident copies (the faces on
+// one side of it use the copy, listed last).
+void write_off_with_copies(const fs::path& path, const Mesh& m, std::size_t& vertices) {
+  const std::uint32_t split = 7;  // an interior vertex of the disc
+  std::vector<glm::dvec3> x = {glm::dvec3(5, 5, 5)};
+  for (const glm::dvec3& p : m.positions) x.push_back(p);
+  x.push_back(m.positions[split]);
+  const std::uint32_t copy = static_cast<std::uint32_t>(x.size() - 1);
+  std::ofstream out(path);
+  out.precision(9);
+  out << "OFF\n" << x.size() << " " << m.triangles.size() << " 0\n";
+  for (const glm::dvec3& p : x) out << float(p.x) << " " << float(p.y) << " " << float(p.z) << "\n";
+  bool use_copy = false;
+  for (const glm::uvec3& t : m.triangles) {
+    glm::uvec3 f = t + 1u;
+    for (int k = 0; k < 3; ++k)
+      if (t[k] == split) {
+        if (use_copy) f[k] = copy;
+        use_copy = !use_copy;
+      }
+    out << "3 " << f.x << " " << f.y << " " << f.z << "\n";
+  }
+  vertices = x.size();
+}
+
+std::vector<glm::vec3> off_vertices(const fs::path& path) {
+  std::ifstream in(path);
+  std::string magic;
+  std::size_t v = 0, f = 0, e = 0;
+  in >> magic >> v >> f >> e;
+  std::vector<glm::vec3> x(v);
+  for (glm::vec3& p : x) in >> p.x >> p.y >> p.z;
+  return x;
+}
+
+TEST(CliFormats, OffIsWrittenBackInItsOwnVertexOrder) {
+  const fs::path dir = test::temp_dir("cli_formats_order");
+  std::size_t count = 0;
+  write_off_with_copies(dir / "scan.off", disc(), count);
+  const std::vector<glm::vec3> input = off_vertices(dir / "scan.off");
+  ASSERT_EQ(input.size(), count);
+  const LoadedMesh read = load_mesh(dir / "scan.off");
+  ASSERT_LT(read.mesh.positions.size(), count) << "welding should merge the copy and drop the unused vertex";
+  for (const char* out : {"identity.off", "identity.obj", "identity.ply", "identity.glb"}) {
+    SCOPED_TRACE(out);
+    std::vector<std::string> args = {"filter", (dir / "scan.off").string(), "--filter", "identity",
+                                     "-o",     (dir / out).string()};
+    args.insert(args.end(), kFast.begin(), kFast.end());
+    const auto r = test::run_tool(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // The same vertices in the same order, bit for bit (float, as the input holds them).
+    const Asset back = load_asset(dir / out);
+    const std::vector<glm::dvec3>& x = back.meshes[0].primitives[0].positions;
+    ASSERT_EQ(x.size(), count);
+    for (std::size_t v = 0; v < count; ++v) ASSERT_TRUE(glm::vec3(x[v]) == input[v]) << "vertex " << v;
+    if (std::string(out).ends_with(".glb")) {
+      const test::ValidatorReport report = test::validate_gltf(dir / out);
+      EXPECT_EQ(report.errors, 0) << report.json;
+    }
+  }
+  // A real filter keeps the count and order too: the unreferenced vertex stays put.
+  std::vector<std::string> args = {"filter", (dir / "scan.off").string(),  "--filter", "smooth-details=2",
+                                   "-o",     (dir / "smooth.off").string()};
+  args.insert(args.end(), kFast.begin(), kFast.end());
+  ASSERT_EQ(test::run_tool(args).exit_code, 0);
+  const std::vector<glm::vec3> smooth = off_vertices(dir / "smooth.off");
+  ASSERT_EQ(smooth.size(), count);
+  EXPECT_TRUE(smooth[0] == input[0]) << "the unreferenced vertex moved";
+  EXPECT_TRUE(smooth[8] == smooth[count - 1]) << "the two copies of a vertex came apart";
+}
+
 TEST(CliBench, StagesPrintTheirMedians) {
   // The wavelet transform on both backends.
   for (const char* backend : {"gpu", "cpu"}) {

@@ -200,9 +200,29 @@ inline std::vector<BadInput> write_bad_input_corpus(const std::filesystem::path&
     g.json["extensionsUsed"] = {"EXT_unknown_thing"};
     g.json["extensionsRequired"] = {"EXT_unknown_thing"};
   });
-  gltf_case("draco_required.gltf", "KHR_draco_mesh_compression", [](TestGltf& g) {
+  // Compressed glTF (gltf_io/decompress.h): streams that cannot be read.
+  gltf_case("draco_stream_view_missing.gltf", "(KHR_draco_mesh_compression): bufferView 99 does not resolve",
+            [](TestGltf& g) {
+              g.json["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+              g.json["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+              g.json["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"] = {
+                  {"bufferView", 99}, {"attributes", {{"POSITION", 0}}}};
+            });
+  gltf_case("draco_stream_garbage.gltf", "the Draco stream does not decode", [](TestGltf& g) {
     g.json["extensionsUsed"] = {"KHR_draco_mesh_compression"};
-    g.json["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+    g.json["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"] = {
+        {"bufferView", 1}, {"attributes", {{"POSITION", 0}}}};
+  });
+  gltf_case("meshopt_source_missing.gltf", "(EXT_meshopt_compression): buffer 5 does not resolve",
+            [](TestGltf& g) {
+              g.json["extensionsUsed"] = {"EXT_meshopt_compression"};
+              g.json["bufferViews"][0]["extensions"]["EXT_meshopt_compression"] = {
+                  {"buffer", 5}, {"byteLength", 8}, {"byteStride", 12}, {"count", 9}, {"mode", "ATTRIBUTES"}};
+            });
+  gltf_case("meshopt_stride_odd.gltf", "byteStride 6 is not a multiple of 4", [](TestGltf& g) {
+    g.json["extensionsUsed"] = {"EXT_meshopt_compression"};
+    g.json["bufferViews"][0]["extensions"]["EXT_meshopt_compression"] = {
+        {"buffer", 0}, {"byteLength", 8}, {"byteStride", 6}, {"count", 9}, {"mode", "ATTRIBUTES"}};
   });
 
   // Buffers and views.

@@ -5,6 +5,8 @@
 // target output; plain meshes; OFF out.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <glm/geometric.hpp>
 #include <set>
 
@@ -58,9 +60,10 @@ void expect_same_positions(const Asset& a, const Asset& b) {
 }
 
 bool is_repointed(const std::string& pointer) {
-  // /meshes/M/primitives/P/attributes/POSITION or NORMAL
+  // /meshes/M/primitives/P/attributes/POSITION, NORMAL or TANGENT (carried with the edit)
   return pointer.rfind("/meshes/", 0) == 0 &&
-         (pointer.ends_with("/attributes/POSITION") || pointer.ends_with("/attributes/NORMAL"));
+         (pointer.ends_with("/attributes/POSITION") || pointer.ends_with("/attributes/NORMAL") ||
+          pointer.ends_with("/attributes/TANGENT"));
 }
 
 TEST(MeshWrite, RoundTripOfEverySharedAssetKeepsEverythingButPositionAndNormal) {
@@ -311,9 +314,15 @@ TEST(MeshWrite, PlainMeshAndOffOutputs) {
   write_asset(off, 0, moved, dir / "mushroom.off");
   const Asset back = load_asset(dir / "mushroom.off");
   ASSERT_EQ(back.meshes[0].mesh.positions.size(), moved.size());
-  // OpenMesh's OFF reader stores float coordinates.
+  // The writer prints every double with %.17g; the OFF reader parses the
+  // text straight to float, which may round the last bit differently from
+  // float(double) (double rounding): within one float ulp.
   for (std::size_t v = 0; v < moved.size(); ++v)
-    ASSERT_EQ(back.meshes[0].mesh.positions[v], glm::dvec3(glm::vec3(moved[v]))) << "vertex " << v;
+    for (int k = 0; k < 3; ++k) {
+      const float want = static_cast<float>(moved[v][k]);
+      const double ulp = std::nextafter(std::abs(want), INFINITY) - std::abs(want);
+      ASSERT_LE(std::abs(back.meshes[0].mesh.positions[v][k] - want), ulp) << "vertex " << v << " axis " << k;
+    }
   EXPECT_TRUE(topology(back.meshes[0].mesh).is_disc);
   write_asset(off, 0, moved, dir / "mushroom.glb");
   EXPECT_EQ(test::validate_gltf(dir / "mushroom.glb").errors, 0);

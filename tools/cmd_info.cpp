@@ -39,6 +39,8 @@ int run_info(const Args& args) {
   nlohmann::json out;
   out["file"] = asset.path.string();
   out["format"] = format_name(asset.format);
+  // Compression the file used, decoded when read (docs/FORMATS.md).
+  out["decoded_extensions"] = asset.decoded_extensions;
   out["weld_tolerance"] = options.weld_tolerance;
   out["meshes"] = nlohmann::json::array();
   // Scene totals: every instance of the default scene counted once (instances
@@ -136,9 +138,12 @@ int run_info(const Args& args) {
                   {"genus", scene_genus_defined ? nlohmann::json(scene_genus) : nlohmann::json(nullptr)}};
   if (args.flag("json"))
     print_json(out.dump());
-  else
+  else {
     std::printf("scene: %zu mesh instances, %zu V, %zu F, %zu components, %zu boundary loops\n",
                 scene_instances, scene_vertices, scene_faces, scene_components, scene_loops);
+    for (const std::string& name : asset.decoded_extensions)
+      std::printf("decoded %s (written back uncompressed)\n", name.c_str());
+  }
   return 0;
 }
 
@@ -146,7 +151,8 @@ const CommandRegistrar registrar({
     "info",
     "report the meshes of a glTF/OFF/OBJ/PLY file and their welded topology",
     "meshwave info IN [--json] [--weld-tolerance T]",
-    "Reads IN (.gltf, .glb, .off, .obj, .ply), checks every accessor, buffer view,\n"
+    "Reads IN (.gltf, .glb, .off, .obj, .ply; Draco- and meshopt-compressed glTF are\n"
+    "decoded), checks every accessor, buffer view,\n"
     "reference and position, welds each mesh's triangle primitives by position in the\n"
     "mesh's local space, and prints per mesh: primitives (non-triangle ones are listed\n"
     "as skipped), raw and welded vertex/face counts, edges, connected components,\n"

@@ -11,6 +11,7 @@ packages=(
   libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libopenmesh-dev libeigen3-dev libsuitesparse-dev libopenblas-dev zlib1g-dev libkissfft-dev
   libmetis-dev
+  libdraco-dev libmeshoptimizer-dev  # compressed glTF in (gltf_io/decompress.h)
   googletest libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-pywt
   clang libclang-rt-14-dev llvm  # tools/fuzz.sh: clang, its libFuzzer + ASan/UBSan runtimes, llvm-symbolizer
@@ -35,7 +36,7 @@ fi
 
 # node_modules/.meshwave-lock holds the lock file it was installed from.
 if [ ! -f node_modules/gltf-validator/package.json ] || ! cmp -s package-lock.json node_modules/.meshwave-lock; then
-  echo "setup: npm ci (gltf-validator)" >&2
+  echo "setup: npm ci (gltf-validator, @gltf-transform/cli)" >&2
   npm ci --no-audit --no-fund --loglevel=error >/dev/null
   cp package-lock.json node_modules/.meshwave-lock
 fi

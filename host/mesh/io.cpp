@@ -5,6 +5,7 @@
 #include <OpenMesh/Core/System/omstream.hh>
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -56,10 +57,17 @@ struct QuietOpenMesh {
 // face with an invalid or repeated vertex is dropped, a non-manifold one gets
 // vertices of its own, a polygon becomes a fan. (The importer reports dropped
 // faces on omerr: build inside a QuietOpenMesh.)
+//
+// `file_vertices` receives the OpenMesh handle of every vertex the file
+// lists, in the file's order (the importer's own copies for non-manifold
+// faces are not in it), so the file's vertex order can be written back.
 class MeshBuilder {
  public:
-  explicit MeshBuilder(OmMesh& mesh) : importer_(mesh) {}
-  void vertex(float x, float y, float z) { (void)importer_.add_vertex(OpenMesh::Vec3f(x, y, z)); }
+  MeshBuilder(OmMesh& mesh, std::vector<int>& file_vertices)
+      : importer_(mesh), file_vertices_(file_vertices) {}
+  void vertex(float x, float y, float z) {
+    file_vertices_.push_back(importer_.add_vertex(OpenMesh::Vec3f(x, y, z)).idx());
+  }
   // Indices as read; one that is not a vertex index (negative, too large) makes the face invalid.
   void face(const std::vector<long long>& indices) {
     handles_.clear();
@@ -71,6 +79,7 @@ class MeshBuilder {
  private:
   OpenMesh::IO::ImporterT<OmMesh> importer_;
   OpenMesh::IO::BaseImporter::VHandles handles_;
+  std::vector<int>& file_vertices_;
 };
 
 // Counts an OFF header declares (for the check after reading).
@@ -95,7 +104,8 @@ struct OffLayout {
 // 32-bit values (OpenMesh reads them in the machine's byte order), a vertex 12
 // bytes (+12 for N, +12 for colours, +8 for ST), no face colours. Throws
 // InputError naming the file and the first element missing or malformed.
-OffLayout read_off(const std::string& content, const std::string& file, OmMesh& mesh) {
+OffLayout read_off(const std::string& content, const std::string& file, OmMesh& mesh,
+                   std::vector<int>& file_vertices) {
   const std::size_t header_end = std::min(content.find('\n'), content.size());
   const std::string_view header(content.data(), header_end);
   std::size_t at = 0;
@@ -112,7 +122,7 @@ OffLayout read_off(const std::string& content, const std::string& file, OmMesh& 
   auto fail = [&](const std::string& what) {
     throw InputError(file + ": " + what + " (truncated or malformed OFF)");
   };
-  MeshBuilder builder(mesh);
+  MeshBuilder builder(mesh, file_vertices);
   std::vector<long long> indices;
   if (layout.binary) {
     std::size_t pos = header_end + 1;
@@ -342,7 +352,8 @@ class PlyBody {
 // end_header, took a property before any element, reserved memory for
 // whatever counts the header declared and read list lengths past the end of
 // the file. Throws InputError naming the file, the element and the property.
-void read_ply(const std::string& content, const std::string& file, OmMesh& mesh) {
+void read_ply(const std::string& content, const std::string& file, OmMesh& mesh,
+              std::vector<int>& file_vertices) {
   auto fail = [&](const std::string& what) {
     throw InputError(file + ": " + what + " (malformed PLY header)");
   };
@@ -393,7 +404,7 @@ void read_ply(const std::string& content, const std::string& file, OmMesh& mesh)
   }
   if (!format) fail("no format line");
   PlyBody body(content, pos, ascii, big_endian, file);
-  MeshBuilder builder(mesh);
+  MeshBuilder builder(mesh, file_vertices);
   std::vector<long long> indices;
   for (const PlyElement& e : elements) {
     if (e.properties.empty()) continue;  // nothing to read, whatever the count
@@ -449,7 +460,8 @@ void read_ply(const std::string& content, const std::string& file, OmMesh& mesh)
 // drops its face, as OpenMesh's importer drops it. Throws InputError naming the
 // file and the line of a "v" that is not 3 numbers or an "f" reference that
 // is not an integer (OpenMesh 9's reader aborted on some of these).
-void read_obj(const std::string& content, const std::string& file, OmMesh& mesh) {
+void read_obj(const std::string& content, const std::string& file, OmMesh& mesh,
+              std::vector<int>& file_vertices) {
   std::vector<std::array<float, 3>> positions;
   std::vector<std::vector<long long>> faces;
   std::size_t pos = 0, line_number = 0;
@@ -484,10 +496,18 @@ void read_obj(const std::string& content, const std::string& file, OmMesh& mesh)
       faces.push_back(std::move(face));
     }
   }
-  MeshBuilder builder(mesh);
+  MeshBuilder builder(mesh, file_vertices);
   for (const auto& p : positions) builder.vertex(p[0], p[1], p[2]);
   for (const auto& f : faces) builder.face(f);
 }
+
+struct ExactHash {
+  std::size_t operator()(const glm::dvec3& p) const noexcept {
+    std::size_t h = 1469598103934665603ull;
+    for (int k = 0; k < 3; ++k) h = (h ^ std::hash<double>()(p[k])) * 1099511628211ull;
+    return h;
+  }
+};
 
 void read_off_obj_ply(Asset& asset) {
   const std::string file = asset.path.string();
@@ -497,6 +517,7 @@ void read_off_obj_ply(Asset& asset) {
   }
   OmMesh om;
   OffLayout off;
+  std::vector<int> file_vertices;  // OpenMesh handle of each vertex of the file, in its order
   {
     std::string content;
     {
@@ -505,13 +526,13 @@ void read_off_obj_ply(Asset& asset) {
     }
     QuietOpenMesh quiet;
     if (asset.format == AssetFormat::ply) {
-      read_ply(content, file, om);
+      read_ply(content, file, om, file_vertices);
     } else if (asset.format == AssetFormat::obj) {
-      read_obj(content, file, om);
+      read_obj(content, file, om, file_vertices);
     } else {
       const std::string_view first_line(content.data(), std::min(content.find('\n'), content.size()));
       if (first_line.find("BINARY") == std::string_view::npos) blank_off_comments(content);
-      off = read_off(content, file, om);
+      off = read_off(content, file, om, file_vertices);
     }
   }
   if (asset.format == AssetFormat::off && !off.binary &&
@@ -525,21 +546,39 @@ void read_off_obj_ply(Asset& asset) {
   lm.instances.push_back(glm::dmat4(1.0));
   PrimitiveInfo info;
   info.mode = 4;
-  info.positions.resize(om.n_vertices());
-  for (const auto v : om.vertices()) {
-    const OmMesh::Point p = om.point(v);
+  // The primitive's vertices are the file's, in its order and number (so an
+  // edit is written back vertex for vertex, gltf_io/write.h). A copy the
+  // importer made for a non-manifold face is mapped back to the file vertex
+  // it copied (the first file vertex at its position: welding merges
+  // coincident vertices anyway).
+  info.positions.resize(file_vertices.size());
+  std::vector<std::uint32_t> file_of(om.n_vertices(), kUnreferencedVertex);
+  std::unordered_map<glm::dvec3, std::uint32_t, ExactHash> first_at;
+  for (std::size_t k = 0; k < file_vertices.size(); ++k) {
+    const OmMesh::Point p = om.point(OpenMesh::VertexHandle(file_vertices[k]));
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-      throw InputError(file + ": vertex " + std::to_string(v.idx()) + " is not finite (NaN or Inf)");
-    info.positions[v.idx()] = {p[0], p[1], p[2]};
+      throw InputError(file + ": vertex " + std::to_string(k) + " is not finite (NaN or Inf)");
+    info.positions[k] = {p[0], p[1], p[2]};
+    file_of[file_vertices[k]] = static_cast<std::uint32_t>(k);
+    first_at.emplace(info.positions[k], static_cast<std::uint32_t>(k));
   }
+  for (const auto v : om.vertices())
+    if (file_of[v.idx()] == kUnreferencedVertex) {
+      const OmMesh::Point p = om.point(v);
+      const auto found = first_at.find(glm::dvec3(p[0], p[1], p[2]));
+      assert(found != first_at.end());  // the importer copies file vertices only
+      if (found != first_at.end()) file_of[v.idx()] = found->second;
+    }
   for (const auto f : om.faces()) {
     glm::uvec3 t;
     int k = 0;
+    bool known = true;
     for (const auto v : om.fv_range(f)) {
-      if (k < 3) t[k] = static_cast<std::uint32_t>(v.idx());
+      if (k < 3) t[k] = file_of[v.idx()];
+      known = known && file_of[v.idx()] != kUnreferencedVertex;
       ++k;
     }
-    if (k == 3) info.triangles.push_back(t);
+    if (k == 3 && known) info.triangles.push_back(t);
   }
   info.vertex_count = info.positions.size();
   info.triangle_count = info.triangles.size();
@@ -554,13 +593,6 @@ struct CellHash {
     return static_cast<std::size_t>(static_cast<std::uint64_t>(c.x) * 73856093u ^
                                     static_cast<std::uint64_t>(c.y) * 19349663u ^
                                     static_cast<std::uint64_t>(c.z) * 83492791u);
-  }
-};
-struct ExactHash {
-  std::size_t operator()(const glm::dvec3& p) const noexcept {
-    std::size_t h = 1469598103934665603ull;
-    for (int k = 0; k < 3; ++k) h = (h ^ std::hash<double>()(p[k])) * 1099511628211ull;
-    return h;
   }
 };
 

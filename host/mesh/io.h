@@ -40,6 +40,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <string>
@@ -84,6 +86,13 @@ struct PrimitiveInfo {
   std::vector<glm::dvec3> positions;
   // Decoded NORMAL values when the primitive has them (empty otherwise).
   std::vector<glm::dvec3> normals;
+  int tangent_accessor = -1;  // accessor index of TANGENT, -1 when absent
+  // Decoded TANGENT values (xyz and the handedness w) when the primitive has
+  // them (empty otherwise).
+  std::vector<glm::dvec4> tangents;
+  // With TANGENT: the TEXCOORD set they were built for (the material's
+  // normalTexture.texCoord, else 0), decoded; empty when the primitive lacks it.
+  std::vector<glm::dvec2> tangent_uv;
   // Triangles as indices into `positions` (before welding).
   std::vector<glm::uvec3> triangles;
 };
@@ -114,6 +123,9 @@ struct Asset {
   // without uri is the BIN chunk (exactly byteLength bytes).
   std::vector<std::vector<std::uint8_t>> buffers;
   std::vector<LoadedMesh> meshes;  // one per glTF mesh, in index order
+  // Compression extensions the input used, decoded when read (json and
+  // buffers above hold the uncompressed asset; gltf_io/decompress.h).
+  std::vector<std::string> decoded_extensions;
 };
 
 struct LoadOptions {

@@ -139,6 +139,22 @@ ValidatorReport validate_gltf(const std::filesystem::path& file) {
   return report;
 }
 
+bool gltf_transform(const std::vector<std::string>& args) {
+  const std::string cli = std::string(MESHWAVE_SOURCE_DIR) + "/node_modules/@gltf-transform/cli/bin/cli.js";
+  if (!std::filesystem::exists(cli)) {
+    ADD_FAILURE() << "glTF-Transform is missing (" << cli << "): run tools/setup.sh (npm ci)";
+    return false;
+  }
+  std::string command = "node " + shell_quote(cli);
+  for (const std::string& a : args) command += " " + shell_quote(a);
+  const ToolResult r = run_shell(command);
+  if (r.exit_code != 0) {
+    ADD_FAILURE() << command << " failed (exit " << r.exit_code << "): " << r.err << r.out;
+    return false;
+  }
+  return true;
+}
+
 std::string python() {
   const char* env = std::getenv("MESHWAVE_PYTHON");
   return env && *env ? env : "/usr/bin/python3";

@@ -75,6 +75,11 @@ struct ValidatorReport {
 // Fails the test (not skips) when node or the validator is missing.
 ValidatorReport validate_gltf(const std::filesystem::path& file);
 
+// Runs glTF-Transform's command line (npm @gltf-transform/cli, pinned in
+// package.json and installed by tools/setup.sh) as `gltf-transform ARGS...`.
+// Fails the test (not skips) when it is missing or exits non-zero.
+bool gltf_transform(const std::vector<std::string>& args);
+
 // The python3 that has PyWavelets (Debian's /usr/bin/python3 by default).
 std::string python();
 
