@@ -5,6 +5,14 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every module is position-independent and hides its symbols, so the modules
+# link into one shared libmeshwave.so that exports only the public API
+# (include/meshwave/, MESHWAVE_API); the CLI and the tests link the same
+# archives statically.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_C_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -58,6 +66,7 @@ target_link_libraries(meshwave_umfpack INTERFACE ${METIS_LIBRARY})
 find_package(Threads REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 
+include(GNUInstallDirs)
 include(cmake/Meshwave.cmake)
 
 # ---- the library: one static library per pipeline stage ---------------------
@@ -84,7 +93,29 @@ meshwave_module(fourier DEPS meshwave_gpu meshwave_wavelet meshwave_synth kissff
 meshwave_module(pipeline DEPS meshwave_fourier meshwave_synth meshwave_proxy meshwave_sampling meshwave_wavelet meshwave_generate)
 meshwave_module(render DEPS meshwave_gpu meshwave_mesh meshwave_plot)
 
+# ---- the public library: one shared libmeshwave.so -------------------------
+# host/api implements include/meshwave/meshwave.h over the modules, which
+# link in statically (position-independent, hidden), so the library exports
+# only MESHWAVE_API and a consumer needs none of the dependencies' headers.
+file(GLOB api_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/api/*.cpp)
+add_library(meshwave_shared SHARED ${api_sources})
+add_library(meshwave::meshwave ALIAS meshwave_shared)
+target_link_libraries(meshwave_shared PRIVATE meshwave_pipeline meshwave_mesh)
+target_include_directories(meshwave_shared PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(meshwave_shared PRIVATE MESHWAVE_VERSION="${PROJECT_VERSION}")
+target_compile_features(meshwave_shared INTERFACE cxx_std_17)
+# Nothing of the static archives' dependencies leaks: no undefined symbol is
+# left for the program to provide.
+if(NOT MESHWAVE_SANITIZE AND NOT MESHWAVE_FUZZ)  # the sanitizers' runtimes are the program's
+  target_link_options(meshwave_shared PRIVATE -Wl,--no-undefined -Wl,--exclude-libs,ALL)
+endif()
+set_target_properties(meshwave_shared PROPERTIES
+  OUTPUT_NAME meshwave EXPORT_NAME meshwave
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
 add_subdirectory(tools)
+add_subdirectory(python)
 if(MESHWAVE_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
@@ -92,3 +123,23 @@ if(MESHWAVE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# ---- install: the CLI, libmeshwave.so, its headers and a CMake package ------
+# find_package(meshwave CONFIG REQUIRED) gives meshwave::meshwave
+# (examples/consumer). Internal headers are not installed.
+include(CMakePackageConfigHelpers)
+install(TARGETS meshwave RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS meshwave_shared EXPORT meshwaveTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES include/meshwave/meshwave.h include/meshwave/errors.h include/meshwave/export.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/meshwave)
+set(MESHWAVE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/meshwave)
+install(EXPORT meshwaveTargets NAMESPACE meshwave:: DESTINATION ${MESHWAVE_CMAKE_DIR})
+configure_package_config_file(cmake/meshwaveConfig.cmake.in ${CMAKE_BINARY_DIR}/meshwaveConfig.cmake
+  INSTALL_DESTINATION ${MESHWAVE_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/meshwaveConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/meshwaveConfig.cmake ${CMAKE_BINARY_DIR}/meshwaveConfigVersion.cmake
+  DESTINATION ${MESHWAVE_CMAKE_DIR})

@@ -32,3 +32,15 @@ foreach(source ${test_sources})
     PROPERTIES ENVIRONMENT MESHWAVE_VALIDATION=1 LABELS ${module}
     DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The Python module (python/): its results against the CLI's on the same
+# inputs, and its errors (tests/python_module_test.py). Two entries, so ctest
+# -j2 runs them side by side.
+if(TARGET meshwave_python)
+  foreach(group CliComparison Api)
+    add_test(NAME python_module_${group}
+      COMMAND ${MESHWAVE_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python_module_test.py -v ${group})
+    set_tests_properties(python_module_${group} PROPERTIES LABELS python
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MESHWAVE_VALIDATION=1;MESHWAVE_TOOL=$<TARGET_FILE:meshwave>;MESHWAVE_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  endforeach()
+endif()

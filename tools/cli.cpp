@@ -1,8 +1,6 @@
 #include "tools/cli.h"
 
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <sstream>
 
 #include "host/common/errors.h"
@@ -133,33 +131,6 @@ void register_bench_stage(BenchStage stage) {
 const std::map<std::string, BenchStage>& bench_stages() {
   return bench_registry();
 }
-void check_resolution_memory(uint32_t n, double bytes_per_sample) {
-  double available = 0;
-  if (const char* text = std::getenv("MESHWAVE_AVAILABLE_MEMORY")) {
-    available = std::strtod(text, nullptr);
-  } else {
-    std::ifstream meminfo("/proc/meminfo");
-    std::string key;
-    double kilobytes = 0;
-    std::string unit;
-    while (meminfo >> key >> kilobytes >> unit)
-      if (key == "MemAvailable:") {
-        available = kilobytes * 1024.0;
-        break;
-      }
-  }
-  if (!(available > 0)) return;  // unknown: no bound
-  const double needed = double(n) * double(n) * bytes_per_sample;
-  if (needed > available) {
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "--resolution %u needs about %.1f GB for its %u x %u samples (about %.0f bytes each), "
-                  "this machine has %.1f GB available",
-                  n, needed / 1e9, n, n, bytes_per_sample, available / 1e9);
-    throw InputError(line);
-  }
-}
-
 bool parse_adaptive_method(const std::string& text) {
   if (text == "flow") return true;
   if (text == "relaxation") return false;

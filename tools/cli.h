@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "host/pipeline/resolution.h"
+
 namespace meshwave::cli {
 
 struct OptionSpec {
@@ -67,13 +69,10 @@ void print_json(const std::string& text);
 // parameterization, in boundary order); throws UsageError naming the option.
 std::array<uint32_t, 4> parse_corners(const std::string& option, const std::string& text);
 
-// Refuses an N x N sampling grid whose buffers would not fit in the memory this machine has
-// available (MemAvailable of /proc/meminfo; MESHWAVE_AVAILABLE_MEMORY=BYTES overrides it),
-// before anything is allocated: InputError with both figures. bytes_per_sample: what the
-// command keeps per sample (an edit session: about 1 KB, measured on SheenCloth at N = 512
-// and 1024).
-void check_resolution_memory(uint32_t n, double bytes_per_sample);
-inline constexpr double kSessionBytesPerSample = 1000.0;
+// The check of --resolution against this machine's memory, and an edit
+// session's bytes per sample, are the library's (host/pipeline/resolution.h).
+using pipeline::check_resolution_memory;
+using pipeline::kSessionBytesPerSample;
 
 // `--method` of adaptive sampling: "flow" (true) or "relaxation" (false); throws UsageError.
 bool parse_adaptive_method(const std::string& text);

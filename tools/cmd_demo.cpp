@@ -33,10 +33,7 @@ int run_demo(const Args& args) {
   const std::filesystem::path dir = args.value_or("output", "meshwave-demo");
   pipeline::SessionOptions options;
   options.backend = parse_backend(args.value_or("backend", "gpu"));
-  const long long n = args.int_or("resolution", 256);
-  if (n < 64 || n > 4096 || (n & (n - 1)) != 0)
-    throw UsageError("--resolution " + std::to_string(n) + ": expected a power of two in 64..4096");
-  options.sampling.resolution = static_cast<uint32_t>(n);
+  options.sampling.resolution = pipeline::checked_resolution(args.int_or("resolution", 256), "--resolution");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))

@@ -73,10 +73,7 @@ inline synth::Filter filter_from(const Args& args) {
 inline sampling::SamplingOptions sampling_options_from(const Args& args) {
   sampling::SamplingOptions options;
   options.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
-  const long long n = args.int_or("resolution", 256);
-  if (n < 64 || n > 4096 || (n & (n - 1)) != 0)
-    throw UsageError("--resolution " + std::to_string(n) + ": expected a power of two in 64..4096");
-  options.resolution = static_cast<uint32_t>(n);
+  options.resolution = pipeline::checked_resolution(args.int_or("resolution", 256), "--resolution");
   check_resolution_memory(options.resolution, kSessionBytesPerSample);
   return options;
 }

@@ -13,6 +13,7 @@ packages=(
   libmetis-dev
   googletest libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-pywt
+  python3-dev pybind11-dev  # the meshwave Python module (python/)
   clang libclang-rt-14-dev llvm  # tools/fuzz.sh: clang, its libFuzzer + ASan/UBSan runtimes, llvm-symbolizer
   blender
 )

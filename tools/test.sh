@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite with ctest
-# (Vulkan validation on: tests set MESHWAVE_VALIDATION=1), then the bad-input
+# (Vulkan validation on: tests set MESHWAVE_VALIDATION=1), then the installed
+# package with examples/consumer (tools/test_package.sh), then the bad-input
 # corpus under AddressSanitizer and UBSan in build-asan/, then the libFuzzer
 # harnesses of tests/fuzz for a bounded time each in build-fuzz/
 # (tools/fuzz.sh; MESHWAVE_FUZZ_SECONDS=0 skips them).
@@ -10,5 +11,6 @@ bash tools/setup.sh
 bash tools/build.sh
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
 ctest --test-dir build --output-on-failure -j2 --timeout 900
+bash tools/test_package.sh
 if [ -x tools/test_sanitized.sh ]; then bash tools/test_sanitized.sh; fi
 if [ "${MESHWAVE_FUZZ_SECONDS:-45}" != 0 ]; then bash tools/fuzz.sh; fi

@@ -1,0 +1,314 @@
+#!/usr/bin/env python3
+"""Tests of the meshwave Python module (python/, docs/PYTHON.md).
+
+CliComparison: the module's filter() and edit() against `meshwave filter` and
+`meshwave edit` (an edits JSON moving the same proxy vertex) on the same
+file, with the same options: the same pipeline must give the same vertices,
+up to the float32 rounding of the file the CLI writes (TOLERANCE of the
+bounding-box diagonal). The disc has duplicated vertices along a seam (as a
+UV seam leaves them), so the raw vertex order and the welded copies are
+part of the comparison.
+
+Api: sessions from arrays against sessions from the file, positions() and
+save(), and bad input: a missing file, a mesh index that does not exist, a
+bad filter (each the CLI's own one-line message, the same exception type
+every time), wrong array shapes, dtypes, counts and indices.
+
+Run by ctest (tests/CMakeLists.txt) with PYTHONPATH at the built module and
+MESHWAVE_TOOL the CLI: python_module_test.py [-v] CliComparison|Api.
+"""
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+import meshwave
+
+TOOL = os.environ.get("MESHWAVE_TOOL", "meshwave")
+SOURCE_DIR = os.environ.get("MESHWAVE_SOURCE_DIR", os.path.join(os.path.dirname(__file__), ".."))
+# Largest difference module vs CLI, relative to the bounding-box diagonal: the
+# CLI's output is float32 (relative rounding 6e-8 of a coordinate), the
+# module's float64; the computation is the same.
+TOLERANCE = 1e-6
+
+
+def bumpy_disc(rings=12, segments=36, seed=3):
+    """A unit polar disc with smooth random bumps and a ripple; vertex 0 is the centre.
+    The vertices of the ray at angle 0 are duplicated and the triangles on
+    one side of that ray use the copies (a seam: the same positions twice)."""
+    rng = np.random.default_rng(seed)
+    centres = rng.uniform(-0.6, 0.6, size=(5, 2))
+    widths = rng.uniform(0.15, 0.35, size=5)
+    heights = rng.uniform(-0.25, 0.25, size=5)
+
+    def height(x, y):  # the bumps, and a ripple of a few cells' wavelength: details a filter sees
+        return sum(h * math.exp(-((x - c[0]) ** 2 + (y - c[1]) ** 2) / (2 * w * w))
+                   for c, w, h in zip(centres, widths, heights)) + 0.02 * math.sin(23 * x) * math.cos(19 * y)
+
+    vertices = [(0.0, 0.0, height(0.0, 0.0))]
+    for r in range(1, rings + 1):
+        for s in range(segments):
+            a = 2 * math.pi * s / segments
+            x, y = r / rings * math.cos(a), r / rings * math.sin(a)
+            vertices.append((x, y, height(x, y)))
+
+    def index(r, s):
+        return 0 if r == 0 else 1 + (r - 1) * segments + s
+
+    seam_copy = {}
+    for r in range(1, rings + 1):
+        seam_copy[index(r, 0)] = len(vertices)
+        vertices.append(vertices[index(r, 0)])
+    triangles = []
+    for r in range(rings):
+        for s in range(segments):
+            s1 = (s + 1) % segments
+
+            def v(rr, ss, last=(s1 == 0)):
+                i = index(rr, ss)
+                return seam_copy.get(i, i) if last and ss == 0 else i
+
+            if r == 0:
+                triangles.append((0, v(1, s), v(1, s1)))
+            else:
+                a, b, c, d = v(r, s), v(r, s1), v(r + 1, s1), v(r + 1, s)
+                triangles.append((a, d, c))
+                triangles.append((a, c, b))
+    # float32 values, so a file holds them exactly.
+    return np.array(vertices, dtype=np.float32).astype(np.float64), np.array(triangles, dtype=np.int64)
+
+
+def diagonal(points):
+    return float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
+
+
+def run_tool(*args):
+    r = subprocess.run([TOOL, *map(str, args), "--quiet"], capture_output=True, text=True)
+    return r.returncode, r.stdout, r.stderr
+
+
+def cli_error(*args):
+    """The one-line message the CLI prints for a failing command, without its
+    "meshwave <command>: " prefix."""
+    code, _, err = run_tool(*args)
+    assert code != 0, "the CLI accepted " + " ".join(map(str, args))
+    line = err.strip().splitlines()[-1]
+    prefix = "meshwave " + str(args[0]) + ": "
+    assert line.startswith(prefix), line
+    return code, line[len(prefix):]
+
+
+def validate(testcase, path):
+    """The Khronos validator (tools/gltf_validate.js) finds no error in `path`."""
+    node = shutil.which("node")
+    testcase.assertIsNotNone(node, "node is needed for the glTF validator (tools/setup.sh)")
+    r = subprocess.run([node, os.path.join(SOURCE_DIR, "tools", "gltf_validate.js"), str(path)],
+                       capture_output=True, text=True)
+    testcase.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+    testcase.assertEqual(json.loads(r.stdout)["errors"], 0, r.stdout)
+
+
+class Fixture(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="meshwave_python_")
+        cls.vertices, cls.triangles = bumpy_disc()
+        cls.disc = os.path.join(cls.dir, "disc.glb")
+        meshwave.write_mesh(cls.disc, cls.vertices, cls.triangles)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def path(self, name):
+        return os.path.join(self.dir, name)
+
+    def assertClose(self, got, want, what):
+        scale = diagonal(want)
+        gap = float(np.abs(got - want).max())
+        print(f"{self.id()}: {what}: max |module - CLI| = {gap:.3g} ({gap / scale:.3g} of the diagonal)")
+        self.assertEqual(got.shape, want.shape)
+        self.assertLessEqual(gap, TOLERANCE * scale, what)
+
+
+class CliComparison(Fixture):
+    def check_filter(self, preset, resolution, sampling, backend):
+        out = self.path(f"cli_{preset}_{backend}.glb")
+        code, _, err = run_tool("filter", self.disc, "--filter", preset, "--resolution", resolution,
+                                "--sampling", sampling, "--backend", backend, "-o", out)
+        self.assertEqual(code, 0, err)
+        cli = meshwave.load(out).positions(0)
+
+        session = meshwave.EditSession(meshwave.load(self.disc), resolution=resolution, sampling=sampling,
+                                       backend=backend)
+        got = session.filter(preset)
+        # The filter moved the mesh far more than the tolerance (else the comparison proves little)...
+        moved = float(np.abs(got - self.vertices).max())
+        self.assertGreater(moved, 100 * TOLERANCE * diagonal(self.vertices), "the filter left the mesh as it was")
+        # ... as the CLI did, and the seam copies moved together.
+        self.assertClose(got, cli, f"filter {preset} ({backend}, N = {resolution}, {sampling})")
+        copies = np.arange(len(self.vertices) - 12, len(self.vertices))
+        originals = [1 + r * 36 for r in range(12)]
+        np.testing.assert_array_equal(got[copies], got[originals])
+
+        # save() writes what the CLI writes: the same positions in the file.
+        mine = self.path(f"module_{preset}_{backend}.glb")
+        session.save(mine, got)
+        validate(self, mine)
+        np.testing.assert_array_equal(meshwave.load(mine).positions(0), cli)
+
+    def test_filter_cpu_matches_cli(self):
+        self.check_filter("smooth-details=2", 128, "adaptive", "cpu")
+
+    def test_filter_gpu_matches_cli(self):
+        self.check_filter("enhance-details=2", 64, "regular", "gpu")
+
+    def test_edit_matches_cli(self):
+        session = meshwave.EditSession(meshwave.load(self.disc), resolution=128, backend="cpu")
+        proxy = session.proxy_positions()
+        self.assertEqual(proxy.shape[1], 3)
+        # The proxy vertex nearest the disc's centre, lifted by a tenth of the diagonal.
+        k = int(np.argmin(np.linalg.norm(proxy[:, :2], axis=1)))
+        lift = 0.1 * diagonal(self.vertices)
+        edits = self.path("lift.json")
+        with open(edits, "w") as f:
+            json.dump({"operations": [{"select": {"indices": [k]}, "translate": [0, 0, lift]}]}, f)
+        out = self.path("cli_edit.glb")
+        code, _, err = run_tool("edit", self.disc, "--edits", edits, "--resolution", 128, "--backend", "cpu",
+                                "-o", out)
+        self.assertEqual(code, 0, err)
+        cli = meshwave.load(out).positions(0)
+
+        moved = proxy.copy()
+        moved[k, 2] += lift
+        got = session.edit(moved)  # the default filter, as the CLI's: smooth-deformation
+        self.assertGreater(float(np.abs(got - self.vertices).max()), 0.3 * lift)
+        self.assertClose(got, cli, "edit (lift one proxy vertex, smooth-deformation)")
+        # An unmoved proxy through the identity filter gives the mesh back.
+        np.testing.assert_allclose(session.edit(proxy, "identity"), self.vertices, rtol=0, atol=1e-9)
+
+
+class Api(Fixture):
+    def test_arrays_session_matches_file_session(self):
+        from_arrays = meshwave.EditSession(self.vertices, self.triangles, resolution=64, backend="cpu")
+        from_file = meshwave.EditSession(meshwave.load(self.disc), mesh=0, resolution=64, backend="cpu")
+        self.assertEqual(from_arrays.mesh, 0)
+        np.testing.assert_array_equal(from_arrays.positions(), self.vertices)
+        np.testing.assert_array_equal(from_file.positions(), self.vertices)
+        np.testing.assert_array_equal(from_arrays.proxy_positions(), from_file.proxy_positions())
+        self.assertEqual(from_arrays.proxy_triangles().shape[1], 3)
+        a = from_arrays.filter("smooth-details=2")
+        np.testing.assert_array_equal(a, from_file.filter("smooth-details=2"))
+        # Lists and float32 convert; the same filter twice gives the same answer.
+        c = meshwave.EditSession(self.vertices.astype(np.float32).astype(np.float64).tolist(),
+                                 self.triangles.tolist(), resolution=64, backend="cpu")
+        self.assertEqual(c.positions().shape, self.vertices.shape)
+        np.testing.assert_array_equal(from_arrays.filter("smooth-details=2"), a)
+        # An array session saves its vertices in their order.
+        out = self.path("arrays.off")
+        from_arrays.save(out, a)
+        np.testing.assert_allclose(meshwave.load(out).positions(0), a, rtol=0, atol=1e-6)
+
+    def test_asset(self):
+        asset = meshwave.load(self.disc)
+        self.assertEqual(len(asset.meshes), 1)
+        self.assertEqual(asset.meshes[0].vertices, len(self.vertices))
+        self.assertEqual(asset.meshes[0].welded_vertices, len(self.vertices) - 12)
+        self.assertEqual(asset.meshes[0].triangles, len(self.triangles))
+        self.assertTrue(str(asset.path).endswith("disc.glb"))
+        self.assertTrue(meshwave.__version__)
+
+    def assertRaisesMessage(self, kind, message, call, *args, **kwargs):
+        with self.assertRaises(kind) as caught:
+            call(*args, **kwargs)
+        self.assertIsInstance(caught.exception, meshwave.Error)
+        self.assertEqual(str(caught.exception), message)
+        return caught.exception
+
+    def test_missing_file_as_the_cli(self):
+        missing = self.path("no_such.glb")
+        code, message = cli_error("filter", missing, "--filter", "identity", "-o", self.path("x.glb"))
+        self.assertEqual(code, 1)
+        e = self.assertRaisesMessage(meshwave.IoError, message, meshwave.load, missing)
+        self.assertIsInstance(e, OSError)
+
+    def test_mesh_index_as_the_cli(self):
+        code, message = cli_error("filter", self.disc, "--filter", "identity", "--mesh", 3,
+                                  "-o", self.path("x.glb"))
+        self.assertEqual(code, 1)
+        e = self.assertRaisesMessage(meshwave.InputError, message, meshwave.EditSession,
+                                     meshwave.load(self.disc), mesh=3)
+        self.assertIsInstance(e, ValueError)
+        self.assertRaisesMessage(meshwave.InputError, message, meshwave.load(self.disc).positions, 3)
+
+    def test_bad_filter_as_the_cli(self):
+        code, message = cli_error("filter", self.disc, "--filter", "smooth-everything", "-o", self.path("x.glb"))
+        session = meshwave.EditSession(self.vertices, self.triangles, resolution=64, sampling="regular",
+                                       backend="cpu")
+        with self.assertRaises(meshwave.Error) as caught:
+            session.filter("smooth-everything")
+        self.assertEqual(str(caught.exception), message)
+        # The session still works after the error.
+        self.assertEqual(session.filter("identity").shape, self.vertices.shape)
+
+    def test_bad_arrays(self):
+        v, t = self.vertices, self.triangles
+        n = len(v)
+        self.assertRaisesMessage(meshwave.InputError,
+                                 f"vertices: expected an array of shape (n, 3), got shape ({n}, 2)",
+                                 meshwave.EditSession, v[:, :2], t)
+        self.assertRaisesMessage(meshwave.InputError, "vertices: expected an array of shape (n, 3), got shape (3,)",
+                                 meshwave.EditSession, [1.0, 2.0, 3.0], t)
+        self.assertRaisesMessage(meshwave.InputError,
+                                 "triangles: expected an array of shape (f, 3), got shape (2, 4)",
+                                 meshwave.EditSession, v, [[0, 1, 2, 3], [1, 2, 3, 4]])
+        self.assertRaisesMessage(meshwave.InputError, "triangles: expected integer vertex indices, got dtype float64",
+                                 meshwave.EditSession, v, t.astype(np.float64))
+        bad = t.copy()
+        bad[5, 1] = n + 7
+        self.assertRaisesMessage(meshwave.InputError,
+                                 f"triangles[5] references vertex {n + 7}, but there are {n} vertices",
+                                 meshwave.EditSession, v, bad)
+        bad[5, 1] = -1
+        self.assertRaisesMessage(meshwave.InputError, "triangles[5] has vertex index -1 (expected 0 .. 2^32 - 1)",
+                                 meshwave.EditSession, v, bad)
+        nan = v.copy()
+        nan[4, 2] = np.nan
+        self.assertRaisesMessage(meshwave.InputError, "vertices[4] is not finite (NaN or Inf)",
+                                 meshwave.EditSession, nan, t)
+        self.assertRaisesMessage(meshwave.UsageError, "resolution 100: expected a power of two in 64..4096",
+                                 meshwave.EditSession, v, t, resolution=100)
+        self.assertRaisesMessage(meshwave.UsageError, "unknown backend 'tpu' (choose gpu or cpu)",
+                                 meshwave.EditSession, v, t, backend="tpu")
+
+    def test_bad_session_arguments(self):
+        session = meshwave.EditSession(self.vertices, self.triangles, resolution=64, sampling="regular",
+                                       backend="cpu")
+        proxy = session.proxy_positions()
+        m = len(proxy)
+        self.assertRaisesMessage(meshwave.InputError,
+                                 f"proxy_positions: {m - 1} positions for the {m} vertices of the proxy",
+                                 session.edit, proxy[:-1])
+        self.assertRaisesMessage(meshwave.InputError,
+                                 f"proxy_positions: expected an array of shape (n, 3), got shape ({m}, 2)",
+                                 session.edit, proxy[:, :2])
+        inf = proxy.copy()
+        inf[2, 0] = np.inf
+        self.assertRaisesMessage(meshwave.InputError, "proxy_positions[2] is not finite (NaN or Inf)",
+                                 session.edit, inf)
+        n = len(self.vertices)
+        self.assertRaisesMessage(meshwave.InputError, f"positions: {n - 3} positions for the {n} vertices of arrays",
+                                 session.save, self.path("y.glb"), self.vertices[:-3])
+        with self.assertRaises(meshwave.UsageError):
+            session.save(self.path("y.stl"), self.vertices)
+        self.assertFalse(os.path.exists(self.path("y.stl")))
+
+
+if __name__ == "__main__":
+    unittest.main()
