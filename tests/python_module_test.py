@@ -84,6 +84,35 @@ def bumpy_disc(rings=12, segments=36, seed=3):
     return np.array(vertices, dtype=np.float32).astype(np.float64), np.array(triangles, dtype=np.int64)
 
 
+def write_two_mesh_gltf(path, vertices, triangles):
+    """A .gltf with two meshes (the disc, and the disc lifted by 1), each on its own node."""
+    import base64
+    lifted = vertices + np.array([0.0, 0.0, 1.0])
+    blobs, accessors, views = [], [], []
+    for positions in (vertices, lifted):
+        for data, kind, ctype, target in ((positions.astype(np.float32), "VEC3", 5126, 34962),
+                                          (triangles.astype(np.uint32).ravel(), "SCALAR", 5125, 34963)):
+            offset = sum(len(b) for b in blobs)
+            blobs.append(data.tobytes())
+            views.append({"buffer": 0, "byteOffset": offset, "byteLength": len(blobs[-1]), "target": target})
+            accessor = {"bufferView": len(views) - 1, "componentType": ctype, "type": kind,
+                        "count": len(data) if kind == "VEC3" else int(data.size)}
+            if kind == "VEC3":
+                accessor["min"] = data.min(axis=0).tolist()
+                accessor["max"] = data.max(axis=0).tolist()
+            accessors.append(accessor)
+    blob = b"".join(blobs)
+    gltf = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+            "nodes": [{"mesh": 0}, {"mesh": 1}],
+            "meshes": [{"name": "low", "primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]},
+                       {"name": "high", "primitives": [{"attributes": {"POSITION": 2}, "indices": 3}]}],
+            "accessors": accessors, "bufferViews": views,
+            "buffers": [{"byteLength": len(blob),
+                         "uri": "data:application/octet-stream;base64," + base64.b64encode(blob).decode()}]}
+    with open(path, "w") as f:
+        json.dump(gltf, f)
+
+
 def diagonal(points):
     return float(np.linalg.norm(points.max(axis=0) - points.min(axis=0)))
 
@@ -246,6 +275,57 @@ class Api(Fixture):
                                      meshwave.load(self.disc), mesh=3)
         self.assertIsInstance(e, ValueError)
         self.assertRaisesMessage(meshwave.InputError, message, meshwave.load(self.disc).positions, 3)
+
+    def test_several_meshes(self):
+        path = self.path("two.gltf")
+        write_two_mesh_gltf(path, self.vertices, self.triangles)
+        asset = meshwave.load(path)
+        self.assertEqual([m.name for m in asset.meshes], ["low", "high"])
+        self.assertRaisesMessage(meshwave.UsageError,
+                                 f'{path}: 2 meshes have triangles (0 "low", 1 "high"); pick one with a mesh index',
+                                 meshwave.EditSession, asset)
+        # Mesh 1 is edited; save() keeps mesh 0 as it was (the CLI's --mesh 1).
+        session = meshwave.EditSession(asset, mesh=1, resolution=64, sampling="regular", backend="cpu")
+        self.assertEqual(session.mesh, 1)
+        got = session.filter("smooth-details=2")
+        out = self.path("two_out.glb")
+        session.save(out, got)
+        validate(self, out)
+        written = meshwave.load(out)
+        np.testing.assert_array_equal(written.positions(0), self.vertices)
+        np.testing.assert_array_equal(written.positions(1), got.astype(np.float32).astype(np.float64))
+        cli = self.path("two_cli.glb")
+        code, _, err = run_tool("filter", path, "--mesh", 1, "--filter", "smooth-details=2", "--resolution", 64,
+                                "--sampling", "regular", "--backend", "cpu", "-o", cli)
+        self.assertEqual(code, 0, err)
+        np.testing.assert_array_equal(written.positions(1), meshwave.load(cli).positions(1))
+
+    def test_gil_is_released_while_preparing(self):
+        """Another Python thread runs while a session prepares: the longest
+        pause between its steps is well below the preparation's time."""
+        import threading
+        import time
+        done = threading.Event()
+        took = []
+
+        def prepare():
+            start = time.perf_counter()
+            meshwave.EditSession(self.vertices, self.triangles, resolution=256, backend="cpu")
+            took.append(time.perf_counter() - start)
+            done.set()
+
+        thread = threading.Thread(target=prepare)
+        last = time.perf_counter()
+        longest = 0.0
+        thread.start()
+        while not done.is_set():
+            now = time.perf_counter()
+            longest = max(longest, now - last)
+            last = now
+            time.sleep(0.001)
+        thread.join()
+        print(f"{self.id()}: preparing took {took[0]:.3f} s, the other thread paused at most {longest:.3f} s")
+        self.assertLess(longest, 0.5 * took[0])
 
     def test_bad_filter_as_the_cli(self):
         code, message = cli_error("filter", self.disc, "--filter", "smooth-everything", "-o", self.path("x.glb"))
