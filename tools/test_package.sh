@@ -4,9 +4,10 @@
 # (find_package(meshwave CONFIG REQUIRED) -> meshwave::meshwave), runs it on a
 # small generated disc, and checks its output: the glTF validator finds no
 # error, the vertices moved, and the file is the one the installed CLI
-# writes for the same filter (`meshwave filter IN --filter smooth-details=2`).
+# writes for the same filter (`meshwave filter IN --filter smooth-details=2`);
+# a missing input is caught as a meshwave::Error with its one-line message.
 # Also that only the public headers are installed. Called by tools/test.sh
-# after the build; about 30 s on a 2-core machine.
+# after the build; about 10 s on a 2-core machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work="$(mktemp -d "${TMPDIR:-/tmp}/meshwave-package.XXXXXX")"
@@ -60,6 +61,15 @@ if ! python3 -c "import sys; sys.exit(0 if float('$move') > 1e-3 else 1)"; then
 fi
 if ! cmp -s "$work/consumer.glb" "$work/cli.glb"; then
   echo "test_package: the consumer's output differs from meshwave filter's" >&2
+  exit 1
+fi
+# Bad input: meshwave's one-line message reaches the program as a meshwave::Error.
+set +e
+message="$("$work/consumer/consumer" "$work/missing.off" "$work/x.glb" 2>&1)"
+code=$?
+set -e
+if [ "$code" != 1 ] || [ "$message" != "consumer: $work/missing.off: no such file" ]; then
+  echo "test_package: the consumer's bad input gave exit $code and '$message'" >&2
   exit 1
 fi
 echo "test_package: ok (installed $(du -sh "$prefix" | cut -f1), consumer output equals the CLI's)"

@@ -13,7 +13,6 @@
 #include "host/common/backend.h"
 #include "host/common/errors.h"
 #include "host/mesh/io.h"
-#include "host/param/parameterize.h"
 #include "host/pipeline/mesh_session.h"
 #include "host/pipeline/resolution.h"
 #include "host/pipeline/session.h"
