@@ -244,6 +244,21 @@ class Api(Fixture):
         from_arrays.save(out, a)
         np.testing.assert_allclose(meshwave.load(out).positions(0), a, rtol=0, atol=1e-6)
 
+    def test_save_moves_welded_copies_by_their_mean(self):
+        session = meshwave.EditSession(meshwave.load(self.disc), resolution=64, sampling="regular", backend="cpu")
+        positions = session.positions()
+        copy, original = len(self.vertices) - 12 + 4, 1 + 4 * 36  # a seam copy and its original
+        positions[copy, 2] += 0.01  # only one of the two copies moved
+        out = self.path("mean.glb")
+        session.save(out, positions)
+        written = meshwave.load(out).positions(0)
+        want = np.float32(self.vertices[original, 2] + 0.005)
+        self.assertEqual(written[copy, 2], want)
+        self.assertEqual(written[original, 2], want)
+        others = np.ones(len(written), dtype=bool)
+        others[[copy, original]] = False
+        np.testing.assert_array_equal(written[others], self.vertices[others])
+
     def test_asset(self):
         asset = meshwave.load(self.disc)
         self.assertEqual(len(asset.meshes), 1)
