@@ -372,17 +372,23 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
     // The file's own vertices, in its order and number (host/mesh/io.h), each
     // moved as its welded vertex moved; the triangles as read.
     const LoadedMesh& lm = asset.meshes.at(0);
-    const PrimitiveInfo& info = lm.primitives.at(0);
     Mesh mesh;
-    mesh.positions = info.positions;
-    mesh.triangles = info.triangles;
-    for (const MeshPositions& e : edits)
-      for (std::size_t v = 0; v < info.positions.size(); ++v) {
-        const std::uint32_t w = lm.source.welded_of[0][v];
-        if (w == kUnreferencedVertex) continue;
-        const glm::dvec3 x = info.positions[v], old = lm.mesh.positions[w];
-        mesh.positions[v] = (x == old) ? e.positions[w] : x + (e.positions[w] - old);
-      }
+    if (lm.primitives.empty()) {
+      // A mesh made in memory (no file read): written as it is.
+      mesh = lm.mesh;
+      for (const MeshPositions& e : edits) mesh.positions = e.positions;
+    } else {
+      const PrimitiveInfo& info = lm.primitives[0];
+      mesh.positions = info.positions;
+      mesh.triangles = info.triangles;
+      for (const MeshPositions& e : edits)
+        for (std::size_t v = 0; v < info.positions.size(); ++v) {
+          const std::uint32_t w = lm.source.welded_of[0][v];
+          if (w == kUnreferencedVertex) continue;
+          const glm::dvec3 x = info.positions[v], old = lm.mesh.positions[w];
+          mesh.positions[v] = (x == old) ? e.positions[w] : x + (e.positions[w] - old);
+        }
+    }
     if (ext == ".off" || ext == ".obj" || ext == ".ply") return write_text_mesh(output, mesh, ext);
     if (ext == ".glb" || ext == ".gltf") {
       PlainMeshOptions plain;
