@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <glm/geometric.hpp>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,9 @@
 #include "host/mesh/surface_change.h"
 #include "host/pipeline/session.h"
 #include "host/synth/filter.h"
+#include "host/synth/synthesize.h"
+#include "host/wavelet/signal.h"
+#include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave {
@@ -188,6 +192,166 @@ TEST(FilterQuality, ACoarseCreaseIsRoundedEvenly) {
   // Measured: 3.4e-6 on the crease, 8.8e-7 beside it (a ratio of 0.26); read
   // at the vertices alone, 4.3e-4 against 1.8e-5 (0.04).
   EXPECT_GT(beside, 0.1 * on_crease);
+}
+
+// ---- the filters' gains against an independent expectation ------------------
+//
+// The filter stage as the edit session runs it on the samples (analyse: odd
+// extension + DWT; the plan's gains; synthesise: inverse, middle, patch), on
+// an N = 128 grid of a smooth saddle plus seeded noise (energy in every band),
+// the proxy unmoved (so only g_M acts).
+constexpr int kFilterN = 128;
+
+std::vector<glm::dvec3> noisy_saddle() {
+  std::mt19937 rng(test::seed(19));
+  std::normal_distribution<double> noise(0.0, 0.003);
+  std::vector<glm::dvec3> s(std::size_t(kFilterN) * kFilterN);
+  for (int y = 0; y < kFilterN; ++y)
+    for (int x = 0; x < kFilterN; ++x) {
+      const double u = x / double(kFilterN - 1), v = y / double(kFilterN - 1);
+      s[std::size_t(y) * kFilterN + x] =
+          glm::dvec3(u + noise(rng), v + noise(rng), 0.2 * (u - 0.5) * (v - 0.5) + noise(rng));
+    }
+  return s;
+}
+
+std::vector<glm::dvec3> apply_filter(const std::vector<glm::dvec3>& samples, const std::string& family,
+                                     const std::string& preset, wavelet::WaveletSignal* analysed = nullptr) {
+  wavelet::SignalTransformOptions options;
+  options.dwt.family = wavelet::parse_family(family);
+  options.dwt.mode = wavelet::Mode::periodization;
+  options.backend = Backend::cpu;
+  wavelet::WaveletSignal signal = wavelet::analyse(samples, kFilterN, options);
+  if (analysed) *analysed = signal;
+  const auto layout = synth::SpectrumLayout::planar(uint32_t(signal.side), uint32_t(signal.levels));
+  const auto plan = synth::uniform_plan(
+      synth::resolve_global_gains(synth::preset_filter(preset), uint32_t(signal.levels)), layout, family);
+  const std::vector<double> f = signal.coefficients;
+  synth::synthesize_spectrum_cpu<double>(signal.coefficients, f, f, f, plan);
+  std::vector<glm::dvec3> out(samples.size());
+  wavelet::synthesise(out, signal, Backend::cpu);
+  return out;
+}
+
+// Haar's details of levels 1..K are exactly the signal minus its 2^K x 2^K
+// block averages, so with the odd extension (blocks aligned with the middle
+// N x N, which starts at N / 2) a gain g on levels 1..K gives
+//   s' = s + (g - 1) (r - P_K r),   r = s - B(s),
+// B the bilinear interpolant of the four corners, P_K the block average:
+// computed here without any wavelet code. enhance-details=2.5 scales levels
+// 1..3 by 2.5; smooth-details=2 zeroes levels 1..2.
+TEST(FilterKnownAnswer, HaarFiltersAreBlockAverageFormulas) {
+  const std::vector<glm::dvec3> s = noisy_saddle();
+  const int n = kFilterN;
+  auto at = [&](const std::vector<glm::dvec3>& v, int x, int y) { return v[std::size_t(y) * n + x]; };
+  std::vector<glm::dvec3> r(s.size());
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const double u = x / double(n - 1), v = y / double(n - 1);
+      const glm::dvec3 b = (1 - u) * (1 - v) * at(s, 0, 0) + u * (1 - v) * at(s, n - 1, 0) +
+                           u * v * at(s, n - 1, n - 1) + (1 - u) * v * at(s, 0, n - 1);
+      r[std::size_t(y) * n + x] = at(s, x, y) - b;
+    }
+  struct Case {
+    const char* preset;
+    int levels;
+    double gain;
+  };
+  for (const Case c : {Case{"enhance-details=2.5", 3, 2.5}, Case{"smooth-details=2", 2, 0.0}}) {
+    const int block = 1 << c.levels;
+    std::vector<glm::dvec3> expected(s.size());
+    for (int by = 0; by < n; by += block)
+      for (int bx = 0; bx < n; bx += block) {
+        glm::dvec3 mean(0.0);
+        for (int y = by; y < by + block; ++y)
+          for (int x = bx; x < bx + block; ++x) mean += at(r, x, y) / double(block * block);
+        for (int y = by; y < by + block; ++y)
+          for (int x = bx; x < bx + block; ++x) {
+            const std::size_t i = std::size_t(y) * n + x;
+            expected[i] = s[i] + (c.gain - 1) * (r[i] - mean);
+          }
+      }
+    const std::vector<glm::dvec3> out = apply_filter(s, "haar", c.preset);
+    const test::Comparison cmp = test::compare(expected, out, 1e-12, test::EuclideanDistance{});
+    std::printf("haar %s: %s\n", c.preset, cmp.describe().c_str());
+    EXPECT_TRUE(cmp.ok()) << c.preset << ": " << cmp.describe();
+  }
+}
+
+// The default family (cdf97, biorthogonal: no block formula). Re-analysing
+// the result the same way, the energy of each band of levels 1..K must be
+// g^2 times the original's and every other detail band unchanged. (Not LL:
+// the filter moves the four corner samples too, so the re-analysis subtracts
+// another bilinear patch, which has no detail coefficients away from the
+// border (4 vanishing moments) but changes LL: by 21 % and 49 % here.)
+// Counted over the coefficients whose support lies inside the real samples
+// (kMargin of their level's spacing from the border): the synthesis keeps the
+// middle N x N and the re-analysis rebuilds the extension band, which moves
+// energy between bands near the border (over the whole extended grid the
+// kept bands changed by up to 56 %). Inside, measured at most 4.3e-10
+// relative (level 4's bands, whose support comes nearest the border; the
+// others 3e-14); the bound is 1e-7.
+TEST(FilterKnownAnswer, Cdf97BandEnergiesScaleByTheGainSquared) {
+  const std::vector<glm::dvec3> s = noisy_saddle();
+  constexpr int kMargin = 3;
+  auto energies = [](const wavelet::WaveletSignal& w) {
+    std::vector<std::vector<double>> e(w.levels + 1, std::vector<double>(4, 0.0));
+    const std::size_t plane = std::size_t(w.side) * w.side;
+    for (int level = 1; level <= w.levels; ++level)
+      for (int b = 0; b < 4; ++b) {
+        const auto band = wavelet::Band(b);
+        if (band == wavelet::Band::LL && level != w.levels) continue;
+        const wavelet::BandRect rect = wavelet::band_rect(w.side, level, band);
+        // Only coefficients whose support lies inside the real N x N samples
+        // (away from the extension band, which synthesis drops and analysis
+        // rebuilds): at most kMargin samples of level l's spacing from the border.
+        const int step = 1 << level, lo = (w.resolution / 2 + kMargin * step) / step,
+                  hi = (w.resolution / 2 + w.resolution - kMargin * step) / step;
+        for (int c = 0; c < 3; ++c)
+          for (int y = rect.y0 + lo; y < rect.y0 + std::min(hi, rect.size); ++y)
+            for (int x = rect.x0 + lo; x < rect.x0 + std::min(hi, rect.size); ++x) {
+              const double v = w.coefficients[c * plane + std::size_t(y) * w.side + x];
+              e[level][b] += v * v;
+            }
+      }
+    return e;
+  };
+  wavelet::SignalTransformOptions options;
+  options.dwt.family = wavelet::Family::cdf97;
+  options.dwt.mode = wavelet::Mode::periodization;
+  options.backend = Backend::cpu;
+  struct Case {
+    const char* preset;
+    int levels;
+    double gain;
+  };
+  for (const Case c : {Case{"enhance-details=2.5", 3, 2.5}, Case{"smooth-details=2", 2, 0.0}}) {
+    wavelet::WaveletSignal before;
+    const std::vector<glm::dvec3> out = apply_filter(s, "cdf97", c.preset, &before);
+    const auto e0 = energies(before);
+    const auto e1 = energies(wavelet::analyse(out, kFilterN, options));
+    double worst_scaled = 0, worst_kept = 0;
+    int scaled_bands = 0, kept_bands = 0;
+    for (int level = 1; level <= before.levels; ++level)
+      for (int b = 0; b < 4; ++b) {
+        if (e0[level][b] == 0 || wavelet::Band(b) == wavelet::Band::LL) continue;
+        const bool scaled = level <= c.levels;
+        const double expected = scaled ? c.gain * c.gain * e0[level][b] : e0[level][b];
+        // Relative to the band's own energy (zeroed bands: to the original's).
+        const double error = std::abs(e1[level][b] - expected) / e0[level][b];
+        std::printf("cdf97 %s level %d band %s: energy %.4g -> %.4g (expected %.4g)\n", c.preset, level,
+                    wavelet::to_string(wavelet::Band(b)), e0[level][b], e1[level][b], expected);
+        double& worst = scaled ? worst_scaled : worst_kept;
+        if (!(error <= worst)) worst = error;  // NaN sticks
+        ++(scaled ? scaled_bands : kept_bands);
+      }
+    std::printf("cdf97 %s: worst relative energy error %.3g (%d scaled bands), %.3g (%d other bands)\n",
+                c.preset, worst_scaled, scaled_bands, worst_kept, kept_bands);
+    EXPECT_EQ(scaled_bands, 3 * c.levels) << c.preset;
+    EXPECT_EQ(kept_bands, 3 * (before.levels - c.levels)) << c.preset;  // the coarser levels' details
+    EXPECT_LE(worst_scaled, 1e-7) << c.preset;
+    EXPECT_LE(worst_kept, 1e-7) << c.preset;
+  }
 }
 
 }  // namespace

@@ -269,6 +269,116 @@ TEST_P(SessionTest, RejectsWrongProxyPositions) {
 INSTANTIATE_TEST_SUITE_P(Backends, SessionTest, ::testing::Values(Backend::cpu, Backend::gpu),
                          [](const auto& info) { return std::string(to_string(info.param)); });
 
+// ---- edits whose answer is known another way ------------------------------
+//
+// A bumpy sheet over [0,1]^2: z = kBump sin(2 pi 3 x) sin(2 pi 3 y), 65 x 65
+// vertices; one CPU session (regular sampling, N = 128, a 200-vertex proxy).
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kBump = 0.01;
+
+EditSession& sheet_session() {
+  static std::unique_ptr<EditSession> session;
+  if (!session) {
+    Mesh sheet = generate::square_grid(65);
+    for (auto& p : sheet.positions) p.z = kBump * std::sin(2 * kPi * 3 * p.x) * std::sin(2 * kPi * 3 * p.y);
+    pipeline::SessionOptions options;
+    options.backend = Backend::cpu;
+    options.sampling.mode = sampling::SamplingMode::regular;
+    options.sampling.resolution = 128;
+    options.proxy.target_vertices = 200;
+    session = std::make_unique<EditSession>(sheet, options);
+  }
+  return *session;
+}
+
+// The sheet bent a quarter turn about the axis x = 0, z = R (R = 2 / pi: the
+// sheet's width becomes a quarter of a cylinder): the base point (x, y)
+// goes to the cylinder, a height z above the sheet goes along the bent
+// normal (-sin(x / R), 0, cos(x / R)). Not affine. `radius_scale` bends
+// it wrongly, for the test that the bound can tell.
+glm::dvec3 bend(const glm::dvec3& p, double radius_scale = 1.0) {
+  const double r = radius_scale * 2 / kPi, a = p.x / r;
+  return {(r - p.z) * std::sin(a), p.y, r - (r - p.z) * std::cos(a)};
+}
+
+// Largest distance of out[v] from expected(mesh vertex v), relative to the diagonal.
+template <class F>
+double relative_error(EditSession& s, const std::vector<glm::dvec3>& out, F expected) {
+  double worst = 0;
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    const double e = glm::length(out[v] - expected(s.mesh().positions[v]));
+    if (!(e <= worst)) worst = e;  // NaN sticks
+  }
+  return worst / diagonal(s);
+}
+
+// Moving every proxy vertex by the bend must bend the mesh, its bumps carried
+// along the bent normal. The linear synthesis interpolates the proxy's
+// displacement over its triangles and adds it in world coordinates, so it is
+// not exactly the bend: the bumps (0.01 high) are moved but not turned, which
+// costs up to 2 sin(45 deg) x their height above the proxy at the far edge,
+// and the bend's curvature is interpolated over proxy triangles. Measured
+// (CPU, N = 128, 200-vertex proxy) 6.6e-3 x diagonal with the identity filter
+// and 6.8e-3 with smooth-deformation, for a bend that moves the far edge by
+// 0.52 x diagonal; the bound is 1e-2. A bend of a radius 5 % off is farther
+// than the bound (measured 1.4e-2), so the bound tells such an error apart.
+TEST(SessionKnownAnswer, BendingTheProxyBendsTheSheetAndCarriesItsBumps) {
+  EditSession& s = sheet_session();
+  std::vector<glm::dvec3> bent = s.proxy().mesh.positions;
+  for (auto& p : bent) p = bend(p);
+  for (const char* filter : {"identity", "smooth-deformation"}) {
+    const auto out = s.edit(bent, synth::preset_filter(filter));
+    const double error = relative_error(s, out, [](const glm::dvec3& p) { return bend(p); });
+    const double moved = pipeline::max_displacement(s.mesh().positions, out) / diagonal(s);
+    std::printf("bend, %s: %.3g x diagonal from the analytic bend (mesh moved up to %.3g)\n", filter, error,
+                moved);
+    RecordProperty(std::string("bend_error_") + filter, std::to_string(error));
+    EXPECT_GT(moved, 0.5) << filter;
+    EXPECT_LE(error, 1e-2) << filter;
+    const double off = relative_error(s, out, [](const glm::dvec3& p) { return bend(p, 1.05); });
+    std::printf("bend, %s: %.3g x diagonal from a bend of radius x1.05\n", filter, off);
+    EXPECT_GT(off, 1e-2) << filter;
+  }
+}
+
+// A whole-proxy rotation by 90 degrees. About the sheet's normal (z) the
+// details (along z) need no turning, so the world-coordinate synthesis is
+// near the rigid rotation; what is left is the in-plane difference between a
+// vertex and the proxy's interpolation at its uv: measured 6.0e-4 x
+// diagonal, bound 1e-3. About an axis in the sheet (x) the synthesis moves
+// the details without turning them (issue 19 "Rotations"): measured 5.4e-3 x
+// diagonal from the rigidly rotated mesh (the bumps are 7e-3 x diagonal
+// high); the bound is 8e-3. That it is not exact is asserted too (above
+// 2.5e-3): when details turn with the proxy this test and docs/FILTERS.md
+// are to be updated.
+TEST(SessionKnownAnswer, RotatingTheWholeProxyAgainstTheRigidlyRotatedMesh) {
+  EditSession& s = sheet_session();
+  const glm::dvec3 centre(0.5, 0.5, 0);
+  struct Rotation {
+    const char* name;
+    glm::dvec3 axis;
+    double low, bound;
+  };
+  for (const Rotation& r : {Rotation{"z", {0, 0, 1}, 0.0, 1e-3}, Rotation{"x", {1, 0, 0}, 2.5e-3, 8e-3}}) {
+    const double angle = kPi / 2;
+    auto rotate = [&](const glm::dvec3& p) {
+      const glm::dvec3 q = p - centre, k = r.axis;
+      return centre + q * std::cos(angle) + glm::cross(k, q) * std::sin(angle) +
+             k * glm::dot(k, q) * (1 - std::cos(angle));
+    };
+    std::vector<glm::dvec3> turned = s.proxy().mesh.positions;
+    for (auto& p : turned) p = rotate(p);
+    const auto out = s.edit(turned, synth::preset_filter("identity"));
+    const double error = relative_error(s, out, rotate);
+    std::printf("rotation by 90 degrees about %s: %.3g x diagonal from the rigidly rotated mesh\n", r.name,
+                error);
+    RecordProperty(std::string("rotation_error_") + r.name, std::to_string(error));
+    EXPECT_LE(error, r.bound) << r.name;
+    EXPECT_GE(error, r.low) << r.name;
+    EXPECT_GT(pipeline::max_displacement(s.mesh().positions, out), 0.5) << r.name;
+  }
+}
+
 class SessionBackendsTest : public test::GpuTest {};
 
 TEST_F(SessionBackendsTest, CpuAndGpuAgree) {
