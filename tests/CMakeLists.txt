@@ -1,6 +1,8 @@
 # One GoogleTest executable per tests/<module>_*_test.cpp (or <module>_test.cpp),
 # linked to meshwave_<module>; tests/cli_*_test.cpp link everything and run the
-# tool. Every test runs with the Vulkan validation layer on.
+# tool. Every test runs with the Vulkan validation layer on, its
+# synchronization validation included (MESHWAVE_VALIDATION=sync,
+# host/gpu/context.h), and so does every run of the tool from a CLI test.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -29,6 +31,6 @@ foreach(source ${test_sources})
     target_link_libraries(${test_name} PRIVATE meshwave_test_support meshwave_${module})
   endif()
   gtest_discover_tests(${test_name}
-    PROPERTIES ENVIRONMENT MESHWAVE_VALIDATION=1 LABELS ${module}
+    PROPERTIES ENVIRONMENT MESHWAVE_VALIDATION=sync LABELS ${module}
     DISCOVERY_TIMEOUT 60)
 endforeach()

@@ -206,7 +206,7 @@ TEST(CliDevices, PrintsTheDeviceInUse) {
   EXPECT_GT(j["timestamp_period_ns"].get<double>(), 0.0);
   EXPECT_TRUE(j["unified_memory"].is_boolean());
   const char* validation = std::getenv("MESHWAVE_VALIDATION");
-  EXPECT_EQ(j["validation"], validation && std::string(validation) == "1")
+  EXPECT_EQ(j["validation"], validation && *validation && std::string(validation) != "0")
       << "ctest runs every test with it on";
   // MESHWAVE_DEVICE picks by index: 0 is a device, and the one listed for it.
   const auto first = test::run_shell(std::string("MESHWAVE_DEVICE=0 '") + MESHWAVE_TOOL + "' devices --json");

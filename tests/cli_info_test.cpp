@@ -188,5 +188,28 @@ TEST(CliInfo, AHugeViewlessAccessorIsOneLineAndExit1) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
+// With MESHWAVE_VALIDATION set, a validation message anywhere in a command
+// makes it exit 3: at context creation and at teardown too (the context is
+// destroyed before the count is read). MESHWAVE_VALIDATION_PROBE sends one
+// warning through the debug messenger at either point (host/gpu/context.cpp).
+TEST(CliInfo, AValidationMessageAtCreationOrTeardownExits3) {
+  const std::string tool = std::string("'") + MESHWAVE_TOOL + "' devices";
+  const auto clean = test::run_shell("MESHWAVE_VALIDATION=1 " + tool);
+  EXPECT_EQ(clean.exit_code, 0) << clean.err;
+  for (const char* when : {"create", "destroy"}) {
+    const auto r =
+        test::run_shell(std::string("MESHWAVE_VALIDATION=1 MESHWAVE_VALIDATION_PROBE=") + when + " " + tool);
+    EXPECT_EQ(r.exit_code, 3) << when << "\n" << r.err;
+    EXPECT_NE(r.err.find(std::string("validation probe (MESHWAVE_VALIDATION_PROBE=") + when),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("1 Vulkan validation message(s)"), std::string::npos) << r.err;
+    // Without validation there is no messenger and nothing to count.
+    const auto off =
+        test::run_shell(std::string("MESHWAVE_VALIDATION=0 MESHWAVE_VALIDATION_PROBE=") + when + " " + tool);
+    EXPECT_EQ(off.exit_code, 0) << when << "\n" << off.err;
+  }
+}
+
 }  // namespace
 }  // namespace meshwave

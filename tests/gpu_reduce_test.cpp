@@ -66,5 +66,61 @@ TEST_F(ReduceTest, RecordsIntoOneSubmissionAndKeepsInput) {
   EXPECT_EQ(back, values);
 }
 
+// A context of its own, validation and synchronization validation on, not
+// the shared one (so its messages are this test's to count).
+gpu::ContextOptions private_validated_context() {
+  gpu::ContextOptions options;
+  options.validation = true;
+  options.sync_validation = true;
+  options.from_environment = false;
+  return options;
+}
+
+// The pipeline caches are keyed by context: destroying a context must
+// destroy its cached pipelines first (else the layer reports them alive at
+// vkDestroyDevice), and a later context, often at the same address, must
+// get pipelines of its own.
+TEST(GpuContext, ContextsComeAndGoWithoutValidationMessages) {
+  const uint64_t before = gpu::Context::validation_message_count();
+  for (int round = 0; round < 3; ++round) {
+    gpu::Context context(private_validated_context());
+    const std::vector<float> values(5000, 1.0f);
+    double sum = 0;
+    gpu::reduce_sum_gpu(context, sum, values);
+    EXPECT_EQ(sum, 5000.0) << "round " << round;
+  }
+  EXPECT_EQ(gpu::Context::validation_message_count(), before);
+}
+
+// Synchronization validation is on: a reduction whose result buffer is
+// then filled, recorded into one command buffer without the barrier between
+// them, is a write-after-write hazard the layer reports (with the barrier,
+// nothing is reported).
+TEST(GpuContext, SynchronizationValidationReportsAMissingBarrier) {
+  for (const bool with_barrier : {true, false}) {
+    gpu::Context context(private_validated_context());
+    const auto values = random_values(20'000, test::seed(8));
+    gpu::Buffer input(context, values.size() * 4);
+    input.upload(values);
+    gpu::Buffer scratch(context, gpu::reduce_scratch_floats(values.size()) * 4);
+    gpu::Buffer sums(context, 16);
+    {
+      gpu::CommandRecorder recorder(context);
+      gpu::record_reduce_sum(recorder, sums, input, values.size(), scratch);
+      recorder.fill(scratch, 0u, 16);
+      if (with_barrier) recorder.barrier();
+      recorder.fill(scratch, 1u, 16);
+      recorder.submit();
+    }
+    const auto messages = context.take_validation_messages();
+    bool hazard = false;
+    for (const auto& m : messages) hazard = hazard || m.find("SYNC-HAZARD") != std::string::npos;
+    if (with_barrier)
+      EXPECT_TRUE(messages.empty()) << messages.size() << " message(s), the first: " << messages.front();
+    else
+      EXPECT_TRUE(hazard) << messages.size() << " message(s) and no SYNC-HAZARD among them";
+  }
+}
+
 }  // namespace
 }  // namespace meshwave

@@ -6,6 +6,7 @@
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
+#include "host/gpu/context.h"
 #include "tools/cli.h"
 
 namespace {
@@ -20,7 +21,8 @@ void print_overview() {
       "\n`meshwave <command> --help` documents every option.\n"
       "Exit codes: 0 ok, 1 bad input, 2 usage, 3 device or internal error.\n"
       "Environment: MESHWAVE_DEVICE=<index|name> picks the Vulkan device; MESHWAVE_VALIDATION=1\n"
-      "enables VK_LAYER_KHRONOS_validation.\n");
+      "enables VK_LAYER_KHRONOS_validation (=sync: with synchronization validation), and any\n"
+      "validation message then makes the command exit 3.\n");
 }
 
 void print_command_help(const meshwave::cli::Command& command) {
@@ -60,15 +62,26 @@ int main(int argc, char** argv) {
       print_command_help(command);
       return 0;
     }
+  int code = meshwave::kExitInternal;
   try {
     meshwave::cli::Args parsed(rest, command.options, command.min_positional, command.max_positional);
     meshwave::set_progress_enabled(!parsed.flag("quiet"));
-    return command.run(parsed);
+    code = command.run(parsed);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "meshwave %s: %s\n", command.name.c_str(), error.what());
-    return meshwave::exit_code_for(error);
+    code = meshwave::exit_code_for(error);
   } catch (...) {
     std::fprintf(stderr, "meshwave %s: unknown internal error\n", command.name.c_str());
+    code = meshwave::kExitInternal;
+  }
+  // With MESHWAVE_VALIDATION set, any validation message (context creation,
+  // the command, teardown: the context is destroyed here, before the count
+  // is read) is a device error: exit 3, whatever the command returned.
+  meshwave::gpu::Context::release_shared();
+  if (const uint64_t messages = meshwave::gpu::Context::validation_message_count()) {
+    std::fprintf(stderr, "meshwave %s: %llu Vulkan validation message(s) (MESHWAVE_VALIDATION): exit %d\n",
+                 command.name.c_str(), static_cast<unsigned long long>(messages), meshwave::kExitInternal);
     return meshwave::kExitInternal;
   }
+  return code;
 }

@@ -1,9 +1,11 @@
 #include "host/gpu/context.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -61,6 +63,23 @@ bool env_flag(const char* name) {
   return value && *value && std::strcmp(value, "0") != 0;
 }
 
+// Test hook of the validation plumbing (tests/cli_info_test.cpp): with
+// MESHWAVE_VALIDATION_PROBE=create (or destroy) a warning goes through the
+// debug messenger right after it is made (or just before it is destroyed),
+// as a layer message at context creation (or teardown) would.
+void probe(VkInstance instance, const char* when) {
+  const char* want = std::getenv("MESHWAVE_VALIDATION_PROBE");
+  if (!want || std::strcmp(want, when) != 0) return;
+  auto submit = reinterpret_cast<PFN_vkSubmitDebugUtilsMessageEXT>(
+      vkGetInstanceProcAddr(instance, "vkSubmitDebugUtilsMessageEXT"));
+  if (!submit) return;
+  VkDebugUtilsMessengerCallbackDataEXT data{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CALLBACK_DATA_EXT};
+  const std::string message = std::string("validation probe (MESHWAVE_VALIDATION_PROBE=") + when + ")";
+  data.pMessage = message.c_str();
+  submit(instance, VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT,
+         VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT, &data);
+}
+
 int device_rank(VkPhysicalDeviceType type) {
   switch (type) {
     case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 4;
@@ -96,9 +115,12 @@ Context::Context(const ContextOptions& options) {
 
 void Context::init(const ContextOptions& options) {
   validation_ = options.validation;
+  bool sync_validation = options.sync_validation;
   std::string selector = options.device;
   if (options.from_environment) {
     validation_ = validation_ || env_flag("MESHWAVE_VALIDATION");
+    const char* v = std::getenv("MESHWAVE_VALIDATION");
+    sync_validation = sync_validation || (v && std::strcmp(v, "sync") == 0);
     if (const char* d = std::getenv("MESHWAVE_DEVICE")) selector = d;
   }
   const char* validation_layer = "VK_LAYER_KHRONOS_validation";
@@ -114,6 +136,11 @@ void Context::init(const ContextOptions& options) {
   instance_info.pApplicationInfo = &app;
   std::vector<const char*> extensions;
   VkDebugUtilsMessengerCreateInfoEXT messenger_info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+  const VkValidationFeatureEnableEXT enabled_features[] = {
+      VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+  VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+  features.enabledValidationFeatureCount = 1;
+  features.pEnabledValidationFeatures = enabled_features;
   if (validation_) {
     instance_info.enabledLayerCount = 1;
     instance_info.ppEnabledLayerNames = &validation_layer;
@@ -126,6 +153,14 @@ void Context::init(const ContextOptions& options) {
     messenger_info.pfnUserCallback = debug_callback;
     messenger_info.pUserData = this;
     instance_info.pNext = &messenger_info;  // also catch instance creation messages
+    if (sync_validation) {
+      // The layer provides the extension whose structure carries the feature
+      // switch; chained before the messenger's create info, whose own pNext
+      // must stay null (it is passed to vkCreateDebugUtilsMessengerEXT too).
+      extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+      features.pNext = &messenger_info;
+      instance_info.pNext = &features;
+    }
   }
   instance_info.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
   instance_info.ppEnabledExtensionNames = extensions.data();
@@ -139,6 +174,7 @@ void Context::init(const ContextOptions& options) {
         vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
     if (!create) throw VulkanError("vkCreateDebugUtilsMessengerEXT is missing");
     VK_CHECK(create(instance_, &messenger_info, nullptr, &messenger_));
+    probe(instance_, "create");
   }
 
   uint32_t count = 0;
@@ -241,15 +277,44 @@ void Context::init(const ContextOptions& options) {
 
 Context::~Context() { destroy(); }
 
+namespace {
+std::atomic<uint64_t> g_validation_messages{0};
+// Allocated and never freed: contexts destroyed during static destruction still find it.
+std::mutex& hooks_mutex() {
+  static std::mutex* mutex = new std::mutex;
+  return *mutex;
+}
+std::vector<std::function<void(Context&)>>& destroy_hooks() {
+  static auto* hooks = new std::vector<std::function<void(Context&)>>;
+  return *hooks;
+}
+}  // namespace
+
+void Context::on_destroy(std::function<void(Context&)> hook) {
+  std::lock_guard<std::mutex> lock(hooks_mutex());
+  destroy_hooks().push_back(std::move(hook));
+}
+
+uint64_t Context::validation_message_count() {
+  return g_validation_messages.load();
+}
+
 void Context::destroy() noexcept {
   if (device_) {
     vkDeviceWaitIdle(device_);
+    std::vector<std::function<void(Context&)>> hooks;
+    {
+      std::lock_guard<std::mutex> lock(hooks_mutex());
+      hooks = destroy_hooks();
+    }
+    for (const auto& hook : hooks) hook(*this);
     if (fence_) vkDestroyFence(device_, fence_, nullptr);
     if (command_pool_) vkDestroyCommandPool(device_, command_pool_, nullptr);
     vkDestroyDevice(device_, nullptr);
     device_ = VK_NULL_HANDLE;
   }
   if (messenger_) {
+    probe(instance_, "destroy");
     auto destroy_messenger = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
     if (destroy_messenger) destroy_messenger(instance_, messenger_, nullptr);
@@ -262,19 +327,55 @@ void Context::destroy() noexcept {
 }
 
 namespace {
-std::unique_ptr<Context> g_shared_context;
+std::atomic<int> g_teardown_exit_code{0};
+
+// Destroys a context; with exit_on_teardown_messages set, a validation
+// message during its destruction ends the process with that code.
+void destroy_checked(std::unique_ptr<Context>& context) {
+  if (!context) return;
+  const uint64_t before = Context::validation_message_count();
+  context.reset();
+  const int code = g_teardown_exit_code.load();
+  if (code != 0 && Context::validation_message_count() != before) {
+    std::fprintf(stderr, "meshwave: %llu Vulkan validation message(s) while destroying the shared context\n",
+                 static_cast<unsigned long long>(Context::validation_message_count() - before));
+    std::fflush(stderr);
+    std::_Exit(code);
+  }
+}
+
+// The process-wide context. Constant-initialized, so destroyed after every
+// static object made later (the tests' cached sessions hold GPU objects).
+struct SharedContext {
+  std::unique_ptr<Context> context;
+  ~SharedContext() { destroy_checked(context); }
+};
+SharedContext g_shared;
 std::mutex g_shared_mutex;
 }  // namespace
 
 Context& Context::shared() {
   std::lock_guard<std::mutex> lock(g_shared_mutex);
-  if (!g_shared_context) g_shared_context = std::make_unique<Context>();
-  return *g_shared_context;
+  if (!g_shared.context) g_shared.context = std::make_unique<Context>();
+  return *g_shared.context;
 }
 
 Context* Context::shared_if_created() {
   std::lock_guard<std::mutex> lock(g_shared_mutex);
-  return g_shared_context.get();
+  return g_shared.context.get();
+}
+
+void Context::release_shared() {
+  std::unique_ptr<Context> released;
+  {
+    std::lock_guard<std::mutex> lock(g_shared_mutex);
+    released = std::move(g_shared.context);
+  }
+  destroy_checked(released);
+}
+
+void Context::exit_on_teardown_messages(int code) {
+  g_teardown_exit_code.store(code);
 }
 
 std::vector<std::string> Context::take_validation_messages() {
@@ -285,6 +386,7 @@ std::vector<std::string> Context::take_validation_messages() {
 }
 
 void Context::record_validation_message(std::string message) {
+  g_validation_messages.fetch_add(1);
   std::lock_guard<std::mutex> lock(messages_mutex_);
   messages_.push_back(std::move(message));
 }

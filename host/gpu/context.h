@@ -9,6 +9,7 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -29,8 +30,13 @@ namespace meshwave::gpu {
 const char* to_string(VkResult result);
 
 struct ContextOptions {
-  // Enable VK_LAYER_KHRONOS_validation; default: MESHWAVE_VALIDATION=1 in the environment.
+  // Enable VK_LAYER_KHRONOS_validation; default: MESHWAVE_VALIDATION=1 (or =sync) in the environment.
   bool validation = false;
+  // With validation, also the layer's synchronization validation
+  // (VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT: read/write
+  // hazards between commands without a barrier); default:
+  // MESHWAVE_VALIDATION=sync in the environment.
+  bool sync_validation = false;
   // Device index or name substring; default: MESHWAVE_DEVICE. Empty = best device.
   std::string device;
   // Read validation and device from the environment (overrides the two above).
@@ -50,6 +56,29 @@ class Context {
   static Context& shared();
   // The process-wide context if shared() has created it, else nullptr.
   static Context* shared_if_created();
+  // Destroys the process-wide context now (a later shared() makes a new
+  // one), so that its teardown is checked too: the CLI and the tests call it
+  // before they look at validation_message_count().
+  static void release_shared();
+  // With a non-zero code, a validation message while the process-wide
+  // context is destroyed (release_shared(), or at exit, after main has
+  // chosen the exit status) ends the process with that code. The tests set
+  // it (tests/support/test_main.cpp): their cached sessions hold GPU objects
+  // until static destruction, so the context goes last.
+  static void exit_on_teardown_messages(int code);
+
+  // Validation messages (warnings and errors) of every context of the
+  // process so far, including those of instance and device creation and
+  // destruction (never reset).
+  static uint64_t validation_message_count();
+
+  // Registers a function called with every context just before its device is
+  // destroyed: the caches of pipelines keyed by a context drop its entries
+  // there (a context destroyed with objects still alive is a validation
+  // error, and a later context at the same address must not find them).
+  // Hooks are never removed: register once per cache, from a cache that
+  // outlives every context (allocated, never destroyed).
+  static void on_destroy(std::function<void(Context&)> hook);
 
   VkInstance instance() const { return instance_; }
   VkPhysicalDevice physical_device() const { return physical_device_; }

@@ -268,8 +268,16 @@ ComputePipeline& ComputePipeline::operator=(ComputePipeline&& other) noexcept {
 
 const ComputePipeline& cached_pipeline(Context& context, std::span<const uint32_t> spirv,
                                        const std::vector<BindingKind>& kinds, uint32_t push_constant_bytes) {
-  static std::mutex mutex;
-  static std::map<std::pair<Context*, const uint32_t*>, std::unique_ptr<ComputePipeline>> cache;
+  // Allocated once and never freed, so that a context destroyed during static
+  // destruction can still empty it (Context::on_destroy).
+  static std::mutex& mutex = *new std::mutex;
+  static auto& cache = *new std::map<std::pair<Context*, const uint32_t*>, std::unique_ptr<ComputePipeline>>;
+  static const bool hooked = (Context::on_destroy([](Context& gone) {
+                                std::lock_guard<std::mutex> lock(mutex);
+                                std::erase_if(cache, [&](const auto& e) { return e.first.first == &gone; });
+                              }),
+                              true);
+  (void)hooked;
   std::lock_guard<std::mutex> lock(mutex);
   auto& slot = cache[{&context, spirv.data()}];
   if (!slot) slot = std::make_unique<ComputePipeline>(context, spirv, kinds, push_constant_bytes);

@@ -18,8 +18,17 @@
 namespace meshwave::sampling::detail {
 
 const gpu::ComputePipeline& pipeline(gpu::Context& context, Kernel kernel, Variant variant) {
-  static std::mutex mutex;
-  static std::map<std::tuple<gpu::Context*, Kernel, Variant>, std::unique_ptr<gpu::ComputePipeline>> cache;
+  // Allocated once and never freed, emptied per context (gpu::Context::on_destroy).
+  static std::mutex& mutex = *new std::mutex;
+  static auto& cache =
+      *new std::map<std::tuple<gpu::Context*, Kernel, Variant>, std::unique_ptr<gpu::ComputePipeline>>;
+  static const bool hooked =
+      (gpu::Context::on_destroy([](gpu::Context& gone) {
+         std::lock_guard<std::mutex> lock(mutex);
+         std::erase_if(cache, [&](const auto& e) { return std::get<0>(e.first) == &gone; });
+       }),
+       true);
+  (void)hooked;
   std::lock_guard<std::mutex> lock(mutex);
   auto& slot = cache[{&context, kernel, variant}];
   if (slot) return *slot;

@@ -29,8 +29,15 @@ struct Pipelines {
 };
 
 const Pipelines& pipelines(gpu::Context& context) {
-  static std::mutex mutex;
-  static std::map<gpu::Context*, std::unique_ptr<Pipelines>> cache;
+  // Allocated once and never freed, emptied per context (gpu::Context::on_destroy).
+  static std::mutex& mutex = *new std::mutex;
+  static auto& cache = *new std::map<gpu::Context*, std::unique_ptr<Pipelines>>;
+  static const bool hooked = (gpu::Context::on_destroy([](gpu::Context& gone) {
+                                std::lock_guard<std::mutex> lock(mutex);
+                                cache.erase(&gone);
+                              }),
+                              true);
+  (void)hooked;
   std::lock_guard<std::mutex> lock(mutex);
   auto& slot = cache[&context];
   if (!slot) {

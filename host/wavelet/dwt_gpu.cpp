@@ -70,8 +70,17 @@ Dwt2Gpu::Dwt2Gpu(gpu::Context& context, int resolution, int channels, const DwtO
                      std::to_string(bytes) + " bytes) exceed the device's buffer limits (" +
                      std::to_string(limits.maxStorageBufferRange) + " bytes, " +
                      std::to_string(limits.maxTexelBufferElements) + " texels)");
-  static std::mutex mutex;
-  static std::map<std::tuple<gpu::Context*, Family, Mode, bool>, std::shared_ptr<const Pipelines>> cache;
+  // Allocated once and never freed, emptied per context (gpu::Context::on_destroy).
+  static std::mutex& mutex = *new std::mutex;
+  static auto& cache =
+      *new std::map<std::tuple<gpu::Context*, Family, Mode, bool>, std::shared_ptr<const Pipelines>>;
+  static const bool hooked =
+      (gpu::Context::on_destroy([](gpu::Context& gone) {
+         std::lock_guard<std::mutex> lock(mutex);
+         std::erase_if(cache, [&](const auto& e) { return std::get<0>(e.first) == &gone; });
+       }),
+       true);
+  (void)hooked;
   const bool wide = stores == GpuStores::widest && context.shader_int64();
   {
     std::lock_guard<std::mutex> lock(mutex);

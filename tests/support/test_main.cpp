@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   ::testing::UnitTest::GetInstance()->listeners().Append(new ValidationListener);
   ::testing::UnitTest::GetInstance()->listeners().Append(new SeedListener);
+  // The shared context's teardown is checked too: it is destroyed at exit,
+  // after the tests' cached sessions (the pipeline caches drop their entries
+  // first), and a validation message then ends the process with exit 1.
+  meshwave::gpu::Context::exit_on_teardown_messages(1);
   const int result = RUN_ALL_TESTS();
   return result != 0 ? result : (ValidationListener::failed_ ? 1 : 0);
 }
