@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite with ctest
-# (Vulkan validation on: tests set MESHWAVE_VALIDATION=1), then the bad-input
-# corpus under AddressSanitizer and UBSan in build-asan/, then the libFuzzer
+# (Vulkan validation and its synchronization validation on: tests set
+# MESHWAVE_VALIDATION=sync), then the suite under AddressSanitizer and UBSan
+# in build-asan/ (tools/test_sanitized.sh: every module and the tool, the
+# longest tests left to the Release stage), then the libFuzzer
 # harnesses of tests/fuzz for a bounded time each in build-fuzz/
 # (tools/fuzz.sh; MESHWAVE_FUZZ_SECONDS=0 skips them).
 set -euo pipefail
