@@ -321,7 +321,7 @@ double relative_error(EditSession& s, const std::vector<glm::dvec3>& out, F expe
 // (CPU, N = 128, 200-vertex proxy) 6.6e-3 x diagonal with the identity filter
 // and 6.8e-3 with smooth-deformation, for a bend that moves the far edge by
 // 0.52 x diagonal; the bound is 1e-2. A bend of a radius 5 % off is farther
-// than the bound (measured 1.4e-2), so the bound tells such an error apart.
+// than the bound (measured 2.6e-2), so the bound tells such an error apart.
 TEST(SessionKnownAnswer, BendingTheProxyBendsTheSheetAndCarriesItsBumps) {
   EditSession& s = sheet_session();
   std::vector<glm::dvec3> bent = s.proxy().mesh.positions;
