@@ -13,6 +13,7 @@
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/mesh/normals.h"
+#include "host/mesh/write_back.h"
 
 namespace meshwave {
 namespace {
@@ -419,15 +420,9 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
     for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
       const PrimitiveInfo& info = lm.primitives[p];
       if (!info.used) continue;
-      out_positions[p].resize(info.positions.size());
+      out_positions[p] = moved_primitive_positions(lm, p, e.positions);
       for (std::size_t v = 0; v < info.positions.size(); ++v) {
-        const std::uint32_t w = lm.source.welded_of[p][v];
-        const glm::dvec3 x = info.positions[v];
-        glm::dvec3 y = x;
-        if (w != kUnreferencedVertex) {
-          const glm::dvec3 old = lm.mesh.positions[w];
-          y = (x == old) ? e.positions[w] : x + (e.positions[w] - old);
-        }
+        const glm::dvec3 y = out_positions[p][v];
         for (int k = 0; k < 3; ++k)
           if (!std::isfinite(static_cast<float>(y[k])))
             throw InputError(mesh_what + " primitive " + std::to_string(p) + ": new position of vertex " +

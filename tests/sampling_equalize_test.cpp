@@ -19,11 +19,6 @@
 namespace meshwave::sampling {
 namespace {
 
-uint32_t test_seed() {
-  if (const char* replay = std::getenv("MESHWAVE_TEST_SEED"))
-    return uint32_t(std::strtoul(replay, nullptr, 10));
-  return 20261218u;
-}
 
 TEST(SamplingEqualizeTest, PoissonInvertsTheNeumannLaplacian) {
   std::mt19937 rng(test::seed(1));

@@ -22,7 +22,9 @@ cd "$(dirname "$0")/.."
 start=$(date +%s)
 # -O1 -g1: the cheapest flags that keep ASan's reports useful (CI time).
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1" \
-  -DCMAKE_C_FLAGS_SANITIZE="-O1 -g1" -DMESHWAVE_SANITIZE=ON >/dev/null
+  -DCMAKE_C_FLAGS_SANITIZE="-O1 -g1" -DMESHWAVE_SANITIZE=ON -DMESHWAVE_BUILD_PYTHON=OFF >/dev/null
+# (No Python module here: an ASan-built extension cannot load into Debian's
+# uninstrumented python3; the Release stage runs its tests.)
 default_targets="mesh_adjacency_test mesh_bad_input_test mesh_cut_test mesh_io_test mesh_surface_change_test
   mesh_topology_test mesh_write_test generate_meshes_test param_amg_test param_parameterize_test proxy_build_test
   sampling_input_test sampling_locate_test sampling_measures_test sampling_equalize_test wavelet_signal_test

@@ -13,6 +13,7 @@
 #include "host/common/backend.h"
 #include "host/common/errors.h"
 #include "host/mesh/io.h"
+#include "host/mesh/write_back.h"
 #include "host/pipeline/mesh_session.h"
 #include "host/pipeline/resolution.h"
 #include "host/pipeline/session.h"
@@ -78,20 +79,9 @@ std::vector<glm::dvec3> raw_positions(const LoadedMesh& lm) {
 std::vector<Vec3> raw_from_welded(const LoadedMesh& lm, const std::vector<glm::dvec3>& welded) {
   std::vector<Vec3> raw;
   raw.reserve(lm.raw_vertices);
-  for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
-    const PrimitiveInfo& info = lm.primitives[p];
-    if (!info.used) continue;
-    for (std::size_t v = 0; v < info.positions.size(); ++v) {
-      const std::uint32_t w = lm.source.welded_of[p][v];
-      const glm::dvec3 x = info.positions[v];
-      glm::dvec3 y = x;
-      if (w != kUnreferencedVertex) {
-        const glm::dvec3 old = lm.mesh.positions[w];
-        y = (x == old) ? welded[w] : x + (welded[w] - old);
-      }
-      raw.push_back({y.x, y.y, y.z});
-    }
-  }
+  for (std::size_t p = 0; p < lm.primitives.size(); ++p)
+    if (lm.primitives[p].used)
+      for (const glm::dvec3& y : moved_primitive_positions(lm, p, welded)) raw.push_back({y.x, y.y, y.z});
   return raw;
 }
 
@@ -133,6 +123,14 @@ std::vector<glm::dvec3> welded_from_raw(const LoadedMesh& lm, const std::vector<
   return welded;
 }
 
+// A triangle of the arrays: every index a vertex.
+void check_triangle(const Triangle& t, std::size_t f, std::size_t vertices) {
+  for (int c = 0; c < 3; ++c)
+    if (t[c] >= vertices)
+      throw InputError("triangles[" + std::to_string(f) + "] references vertex " + std::to_string(t[c]) +
+                       ", but there are " + std::to_string(vertices) + " vertices");
+}
+
 // Vertices and triangles as a one-mesh asset ("arrays", read like an OFF
 // file): every index checked, then welded as a file's mesh is.
 meshwave::Asset asset_from_arrays(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles) {
@@ -148,10 +146,7 @@ meshwave::Asset asset_from_arrays(const std::vector<Vec3>& vertices, const std::
   info.triangles.reserve(triangles.size());
   for (std::size_t f = 0; f < triangles.size(); ++f) {
     const Triangle& t = triangles[f];
-    for (int c = 0; c < 3; ++c)
-      if (t[c] >= vertices.size())
-        throw InputError("triangles[" + std::to_string(f) + "] references vertex " + std::to_string(t[c]) +
-                         ", but there are " + std::to_string(vertices.size()) + " vertices");
+    check_triangle(t, f, vertices.size());
     info.triangles.push_back({t[0], t[1], t[2]});
   }
   info.vertex_count = info.positions.size();
@@ -184,10 +179,7 @@ void write_arrays(const std::filesystem::path& path, const std::vector<glm::dvec
   lm.mesh.triangles.reserve(triangles.size());
   for (std::size_t f = 0; f < triangles.size(); ++f) {
     const Triangle& t = triangles[f];
-    for (int c = 0; c < 3; ++c)
-      if (t[c] >= vertices.size())
-        throw InputError("triangles[" + std::to_string(f) + "] references vertex " + std::to_string(t[c]) +
-                         ", but there are " + std::to_string(vertices.size()) + " vertices");
+    check_triangle(t, f, vertices.size());
     lm.mesh.triangles.push_back({t[0], t[1], t[2]});
   }
   asset.meshes.push_back(std::move(lm));
