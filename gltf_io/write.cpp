@@ -379,16 +379,9 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
       mesh = lm.mesh;
       for (const MeshPositions& e : edits) mesh.positions = e.positions;
     } else {
-      const PrimitiveInfo& info = lm.primitives[0];
-      mesh.positions = info.positions;
-      mesh.triangles = info.triangles;
-      for (const MeshPositions& e : edits)
-        for (std::size_t v = 0; v < info.positions.size(); ++v) {
-          const std::uint32_t w = lm.source.welded_of[0][v];
-          if (w == kUnreferencedVertex) continue;
-          const glm::dvec3 x = info.positions[v], old = lm.mesh.positions[w];
-          mesh.positions[v] = (x == old) ? e.positions[w] : x + (e.positions[w] - old);
-        }
+      mesh.positions = lm.primitives[0].positions;
+      mesh.triangles = lm.primitives[0].triangles;
+      for (const MeshPositions& e : edits) mesh.positions = moved_primitive_positions(lm, 0, e.positions);
     }
     if (ext == ".off" || ext == ".obj" || ext == ".ply") return write_text_mesh(output, mesh, ext);
     if (ext == ".glb" || ext == ".gltf") {
