@@ -435,6 +435,78 @@ std::size_t decoded_byte_budget(std::size_t input_bytes) {
   return std::max(floor, 256 * input_bytes);
 }
 
+namespace {
+
+// Every integer value of key `key` anywhere in `j` (objects and arrays, depth first).
+template <class F>
+void for_each_reference(json& j, const char* key, const F& visit) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (it.key() == key && it.value().is_number_integer())
+        visit(it.value());
+      else
+        for_each_reference(it.value(), key, visit);
+    }
+  } else if (j.is_array()) {
+    for (json& element : j) for_each_reference(element, key, visit);
+  }
+}
+
+// Removes the entries of j[list] that `used` marks 0 and renumbers every
+// integer reference `key` (in `scope`) to the kept ones.
+void drop_unused(json& j, const char* list, const char* key, json& scope, const std::vector<char>& used) {
+  std::vector<std::int64_t> renumbered(used.size(), -1);
+  std::int64_t next = 0;
+  for (std::size_t i = 0; i < used.size(); ++i)
+    if (used[i]) renumbered[i] = next++;
+  for_each_reference(scope, key, [&](json& value) {
+    const std::int64_t index = value.get<std::int64_t>();
+    if (index >= 0 && static_cast<std::size_t>(index) < used.size() && renumbered[index] >= 0)
+      value = renumbered[index];
+  });
+  json kept = json::array();
+  for (std::size_t i = 0; i < used.size(); ++i)
+    if (used[i]) kept.push_back(std::move(j[list][i]));
+  j[list] = std::move(kept);
+}
+
+}  // namespace
+
+void drop_unused_views_and_buffers(json& j, std::vector<std::vector<std::uint8_t>>& buffers) {
+  if (j.contains("bufferViews") && j["bufferViews"].is_array()) {
+    const std::size_t count = j["bufferViews"].size();
+    std::vector<char> used(count, 0);
+    for_each_reference(j, "bufferView", [&](json& value) {
+      const std::int64_t index = value.get<std::int64_t>();
+      if (index >= 0 && static_cast<std::size_t>(index) < count) used[index] = 1;
+    });
+    if (std::find(used.begin(), used.end(), 0) != used.end())
+      drop_unused(j, "bufferViews", "bufferView", j, used);
+  }
+  if (j.contains("buffers") && j["buffers"].is_array() && j["buffers"].size() == buffers.size()) {
+    // Buffers are renumbered only where every reference is a bufferView's (an
+    // extension's own "buffer" elsewhere keeps them as they are).
+    const std::size_t count = buffers.size();
+    std::vector<char> used(count, 0);
+    std::size_t references = 0, view_references = 0;
+    for_each_reference(j, "buffer", [&](json&) { ++references; });
+    json empty = json::array();
+    json& views = j.contains("bufferViews") && j["bufferViews"].is_array() ? j["bufferViews"] : empty;
+    for_each_reference(views, "buffer", [&](json& value) {
+      ++view_references;
+      const std::int64_t index = value.get<std::int64_t>();
+      if (index >= 0 && static_cast<std::size_t>(index) < count) used[index] = 1;
+    });
+    if (references == view_references && std::find(used.begin(), used.end(), 0) != used.end()) {
+      drop_unused(j, "buffers", "buffer", views, used);
+      std::vector<std::vector<std::uint8_t>> kept;
+      for (std::size_t b = 0; b < count; ++b)
+        if (used[b]) kept.push_back(std::move(buffers[b]));
+      buffers = std::move(kept);
+    }
+  }
+}
+
 bool is_meshopt_fallback_buffer(const json& buffer) {
   const json* ext = extension_of(buffer, kMeshopt);
   return ext && ext->is_object() && ext->contains("fallback") && (*ext)["fallback"].is_boolean() &&

@@ -13,8 +13,9 @@
 //   decoded; each attribute the extension names, and the indices, are
 //   written in their accessor's componentType into one new buffer (without
 //   a uri; the writer embeds it), the accessors get bufferViews of it, and
-//   the primitive's extension object is removed. The stream's bufferView is
-//   left in place, unused.
+//   the primitive's extension object is removed.
+// The bufferViews and buffers left unused are then removed
+// (drop_unused_views_and_buffers).
 // The extension names are then dropped from extensionsUsed/Required, so the
 // asset written back is valid uncompressed glTF (edited primitives were to be
 // written uncompressed anyway; the unedited ones are decompressed too, which
@@ -54,6 +55,16 @@ bool decompress_meshopt(nlohmann::ordered_json& json, std::vector<std::vector<st
 // present. Returns whether the extension was present.
 bool decompress_draco(nlohmann::ordered_json& json, std::vector<std::vector<std::uint8_t>>& buffers,
                       const std::string& file, const DecompressLimits& limits);
+
+// After decoding: removes every bufferView nothing refers to any longer (a
+// Draco stream's view, a meshopt view's compressed bytes live in its buffer)
+// and every buffer no bufferView uses (the meshopt data buffer once all its
+// views are decoded), renumbering the "bufferView" and "buffer" references of
+// the whole JSON. The compressed bytes are then not written back: an output
+// is the size of the uncompressed asset, not that plus the compressed one.
+// References that are not valid indices are left for the reader to refuse.
+void drop_unused_views_and_buffers(nlohmann::ordered_json& json,
+                                   std::vector<std::vector<std::uint8_t>>& buffers);
 
 // True when buffer `buffer` of `json` is an EXT_meshopt_compression fallback
 // buffer (it has no data of its own until decompress_meshopt fills it).

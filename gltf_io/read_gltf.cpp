@@ -103,6 +103,7 @@ class Reader {
       asset_.decoded_extensions.push_back("EXT_meshopt_compression");
     if (decompress_draco(j_, asset_.buffers, file_, limits))
       asset_.decoded_extensions.push_back("KHR_draco_mesh_compression");
+    if (!asset_.decoded_extensions.empty()) drop_unused_views_and_buffers(j_, asset_.buffers);
     read_buffer_views();
     read_accessors();
     check_references();

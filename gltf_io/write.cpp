@@ -1,6 +1,5 @@
 #include "gltf_io/write.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +12,7 @@
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/mesh/normals.h"
+#include "host/mesh/vertex_rotations.h"
 #include "host/mesh/write_back.h"
 
 namespace meshwave {
@@ -158,23 +158,6 @@ std::vector<std::vector<glm::dvec3>> recompute_normals(
   return normals;
 }
 
-// The rotation nearest to the linear map that takes a vertex's neighbourhood
-// before the edit to after it: R = polar factor of H = sum_e a_e b_e^T over
-// the edges e of the vertex's triangles (b before, a after) plus the normals'
-// pair weighted by the mean squared edge length (Kabsch's fit, by SVD). It
-// captures the turn of the tangent plane and the twist about the normal,
-// which the rotation of the normal alone misses.
-glm::dmat3 local_rotation(const Eigen::Matrix3d& h) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1;
-  const Eigen::Matrix3d r = svd.matrixU() * d * svd.matrixV().transpose();
-  glm::dmat3 out;
-  for (int c = 0; c < 3; ++c)
-    for (int k = 0; k < 3; ++k) out[c][k] = r(k, c);
-  return out;
-}
-
 // Per-vertex direction of increasing u on the surface (dP/du of every
 // triangle, weighted by its corner angle at the vertex), made orthogonal to
 // the vertex's normal: the direction MikkTSpace's tangent takes, up to its
@@ -226,21 +209,10 @@ std::vector<std::vector<glm::dvec4>> carried_tangents(
     if (!info.used || info.tangents.empty() || info.normal_accessor < 0) continue;
     const std::vector<glm::dvec3>& x0 = info.positions;
     const std::vector<glm::dvec3>& x1 = out_positions[p];
-    std::vector<Eigen::Matrix3d> h(x0.size(), Eigen::Matrix3d::Zero());
-    std::vector<double> edge_sum(x0.size(), 0.0);
-    std::vector<int> edge_count(x0.size(), 0);
-    for (const glm::uvec3& t : info.triangles)
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t i = t[k], j = t[(k + 1) % 3];
-        const glm::dvec3 b = x0[j] - x0[i], a = x1[j] - x1[i];
-        const Eigen::Matrix3d term =
-            Eigen::Vector3d(a.x, a.y, a.z) * Eigen::Vector3d(b.x, b.y, b.z).transpose();
-        for (const std::uint32_t v : {i, j}) {
-          h[v] += term;
-          edge_sum[v] += glm::dot(b, b);
-          ++edge_count[v];
-        }
-      }
+    // The neighbourhood's rotation (host/mesh/vertex_rotations.h), where the
+    // tangents' texture coordinates give no frame.
+    std::vector<glm::dmat3> fitted(x0.size());
+    vertex_rotations(fitted, info.triangles, x0, x1);
     // With the tangents' texture coordinates, the frame (uv tangent, normal)
     // before and after gives the turn; elsewhere the neighbourhood's Kabsch fit.
     const bool have_uv = info.tangent_uv.size() == x0.size();
@@ -262,10 +234,7 @@ std::vector<std::vector<glm::dvec4>> carried_tangents(
         const glm::dmat3 f1(uv_after[v], glm::cross(na, uv_after[v]), na);
         rotation = f1 * glm::transpose(f0);
       } else {
-        const double weight = edge_count[v] ? edge_sum[v] / edge_count[v] : 1.0;
-        const Eigen::Matrix3d pair =
-            weight * Eigen::Vector3d(na.x, na.y, na.z) * Eigen::Vector3d(nb.x, nb.y, nb.z).transpose();
-        rotation = local_rotation(h[v] + pair);
+        rotation = fitted[v];
       }
       glm::dvec3 t = rotation * glm::dvec3(info.tangents[v]);
       t -= glm::dot(t, normal) * normal;

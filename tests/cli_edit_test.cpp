@@ -4,10 +4,13 @@
 // accessor's bytes), morph targets, and bad input (exit 1, nothing written).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <glm/geometric.hpp>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -174,7 +177,96 @@ TEST(CliEdit, FilterAndMorphTarget) {
   EXPECT_EQ(report.errors, 0) << report.json;
   const Asset in = load_asset(input), out = load_asset(morph);
   EXPECT_EQ(accessor_bytes(in, attribute(in, "POSITION")), accessor_bytes(out, attribute(out, "POSITION")));
-  EXPECT_EQ(out.json["meshes"][0]["primitives"][0]["targets"].size(), 1u);
+  ASSERT_EQ(out.json["meshes"][0]["primitives"][0]["targets"].size(), 1u);
+  // The target's content: the displacement the same filter writes into POSITION.
+  const fs::path moved_file = dir / "moved.glb";
+  r = test::run_tool(
+      with_fast({"filter", input.string(), "--filter", "enhance-details=2", "-o", moved_file.string()}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Asset moved = load_asset(moved_file);
+  auto floats = [](const Asset& asset, int accessor) {
+    const std::vector<uint8_t> bytes = accessor_bytes(asset, accessor);
+    const std::size_t count = 3 * asset.json["accessors"][accessor]["count"].get<std::size_t>();
+    EXPECT_GE(bytes.size(), 4 * count);
+    std::vector<float> values(count);
+    std::memcpy(values.data(), bytes.data(), std::min(bytes.size(), 4 * count));
+    return values;
+  };
+  const std::vector<float> target =
+      floats(out, out.json["meshes"][0]["primitives"][0]["targets"][0]["POSITION"].get<int>());
+  const std::vector<float> before = floats(in, attribute(in, "POSITION"));
+  const std::vector<float> after = floats(moved, attribute(moved, "POSITION"));
+  ASSERT_EQ(target.size(), before.size());
+  ASSERT_EQ(after.size(), before.size());
+  double worst = 0, largest = 0;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < target.size(); ++i) {
+    const double expected = double(after[i]) - double(before[i]);
+    const double e = std::abs(double(target[i]) - expected);
+    largest = std::max(largest, std::abs(expected));
+    if (!(e <= worst)) worst = e, at = i;
+  }
+  // POSITION is float: the difference of two floats near 1 is exact to 2^-23.
+  EXPECT_LE(worst, 1e-6) << "first worst component " << at;
+  EXPECT_GT(largest, 1e-3);  // the filter moved something
+}
+
+// The largest distance of the output's welded vertices from the input's turned
+// by 90 degrees about the x axis (through the origin), relative to the diagonal.
+double distance_from_the_quarter_turn(const fs::path& input, const fs::path& output) {
+  const LoadedMesh in = load_mesh(input), out = load_mesh(output);
+  EXPECT_EQ(in.mesh.positions.size(), out.mesh.positions.size());
+  double worst = 0;
+  for (std::size_t v = 0; v < std::min(in.mesh.positions.size(), out.mesh.positions.size()); ++v) {
+    const glm::dvec3& p = in.mesh.positions[v];
+    const double e = glm::length(out.mesh.positions[v] - glm::dvec3(p.x, -p.z, p.y));
+    if (!(e <= worst)) worst = e;
+  }
+  return worst / pipeline::bounding_box_diagonal(in.mesh.positions);
+}
+
+// --frames local: the whole proxy turned a quarter about x moves the mesh as
+// the rigid turn, to 1e-3 x diagonal (issue 19 "Rotations"), where the
+// paper's world-frame synthesis moves the details without turning them
+// (SheenCloth: 3.6 % of the diagonal away).
+void expect_local_frames_turn_rigidly(const fs::path& dir, const fs::path& input, double world_at_least,
+                                      const std::vector<std::string>& extra) {
+  const auto edits = write_text(
+      dir / "turn.json",
+      R"({"operations": [{"select": "all", "rotate": {"axis": [1, 0, 0], "degrees": 90, "pivot": [0, 0, 0]}}]})");
+  std::map<std::string, double> error;
+  for (const char* frames : {"local", "world"}) {
+    const fs::path output = dir / (std::string(frames) + ".glb");
+    std::vector<std::string> args = {"edit",          input.string(), "--edits", edits,    "-o",
+                                     output.string(), "--frames",     frames,    "--json", "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = test::run_tool(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["edit"]["frames"], frames);
+    error[frames] = distance_from_the_quarter_turn(input, output);
+    std::printf("%s, frames %s: %.3g x diagonal from the rigid quarter turn\n", input.filename().c_str(),
+                frames, error[frames]);
+  }
+  EXPECT_LE(error["local"], 1e-3);
+  EXPECT_GE(error["world"], world_at_least);
+}
+
+TEST(CliEdit, LocalFramesTurnTheDetailsWithTheProxy) {
+  const fs::path dir = test::temp_dir("cli_edit_frames");
+  const fs::path input = write_input(dir);
+  expect_local_frames_turn_rigidly(dir, input, 1e-3, {"--resolution", "64", "--sampling", "regular"});
+  const auto r = test::run_tool(with_fast({"edit", input.string(), "--edits", (dir / "turn.json").string(),
+                                           "-o", (dir / "never.glb").string(), "--frames", "tangent"}));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("world, local"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "never.glb"));
+}
+
+TEST(CliEdit, LocalFramesTurnSheenClothRigidly) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(cloth, "SheenCloth/SheenCloth.gltf");
+  expect_local_frames_turn_rigidly(test::temp_dir("cli_edit_frames_cloth"), cloth, 1e-2,
+                                   {"--resolution", "128"});
 }
 
 TEST(CliEdit, BadInputExitsOneAndWritesNothing) {

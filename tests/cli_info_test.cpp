@@ -104,7 +104,8 @@ TEST(CliInfo, BadInputCorpusGivesOneLineAndExitOne) {
     EXPECT_TRUE(r.out.empty()) << c.name << ": stdout not empty: " << r.out;
     ASSERT_FALSE(r.err.empty()) << c.name;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << c.name << ": not exactly one line: " << r.err;
-    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_NE(test::without_file_name(r.err, dir / c.name).find(c.expect), std::string::npos)
+        << c.name << ": expected '" << c.expect << "' beside the file's name in: " << r.err;
     std::cout << "  " << c.name << " -> " << r.err;
   }
 }

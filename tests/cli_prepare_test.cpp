@@ -63,15 +63,36 @@ TEST(CliPrepare, OptionsReachTheResult) {
   EXPECT_LE(j["parameterization"]["stretch_l2"].get<double>(),
             j["parameterization"]["stretch_l2_initial"].get<double>());
   EXPECT_EQ(j["proxy"]["vertices"], 100);
-  // Given corners: the ones the automatic choice made, in order, give the same corners.
-  const auto corners = j["parameterization"]["corners"];
+  // Given corners other than the automatic ones: the automatic four shifted by
+  // one place, so the vertex the automatic choice put at (1, 0) goes to
+  // (0, 0). The mean-value map's boundary condition is then the automatic
+  // one turned by a quarter about the square's centre, and the map is linear
+  // in it: the same map turned, so its stretch is the automatic one's
+  // (to the solver's tolerance), while the result names the given corners.
+  const auto automatic = test::run_tool({"prepare", input.string(), "-o", (dir / "auto").string(), "--json"});
+  ASSERT_EQ(automatic.exit_code, 0) << automatic.err;
+  const auto a = nlohmann::json::parse(automatic.out)["parameterization"];
+  const auto& corners = a["corners"];
+  const nlohmann::json shifted = {corners[1], corners[2], corners[3], corners[0]};
   const std::string list =
-      std::to_string(corners[0].get<int>()) + "," + std::to_string(corners[1].get<int>()) + "," +
-      std::to_string(corners[2].get<int>()) + "," + std::to_string(corners[3].get<int>());
-  const test::ToolResult g =
-      test::run_tool({"prepare", input.string(), "-o", dir.string(), "--corners", list, "--json"});
+      std::to_string(shifted[0].get<int>()) + "," + std::to_string(shifted[1].get<int>()) + "," +
+      std::to_string(shifted[2].get<int>()) + "," + std::to_string(shifted[3].get<int>());
+  const test::ToolResult g = test::run_tool(
+      {"prepare", input.string(), "-o", (dir / "given").string(), "--corners", list, "--json"});
   ASSERT_EQ(g.exit_code, 0) << g.err;
-  EXPECT_EQ(nlohmann::json::parse(g.out)["parameterization"]["corners"], corners);
+  const auto given = nlohmann::json::parse(g.out)["parameterization"];
+  EXPECT_EQ(given["corners"], shifted);
+  EXPECT_NE(given["corners"], corners);
+  EXPECT_EQ(given["flipped"], 0);
+  EXPECT_NEAR(given["stretch_l2"].get<double>(), a["stretch_l2"].get<double>(),
+              1e-6 * a["stretch_l2"].get<double>());
+  // Corners in another order than the boundary's (a crossed square) are refused.
+  const std::string crossed =
+      std::to_string(corners[0].get<int>()) + "," + std::to_string(corners[2].get<int>()) + "," +
+      std::to_string(corners[1].get<int>()) + "," + std::to_string(corners[3].get<int>());
+  const test::ToolResult bad =
+      test::run_tool({"prepare", input.string(), "-o", (dir / "crossed").string(), "--corners", crossed});
+  EXPECT_EQ(bad.exit_code, 1) << bad.err;
 }
 
 TEST(CliPrepare, BadInputIsOneClearLineAndExit1) {

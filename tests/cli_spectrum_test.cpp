@@ -2,7 +2,10 @@
 // geometry signal, the picture, and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "tests/support/test_support.h"
@@ -13,6 +16,7 @@ namespace {
 TEST(CliSpectrum, EnergiesAndPictureOfARealMesh) {
   MESHWAVE_SHARED_DATA_OR_SKIP(mesh, "nefertiti.off");
   const auto dir = test::temp_dir("cli_spectrum");
+  std::map<std::string, nlohmann::json> by_backend;
   for (const char* backend : {"cpu", "gpu"}) {
     SCOPED_TRACE(backend);
     const auto r =
@@ -34,6 +38,25 @@ TEST(CliSpectrum, EnergiesAndPictureOfARealMesh) {
     EXPECT_EQ(j["bands"][0]["band"], "LL");
     EXPECT_GT(j["bands"][0]["fraction"].get<double>(), 0.5);
     EXPECT_TRUE(std::filesystem::is_regular_file(dir / "spectrum.png"));
+    by_backend[backend] = j["bands"];
+  }
+  // The GPU backend (float) against the CPU reference (double), band by band:
+  // the energies agree to 1e-4 relative (float sums of 4096 samples) or 1e-9
+  // of the channel's total, whichever is larger.
+  const auto& cpu = by_backend["cpu"];
+  const auto& gpu = by_backend["gpu"];
+  ASSERT_EQ(cpu.size(), gpu.size());
+  std::map<std::string, double> total;
+  for (const auto& b : cpu) total[b["channel"].get<std::string>()] += b["energy"].get<double>();
+  for (std::size_t i = 0; i < cpu.size(); ++i) {
+    EXPECT_EQ(cpu[i]["band"], gpu[i]["band"]) << "band " << i;
+    EXPECT_EQ(cpu[i]["level"], gpu[i]["level"]) << "band " << i;
+    const double a = cpu[i]["energy"].get<double>(), b = gpu[i]["energy"].get<double>();
+    const double bound = std::max(1e-4 * std::abs(a), 1e-9 * total[cpu[i]["channel"].get<std::string>()]);
+    EXPECT_LE(std::abs(a - b), bound)
+        << "first band " << i << " (" << cpu[i]["channel"] << " " << cpu[i]["band"] << " level "
+        << cpu[i]["level"] << "): cpu " << a << ", gpu " << b;
+    if (std::abs(a - b) > bound) break;
   }
 }
 

@@ -30,7 +30,8 @@ TEST(CliTransfer, WritesAValidGltfAndReports) {
   EXPECT_EQ(report["transfer"]["vertices"], 65 * 65);
   EXPECT_EQ(report["transfer"]["detail_levels"], 3);
   EXPECT_GT(report["transfer"]["max_displacement"].get<double>(), 0.5 * kWave);
-  test::validate_gltf(out);
+  const test::ValidatorReport validated = test::validate_gltf(out);
+  EXPECT_EQ(validated.errors, 0) << validated.json;
   EXPECT_EQ(load_mesh(out).mesh.positions.size(), 65u * 65u);
 
   // Bad input: exit 1 (or 2 for usage), one line, nothing written.

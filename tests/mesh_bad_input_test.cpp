@@ -53,8 +53,8 @@ TEST(MeshBadInput, EveryCorpusFileFailsWithOneLineNamingFileAndFault) {
     EXPECT_TRUE(right_kind) << c.name << ": " << (message.empty() ? "loaded without error" : message);
     EXPECT_NE(message.find(path.string()), std::string::npos)
         << c.name << ": message does not name the file: " << message;
-    EXPECT_NE(message.find(c.expect), std::string::npos)
-        << c.name << ": expected '" << c.expect << "' in: " << message;
+    EXPECT_NE(test::without_file_name(message, path).find(c.expect), std::string::npos)
+        << c.name << ": expected '" << c.expect << "' in (beside the file's name): " << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << c.name << ": not one line: " << message;
   }
 }

@@ -139,8 +139,18 @@ inline void set_float(TestGltf& g, std::size_t byte_offset, float value) {
 
 struct BadInput {
   std::string name;    // file name inside the corpus folder
-  std::string expect;  // a substring the one-line error must contain
+  std::string expect;  // a substring the one-line error must contain, beside the file's name
 };
+
+// `message` with every occurrence of `path` and of its file name taken out:
+// what a corpus case's expected words are looked for in, so that a message
+// that only repeats the file's name (which often says the fault) cannot pass.
+inline std::string without_file_name(std::string message, const std::filesystem::path& path) {
+  for (const std::string& name : {path.string(), path.filename().string()})
+    for (std::size_t at; !name.empty() && (at = message.find(name)) != std::string::npos;)
+      message.erase(at, name.size());
+  return message;
+}
 
 // Writes the bad-input corpus into `dir`; returns every case. Each file must
 // make load_asset throw InputError/IoError and `meshwave info` exit 1 with
@@ -332,11 +342,11 @@ inline std::vector<BadInput> write_bad_input_corpus(const std::filesystem::path&
 
   // OFF inputs and paths.
   write_text(dir / "garbage.off", "this is not an OFF file\n");
-  cases.push_back({"garbage.off", "garbage.off"});
+  cases.push_back({"garbage.off", "not an OFF file"});
   write_text(dir / "truncated.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n");
   cases.push_back({"truncated.off", "truncated or malformed"});
   write_text(dir / "nan.off", "OFF\n3 1 0\n0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n");
-  cases.push_back({"nan.off", "nan.off"});
+  cases.push_back({"nan.off", "vertex 1 of 3 is not 3 numbers"});
   write_text(dir / "no_faces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n");
   cases.push_back({"no_faces.off", "no triangles"});
   // Headers and faces that claim more than the file holds (found by tests/fuzz): OpenMesh's

@@ -379,6 +379,94 @@ TEST(SessionKnownAnswer, RotatingTheWholeProxyAgainstTheRigidlyRotatedMesh) {
   }
 }
 
+// Local frames (SessionOptions::frames, issue 19 "Rotations"): the details
+// turn with the proxy's frames, so a rigid motion of the whole proxy is the
+// rigid motion of the mesh: to rounding in double (bound 1e-9 x diagonal;
+// the issue's bar is 1e-3), whatever the filter, and for motions the world
+// synthesis gets wrong by 5.4e-3 (the test above); measured 5e-16. The bend
+// carries its bumps along the bent normal too: the mean distance from the
+// analytic bend falls from 1.01e-3 to 7.6e-4 x diagonal (the largest, 6.6e-3,
+// is the proxy's chord across the bend in both).
+TEST(SessionKnownAnswer, LocalFramesMakeARigidMotionOfTheProxyRigid) {
+  EditSession& s = sheet_session();
+  s.set_frames(pipeline::EditFrames::local);
+  const glm::dvec3 centre(0.5, 0.5, 0), shift(0.3, -0.2, 0.7);
+  for (const glm::dvec3& axis :
+       {glm::dvec3(0, 0, 1), glm::dvec3(1, 0, 0), glm::normalize(glm::dvec3(1, 2, 3))})
+    for (const char* filter : {"identity", "smooth-deformation", "enhance-details"}) {
+      const double angle = kPi / 2;
+      auto move = [&](const glm::dvec3& p) {
+        const glm::dvec3 q = p - centre, k = axis;
+        return centre + shift + q * std::cos(angle) + glm::cross(k, q) * std::sin(angle) +
+               k * glm::dot(k, q) * (1 - std::cos(angle));
+      };
+      std::vector<glm::dvec3> moved = s.proxy().mesh.positions;
+      for (auto& p : moved) p = move(p);
+      const auto out = s.edit(moved, synth::preset_filter(filter));
+      // enhance-details changes M itself: its offset turns with the frames.
+      const auto in_place = s.edit(s.proxy().mesh.positions, synth::preset_filter(filter));
+      double error = 0;
+      for (std::size_t v = 0; v < out.size(); ++v) {
+        const double e = glm::length(out[v] - move(in_place[v]));
+        if (!(e <= error)) error = e;  // NaN sticks
+      }
+      error /= diagonal(s);
+      std::printf("local frames, rigid motion (axis %.2f %.2f %.2f), %s: %.3g x diagonal\n", axis.x, axis.y,
+                  axis.z, filter, error);
+      EXPECT_LE(error, 1e-9) << filter << " axis " << axis.x << " " << axis.y << " " << axis.z;
+    }
+  // The bend: the bumps turn with the bent normal.
+  std::vector<glm::dvec3> bent = s.proxy().mesh.positions;
+  for (auto& p : bent) p = bend(p);
+  const auto local = s.edit(bent, synth::preset_filter("identity"));
+  s.set_frames(pipeline::EditFrames::world);
+  const auto world = s.edit(bent, synth::preset_filter("identity"));
+  const auto exact = [](const glm::dvec3& p) { return bend(p); };
+  const double local_error = relative_error(s, local, exact), world_error = relative_error(s, world, exact);
+  double local_mean = 0, world_mean = 0;
+  for (std::size_t v = 0; v < local.size(); ++v) {
+    local_mean += glm::length(local[v] - bend(s.mesh().positions[v])) / local.size();
+    world_mean += glm::length(world[v] - bend(s.mesh().positions[v])) / local.size();
+  }
+  std::printf(
+      "bend: largest %.3g x diagonal in local frames, %.3g in world coordinates; mean %.3g and %.3g\n",
+      local_error, world_error, local_mean / diagonal(s), world_mean / diagonal(s));
+  EXPECT_LT(local_mean, 0.9 * world_mean);
+}
+
+// A local proxy move in local frames: far from it nothing turns, so the far
+// field is what the world synthesis gives there (the frames' rotation is the
+// identity where the proxy did not move).
+TEST(SessionKnownAnswer, LocalFramesKeepALocalEditLocal) {
+  EditSession& s = sheet_session();
+  std::vector<glm::dvec3> moved = s.proxy().mesh.positions;
+  std::size_t centre = 0;
+  for (std::size_t i = 0; i < moved.size(); ++i)
+    if (glm::length(moved[i] - glm::dvec3(0.5, 0.5, 0)) <
+        glm::length(moved[centre] - glm::dvec3(0.5, 0.5, 0)))
+      centre = i;
+  moved[centre].z += 0.2;
+  s.set_frames(pipeline::EditFrames::local);
+  const auto local = s.edit(moved, synth::preset_filter("smooth-deformation"));
+  s.set_frames(pipeline::EditFrames::world);
+  const auto world = s.edit(moved, synth::preset_filter("smooth-deformation"));
+  double far_local = 0, far_world = 0, near_difference = 0;
+  for (std::size_t v = 0; v < local.size(); ++v) {
+    const glm::dvec3& p = s.mesh().positions[v];
+    const double r = glm::length(glm::dvec2(p.x - 0.5, p.y - 0.5));
+    if (r > 0.3) {
+      far_local = std::max(far_local, glm::length(local[v] - p));
+      far_world = std::max(far_world, glm::length(world[v] - p));
+    } else {
+      near_difference = std::max(near_difference, glm::length(local[v] - world[v]));
+    }
+  }
+  std::printf("local move: far field %.3g (local frames) and %.3g (world); near, frames change %.3g\n",
+              far_local, far_world, near_difference);
+  EXPECT_LE(far_local, far_world + 1e-12);
+  EXPECT_GT(near_difference, 0.0);  // the bump's slope turns the sheet's bumps
+}
+
 class SessionBackendsTest : public test::GpuTest {};
 
 TEST_F(SessionBackendsTest, CpuAndGpuAgree) {

@@ -244,6 +244,22 @@ class Api(Fixture):
         from_arrays.save(out, a)
         np.testing.assert_allclose(meshwave.load(out).positions(0), a, rtol=0, atol=1e-6)
 
+    def test_local_frames_turn_the_mesh_with_the_proxy(self):
+        # frames="local": the whole proxy turned a quarter about x gives the
+        # mesh turned rigidly (the default world frames do not turn its bumps).
+        turn = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+        errors = {}
+        for frames in ("local", "world"):
+            session = meshwave.EditSession(self.vertices, self.triangles, resolution=64, sampling="regular",
+                                           backend="cpu", frames=frames)
+            out = session.edit(session.proxy_positions() @ turn.T, filter="identity")
+            errors[frames] = np.abs(out - self.vertices @ turn.T).max() / diagonal(self.vertices)
+        self.assertLess(errors["local"], 1e-9)
+        self.assertGreater(errors["world"], 1e-3)
+        with self.assertRaises(meshwave.UsageError) as raised:
+            meshwave.EditSession(self.vertices, self.triangles, resolution=64, frames="tangent")
+        self.assertIn("world, local", str(raised.exception))
+
     def test_save_moves_welded_copies_by_their_mean(self):
         session = meshwave.EditSession(meshwave.load(self.disc), resolution=64, sampling="regular", backend="cpu")
         positions = session.positions()

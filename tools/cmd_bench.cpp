@@ -35,6 +35,7 @@ const CommandRegistrar registrar({
         {"levels", "L", "wavelet levels (default: down to an 8x8 LL band)"},
         {"boundary", "odd|coons",
          "edit stage: the transform's border treatment (default odd; docs/WAVELETS.md)"},
+        {"frames", "world|local", "edit stage: details in xyz (default) or turned with the proxy's frames"},
         {"sampling", "MODE", "sampling mode (regular, zhou, adaptive, adaptive-literal)"},
         {"backend", "gpu|cpu", "which implementation to time (default gpu)"},
         {"runs", "K", "timed runs (default 10, at least 10 for reported medians)"},

@@ -123,6 +123,7 @@ int run_edit_bench(const Args& args) {
                                       {"synthesize", t.synthesize},
                                       {"inverse", t.inverse},
                                       {"displace", t.displace},
+                                      {"frames", t.frames},
                                       {"host", t.host}})
       stage_ms[name].push_back(value);
   }
@@ -154,6 +155,7 @@ int run_edit_bench(const Args& args) {
                  {"total", session.last_timings().total}}},
                {"median_stage_ms", median_stage_ms},
                {"backend", to_string(options.backend)},
+               {"frames", pipeline::to_string(options.frames)},
                {"device", device},
                {"wavelet", session.wavelet()}};
   if (args.flag("json")) {

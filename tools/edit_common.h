@@ -52,6 +52,9 @@ inline std::vector<OptionSpec> session_option_specs() {
       {"solver", "NAME",
        "linear solver when preparing: amg (default), umfpack or sparselu (as meshwave prepare)"},
       {"backend", "gpu|cpu", "where the edit runs (default gpu)"},
+      {"frames", "world|local",
+       "how details move with the proxy: added in xyz as the paper does (default), or turned with the "
+       "proxy's local frames, so that a rigid motion of the proxy moves the mesh rigidly (docs/FILTERS.md)"},
       {"mesh", "I", "glTF mesh index (default: every mesh of the asset)"},
       {"part", "K",
        "only part K of the mesh (its connected components, numbered as `meshwave info` lists them); "
@@ -88,6 +91,7 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
     throw UsageError("--boundary " + boundary + ": expected odd or coons");
   options.boundary = wavelet::parse_boundary_handling(boundary);
   options.fold_repair.enabled = !args.flag("no-fold-repair");
+  options.frames = pipeline::parse_edit_frames(args.value_or("frames", "world"));
   const long long shifts = args.int_or("filter-shifts", 2);
   if (shifts < 1 || shifts > 64) throw UsageError("--filter-shifts must be in 1..64");
   options.filter_shifts = static_cast<int>(shifts);
@@ -286,6 +290,7 @@ inline nlohmann::json mesh_edit_report(const pipeline::MeshSession& session,
   j["max_displacement"] = pipeline::max_displacement(session.mesh().positions, positions);
   j["diagonal"] = pipeline::bounding_box_diagonal(session.mesh().positions);
   j["backend"] = to_string(session.options().backend);
+  j["frames"] = pipeline::to_string(session.options().frames);
   j["ms"] = {{"gather", t.gather},
              {"boundary", t.boundary},
              {"analyse", t.analyse},
@@ -293,6 +298,7 @@ inline nlohmann::json mesh_edit_report(const pipeline::MeshSession& session,
              {"inverse", t.inverse},
              {"displace", t.displace},
              {"repair", t.repair},
+             {"frames", t.frames},
              {"host", t.host},
              {"seams", report.seam_blend_ms},
              {"total", t.total + report.seam_blend_ms}};

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The test suite under AddressSanitizer + UBSan in build-asan/ (tools/test.sh's
 # second stage): the libraries and the tool built with
-# -fsanitize=address,undefined (-O1 -g1), with the test executables of
+# -fsanitize=address,undefined by clang (-O1 -g1), with the test executables of
 # MESHWAVE_ASAN_TARGETS, and ctest on every test of them except those matched
 # by MESHWAVE_ASAN_EXCLUDE. The default targets cover every module and the
 # tool (its CLI tests run the sanitized meshwave), sized for CI on 2 cores
@@ -20,13 +20,18 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$(date +%s)
-# -O1 -g1: the cheapest flags that keep ASan's reports useful (CI time).
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1" \
-  -DCMAKE_C_FLAGS_SANITIZE="-O1 -g1" -DMESHWAVE_SANITIZE=ON -DMESHWAVE_BUILD_PYTHON=OFF >/dev/null
+# One clang build serves this stage and the fuzz stage (tools/fuzz.sh
+# MESHWAVE_FUZZ_DIR=build-asan): MESHWAVE_FUZZ compiles every module with ASan,
+# UBSan and libFuzzer's coverage instrumentation, whose callbacks the ASan
+# runtime provides in the test executables; only the harnesses link libFuzzer.
+# -O1 -g1: the cheapest flags that keep the reports useful (CI time).
 # (No Python module here: an ASan-built extension cannot load into Debian's
 # uninstrumented python3; the Release stage runs its tests.)
+cmake -S . -B build-asan -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -g1" -DCMAKE_C_FLAGS_FUZZ="-O1 -g1" \
+  -DMESHWAVE_FUZZ=ON -DMESHWAVE_BUILD_PYTHON=OFF >/dev/null
 default_targets="mesh_adjacency_test mesh_bad_input_test mesh_cut_test mesh_io_test mesh_surface_change_test
-  mesh_topology_test mesh_write_test generate_meshes_test param_amg_test param_parameterize_test proxy_build_test
+  mesh_topology_test mesh_vertex_rotations_test mesh_write_test generate_meshes_test param_amg_test param_parameterize_test proxy_build_test
   sampling_input_test sampling_locate_test sampling_measures_test sampling_equalize_test wavelet_signal_test
   wavelet_transform_test synth_filter_test synth_mask_test synth_synthesize_test fourier_fft_test
   fourier_edit_test gpu_reduce_test gpu_texel_gather_test pipeline_edits_test pipeline_session_test
@@ -37,7 +42,7 @@ if [ "$targets" = all ]; then
   cmake --build build-asan -j2
 else
   # shellcheck disable=SC2086
-  cmake --build build-asan -j2 --target meshwave $targets
+  cmake --build build-asan -j2 --target meshwave fuzzers $targets
 fi
 built=$(date +%s)
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"

@@ -202,6 +202,7 @@ pipeline::SessionOptions session_options(const EditSessionOptions& o) {
     throw UsageError("proxy_vertices " + std::to_string(o.proxy_vertices) +
                      " is out of range (a vertex count >= 4, or 0 for 1% of the vertices)");
   options.proxy.target_vertices = static_cast<std::uint32_t>(o.proxy_vertices);
+  options.frames = pipeline::parse_edit_frames(o.frames);
   return options;
 }
 

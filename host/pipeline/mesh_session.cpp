@@ -33,7 +33,7 @@ uint32_t power_of_two_near(double n) {
 void add(EditTimings& sum, const EditTimings& t) {
   sum.gather += t.gather, sum.boundary += t.boundary, sum.analyse += t.analyse;
   sum.synthesize += t.synthesize, sum.inverse += t.inverse, sum.displace += t.displace;
-  sum.repair += t.repair, sum.host += t.host, sum.total += t.total;
+  sum.repair += t.repair, sum.frames += t.frames, sum.host += t.host, sum.total += t.total;
 }
 
 // Appends part p's share of the welded proxy to `proxy`: an edited part's disc

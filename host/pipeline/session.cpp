@@ -11,6 +11,7 @@
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
 #include "host/gpu/resources.h"
+#include "host/mesh/vertex_rotations.h"
 #include "host/pipeline/deformation_gather.h"
 #include "host/pipeline/inverse_sampling.h"
 #include "host/pipeline/mesh_session.h"
@@ -54,6 +55,16 @@ struct EditSession::GpuState {
   std::vector<glm::vec4> staging_delta;
   std::vector<float> staging_displacement;
 };
+
+const char* to_string(EditFrames frames) {
+  return frames == EditFrames::local ? "local" : "world";
+}
+
+EditFrames parse_edit_frames(const std::string& name) {
+  if (name == "world") return EditFrames::world;
+  if (name == "local") return EditFrames::local;
+  throw UsageError("unknown frames \"" + name + "\" (choices: world, local)");
+}
 
 struct EditSession::CpuState {
   std::vector<glm::dvec3> proxy_delta;
@@ -342,14 +353,28 @@ std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_posi
     edit_gpu(delta, positions);
   else
     edit_cpu(delta, positions);
+  // Local frames turn the details with the proxy; a proxy that did not move
+  // turns nothing (the identity edit stays exact).
+  bool framed = false;
+  if (options_.frames == EditFrames::local)
+    for (const glm::dvec3& d : delta) framed = framed || d != glm::dvec3(0.0);
+  if (framed) {
+    Stopwatch frames;
+    carry_in_local_frames(positions);
+    timings_.frames = frames.ms();
+  }
   // The filter's own change of M (computed in double once per filter,
-  // compute_offset), guarded against the deformation's result alone.
+  // compute_offset), guarded against the deformation's result alone; in
+  // local frames it turns with the details.
   Stopwatch repair;
   fold_repair_ = {};
   if (!vertex_offset_.empty()) {
     std::vector<glm::dvec3> deformed;
     if (options_.fold_repair.enabled) deformed = positions;
-    for (std::size_t i = 0; i < positions.size(); ++i) positions[i] += vertex_offset_[i];
+    if (framed)
+      for (std::size_t i = 0; i < positions.size(); ++i) positions[i] += rotations_[i] * vertex_offset_[i];
+    else
+      for (std::size_t i = 0; i < positions.size(); ++i) positions[i] += vertex_offset_[i];
     if (options_.fold_repair.enabled) {
       if (adjacency_.offsets.empty()) adjacency_ = vertex_adjacency(mesh_);
       fold_repair_ = repair_folds(positions, deformed, mesh_, adjacency_, options_.fold_repair);
@@ -360,8 +385,33 @@ std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_posi
   if (edit_backend_ == Backend::gpu)
     timings_.host = std::max(
         0.0, timings_.total - (timings_.gather + timings_.boundary + timings_.analyse + timings_.synthesize +
-                               timings_.inverse + timings_.displace + timings_.repair));
+                               timings_.inverse + timings_.displace + timings_.repair + timings_.frames));
   return positions;
+}
+
+// The deformation operator d = T(proxy displacement) is linear, and it keeps
+// constants (the boundary treatment reproduces them, g_D = 1 on the coarsest
+// band). B = T(proxy positions) is therefore the lowpass proxy surface at each
+// vertex, and a rigid motion p -> Q p + t of the proxy gives d = (Q - I) B + t,
+// B' = B + d = Q B + t: the frames of B' are those of B turned by Q, R = Q at
+// every vertex and B' + R (M - B) = Q M + t exactly. B is computed once per
+// filter in double on the host (the CPU path, whatever the edit backend).
+void EditSession::carry_in_local_frames(std::span<glm::dvec3> positions) {
+  const std::size_t count = mesh_.positions.size();
+  if (frame_base_generation_ != filter_generation_ || frame_base_.size() != count) {
+    const EditTimings kept = timings_;
+    frame_base_.assign(count, glm::dvec3(0.0));
+    edit_cpu(proxy_.mesh.positions, frame_base_);  // M + B
+    for (std::size_t v = 0; v < count; ++v) frame_base_[v] -= mesh_.positions[v];
+    frame_base_generation_ = filter_generation_;
+    timings_ = kept;
+  }
+  std::vector<glm::dvec3> moved(count);
+  for (std::size_t v = 0; v < count; ++v) moved[v] = frame_base_[v] + (positions[v] - mesh_.positions[v]);
+  rotations_.resize(count);
+  vertex_rotations(rotations_, mesh_.triangles, frame_base_, moved);
+  for (std::size_t v = 0; v < count; ++v)
+    positions[v] = moved[v] + rotations_[v] * (mesh_.positions[v] - frame_base_[v]);
 }
 
 void EditSession::edit_cpu(std::span<const glm::dvec3> proxy_delta, std::span<glm::dvec3> positions) {

@@ -36,6 +36,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 #include <map>
 #include <memory>
@@ -56,6 +57,16 @@
 
 namespace meshwave::pipeline {
 
+// How the mesh's details move with the proxy (steps 6-7; issue "Rotations").
+enum class EditFrames {
+  world,  // the paper's synthesis: the deformation is added in xyz, details move without turning
+  local,  // details carried in the local frames of the lowpass proxy surface: a rigid motion of
+          // the proxy is the same rigid motion of the mesh (docs/FILTERS.md "Frames")
+};
+const char* to_string(EditFrames frames);
+// "world" or "local"; throws UsageError naming the choices.
+EditFrames parse_edit_frames(const std::string& name);
+
 struct SessionOptions {
   ParameterizeOptions param{};                   // step 1 (when the session parameterizes itself)
   ProxyOptions proxy{};                          // step 2 (when the session builds the proxy itself)
@@ -65,8 +76,9 @@ struct SessionOptions {
   // Step 5: how the transform treats the square's border (odd extension:
   // local, the default; Coons residual: kept for comparison).
   wavelet::BoundaryHandling boundary = wavelet::BoundaryHandling::odd_extension;
-  Backend backend = Backend::gpu;   // where sampling, transforms and synthesis run
-  FoldRepairOptions fold_repair{};  // step 7: the fold guard on the vertex displacements
+  Backend backend = Backend::gpu;         // where sampling, transforms and synthesis run
+  FoldRepairOptions fold_repair{};        // step 7: the fold guard on the vertex displacements
+  EditFrames frames = EditFrames::world;  // steps 6-7: details in xyz or in the proxy's local frames
   // Step 6: circular shifts per axis over which the filter's change of M
   // itself is averaged (cycle spinning; 1: none). Costs shifts^2 transforms
   // per filter, once.
@@ -87,6 +99,7 @@ struct EditTimings {
   double inverse = 0;     // inverse DWT (every wavelet)
   double displace = 0;    // d at every original vertex, added to the positions (CPU backend)
   double repair = 0;      // the fold guard (host/pipeline/fold_repair.h), on the host
+  double frames = 0;      // EditFrames::local: the vertex frames and the turned details, on the host
   double host = 0;        // GPU backend: upload, recording, submission, download, adding d
   double total = 0;       // wall time of edit()
 };
@@ -115,6 +128,8 @@ class EditSession {
 
   // Where later edits run (transforms and synthesis); prepare used options().backend.
   void set_edit_backend(Backend backend) { edit_backend_ = backend; }
+  // How later edits move the details (SessionOptions::frames).
+  void set_frames(EditFrames frames) { options_.frames = frames; }
   Backend edit_backend() const { return edit_backend_; }
 
   const Mesh& mesh() const { return mesh_; }
@@ -146,6 +161,10 @@ class EditSession {
   void compute_offset();
   // vertex_offset_ from offset_: each vertex's footprint average.
   void compute_vertex_offset();
+  // EditFrames::local: `positions` (M + d on entry) become B' + R (M - B), B the
+  // deformation operator applied to the proxy itself, B' = B + d, R each
+  // vertex's rotation from B to B'; rotations_ keeps R for the filter's offset.
+  void carry_in_local_frames(std::span<glm::dvec3> positions);
   // The coarsest level whose g_M differs from 1 (0: none), and the shifts per
   // axis of the cycle spinning for a plan.
   int coarsest_changed_level(const synth::SynthesisPlan& plan) const;
@@ -169,10 +188,13 @@ class EditSession {
   synth::Filter filter_;
   synth::SynthesisPlan plan_;
   std::vector<synth::SynthesisPlan> separate_plans_;
-  std::vector<double> offset_;             // 3 N^2 (planar) or empty: R IDWT((g_M - 1) f_M), regions blended
-  std::vector<glm::dvec3> vertex_offset_;  // offset_ averaged over each vertex's footprint (or empty)
-  std::vector<double> extended_original_;  // 3 side^2: the odd extension of s_M (cycle spinning)
-  uint64_t filter_generation_ = 0;         // bumped by set_filter (GPU resources follow it)
+  std::vector<double> offset_;              // 3 N^2 (planar) or empty: R IDWT((g_M - 1) f_M), regions blended
+  std::vector<glm::dvec3> vertex_offset_;   // offset_ averaged over each vertex's footprint (or empty)
+  std::vector<double> extended_original_;   // 3 side^2: the odd extension of s_M (cycle spinning)
+  uint64_t filter_generation_ = 0;          // bumped by set_filter (GPU resources follow it)
+  std::vector<glm::dvec3> frame_base_;      // EditFrames::local: B at every vertex (double, CPU)
+  uint64_t frame_base_generation_ = ~0ull;  // the filter generation frame_base_ was made for
+  std::vector<glm::dmat3> rotations_;       // EditFrames::local: R per vertex of the last edit
   std::unique_ptr<GpuState> gpu_;
   std::unique_ptr<CpuState> cpu_;
   EditTimings timings_;

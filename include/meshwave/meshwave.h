@@ -92,6 +92,10 @@ struct EditSessionOptions {
   std::string wavelet;
   // Proxy size; 0: 1% of the vertices (as `meshwave prepare`).
   std::int64_t proxy_vertices = 0;
+  // How details move with the proxy: "world" (the paper's synthesis, in xyz)
+  // or "local" (turned with the proxy's local frames: a rigid motion of the
+  // proxy moves the mesh rigidly; docs/FILTERS.md "Frames").
+  std::string frames = "world";
 };
 
 // The prepared pipeline of one mesh (host/pipeline/mesh_session.h: closed and
