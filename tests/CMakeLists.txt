@@ -45,4 +45,21 @@ if(TARGET meshwave_python)
     set_tests_properties(python_module_${group} PROPERTIES LABELS python
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MESHWAVE_VALIDATION=1;MESHWAVE_TOOL=$<TARGET_FILE:meshwave>;MESHWAVE_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
   endforeach()
+
+  # The Blender add-on (tools/blender/meshwave_blender, docs/BLENDER.md) in
+  # headless Blender 3.4: tests/blender_addon_test.py starts Blender itself,
+  # fails on a Vulkan validation message in its output, and exits 77 (a
+  # skip, with a message) where there is no Blender. RUN_SERIAL: it times an
+  # update against a budget, so it runs with the machine to itself.
+  find_program(MESHWAVE_BLENDER_EXECUTABLE blender)
+  set(blender_environment "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MESHWAVE_VALIDATION=1;MESHWAVE_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  if(MESHWAVE_BLENDER_EXECUTABLE)
+    list(APPEND blender_environment "MESHWAVE_BLENDER=${MESHWAVE_BLENDER_EXECUTABLE}")
+  else()
+    message(STATUS "meshwave: no blender found: blender_addon will skip (tools/setup.sh installs it)")
+  endif()
+  add_test(NAME blender_addon
+    COMMAND ${MESHWAVE_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/blender_addon_test.py -v)
+  set_tests_properties(blender_addon PROPERTIES LABELS blender SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+    TIMEOUT 300 ENVIRONMENT "${blender_environment}")
 endif()
