@@ -66,6 +66,7 @@ if bpy is None:
 import statistics  # noqa: E402
 import time  # noqa: E402
 import unittest  # noqa: E402
+from types import SimpleNamespace  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -124,6 +125,39 @@ def activate(obj):
 def addon():
     import meshwave_blender
     return meshwave_blender
+
+
+def engine_levels():
+    return addon().engine.GAIN_LEVELS
+
+
+class RecordingLayout:
+    """Stands in for a panel's UILayout: records labels, properties and
+    operators (each operator's properties as set by the panel)."""
+
+    def __init__(self, log):
+        self.log = log
+
+    def label(self, text="", icon="NONE"):
+        self.log.append(("label", text))
+
+    def prop(self, data, name, **_options):
+        getattr(data, name)  # the property exists
+        self.log.append(("prop", name))
+
+    def operator(self, idname, **_options):
+        properties = SimpleNamespace()
+        self.log.append(("operator", idname, properties))
+        return properties
+
+    def box(self):
+        return self
+
+    def row(self, **_options):
+        return self
+
+    def column(self, **_options):
+        return self
 
 
 class Grid(unittest.TestCase):
@@ -262,6 +296,41 @@ class Grid(unittest.TestCase):
         want = self.session.session.edit(positions(self.proxy), "smooth-deformation")
         np.testing.assert_allclose(positions(self.obj), want, rtol=0, atol=1e-9 + 1e-6 * diagonal(self.rest))
         settings.filter_mode, settings.strength = "smooth-deformation", 0
+
+    def test_panel_draws(self):
+        """The N-panel, drawn into a layout that records what it shows (the
+        real one needs a window, which background Blender lacks)."""
+        ui = addon().ui
+
+        def draw(obj):
+            log = []
+            activate(obj)
+            ui.VIEW3D_PT_meshwave.draw(SimpleNamespace(layout=RecordingLayout(log)), bpy.context)
+            return log
+
+        bpy.ops.meshwave.update()
+        log = draw(self.proxy)  # the proxy active: the panel shows its object's session
+        self.assertIn(("label", "Grid"), log)
+        operators = {entry[1]: entry[2] for entry in log if entry[0] == "operator"}
+        self.assertEqual(set(operators), {"meshwave.prepare", "meshwave.update", "meshwave.write_morph_target"})
+        self.assertEqual(operators["meshwave.update"].filter, "smooth-deformation")
+        self.assertTrue(any(e[0] == "label" and e[1].startswith("last: ") for e in log), log)
+        for name in ("resolution", "sampling", "filter_mode", "strength", "live"):
+            self.assertIn(("prop", name), log)
+        self.obj.meshwave.filter_mode = "CUSTOM"
+        try:
+            log = draw(self.obj)
+            self.assertEqual(sum(1 for e in log if e[:2] == ("prop", "deformation_gains")), engine_levels())
+            update = next(e[2] for e in log if e[:2] == ("operator", "meshwave.update"))
+            self.assertEqual(update.filter, ui.filter_for(self.obj.meshwave))
+        finally:
+            self.obj.meshwave.filter_mode = "smooth-deformation"
+        bpy.ops.mesh.primitive_cube_add()
+        cube = bpy.context.active_object
+        try:
+            self.assertEqual([e[1] for e in draw(cube) if e[0] == "operator"], ["meshwave.prepare"])
+        finally:
+            bpy.data.objects.remove(cube)
 
     def test_errors_are_reported_with_the_modules_message(self):
         meshwave = addon().engine.meshwave_module()
