@@ -397,6 +397,13 @@ class Grid(unittest.TestCase):
         np.testing.assert_array_equal(positions(self.obj), self.rest)
         lowered = np.array([d.co for d in keys["meshwave"].data], dtype=np.float64)
         self.assertGreater(float((edited[:, 2] - lowered[:, 2]).max()), 0.1)
+        # Written again: the edit moves into a new key, the one the updates went to goes back to the basis.
+        self.assertEqual(bpy.ops.meshwave.write_morph_target(name="second"), {"FINISHED"})
+        self.assertEqual([k.name for k in keys], ["Basis", "meshwave", "second"])
+        np.testing.assert_array_equal(np.array([d.co for d in keys["meshwave"].data], dtype=np.float64), self.rest)
+        np.testing.assert_array_equal(np.array([d.co for d in keys["second"].data], dtype=np.float64), lowered)
+        self.assertEqual(self.obj.active_shape_key.name, "second")
+        np.testing.assert_allclose(evaluated_positions(self.obj), lowered, rtol=0, atol=1e-7)
 
 
 class Closed(unittest.TestCase):

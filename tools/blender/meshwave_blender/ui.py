@@ -346,6 +346,10 @@ class MESHWAVE_OT_write_morph_target(bpy.types.Operator):
             if source == mesh.shape_keys.reference_key:
                 # The edits went into the mesh itself: it goes back to the shape it was prepared from.
                 engine.write_positions(mesh, session.rest_positions, source)
+            else:
+                # The edits went into another shape key: they move to the new one
+                # (both at once would add the edit twice), that key back to its basis.
+                engine.write_positions(mesh, _key_positions(source.relative_key), source)
             obj.active_shape_key_index = list(mesh.shape_keys.key_blocks).index(key)
             mesh.update()
         except Exception as e:
