@@ -315,7 +315,7 @@ class Grid(unittest.TestCase):
         operators = {entry[1]: entry[2] for entry in log if entry[0] == "operator"}
         self.assertEqual(set(operators), {"meshwave.prepare", "meshwave.update", "meshwave.write_morph_target"})
         self.assertEqual(operators["meshwave.update"].filter, "smooth-deformation")
-        self.assertTrue(any(e[0] == "label" and e[1].startswith("last: ") for e in log), log)
+        self.assertTrue(any(e[0] == "label" and e[1].startswith("last ") for e in log), log)
         for name in ("resolution", "sampling", "filter_mode", "strength", "live"):
             self.assertIn(("prop", name), log)
         self.obj.meshwave.filter_mode = "CUSTOM"

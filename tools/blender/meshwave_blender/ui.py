@@ -411,15 +411,15 @@ class VIEW3D_PT_meshwave(bpy.types.Panel):
             for k in range(engine.GAIN_LEVELS):
                 col.prop(settings, "deformation_gains", index=k, text=f"level {k + 1}", slider=True)
         elif settings.filter_mode != "identity":
-            box.prop(settings, "strength")
+            box.prop(settings, "strength", text="K (0: the preset's)")
         row = box.row(align=True)
         op = row.operator("meshwave.update", icon="FILE_REFRESH")
         op.filter = filter_for(settings)
         row.prop(settings, "live", toggle=True, icon="PLAY" if not settings.live else "PAUSE")
         if session.last_timing:
             t = session.last_timing
-            box.label(text=f"last: {1e3 * t['total']:.0f} ms (edit {1e3 * t['edit']:.0f}, "
-                           f"into Blender {1e3 * t['write']:.0f})")
+            box.label(text=f"last {1e3 * t['total']:.0f} ms: edit {1e3 * t['edit']:.0f}, "
+                           f"transfer {1e3 * (t['read'] + t['write']):.0f}")
         if session.live_error:
             box.label(text=session.live_error, icon="ERROR")
         layout.operator("meshwave.write_morph_target", icon="SHAPEKEY_DATA")
