@@ -497,8 +497,9 @@ class SheenCloth(unittest.TestCase):
         """Median of 5 updates (each after a proxy move) at the default resolution:
         the add-on's update (the session edit, and the transfer into Blender:
         the proxy read, foreach_set, mesh.update), then what Blender adds: the
-        depsgraph's evaluation of the new mesh (its normals), and, with the
-        operator, its undo step. The machine is shared (ctest runs this test
+        depsgraph's evaluation of the new mesh (its normals); and the operator
+        in all (called from Python it pushes no undo step). The machine is
+        shared (ctest runs this test
         alone, RUN_SERIAL, but a developer's build may not): a median over the
         budget is measured again, up to three times, and every one is printed."""
         bpy.ops.meshwave.update()  # the filter's per-filter work, done once per preset
@@ -535,8 +536,8 @@ class SheenCloth(unittest.TestCase):
         ms = {name: f"{1e3 * value:.1f} ms" for name, value in figures.items()}
         print(f"{self.id()}: SheenCloth (58081 vertices), N = 256, median of 5 (load average "
               f"{os.getloadavg()[0]:.2f}): update {ms['update']} = session edit {ms['edit']} + transfer into "
-              f"Blender {ms['transfer']}; then Blender's depsgraph evaluation {ms['depsgraph']}; meshwave.update "
-              f"as an operator in all {ms['operator']}")
+              f"Blender {ms['transfer']}; then Blender's depsgraph evaluation {ms['depsgraph']}; bpy.ops.meshwave.update() "
+              f"in all (edit, transfer, evaluation) {ms['operator']}")
         return figures
 
 
