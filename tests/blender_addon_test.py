@@ -74,6 +74,7 @@ import numpy as np  # noqa: E402
 np.bool = bool  # Blender 3.4's glTF importer uses the alias numpy 1.24 removed
 import addon_utils  # noqa: E402
 
+sys.dont_write_bytecode = True  # the add-on is imported from the source tree: leave no __pycache__ there
 if os.environ.get("MESHWAVE_PYTHON_MODULE_DIR"):
     sys.path.insert(0, os.environ["MESHWAVE_PYTHON_MODULE_DIR"])
 sys.path.insert(0, os.path.join(SOURCE_DIR, "tools", "blender"))

@@ -22,7 +22,6 @@ ADDON_PACKAGE = __package__
 RESOLUTIONS = (64, 128, 256, 512, 1024, 2048, 4096)
 DEFAULT_RESOLUTION = 256
 SAMPLINGS = ("adaptive", "regular", "zhou", "adaptive-literal")
-PRESETS = ("smooth-deformation", "identity", "enhance-details", "smooth-details")
 # Detail levels the panel offers gains for (1 = the finest); a level the
 # session's decomposition lacks is skipped by the filter, so four always work.
 GAIN_LEVELS = 4
