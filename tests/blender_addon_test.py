@@ -297,6 +297,17 @@ class Grid(unittest.TestCase):
         self.assertEqual(bpy.ops.meshwave.update(filter=ui.filter_for(settings)), {"FINISHED"})
         want = self.session.session.edit(positions(self.proxy), "smooth-deformation")
         np.testing.assert_allclose(positions(self.obj), want, rtol=0, atol=1e-9 + 1e-6 * diagonal(self.rest))
+        # Live mode takes the same gains.
+        settings.live = True
+        self.session.last_timing = {}  # no throttle wait after the update above
+        set_positions(self.proxy, self.moved_proxy(lift=0.3))
+        edits = self.session.edits
+        bpy.context.view_layer.update()
+        self.assertEqual(self.session.edits, edits + 1, self.session.live_error)
+        self.assertEqual(self.session.live_error, "")
+        want = self.session.session.edit(positions(self.proxy), "smooth-deformation")
+        np.testing.assert_allclose(positions(self.obj), want, rtol=0, atol=1e-9 + 1e-6 * diagonal(self.rest))
+        settings.live = False
         settings.filter_mode, settings.strength = "smooth-deformation", 0
 
     def test_panel_draws(self):

@@ -15,14 +15,14 @@ import time
 import bpy
 from bpy.app.handlers import persistent
 
-from . import engine
+from . import engine, ui
 
 HANDLER_NAME = "meshwave_live_update"
 
 
 def live_filter(obj):
-    from . import ui
-    return ui.filter_for(obj.meshwave)
+    """The panel's filter as edit() takes it (gains per band written to a file)."""
+    return ui.resolve_filter(ui.filter_for(obj.meshwave))
 
 
 def _wait_left(session, now):
