@@ -449,7 +449,7 @@ class SheenCloth(unittest.TestCase):
         engine = addon().engine
         bpy.ops.import_scene.gltf(filepath=path)
         cls.obj = next(o for o in bpy.context.selected_objects if o.type == "MESH")
-        self_faces = len(cls.obj.data.polygons)
+        faces = len(cls.obj.data.polygons)
         activate(cls.obj)
         start = time.perf_counter()
         bpy.ops.meshwave.prepare()
@@ -459,7 +459,7 @@ class SheenCloth(unittest.TestCase):
         cls.rest = positions(cls.obj)
         cls.proxy_rest = positions(cls.proxy)
         cls.diagonal = diagonal(cls.rest)
-        assert len(cls.obj.data.polygons) == self_faces
+        assert len(cls.obj.data.polygons) == faces, "prepare changed the faces"
 
     def setUp(self):
         set_positions(self.obj, self.rest)
