@@ -157,6 +157,24 @@ section_fourier() {
 }
 if has_command fourier; then section_fourier || FAILED+=(fourier); fi
 
+# The Blender add-on (docs/BLENDER.md): a session rendered headless with
+# Workbench, when Blender and the Python module beside the tool are there.
+section_blender() {
+  local module_dir args
+  module_dir=$(dirname "$MESHWAVE")/python
+  echo "gallery.sh: blender_session.png" >&2
+  args=(-b --factory-startup --python tools/blender/render_session.py -- "$DATA/SheenCloth/SheenCloth.gltf"
+    "$OUT/blender_session.png")
+  PYTHONPATH="$module_dir${PYTHONPATH:+:$PYTHONPATH}" blender "${args[@]}" >"$WORK/blender.log" 2>&1 ||
+    { cat "$WORK/blender.log" >&2; return 1; }
+  printf '| ![%s](%s) | %s<br>`PYTHONPATH=build/python blender %s` |\n' blender_session.png blender_session.png \
+    "the Blender add-on: SheenCloth imported by Blender's glTF importer, prepared at N = 256, the top vertex of its proxy (orange wireframe) pulled up by 0.15 x the diagonal, the cloth following through smooth-deformation; Workbench" \
+    "$(shown_command "${args[@]}")" >>"$INDEX"
+}
+if command -v blender >/dev/null && compgen -G "$(dirname "$MESHWAVE")/python/meshwave*.so" >/dev/null; then
+  section_blender || FAILED+=(blender)
+fi
+
 cp "$INDEX" "$OUT/README.md"
 du -ch "$OUT"/*.png | tail -1 | sed 's/^/gallery.sh: pictures in all: /' >&2
 if ((${#FAILED[@]})); then
