@@ -470,6 +470,65 @@ void drop_unused(json& j, const char* list, const char* key, json& scope, const 
   j[list] = std::move(kept);
 }
 
+// Cuts the bytes no bufferView covers out of every buffer (a Draco stream
+// beside an image in one GLB chunk): the views' ranges are kept, merged where
+// they overlap, each moved to an offset of the same remainder mod 16 as
+// before (so every accessor keeps its alignment), and the views' byteOffsets
+// follow. A buffer whose views are not all well formed is left as it is.
+void compact_buffers(json& j, std::vector<std::vector<std::uint8_t>>& buffers) {
+  if (!j.contains("bufferViews") || !j["bufferViews"].is_array()) return;
+  json& views = j["bufferViews"];
+  for (std::size_t b = 0; b < buffers.size(); ++b) {
+    struct Range {
+      std::size_t begin, end;
+    };
+    std::vector<Range> ranges;
+    bool well_formed = true;
+    for (const json& view : views) {
+      if (!view.is_object() || !view.contains("buffer") || !view["buffer"].is_number_integer()) {
+        well_formed = false;
+        break;
+      }
+      if (view["buffer"].get<std::int64_t>() != static_cast<std::int64_t>(b)) continue;
+      const json offset = view.value("byteOffset", json(0)), length = view.value("byteLength", json());
+      if (!offset.is_number_unsigned() || !length.is_number_unsigned() ||
+          offset.get<std::size_t>() > buffers[b].size() ||
+          length.get<std::size_t>() > buffers[b].size() - offset.get<std::size_t>()) {
+        well_formed = false;
+        break;
+      }
+      ranges.push_back({offset.get<std::size_t>(), offset.get<std::size_t>() + length.get<std::size_t>()});
+    }
+    if (!well_formed || ranges.empty()) continue;
+    std::sort(ranges.begin(), ranges.end(), [](const Range& x, const Range& y) { return x.begin < y.begin; });
+    std::vector<Range> merged;
+    for (const Range& r : ranges)
+      if (!merged.empty() && r.begin <= merged.back().end)
+        merged.back().end = std::max(merged.back().end, r.end);
+      else
+        merged.push_back(r);
+    std::size_t covered = 0;
+    for (const Range& r : merged) covered += r.end - r.begin;
+    if (covered + 16 * merged.size() >= buffers[b].size()) continue;  // nothing worth cutting
+    std::vector<std::uint8_t> bytes;
+    std::vector<std::size_t> moved_to(merged.size());
+    for (std::size_t m = 0; m < merged.size(); ++m) {
+      while (bytes.size() % 16 != merged[m].begin % 16) bytes.push_back(0);
+      moved_to[m] = bytes.size();
+      bytes.insert(bytes.end(), buffers[b].begin() + merged[m].begin, buffers[b].begin() + merged[m].end);
+    }
+    for (json& view : views) {
+      if (view["buffer"].get<std::int64_t>() != static_cast<std::int64_t>(b)) continue;
+      const std::size_t offset = view.value("byteOffset", std::size_t(0));
+      std::size_t m = 0;  // the merged range holding the view: the last one beginning at or before it
+      while (m + 1 < merged.size() && merged[m + 1].begin <= offset) ++m;
+      view["byteOffset"] = moved_to[m] + (offset - merged[m].begin);
+    }
+    buffers[b] = std::move(bytes);
+    j["buffers"][b]["byteLength"] = buffers[b].size();
+  }
+}
+
 }  // namespace
 
 void drop_unused_views_and_buffers(json& j, std::vector<std::vector<std::uint8_t>>& buffers) {
@@ -504,6 +563,7 @@ void drop_unused_views_and_buffers(json& j, std::vector<std::vector<std::uint8_t
         if (used[b]) kept.push_back(std::move(buffers[b]));
       buffers = std::move(kept);
     }
+    compact_buffers(j, buffers);
   }
 }
 

@@ -72,7 +72,9 @@ void expect_copies_together(const Asset& in, const Asset& out, const std::string
         }
       }
     }
-    if (in.meshes[m].raw_vertices > in.meshes[m].mesh.positions.size()) EXPECT_GT(shared, 0u) << what;
+    if (in.meshes[m].raw_vertices > in.meshes[m].mesh.positions.size()) {
+      EXPECT_GT(shared, 0u) << what;
+    }
   }
 }
 
@@ -374,12 +376,16 @@ TEST(CliClosed, TheFoldWarningSaysWhatWasLeft) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out)["edit"];
   const int left = j["fold_repair"]["turned_after"].get<int>(), folded = j["surface"]["folded"].get<int>();
-  if (left > 0 && folded == 0)
+  if (left > 0 && folded == 0) {
     EXPECT_NE(r.err.find("the fold guard left " + std::to_string(left) + " faces"), std::string::npos)
         << r.err;
-  if (folded > 0)
+  }
+  if (folded > 0) {
     EXPECT_NE(r.err.find("folded " + std::to_string(folded) + " of"), std::string::npos) << r.err;
-  if (left == 0 && folded == 0) EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  }
+  if (left == 0 && folded == 0) {
+    EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  }
   EXPECT_EQ(r.err.find("folded 0 of"), std::string::npos) << r.err;
 }
 

@@ -127,6 +127,36 @@ bool names_extension(const json& j, const std::string& name) {
   return false;
 }
 
+// The compressed streams are not carried into an output (nothing refers to
+// them once decoded): every bufferView is used, and the buffers hold the
+// views' bytes and their alignment only (16 bytes per view at most).
+void expect_no_unused_bytes(const fs::path& file) {
+  const Asset out = load_asset(file);
+  if (!out.json.contains("bufferViews")) return;
+  std::vector<char> referenced(out.json["bufferViews"].size(), 0);
+  std::function<void(const json&)> mark = [&](const json& node) {
+    if (node.is_object()) {
+      for (auto it = node.begin(); it != node.end(); ++it)
+        if (it.key() == "bufferView" && it.value().is_number_integer())
+          referenced.at(it.value().get<std::size_t>()) = 1;
+        else
+          mark(it.value());
+    } else if (node.is_array()) {
+      for (const json& element : node) mark(element);
+    }
+  };
+  mark(out.json);
+  std::size_t view_bytes = 0, buffer_bytes = 0;
+  for (std::size_t v = 0; v < referenced.size(); ++v) {
+    EXPECT_TRUE(referenced[v]) << "bufferView " << v << " of " << file << " is not used";
+    view_bytes += out.json["bufferViews"][v]["byteLength"].get<std::size_t>();
+  }
+  for (const json& buffer : out.json["buffers"]) buffer_bytes += buffer["byteLength"].get<std::size_t>();
+  std::printf("%s: %zu bytes (buffers %zu, views %zu)\n", file.filename().c_str(),
+              std::size_t(fs::file_size(file)), buffer_bytes, view_bytes);
+  EXPECT_LE(buffer_bytes, view_bytes + 16 * (referenced.size() + 1)) << file;
+}
+
 // Filters `input` and checks the output: exit 0, valid, uncompressed, every
 // vertex kept, and moved.
 void expect_filter_round_trips(const fs::path& input, const fs::path& output) {
@@ -148,6 +178,7 @@ void expect_filter_round_trips(const fs::path& input, const fs::path& output) {
     moved =
         std::max(moved, glm::length(after.meshes[0].mesh.positions[i] - before.meshes[0].mesh.positions[i]));
   EXPECT_GT(moved, 0.0) << "the filter moved nothing";
+  expect_no_unused_bytes(output);
 }
 
 // A bumpy disc with texture coordinates, as a .glb.
@@ -168,9 +199,6 @@ TEST(CliCompressed, DracoAndMeshoptOfAGeneratedDiscReadAndFilter) {
   const fs::path dir = test::temp_dir("cli_compressed_disc");
   const fs::path disc = generated_disc(dir);
   const Asset original = load_asset(disc);
-  // The uncompressed disc filtered: the size a compressed one's output should have.
-  expect_filter_round_trips(disc, dir / "filtered_plain.glb");
-  const auto plain_size = fs::file_size(dir / "filtered_plain.glb");
   for (const std::string codec : {"draco", "meshopt"}) {
     SCOPED_TRACE(codec);
     const fs::path compressed = dir / ("disc_" + codec + ".glb");
@@ -181,34 +209,6 @@ TEST(CliCompressed, DracoAndMeshoptOfAGeneratedDiscReadAndFilter) {
               codec == "draco" ? "KHR_draco_mesh_compression" : "EXT_meshopt_compression");
     expect_same_topology(original, decoded, kQuantization);
     expect_filter_round_trips(compressed, dir / ("filtered_" + codec + ".glb"));
-    // The compressed streams are not carried into the output (nothing refers
-    // to them once decoded): every bufferView is used, and the buffers hold
-    // the views' bytes and their 4-byte alignment only.
-    const fs::path filtered = dir / ("filtered_" + codec + ".glb");
-    const Asset out = load_asset(filtered);
-    std::vector<char> referenced(out.json["bufferViews"].size(), 0);
-    std::function<void(const json&)> mark = [&](const json& node) {
-      if (node.is_object()) {
-        for (auto it = node.begin(); it != node.end(); ++it)
-          if (it.key() == "bufferView" && it.value().is_number_integer())
-            referenced.at(it.value().get<std::size_t>()) = 1;
-          else
-            mark(it.value());
-      } else if (node.is_array()) {
-        for (const json& element : node) mark(element);
-      }
-    };
-    mark(out.json);
-    std::size_t view_bytes = 0, buffer_bytes = 0;
-    for (std::size_t v = 0; v < referenced.size(); ++v) {
-      EXPECT_TRUE(referenced[v]) << "bufferView " << v << " of " << filtered << " is not used";
-      view_bytes += out.json["bufferViews"][v]["byteLength"].get<std::size_t>();
-    }
-    for (const json& buffer : out.json["buffers"]) buffer_bytes += buffer["byteLength"].get<std::size_t>();
-    std::printf("%s: filtered output %zu bytes (buffers %zu, views %zu), from the uncompressed disc %zu\n",
-                codec.c_str(), std::size_t(fs::file_size(filtered)), buffer_bytes, view_bytes,
-                std::size_t(plain_size));
-    EXPECT_LE(buffer_bytes, view_bytes + 4 * (referenced.size() + 1));
     // .gltf output: the decoded data is embedded as a data: URI.
     std::vector<std::string> args = {"filter",   compressed.string(),
                                      "--filter", "smooth-details=2",

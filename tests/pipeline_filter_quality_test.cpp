@@ -119,7 +119,9 @@ TEST(FilterQuality, SmoothingARippledSaddleGivesItsKnownBase) {
     previous_roughness = change.roughness_ratio;
     // The ripple is 8 samples long at N = 256: levels 1 and 2 keep part of
     // it, level 3 removes it.
-    if (k == 3) EXPECT_LT(left, 0.25) << preset;  // measured 0.21
+    if (k == 3) {
+      EXPECT_LT(left, 0.25) << preset;  // measured 0.21
+    }
   }
 }
 

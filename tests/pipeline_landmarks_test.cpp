@@ -45,7 +45,9 @@ TEST(Landmarks, WarpIsExactAtTheLandmarksAndKeepsTheBorder) {
     EXPECT_LT(glm::length(uv[vertices[k]] - targets[k]), 1e-12);
   for (std::size_t v = 0; v < uv.size(); ++v) {
     const glm::dvec2 u = before[v];
-    if (u.x == 0 || u.y == 0 || u.x == 1 || u.y == 1) ASSERT_EQ(uv[v], before[v]) << "border vertex " << v;
+    if (u.x == 0 || u.y == 0 || u.x == 1 || u.y == 1) {
+      ASSERT_EQ(uv[v], before[v]) << "border vertex " << v;
+    }
   }
 }
 

@@ -260,6 +260,24 @@ class Api(Fixture):
             meshwave.EditSession(self.vertices, self.triangles, resolution=64, frames="tangent")
         self.assertIn("world, local", str(raised.exception))
 
+    def test_a_filter_file_is_read_again_when_it_changes(self):
+        # The per-filter work is kept while a filter file's content stays the
+        # same, and redone when the file changes under the same path.
+        path = self.path("gains.json")
+        session = meshwave.EditSession(self.vertices, self.triangles, resolution=64, sampling="regular",
+                                       backend="cpu")
+        with open(path, "w") as f:
+            f.write('{"original": [{"gain": 2, "levels": 1, "bands": "details"}]}')
+        first = session.filter(path)
+        np.testing.assert_array_equal(session.filter(path), first)
+        with open(path, "w") as f:
+            f.write('{"original": [{"gain": 0, "levels": 1, "bands": "details"}]}')
+        second = session.filter(path)
+        self.assertGreater(np.abs(second - first).max(), 1e-6)
+        fresh = meshwave.EditSession(self.vertices, self.triangles, resolution=64, sampling="regular",
+                                     backend="cpu")
+        np.testing.assert_array_equal(second, fresh.filter(path))
+
     def test_save_moves_welded_copies_by_their_mean(self):
         session = meshwave.EditSession(meshwave.load(self.disc), resolution=64, sampling="regular", backend="cpu")
         positions = session.positions()

@@ -12,6 +12,7 @@
 #include "gltf_io/write.h"
 #include "host/common/backend.h"
 #include "host/common/errors.h"
+#include "host/common/files.h"
 #include "host/mesh/io.h"
 #include "host/mesh/write_back.h"
 #include "host/pipeline/mesh_session.h"
@@ -38,7 +39,8 @@ struct EditSession::Impl {
   bool from_arrays = false;
   std::vector<Triangle> array_triangles;  // arrays: written by save() as given
   std::unique_ptr<pipeline::MeshSession> session;
-  std::string filter_spec;  // the preset the session's filter was set from (empty: none yet)
+  std::string filter_spec;  // the preset or file the session's filter was set from (empty: none yet)
+  std::string filter_text;  // that file's content when it was read (empty for a preset)
 };
 
 namespace {
@@ -324,13 +326,21 @@ std::vector<Vec3> EditSession::edit(const std::vector<Vec3>& proxy_positions, co
     throw InputError("proxy_positions: " + std::to_string(proxy_positions.size()) + " positions for the " +
                      std::to_string(expected) + " vertices of the proxy");
   const std::vector<glm::dvec3> moved = to_glm(proxy_positions, "proxy_positions");
-  // A preset's per-filter work (the offset of g_M) is kept; a filter file is
-  // read again each time (it may have changed).
+  // The per-filter work (the offset of g_M) is kept for the next call with
+  // the same preset, or the same filter file with the same content (a file is
+  // read again each time: it may have changed).
   std::error_code ec;
-  if (impl_->filter_spec.empty() || filter != impl_->filter_spec || std::filesystem::exists(filter, ec)) {
+  std::string text;
+  const bool is_file = !synth::is_filter_preset(filter) && std::filesystem::is_regular_file(filter, ec);
+  if (is_file) {
+    const std::vector<std::uint8_t> bytes = read_file_bytes(filter);
+    text.assign(bytes.begin(), bytes.end());
+  }
+  if (impl_->filter_spec.empty() || filter != impl_->filter_spec || text != impl_->filter_text) {
     impl_->filter_spec.clear();
-    impl_->session->set_filter(synth::load_filter(filter));
+    impl_->session->set_filter(is_file ? synth::parse_filter_json(text, filter) : synth::load_filter(filter));
     impl_->filter_spec = filter;
+    impl_->filter_text = std::move(text);
   }
   return raw_from_welded(*impl_->loaded, impl_->session->edit(moved));
 }

@@ -307,10 +307,15 @@ Filter parse_filter_json(const std::string& text, const std::string& source) {
   return filter;
 }
 
-Filter load_filter(const std::string& preset_or_path) {
-  const std::string name = preset_or_path.substr(0, preset_or_path.find('='));
+bool is_filter_preset(const std::string& spec) {
+  const std::string name = spec.substr(0, spec.find('='));
   for (const char* preset : {"identity", "smooth-deformation", "enhance-details", "smooth-details"})
-    if (name == preset) return preset_filter(preset_or_path);
+    if (name == preset) return true;
+  return false;
+}
+
+Filter load_filter(const std::string& preset_or_path) {
+  if (is_filter_preset(preset_or_path)) return preset_filter(preset_or_path);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(preset_or_path, ec))
     throw InputError("filter '" + preset_or_path + "' is neither a preset (" + presets_list() +

@@ -89,6 +89,10 @@ Filter preset_filter(const std::string& spec);
 // naming the offending key and the expected form.
 Filter parse_filter_json(const std::string& text, const std::string& source);
 
+// True when `spec` names a preset (its name before any "=K"), which
+// load_filter takes before any file of that name.
+bool is_filter_preset(const std::string& spec);
+
 // A preset spec, or else the path of a filter JSON file (IoError if it
 // cannot be read).
 Filter load_filter(const std::string& preset_or_path);
