@@ -5,6 +5,8 @@
 #include <glm/geometric.hpp>
 #include <vector>
 
+#include "host/common/parallel.h"
+
 namespace meshwave {
 
 namespace {
@@ -43,49 +45,65 @@ glm::dmat3 axis_rotation(const glm::dvec3& axis, double angle) {
   return rotation_cos_sin(axis, std::cos(angle), std::sin(angle));
 }
 
+VertexTriangles vertex_triangles(std::span<const glm::uvec3> triangles, std::size_t vertex_count) {
+  VertexTriangles around;
+  around.offsets.assign(vertex_count + 1, 0);
+  for (const glm::uvec3& t : triangles)
+    for (int k = 0; k < 3; ++k) ++around.offsets[t[k] + 1];
+  for (std::size_t v = 0; v < vertex_count; ++v) around.offsets[v + 1] += around.offsets[v];
+  around.triangles.resize(around.offsets.back());
+  std::vector<uint32_t> next(around.offsets.begin(), around.offsets.end() - 1);
+  for (std::size_t f = 0; f < triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) around.triangles[next[triangles[f][k]]++] = static_cast<uint32_t>(f);
+  return around;
+}
+
+void vertex_rotations(std::span<glm::dmat3> rotations, std::span<const glm::uvec3> triangles,
+                      const VertexTriangles& around, std::span<const glm::dvec3> before,
+                      std::span<const glm::dvec3> after) {
+  assert(before.size() == after.size() && rotations.size() == before.size());
+  assert(around.offsets.size() == before.size() + 1);
+  parallel_for(
+      before.size(),
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v) {
+          const uint32_t* first = around.triangles.data() + around.offsets[v];
+          const uint32_t* last = around.triangles.data() + around.offsets[v + 1];
+          glm::dvec3 n0(0.0), n1(0.0);
+          for (const uint32_t* f = first; f != last; ++f) {
+            const glm::uvec3& t = triangles[*f];
+            n0 += glm::cross(before[t.y] - before[t.x], before[t.z] - before[t.x]);
+            n1 += glm::cross(after[t.y] - after[t.x], after[t.z] - after[t.x]);
+          }
+          const double l0 = glm::length(n0), l1 = glm::length(n1);
+          if (!(l0 > 0 && l1 > 0 && std::isfinite(l0) && std::isfinite(l1))) {
+            rotations[v] = glm::dmat3(1.0);
+            continue;
+          }
+          n0 /= l0;
+          n1 /= l1;
+          const glm::dmat3 align = aligning_rotation(n0, n1);
+          // The twist: over the vertex's two edges in every triangle around it.
+          double along = 0, across = 0;
+          for (const uint32_t* f = first; f != last; ++f) {
+            const glm::uvec3& t = triangles[*f];
+            for (int k = 0; k < 3; ++k) {
+              if (t[k] == v) continue;
+              const glm::dvec3 b = align * (before[t[k]] - before[v]), a = after[t[k]] - after[v];
+              along += glm::dot(b, a) - glm::dot(b, n1) * glm::dot(a, n1);
+              across += glm::dot(n1, glm::cross(b, a));
+            }
+          }
+          const double r = std::hypot(along, across);
+          rotations[v] = r > 0 ? rotation_cos_sin(n1, along / r, across / r) * align : align;
+        }
+      },
+      4096);
+}
+
 void vertex_rotations(std::span<glm::dmat3> rotations, std::span<const glm::uvec3> triangles,
                       std::span<const glm::dvec3> before, std::span<const glm::dvec3> after) {
-  assert(before.size() == after.size() && rotations.size() == before.size());
-  const std::size_t count = before.size();
-  std::vector<glm::dvec3> n0(count, glm::dvec3(0.0)), n1(count, glm::dvec3(0.0));
-  for (const glm::uvec3& t : triangles) {
-    const glm::dvec3 a0 = glm::cross(before[t.y] - before[t.x], before[t.z] - before[t.x]);
-    const glm::dvec3 a1 = glm::cross(after[t.y] - after[t.x], after[t.z] - after[t.x]);
-    for (int k = 0; k < 3; ++k) {
-      n0[t[k]] += a0;
-      n1[t[k]] += a1;
-    }
-  }
-  std::vector<char> has_frame(count, 0);
-  for (std::size_t v = 0; v < count; ++v) {
-    const double l0 = glm::length(n0[v]), l1 = glm::length(n1[v]);
-    if (l0 > 0 && l1 > 0 && std::isfinite(l0) && std::isfinite(l1)) {
-      n0[v] /= l0;
-      n1[v] /= l1;
-      rotations[v] = aligning_rotation(n0[v], n1[v]);
-      has_frame[v] = 1;
-    } else {
-      rotations[v] = glm::dmat3(1.0);
-    }
-  }
-  // The twist: sums over each vertex's two edges in every triangle around it.
-  std::vector<double> along(count, 0.0), across(count, 0.0);
-  for (const glm::uvec3& t : triangles)
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t v = t[k];
-      if (!has_frame[v]) continue;
-      const glm::dvec3& n = n1[v];
-      for (const uint32_t w : {t[(k + 1) % 3], t[(k + 2) % 3]}) {
-        const glm::dvec3 b = rotations[v] * (before[w] - before[v]), a = after[w] - after[v];
-        along[v] += glm::dot(b, a) - glm::dot(b, n) * glm::dot(a, n);
-        across[v] += glm::dot(n, glm::cross(b, a));
-      }
-    }
-  for (std::size_t v = 0; v < count; ++v) {
-    const double r = std::hypot(along[v], across[v]);
-    if (has_frame[v] && r > 0)
-      rotations[v] = rotation_cos_sin(n1[v], along[v] / r, across[v] / r) * rotations[v];
-  }
+  vertex_rotations(rotations, triangles, vertex_triangles(triangles, before.size()), before, after);
 }
 
 }  // namespace meshwave

@@ -14,14 +14,31 @@
 // a normal vanishes (an isolated or degenerate vertex) R is the identity.
 #pragma once
 
+#include <cstdint>
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 #include <span>
+#include <vector>
 
 namespace meshwave {
 
-// rotations[v] for every vertex of `before` (before, after and rotations have
-// one entry per vertex; triangles index them).
+// The triangles around each vertex (CSR: vertex v's are
+// triangles[offsets[v] .. offsets[v+1]), ascending), built once per
+// connectivity.
+struct VertexTriangles {
+  std::vector<uint32_t> offsets;
+  std::vector<uint32_t> triangles;
+};
+VertexTriangles vertex_triangles(std::span<const glm::uvec3> triangles, std::size_t vertex_count);
+
+// rotations[v] for every vertex (before, after and rotations have one entry
+// per vertex; triangles index them; around = vertex_triangles(triangles)).
+// Each vertex is independent: the loop runs on host_threads() threads and
+// gives the same result for every thread count.
+void vertex_rotations(std::span<glm::dmat3> rotations, std::span<const glm::uvec3> triangles,
+                      const VertexTriangles& around, std::span<const glm::dvec3> before,
+                      std::span<const glm::dvec3> after);
+// The same, building the map.
 void vertex_rotations(std::span<glm::dmat3> rotations, std::span<const glm::uvec3> triangles,
                       std::span<const glm::dvec3> before, std::span<const glm::dvec3> after);
 

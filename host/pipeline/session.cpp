@@ -409,7 +409,9 @@ void EditSession::carry_in_local_frames(std::span<glm::dvec3> positions) {
   std::vector<glm::dvec3> moved(count);
   for (std::size_t v = 0; v < count; ++v) moved[v] = frame_base_[v] + (positions[v] - mesh_.positions[v]);
   rotations_.resize(count);
-  vertex_rotations(rotations_, mesh_.triangles, frame_base_, moved);
+  if (triangles_around_.offsets.size() != count + 1)
+    triangles_around_ = vertex_triangles(mesh_.triangles, count);
+  vertex_rotations(rotations_, mesh_.triangles, triangles_around_, frame_base_, moved);
   for (std::size_t v = 0; v < count; ++v)
     positions[v] = moved[v] + rotations_[v] * (mesh_.positions[v] - frame_base_[v]);
 }

@@ -47,6 +47,7 @@
 #include "host/common/backend.h"
 #include "host/mesh/io.h"
 #include "host/mesh/mesh.h"
+#include "host/mesh/vertex_rotations.h"
 #include "host/param/parameterize.h"
 #include "host/pipeline/fold_repair.h"
 #include "host/proxy/proxy.h"
@@ -195,6 +196,7 @@ class EditSession {
   std::vector<glm::dvec3> frame_base_;      // EditFrames::local: B at every vertex (double, CPU)
   uint64_t frame_base_generation_ = ~0ull;  // the filter generation frame_base_ was made for
   std::vector<glm::dmat3> rotations_;       // EditFrames::local: R per vertex of the last edit
+  VertexTriangles triangles_around_;        // EditFrames::local: of mesh_ (built on the first edit)
   std::unique_ptr<GpuState> gpu_;
   std::unique_ptr<CpuState> cpu_;
   EditTimings timings_;
