@@ -31,14 +31,18 @@ if(MESHWAVE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # The libFuzzer harnesses of tests/fuzz (tools/fuzz.sh): clang only; every
-# library is built with the fuzzer's coverage instrumentation, ASan and UBSan.
+# target is built with ASan and UBSan, and the libraries the harnesses reach
+# (common, mesh, plot, param; below) with the fuzzer's coverage
+# instrumentation too. The same build serves the sanitized test stage
+# (tools/test_sanitized.sh): the instrumentation's callbacks are in the ASan
+# runtime, and the GPU modules and the tests stay uninstrumented, so the
+# tests run at ASan's speed.
 option(MESHWAVE_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang)" OFF)
 if(MESHWAVE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "MESHWAVE_FUZZ needs clang (CXX=clang++): libFuzzer is part of clang")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -96,6 +100,11 @@ find_package(kissfft CONFIG REQUIRED COMPONENTS SHARED)  # Debian ships only the
 meshwave_module(fourier DEPS meshwave_gpu meshwave_wavelet meshwave_synth kissfft::kissfft-float)
 meshwave_module(pipeline DEPS meshwave_fourier meshwave_synth meshwave_proxy meshwave_sampling meshwave_wavelet meshwave_generate)
 meshwave_module(render DEPS meshwave_gpu meshwave_mesh meshwave_plot)
+if(MESHWAVE_FUZZ)
+  foreach(fuzzed meshwave_common meshwave_mesh meshwave_plot meshwave_param)
+    target_compile_options(${fuzzed} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
+endif()
 
 # ---- the public library: one shared libmeshwave.so -------------------------
 # host/api implements include/meshwave/meshwave.h over the modules, which

@@ -182,7 +182,9 @@ double largest_dihedral_change(const Mesh& mesh, std::span<const glm::dvec3> aft
       faces_of_edge[{std::min(a, b), std::max(a, b)}].push_back(f);
     }
   double largest = 0;
-  for (const auto& [edge, faces] : faces_of_edge) {
+  for (const auto& entry : faces_of_edge) {
+    const auto& edge = entry.first;
+    const auto& faces = entry.second;  // a plain reference: clang 14 lambdas cannot capture bindings
     if (faces.size() != 2) continue;
     if (glm::length(after[edge.first] - mesh.positions[edge.first]) <= moved ||
         glm::length(after[edge.second] - mesh.positions[edge.second]) <= moved)

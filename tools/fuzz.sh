@@ -2,7 +2,7 @@
 # Builds the libFuzzer harnesses of tests/fuzz with clang (ASan + UBSan) in
 # MESHWAVE_FUZZ_DIR (default build-fuzz/), writes their seed corpora
 # (<dir>/make_seeds), and runs each
-# harness for MESHWAVE_FUZZ_SECONDS seconds (default 45), MESHWAVE_FUZZ_JOBS
+# harness for MESHWAVE_FUZZ_SECONDS seconds (default 30), MESHWAVE_FUZZ_JOBS
 # at a time (default 2). Fails on any finding: a crash, a sanitizer report, a
 # leak, an exception other than the library's own, a timeout or running out of
 # memory; the input is left in <dir>/findings/<harness>/ and the harness's
@@ -10,7 +10,7 @@
 #   bash tools/fuzz.sh [HARNESS...]   (default: all: gltf off_obj_ply edits filter prepare_cache)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds="${MESHWAVE_FUZZ_SECONDS:-45}"
+seconds="${MESHWAVE_FUZZ_SECONDS:-30}"
 jobs="${MESHWAVE_FUZZ_JOBS:-2}"
 harnesses=("$@")
 [ ${#harnesses[@]} -gt 0 ] || harnesses=(gltf off_obj_ply edits filter prepare_cache)

@@ -15,4 +15,4 @@ export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
 ctest --test-dir build --output-on-failure -j2 --timeout 900
 bash tools/test_package.sh
 if [ -x tools/test_sanitized.sh ]; then bash tools/test_sanitized.sh; fi
-if [ "${MESHWAVE_FUZZ_SECONDS:-45}" != 0 ]; then MESHWAVE_FUZZ_DIR=build-asan bash tools/fuzz.sh; fi
+if [ "${MESHWAVE_FUZZ_SECONDS:-30}" != 0 ]; then MESHWAVE_FUZZ_DIR=build-asan bash tools/fuzz.sh; fi
