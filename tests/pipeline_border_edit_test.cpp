@@ -35,25 +35,33 @@ struct FarField {
   std::size_t vertices = 0;
 };
 
+// Where distances are measured: in the parameterization's uv (the issue's
+// measure), or in the sampling grid's index space, where the transform works
+// and its filters' reach is a number of samples (the same as uv for regular
+// sampling; under adaptive sampling, uniform on the surface).
+enum class Distances { uv, grid };
+
 // Moves proxy vertex `moved` by `lift` along z and measures the RMS move of
-// the mesh's vertices farther than kFarDistance in uv from its proxy ring,
+// the mesh's vertices farther than kFarDistance from its proxy ring,
 // against the same filter with the proxy unmoved (a filter that changes f_M
 // moves the whole mesh; only the edit's own spread is measured).
-FarField far_field(EditSession& s, uint32_t moved, double lift) {
+FarField far_field(EditSession& s, uint32_t moved, double lift, Distances distances = Distances::uv) {
   const auto& proxy = s.proxy();
-  double reach = 0;  // uv radius of the proxy triangles around the vertex
+  const std::vector<glm::dvec2> grid = s.vertex_grid_coordinates();
+  const std::vector<glm::dvec2>& uv = distances == Distances::uv ? s.parameterization().uv : grid;
+  auto at = [&](uint32_t proxy_vertex) { return uv[proxy.original_vertex[proxy_vertex]]; };
+  double reach = 0;  // radius of the proxy triangles around the vertex
   for (const glm::uvec3& t : proxy.mesh.triangles)
     if (t.x == moved || t.y == moved || t.z == moved)
-      for (int k = 0; k < 3; ++k) reach = std::max(reach, glm::length(proxy.uv[t[k]] - proxy.uv[moved]));
+      for (int k = 0; k < 3; ++k) reach = std::max(reach, glm::length(at(t[k]) - at(moved)));
   std::vector<glm::dvec3> positions = proxy.mesh.positions;
   const std::vector<glm::dvec3> still = s.edit(positions);
   positions[moved].z += lift;
   const std::vector<glm::dvec3> out = s.edit(positions);
   FarField f;
   double squares = 0;
-  const auto& uv = s.parameterization().uv;
   for (std::size_t v = 0; v < out.size(); ++v) {
-    if (glm::length(uv[v] - proxy.uv[moved]) <= reach + kFarDistance) continue;
+    if (glm::length(uv[v] - at(moved)) <= reach + kFarDistance) continue;
     const double d = glm::length(out[v] - still[v]);
     squares += d * d;
     ++f.vertices;
@@ -62,28 +70,37 @@ FarField far_field(EditSession& s, uint32_t moved, double lift) {
   return f;
 }
 
-// A proxy vertex on the middle of the square's bottom side, and the one
-// nearest the centre.
+// A proxy vertex on the middle of the square's bottom side (or, where the
+// decimation kept none there but the corners, of the first other side that
+// has one), and the one nearest the centre.
 void pick_vertices(const EditSession& s, uint32_t& border, uint32_t& interior) {
   const auto& uv = s.proxy().uv;
-  double best_border = 1e9, best_interior = 1e9;
+  double best_interior = 1e9;
   for (uint32_t i = 0; i < uv.size(); ++i) {
-    const double db = uv[i].y < 1e-9 ? std::abs(uv[i].x - 0.5) : 1e9;
     const double di = glm::length(uv[i] - glm::dvec2(0.5));
-    if (db < best_border) best_border = db, border = i;
     if (di < best_interior) best_interior = di, interior = i;
   }
-  ASSERT_LT(best_border, 0.4) << "no proxy vertex on the bottom side";
+  // Sides as (coordinate that is fixed, its value): bottom, left, top, right.
+  const std::pair<int, double> sides[] = {{1, 0.0}, {0, 0.0}, {1, 1.0}, {0, 1.0}};
+  for (const auto& [fixed, value] : sides) {
+    double best_border = 1e9;
+    for (uint32_t i = 0; i < uv.size(); ++i) {
+      const double db = std::abs(uv[i][fixed] - value) < 1e-9 ? std::abs(uv[i][1 - fixed] - 0.5) : 1e9;
+      if (db < best_border) best_border = db, border = i;
+    }
+    if (best_border < 0.4) return;
+  }
+  FAIL() << "no proxy vertex on a side of the square but its corners";
 }
 
 struct Case {
   FarField border, interior;
 };
 
-Case measure(EditSession& s, double lift) {
+Case measure(EditSession& s, double lift, Distances distances = Distances::uv) {
   uint32_t border = 0, interior = 0;
   pick_vertices(s, border, interior);
-  return {far_field(s, border, lift), far_field(s, interior, lift)};
+  return {far_field(s, border, lift, distances), far_field(s, interior, lift, distances)};
 }
 
 pipeline::SessionOptions options_for(const std::string& wavelet, wavelet::BoundaryHandling boundary) {
@@ -166,6 +183,36 @@ TEST(BorderEdit, EveryRealDiscEveryFamilyAndPreset) {
   }
 }
 
+// Adaptive sampling on generated discs of the kinds the real ones are (a
+// bumpy disc, a deep cap whose border the map stretches like the mushroom's
+// skirt, a disc with slivers), the far field
+// measured in the grid's index space, where the filter's reach is a number
+// of samples: under adaptive sampling a uv distance near a stretched border
+// spans few samples (docs/FOURIER.md), so uv is not the space locality is
+// defined in. Runs without ../shared.
+TEST(BorderEdit, GeneratedDiscsUnderAdaptiveSamplingInTheGridsSpace) {
+  struct Generated {
+    const char* name;
+    Mesh mesh;
+  };
+  const Generated discs[] = {{"bumpy disc", generate::bumpy_disc(40, 120, 10, test::seed(21))},
+                             {"deep spherical cap", generate::spherical_cap(24, 72, 0.8 * 3.14159265358979)},
+                             {"sliver disc", generate::sliver_disc(16, 48, 40, test::seed(22))}};
+  for (const Generated& disc : discs) {
+    SCOPED_TRACE(disc.name);
+    pipeline::SessionOptions options = options_for("cdf97", wavelet::BoundaryHandling::odd_extension);
+    options.sampling.mode = sampling::SamplingMode::adaptive;
+    EditSession s(disc.mesh, options);
+    const double diagonal = pipeline::bounding_box_diagonal(s.mesh().positions);
+    const Case g = measure(s, 0.05 * diagonal, Distances::grid);
+    const Case u = measure(s, 0.05 * diagonal);
+    std::printf("%s: far RMS in the grid border %.3g, interior %.3g (in uv %.3g, %.3g; diagonal %.3g)\n",
+                disc.name, g.border.rms, g.interior.rms, u.border.rms, u.interior.rms, diagonal);
+    EXPECT_GT(g.border.vertices, 0u) << disc.name;
+    EXPECT_LE(g.border.rms, kBorderFactor * g.interior.rms + kFloor * diagonal) << disc.name;
+  }
+}
+
 // The default session (adaptive sampling) on the OFF discs.
 TEST(BorderEdit, RealDiscsWithTheDefaultFilterAndAdaptiveSampling) {
   for (const char* name : {"mushroom.off", "nefertiti.off", "mannequin-devil.off"}) {
@@ -176,9 +223,11 @@ TEST(BorderEdit, RealDiscsWithTheDefaultFilterAndAdaptiveSampling) {
     EditSession s(asset.meshes.at(0).mesh, options);
     const double diagonal = pipeline::bounding_box_diagonal(s.mesh().positions);
     const Case c = measure(s, 0.05 * diagonal);
-    std::printf("%s: far RMS border %.3g, interior %.3g (diagonal %.3g)\n", name, c.border.rms,
-                c.interior.rms, diagonal);
+    const Case g = measure(s, 0.05 * diagonal, Distances::grid);
+    std::printf("%s: far RMS border %.3g, interior %.3g in uv; %.3g and %.3g in the grid (diagonal %.3g)\n",
+                name, c.border.rms, c.interior.rms, g.border.rms, g.interior.rms, diagonal);
     EXPECT_LE(c.border.rms, kBorderFactor * c.interior.rms + kFloor * diagonal) << name;
+    EXPECT_LE(g.border.rms, kBorderFactor * g.interior.rms + kFloor * diagonal) << name;
   }
 }
 

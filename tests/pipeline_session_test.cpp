@@ -257,6 +257,25 @@ TEST_P(SessionTest, RegionInAnotherWaveletIsBlendedIn) {
   s.set_filter(synth::preset_filter("smooth-deformation"));
 }
 
+// Each vertex in the grid's index space: the square onto itself, its border
+// onto its border (the relaxation keeps border samples on the border), and
+// not the uv where the adaptive grid moved its samples.
+TEST_P(SessionTest, GridCoordinatesMapTheSquareOntoItself) {
+  EditSession& s = session(GetParam());
+  const std::vector<glm::dvec2> grid = s.vertex_grid_coordinates();
+  const std::vector<glm::dvec2>& uv = s.parameterization().uv;
+  ASSERT_EQ(grid.size(), uv.size());
+  double largest_difference = 0;
+  for (std::size_t v = 0; v < grid.size(); ++v) {
+    EXPECT_TRUE(grid[v].x >= -1e-6 && grid[v].x <= 1 + 1e-6 && grid[v].y >= -1e-6 && grid[v].y <= 1 + 1e-6)
+        << "vertex " << v;
+    for (int k = 0; k < 2; ++k)
+      if (uv[v][k] == 0 || uv[v][k] == 1) EXPECT_NEAR(grid[v][k], uv[v][k], 1e-5) << "border vertex " << v;
+    largest_difference = std::max(largest_difference, glm::length(grid[v] - uv[v]));
+  }
+  EXPECT_GT(largest_difference, 1e-3) << "the adaptive grid moved no sample";
+}
+
 TEST_P(SessionTest, RejectsWrongProxyPositions) {
   EditSession& s = session(GetParam());
   std::vector<glm::dvec3> too_few(s.proxy().mesh.positions.size() - 1);
@@ -379,6 +398,17 @@ TEST(SessionKnownAnswer, RotatingTheWholeProxyAgainstTheRigidlyRotatedMesh) {
     EXPECT_GE(error, r.low) << r.name;
     EXPECT_GT(pipeline::max_displacement(s.mesh().positions, out), 0.5) << r.name;
   }
+}
+
+// Under regular sampling the grid's index space is the uv (float rounding of
+// the location aside).
+TEST(SessionKnownAnswer, GridCoordinatesAreTheUvUnderRegularSampling) {
+  EditSession& s = sheet_session();
+  const std::vector<glm::dvec2> grid = s.vertex_grid_coordinates();
+  double worst = 0;
+  for (std::size_t v = 0; v < grid.size(); ++v)
+    worst = std::max(worst, glm::length(grid[v] - s.parameterization().uv[v]));
+  EXPECT_LE(worst, 1e-5);
 }
 
 // Local frames (SessionOptions::frames, issue 19 "Rotations"): the details

@@ -95,9 +95,9 @@ nlohmann::json comparison_json(const pipeline::FourierComparison& c) {
 }
 
 void print_comparison(const char* what, const pipeline::FourierComparison& c, double far_distance,
-                      std::size_t vertices) {
-  std::printf("%sfar vertices (> %.2f in uv from the edit): %zu of %zu\n", what, far_distance, c.far_vertices,
-              vertices);
+                      const char* far_in, std::size_t vertices) {
+  std::printf("%sfar vertices (> %.2f in %s from the edit): %zu of %zu\n", what, far_distance, far_in,
+              c.far_vertices, vertices);
   std::printf("  wavelets: max move %.3g, far max %.3g, far RMS %.3g\n", c.wavelet.max_displacement,
               c.wavelet.far_max, c.wavelet.far_rms);
   std::printf("  fourier:  max move %.3g, far max %.3g, far RMS %.3g\n", c.fourier.max_displacement,
@@ -131,11 +131,13 @@ int run_fourier(const Args& args) {
   auto session = session_from(args, asset, loaded, options);
   pipeline::FourierCompareOptions compare;
   compare.far_distance = far_distance;
+  compare.far_in = pipeline::parse_far_distances(args.value_or("far-in", "grid"));
   const std::filesystem::path dir = *output;
   std::filesystem::create_directories(dir);
   nlohmann::json j;
   j["fourier"] = {{"vertices", loaded.mesh.positions.size()},
                   {"far_distance", far_distance},
+                  {"far_in", pipeline::to_string(compare.far_in)},
                   {"filter", filter.name},
                   {"wavelet", session->wavelet()},
                   {"boundary", wavelet::to_string(session->options().boundary)},
@@ -162,8 +164,10 @@ int run_fourier(const Args& args) {
       j["output"] = dir.string();
       print_json(j.dump());
     } else if (!args.flag("quiet")) {
-      print_comparison("border edit: ", at_border, far_distance, loaded.mesh.positions.size());
-      print_comparison("interior edit: ", inside, far_distance, loaded.mesh.positions.size());
+      print_comparison("border edit: ", at_border, far_distance, pipeline::to_string(compare.far_in),
+                       loaded.mesh.positions.size());
+      print_comparison("interior edit: ", inside, far_distance, pipeline::to_string(compare.far_in),
+                       loaded.mesh.positions.size());
     }
     return 0;
   }
@@ -180,7 +184,7 @@ int run_fourier(const Args& args) {
     j["output"] = dir.string();
     print_json(j.dump());
   } else if (!args.flag("quiet")) {
-    print_comparison("", c, far_distance, loaded.mesh.positions.size());
+    print_comparison("", c, far_distance, pipeline::to_string(compare.far_in), loaded.mesh.positions.size());
   }
   return 0;
 }
@@ -188,8 +192,10 @@ int run_fourier(const Args& args) {
 std::vector<OptionSpec> fourier_options() {
   std::vector<OptionSpec> specs = {
       {"output", "DIR", "folder for wavelet.glb, fourier.glb and compare.png"},
-      {"far-distance", "D",
-       "uv distance from the edit beyond which a move counts as spreading (default 0.15)"},
+      {"far-distance", "D", "distance from the edit beyond which a move counts as spreading (default 0.15)"},
+      {"far-in", "uv|grid",
+       "measure that distance in the sampling grid's index space (default), where a filter's reach is a "
+       "number of samples, or in uv (the same under regular sampling; docs/FOURIER.md)"},
       {"up", "y|z", "the world's up axis of the picture (default y)"},
       {"probe", "",
        "instead of --edits/--proxy: lift the proxy vertex nearest the middle of the bottom border, then the "

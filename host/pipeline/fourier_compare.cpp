@@ -67,6 +67,16 @@ FourierComparison::Measures measure(std::span<const glm::dvec3> before, std::spa
 
 }  // namespace
 
+const char* to_string(FarDistances distances) {
+  return distances == FarDistances::grid ? "grid" : "uv";
+}
+
+FarDistances parse_far_distances(const std::string& name) {
+  if (name == "uv") return FarDistances::uv;
+  if (name == "grid") return FarDistances::grid;
+  throw UsageError("unknown distances \"" + name + "\" (choices: uv, grid)");
+}
+
 FourierComparison compare_with_fourier(EditSession& session, std::span<const glm::dvec3> proxy_positions,
                                        const synth::Filter& filter, const FourierCompareOptions& options) {
   if (!(options.far_distance > 0 && options.far_distance < 1))
@@ -109,13 +119,16 @@ FourierComparison compare_with_fourier(EditSession& session, std::span<const glm
   const auto raw_vertex = sampling::gather(vertices_in_grid, grid_triangles, delta);
   double peak = 0;
   for (const glm::dvec3& d : raw_vertex) peak = std::max(peak, glm::length(d));
+  std::vector<glm::dvec2> grid_coordinates;
+  if (options.far_in == FarDistances::grid) grid_coordinates = session.vertex_grid_coordinates();
+  const std::vector<glm::dvec2>& where = options.far_in == FarDistances::grid ? grid_coordinates : uv;
   std::vector<glm::dvec2> support;
   std::vector<glm::dvec3> raw_positions(mesh.positions.size());
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     raw_positions[v] = mesh.positions[v] + raw_vertex[v];
-    if (glm::length(raw_vertex[v]) > 1e-9 * peak) support.push_back(uv[v]);
+    if (glm::length(raw_vertex[v]) > 1e-9 * peak) support.push_back(where[v]);
   }
-  const std::vector<bool> far = far_from(uv, support, options.far_distance);
+  const std::vector<bool> far = far_from(where, support, options.far_distance);
   result.far_vertices = static_cast<std::size_t>(std::count(far.begin(), far.end(), true));
   result.raw = measure(mesh.positions, raw_positions, far);
   const double wavelet_ms = result.wavelet.ms, fourier_ms = result.fourier.ms;

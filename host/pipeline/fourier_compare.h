@@ -4,14 +4,15 @@
 // session's wavelet synthesizer and through the Fourier synthesizer of
 // host/fourier/fourier_edit.h (same dyadic bands, same boundary handling),
 // and each result is measured where the edit should not reach: the vertices
-// farther than `far_distance` (in uv) from every vertex the raw proxy
-// deformation moves. Wavelets are local, so a band-limited synthesis stays
+// farther than `far_distance` from every vertex the raw proxy deformation
+// moves, in uv or in the sampling grid's index space. Wavelets are local, so a band-limited synthesis stays
 // near the handle; a DFT coefficient is a sinusoid over the whole square, so
 // the same gains ring everywhere.
 #pragma once
 
 #include <glm/vec3.hpp>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "host/pipeline/session.h"
@@ -19,8 +20,20 @@
 
 namespace meshwave::pipeline {
 
+// Where "far" is measured.
+enum class FarDistances {
+  uv,    // in the parameterization's uv
+  grid,  // in the sampling grid's index space (EditSession::vertex_grid_coordinates), where a
+         // filter's reach is a number of samples: uv under regular sampling, the surface's own
+         // distances under adaptive sampling
+};
+const char* to_string(FarDistances distances);
+// "uv" or "grid"; throws UsageError naming the choices.
+FarDistances parse_far_distances(const std::string& name);
+
 struct FourierCompareOptions {
-  double far_distance = 0.15;  // uv distance from the raw deformation's support that counts as "far"
+  double far_distance = 0.15;  // distance from the raw deformation's support that counts as "far"
+  FarDistances far_in = FarDistances::grid;  // in which space (docs/FOURIER.md)
 };
 
 struct FourierComparison {

@@ -389,6 +389,20 @@ std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_posi
   return positions;
 }
 
+std::vector<glm::dvec2> EditSession::vertex_grid_coordinates() const {
+  const std::vector<glm::uvec3> triangles = grid_.triangles();
+  const uint32_t n = grid_.resolution;
+  auto index_point = [&](uint32_t sample) { return glm::dvec2(sample % n, sample / n) / double(n - 1); };
+  std::vector<glm::dvec2> coordinates(vertices_in_grid_.size());
+  for (std::size_t v = 0; v < coordinates.size(); ++v) {
+    const sampling::Location& at = vertices_in_grid_[v];
+    const glm::uvec3& t = triangles[at.triangle];
+    coordinates[v] = double(at.b0) * index_point(t.x) + double(at.b1) * index_point(t.y) +
+                     double(at.b2) * index_point(t.z);
+  }
+  return coordinates;
+}
+
 // The deformation operator d = T(proxy displacement) is linear, and it keeps
 // constants (the boundary treatment reproduces them, g_D = 1 on the coarsest
 // band). B = T(proxy positions) is therefore the lowpass proxy surface at each

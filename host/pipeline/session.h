@@ -37,6 +37,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <glm/mat3x3.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <map>
 #include <memory>
@@ -137,6 +138,11 @@ class EditSession {
   const Parameterization& parameterization() const { return param_; }
   const Proxy& proxy() const { return proxy_; }
   const sampling::SamplingGrid& grid() const { return grid_; }
+  // Each original vertex in the sampling grid's index space, (column, row) /
+  // (N - 1) in [0, 1]^2: where the transform sees it, the space its filters'
+  // reach (2^K samples) is measured in. The uv themselves for regular
+  // sampling; under adaptive sampling, uniform on the surface.
+  std::vector<glm::dvec2> vertex_grid_coordinates() const;
   const SessionOptions& options() const { return options_; }
   const std::string& wavelet() const { return base_wavelet_; }
   const EditTimings& last_timings() const { return timings_; }
