@@ -245,6 +245,9 @@ PYBIND11_MODULE(meshwave, m) {
            py::arg("proxy_vertices") = 0, py::arg("frames") = "world",
            "A session for a mesh given as arrays: vertices (V, 3) and counter-clockwise triangles (F, 3).")
       .def_property_readonly("mesh", &EditSession::mesh_index, "the mesh's index in its asset")
+      .def_property("frames", &EditSession::frames, &EditSession::set_frames,
+                    "how later edits move the details: \"world\" (in xyz, the paper's synthesis) or "
+                    "\"local\" (turned with the proxy's local frames)")
       .def(
           "positions", [](const EditSession& s) { return points_array(s.positions()); },
           "The mesh's own vertices, (V, 3), in their raw order.")

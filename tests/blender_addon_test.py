@@ -203,6 +203,25 @@ class Grid(unittest.TestCase):
         np.testing.assert_allclose(self.proxy_rest, self.session.session.proxy_positions(), rtol=0, atol=1e-6)
         self.assertIs(bpy.context.view_layer.objects.active, self.proxy)
 
+    def test_local_frames_turn_the_mesh_with_the_proxy(self):
+        # The panel's Frames: "local" turns the grid's bumps with a quarter turn
+        # of the whole proxy (a rigid turn of the mesh), "world" does not.
+        turn = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+        gaps = {}
+        try:
+            for frames in ("local", "world"):
+                self.obj.meshwave.frames = frames
+                set_positions(self.proxy, self.proxy_rest @ turn.T)
+                self.assertEqual(bpy.ops.meshwave.update(filter="identity"), {"FINISHED"})
+                self.assertEqual(self.session.session.frames, frames)
+                gaps[frames] = float(np.abs(positions(self.obj) - self.rest @ turn.T).max()) / diagonal(self.rest)
+        finally:
+            self.obj.meshwave.frames = "world"
+        print(f"quarter turn of the proxy: {gaps['local']:.3g} x diagonal from the rigid turn in local frames, "
+              f"{gaps['world']:.3g} in world frames")
+        self.assertLessEqual(gaps["local"], 1e-4)
+        self.assertGreater(gaps["world"], 1e-3)
+
     def moved_proxy(self, k=None, lift=0.2):
         p = self.proxy_rest.copy()
         k = int(np.argmin(np.linalg.norm(p[:, :2], axis=1))) if k is None else k

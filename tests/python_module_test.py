@@ -256,6 +256,16 @@ class Api(Fixture):
             errors[frames] = np.abs(out - self.vertices @ turn.T).max() / diagonal(self.vertices)
         self.assertLess(errors["local"], 1e-9)
         self.assertGreater(errors["world"], 1e-3)
+        # The frames of a prepared session can change between edits.
+        session = meshwave.EditSession(self.vertices, self.triangles, resolution=64, sampling="regular",
+                                       backend="cpu")
+        self.assertEqual(session.frames, "world")
+        session.frames = "local"
+        self.assertEqual(session.frames, "local")
+        out = session.edit(session.proxy_positions() @ turn.T, filter="identity")
+        self.assertLess(np.abs(out - self.vertices @ turn.T).max() / diagonal(self.vertices), 1e-9)
+        with self.assertRaises(meshwave.UsageError):
+            session.frames = "tangent"
         with self.assertRaises(meshwave.UsageError) as raised:
             meshwave.EditSession(self.vertices, self.triangles, resolution=64, frames="tangent")
         self.assertIn("world, local", str(raised.exception))

@@ -306,6 +306,14 @@ int EditSession::mesh_index() const {
   return impl_->loaded->index;
 }
 
+void EditSession::set_frames(const std::string& frames) {
+  impl_->session->set_frames(pipeline::parse_edit_frames(frames));
+}
+
+std::string EditSession::frames() const {
+  return pipeline::to_string(impl_->session->options().frames);
+}
+
 std::vector<Vec3> EditSession::positions() const {
   return to_api(raw_positions(*impl_->loaded));
 }

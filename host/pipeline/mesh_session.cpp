@@ -317,6 +317,12 @@ void MeshSession::set_edit_backend(Backend backend) {
     if (s) s->set_edit_backend(backend);
 }
 
+void MeshSession::set_frames(EditFrames frames) {
+  options_.frames = frames;
+  for (auto& s : sessions_)
+    if (s) s->set_frames(frames);
+}
+
 uint32_t MeshSession::relaxation_iterations() const {
   uint32_t sum = 0;
   for (const auto& s : sessions_)

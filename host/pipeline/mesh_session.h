@@ -133,6 +133,8 @@ class MeshSession {
   std::vector<glm::dvec3> edit(std::span<const glm::dvec3> proxy_positions, const synth::Filter& filter);
 
   void set_edit_backend(Backend backend);
+  // How later edits move the details, in every part (SessionOptions::frames).
+  void set_frames(EditFrames frames);
   const Mesh& mesh() const { return mesh_; }
   const PreparedMesh& prepared() const { return prepared_; }
   // The session of part k (null when the part is not edited).

@@ -118,6 +118,10 @@ class MESHWAVE_API EditSession {
 
   // The mesh's index in its asset (0 for arrays).
   int mesh_index() const;
+  // How later edits move the details: "world" or "local"
+  // (EditSessionOptions::frames). Throws UsageError naming the choices.
+  void set_frames(const std::string& frames);
+  std::string frames() const;
   // The mesh's own vertices, in their raw order.
   std::vector<Vec3> positions() const;
   // The (welded) proxy: its vertices, which edit() moves, and its triangles.

@@ -208,9 +208,10 @@ class Session:
             positions = positions @ m[:3, :3].T + m[:3, 3]
         return positions
 
-    def update(self, obj, proxy, filter_spec, shape_key=None):
-        """Runs the edit for the proxy's current positions and writes the result
-        into the object's mesh. Returns the timing (seconds)."""
+    def update(self, obj, proxy, filter_spec, shape_key=None, frames="world"):
+        """Runs the edit for the proxy's current positions, the details moved in
+        `frames` ("world" or "local"), and writes the result into the object's
+        mesh. Returns the timing (seconds)."""
         if len(obj.data.vertices) != self.vertex_count:
             raise AddonError(f"{obj.name!r} has {len(obj.data.vertices)} vertices, {self.vertex_count} when "
                              f"prepared: prepare it again")
@@ -219,6 +220,8 @@ class Session:
         start = time.perf_counter()
         positions = self.proxy_in_object_space(obj, proxy)
         read = time.perf_counter()
+        if self.session.frames != frames:
+            self.session.frames = frames
         result = self.session.edit(positions, filter=filter_spec)
         edited = time.perf_counter()
         write_positions(obj.data, result, shape_key)

@@ -50,7 +50,7 @@ def run_live(session, obj, proxy):
             _schedule(wait)
             return False
         session.pending = False
-        session.update(obj, proxy, live_filter(obj), engine.write_target(obj))
+        session.update(obj, proxy, live_filter(obj), engine.write_target(obj), frames=obj.meshwave.frames)
         session.live_error = ""
         return True
     except Exception as e:  # a handler must not raise into Blender's update loop

@@ -59,6 +59,13 @@ class MeshwaveSettings(bpy.types.PropertyGroup):
         name="Sampling", description="Sampling of the parameterization (docs/SAMPLING.md); applies at the next "
                                      "Prepare",
         items=[(s, s, "") for s in engine.SAMPLINGS], default="adaptive")
+    frames: EnumProperty(
+        name="Frames", description="How the mesh's details move with the proxy (docs/FILTERS.md \"Frames\")",
+        items=[("world", "World", "Added in xyz, as the paper's synthesis does: turned proxy parts move "
+                                  "their details without turning them"),
+               ("local", "Local", "Turned with the proxy's local frames: a rigid motion of the proxy moves "
+                                  "the mesh rigidly (bending, turning parts)")],
+        default="world")
     filter_mode: EnumProperty(
         name="Filter", description="How an update carries the proxy's move to the mesh (docs/FILTERS.md)",
         items=[("smooth-deformation", "Smooth deformation", "The move, without the proxy's creases; details kept"),
@@ -304,7 +311,8 @@ class MESHWAVE_OT_update(bpy.types.Operator):
     def execute(self, context):
         try:
             obj, proxy, session = target_and_session(context)
-            timing = session.update(obj, proxy, resolve_filter(self.filter), engine.write_target(obj))
+            timing = session.update(obj, proxy, resolve_filter(self.filter), engine.write_target(obj),
+                                    frames=obj.meshwave.frames)
         except Exception as e:
             self.report({"ERROR"}, engine.error_text(e))
             return {"CANCELLED"}
@@ -400,6 +408,7 @@ class VIEW3D_PT_meshwave(bpy.types.Panel):
         box.label(text=f"{session.vertex_count} vertices, proxy {session.proxy_count}")
 
         box = layout.box()
+        box.prop(settings, "frames", expand=True)
         box.prop(settings, "filter_mode")
         if settings.filter_mode == "CUSTOM":
             col = box.column(align=True)
