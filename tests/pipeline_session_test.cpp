@@ -270,7 +270,9 @@ TEST_P(SessionTest, GridCoordinatesMapTheSquareOntoItself) {
     EXPECT_TRUE(grid[v].x >= -1e-6 && grid[v].x <= 1 + 1e-6 && grid[v].y >= -1e-6 && grid[v].y <= 1 + 1e-6)
         << "vertex " << v;
     for (int k = 0; k < 2; ++k)
-      if (uv[v][k] == 0 || uv[v][k] == 1) EXPECT_NEAR(grid[v][k], uv[v][k], 1e-5) << "border vertex " << v;
+      if (uv[v][k] == 0 || uv[v][k] == 1) {
+        EXPECT_NEAR(grid[v][k], uv[v][k], 1e-5) << "border vertex " << v;
+      }
     largest_difference = std::max(largest_difference, glm::length(grid[v] - uv[v]));
   }
   EXPECT_GT(largest_difference, 1e-3) << "the adaptive grid moved no sample";

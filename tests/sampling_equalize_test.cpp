@@ -120,10 +120,18 @@ TEST(SamplingEqualizeTest, FlowFindsTheKnownEqualAreaGrid) {
       const glm::dvec2 expected(sheet.inverse(x * cell), y * cell);
       const double error = std::max(std::abs(grid.uv[i].x - expected.x), std::abs(grid.uv[i].y - expected.y));
       if (error > max_error) max_error = error, worst = i;
-      if (x == 0) EXPECT_EQ(grid.uv[i].x, 0.0) << i;
-      if (x == n - 1) EXPECT_EQ(grid.uv[i].x, 1.0) << i;
-      if (y == 0) EXPECT_EQ(grid.uv[i].y, 0.0) << i;
-      if (y == n - 1) EXPECT_EQ(grid.uv[i].y, 1.0) << i;
+      if (x == 0) {
+        EXPECT_EQ(grid.uv[i].x, 0.0) << i;
+      }
+      if (x == n - 1) {
+        EXPECT_EQ(grid.uv[i].x, 1.0) << i;
+      }
+      if (y == 0) {
+        EXPECT_EQ(grid.uv[i].y, 0.0) << i;
+      }
+      if (y == n - 1) {
+        EXPECT_EQ(grid.uv[i].y, 1.0) << i;
+      }
     }
   std::printf("largest distance from the known grid: %.3f cells at node %zu\n", max_error / cell, worst);
   EXPECT_LT(max_error, 0.1 * cell) << "node " << worst;

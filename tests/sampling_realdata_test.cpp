@@ -77,7 +77,9 @@ TEST_P(SamplingRealDataTest, AdaptiveConvergesAtWorkingResolutions) {
     EXPECT_LE(m.uniformity, 0.01) << "N = " << n;
     EXPECT_LE(m.uniformity, regular.uniformity + 1e-4) << "N = " << n;  // flat: both ~1e-6
     EXPECT_EQ(m.folded_cells, 0u) << "N = " << n;
-    if (n == 256) EXPECT_LT(grid.ms, 9000.0);
+    if (n == 256) {
+      EXPECT_LT(grid.ms, 9000.0);
+    }
   }
 }
 
