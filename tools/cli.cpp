@@ -1,5 +1,6 @@
 #include "tools/cli.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -158,6 +159,13 @@ std::array<uint32_t, 4> parse_corners(const std::string& option, const std::stri
   }
   if (k != 4) throw UsageError(usage);
   return corners;
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t m = values.size() / 2;
+  return values.size() % 2 ? values[m] : 0.5 * (values[m - 1] + values[m]);
 }
 
 }  // namespace meshwave::cli

@@ -96,4 +96,8 @@ struct BenchRegistrar {
   explicit BenchRegistrar(BenchStage stage) { register_bench_stage(std::move(stage)); }
 };
 
+// The median of a stage's timed runs (the mean of the middle two for an even
+// count; 0 for none): the one figure every `bench` stage reports.
+double median(std::vector<double> values);
+
 }  // namespace meshwave::cli

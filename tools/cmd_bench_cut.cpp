@@ -18,11 +18,6 @@
 namespace meshwave::cli {
 namespace {
 
-double median_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
-}
-
 int bench_cut(const Args& args) {
   const int runs = int(std::max(1LL, args.int_or("runs", 5)));
   std::vector<std::pair<std::string, Mesh>> meshes;
@@ -63,7 +58,7 @@ int bench_cut(const Args& args) {
         build_proxy(cut.disc, param, proxy_options);
         proxy_ms.push_back(watch.ms());
       }
-      const double c = median_of(cut_ms), p = median_of(param_ms), x = median_of(proxy_ms);
+      const double c = median(cut_ms), p = median(param_ms), x = median(proxy_ms);
       results.push_back({{"mesh", name},
                          {"part", k},
                          {"vertices", part.part.mesh.positions.size()},

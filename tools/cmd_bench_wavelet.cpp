@@ -28,12 +28,6 @@
 namespace meshwave::cli {
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
 // CPU time of the whole process (every thread), ms.
 double process_cpu_ms() {
   timespec t{};

@@ -82,12 +82,6 @@ const CommandRegistrar registrar({
 
 // ---- bench --stage edit --------------------------------------------------------
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
 int run_edit_bench(const Args& args) {
   set_progress_enabled(!args.flag("quiet") && !args.flag("json"));
   if (args.positional().empty())

@@ -287,11 +287,6 @@ double thread_cpu_ms() {
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
-}
-
 int bench_param(const Args& args) {
   const uint32_t n = uint32_t(args.int_or("vertices", 100000));
   const int runs = int(std::max(1LL, args.int_or("runs", 3)));
