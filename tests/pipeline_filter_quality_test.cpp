@@ -196,6 +196,57 @@ TEST(FilterQuality, ACoarseCreaseIsRoundedEvenly) {
   EXPECT_GT(beside, 0.1 * on_crease);
 }
 
+// A cap of height 0.3 whose rim is a tanh step 0.012 wide at radius 0.8 of a
+// unit disc, meshed as a polar grid whose rings are packed at the rim (24 of
+// 44 rings in 0.7..0.9, 5e-3 apart, 0.03 along the steep wall; 160
+// segments): locally refined toward a crease, finer than the grid across the
+// rim and coarser along it. Smoothing must lower its curvature energy, more
+// as K grows. Measured on this mesh with the filter's change summed over the
+// grid samples that fall in each vertex's star: x0.88 at K = 2 and x0.97 at
+// K = 3; read by quadrature: x0.79 and x0.59 (docs/FILTERS.md has the finer
+// graded_rim.off: x0.98 / x1.60 before, x0.77 / x0.57 now).
+Mesh graded_rim() {
+  std::vector<double> radii;
+  for (int i = 1; i <= 14; ++i) radii.push_back(0.7 * i / 15.0);
+  for (int i = 0; i <= 24; ++i) radii.push_back(0.7 + 0.2 * i / 24.0);
+  for (int i = 1; i <= 5; ++i) radii.push_back(0.9 + 0.1 * i / 5.0);
+  const uint32_t segments = 160;
+  auto place = [](double x, double y) {
+    return glm::dvec3(x, y, 0.15 * (1 - std::tanh((std::hypot(x, y) - 0.8) / 0.012)));
+  };
+  Mesh m;
+  m.positions.push_back(place(0, 0));
+  for (double r : radii)
+    for (uint32_t j = 0; j < segments; ++j) {
+      const double a = 2 * std::numbers::pi * j / segments;
+      m.positions.push_back(place(r * std::cos(a), r * std::sin(a)));
+    }
+  for (uint32_t j = 0; j < segments; ++j) m.triangles.push_back({0, 1 + j, 1 + (j + 1) % segments});
+  for (uint32_t i = 0; i + 1 < radii.size(); ++i)
+    for (uint32_t j = 0; j < segments; ++j) {
+      const uint32_t a = 1 + i * segments + j, b = 1 + i * segments + (j + 1) % segments;
+      m.triangles.push_back({a, a + segments, b + segments});
+      m.triangles.push_back({a, b + segments, b});
+    }
+  return m;
+}
+
+TEST(FilterQuality, AGradedRimIsSmoothedWithoutRipples) {
+  EditSession s(graded_rim(), options());
+  const double diagonal = pipeline::bounding_box_diagonal(s.mesh().positions);
+  double previous = 1.0;
+  for (int k = 2; k <= 3; ++k) {
+    const std::string preset = "smooth-details=" + std::to_string(k);
+    const SurfaceChange change = filtered(s, preset);
+    print("graded rim", preset, change, diagonal);
+    std::printf("  curvature energy x%.3g\n", change.curvature_energy_ratio);
+    EXPECT_EQ(change.folded, 0u) << preset;
+    EXPECT_LT(change.curvature_energy_ratio, previous) << preset;
+    previous = change.curvature_energy_ratio;
+  }
+  EXPECT_LT(previous, 0.8);
+}
+
 // ---- the filters' gains against an independent expectation ------------------
 //
 // The filter stage as the edit session runs it on the samples (analyse: odd

@@ -167,6 +167,9 @@ inline nlohmann::json surface_change_json(const SurfaceChange& change) {
           {"roughness_before", change.roughness_before},
           {"roughness_after", change.roughness_after},
           {"roughness_ratio", change.roughness_ratio},
+          {"curvature_energy_before", change.curvature_energy_before},
+          {"curvature_energy_after", change.curvature_energy_after},
+          {"curvature_energy_ratio", change.curvature_energy_ratio},
           {"rms_move", change.rms_move}};
 }
 

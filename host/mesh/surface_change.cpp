@@ -29,6 +29,33 @@ double roughness(const Mesh& mesh, const VertexAdjacency& adjacency) {
   return energy;
 }
 
+double curvature_energy(const Mesh& mesh, const VertexAdjacency& adjacency) {
+  const std::size_t n = mesh.positions.size();
+  std::vector<glm::dvec3> laplacian(n, glm::dvec3(0.0));
+  std::vector<double> area(n, 0.0);
+  for (const glm::uvec3& t : mesh.triangles) {
+    const glm::dvec3 p[3] = {mesh.positions[t.x], mesh.positions[t.y], mesh.positions[t.z]};
+    const double doubled_area = glm::length(glm::cross(p[1] - p[0], p[2] - p[0]));
+    if (!(doubled_area > 0)) continue;
+    for (int k = 0; k < 3; ++k) {
+      // The corner k is opposite the edge (i, j): its cotangent weighs that edge.
+      const int i = (k + 1) % 3, j = (k + 2) % 3;
+      const double cot = glm::dot(p[i] - p[k], p[j] - p[k]) / doubled_area;
+      laplacian[t[i]] += 0.5 * cot * (p[j] - p[i]);
+      laplacian[t[j]] += 0.5 * cot * (p[i] - p[j]);
+      area[t[k]] += doubled_area / 6.0;
+    }
+  }
+  const std::vector<glm::dvec3> normals = angle_weighted_normals(mesh);
+  double energy = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (adjacency.on_boundary[v] || !(area[v] > 0)) continue;
+    const double along = glm::dot(laplacian[v], normals[v]);
+    energy += along * along / area[v];
+  }
+  return energy;
+}
+
 SurfaceChange measure_surface_change(const Mesh& before, std::span<const glm::dvec3> after,
                                      const SurfaceChangeOptions& options) {
   if (after.size() != before.positions.size())
@@ -60,6 +87,11 @@ SurfaceChange measure_surface_change(const Mesh& before, std::span<const glm::dv
   out.roughness_after = roughness(moved, adjacency);
   out.roughness_ratio = out.roughness_before > 0 ? out.roughness_after / out.roughness_before
                                                  : (out.roughness_after > 0 ? INFINITY : 1.0);
+  out.curvature_energy_before = curvature_energy(before, adjacency);
+  out.curvature_energy_after = curvature_energy(moved, adjacency);
+  out.curvature_energy_ratio = out.curvature_energy_before > 0
+                                   ? out.curvature_energy_after / out.curvature_energy_before
+                                   : (out.curvature_energy_after > 0 ? INFINITY : 1.0);
   double squares = 0;
   for (std::size_t v = 0; v < after.size(); ++v) {
     const double d = glm::length(after[v] - before.positions[v]);

@@ -9,6 +9,14 @@
 //   over the interior vertices, sum_v ((mean of v's neighbours - v) . n_v)^2,
 //   n_v the angle-weighted vertex normal of that state. A smoothing filter
 //   should lower it; its ratio after / before is reported.
+// - curvature energy: the same over the cotangent Laplacian, sum_v
+//   |L_cot x_v|^2 / A_v (L_cot x_v = 1/2 sum_j (cot a_ij + cot b_ij)
+//   (x_j - x_v) ~ 2 H_v n_v A_v, A_v a third of the incident triangles'
+//   area): 4 x the integral of the squared mean curvature, whatever the
+//   meshing. The uniform Laplacian's normal part is about the curvature
+//   times the squared edge length, so on a mesh graded toward a crease a
+//   smoothing that spreads the crease's bend onto coarser rows raises the
+//   roughness while this energy falls (docs/FILTERS.md, mushroom.off).
 #pragma once
 
 #include <cstdint>
@@ -34,8 +42,11 @@ struct SurfaceChange {
   double roughness_before = 0;
   double roughness_after = 0;
   double roughness_ratio = 1;  // after / before (1 when both are 0)
-  double max_move = 0;         // largest vertex displacement
-  double rms_move = 0;         // root mean square vertex displacement
+  double curvature_energy_before = 0;
+  double curvature_energy_after = 0;
+  double curvature_energy_ratio = 1;  // after / before (1 when both are 0)
+  double max_move = 0;                // largest vertex displacement
+  double rms_move = 0;                // root mean square vertex displacement
 };
 
 // `after` holds one position per vertex of `before`. Throws InputError on a
@@ -47,5 +58,9 @@ SurfaceChange measure_surface_change(const Mesh& before, std::span<const glm::dv
 // adjacency of the same connectivity.
 double roughness(const Mesh& mesh);
 double roughness(const Mesh& mesh, const VertexAdjacency& adjacency);
+
+// The curvature energy of one state (see above), over the interior vertices
+// of `adjacency` (the same connectivity); degenerate triangles add nothing.
+double curvature_energy(const Mesh& mesh, const VertexAdjacency& adjacency);
 
 }  // namespace meshwave

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "host/common/errors.h"
+#include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
 #include "host/gpu/resources.h"
@@ -282,50 +283,154 @@ void EditSession::compute_offset() {
   }
   offset_.resize(3 * std::size_t(n) * n);
   wavelet::restrict_to_grid(offset_, offset, n, side_);
-  compute_vertex_offset();
+  compute_vertex_offset(offset);
 }
 
 // The filter's change of M, d = offset_, varies on the grid's scale (a
-// smooth-details filter rounds every crease within 2^K samples). Where the
-// mesh is coarser than the grid, reading d at each vertex alone aliases:
-// on mushroom.off (N = 256, mesh edges 4 grid cells long in uv), a crease
+// smooth-details filter rounds every crease within 2^K samples). Reading d
+// at each vertex alone aliases where the mesh is coarser than the grid: on
+// mushroom.off (N = 256, mesh edges 4 grid cells long in uv), a crease
 // vertex moved 0.018 while its neighbours moved 0.003, and smooth-details=3
-// raised the roughness 5.8x. So each vertex takes d averaged over its
-// footprint: its own point value (weight 1) plus every sample inside its
-// incident triangles weighted by the sample's barycentric coordinate of that
-// vertex (the lumped L2 projection onto the mesh's hat functions). Where the
-// mesh is finer than the grid no sample falls in the star and the point
-// value is used, as before; a constant d is kept exactly.
-void EditSession::compute_vertex_offset() {
+// raised the roughness 5.8x. So each vertex takes d's lumped L2 projection
+// onto the mesh's hat functions, sum_t int_t phi_v d dA / sum_t int_t phi_v
+// dA over its incident triangles t.
+//
+// The integrals are a quadrature, not a sum over the grid samples that fall
+// in the star: each triangle is cut into m x m equal sub-triangles (m its
+// longest edge in grid cells, at least 1) and d is read at their centroids
+// through its Catmull-Rom (bicubic, C1) interpolant in the grid's index
+// space, on the extended signal so that the border has neighbours. Summing
+// the samples that happen to fall in a star gave a weight that jumps with
+// each sample entering or leaving it: on a cap whose rim rings are 5e-3
+// apart and 2.5e-2 long, with samples 7e-3 apart (tools/make_test_surfaces.py
+// graded_rim.off, smooth-details=3, N = 256), every other ring moved
+// further, and the curvature energy rose x1.60 (docs/FILTERS.md). A constant
+// d is kept exactly; a vertex whose triangles are all degenerate takes the
+// point value, and so does a border vertex (below).
+void EditSession::compute_vertex_offset(std::span<const double> extended) {
   vertex_offset_.clear();
   if (offset_.empty()) return;
-  const std::size_t vertices = mesh_.positions.size(), n = grid_.resolution, plane = n * n;
-  std::vector<glm::dvec3> sum(vertices, glm::dvec3(0.0));
-  std::vector<double> weight(vertices, 0.0);
-  // Point values, interpolated as inverse sampling does.
-  std::vector<double> point(3 * vertices);
-  DisplaceOptions displace;
-  displace.resolution = grid_.resolution;
-  displace_at_vertices_cpu<double>(point, vertices_in_grid_, offset_, {}, {}, displace);
-  for (std::size_t v = 0; v < vertices; ++v) {
-    sum[v] = glm::dvec3(point[3 * v], point[3 * v + 1], point[3 * v + 2]);
-    weight[v] = 1.0;
+  const std::size_t vertices = mesh_.positions.size(), n = grid_.resolution;
+  const std::size_t side = std::size_t(side_), extended_plane = side * side, origin = (side - n) / 2;
+  const std::vector<glm::dvec2> unit = vertex_grid_coordinates();
+  std::vector<glm::dvec2> at(vertices);
+  for (std::size_t v = 0; v < vertices; ++v) at[v] = unit[v] * double(n - 1) + glm::dvec2(double(origin));
+  const long long last = static_cast<long long>(side) - 1;
+  auto catmull_rom = [](double t, double w[4]) {
+    const double t2 = t * t, t3 = t2 * t;
+    w[0] = 0.5 * (-t3 + 2 * t2 - t);
+    w[1] = 0.5 * (3 * t3 - 5 * t2 + 2);
+    w[2] = 0.5 * (-3 * t3 + 4 * t2 + t);
+    w[3] = 0.5 * (t3 - t2);
+  };
+  auto value_at = [&](glm::dvec2 p) {
+    const double fx = std::floor(p.x), fy = std::floor(p.y);
+    double wx[4], wy[4];
+    catmull_rom(p.x - fx, wx);
+    catmull_rom(p.y - fy, wy);
+    glm::dvec3 value(0.0);
+    for (int j = 0; j < 4; ++j) {
+      const std::size_t row = std::size_t(std::clamp(static_cast<long long>(fy) - 1 + j, 0ll, last));
+      for (int i = 0; i < 4; ++i) {
+        const std::size_t column = std::size_t(std::clamp(static_cast<long long>(fx) - 1 + i, 0ll, last));
+        const std::size_t k = row * side + column;
+        value += wx[i] * wy[j] *
+                 glm::dvec3(extended[k], extended[extended_plane + k], extended[2 * extended_plane + k]);
+      }
+    }
+    return value;
+  };
+  // Per vertex, the weighted moments of the quadrature points of its star
+  // about the vertex's own place g_v (weights phi_v dA, offsets in grid
+  // cells): the value is the intercept of the weighted least-squares plane
+  // d(g) ~ a + B (g - g_v), so that a star lopsided toward one side (a vertex
+  // between rings 7x apart) reads d at the vertex and not at its star's
+  // centroid. Computed per triangle in parallel over chunks, then summed per
+  // vertex in triangle order (the same result for any thread count).
+  struct Moments {
+    double s = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0;
+    glm::dvec3 r{0.0}, rx{0.0}, ry{0.0};
+    void add(double w, glm::dvec2 o, const glm::dvec3& d) {
+      s += w, sx += w * o.x, sy += w * o.y, sxx += w * o.x * o.x, sxy += w * o.x * o.y, syy += w * o.y * o.y;
+      r += w * d, rx += (w * o.x) * d, ry += (w * o.y) * d;
+    }
+    void add(const Moments& m) {
+      s += m.s, sx += m.sx, sy += m.sy, sxx += m.sxx, sxy += m.sxy, syy += m.syy;
+      r += m.r, rx += m.rx, ry += m.ry;
+    }
+  };
+  const std::size_t triangles = mesh_.triangles.size(), chunk = 1 << 16;
+  std::vector<Moments> per_vertex(vertices), corner(3 * std::min(chunk, triangles));
+  double surface = 0;
+  for (std::size_t first = 0; first < triangles; first += chunk) {
+    const std::size_t count = std::min(chunk, triangles - first);
+    std::fill(corner.begin(), corner.begin() + 3 * count, Moments{});
+    parallel_for(
+        count,
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t i = begin; i < end; ++i) {
+            const glm::uvec3 t = mesh_.triangles[first + i];
+            const double area = 0.5 * glm::length(glm::cross(mesh_.positions[t.y] - mesh_.positions[t.x],
+                                                             mesh_.positions[t.z] - mesh_.positions[t.x]));
+            if (!(area > 0)) continue;
+            const glm::dvec2 g0 = at[t.x], e1 = at[t.y] - g0, e2 = at[t.z] - g0;
+            const double longest = std::max({glm::length(e1), glm::length(e2), glm::length(e2 - e1)});
+            const int m = static_cast<int>(std::clamp(std::ceil(longest), 1.0, 64.0));
+            const double w = area / double(m * m);
+            auto add = [&](double u, double v) {  // a sub-triangle's centroid, at g0 + u e1 + v e2
+              const glm::dvec2 g = g0 + u * e1 + v * e2;
+              const glm::dvec3 d = value_at(g);
+              const double b[3] = {1.0 - u - v, u, v};
+              for (int k = 0; k < 3; ++k) corner[3 * i + k].add(w * b[k], g - at[t[k]], d);
+            };
+            for (int p = 0; p < m; ++p)
+              for (int q = 0; p + q < m; ++q) {
+                add((p + 1.0 / 3.0) / m, (q + 1.0 / 3.0) / m);
+                if (p + q + 1 < m) add((p + 2.0 / 3.0) / m, (q + 2.0 / 3.0) / m);
+              }
+          }
+        },
+        256);
+    for (std::size_t i = 0; i < count; ++i)
+      for (int k = 0; k < 3; ++k) {
+        per_vertex[mesh_.triangles[first + i][k]].add(corner[3 * i + k]);
+        surface += corner[3 * i + k].s;
+      }
   }
-  for (std::size_t i = 0; i < grid_.locations.size(); ++i) {
-    const sampling::Location& l = grid_.locations[i];
-    if (l.triangle == sampling::kNoTriangle || l.triangle >= mesh_.triangles.size()) continue;
-    const double total = double(l.b0) + double(l.b1) + double(l.b2);
-    if (!(total > 0)) continue;
-    const double b[3] = {l.b0 / total, l.b1 / total, l.b2 / total};
-    const glm::dvec3 d(offset_[i], offset_[plane + i], offset_[2 * plane + i]);
-    const glm::uvec3 t = mesh_.triangles[l.triangle];
-    for (int k = 0; k < 3; ++k) {
-      sum[t[k]] += b[k] * d;
-      weight[t[k]] += b[k];
+  // The vertex's own point value joins with the weight of one grid sample's
+  // share of the surface (where the mesh is finer than the grid it leads;
+  // where coarser, the star does).
+  const double sample_share = surface / double((n - 1) * (n - 1));
+  if (adjacency_.offsets.empty()) adjacency_ = vertex_adjacency(mesh_);
+  vertex_offset_.resize(vertices);
+  for (std::size_t v = 0; v < vertices; ++v) {
+    Moments m = per_vertex[v];
+    m.add(sample_share, glm::dvec2(0.0), value_at(at[v]));
+    // The first row of the inverse of the 3 x 3 normal matrix (a tiny ridge on
+    // the slopes); a star too thin for a plane takes the weighted mean.
+    const double ridge = 1e-9 * m.s;
+    const double A = m.s, B = m.sx, C = m.sy, D = m.sxx + ridge, E = m.sxy, G = m.syy + ridge;
+    const double c0 = D * G - E * E, c1 = -(B * G - C * E), c2 = B * E - C * D;
+    const double det = A * c0 + B * c1 + C * c2;
+    if (!adjacency_.on_boundary[v]) {
+      vertex_offset_[v] = det > 1e-10 * A * D * G ? (c0 * m.r + c1 * m.rx + c2 * m.ry) / det : m.r / m.s;
+      continue;
+    }
+    // A border vertex has half a star: a plane would extrapolate across the
+    // border, so only the slope along its side of the square is fitted (the
+    // mean at a corner).
+    const double lo = double(origin), hi = double(origin + n - 1), tolerance = 1e-6;
+    const bool on_x = std::abs(at[v].x - lo) < tolerance || std::abs(at[v].x - hi) < tolerance;
+    const bool on_y = std::abs(at[v].y - lo) < tolerance || std::abs(at[v].y - hi) < tolerance;
+    if (on_x != on_y) {
+      const double st = on_x ? m.sy : m.sx, stt = (on_x ? m.syy : m.sxx) + ridge;
+      const glm::dvec3 rt = on_x ? m.ry : m.rx;
+      const double det1 = m.s * stt - st * st;
+      vertex_offset_[v] = det1 > 1e-10 * m.s * stt ? (stt * m.r - st * rt) / det1 : m.r / m.s;
+    } else {
+      vertex_offset_[v] = m.r / m.s;
     }
   }
-  vertex_offset_.resize(vertices);
-  for (std::size_t v = 0; v < vertices; ++v) vertex_offset_[v] = sum[v] / weight[v];
 }
 
 std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_positions,

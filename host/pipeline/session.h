@@ -167,7 +167,7 @@ class EditSession {
   // when the filter keeps f_M (every g_M = 1).
   void compute_offset();
   // vertex_offset_ from offset_: each vertex's footprint average.
-  void compute_vertex_offset();
+  void compute_vertex_offset(std::span<const double> extended);
   // EditFrames::local: `positions` (M + d on entry) become B' + R (M - B), B the
   // deformation operator applied to the proxy itself, B' = B + d, R each
   // vertex's rotation from B to B'; rotations_ keeps R for the filter's offset.
