@@ -203,8 +203,8 @@ TEST(FilterQuality, ACoarseCreaseIsRoundedEvenly) {
 // rim and coarser along it. Smoothing must lower its curvature energy, more
 // as K grows. Measured on this mesh with the filter's change summed over the
 // grid samples that fall in each vertex's star: x0.88 at K = 2 and x0.97 at
-// K = 3; read by quadrature: x0.79 and x0.59 (docs/FILTERS.md has the finer
-// graded_rim.off: x0.98 / x1.60 before, x0.77 / x0.57 now).
+// K = 3; read by quadrature: x0.79 and x0.57 (docs/FILTERS.md has the finer
+// graded_rim.off: x0.98 / x1.60 before, x0.77 / x0.55 now).
 Mesh graded_rim() {
   std::vector<double> radii;
   for (int i = 1; i <= 14; ++i) radii.push_back(0.7 * i / 15.0);
