@@ -16,9 +16,4 @@ struct Mesh {
   std::vector<glm::uvec3> triangles;   // indices into positions, CCW
 };
 
-// A parameterized mesh: the same connectivity with a uv per vertex in [0,1]^2.
-struct UvMesh {
-  std::vector<glm::dvec2> uv;          // one per vertex of the mesh it belongs to
-};
-
 }  // namespace meshwave
