@@ -7,18 +7,21 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <glm/geometric.hpp>
+#include <numbers>
 #include <random>
 
 #include "host/common/errors.h"
 #include "host/common/parallel.h"
+#include "host/generate/generate.h"
 #include "host/sampling/equalize.h"
 #include "host/sampling/measures.h"
 #include "host/sampling/sample.h"
+#include "host/sampling/surface_io.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave::sampling {
 namespace {
-
 
 TEST(SamplingEqualizeTest, PoissonInvertsTheNeumannLaplacian) {
   std::mt19937 rng(test::seed(1));
@@ -145,6 +148,73 @@ TEST(SamplingEqualizeTest, SameGridForEveryThreadCount) {
   const SamplingGrid one = sample(sheet.surface, options, Backend::cpu);
   setenv("MESHWAVE_THREADS", "3", 1);
   const SamplingGrid three = sample(sheet.surface, options, Backend::cpu);
+  unsetenv("MESHWAVE_THREADS");
+  ASSERT_EQ(one.uv.size(), three.uv.size());
+  std::size_t first = SIZE_MAX;
+  for (std::size_t i = 0; i < one.uv.size() && first == SIZE_MAX; ++i)
+    if (one.uv[i] != three.uv[i]) first = i;
+  EXPECT_EQ(first, SIZE_MAX) << "first differing sample " << first;
+}
+
+// g = a / mean(a) of a grid's chord quads: its smallest and largest value.
+std::pair<double, double> density_ratio_range(const SamplingGrid& grid) {
+  const uint32_t n = grid.resolution;
+  std::vector<double> area;
+  double mean = 0;
+  for (uint32_t y = 0; y + 1 < n; ++y)
+    for (uint32_t x = 0; x + 1 < n; ++x) {
+      const std::size_t a = std::size_t(y) * n + x, b = a + 1, c = a + n + 1, d = a + n;
+      const glm::dvec3 ac = grid.positions[c] - grid.positions[a], bd = grid.positions[d] - grid.positions[b];
+      mean += area.emplace_back(0.5 * glm::length(glm::cross(ac, bd)));
+    }
+  mean /= double(area.size());
+  const auto [lo, hi] = std::minmax_element(area.begin(), area.end());
+  return {*lo / mean, *hi / mean};
+}
+
+// Issue #18's kind of surface without shared data: a sphere cut open at a small hole (a cap of
+// 0.95 pi, "closed-ish"). Its mean-value map puts the hole's rim on the square's border and
+// squeezes the rest of the sphere into the middle, so g = a / mean(a) spans more than four
+// decades on the regular grid (0.0106..159 at N = 128), as on a cut closed scan. The flow's full
+// rounds fold and its damped ones raise the criterion at every step, so before the hard rounds
+// (EqualizeOptions::fold_clip) it kept none (0.774 at N = 128, then the relaxation ran).
+TEST(SamplingEqualizeTest, FlowEqualizesASurfaceWhoseDensitySpansDecades) {
+  const SampledSurface surface =
+      parameterized_surface(generate::spherical_cap(48, 96, 0.95 * std::numbers::pi));
+  for (uint32_t n : {128u, 256u}) {
+    SamplingOptions options;
+    options.resolution = n;
+    SamplingOptions regular_options = options;
+    regular_options.mode = SamplingMode::regular;
+    const SamplingGrid regular = sample(surface, regular_options, Backend::cpu);
+    const auto [lo, hi] = density_ratio_range(regular);
+    const SamplingGrid grid = sample(surface, options, Backend::cpu);
+    const SamplingMeasures m = measure(surface, grid, false);
+    const SamplingMeasures m_regular = measure(surface, regular, false);
+    std::printf(
+        "cap 0.95 pi N = %u: g %.4g..%.4g, uniformity regular %.4f, flow %.4f, %u rounds and sweeps, %.0f "
+        "ms\n",
+        n, lo, hi, m_regular.uniformity, m.uniformity, grid.iterations(), grid.ms);
+    EXPECT_GT(hi / lo, 1e3) << "N = " << n;
+    ASSERT_FALSE(grid.levels.empty());
+    EXPECT_EQ(grid.levels.back().method, LevelMethod::flow) << "N = " << n << ": the relaxation ran";
+    EXPECT_TRUE(grid.converged) << "N = " << n;
+    EXPECT_LE(m.uniformity, options.epsilon) << "N = " << n;
+    EXPECT_LT(m.uniformity, m_regular.uniformity) << "N = " << n;
+    EXPECT_EQ(m.folded_cells, 0u) << "N = " << n;
+  }
+}
+
+// The hard rounds (clipped fields, the fold guard) give the same grid for every thread count too.
+TEST(SamplingEqualizeTest, SameGridForEveryThreadCountWhereTheDensitySpansDecades) {
+  const SampledSurface surface =
+      parameterized_surface(generate::spherical_cap(48, 96, 0.95 * std::numbers::pi));
+  SamplingOptions options;
+  options.resolution = 128;
+  setenv("MESHWAVE_THREADS", "1", 1);
+  const SamplingGrid one = sample(surface, options, Backend::cpu);
+  setenv("MESHWAVE_THREADS", "3", 1);
+  const SamplingGrid three = sample(surface, options, Backend::cpu);
   unsetenv("MESHWAVE_THREADS");
   ASSERT_EQ(one.uv.size(), three.uv.size());
   std::size_t first = SIZE_MAX;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <map>
 
+#include "host/mesh/cut.h"
+#include "host/mesh/io.h"
 #include "host/sampling/measures.h"
 #include "host/sampling/sample.h"
 #include "host/sampling/surface_io.h"
@@ -76,6 +78,44 @@ TEST_P(SamplingRealDataTest, AdaptiveConvergesAtWorkingResolutions) {
     EXPECT_TRUE(grid.converged) << "N = " << n;
     EXPECT_LE(m.uniformity, 0.01) << "N = " << n;
     EXPECT_LE(m.uniformity, regular.uniformity + 1e-4) << "N = " << n;  // flat: both ~1e-6
+    EXPECT_EQ(m.folded_cells, 0u) << "N = " << n;
+    if (n == 256) {
+      EXPECT_LT(grid.ms, 9000.0);
+    }
+  }
+}
+
+// Issue #18's bar on a closed scan cut to a disc, as prepare/edit/filter cut it
+// (docs/CLOSED_MESHES.md): the bunny's ears get branches of the cut and its mean-value map
+// squeezes them (g = a / mean(a) spans 0.006..113 at N = 256), so the flow's full rounds fold
+// and only clipped rounds (EqualizeOptions::fold_clip) move it.
+class SamplingCutRealDataTest : public test::GpuTest {};
+
+TEST_F(SamplingCutRealDataTest, CutBunnyConvergesAtWorkingResolutions) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(path, "bunny00.off");
+  const Asset asset = load_asset(path);
+  const std::vector<MeshPart> parts = split_parts(asset.meshes.at(0).mesh);
+  ASSERT_EQ(parts.size(), 1u);
+  const DiscCut cut = cut_to_disc(parts[0].mesh);
+  ASSERT_TRUE(cut.was_cut);
+  const SampledSurface surface = parameterized_surface(cut.disc);
+  for (uint32_t n : {128u, 256u}) {
+    SamplingOptions options;
+    options.resolution = n;
+    const SamplingGrid grid = sample(surface, options, Backend::gpu);
+    const SamplingMeasures m = measure(surface, grid, false);
+    SamplingOptions regular_options = options;
+    regular_options.mode = SamplingMode::regular;
+    const SamplingMeasures regular = measure(surface, sample(surface, regular_options, Backend::gpu), false);
+    std::printf(
+        "cut bunny00.off N = %4u adaptive %.4f (regular %.4f), folded %llu, %u rounds and sweeps, %.0f ms\n",
+        n, m.uniformity, regular.uniformity, (unsigned long long)m.folded_cells, grid.iterations(), grid.ms);
+    ASSERT_FALSE(grid.levels.empty());
+    EXPECT_EQ(grid.levels.back().method, LevelMethod::flow)
+        << "N = " << n << ": the relaxation's grid was kept";
+    EXPECT_TRUE(grid.converged) << "N = " << n;
+    EXPECT_LE(m.uniformity, 0.01) << "N = " << n;
+    EXPECT_LT(m.uniformity, regular.uniformity) << "N = " << n;
     EXPECT_EQ(m.folded_cells, 0u) << "N = " << n;
     if (n == 256) {
       EXPECT_LT(grid.ms, 9000.0);

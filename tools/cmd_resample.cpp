@@ -56,6 +56,9 @@ int run_resample(const Args& args) {
       uint32_t(args.int_or("smoothing-sweeps", options.flow_options.smoothing_sweeps));
   if (!(options.flow_options.damping > 0 && options.flow_options.damping <= 1))
     throw UsageError("--flow-damping must be in (0, 1]");
+  options.flow_options.fold_clip = args.double_or("fold-clip", options.flow_options.fold_clip);
+  if (!(options.flow_options.fold_clip == 0 || options.flow_options.fold_clip > 1))
+    throw UsageError("--fold-clip must be 0 (off) or > 1");
   const long long stall = args.int_or("coarse-stall", options.coarse_stall_window);
   if (stall < 0 || stall > 10'000'000) throw UsageError("--coarse-stall must be a window of iterations >= 0");
   options.coarse_stall_window = uint32_t(stall);
@@ -206,6 +209,9 @@ const CommandRegistrar registrar({
          "adaptive: the density flow (default) or the relaxation coarse to fine (docs/SAMPLING.md)"},
         {"flow-rounds", "K", "flow: rounds at most in each cycle of the finest level (default 8)"},
         {"flow-damping", "X", "flow: step of the finest level's rounds after its first (default 0.5)"},
+        {"fold-clip", "C",
+         "flow: where the flow does not converge and a full round folds with g > 16 (a cut closed scan), a "
+         "second pass moves g clipped to [1/C, C] (default 8; 0: off, the flow before issue #18)"},
         {"smoothing-step", "X", "flow: step factor of the finest level's area sweeps (default 1.3)"},
         {"smoothing-sweeps", "K", "flow: area sweeps at most on the finest level (default 64)"},
         {"iterations", "K", "relaxation: iteration cap per level (default 1500)"},

@@ -167,6 +167,19 @@ std::vector<double> quad_areas(std::span<const glm::vec4> v, uint32_t n) {
   return area;
 }
 
+// mean |log(a / mean a)| over the cells: the spread of g on a log scale, the same for the
+// cells' areas and for their density (1 / area), so that neither a few tiny nor a few huge
+// cells dominate it.
+double log_spread(std::span<const double> area) {
+  double mean = 0;
+  for (double a : area) mean += a;
+  mean /= double(area.size());
+  if (!(mean > 0)) return 0;
+  double sum = 0;
+  for (double a : area) sum += std::abs(std::log(std::max(a / mean, 1e-12)));
+  return sum / double(area.size());
+}
+
 // The map of an n x n node grid (piecewise linear over its triangles) at p in [0,1]^2.
 glm::dvec2 map_point(std::span<const glm::vec2> u, uint32_t n, glm::dvec2 p) {
   const double side = double(n - 1);
@@ -211,6 +224,69 @@ bool folds(std::span<const glm::vec2> u, uint32_t n) {
       if (!(area(a, b, c) > 0) || !(area(a, c, d) > 0)) return true;
     }
   return false;
+}
+
+// Signed uv areas (x2) of the grid's triangles: cell (x, y) holds (a, b, c) at 2 (y (n-1) + x)
+// and (a, c, d) after it, a = (x, y), b = a + 1, c = a + n + 1, d = a + n.
+std::vector<double> triangle_areas(std::span<const glm::vec2> u, uint32_t n) {
+  std::vector<double> out(2 * std::size_t(n - 1) * (n - 1));
+  for (uint32_t y = 0; y + 1 < n; ++y)
+    for (uint32_t x = 0; x + 1 < n; ++x) {
+      const std::size_t a = std::size_t(y) * n + x, b = a + 1, c = a + n + 1, d = a + n;
+      const std::size_t t = 2 * (std::size_t(y) * (n - 1) + x);
+      const glm::dvec2 pa(u[a]), pb(u[b]), pc(u[c]), pd(u[d]);
+      out[t] = (pb.x - pa.x) * (pc.y - pa.y) - (pb.y - pa.y) * (pc.x - pa.x);
+      out[t + 1] = (pc.x - pa.x) * (pd.y - pa.y) - (pc.y - pa.y) * (pd.x - pa.x);
+    }
+  return out;
+}
+
+// Moves the grid `u` (fold-free) toward `target`, node by node in colour order ((x + y) mod 3:
+// no triangle has two nodes of one colour, so each check sees its triangles as they will be),
+// each step halved up to max_halvings times while one of the node's 6 triangles would keep less
+// than `keep` of its area in `floor_area` (the grid's before the round), else not taken; at most
+// `passes` passes, until nothing moves. Corners stay.
+void move_toward_guarded(std::span<glm::vec2> u, std::span<const glm::vec2> target, uint32_t n,
+                         std::span<const double> floor_area, double keep, uint32_t max_halvings,
+                         uint32_t passes) {
+  const int last = int(n) - 1;
+  auto ok = [&](int x, int y, glm::dvec2 p) {
+    auto area = [&](glm::dvec2 pa, glm::dvec2 pb, glm::dvec2 pc) {
+      return (pb.x - pa.x) * (pc.y - pa.y) - (pb.y - pa.y) * (pc.x - pa.x);
+    };
+    auto at = [&](int xx, int yy, bool self) { return self ? p : glm::dvec2(u[std::size_t(yy) * n + xx]); };
+    for (int cy = y - 1; cy <= y; ++cy)
+      for (int cx = x - 1; cx <= x; ++cx) {
+        if (cx < 0 || cy < 0 || cx >= last || cy >= last) continue;
+        const std::size_t t = 2 * (std::size_t(cy) * (n - 1) + cx);
+        const bool is_a = cx == x && cy == y, is_b = cx + 1 == x && cy == y;
+        const bool is_c = cx + 1 == x && cy + 1 == y, is_d = cx == x && cy + 1 == y;
+        const glm::dvec2 pa = at(cx, cy, is_a), pb = at(cx + 1, cy, is_b), pc = at(cx + 1, cy + 1, is_c),
+                         pd = at(cx, cy + 1, is_d);
+        if ((is_a || is_b || is_c) && !(area(pa, pb, pc) > keep * floor_area[t])) return false;
+        if ((is_a || is_c || is_d) && !(area(pa, pc, pd) > keep * floor_area[t + 1])) return false;
+      }
+    return true;
+  };
+  for (uint32_t pass = 0; pass < passes; ++pass) {
+    bool moved = false;
+    for (uint32_t colour = 0; colour < 3; ++colour)
+      for (uint32_t i = 0; i < n * n; ++i) {
+        const int x = int(i % n), y = int(i / n);
+        if (uint32_t(x + y) % 3u != colour || ((x == 0 || x == last) && (y == 0 || y == last))) continue;
+        if (u[i] == target[i]) continue;
+        glm::dvec2 step = glm::dvec2(target[i]) - glm::dvec2(u[i]);
+        for (uint32_t h = 0; h <= max_halvings; ++h, step *= 0.5) {
+          const glm::vec2 candidate = h == 0 ? target[i] : glm::vec2(glm::dvec2(u[i]) + step);
+          if (candidate != u[i] && ok(x, y, glm::dvec2(candidate))) {
+            u[i] = candidate;
+            moved = true;
+            break;
+          }
+        }
+      }
+    if (!moved) break;
+  }
 }
 
 // d|n|/dv for the chord quad (a, b, c, d) with n = (v_c - v_a) x (v_d - v_b), at corner k
@@ -383,12 +459,28 @@ FlowField flow_field(std::span<const double> area, uint32_t m, uint32_t r, doubl
       },
       16);
   // One round moves the density by a bounded factor: where the surface is stretched
-  // thousands of times (a cut closed surface), the full map in one round folds.
+  // thousands of times (a cut closed surface), the full map in one round folds. g is clipped to
+  // [1/clip, clip], and the side of 1 with the larger total excess is scaled down to the other's,
+  // so that the field h keeps mean 1 and lies between 1 and g everywhere. The round's map Psi
+  // gives the new density g(Psi) / h(Psi): every cell moves towards 1, none past it. (Clipping
+  // and renormalizing instead moves the mean of the clipped field below 1 when a few cells hold
+  // most of the area, and every cell with g between that mean and 1 is then shrunk, away from 1:
+  // on a cap of 0.98 pi even a clip of 1.3 raised the criterion.)
   if (clip > 1) {
-    double sum = 0;
-    for (double& g : field.g) sum += (g = std::clamp(g, 1 / clip, clip));
-    const double scale = double(field.g.size()) / sum;
-    for (double& g : field.g) g *= scale;
+    double above = 0, below = 0;
+    for (double g : field.g) {
+      const double clipped = std::clamp(g, 1 / clip, clip);
+      if (clipped > 1)
+        above += clipped - 1;
+      else
+        below += 1 - clipped;
+    }
+    const double scale_above = above > below ? below / above : 1.0;
+    const double scale_below = below > above ? above / below : 1.0;
+    for (double& g : field.g) {
+      const double clipped = std::clamp(g, 1 / clip, clip);
+      g = clipped > 1 ? 1 + (clipped - 1) * scale_above : 1 - (1 - clipped) * scale_below;
+    }
   }
   std::vector<double> psi(field.g.size());
   solve_neumann_poisson(psi, field.g, r);
@@ -409,7 +501,9 @@ FlowField flow_field(std::span<const double> area, uint32_t m, uint32_t r, doubl
                       psi[std::size_t(l) * r + k1] - psi[std::size_t(l - 1) * r + k1]);
       field.gradient[std::size_t(l) * (r + 1) + k] = gradient;
     }
-  field.min_g = *std::min_element(field.g.begin(), field.g.end());
+  const auto [min_g, max_g] = std::minmax_element(field.g.begin(), field.g.end());
+  field.min_g = *min_g;
+  field.max_g = *max_g;
   return field;
 }
 
@@ -456,12 +550,17 @@ double density_criterion(std::span<const glm::vec4> points, uint32_t n) {
   return uniformity_of_areas(quad_areas(points, n), n);
 }
 
-EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> locations,
-                                const SurfaceData& surface, uint32_t n, const EqualizeOptions& options) {
-  if (n < 2 || u.size() != std::size_t(n) * n || locations.size() != u.size())
-    throw InputError("equalize: " + std::to_string(u.size()) + " samples and " +
-                     std::to_string(locations.size()) + " locations for a " + std::to_string(n) + "^2 grid");
+namespace {
+
+// One pass of the flow coarse to fine (equalize_density). allow_hard: levels may turn hard
+// (EqualizeOptions::hard_g); else the pass is aborted (u and locations not written) at a coarse
+// level that keeps no round where a hard one would start.
+EqualizeResult equalize_pass(std::span<glm::vec2> u, std::span<Location> locations,
+                             const SurfaceData& surface, uint32_t n, const EqualizeOptions& options,
+                             bool allow_hard, bool* aborted) {
   EqualizeResult result;
+  *aborted = false;
+  bool would_be_hard = false;  // the plain pass met a level that would turn hard
   // The map's nodes, coarse to fine, each level measured on the n x n lattice.
   uint32_t nodes_n = std::clamp<uint32_t>(options.first_nodes, 2, n);
   std::vector<glm::vec2> nodes(std::size_t(nodes_n) * nodes_n);
@@ -469,8 +568,10 @@ EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> loca
     for (uint32_t x = 0; x < nodes_n; ++x)
       nodes[std::size_t(y) * nodes_n + x] =
           glm::vec2(float(x) / float(nodes_n - 1), float(y) / float(nodes_n - 1));
-  std::vector<glm::vec2> lattice(u.size()), trial(nodes.size());
-  std::vector<glm::vec4> points(u.size());
+  std::vector<glm::vec2> lattice(u.size()), trial(nodes.size()), target;
+  std::vector<glm::vec4> points(u.size()), saved_points;
+  std::vector<glm::vec2> saved_nodes;
+  std::vector<Location> saved_locations;
   std::vector<Location> trial_locations(u.size(), Location{kNoTriangle, 0, 0, 0});
   std::fill(locations.begin(), locations.end(), Location{kNoTriangle, 0, 0, 0});
   std::vector<double> area, trial_area;
@@ -484,6 +585,8 @@ EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> loca
   };
   double error = measure(nodes, nodes_n, locations, area);
   result.first_error = error;
+  // A level went hard (below): the next levels start hard.
+  bool hard_surface = false;
   while (true) {
     const bool finest = nodes_n == n;
     EqualizeLevel level;
@@ -493,46 +596,123 @@ EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> loca
     level.first_error = error;
     Stopwatch watch;
     // Flow rounds; on the finest level, cycles of flow rounds then area sweeps.
-    auto flow_rounds = [&](uint32_t rounds, bool damped) {
-      for (uint32_t round = 0; round < rounds && error > options.epsilon; ++round) {
-        // The full field first; if its round folds at every step or does not help, the field
-        // with g clipped (a bounded change per round), then clipped tighter.
-        bool kept = false;
-        double trial_error = error;
-        for (double clip : {0.0, 2 * options.round_clip, options.round_clip}) {
-          if (clip > 0 && options.round_clip <= 1) break;
-          const FlowField field = flow_field(area, n, level.raster, clip);
-          double alpha = damped || (finest && round > 0) ? options.damping : 1.0;
-          bool unfolded = false;
-          trial.resize(nodes.size());
-          for (uint32_t attempt = 0; attempt <= options.max_halvings; ++attempt, alpha *= 0.5) {
-            flow_nodes(trial, nodes, nodes_n, field, alpha, options);
-            if (!folds(trial, nodes_n)) {
-              unfolded = true;
-              break;
-            }
-            ++level.halvings;
-          }
-          if (!unfolded) continue;
+    bool hard = hard_surface;  // see flow_rounds below
+    // A round on `field`: the trial map (alpha halved while its grid folds, and on a hard level
+    // while it does not lower the criterion), measured. Returns whether some step did not fold;
+    // trial_error is then the trial grid's criterion.
+    double trial_error = error;
+    bool first_folded = false;  // the last try_round's full step folded
+    // Whether the trial grid is better than the level's: a lower criterion; on a hard coarse
+    // level a lower log_spread. (Where g spans decades the criterion, on the density 1 / area,
+    // is ruled by the few smallest cells: on a cap of 0.95 pi at N = 256 every step of the
+    // flow raised it at 32 nodes, however small, while the cells' areas moved towards equal.
+    // A coarse level only seeds the next; the finest keeps the criterion.)
+    auto better = [&] {
+      if (!hard || finest) return trial_error < error;
+      return log_spread(trial_area) < log_spread(area);
+    };
+    auto try_round = [&](const FlowField& field, double alpha) {
+      trial.resize(nodes.size());
+      first_folded = false;
+      for (uint32_t attempt = 0; attempt <= options.max_halvings; ++attempt, alpha *= 0.5) {
+        flow_nodes(trial, nodes, nodes_n, field, alpha, options);
+        bool unfolded = !folds(trial, nodes_n);
+        if (!unfolded && hard && options.guard_rounds > 0) {
+          // A hard level's round that folds is taken as far as it does not: every node moved
+          // towards its flowed position, colour by colour, none so far that one of its
+          // triangles keeps less than guard_keep of its area. So the few cells that the
+          // composed map turns over (next to a cell far smaller than its neighbour) do not
+          // stop the whole round. (With the relaxation's guard, a floor of 1e-6 of a regular
+          // cell, the kept rounds left slivers that later rounds could not move.)
+          target.assign(trial.begin(), trial.end());
+          std::copy(nodes.begin(), nodes.end(), trial.begin());
+          move_toward_guarded(trial, target, nodes_n, triangle_areas(nodes, nodes_n), options.guard_keep,
+                              options.max_halvings, options.guard_rounds);
+          ++level.guarded;
+          unfolded = true;
+        }
+        if (unfolded) {
           std::copy(locations.begin(), locations.end(), trial_locations.begin());
           trial_error = measure(trial, nodes_n, trial_locations, trial_area);
-          if (trial_error < error) {
-            kept = true;
-            break;
+          // A hard level's step that does not help is halved too.
+          if (!hard || better() || attempt == options.max_halvings) return true;
+        }
+        ++level.halvings;
+        if (attempt == 0) first_folded = true;
+      }
+      return false;
+    };
+    // Once a round's full step folds where g exceeds hard_g, the level is "hard" (g spans
+    // decades: a cut closed scan; EqualizeOptions::hard_g): its rounds move g only as far as the
+    // map can take, g clipped to [1/c, c] (flow_field: every cell towards 1, none past it), and
+    // they run while they gain.
+    double level_clip = options.fold_clip;  // the clip of the level's next clipped round
+    // g's largest value on the n x n lattice (the raster's box average hides the extremes:
+    // on a cap of 0.95 pi it stays under 8 at 32 nodes while the lattice's reaches 165).
+    auto lattice_max_g = [&] {
+      double sum = 0, largest = 0;
+      for (double a : area) sum += a, largest = std::max(largest, a);
+      return sum > 0 ? largest * double(area.size()) / sum : 0.0;
+    };
+    auto flow_rounds = [&](uint32_t rounds, bool damped) {
+      for (uint32_t round = 0;
+           round < (hard ? std::max(rounds, options.max_hard_rounds) : rounds) && error > options.epsilon;
+           ++round) {
+        const double alpha = damped || (finest && round > 0) ? options.damping : 1.0;
+        bool kept = false, clipped = false, just_hard = false;
+        // A hard level's round tries the clipped field first (clip level_clip, doubled after a
+        // round it helped, up to max_fold_clip).
+        if (hard && try_round(flow_field(area, n, level.raster, level_clip), alpha) && better()) {
+          kept = clipped = true;
+          level_clip = std::min(options.max_fold_clip, 2 * level_clip);
+        }
+        // The full field; if its round folds at every step or does not help, the field with g
+        // clipped to [1/(2 round_clip), 2 round_clip], then to [1/round_clip, round_clip].
+        for (double clip : {0.0, 2 * options.round_clip, options.round_clip}) {
+          if (kept || (clip > 0 && options.round_clip <= 1)) break;
+          const bool unfolded = try_round(flow_field(area, n, level.raster, clip), alpha);
+          kept = unfolded && better();
+          if (clip == 0 && first_folded && !hard && options.fold_clip > 1 &&
+              lattice_max_g() > options.hard_g) {
+            if (allow_hard)
+              hard = hard_surface = just_hard = true;
+            else
+              would_be_hard = true;
           }
         }
+        // Then clipped (at level_clip if the level just turned hard) and tighter: the square root
+        // of the clip while the round folds or does not help.
+        if (!kept && hard) {
+          for (double clip = just_hard ? level_clip : std::sqrt(level_clip); clip >= options.min_fold_clip;
+               clip = std::sqrt(clip))
+            if (try_round(flow_field(area, n, level.raster, clip), alpha) && better()) {
+              kept = clipped = true;
+              level_clip = clip;
+              break;
+            }
+        }
         if (!kept) return;  // a round that does not help is not kept
-        const bool small_gain = trial_error > (1 - options.min_gain) * error;
+        const bool small_gain = !hard || finest
+                                    ? trial_error > (1 - options.min_gain) * error
+                                    : log_spread(trial_area) > (1 - options.min_gain) * log_spread(area);
         std::swap(nodes, trial);
         std::copy(trial_locations.begin(), trial_locations.end(), locations.begin());
         std::swap(area, trial_area);
         error = trial_error;
         ++level.rounds;
+        if (clipped) ++level.clipped;
         if (small_gain) return;
       }
     };
     if (!finest) {
       flow_rounds(options.coarse_rounds, false);
+      // The plain pass ends at a coarse level that keeps no round where a hard one would start
+      // (the cut bunny at N = 256: no round at any level, 17 s in the relaxation after): the
+      // hard pass follows at once.
+      if (would_be_hard && level.rounds == 0) {
+        *aborted = true;
+        return result;
+      }
     } else {
       for (uint32_t cycle = 0; cycle < options.max_cycles && error > options.epsilon; ++cycle) {
         const double cycle_start = error;
@@ -544,10 +724,21 @@ EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> loca
           gather_cpu(points, locations, surface.index, surface.vertex_values);
           for (uint32_t done = 0; done < options.smoothing_sweeps && error > options.epsilon;
                done += options.sweeps_per_check) {
+            // Sweeps that raise the criterion are undone (on the cut bunny at N = 512 two
+            // sweeps took 0.072 to 0.70).
+            saved_nodes.assign(nodes.begin(), nodes.end());
+            saved_locations.assign(locations.begin(), locations.end());
+            saved_points.assign(points.begin(), points.end());
             const double smoothed =
                 smooth_areas(nodes, locations, points, surface, n, options.sweeps_per_check,
                              options.smoothing_step, options.max_halvings);
             level.sweeps += options.sweeps_per_check;
+            if (smoothed > error) {
+              std::copy(saved_nodes.begin(), saved_nodes.end(), nodes.begin());
+              std::copy(saved_locations.begin(), saved_locations.end(), locations.begin());
+              std::copy(saved_points.begin(), saved_points.end(), points.begin());
+              break;
+            }
             const bool small_gain = smoothed > (1 - options.smoothing_min_gain) * error;
             error = smoothed;
             if (small_gain) break;
@@ -562,8 +753,10 @@ EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> loca
     result.levels.push_back(level);
     std::ostringstream line;
     line << "flow " << nodes_n << "x" << nodes_n << " nodes: " << level.rounds << " rounds"
+         << (level.clipped ? " (" + std::to_string(level.clipped) + " clipped)" : "")
          << (level.halvings ? " (" + std::to_string(level.halvings) + " retried against folds)" : "")
-         << ", criterion " << level.first_error << " -> " << level.error << " (" << level.ms << " ms)";
+         << (level.guarded ? " (" + std::to_string(level.guarded) + " guarded)" : "") << ", criterion "
+         << level.first_error << " -> " << level.error << " (" << level.ms << " ms)";
     progress("sampling", line.str());
     if (finest) break;
     // The same map on twice the nodes per side.
@@ -572,9 +765,15 @@ EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> loca
     map_lattice(next, nodes, nodes_n, next_n);
     // The new nodes sample the map, so a new triangle that straddles a kink of a very
     // anisotropic map could turn over: undone as the relaxation undoes an upsampled fold.
-    if (grid_samples_on_folds(next, next_n) > 0) untangle_grid(next, next_n, options.max_halvings);
+    // Only a true fold (uv area <= 0) is untangled: where the map packs nodes a hundred times
+    // closer than the regular grid (the cut bunny at N = 512), its triangles fall below the
+    // relaxation guard's floor (1e-6 of a regular cell) without folding, and untangling them
+    // from the regular grid took the criterion from 0.14 to 0.72.
+    const bool untangled = folds(next, next_n);
+    if (untangled) untangle_grid(next, next_n, options.max_halvings);
     nodes = std::move(next);
     nodes_n = next_n;
+    if (untangled) error = measure(nodes, nodes_n, locations, area);
   }
   // The grid is the finest map at the lattice, as the last measure located it.
   map_lattice(u, nodes, nodes_n, n);
@@ -582,6 +781,38 @@ EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> loca
   result.error = error;
   result.converged = error <= options.epsilon;
   return result;
+}
+
+}  // namespace
+
+EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> locations,
+                                const SurfaceData& surface, uint32_t n, const EqualizeOptions& options) {
+  if (n < 2 || u.size() != std::size_t(n) * n || locations.size() != u.size())
+    throw InputError("equalize: " + std::to_string(u.size()) + " samples and " +
+                     std::to_string(locations.size()) + " locations for a " + std::to_string(n) + "^2 grid");
+  // The flow as it was first; only where it does not reach the criterion, a second pass whose
+  // levels may turn hard (the cut bunny, a sphere cut at a small hole). A surface the first pass
+  // equalizes gets exactly its grid: the Duck's g also reaches 50 at N = 128 and its full
+  // rounds fold, but the plain flow equalizes it, and its hard grid moved the filters' seam
+  // figures (tests/pipeline_mesh_session_test.cpp, enhance-details=2: seam p90 0.321 -> 0.375).
+  bool aborted = false;
+  EqualizeResult result = equalize_pass(u, locations, surface, n, options, false, &aborted);
+  if (!aborted && (result.converged || !(options.fold_clip > 1))) return result;
+  std::vector<glm::vec2> hard_u(u.size());
+  std::vector<Location> hard_locations(u.size());
+  bool unused = false;
+  EqualizeResult hard = equalize_pass(hard_u, hard_locations, surface, n, options, true, &unused);
+  if (!aborted && !(hard.error < result.error)) {
+    // The plain pass's grid is kept; its levels are reported, the hard pass's time added.
+    for (const EqualizeLevel& level : hard.levels) result.levels.back().ms += level.ms;
+    return result;
+  }
+  std::copy(hard_u.begin(), hard_u.end(), u.begin());
+  std::copy(hard_locations.begin(), hard_locations.end(), locations.begin());
+  double first_pass_ms = 0;
+  for (const EqualizeLevel& level : result.levels) first_pass_ms += level.ms;
+  hard.levels.front().ms += first_pass_ms;  // the levels' times add up to the whole flow's
+  return hard;
 }
 
 }  // namespace meshwave::sampling

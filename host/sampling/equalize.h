@@ -21,7 +21,9 @@
 // than the piecewise-linear map predicts: undamped, mannequin-devil stalled at 0.0077).
 // Fold-free by construction: the flow of a Lipschitz field is a bijection that keeps the
 // square's sides (zero normal velocity), and a round whose discrete grid folds anyway is
-// retried with g moved halfway towards 1 (never kept folded).
+// retried with g moved halfway towards 1 (never kept folded). Where g spans decades (a cut
+// closed scan) a level turns "hard" (EqualizeOptions::hard_g): its rounds move a clipped g, as
+// far as a fold guard lets each node go (docs/SAMPLING.md "Hard surfaces").
 #pragma once
 
 #include <cstdint>
@@ -44,12 +46,36 @@ struct EqualizeOptions {
   uint32_t coarse_rounds = 3;
   uint32_t max_rounds = 8;
   // A round whose full field folds at every step or does not lower the criterion is retried
-  // with g clipped to [1/(2 clip), 2 clip], then to [1/clip, clip] (a bounded change): where
+  // with g clipped (flow_field) to [1/(2 clip), 2 clip], then to [1/clip, clip]: where
   // the surface is stretched thousands of times (a cut closed surface: the bunny's g spans
   // 0.006..113 at N = 256) the whole map in one round folds, and its halvings made it worse.
   // 0: never clipped (the default: with clipping on, mushroom and mannequin-devil lost rounds at
   // the coarse levels and SimpleSparseAccessor at 128 did not reach the criterion).
   double round_clip = 0.0;
+  // Where the flow does not reach epsilon, a second pass runs whose levels may turn "hard": a
+  // level where a round's full field folds at its first step while g = a / mean(a) exceeds
+  // hard_g on the N x N lattice (a surface stretched thousands of times, a cut closed scan: the
+  // cut bunny's g reaches 30 at N = 128 and 113 at N = 256; its damped rounds,
+  // g -> 1 + alpha (g - 1), still span decades and fold or gain little), and the levels after
+  // it. (The first pass is cut short at a coarse level that keeps no round where a level would
+  // turn hard.) A hard level's rounds first try g clipped to [1/c, c] (flow_field: every cell
+  // moves towards 1, none past it), c = fold_clip at first, doubled after each round it helped
+  // (at most max_fold_clip); then the full field; then square roots of c down to
+  // min_fold_clip; each step halved while it does not help. A hard coarse level keeps a round
+  // that lowers the log-spread of g (the criterion, on the density, is ruled there by the few
+  // smallest cells), and runs up to max_hard_rounds rounds (instead of coarse_rounds,
+  // max_rounds) while each one gains min_gain. fold_clip 0: no second pass (the flow before
+  // issue #18's bunny).
+  double hard_g = 16.0;
+  double fold_clip = 8.0;
+  double max_fold_clip = 64.0;
+  double min_fold_clip = 1.25;
+  uint32_t max_hard_rounds = 24;
+  // A hard level's round whose grid folds is taken as far as a fold guard lets every node go:
+  // no triangle keeps less than guard_keep of its area before the round (at most guard_rounds
+  // passes); guard_rounds 0: retried with alpha halved, as on other levels.
+  uint32_t guard_rounds = 8;
+  double guard_keep = 0.25;
   // Step of the finest level's rounds after its first: g moved to 1 + damping (g - 1).
   double damping = 0.5;
   // A level ends when a round lowers the criterion by less than this fraction.
@@ -80,6 +106,8 @@ struct EqualizeLevel {
   uint32_t raster = 0;     // Poisson raster side
   uint32_t rounds = 0;     // rounds kept
   uint32_t halvings = 0;   // rounds retried because their grid folded
+  uint32_t clipped = 0;    // rounds kept with g clipped (EqualizeOptions::fold_clip)
+  uint32_t guarded = 0;    // rounds whose folding grid the fold guard held back
   uint32_t sweeps = 0;     // smoothing sweeps (finest level)
   double first_error = 0;  // criterion before the level's first round
   double error = 0;        // criterion after its last kept round
@@ -100,7 +128,7 @@ struct FlowField {
   uint32_t r = 0;
   std::vector<glm::dvec2> gradient;  // node (k, l) at l*(r+1) + k, position (k/r, l/r)
   std::vector<double> g;             // cell (k, l) at l*r + k, centre ((k+1/2)/r, (l+1/2)/r)
-  double min_g = 1;
+  double min_g = 1, max_g = 1;
   glm::dvec2 gradient_at(glm::dvec2 p) const;
   double g_at(glm::dvec2 p) const;
 };
@@ -110,8 +138,9 @@ struct FlowField {
 // Exact to rounding (cosine transforms, double).
 void solve_neumann_poisson(std::span<double> out, std::span<const double> rhs, uint32_t r);
 
-// The field of a lattice whose (m-1)^2 cells have areas `area` (row-major), on an r x r raster,
-// g clipped to [1/clip, clip] and renormalized to mean 1 (clip <= 1: not clipped).
+// The field of a lattice whose (m-1)^2 cells have areas `area` (row-major), on an r x r raster;
+// with clip > 1, g clipped to [1/clip, clip] and the side of 1 with the larger excess scaled
+// down to the other's, so that g keeps mean 1 and lies between 1 and the unclipped g.
 FlowField flow_field(std::span<const double> area, uint32_t m, uint32_t r, double clip = 0);
 
 // One round's nodes: every node xi_i of the n x n map `nodes` flowed to eta_i through `field`

@@ -460,7 +460,9 @@ std::string grid_key(const SamplingOptions& o, Backend backend) {
     const EqualizeOptions& f = o.flow_options;
     key << ";flow=" << f.first_nodes << "," << f.coarse_rounds << "," << f.max_rounds << "," << f.damping
         << "," << f.min_gain << "," << f.max_raster << "," << f.max_cells_per_step << "," << f.max_steps
-        << "," << f.max_halvings << ";epsilon=" << o.epsilon;
+        << "," << f.max_halvings << ";clip=" << f.round_clip << "," << f.hard_g << "," << f.fold_clip << ","
+        << f.max_fold_clip << "," << f.min_fold_clip << "," << f.max_hard_rounds << "," << f.guard_rounds
+        << "," << f.guard_keep << ";epsilon=" << o.epsilon;
     return key.str();
   }
   key << ";levels=" << o.levels << ";patch=" << o.patch_density << "," << o.patch_samples
