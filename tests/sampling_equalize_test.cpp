@@ -184,6 +184,7 @@ TEST(SamplingEqualizeTest, FlowEqualizesASurfaceWhoseDensitySpansDecades) {
   for (uint32_t n : {128u, 256u}) {
     SamplingOptions options;
     options.resolution = n;
+    options.flow_options.fold_clip = 8.0;  // the hard rounds, opt-in
     SamplingOptions regular_options = options;
     regular_options.mode = SamplingMode::regular;
     const SamplingGrid regular = sample(surface, regular_options, Backend::cpu);
@@ -211,6 +212,7 @@ TEST(SamplingEqualizeTest, SameGridForEveryThreadCountWhereTheDensitySpansDecade
       parameterized_surface(generate::spherical_cap(48, 96, 0.95 * std::numbers::pi));
   SamplingOptions options;
   options.resolution = 128;
+  options.flow_options.fold_clip = 8.0;  // the hard rounds, opt-in
   setenv("MESHWAVE_THREADS", "1", 1);
   const SamplingGrid one = sample(surface, options, Backend::cpu);
   setenv("MESHWAVE_THREADS", "3", 1);

@@ -102,6 +102,7 @@ TEST_F(SamplingCutRealDataTest, CutBunnyConvergesAtWorkingResolutions) {
   for (uint32_t n : {128u, 256u}) {
     SamplingOptions options;
     options.resolution = n;
+    options.flow_options.fold_clip = 8.0;  // the hard rounds, opt-in (EqualizeOptions::fold_clip)
     const SamplingGrid grid = sample(surface, options, Backend::gpu);
     const SamplingMeasures m = measure(surface, grid, false);
     SamplingOptions regular_options = options;

@@ -64,10 +64,13 @@ struct EqualizeOptions {
   // min_fold_clip; each step halved while it does not help. A hard coarse level keeps a round
   // that lowers the log-spread of g (the criterion, on the density, is ruled there by the few
   // smallest cells), and runs up to max_hard_rounds rounds (instead of coarse_rounds,
-  // max_rounds) while each one gains min_gain. fold_clip 0: no second pass (the flow before
-  // issue #18's bunny).
+  // max_rounds) while each one gains min_gain. fold_clip 0 (the default): no second pass.
+  // Opt-in (8 converges the cut bunny at N = 128 and 256): the equal-area grid it gives has
+  // cells far longer than wide where the map was squeezed, and the filters then roughen the
+  // surface there (bunny, smooth-details=2 at N = 256: roughness x1.39, streaks at the ears'
+  // bases, against x1.09 on the relaxation's grid that ends at 0.051; docs/SAMPLING.md).
   double hard_g = 16.0;
-  double fold_clip = 8.0;
+  double fold_clip = 0.0;
   double max_fold_clip = 64.0;
   double min_fold_clip = 1.25;
   uint32_t max_hard_rounds = 24;
