@@ -4,16 +4,15 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <vector>
 
 namespace meshwave {
 
 struct Mesh {
-  std::vector<glm::dvec3> positions;   // one per (welded) vertex
-  std::vector<glm::uvec3> triangles;   // indices into positions, CCW
+  std::vector<glm::dvec3> positions;  // one per (welded) vertex
+  std::vector<glm::uvec3> triangles;  // indices into positions, CCW
 };
 
 }  // namespace meshwave
