@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <glm/geometric.hpp>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -146,6 +147,37 @@ open(sys.argv[2], 'wb').write(out + text + rest)
   // a grid cell's share (measured 1.1 %): 3 % tolerance.
   EXPECT_NEAR(moved.z, 0.3, 0.3 * 0.03);
   EXPECT_NEAR(moved.x, 0.0, 0.3 * 0.03);
+}
+
+// --threads (every command): checked before any work, and the host stages
+// give the same bytes for any count (issue 22); --json reports the peak
+// resident memory.
+TEST(CliEdit, ThreadsAreCheckedAndDoNotChangeTheResult) {
+  const fs::path dir = test::temp_dir("cli_edit_threads");
+  const fs::path input = write_input(dir);
+  std::vector<std::string> outputs;
+  for (const char* threads : {"1", "3"}) {
+    const fs::path output = dir / (std::string("t") + threads + ".glb");
+    const auto r = test::run_tool({"filter", input.string(), "--filter", "smooth-details=2", "--resolution",
+                                   "64", "--threads", threads, "-o", output.string(), "--json", "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["threads"].get<int>(), std::stoi(threads));
+    EXPECT_GT(j["peak_memory_bytes"].get<double>(), 1e6) << threads;
+    EXPECT_LT(j["peak_memory_bytes"].get<double>(), 64e9) << threads;
+    std::ifstream in(output, std::ios::binary);
+    outputs.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_FALSE(outputs[0].empty());
+  EXPECT_TRUE(outputs[0] == outputs[1]) << "--threads 1 and 3 wrote different bytes";
+  for (const char* bad : {"0", "65", "two", "-1"}) {
+    const fs::path output = dir / "bad.glb";
+    const auto r =
+        test::run_tool({"filter", input.string(), "--threads", bad, "-o", output.string(), "--quiet"});
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find("--threads"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(output)) << bad;
+  }
 }
 
 TEST(CliEdit, FilterAndMorphTarget) {

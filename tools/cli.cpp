@@ -16,6 +16,10 @@ std::map<std::string, Command>& registry() {
 }  // namespace
 
 void register_command(Command command) {
+  // Every command takes --threads (tools/meshwave.cpp applies it).
+  command.options.push_back({"threads", "N",
+                             "host threads for the CPU stages, 1..64 (default: MESHWAVE_THREADS, else the "
+                             "machine's cores, at most 16); results are the same for every count"});
   std::string name = command.name;
   registry().emplace(std::move(name), std::move(command));
 }

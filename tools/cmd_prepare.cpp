@@ -15,6 +15,8 @@
 #include "gltf_io/write.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
+#include "host/common/memory.h"
+#include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/generate/generate.h"
 #include "host/mesh/io.h"
@@ -184,6 +186,8 @@ int run_prepare(const Args& args) {
                   {"pictures", files},
                   {"picture", files.empty() ? std::string() : files[0].get<std::string>()},
                   {"cache", (dir / kPrepareCacheFile).string()}};
+  out["peak_memory_bytes"] = peak_memory_bytes();
+  out["threads"] = host_threads();
   if (args.flag("json")) {
     print_json(out.dump());
   } else {

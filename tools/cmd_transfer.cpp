@@ -8,6 +8,8 @@
 #include "gltf_io/write.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
+#include "host/common/memory.h"
+#include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/mesh/io.h"
 #include "host/mesh/surface_change.h"
@@ -106,6 +108,8 @@ int run_transfer(const Args& args) {
                {"displace", result.ms.displace},
                {"total", result.ms.total}};
     j["output"] = *output;
+    j["peak_memory_bytes"] = peak_memory_bytes();
+    j["threads"] = host_threads();
     print_json(j.dump());
   }
   return 0;

@@ -14,6 +14,8 @@
 #include "gltf_io/write.h"
 #include "host/common/backend.h"
 #include "host/common/errors.h"
+#include "host/common/memory.h"
+#include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/mesh/io.h"
 #include "host/mesh/surface_change.h"
@@ -397,6 +399,8 @@ inline void write_mesh_results(const Args& args, const std::string& command, con
     if (results.size() == 1) j["edit"] = meshes[0];
     j["meshes"] = meshes;
     j["output"] = output;
+    j["peak_memory_bytes"] = peak_memory_bytes();
+    j["threads"] = host_threads();
     print_json(j.dump());
   }
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "host/common/errors.h"
+#include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
 #include "tools/cli.h"
@@ -66,6 +67,13 @@ int main(int argc, char** argv) {
   try {
     meshwave::cli::Args parsed(rest, command.options, command.min_positional, command.max_positional);
     meshwave::set_progress_enabled(!parsed.flag("quiet"));
+    if (parsed.has("threads")) {
+      const long long threads = parsed.int_or("threads", 0);
+      if (threads < 1 || threads > 64)
+        throw meshwave::UsageError("--threads N: expected a whole number of threads in 1..64, got " +
+                                   std::to_string(threads));
+      meshwave::set_host_threads(static_cast<unsigned>(threads));
+    }
     code = command.run(parsed);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "meshwave %s: %s\n", command.name.c_str(), error.what());

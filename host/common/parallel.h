@@ -10,8 +10,20 @@
 
 namespace meshwave {
 
-// Threads host loops use: MESHWAVE_THREADS if set (>= 1), else the hardware's, at most 16.
+// An override of the thread count for the whole process (the command line's
+// --threads N); 0: none.
+inline unsigned& host_threads_override() {
+  static unsigned threads = 0;
+  return threads;
+}
+inline void set_host_threads(unsigned threads) {
+  host_threads_override() = threads;
+}
+
+// Threads host loops use: set_host_threads's count if set, else MESHWAVE_THREADS if set (>= 1),
+// else the hardware's, at most 16.
 inline unsigned host_threads() {
+  if (host_threads_override() > 0) return host_threads_override();
   if (const char* text = std::getenv("MESHWAVE_THREADS")) {
     const int n = std::atoi(text);
     if (n >= 1) return unsigned(std::min(n, 64));
