@@ -180,6 +180,36 @@ TEST(CliEdit, ThreadsAreCheckedAndDoNotChangeTheResult) {
   }
 }
 
+// A mesh that does not fit the memory available is refused before any work,
+// with both figures (MESHWAVE_AVAILABLE_MEMORY stands for the machine's).
+TEST(CliEdit, AMeshTooLargeForTheMemoryIsRefusedFirst) {
+  const fs::path dir = test::temp_dir("cli_edit_memory");
+  const Mesh mesh = generate::bumpy_disc(60, 200, 5, 3);  // 6,101 vertices: about 5.2 MB at 850 bytes each
+  const fs::path input = dir / "large.glb";
+  write_plain_mesh(input, mesh, {});
+  const fs::path output = dir / "out.glb", prep = dir / "prep";
+  // 8 MB: the 64 x 64 grid alone (4.1 MB) fits, the mesh with it does not.
+  setenv("MESHWAVE_AVAILABLE_MEMORY", "8000000", 1);
+  const auto filter = test::run_tool({"filter", input.string(), "--filter", "smooth-details=2",
+                                      "--resolution", "64", "-o", output.string(), "--quiet"});
+  const auto prepare =
+      test::run_tool({"prepare", input.string(), "--resolution", "64", "-o", prep.string(), "--quiet"});
+  setenv("MESHWAVE_AVAILABLE_MEMORY", "60000000", 1);
+  const auto fits = test::run_tool({"filter", input.string(), "--filter", "smooth-details=2", "--resolution",
+                                    "64", "-o", output.string(), "--quiet"});
+  unsetenv("MESHWAVE_AVAILABLE_MEMORY");
+  for (const auto* r : {&filter, &prepare}) {
+    EXPECT_EQ(r->exit_code, 1) << r->err;
+    EXPECT_NE(r->err.find("mesh 0: " + std::to_string(mesh.positions.size()) + " vertices need about 9.3 MB"),
+              std::string::npos)
+        << r->err;
+    EXPECT_NE(r->err.find("this machine has 8.0 MB available"), std::string::npos) << r->err;
+  }
+  EXPECT_FALSE(fs::exists(prep / "prepare.cache"));
+  EXPECT_EQ(fits.exit_code, 0) << fits.err;
+  EXPECT_TRUE(fs::exists(output));
+}
+
 TEST(CliEdit, FilterAndMorphTarget) {
   const fs::path dir = test::temp_dir("cli_edit_filter");
   const fs::path input = write_input(dir);

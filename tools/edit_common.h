@@ -191,6 +191,12 @@ inline std::vector<const LoadedMesh*> meshes_from(const Args& args, const Asset&
   if (args.has("part") && index < 0 && meshes.size() > 1)
     throw UsageError("--part K needs --mesh I: " + asset.path.string() + " has " +
                      std::to_string(meshes.size()) + " meshes");
+  // Meshes are worked one after the other: each must fit, with its grid,
+  // before any work starts (issue 22).
+  const uint32_t n = pipeline::checked_resolution(args.int_or("resolution", 256), "--resolution");
+  for (const LoadedMesh* m : meshes)
+    pipeline::check_mesh_memory(asset.path.string() + ": mesh " + std::to_string(m->index),
+                                m->mesh.positions.size(), n, kSessionBytesPerSample);
   return meshes;
 }
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <string>
 
 #include "host/common/errors.h"
 
@@ -14,7 +15,10 @@ uint32_t checked_resolution(long long n, const std::string& label) {
   return static_cast<uint32_t>(n);
 }
 
-void check_resolution_memory(uint32_t n, double bytes_per_sample, const std::string& label) {
+namespace {
+
+// MESHWAVE_AVAILABLE_MEMORY if set, else MemAvailable of /proc/meminfo; 0: unknown.
+double available_memory() {
   double available = 0;
   if (const char* text = std::getenv("MESHWAVE_AVAILABLE_MEMORY")) {
     available = std::strtod(text, nullptr);
@@ -29,6 +33,13 @@ void check_resolution_memory(uint32_t n, double bytes_per_sample, const std::str
         break;
       }
   }
+  return available;
+}
+
+}  // namespace
+
+void check_resolution_memory(uint32_t n, double bytes_per_sample, const std::string& label) {
+  const double available = available_memory();
   if (!(available > 0)) return;  // unknown: no bound
   const double needed = double(n) * double(n) * bytes_per_sample;
   if (needed > available) {
@@ -38,6 +49,27 @@ void check_resolution_memory(uint32_t n, double bytes_per_sample, const std::str
                   "this machine has %.1f GB available",
                   label.c_str(), n, needed / 1e9, n, n, bytes_per_sample, available / 1e9);
     throw InputError(line);
+  }
+}
+
+void check_mesh_memory(const std::string& what, uint64_t vertices, uint32_t n, double bytes_per_sample) {
+  const double available = available_memory();
+  if (!(available > 0)) return;  // unknown: no bound
+  const double grid = double(n) * double(n) * bytes_per_sample;
+  const double needed = double(vertices) * kBytesPerVertex + grid;
+  if (needed > available) {
+    auto size = [](double bytes) {
+      char text[32];
+      if (bytes >= 1e9)
+        std::snprintf(text, sizeof text, "%.1f GB", bytes / 1e9);
+      else
+        std::snprintf(text, sizeof text, "%.1f MB", bytes / 1e6);
+      return std::string(text);
+    };
+    throw InputError(what + ": " + std::to_string(vertices) + " vertices need about " + size(needed) +
+                     " (about " + std::to_string(int(kBytesPerVertex)) + " bytes each, and " + size(grid) +
+                     " for the " + std::to_string(n) + " x " + std::to_string(n) +
+                     " grid), this machine has " + size(available) + " available");
   }
 }
 

@@ -24,4 +24,14 @@ uint32_t checked_resolution(long long n, const std::string& label);
 // for an edit session).
 void check_resolution_memory(uint32_t n, double bytes_per_sample, const std::string& label = "--resolution");
 
+// What prepare, edit and filter keep per vertex of the mesh at their peak: 876
+// and 886 MB at 1M vertices with N = 256 (65 MB of it the grid), 240 MB at
+// 250k (docs/BENCHMARKS.md "Large assets"), rounded up.
+inline constexpr double kBytesPerVertex = 850.0;
+
+// Refuses a mesh whose vertices and N x N grid would not fit in the memory
+// available (as check_resolution_memory reads it), before any work:
+// InputError "<what>: <V> vertices need about ... GB ..., this machine has ...".
+void check_mesh_memory(const std::string& what, uint64_t vertices, uint32_t n, double bytes_per_sample);
+
 }  // namespace meshwave::pipeline
