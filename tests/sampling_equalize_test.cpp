@@ -140,20 +140,25 @@ TEST(SamplingEqualizeTest, FlowFindsTheKnownEqualAreaGrid) {
   EXPECT_LT(max_error, 0.1 * cell) << "node " << worst;
 }
 
-TEST(SamplingEqualizeTest, SameGridForEveryThreadCount) {
-  const SeparableSheet sheet = separable_sheet(40, 2.0);
-  SamplingOptions options;
-  options.resolution = 128;
+// The grid sampled with 1 and with 3 host threads, bit for bit (first differing sample named).
+void expect_same_grid_for_1_and_3_threads(const SampledSurface& surface, const SamplingOptions& options) {
   setenv("MESHWAVE_THREADS", "1", 1);
-  const SamplingGrid one = sample(sheet.surface, options, Backend::cpu);
+  const SamplingGrid one = sample(surface, options, Backend::cpu);
   setenv("MESHWAVE_THREADS", "3", 1);
-  const SamplingGrid three = sample(sheet.surface, options, Backend::cpu);
+  const SamplingGrid three = sample(surface, options, Backend::cpu);
   unsetenv("MESHWAVE_THREADS");
   ASSERT_EQ(one.uv.size(), three.uv.size());
   std::size_t first = SIZE_MAX;
   for (std::size_t i = 0; i < one.uv.size() && first == SIZE_MAX; ++i)
     if (one.uv[i] != three.uv[i]) first = i;
   EXPECT_EQ(first, SIZE_MAX) << "first differing sample " << first;
+}
+
+TEST(SamplingEqualizeTest, SameGridForEveryThreadCount) {
+  const SeparableSheet sheet = separable_sheet(40, 2.0);
+  SamplingOptions options;
+  options.resolution = 128;
+  expect_same_grid_for_1_and_3_threads(sheet.surface, options);
 }
 
 // g = a / mean(a) of a grid's chord quads: its smallest and largest value.
@@ -213,16 +218,7 @@ TEST(SamplingEqualizeTest, SameGridForEveryThreadCountWhereTheDensitySpansDecade
   SamplingOptions options;
   options.resolution = 128;
   options.flow_options.fold_clip = 8.0;  // the hard rounds, opt-in
-  setenv("MESHWAVE_THREADS", "1", 1);
-  const SamplingGrid one = sample(surface, options, Backend::cpu);
-  setenv("MESHWAVE_THREADS", "3", 1);
-  const SamplingGrid three = sample(surface, options, Backend::cpu);
-  unsetenv("MESHWAVE_THREADS");
-  ASSERT_EQ(one.uv.size(), three.uv.size());
-  std::size_t first = SIZE_MAX;
-  for (std::size_t i = 0; i < one.uv.size() && first == SIZE_MAX; ++i)
-    if (one.uv[i] != three.uv[i]) first = i;
-  EXPECT_EQ(first, SIZE_MAX) << "first differing sample " << first;
+  expect_same_grid_for_1_and_3_threads(surface, options);
 }
 
 TEST(SamplingEqualizeTest, RejectsMismatchedSizes) {

@@ -15,8 +15,11 @@ double roughness(const Mesh& mesh) {
   return roughness(mesh, vertex_adjacency(mesh));
 }
 
-double roughness(const Mesh& mesh, const VertexAdjacency& adjacency) {
-  const std::vector<glm::dvec3> normals = angle_weighted_normals(mesh);
+namespace {
+
+// The two energies of one state, over vertex normals computed once for both.
+double roughness_with(const Mesh& mesh, const VertexAdjacency& adjacency,
+                      std::span<const glm::dvec3> normals) {
   double energy = 0;
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     const uint32_t begin = adjacency.offsets[v], end = adjacency.offsets[v + 1];
@@ -29,7 +32,8 @@ double roughness(const Mesh& mesh, const VertexAdjacency& adjacency) {
   return energy;
 }
 
-double curvature_energy(const Mesh& mesh, const VertexAdjacency& adjacency) {
+double curvature_energy_with(const Mesh& mesh, const VertexAdjacency& adjacency,
+                             std::span<const glm::dvec3> normals) {
   const std::size_t n = mesh.positions.size();
   std::vector<glm::dvec3> laplacian(n, glm::dvec3(0.0));
   std::vector<double> area(n, 0.0);
@@ -46,7 +50,6 @@ double curvature_energy(const Mesh& mesh, const VertexAdjacency& adjacency) {
       area[t[k]] += doubled_area / 6.0;
     }
   }
-  const std::vector<glm::dvec3> normals = angle_weighted_normals(mesh);
   double energy = 0;
   for (std::size_t v = 0; v < n; ++v) {
     if (adjacency.on_boundary[v] || !(area[v] > 0)) continue;
@@ -54,6 +57,16 @@ double curvature_energy(const Mesh& mesh, const VertexAdjacency& adjacency) {
     energy += along * along / area[v];
   }
   return energy;
+}
+
+}  // namespace
+
+double roughness(const Mesh& mesh, const VertexAdjacency& adjacency) {
+  return roughness_with(mesh, adjacency, angle_weighted_normals(mesh));
+}
+
+double curvature_energy(const Mesh& mesh, const VertexAdjacency& adjacency) {
+  return curvature_energy_with(mesh, adjacency, angle_weighted_normals(mesh));
 }
 
 SurfaceChange measure_surface_change(const Mesh& before, std::span<const glm::dvec3> after,
@@ -83,12 +96,14 @@ SurfaceChange measure_surface_change(const Mesh& before, std::span<const glm::dv
   // One adjacency for both states: the connectivity is the same.
   const VertexAdjacency adjacency = vertex_adjacency(before);
   const Mesh moved{std::vector<glm::dvec3>(after.begin(), after.end()), before.triangles};
-  out.roughness_before = roughness(before, adjacency);
-  out.roughness_after = roughness(moved, adjacency);
+  const std::vector<glm::dvec3> normals_before = angle_weighted_normals(before),
+                                normals_after = angle_weighted_normals(moved);
+  out.roughness_before = roughness_with(before, adjacency, normals_before);
+  out.roughness_after = roughness_with(moved, adjacency, normals_after);
   out.roughness_ratio = out.roughness_before > 0 ? out.roughness_after / out.roughness_before
                                                  : (out.roughness_after > 0 ? INFINITY : 1.0);
-  out.curvature_energy_before = curvature_energy(before, adjacency);
-  out.curvature_energy_after = curvature_energy(moved, adjacency);
+  out.curvature_energy_before = curvature_energy_with(before, adjacency, normals_before);
+  out.curvature_energy_after = curvature_energy_with(moved, adjacency, normals_after);
   out.curvature_energy_ratio = out.curvature_energy_before > 0
                                    ? out.curvature_energy_after / out.curvature_energy_before
                                    : (out.curvature_energy_after > 0 ? INFINITY : 1.0);
