@@ -1,6 +1,5 @@
 #include "tools/cli.h"
 
-#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -123,19 +122,6 @@ void print_json(const std::string& text) {
 }  // namespace meshwave::cli
 
 namespace meshwave::cli {
-namespace {
-std::map<std::string, BenchStage>& bench_registry() {
-  static std::map<std::string, BenchStage> stages;
-  return stages;
-}
-}  // namespace
-void register_bench_stage(BenchStage stage) {
-  std::string name = stage.name;
-  bench_registry().emplace(std::move(name), std::move(stage));
-}
-const std::map<std::string, BenchStage>& bench_stages() {
-  return bench_registry();
-}
 bool parse_adaptive_method(const std::string& text) {
   if (text == "flow") return true;
   if (text == "relaxation") return false;
@@ -163,13 +149,6 @@ std::array<uint32_t, 4> parse_corners(const std::string& option, const std::stri
   }
   if (k != 4) throw UsageError(usage);
   return corners;
-}
-
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const std::size_t m = values.size() / 2;
-  return values.size() % 2 ? values[m] : 0.5 * (values[m - 1] + values[m]);
 }
 
 }  // namespace meshwave::cli

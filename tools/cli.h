@@ -78,26 +78,3 @@ using pipeline::kSessionBytesPerSample;
 bool parse_adaptive_method(const std::string& text);
 
 }  // namespace meshwave::cli
-
-namespace meshwave::cli {
-
-// `meshwave bench --stage NAME ...`: each stage registers how it benchmarks
-// itself; the runner gets the parsed Args of the bench command and prints its
-// own JSON/human report. Options every stage may read are declared by the
-// bench command (tools/cmd_bench.cpp).
-struct BenchStage {
-  std::string name;
-  std::string summary;
-  std::function<int(const Args&)> run;
-};
-void register_bench_stage(BenchStage stage);
-const std::map<std::string, BenchStage>& bench_stages();
-struct BenchRegistrar {
-  explicit BenchRegistrar(BenchStage stage) { register_bench_stage(std::move(stage)); }
-};
-
-// The median of a stage's timed runs (the mean of the middle two for an even
-// count; 0 for none): the one figure every `bench` stage reports.
-double median(std::vector<double> values);
-
-}  // namespace meshwave::cli

@@ -1,9 +1,10 @@
 // `meshwave bench --stage NAME`: runs one stage's benchmark. Stages register
-// themselves with a BenchRegistrar (see tools/cli.h); each prints medians over
+// themselves with a BenchRegistrar (tools/bench/stages.h); each prints medians over
 // repeated runs on fresh data, and one JSON object with --json.
 #include <cstdio>
 
 #include "host/common/errors.h"
+#include "tools/bench/stages.h"
 #include "tools/cli.h"
 
 namespace meshwave::cli {

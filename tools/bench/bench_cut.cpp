@@ -13,6 +13,8 @@
 #include "host/param/parameterize.h"
 #include "host/pipeline/mesh_session.h"
 #include "host/proxy/proxy.h"
+#include "tools/bench/stages.h"
+#include "tools/bench/timing.h"
 #include "tools/cli.h"
 
 namespace meshwave::cli {

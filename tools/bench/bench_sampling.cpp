@@ -6,7 +6,6 @@
 // on the CPU reference) and GPU-only. Each run also reports the process CPU time.
 #include <algorithm>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -19,18 +18,12 @@
 #include "host/sampling/measures.h"
 #include "host/sampling/sample.h"
 #include "host/sampling/surface_io.h"
+#include "tools/bench/stages.h"
+#include "tools/bench/timing.h"
 #include "tools/cli.h"
 
 namespace meshwave::cli {
 namespace {
-
-// CPU time of the whole process (every thread: on lavapipe the GPU's work runs in its threads), ms.
-// Unlike wall time it hardly grows when other processes share the cores.
-double process_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
 
 int run_bench_sampling(const Args& args) {
   std::filesystem::path input;

@@ -6,14 +6,11 @@
 // each transform (all threads, llvmpipe's included), which a loaded machine
 // inflates far less than the wall time. MESHWAVE_WAVELET_PROFILE=1 also
 // prints the median GPU time of every pass (one per level) to stderr.
-#include <time.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <utility>
 #include <vector>
 
 #include "host/common/backend.h"
@@ -23,26 +20,12 @@
 #include "host/gpu/resources.h"
 #include "host/wavelet/dwt.h"
 #include "host/wavelet/dwt_gpu.h"
+#include "tools/bench/stages.h"
+#include "tools/bench/timing.h"
 #include "tools/cli.h"
 
 namespace meshwave::cli {
 namespace {
-
-// CPU time of the whole process (every thread), ms.
-double process_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-
-// Wall and process CPU time of f(), ms.
-template <class F>
-std::pair<double, double> timed(F&& f) {
-  const double cpu = process_cpu_ms();
-  Stopwatch wall;
-  f();
-  return {wall.ms(), process_cpu_ms() - cpu};
-}
 
 int run_wavelet_bench(const Args& args) {
   const int resolution = static_cast<int>(args.int_or("resolution", 1024));
@@ -94,10 +77,10 @@ int run_wavelet_bench(const Args& args) {
       const auto ti = timed([&] { recorder.submit(); });
       if (profile && run >= 0) record_passes(inverse_pass_ms, slots);
       if (run >= 0) {
-        forward_ms.push_back(tf.first);
-        inverse_ms.push_back(ti.first);
-        forward_cpu_ms.push_back(tf.second);
-        inverse_cpu_ms.push_back(ti.second);
+        forward_ms.push_back(tf.wall_ms);
+        inverse_ms.push_back(ti.wall_ms);
+        forward_cpu_ms.push_back(tf.cpu_ms);
+        inverse_cpu_ms.push_back(ti.cpu_ms);
       }
       progress("bench", "wavelet run " + std::to_string(run + 1) + "/" + std::to_string(runs));
     }
@@ -115,10 +98,10 @@ int run_wavelet_bench(const Args& args) {
       const auto tf = timed([&] { wavelet::dwt2_forward_cpu(coefficients, data, resolution, options); });
       const auto ti = timed([&] { wavelet::dwt2_inverse_cpu(back, coefficients, resolution, options); });
       if (run >= 0) {
-        forward_ms.push_back(tf.first);
-        inverse_ms.push_back(ti.first);
-        forward_cpu_ms.push_back(tf.second);
-        inverse_cpu_ms.push_back(ti.second);
+        forward_ms.push_back(tf.wall_ms);
+        inverse_ms.push_back(ti.wall_ms);
+        forward_cpu_ms.push_back(tf.cpu_ms);
+        inverse_cpu_ms.push_back(ti.cpu_ms);
       }
     }
   }
