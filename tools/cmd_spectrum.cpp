@@ -14,7 +14,7 @@
 #include "host/common/errors.h"
 #include "host/common/progress.h"
 #include "host/mesh/io.h"
-#include "host/param/parameterize.h"
+#include "host/pipeline/mesh_spectrum.h"
 #include "host/sampling/sample.h"
 #include "host/wavelet/signal.h"
 #include "host/wavelet/spectrum.h"
@@ -28,7 +28,8 @@ int run_spectrum(const Args& args) {
   const long long resolution = args.int_or("resolution", 256);
   if (resolution < 64 || resolution > 4096)
     throw UsageError("--resolution must be a power of two in 64..4096");
-  wavelet::SignalTransformOptions transform;
+  pipeline::MeshSpectrumOptions options;
+  wavelet::SignalTransformOptions& transform = options.transform;
   transform.dwt.family = wavelet::parse_family(args.value_or("wavelet", "db3"));
   transform.dwt.mode = args.has("mode") ? wavelet::parse_mode(*args.value("mode"))
                                         : wavelet::default_mode(transform.dwt.family);
@@ -38,31 +39,18 @@ int run_spectrum(const Args& args) {
   // (edits transform the 2N x 2N odd extension, whose band holds reflections).
   transform.boundary = wavelet::BoundaryHandling::coons_residual;
   wavelet::resolve_levels(static_cast<int>(resolution), transform.dwt);  // bad N/levels/mode before any work
-  sampling::SamplingOptions sampling_options;
-  sampling_options.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
-  sampling_options.resolution = static_cast<uint32_t>(resolution);
+  options.sampling.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
+  options.sampling.resolution = static_cast<uint32_t>(resolution);
   const long long mesh_arg = args.int_or("mesh", -1);
   if (mesh_arg < -1 || mesh_arg > 1000000) throw UsageError("--mesh must be a mesh index >= 0");
   set_progress_enabled(!args.flag("quiet"));
 
   progress("spectrum", "reading " + input.string());
   const LoadedMesh loaded = load_mesh(input, static_cast<int>(mesh_arg));
-  Parameterization param;
-  try {
-    param = parameterize(loaded.mesh);
-  } catch (const InputError& e) {
-    throw InputError(input.string() + " mesh " + std::to_string(loaded.index) + ": " + e.what());
-  }
-  progress("spectrum", std::string("sampling ") + std::to_string(resolution) + "x" +
-                           std::to_string(resolution) + " (" + sampling::to_string(sampling_options.mode) +
-                           ")");
-  const sampling::SampledSurface surface{param.uv, loaded.mesh.positions, loaded.mesh.triangles};
-  const sampling::SamplingGrid grid = sampling::sample(surface, sampling_options, transform.backend);
-  progress("spectrum", std::string("analysing (") + wavelet::to_string(transform.dwt.family) + ", " +
-                           wavelet::to_string(transform.dwt.mode) + ")");
-  const wavelet::WaveletSignal signal =
-      wavelet::analyse(grid.positions, static_cast<int>(resolution), transform);
-  const auto energies = wavelet::band_energies(signal.coefficients, signal.resolution, signal.levels);
+  const pipeline::MeshSpectrum spectrum =
+      pipeline::mesh_spectrum(loaded.mesh, input.string() + " mesh " + std::to_string(loaded.index), options);
+  const wavelet::WaveletSignal& signal = spectrum.signal;
+  const auto& energies = spectrum.energies;
 
   std::filesystem::path picture;
   if (const auto dir = args.value("output")) {
@@ -85,7 +73,7 @@ int run_spectrum(const Args& args) {
     out["wavelet"] = wavelet::to_string(signal.dwt.family);
     out["mode"] = wavelet::to_string(signal.dwt.mode);
     out["boundary"] = wavelet::to_string(signal.boundary);
-    out["sampling"] = sampling::to_string(grid.mode);
+    out["sampling"] = sampling::to_string(spectrum.grid.mode);
     out["backend"] = to_string(transform.backend);
     nlohmann::json bands = nlohmann::json::array();
     for (const auto& e : energies)
