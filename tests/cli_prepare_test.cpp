@@ -122,7 +122,10 @@ TEST(CliPrepare, BadInputIsOneClearLineAndExit1) {
       {{"prepare", nefertiti.string(), "-o", dir.string(), "--proxy-vertices", "100000"}, 1, "out of range"},
       {{"prepare", nefertiti.string(), "-o", dir.string(), "--corners", "0,1,2,3"}, 1, "not on the boundary"},
       {{"prepare", nefertiti.string(), "-o", dir.string(), "--corners", "1,2"}, 2, "exactly 4"},
-      {{"prepare", nefertiti.string(), "-o", dir.string(), "--param", "lscm"}, 1, "lscm"},
+      // A wrong name is a usage error (2) for every option alike.
+      {{"prepare", nefertiti.string(), "-o", dir.string(), "--param", "lscm"}, 2, "lscm"},
+      {{"prepare", nefertiti.string(), "-o", dir.string(), "--solver", "mumps"}, 2, "mumps"},
+      {{"prepare", nefertiti.string(), "-o", dir.string(), "--sampling", "uniform"}, 2, "uniform"},
       {{"prepare", nefertiti.string()}, 2, "-o DIR"},
   };
   for (const Case& c : cases) {

@@ -284,11 +284,5 @@ TEST(Amg, RejectsBadInput) {
   EXPECT_THROW(amg_solve(xu, xv, a, s.b_u, s.b_v, no_restart), InputError);
 }
 
-TEST(Amg, ParsesSolverName) {
-  EXPECT_EQ(parse_param_solver("amg"), ParamSolver::amg);
-  EXPECT_STREQ(to_string(ParamSolver::amg), "amg");
-  EXPECT_THROW(parse_param_solver("agmg"), InputError);
-}
-
 }  // namespace
 }  // namespace meshwave

@@ -226,12 +226,5 @@ TEST(Parameterize, RejectsBadCorners) {
   EXPECT_NE(error_of<InputError>(grid, o).find("out of order"), std::string::npos);
 }
 
-TEST(Parameterize, ParsesMethodNames) {
-  EXPECT_EQ(parse_param_method("meanvalue"), ParamMethod::mean_value);
-  EXPECT_EQ(parse_param_method("stretch"), ParamMethod::stretch);
-  EXPECT_THROW(parse_param_method("lscm"), InputError);
-  EXPECT_THROW(parse_param_solver("mumps"), InputError);
-}
-
 }  // namespace
 }  // namespace meshwave

@@ -17,6 +17,7 @@
 #include "host/generate/generate.h"
 #include "host/mesh/io.h"
 #include "host/mesh/surface_change.h"
+#include "host/pipeline/option_names.h"
 #include "host/pipeline/session.h"
 #include "host/synth/filter.h"
 #include "host/synth/synthesize.h"
@@ -271,7 +272,7 @@ std::vector<glm::dvec3> noisy_saddle() {
 std::vector<glm::dvec3> apply_filter(const std::vector<glm::dvec3>& samples, const std::string& family,
                                      const std::string& preset, wavelet::WaveletSignal* analysed = nullptr) {
   wavelet::SignalTransformOptions options;
-  options.dwt.family = wavelet::parse_family(family);
+  options.dwt.family = pipeline::parse_family(family);
   options.dwt.mode = wavelet::Mode::periodization;
   options.backend = Backend::cpu;
   wavelet::WaveletSignal signal = wavelet::analyse(samples, kFilterN, options);

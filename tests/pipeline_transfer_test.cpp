@@ -151,7 +151,6 @@ TEST(Transfer, RefusesBadOptionsAndNonDiscs) {
   closed.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   closed.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   EXPECT_THROW(pipeline::transfer_details(mesh, closed, options), TopologyError);
-  EXPECT_THROW(pipeline::parse_detail_frames("tangent"), UsageError);
 }
 
 }  // namespace

@@ -423,7 +423,7 @@ class Api(Fixture):
                                  meshwave.EditSession, nan, t)
         self.assertRaisesMessage(meshwave.UsageError, "resolution 100: expected a power of two in 64..4096",
                                  meshwave.EditSession, v, t, resolution=100)
-        self.assertRaisesMessage(meshwave.UsageError, "unknown backend 'tpu' (choose gpu or cpu)",
+        self.assertRaisesMessage(meshwave.UsageError, "unknown backend 'tpu' (choices: gpu, cpu)",
                                  meshwave.EditSession, v, t, backend="tpu")
 
     def test_bad_session_arguments(self):

@@ -78,11 +78,6 @@ TEST(SamplingInput, RejectsBadScheduleOptions) {
   EXPECT_NE(error_of([&] { validate(s, options); }).find("stall improvement"), std::string::npos);
 }
 
-TEST(SamplingInput, UnknownModeIsAUsageError) {
-  EXPECT_THROW(parse_sampling_mode("uniform"), UsageError);
-  EXPECT_EQ(parse_sampling_mode("adaptive-literal"), SamplingMode::adaptive_literal);
-}
-
 // A relaxation that cannot converge within its cap reports it with its figures.
 TEST(SamplingInput, CapReachedIsAWarningWithTheFigures) {
   const SampledSurface s = make_test_surface(TestSurface::bump, 21, 1, 0.0);

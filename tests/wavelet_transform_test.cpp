@@ -255,9 +255,6 @@ void expect_error_mentioning(const std::function<void()>& f, const std::vector<s
 }
 
 TEST(WaveletTransformBadInput, ErrorsNameTheValidChoices) {
-  expect_error_mentioning([] { wavelet::parse_family("db7"); }, {"db7", "haar, db2, db3, db4, cdf97"});
-  expect_error_mentioning([] { wavelet::parse_mode("zero"); }, {"zero", "periodization, symmetric"});
-  EXPECT_THROW(wavelet::parse_family("db7"), UsageError);
   expect_error_mentioning([] { wavelet::resolve_levels(100, {}); }, {"100", "power of two"});
   expect_error_mentioning([] { wavelet::resolve_levels(0, {}); }, {"power of two"});
   expect_error_mentioning(

@@ -13,6 +13,7 @@
 #include "host/generate/generate.h"
 #include "host/mesh/io.h"
 #include "host/pipeline/edits.h"
+#include "host/pipeline/option_names.h"
 #include "host/pipeline/session.h"
 #include "host/render/render.h"
 #include "tools/cli.h"
@@ -32,7 +33,7 @@ int run_demo(const Args& args) {
   set_progress_enabled(!args.flag("quiet"));
   const std::filesystem::path dir = args.value_or("output", "meshwave-demo");
   pipeline::SessionOptions options;
-  options.backend = parse_backend(args.value_or("backend", "gpu"));
+  options.backend = pipeline::parse_backend(args.value_or("backend", "gpu"));
   options.sampling.resolution = pipeline::checked_resolution(args.int_or("resolution", 256), "--resolution");
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

@@ -14,6 +14,7 @@
 #include "host/mesh/io.h"
 #include "host/param/parameterize.h"
 #include "host/pipeline/mesh_session.h"
+#include "host/pipeline/option_names.h"
 #include "host/pipeline/prepare_cache.h"
 #include "host/proxy/param_plot.h"
 #include "host/proxy/proxy.h"
@@ -31,9 +32,10 @@ int run_prepare(const Args& args) {
   const std::filesystem::path dir = *output;
 
   ParameterizeOptions param_options;
-  param_options.method = parse_param_method(args.value_or("param", "meanvalue"));
+  param_options.method = pipeline::parse_param_method(args.value_or("param", "meanvalue"));
   if (auto c = args.value("corners")) param_options.corners = parse_corners("corners", *c);
-  param_options.solver = parse_param_solver(args.value_or("solver", to_string(ParameterizeOptions{}.solver)));
+  param_options.solver =
+      pipeline::parse_param_solver(args.value_or("solver", to_string(ParameterizeOptions{}.solver)));
   ProxyOptions proxy_options;
   const long long target = args.int_or("proxy-vertices", 0);
   if (target < 0 || target > 0xffffffffll)
@@ -48,7 +50,7 @@ int run_prepare(const Args& args) {
   // Step 4 at prepare time: the relaxed grid is kept in the cache, so an edit with
   // --prep at this resolution and sampling does not relax again.
   const sampling::SamplingOptions sampling = sampling_options_from(args);
-  const Backend backend = parse_backend(args.value_or("backend", "gpu"));
+  const Backend backend = pipeline::parse_backend(args.value_or("backend", "gpu"));
   const std::vector<const LoadedMesh*> meshes = meshes_from(args, asset);
   std::vector<pipeline::PreparedMesh> prepared;
   for (const LoadedMesh* loaded : meshes) {

@@ -13,6 +13,7 @@
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
 #include "host/mesh/io.h"
+#include "host/pipeline/option_names.h"
 #include "host/render/render.h"
 #include "host/render/world_mesh.h"
 #include "tools/cli.h"
@@ -80,7 +81,7 @@ int run_render(const Args& args) {
     throw UsageError("--shading must be flat or smooth (got '" + shading + "')");
   options.supersample = static_cast<int>(args.int_or("supersample", options.supersample));
   if (const auto backend = args.value("backend")) {
-    options.backend = parse_backend(*backend);
+    options.backend = pipeline::parse_backend(*backend);
   } else if (!gpu::vulkan_available() || !gpu::Context::shared().graphics_available()) {
     options.backend = Backend::cpu;
     progress("render", "no Vulkan device with graphics: using the CPU rasterizer");

@@ -14,6 +14,7 @@
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
 #include "host/pipeline/feature_loss.h"
+#include "host/pipeline/option_names.h"
 #include "host/sampling/measures.h"
 #include "host/sampling/sample.h"
 #include "host/sampling/samples_plot.h"
@@ -26,7 +27,7 @@ namespace {
 int run_resample(const Args& args) {
   const std::filesystem::path input = args.positional().at(0);
   sampling::SamplingOptions options;
-  options.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
+  options.mode = pipeline::parse_sampling_mode(args.value_or("sampling", "adaptive"));
   const long long resolution = args.int_or("resolution", 256);
   if (resolution < 1 || resolution > (1 << 20))
     throw InputError("--resolution " + std::to_string(resolution) + " must be a power of two in [64, 4096]");
@@ -66,7 +67,7 @@ int run_resample(const Args& args) {
   if (coarse_cap < 0 || coarse_cap > 10'000'000)
     throw UsageError("--coarse-iterations must be an iteration budget per coarse level >= 0");
   options.coarse_iteration_cap = uint32_t(coarse_cap);
-  const Backend backend = parse_backend(args.value_or("backend", "gpu"));
+  const Backend backend = pipeline::parse_backend(args.value_or("backend", "gpu"));
   const long long mesh_arg = args.int_or("mesh", -1);
   if (mesh_arg < -1 || mesh_arg > 1000000) throw UsageError("--mesh must be a mesh index >= 0");
   const auto output = args.value("output");

@@ -15,6 +15,7 @@
 #include "host/common/progress.h"
 #include "host/mesh/io.h"
 #include "host/pipeline/mesh_spectrum.h"
+#include "host/pipeline/option_names.h"
 #include "host/sampling/sample.h"
 #include "host/wavelet/signal.h"
 #include "host/wavelet/spectrum.h"
@@ -30,16 +31,16 @@ int run_spectrum(const Args& args) {
     throw UsageError("--resolution must be a power of two in 64..4096");
   pipeline::MeshSpectrumOptions options;
   wavelet::SignalTransformOptions& transform = options.transform;
-  transform.dwt.family = wavelet::parse_family(args.value_or("wavelet", "db3"));
-  transform.dwt.mode = args.has("mode") ? wavelet::parse_mode(*args.value("mode"))
+  transform.dwt.family = pipeline::parse_family(args.value_or("wavelet", "db3"));
+  transform.dwt.mode = args.has("mode") ? pipeline::parse_mode(*args.value("mode"))
                                         : wavelet::default_mode(transform.dwt.family);
   transform.dwt.levels = static_cast<int>(args.int_or("levels", 0));
-  transform.backend = parse_backend(args.value_or("backend", "gpu"));
+  transform.backend = pipeline::parse_backend(args.value_or("backend", "gpu"));
   // The N x N picture and energies of the surface itself: the Coons residual
   // (edits transform the 2N x 2N odd extension, whose band holds reflections).
   transform.boundary = wavelet::BoundaryHandling::coons_residual;
   wavelet::resolve_levels(static_cast<int>(resolution), transform.dwt);  // bad N/levels/mode before any work
-  options.sampling.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
+  options.sampling.mode = pipeline::parse_sampling_mode(args.value_or("sampling", "adaptive"));
   options.sampling.resolution = static_cast<uint32_t>(resolution);
   const long long mesh_arg = args.int_or("mesh", -1);
   if (mesh_arg < -1 || mesh_arg > 1000000) throw UsageError("--mesh must be a mesh index >= 0");

@@ -13,6 +13,7 @@
 #include "host/common/progress.h"
 #include "host/mesh/io.h"
 #include "host/mesh/surface_change.h"
+#include "host/pipeline/option_names.h"
 #include "host/pipeline/transfer.h"
 #include "host/synth/filter.h"
 #include "host/wavelet/dwt.h"
@@ -37,10 +38,10 @@ int run_transfer(const Args& args) {
     throw UsageError("transfer: the output " + *output + " is an input; choose another");
 
   pipeline::TransferOptions options;
-  options.backend = parse_backend(args.value_or("backend", "gpu"));
+  options.backend = pipeline::parse_backend(args.value_or("backend", "gpu"));
   options.sampling = sampling_options_from(args);
   options.wavelet = args.value_or("wavelet", "cdf97");
-  wavelet::parse_family(options.wavelet);  // names the families on a typo, before the long work
+  pipeline::parse_family(options.wavelet);  // names the families on a typo, before the long work
   options.levels = static_cast<int>(args.int_or("levels", 0));
   options.detail_levels = static_cast<int>(args.int_or("detail-levels", 2));
   options.gain = args.double_or("gain", 1.0);

@@ -21,6 +21,7 @@
 #include "host/mesh/surface_change.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/mesh_session.h"
+#include "host/pipeline/option_names.h"
 #include "host/pipeline/session.h"
 #include "host/synth/filter.h"
 #include "tools/cli.h"
@@ -77,7 +78,7 @@ inline synth::Filter filter_from(const Args& args) {
 // sampling defaults.
 inline sampling::SamplingOptions sampling_options_from(const Args& args) {
   sampling::SamplingOptions options;
-  options.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
+  options.mode = pipeline::parse_sampling_mode(args.value_or("sampling", "adaptive"));
   options.resolution = pipeline::checked_resolution(args.int_or("resolution", 256), "--resolution");
   check_resolution_memory(options.resolution, kSessionBytesPerSample);
   return options;
@@ -85,7 +86,7 @@ inline sampling::SamplingOptions sampling_options_from(const Args& args) {
 
 inline pipeline::SessionOptions session_options_from(const Args& args, const synth::Filter& filter) {
   pipeline::SessionOptions options;
-  options.backend = parse_backend(args.value_or("backend", "gpu"));
+  options.backend = pipeline::parse_backend(args.value_or("backend", "gpu"));
   options.sampling = sampling_options_from(args);
   options.levels = static_cast<int>(args.int_or("levels", 0));
   const std::string boundary = args.value_or("boundary", "odd");
@@ -99,15 +100,16 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
   options.filter_shifts = static_cast<int>(shifts);
   options.wavelet =
       args.value_or("wavelet", filter.wavelet.empty() ? synth::kDefaultWavelet : filter.wavelet);
-  wavelet::parse_family(options.wavelet);  // a clear error naming the families, before preparing
+  pipeline::parse_family(options.wavelet);  // a clear error naming the families, before preparing
   const long long proxy = args.int_or("proxy-vertices", 0);
   if (args.has("proxy-vertices") && (proxy < 4 || proxy > 0xffffffffll))
     throw InputError("--proxy-vertices " + std::to_string(proxy) + " is out of range (a vertex count >= 4)");
   options.proxy.target_vertices = static_cast<uint32_t>(proxy);
-  options.param.method = parse_param_method(args.value_or("param", "meanvalue"));
+  options.param.method = pipeline::parse_param_method(args.value_or("param", "meanvalue"));
   // --prep: these must match the options the cache was prepared with (its key covers them).
   if (auto c = args.value("corners")) options.param.corners = parse_corners("corners", *c);
-  options.param.solver = parse_param_solver(args.value_or("solver", to_string(ParameterizeOptions{}.solver)));
+  options.param.solver =
+      pipeline::parse_param_solver(args.value_or("solver", to_string(ParameterizeOptions{}.solver)));
   return options;
 }
 

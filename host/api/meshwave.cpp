@@ -16,6 +16,7 @@
 #include "host/mesh/io.h"
 #include "host/mesh/write_back.h"
 #include "host/pipeline/mesh_session.h"
+#include "host/pipeline/option_names.h"
 #include "host/pipeline/resolution.h"
 #include "host/pipeline/session.h"
 #include "host/sampling/sample.h"
@@ -193,13 +194,13 @@ void write_arrays(const std::filesystem::path& path, const std::vector<glm::dvec
 // defaults.
 pipeline::SessionOptions session_options(const EditSessionOptions& o) {
   pipeline::SessionOptions options;
-  options.backend = parse_backend(o.backend);
-  options.sampling.mode = sampling::parse_sampling_mode(o.sampling);
+  options.backend = pipeline::parse_backend(o.backend);
+  options.sampling.mode = pipeline::parse_sampling_mode(o.sampling);
   options.sampling.resolution = pipeline::checked_resolution(o.resolution, "resolution");
   pipeline::check_resolution_memory(options.sampling.resolution, pipeline::kSessionBytesPerSample,
                                     "resolution");
   options.wavelet = o.wavelet.empty() ? synth::kDefaultWavelet : o.wavelet;
-  wavelet::parse_family(options.wavelet);  // a clear error naming the families, before preparing
+  pipeline::parse_family(options.wavelet);  // a clear error naming the families, before preparing
   if (o.proxy_vertices != 0 && (o.proxy_vertices < 4 || o.proxy_vertices > 0xffffffffll))
     throw UsageError("proxy_vertices " + std::to_string(o.proxy_vertices) +
                      " is out of range (a vertex count >= 4, or 0 for 1% of the vertices)");

@@ -9,7 +9,6 @@ namespace meshwave {
 enum class Backend { cpu, gpu };
 
 // "cpu" or "gpu"; throws UsageError naming the valid choices otherwise.
-Backend parse_backend(const std::string& name);
 const char* to_string(Backend backend);
 
 }  // namespace meshwave

@@ -508,15 +508,6 @@ glm::dvec2 perimeter_point(int side, double t) {
 
 }  // namespace
 
-ParamMethod parse_param_method(std::string_view name) {
-  if (name == "meanvalue" || name == "mean_value" || name == "mean-value") return ParamMethod::mean_value;
-  if (name == "uniform") return ParamMethod::uniform;
-  if (name == "cotangent") return ParamMethod::cotangent;
-  if (name == "stretch") return ParamMethod::stretch;
-  throw InputError("unknown parameterization method '" + std::string(name) +
-                   "' (expected meanvalue, uniform, cotangent or stretch)");
-}
-
 const char* to_string(ParamMethod method) {
   switch (method) {
     case ParamMethod::mean_value:
@@ -529,13 +520,6 @@ const char* to_string(ParamMethod method) {
       return "stretch";
   }
   return "?";
-}
-
-ParamSolver parse_param_solver(std::string_view name) {
-  if (name == "umfpack") return ParamSolver::umfpack;
-  if (name == "sparselu") return ParamSolver::eigen_sparse_lu;
-  if (name == "amg") return ParamSolver::amg;
-  throw InputError("unknown solver '" + std::string(name) + "' (expected amg, umfpack or sparselu)");
 }
 
 const char* to_string(ParamSolver solver) {

@@ -43,8 +43,7 @@ enum class ParamMethod {
   cotangent,   // discrete harmonic (cot a + cot b)/2; may be negative and flip
   stretch,     // mean-value, then Yoshizawa 2004 stretch-minimizing reweighting
 };
-// "meanvalue" | "uniform" | "cotangent" | "stretch" (InputError otherwise).
-ParamMethod parse_param_method(std::string_view name);
+// "meanvalue" | "uniform" | "cotangent" | "stretch" (host/pipeline/option_names.h parses them).
 const char* to_string(ParamMethod method);
 
 // Linear solver for the (non-symmetric) Tutte system.
@@ -57,7 +56,6 @@ enum class ParamSolver {
                     // back to UMFPACK (said on stderr and in Parameterization) when it does not
                     // converge
 };
-ParamSolver parse_param_solver(std::string_view name);  // "amg" | "umfpack" | "sparselu"
 const char* to_string(ParamSolver solver);
 
 // Fill-reducing ordering of UMFPACK's factorization (the answer is the same to rounding).

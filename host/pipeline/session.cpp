@@ -16,6 +16,7 @@
 #include "host/pipeline/deformation_gather.h"
 #include "host/pipeline/inverse_sampling.h"
 #include "host/pipeline/mesh_session.h"
+#include "host/pipeline/option_names.h"
 #include "host/pipeline/prepare_cache.h"
 #include "host/sampling/locate.h"
 #include "host/wavelet/dwt_gpu.h"
@@ -61,12 +62,6 @@ const char* to_string(EditFrames frames) {
   return frames == EditFrames::local ? "local" : "world";
 }
 
-EditFrames parse_edit_frames(const std::string& name) {
-  if (name == "world") return EditFrames::world;
-  if (name == "local") return EditFrames::local;
-  throw UsageError("unknown frames \"" + name + "\" (choices: world, local)");
-}
-
 struct EditSession::CpuState {
   std::vector<glm::dvec3> proxy_delta;
   std::vector<double> planar_delta;                         // planar 3 N^2
@@ -105,7 +100,7 @@ EditSession::~EditSession() = default;
 
 wavelet::SignalTransformOptions EditSession::transform_options(const std::string& name) const {
   wavelet::SignalTransformOptions t;
-  t.dwt.family = wavelet::parse_family(name);
+  t.dwt.family = pipeline::parse_family(name);
   t.dwt.mode = wavelet::default_mode(t.dwt.family);
   t.dwt.levels = options_.levels;
   t.boundary = options_.boundary;

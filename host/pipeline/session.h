@@ -65,9 +65,7 @@ enum class EditFrames {
   local,  // details carried in the local frames of the lowpass proxy surface: a rigid motion of
           // the proxy is the same rigid motion of the mesh (docs/FILTERS.md "Frames")
 };
-const char* to_string(EditFrames frames);
-// "world" or "local"; throws UsageError naming the choices.
-EditFrames parse_edit_frames(const std::string& name);
+const char* to_string(EditFrames frames);  // "world" | "local" (option_names.h parses them)
 
 struct SessionOptions {
   ParameterizeOptions param{};                   // step 1 (when the session parameterizes itself)

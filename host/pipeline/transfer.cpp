@@ -11,6 +11,7 @@
 #include "host/common/progress.h"
 #include "host/fourier/fourier_edit.h"
 #include "host/mesh/topology.h"
+#include "host/pipeline/option_names.h"
 #include "host/synth/synthesize.h"
 #include "host/wavelet/dwt.h"
 #include "host/wavelet/signal.h"
@@ -101,25 +102,12 @@ const char* to_string(DetailTransform transform) {
   return transform == DetailTransform::fourier ? "fourier" : "wavelet";
 }
 
-DetailTransform parse_detail_transform(const std::string& name) {
-  if (name == "wavelet") return DetailTransform::wavelet;
-  if (name == "fourier") return DetailTransform::fourier;
-  throw UsageError("unknown detail transform \"" + name + "\" (choices: wavelet, fourier)");
-}
-
-DetailFrames parse_detail_frames(const std::string& name) {
-  if (name == "normal") return DetailFrames::normal;
-  if (name == "local") return DetailFrames::local;
-  if (name == "world") return DetailFrames::world;
-  throw UsageError("unknown detail frames \"" + name + "\" (choices: normal, local, world)");
-}
-
 TransferResult transfer_details(const Mesh& base, const Mesh& detail, const TransferOptions& options) {
   Stopwatch total, watch;
   TransferResult result;
   const int n = static_cast<int>(options.sampling.resolution);
   wavelet::SignalTransformOptions transform;
-  transform.dwt.family = wavelet::parse_family(options.wavelet);
+  transform.dwt.family = pipeline::parse_family(options.wavelet);
   transform.dwt.mode = wavelet::default_mode(transform.dwt.family);
   transform.dwt.levels = options.levels;
   transform.boundary = wavelet::BoundaryHandling::odd_extension;

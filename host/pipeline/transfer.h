@@ -54,11 +54,7 @@ enum class DetailTransform {
   wavelet,  // the K finest wavelet levels (default; paper §4)
   fourier,  // the K finest dyadic frequency levels of a 2D DFT (the paper's Fig. 6d comparison)
 };
-const char* to_string(DetailTransform transform);
-// "wavelet" or "fourier"; throws UsageError naming the choices.
-DetailTransform parse_detail_transform(const std::string& name);
-// "normal", "local" or "world"; throws UsageError naming the choices.
-DetailFrames parse_detail_frames(const std::string& name);
+const char* to_string(DetailTransform transform);  // "wavelet" | "fourier" (option_names.h parses them)
 
 struct TransferOptions {
   ParameterizeOptions base{};                  // parameterization of the base B (set corners to match A's)

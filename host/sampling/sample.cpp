@@ -67,15 +67,6 @@ std::vector<Location> upsample_hints(const std::vector<Location>& coarse, uint32
 
 }  // namespace
 
-SamplingMode parse_sampling_mode(const std::string& name) {
-  if (name == "regular") return SamplingMode::regular;
-  if (name == "zhou") return SamplingMode::zhou;
-  if (name == "adaptive") return SamplingMode::adaptive;
-  if (name == "adaptive-literal") return SamplingMode::adaptive_literal;
-  throw UsageError("unknown sampling mode '" + name +
-                   "' (one of: regular, zhou, adaptive, adaptive-literal)");
-}
-
 const char* to_string(SamplingMode mode) {
   switch (mode) {
     case SamplingMode::regular:

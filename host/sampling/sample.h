@@ -34,8 +34,7 @@ namespace meshwave::sampling {
 
 enum class SamplingMode { regular, zhou, adaptive, adaptive_literal };
 
-// "regular", "zhou", "adaptive", "adaptive-literal"; throws UsageError otherwise.
-SamplingMode parse_sampling_mode(const std::string& name);
+// The name a user types for the mode (host/pipeline/option_names.h parses it).
 const char* to_string(SamplingMode mode);
 
 // The surface to sample: a planar parameterization (uv per vertex in

@@ -139,18 +139,6 @@ void check_sizes(std::size_t a, std::size_t b, int resolution, const char* what)
 
 }  // namespace
 
-Family parse_family(const std::string& name) {
-  for (const auto& f : kFamilies)
-    if (name == f.name) return f.family;
-  throw UsageError("unknown wavelet family '" + name + "' (choose one of: " + family_names() + ")");
-}
-
-Mode parse_mode(const std::string& name) {
-  if (name == "periodization") return Mode::periodization;
-  if (name == "symmetric") return Mode::symmetric;
-  throw UsageError("unknown wavelet mode '" + name + "' (choose one of: " + mode_names() + ")");
-}
-
 const char* to_string(Family family) {
   for (const auto& f : kFamilies)
     if (family == f.family) return f.name;
@@ -159,13 +147,6 @@ const char* to_string(Family family) {
 
 const char* to_string(Mode mode) {
   return mode == Mode::periodization ? "periodization" : "symmetric";
-}
-
-std::string family_names() {
-  return "haar, db2, db3, db4, cdf97";
-}
-std::string mode_names() {
-  return "periodization, symmetric";
 }
 
 bool supports(Family family, Mode mode) {

@@ -32,15 +32,8 @@ namespace meshwave::wavelet {
 enum class Family { haar, db2, db3, db4, cdf97 };
 enum class Mode { periodization, symmetric };
 
-// Parse "haar", "db2", "db3", "db4", "cdf97"; throws UsageError naming the choices.
-Family parse_family(const std::string& name);
-// Parse "periodization" or "symmetric"; throws UsageError naming the choices.
-Mode parse_mode(const std::string& name);
 const char* to_string(Family family);
 const char* to_string(Mode mode);
-// "haar, db2, db3, db4, cdf97" and "periodization, symmetric".
-std::string family_names();
-std::string mode_names();
 // Modes a family supports: periodization always; symmetric for cdf97 and haar.
 bool supports(Family family, Mode mode);
 // The boundary mode a family uses unless told otherwise: symmetric for cdf97

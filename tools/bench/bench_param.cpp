@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "host/param/parameterize.h"
+#include "host/pipeline/option_names.h"
 #include "tools/bench/meshes.h"
 #include "tools/bench/stages.h"
 #include "tools/bench/timing.h"
@@ -43,8 +44,9 @@ int bench_param(const Args& args) {
         bool wanted = false;
         std::stringstream list(*args.value("solver"));
         for (std::string token; std::getline(list, token, ',');)
-          wanted = wanted || token == variant.name ||
-                   (token.find('-') == std::string::npos && parse_param_solver(token) == variant.solver);
+          wanted =
+              wanted || token == variant.name ||
+              (token.find('-') == std::string::npos && pipeline::parse_param_solver(token) == variant.solver);
         if (!wanted) continue;
       }
       ParameterizeOptions o;

@@ -13,6 +13,7 @@
 #include "host/common/progress.h"
 #include "host/generate/generate.h"
 #include "host/gpu/context.h"
+#include "host/pipeline/option_names.h"
 #include "host/render/render.h"
 #include "host/render/world_mesh.h"
 #include "tools/bench/stages.h"
@@ -40,7 +41,7 @@ int bench_render(const Args& args) {
   if (n < 1 || n > 16384)
     throw UsageError("--resolution must be in 1..16384 (got " + std::to_string(n) + ")");
   options.width = options.height = static_cast<int>(n);
-  options.backend = parse_backend(args.value_or("backend", "gpu"));
+  options.backend = pipeline::parse_backend(args.value_or("backend", "gpu"));
   const long long runs = args.int_or("runs", 10);
   if (runs < 1) throw UsageError("--runs must be >= 1");
   (void)render::render_mesh(mesh, options);  // warm-up (device creation, shader compilation caches)

@@ -15,6 +15,7 @@
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
+#include "host/pipeline/option_names.h"
 #include "host/sampling/measures.h"
 #include "host/sampling/sample.h"
 #include "host/sampling/surface_io.h"
@@ -35,7 +36,7 @@ int run_bench_sampling(const Args& args) {
     input = dir / "SheenCloth" / "SheenCloth.gltf";
   }
   sampling::SamplingOptions options;
-  options.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
+  options.mode = pipeline::parse_sampling_mode(args.value_or("sampling", "adaptive"));
   options.resolution = uint32_t(std::clamp<long long>(args.int_or("resolution", 512), 0, 1 << 20));
   options.flow = parse_adaptive_method(args.value_or("method", "flow"));
   const long long cap = args.int_or("iterations", options.iteration_cap);

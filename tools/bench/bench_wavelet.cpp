@@ -18,6 +18,7 @@
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
 #include "host/gpu/resources.h"
+#include "host/pipeline/option_names.h"
 #include "host/wavelet/dwt.h"
 #include "host/wavelet/dwt_gpu.h"
 #include "tools/bench/stages.h"
@@ -30,11 +31,11 @@ namespace {
 int run_wavelet_bench(const Args& args) {
   const int resolution = static_cast<int>(args.int_or("resolution", 1024));
   wavelet::DwtOptions options;
-  options.family = wavelet::parse_family(args.value_or("wavelet", "db3"));
+  options.family = pipeline::parse_family(args.value_or("wavelet", "db3"));
   options.mode =
-      args.has("mode") ? wavelet::parse_mode(*args.value("mode")) : wavelet::default_mode(options.family);
+      args.has("mode") ? pipeline::parse_mode(*args.value("mode")) : wavelet::default_mode(options.family);
   options.levels = static_cast<int>(args.int_or("levels", 0));
-  const Backend backend = parse_backend(args.value_or("backend", "gpu"));
+  const Backend backend = pipeline::parse_backend(args.value_or("backend", "gpu"));
   const int runs = static_cast<int>(args.int_or("runs", 10));
   if (runs < 1 || runs > 10000) throw UsageError("--runs must be in 1..10000");
   const int levels = wavelet::resolve_levels(resolution, options);
