@@ -32,7 +32,7 @@ if(MESHWAVE_SANITIZE)
 endif()
 # The libFuzzer harnesses of tests/fuzz (tools/fuzz.sh): clang only; every
 # target is built with ASan and UBSan, and the libraries the harnesses reach
-# (common, mesh, plot, param; below) with the fuzzer's coverage
+# (common, mesh, io, plot, param; below) with the fuzzer's coverage
 # instrumentation too. The same build serves the sanitized test stage
 # (tools/test_sanitized.sh): the instrumentation's callbacks are in the ASan
 # runtime, and the GPU modules and the tests stay uninstrumented, so the
@@ -88,20 +88,25 @@ if(ZLIB_FOUND)
   target_link_libraries(meshwave_plot PRIVATE ZLIB::ZLIB)
   target_compile_definitions(meshwave_plot PRIVATE MESHWAVE_HAVE_ZLIB=1)
 endif()
-meshwave_module(mesh DEPS meshwave_common OpenMeshCore TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
-                draco::draco meshoptimizer::meshoptimizer Eigen3::Eigen EXTRA_DIRS gltf_io)
+meshwave_module(mesh DEPS meshwave_common)
+# The I/O room: every file format in and out (gltf_io/; glTF, .glb,
+# OFF/OBJ/PLY). It depends on the mesh, never the other way round; no stage
+# reads a file, the pipeline and the CLI do.
+meshwave_module(io DIR gltf_io DEPS meshwave_mesh OpenMeshCore TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+                draco::draco meshoptimizer::meshoptimizer)
 meshwave_module(generate DEPS meshwave_mesh)
 meshwave_module(param DEPS meshwave_mesh meshwave_plot Eigen3::Eigen meshwave_umfpack)
 meshwave_module(proxy DEPS meshwave_param OpenMeshCore OpenMeshTools)
-meshwave_module(sampling DEPS meshwave_param meshwave_gpu meshwave_plot)
+meshwave_module(sampling DEPS meshwave_gpu meshwave_plot)
 meshwave_module(wavelet DEPS meshwave_gpu meshwave_plot)
 meshwave_module(synth DEPS meshwave_gpu nlohmann_json::nlohmann_json)
 find_package(kissfft CONFIG REQUIRED COMPONENTS SHARED)  # Debian ships only the shared float build
 meshwave_module(fourier DEPS meshwave_gpu meshwave_wavelet meshwave_synth kissfft::kissfft-float)
-meshwave_module(pipeline DEPS meshwave_fourier meshwave_synth meshwave_proxy meshwave_sampling meshwave_wavelet meshwave_generate)
-meshwave_module(render DEPS meshwave_gpu meshwave_mesh meshwave_plot)
+meshwave_module(pipeline DEPS meshwave_fourier meshwave_synth meshwave_proxy meshwave_sampling meshwave_wavelet meshwave_generate
+                meshwave_io)
+meshwave_module(render DEPS meshwave_gpu meshwave_io meshwave_plot)
 if(MESHWAVE_FUZZ)
-  foreach(fuzzed meshwave_common meshwave_mesh meshwave_plot meshwave_param)
+  foreach(fuzzed meshwave_common meshwave_mesh meshwave_io meshwave_plot meshwave_param)
     target_compile_options(${fuzzed} PRIVATE -fsanitize=fuzzer-no-link)
   endforeach()
 endif()
@@ -113,7 +118,7 @@ endif()
 file(GLOB api_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/host/api/*.cpp)
 add_library(meshwave_shared SHARED ${api_sources})
 add_library(meshwave::meshwave ALIAS meshwave_shared)
-target_link_libraries(meshwave_shared PRIVATE meshwave_pipeline meshwave_mesh)
+target_link_libraries(meshwave_shared PRIVATE meshwave_pipeline meshwave_io)
 target_include_directories(meshwave_shared PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(meshwave_shared PRIVATE MESHWAVE_VERSION="${PROJECT_VERSION}")

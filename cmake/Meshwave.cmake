@@ -25,16 +25,15 @@ endfunction()
 
 file(GLOB MESHWAVE_SHADER_INCLUDES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.glsl)
 
-# meshwave_module(<name> DEPS <targets...> [EXTRA_DIRS <dirs...>])
-# Static library meshwave_<name> from host/<name>/*.cpp (+ EXTRA_DIRS/*.cpp) and
+# meshwave_module(<name> DEPS <targets...> [DIR <dir>])
+# Static library meshwave_<name> from host/<name>/*.cpp (or <dir>/*.cpp) and
 # the shaders shaders/<name>_*.{comp,vert,frag}.
 function(meshwave_module name)
-  cmake_parse_arguments(ARG "" "" "DEPS;EXTRA_DIRS" ${ARGN})
-  set(globs ${CMAKE_SOURCE_DIR}/host/${name}/*.cpp)
-  foreach(dir ${ARG_EXTRA_DIRS})
-    list(APPEND globs ${CMAKE_SOURCE_DIR}/${dir}/*.cpp)
-  endforeach()
-  file(GLOB sources CONFIGURE_DEPENDS ${globs})
+  cmake_parse_arguments(ARG "" "DIR" "DEPS" ${ARGN})
+  if(NOT ARG_DIR)
+    set(ARG_DIR host/${name})
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${ARG_DIR}/*.cpp)
   file(GLOB shaders CONFIGURE_DEPENDS
        ${CMAKE_SOURCE_DIR}/shaders/${name}_*.comp
        ${CMAKE_SOURCE_DIR}/shaders/${name}_*.vert

@@ -14,7 +14,7 @@
 #include "gltf_io/gltf_common.h"
 #include "host/common/errors.h"
 
-namespace meshwave::gltf {
+namespace meshwave::io::gltf {
 namespace {
 
 using json = nlohmann::ordered_json;
@@ -639,4 +639,4 @@ bool decompress_draco(json& j, std::vector<std::vector<std::uint8_t>>& buffers, 
   return present;
 }
 
-}  // namespace meshwave::gltf
+}  // namespace meshwave::io::gltf

@@ -34,7 +34,7 @@
 #include <string>
 #include <vector>
 
-namespace meshwave::gltf {
+namespace meshwave::io::gltf {
 
 struct DecompressLimits {
   std::size_t input_bytes = 0;  // the file's and its buffers' bytes (the budget scales with it)
@@ -70,4 +70,4 @@ void drop_unused_views_and_buffers(nlohmann::ordered_json& json,
 // buffer (it has no data of its own until decompress_meshopt fills it).
 bool is_meshopt_fallback_buffer(const nlohmann::ordered_json& buffer);
 
-}  // namespace meshwave::gltf
+}  // namespace meshwave::io::gltf

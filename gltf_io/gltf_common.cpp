@@ -6,7 +6,7 @@
 
 #include "host/common/errors.h"
 
-namespace meshwave::gltf {
+namespace meshwave::io::gltf {
 namespace {
 
 std::uint32_t read_u32(const std::uint8_t* p) {
@@ -257,4 +257,4 @@ std::string percent_decode(const std::string& uri) {
   return out;
 }
 
-}  // namespace meshwave::gltf
+}  // namespace meshwave::io::gltf

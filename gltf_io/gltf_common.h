@@ -1,5 +1,6 @@
 // Internal helpers of the glTF reader and writer: .glb containers, data URIs,
-// base64, component types. Not for use outside gltf_io/ and host/mesh/.
+// base64, component types. Not for use outside gltf_io/ (tests build .glb
+// files with it).
 #pragma once
 
 #include <cstdint>
@@ -9,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace meshwave::gltf {
+namespace meshwave::io::gltf {
 
 inline constexpr int kByte = 5120, kUnsignedByte = 5121, kShort = 5122, kUnsignedShort = 5123,
                      kUnsignedInt = 5125, kFloat = 5126;
@@ -44,4 +45,4 @@ std::string base64_encode(std::span<const std::uint8_t> bytes);
 // Decodes %XX escapes of a relative URI (glTF URIs are RFC 3986 encoded).
 std::string percent_decode(const std::string& uri);
 
-}  // namespace meshwave::gltf
+}  // namespace meshwave::io::gltf

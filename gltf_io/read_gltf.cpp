@@ -13,7 +13,7 @@
 #include "host/common/errors.h"
 #include "host/common/files.h"
 
-namespace meshwave::gltf {
+namespace meshwave::io::gltf {
 namespace {
 
 using json = nlohmann::ordered_json;
@@ -748,4 +748,4 @@ void read_gltf(Asset& asset, std::span<const std::uint8_t> bytes) {
   Reader(asset).run(bytes);
 }
 
-}  // namespace meshwave::gltf
+}  // namespace meshwave::io::gltf

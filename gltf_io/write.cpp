@@ -9,13 +9,13 @@
 #include <limits>
 
 #include "gltf_io/gltf_common.h"
+#include "gltf_io/write_back.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/mesh/normals.h"
 #include "host/mesh/vertex_rotations.h"
-#include "host/mesh/write_back.h"
 
-namespace meshwave {
+namespace meshwave::io {
 namespace {
 
 using json = nlohmann::ordered_json;
@@ -339,7 +339,7 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
   const bool mesh_format = asset.format == AssetFormat::off || asset.format == AssetFormat::obj ||
                            asset.format == AssetFormat::ply;
   if (mesh_format) {
-    // The file's own vertices, in its order and number (host/mesh/io.h), each
+    // The file's own vertices, in its order and number (gltf_io/asset.h), each
     // moved as its welded vertex moved; the triangles as read.
     const LoadedMesh& lm = asset.meshes.at(0);
     Mesh mesh;
@@ -750,4 +750,4 @@ void write_plain_mesh(const std::filesystem::path& output, const Mesh& mesh,
   }
 }
 
-}  // namespace meshwave
+}  // namespace meshwave::io

@@ -9,7 +9,7 @@
 // angle-weighted NORMAL accessor (and a TANGENT carried with the edit,
 // WriteOptions::update_tangents), and repoints the attributes. Every other
 // JSON member and every existing buffer byte is kept (the old accessors stay,
-// unused). Positions are in the mesh's local space (host/mesh/io.h).
+// unused). Positions are in the mesh's local space (gltf_io/asset.h).
 //
 // Where the positions go, by output extension:
 // - .glb: self-contained. A .glb input's BIN buffer (buffer 0) gets the new
@@ -34,10 +34,10 @@
 #include <string>
 #include <vector>
 
-#include "host/mesh/io.h"
+#include "gltf_io/asset.h"
 #include "host/mesh/mesh.h"
 
-namespace meshwave {
+namespace meshwave::io {
 
 struct WriteOptions {
   // Allow the output to be the input file itself.
@@ -96,4 +96,4 @@ struct PlainMeshOptions {
 void write_plain_mesh(const std::filesystem::path& output, const Mesh& mesh,
                       const PlainMeshOptions& options = {});
 
-}  // namespace meshwave
+}  // namespace meshwave::io

@@ -7,7 +7,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_library(meshwave_test_support STATIC support/test_main.cpp support/test_support.cpp)
-target_link_libraries(meshwave_test_support PUBLIC GTest::gtest meshwave_gpu meshwave_common meshwave_generate)  # generate: procedural test meshes every test may use
+target_link_libraries(meshwave_test_support PUBLIC GTest::gtest meshwave_gpu meshwave_common meshwave_generate  # generate: procedural test meshes every test may use
+                      nlohmann_json::nlohmann_json)
 target_include_directories(meshwave_test_support PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(meshwave_test_support PUBLIC
   MESHWAVE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -34,6 +35,14 @@ foreach(source ${test_sources})
     PROPERTIES ENVIRONMENT MESHWAVE_VALIDATION=sync LABELS ${module}
     DISCOVERY_TIMEOUT 60)
 endforeach()
+# Tests that run a stage on files of the shared data read them with the I/O
+# room (gltf_io/; no stage reads a file); the sampling tests take their
+# surfaces from host/pipeline/surface_source.h (a mesh or a mesh file, then
+# the parameterization, which the sampling module does not run).
+target_link_libraries(mesh_cut_test PRIVATE meshwave_io)
+target_link_libraries(proxy_shared_data_test PRIVATE meshwave_io)
+target_link_libraries(sampling_equalize_test PRIVATE meshwave_pipeline)
+target_link_libraries(sampling_realdata_test PRIVATE meshwave_pipeline)
 
 # The Python module (python/): its results against the CLI's on the same
 # inputs, and its errors (tests/python_module_test.py). Two entries, so ctest

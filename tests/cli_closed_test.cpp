@@ -15,9 +15,9 @@
 #include <tuple>
 #include <vector>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/generate/generate.h"
-#include "host/mesh/io.h"
 #include "host/mesh/topology.h"
 #include "host/pipeline/session.h"
 #include "tests/support/test_support.h"
@@ -46,7 +46,7 @@ double max_error(const Mesh& a, const Mesh& b) {
 }
 
 // The output's meshes keep the input's welded topology, vertex for vertex.
-void expect_same_topology(const Asset& in, const Asset& out, const std::string& what) {
+void expect_same_topology(const io::Asset& in, const io::Asset& out, const std::string& what) {
   ASSERT_EQ(in.meshes.size(), out.meshes.size()) << what;
   for (std::size_t m = 0; m < in.meshes.size(); ++m) {
     EXPECT_EQ(in.meshes[m].mesh.triangles, out.meshes[m].mesh.triangles) << what << " mesh " << m;
@@ -56,7 +56,7 @@ void expect_same_topology(const Asset& in, const Asset& out, const std::string& 
 }
 
 // Raw glTF vertices that shared a position in the input share one in the output, bit for bit.
-void expect_copies_together(const Asset& in, const Asset& out, const std::string& what) {
+void expect_copies_together(const io::Asset& in, const io::Asset& out, const std::string& what) {
   for (std::size_t m = 0; m < in.meshes.size(); ++m) {
     std::map<std::tuple<double, double, double>, glm::dvec3> moved_to;
     std::size_t shared = 0;
@@ -88,19 +88,19 @@ TEST(CliClosed, DuckIdentityThroughProxyGlbAndTranslationByScript) {
   EXPECT_EQ(prep["meshes"][0]["parts"][0]["shape"], "cut");
   EXPECT_GT(prep["meshes"][0]["parts"][0]["cut"]["seam_edges"].get<int>(), 0);
   // The proxy to edit is the welded, closed one.
-  const Asset proxy = load_asset(dir / "prep" / "proxy.glb");
+  const io::Asset proxy = io::load_asset(dir / "prep" / "proxy.glb");
   const TopologyReport proxy_topology = topology(proxy.meshes[0].mesh);
   EXPECT_EQ(proxy_topology.boundary_loops, 0u) << describe(proxy_topology);
   EXPECT_EQ(proxy_topology.genus, std::optional<int>(0)) << describe(proxy_topology);
 
-  const Asset input = load_asset(duck);
+  const io::Asset input = io::load_asset(duck);
   const double diagonal = pipeline::bounding_box_diagonal(input.meshes[0].mesh.positions);
   // Identity: the unedited proxy.glb back.
   const fs::path same = dir / "same.glb";
   r = test::run_tool(with_fast({"edit", duck.string(), "--prep", (dir / "prep").string(), "--proxy",
                                 (dir / "prep" / "proxy.glb").string(), "-o", same.string(), "--json"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Asset same_asset = load_asset(same);
+  const io::Asset same_asset = io::load_asset(same);
   EXPECT_LE(max_error(same_asset.meshes[0].mesh, input.meshes[0].mesh), 1e-5 * diagonal);
   expect_same_topology(input, same_asset, "identity");
   EXPECT_EQ(test::validate_gltf(same).errors, 0);
@@ -110,13 +110,13 @@ TEST(CliClosed, DuckIdentityThroughProxyGlbAndTranslationByScript) {
   r = test::run_tool(with_fast({"edit", duck.string(), "--prep", (dir / "prep").string(), "--edits", shift,
                                 "-o", moved.string(), "--filter", "smooth-details=2"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Asset moved_asset = load_asset(moved);
+  const io::Asset moved_asset = io::load_asset(moved);
   // smooth-details also smooths; compare with the filter alone, translated.
   const fs::path filtered = dir / "filtered.glb";
   r = test::run_tool(with_fast({"filter", duck.string(), "--prep", (dir / "prep").string(), "--filter",
                                 "smooth-details=2", "-o", filtered.string()}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  Mesh expected = load_asset(filtered).meshes[0].mesh;
+  Mesh expected = io::load_asset(filtered).meshes[0].mesh;
   for (auto& p : expected.positions) p += glm::dvec3(3, -2, 5);
   EXPECT_LE(max_error(moved_asset.meshes[0].mesh, expected), 1e-4 * diagonal);
   expect_same_topology(input, moved_asset, "translation");
@@ -135,7 +135,7 @@ TEST(CliClosed, FoxKeepsSkinAndAnimationAndEveryOutputValidates) {
     const nlohmann::json j = nlohmann::json::parse(r.out);
     EXPECT_GT(j["edit"]["max_displacement"].get<double>(), 0) << preset;
     EXPECT_EQ(j["edit"]["surface"]["folded"], 0) << preset;
-    const Asset in = load_asset(fox), result = load_asset(out);
+    const io::Asset in = io::load_asset(fox), result = io::load_asset(out);
     expect_same_topology(in, result, preset);
     expect_copies_together(in, result, preset);
     EXPECT_EQ(result.json["skins"], in.json["skins"]);
@@ -160,9 +160,9 @@ TEST(CliClosed, ManyMeshesAndPartsAreEachReported) {
         with_fast({"filter", path.string(), "--filter", "smooth-details=2", "-o", out.string(), "--json"}));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    const Asset in = load_asset(path);
+    const io::Asset in = io::load_asset(path);
     std::size_t with_triangles = 0, edited = 0, small = 0;
-    for (const LoadedMesh& lm : in.meshes) with_triangles += !lm.mesh.triangles.empty();
+    for (const io::LoadedMesh& lm : in.meshes) with_triangles += !lm.mesh.triangles.empty();
     ASSERT_EQ(j["meshes"].size(), with_triangles) << name;
     for (const auto& m : j["meshes"]) {
       ASSERT_FALSE(m["parts"].empty());
@@ -177,7 +177,7 @@ TEST(CliClosed, ManyMeshesAndPartsAreEachReported) {
     }
     EXPECT_GT(edited, 0u) << name;
     EXPECT_GT(small, 0u) << name;
-    expect_same_topology(in, load_asset(out), name);
+    expect_same_topology(in, io::load_asset(out), name);
     EXPECT_EQ(test::validate_gltf(out).errors, 0) << name;
   }
   if (found == 0)
@@ -190,7 +190,7 @@ TEST(CliClosed, GeneratedClosedMeshesAndPartSelection) {
   Mesh torus = generate::torus(64, 24, 1.0, 0.4, 0.1), sphere = generate::uv_sphere(24, 48, 4, 5);
   for (auto& p : sphere.positions) p += glm::dvec3(3, 0, 0);
   const fs::path input = dir / "two.glb";
-  write_plain_mesh(input, generate::concatenate({torus, sphere}), {});
+  io::write_plain_mesh(input, generate::concatenate({torus, sphere}), {});
   const fs::path out = dir / "out.glb";
   auto r = test::run_tool(with_fast({"filter", input.string(), "--filter", "enhance-details=2", "--part", "1",
                                      "-o", out.string(), "--json"}));
@@ -201,7 +201,7 @@ TEST(CliClosed, GeneratedClosedMeshesAndPartSelection) {
   EXPECT_EQ(j["edit"]["parts"][0]["genus"], 1);
   EXPECT_EQ(j["edit"]["parts"][1]["action"], "edited");
   EXPECT_EQ(j["edit"]["parts"][1]["genus"], 0);
-  const Asset in = load_asset(input), result = load_asset(out);
+  const io::Asset in = io::load_asset(input), result = io::load_asset(out);
   const Mesh& before = in.meshes[0].mesh;
   const Mesh& after = result.meshes[0].mesh;
   double torus_moved = 0, sphere_moved = 0;
@@ -231,7 +231,7 @@ TEST(CliClosed, BunnyOffIsCutAndWrittenBack) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["edit"]["parts"][0]["shape"], "cut");
-  const Asset in = load_asset(bunny), result = load_asset(out);
+  const io::Asset in = io::load_asset(bunny), result = io::load_asset(out);
   expect_same_topology(in, result, "bunny");
 }
 
@@ -259,7 +259,7 @@ TEST(CliClosed, BlenderSeesAClosedProxyAndItsEditComesBack) {
   ASSERT_TRUE(seen.is_array() && seen.size() == 1) << seen.dump();
   EXPECT_EQ(seen[0]["boundary_edges"], 0) << seen.dump();
   EXPECT_EQ(seen[0]["non_manifold_edges"], 0) << seen.dump();
-  const Asset proxy = load_asset(dir / "prep" / "proxy.glb");
+  const io::Asset proxy = io::load_asset(dir / "prep" / "proxy.glb");
   EXPECT_EQ(seen[0]["vertices"], proxy.meshes[0].mesh.positions.size());
   // Moved in Blender and exported by Blender's glTF exporter, it edits the Duck.
   ASSERT_FALSE(run_blender("lift", dir / "prep" / "proxy.glb", dir / "lifted.glb").is_null());
@@ -267,7 +267,7 @@ TEST(CliClosed, BlenderSeesAClosedProxyAndItsEditComesBack) {
   r = test::run_tool(with_fast({"edit", duck.string(), "--prep", (dir / "prep").string(), "--proxy",
                                 (dir / "lifted.glb").string(), "-o", out.string()}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Asset in = load_asset(duck), result = load_asset(out);
+  const io::Asset in = io::load_asset(duck), result = io::load_asset(out);
   expect_same_topology(in, result, "blender");
   expect_copies_together(in, result, "blender");
   EXPECT_EQ(test::validate_gltf(out).errors, 0);
@@ -291,7 +291,7 @@ TEST(CliClosed, OnePrepareServesEveryPartAndKeepsItsGrid) {
   Mesh torus = generate::torus(64, 24, 1.0, 0.4, 0.1), sphere = generate::uv_sphere(24, 48, 4, 5);
   for (auto& p : sphere.positions) p += glm::dvec3(3, 0, 0);
   const fs::path input = dir / "two.glb";
-  write_plain_mesh(input, generate::concatenate({torus, sphere}), {});
+  io::write_plain_mesh(input, generate::concatenate({torus, sphere}), {});
   const fs::path prep = dir / "prep";
   // The grid relaxed at prepare is kept: an edit at that resolution and sampling does not relax.
   auto r = test::run_tool({"prepare", input.string(), "-o", prep.string(), "--proxy-vertices", "200",
@@ -342,9 +342,9 @@ TEST(CliClosed, CornersNameTheMeshsVerticesInTheirPart) {
   Mesh a = generate::square_grid(12), b = generate::square_grid(12);
   for (auto& p : b.positions) p += glm::dvec3(2, 0, 0);
   const fs::path input = dir / "two_discs.glb";
-  write_plain_mesh(input, generate::concatenate({a, b}), {});
+  io::write_plain_mesh(input, generate::concatenate({a, b}), {});
   // The corners of each grid, in the mesh's welded indices (found by position).
-  const Asset loaded = load_asset(input);
+  const io::Asset loaded = io::load_asset(input);
   const Mesh& welded = loaded.meshes[0].mesh;
   auto index_of = [&](glm::dvec3 p) {
     for (std::size_t v = 0; v < welded.positions.size(); ++v)

@@ -26,11 +26,11 @@
 #include <unordered_map>
 #include <vector>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/gltf_common.h"
 #include "gltf_io/write.h"
 #include "host/common/files.h"
 #include "host/generate/generate.h"
-#include "host/mesh/io.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave {
@@ -47,8 +47,8 @@ struct World {
   std::vector<glm::uvec3> triangles;
   double diagonal = 0;
 };
-World world(const Asset& asset) {
-  const LoadedMesh& lm = asset.meshes.at(0);
+World world(const io::Asset& asset) {
+  const io::LoadedMesh& lm = asset.meshes.at(0);
   const glm::dmat4 m = lm.instances.empty() ? glm::dmat4(1.0) : lm.instances[0];
   World w;
   glm::dvec3 lo(1e300), hi(-1e300);
@@ -103,7 +103,7 @@ std::array<std::uint32_t, 3> canonical(std::uint32_t a, std::uint32_t b, std::ui
 // the same vertex and triangle counts, every vertex within the tolerance of
 // its nearest original, distinct ones matched to distinct ones, and the
 // matched triangles the original triangles, orientation included.
-void expect_same_topology(const Asset& original, const Asset& decoded, double tolerance) {
+void expect_same_topology(const io::Asset& original, const io::Asset& decoded, double tolerance) {
   const World a = world(original), b = world(decoded);
   ASSERT_EQ(b.x.size(), a.x.size()) << "welded vertices";
   ASSERT_EQ(b.triangles.size(), a.triangles.size()) << "triangles";
@@ -131,7 +131,7 @@ bool names_extension(const json& j, const std::string& name) {
 // them once decoded): every bufferView is used, and the buffers hold the
 // views' bytes and their alignment only (16 bytes per view at most).
 void expect_no_unused_bytes(const fs::path& file) {
-  const Asset out = load_asset(file);
+  const io::Asset out = io::load_asset(file);
   if (!out.json.contains("bufferViews")) return;
   std::vector<char> referenced(out.json["bufferViews"].size(), 0);
   std::function<void(const json&)> mark = [&](const json& node) {
@@ -167,7 +167,7 @@ void expect_filter_round_trips(const fs::path& input, const fs::path& output) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const test::ValidatorReport v = test::validate_gltf(output);
   EXPECT_EQ(v.errors, 0) << v.json;
-  const Asset before = load_asset(input), after = load_asset(output);
+  const io::Asset before = io::load_asset(input), after = io::load_asset(output);
   EXPECT_TRUE(after.decoded_extensions.empty()) << "the output is still compressed";
   EXPECT_FALSE(names_extension(after.json, "KHR_draco_mesh_compression"));
   EXPECT_FALSE(names_extension(after.json, "EXT_meshopt_compression"));
@@ -184,9 +184,9 @@ void expect_filter_round_trips(const fs::path& input, const fs::path& output) {
 // A bumpy disc with texture coordinates, as a .glb.
 fs::path generated_disc(const fs::path& dir) {
   const Mesh mesh = generate::bumpy_disc(14, 40, 5, 3);
-  PlainMeshOptions options;
+  io::PlainMeshOptions options;
   for (const glm::dvec3& p : mesh.positions) options.uv.push_back({0.5 + 0.5 * p.x, 0.5 + 0.5 * p.y});
-  write_plain_mesh(dir / "disc.glb", mesh, options);
+  io::write_plain_mesh(dir / "disc.glb", mesh, options);
   return dir / "disc.glb";
 }
 
@@ -198,12 +198,12 @@ constexpr double kQuantization = 1.0 / 4096;
 TEST(CliCompressed, DracoAndMeshoptOfAGeneratedDiscReadAndFilter) {
   const fs::path dir = test::temp_dir("cli_compressed_disc");
   const fs::path disc = generated_disc(dir);
-  const Asset original = load_asset(disc);
+  const io::Asset original = io::load_asset(disc);
   for (const std::string codec : {"draco", "meshopt"}) {
     SCOPED_TRACE(codec);
     const fs::path compressed = dir / ("disc_" + codec + ".glb");
     ASSERT_TRUE(test::gltf_transform({codec, disc.string(), compressed.string()}));
-    const Asset decoded = load_asset(compressed);
+    const io::Asset decoded = io::load_asset(compressed);
     ASSERT_EQ(decoded.decoded_extensions.size(), 1u);
     EXPECT_EQ(decoded.decoded_extensions[0],
               codec == "draco" ? "KHR_draco_mesh_compression" : "EXT_meshopt_compression");
@@ -224,12 +224,12 @@ TEST(CliCompressed, DracoAndMeshoptOfTheDuckAndSheenCloth) {
   MESHWAVE_SHARED_DATA_OR_SKIP(cloth, "SheenCloth/SheenCloth.gltf");
   const fs::path dir = test::temp_dir("cli_compressed_shared");
   for (const fs::path& input : {duck, cloth}) {
-    const Asset original = load_asset(input);
+    const io::Asset original = io::load_asset(input);
     for (const std::string codec : {"draco", "meshopt"}) {
       SCOPED_TRACE(input.filename().string() + " " + codec);
       const fs::path compressed = dir / (input.stem().string() + "_" + codec + ".glb");
       ASSERT_TRUE(test::gltf_transform({codec, input.string(), compressed.string()}));
-      const Asset decoded = load_asset(compressed);
+      const io::Asset decoded = io::load_asset(compressed);
       expect_same_topology(original, decoded, kQuantization);
       expect_filter_round_trips(compressed, dir / ("filtered_" + compressed.filename().string()));
     }
@@ -243,11 +243,11 @@ struct Glb {
 };
 Glb read_glb(const fs::path& path) {
   const std::vector<std::uint8_t> bytes = read_file_bytes(path);
-  gltf::GlbParts parts = gltf::parse_glb(bytes);
+  io::gltf::GlbParts parts = io::gltf::parse_glb(bytes);
   return {json::parse(parts.json), parts.bin.value_or(std::vector<std::uint8_t>{})};
 }
 void write_glb(const fs::path& path, const Glb& glb) {
-  write_file_atomic(path, gltf::build_glb(glb.j.dump(), &glb.bin));
+  write_file_atomic(path, io::gltf::build_glb(glb.j.dump(), &glb.bin));
 }
 
 // `meshwave info` refuses the file with exit 1 and one line holding every word of `words`.
@@ -348,7 +348,7 @@ TEST(CliCompressed, TangentsFollowAnEditOfSheenCloth) {
       << R"({"operations": [{"select": {"sphere": {"center": [0.01, 0.02, -0.01], "radius": 0.02}}, "translate": [0, 0.005, 0]}]})";
   std::ofstream(dir / "turn.json")
       << R"({"operations": [{"select": "all", "rotate": {"axis": [1, 0, 0], "degrees": 90}}]})";
-  const Asset input = load_asset(cloth);
+  const io::Asset input = io::load_asset(cloth);
   for (const char* edit : {"lift", "turn"}) {
     SCOPED_TRACE(edit);
     const fs::path out = dir / (std::string(edit) + ".glb");
@@ -356,8 +356,8 @@ TEST(CliCompressed, TangentsFollowAnEditOfSheenCloth) {
         test::run_tool({"edit", cloth.string(), "--edits", (dir / (std::string(edit) + ".json")).string(),
                         "-o", out.string(), "--resolution", "64", "--quiet"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const Asset back = load_asset(out);
-    const PrimitiveInfo& p = back.meshes[0].primitives[0];
+    const io::Asset back = io::load_asset(out);
+    const io::PrimitiveInfo& p = back.meshes[0].primitives[0];
     ASSERT_EQ(p.tangents.size(), p.positions.size());
     double worst_dot = 0, worst_length = 0, moved = 0;
     for (std::size_t v = 0; v < p.tangents.size(); ++v) {

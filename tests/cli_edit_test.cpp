@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/generate/generate.h"
-#include "host/mesh/io.h"
 #include "host/pipeline/session.h"
 #include "tests/support/test_support.h"
 
@@ -30,16 +30,16 @@ namespace fs = std::filesystem;
 // A bumpy disc with a TEXCOORD_0 (uv = xy) that an edit must keep byte for byte.
 fs::path write_input(const fs::path& dir) {
   const Mesh mesh = generate::bumpy_disc(14, 40, 5, 3);
-  PlainMeshOptions options;
+  io::PlainMeshOptions options;
   options.name = "cli edit input";
   for (const auto& p : mesh.positions) options.uv.push_back({0.5 + 0.5 * p.x, 0.5 + 0.5 * p.y});
   const fs::path path = dir / "input.glb";
-  write_plain_mesh(path, mesh, options);
+  io::write_plain_mesh(path, mesh, options);
   return path;
 }
 
 // The bytes of accessor `index` of a loaded asset (tightly packed elements).
-std::vector<uint8_t> accessor_bytes(const Asset& asset, int index) {
+std::vector<uint8_t> accessor_bytes(const io::Asset& asset, int index) {
   const auto& accessor = asset.json["accessors"][index];
   const auto& view = asset.json["bufferViews"][accessor["bufferView"].get<int>()];
   const std::size_t offset = view.value("byteOffset", 0) + accessor.value("byteOffset", 0);
@@ -48,7 +48,7 @@ std::vector<uint8_t> accessor_bytes(const Asset& asset, int index) {
   return std::vector<uint8_t>(buffer.begin() + offset, buffer.begin() + offset + length);
 }
 
-int attribute(const Asset& asset, const char* name) {
+int attribute(const io::Asset& asset, const char* name) {
   return asset.json["meshes"][0]["primitives"][0]["attributes"][name].get<int>();
 }
 
@@ -83,7 +83,7 @@ TEST(CliEdit, TranslationKeepsEveryOtherAttributeAndPrintsTheContract) {
     const auto report = test::validate_gltf(output);
     EXPECT_EQ(report.errors, 0) << report.json;
     EXPECT_EQ(report.warnings, 0) << report.json;
-    const Asset in = load_asset(input), out = load_asset(output);
+    const io::Asset in = io::load_asset(input), out = io::load_asset(output);
     EXPECT_EQ(accessor_bytes(in, attribute(in, "TEXCOORD_0")),
               accessor_bytes(out, attribute(out, "TEXCOORD_0")));
     EXPECT_EQ(accessor_bytes(in, in.json["meshes"][0]["primitives"][0]["indices"].get<int>()),
@@ -140,7 +140,7 @@ open(sys.argv[2], 'wb').write(out + text + rest)
   EXPECT_NEAR(j["edit"]["max_displacement"].get<double>(), 0.3, 0.01);
   const auto order = nlohmann::json::parse(std::ifstream(prep / "proxy_vertices.json"));
   const uint32_t original = order["original_vertex"][5].get<uint32_t>();
-  const Asset in = load_asset(input), out = load_asset(output);
+  const io::Asset in = io::load_asset(input), out = io::load_asset(output);
   const glm::dvec3 moved = out.meshes[0].mesh.positions[original] - in.meshes[0].mesh.positions[original];
   // The proxy's deformation is a hat peaking at that vertex; sampled on the
   // 64 x 64 grid and interpolated back at the vertex, the peak loses up to
@@ -186,7 +186,7 @@ TEST(CliEdit, AMeshTooLargeForTheMemoryIsRefusedFirst) {
   const fs::path dir = test::temp_dir("cli_edit_memory");
   const Mesh mesh = generate::bumpy_disc(60, 200, 5, 3);  // 6,101 vertices: about 5.2 MB at 850 bytes each
   const fs::path input = dir / "large.glb";
-  write_plain_mesh(input, mesh, {});
+  io::write_plain_mesh(input, mesh, {});
   const fs::path output = dir / "out.glb", prep = dir / "prep";
   // 8 MB: the 64 x 64 grid alone (4.1 MB) fits, the mesh with it does not.
   setenv("MESHWAVE_AVAILABLE_MEMORY", "8000000", 1);
@@ -237,7 +237,7 @@ TEST(CliEdit, FilterAndMorphTarget) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto report = test::validate_gltf(morph);
   EXPECT_EQ(report.errors, 0) << report.json;
-  const Asset in = load_asset(input), out = load_asset(morph);
+  const io::Asset in = io::load_asset(input), out = io::load_asset(morph);
   EXPECT_EQ(accessor_bytes(in, attribute(in, "POSITION")), accessor_bytes(out, attribute(out, "POSITION")));
   ASSERT_EQ(out.json["meshes"][0]["primitives"][0]["targets"].size(), 1u);
   // The target's content: the displacement the same filter writes into POSITION.
@@ -245,8 +245,8 @@ TEST(CliEdit, FilterAndMorphTarget) {
   r = test::run_tool(
       with_fast({"filter", input.string(), "--filter", "enhance-details=2", "-o", moved_file.string()}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Asset moved = load_asset(moved_file);
-  auto floats = [](const Asset& asset, int accessor) {
+  const io::Asset moved = io::load_asset(moved_file);
+  auto floats = [](const io::Asset& asset, int accessor) {
     const std::vector<uint8_t> bytes = accessor_bytes(asset, accessor);
     const std::size_t count = 3 * asset.json["accessors"][accessor]["count"].get<std::size_t>();
     EXPECT_GE(bytes.size(), 4 * count);
@@ -276,7 +276,7 @@ TEST(CliEdit, FilterAndMorphTarget) {
 // The largest distance of the output's welded vertices from the input's turned
 // by 90 degrees about the x axis (through the origin), relative to the diagonal.
 double distance_from_the_quarter_turn(const fs::path& input, const fs::path& output) {
-  const LoadedMesh in = load_mesh(input), out = load_mesh(output);
+  const io::LoadedMesh in = io::load_mesh(input), out = io::load_mesh(output);
   EXPECT_EQ(in.mesh.positions.size(), out.mesh.positions.size());
   double worst = 0;
   for (std::size_t v = 0; v < std::min(in.mesh.positions.size(), out.mesh.positions.size()); ++v) {
@@ -369,8 +369,8 @@ TEST(CliEdit, BadInputExitsOneAndWritesNothing) {
   // A cache made from another input.
   const fs::path other_dir = dir / "other";
   fs::create_directories(other_dir);
-  PlainMeshOptions plain;
-  write_plain_mesh(other_dir / "other.glb", generate::bumpy_disc(14, 40, 5, 4), plain);
+  io::PlainMeshOptions plain;
+  io::write_plain_mesh(other_dir / "other.glb", generate::bumpy_disc(14, 40, 5, 4), plain);
   auto r =
       test::run_tool({"prepare", (other_dir / "other.glb").string(), "-o", (other_dir / "prep").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;

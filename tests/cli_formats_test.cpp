@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/generate/generate.h"
-#include "host/mesh/io.h"
 #include "host/mesh/topology.h"
 #include "host/pipeline/session.h"
 #include "tests/support/test_support.h"
@@ -29,6 +29,18 @@ const std::vector<std::string> kFast = {"--resolution", "64", "--sampling", "reg
 
 Mesh disc() {
   return generate::bumpy_disc(14, 40, 5, 3);
+}
+
+// `p` rounded to single precision, one component at a time through memory:
+// GCC 12.2's SLP vectorizer (-O2) compiles glm::dvec3(glm::vec3(p)) as a plain
+// copy of x and y (the round trip double -> float -> double dropped).
+glm::dvec3 single_precision(const glm::dvec3& p) {
+  glm::dvec3 rounded;
+  for (int k = 0; k < 3; ++k) {
+    const volatile float f = static_cast<float>(p[k]);
+    rounded[k] = f;
+  }
+  return rounded;
 }
 
 void write_obj(const fs::path& path, const Mesh& m) {
@@ -78,7 +90,7 @@ json info(const fs::path& path) {
 TEST(CliFormats, ObjAndPlyReadAsTheSameMeshAsItsGlb) {
   const fs::path dir = test::temp_dir("cli_formats_info");
   const Mesh mesh = disc();
-  write_plain_mesh(dir / "disc.glb", mesh);
+  io::write_plain_mesh(dir / "disc.glb", mesh);
   write_obj(dir / "disc.obj", mesh);
   write_ply(dir / "ascii.ply", mesh, false);
   write_ply(dir / "binary.ply", mesh, true);
@@ -99,10 +111,10 @@ TEST(CliFormats, ObjAndPlyReadAsTheSameMeshAsItsGlb) {
     EXPECT_EQ(j["meshes"][0]["plan"]["summary"], reference["meshes"][0]["plan"]["summary"]);
   }
   // Single precision, as the readers keep OFF, OBJ and PLY positions.
-  const LoadedMesh read = load_mesh(dir / "binary.ply");
+  const io::LoadedMesh read = io::load_mesh(dir / "binary.ply");
   ASSERT_EQ(read.mesh.positions.size(), mesh.positions.size());
   for (std::size_t i = 0; i < mesh.positions.size(); ++i)
-    ASSERT_EQ(read.mesh.positions[i], glm::dvec3(glm::vec3(mesh.positions[i]))) << "vertex " << i;
+    ASSERT_EQ(read.mesh.positions[i], single_precision(mesh.positions[i])) << "vertex " << i;
 }
 
 TEST(CliFormats, FilterReadsObjAndPlyAndWritesEveryFormat) {
@@ -118,7 +130,7 @@ TEST(CliFormats, FilterReadsObjAndPlyAndWritesEveryFormat) {
     args.insert(args.end(), kFast.begin(), kFast.end());
     const auto r = test::run_tool(args);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const LoadedMesh before = load_mesh(dir / in), after = load_mesh(dir / out);
+    const io::LoadedMesh before = io::load_mesh(dir / in), after = io::load_mesh(dir / out);
     const TopologyReport t = topology(after.mesh);
     EXPECT_EQ(t.vertices, mesh.positions.size());
     EXPECT_EQ(t.faces, mesh.triangles.size());
@@ -178,7 +190,7 @@ TEST(CliFormats, OffIsWrittenBackInItsOwnVertexOrder) {
   write_off_with_copies(dir / "scan.off", disc(), count);
   const std::vector<glm::vec3> input = off_vertices(dir / "scan.off");
   ASSERT_EQ(input.size(), count);
-  const LoadedMesh read = load_mesh(dir / "scan.off");
+  const io::LoadedMesh read = io::load_mesh(dir / "scan.off");
   ASSERT_LT(read.mesh.positions.size(), count) << "welding should merge the copy and drop the unused vertex";
   for (const char* out : {"identity.off", "identity.obj", "identity.ply", "identity.glb"}) {
     SCOPED_TRACE(out);
@@ -188,7 +200,7 @@ TEST(CliFormats, OffIsWrittenBackInItsOwnVertexOrder) {
     const auto r = test::run_tool(args);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     // The same vertices in the same order, bit for bit (float, as the input holds them).
-    const Asset back = load_asset(dir / out);
+    const io::Asset back = io::load_asset(dir / out);
     const std::vector<glm::dvec3>& x = back.meshes[0].primitives[0].positions;
     ASSERT_EQ(x.size(), count);
     for (std::size_t v = 0; v < count; ++v) ASSERT_TRUE(glm::vec3(x[v]) == input[v]) << "vertex " << v;

@@ -16,7 +16,7 @@ namespace {
 
 TEST(CliFourier, WritesBothResultsAndReportsTheirSpread) {
   const auto dir = test::temp_dir("fourier_cli");
-  write_plain_mesh(dir / "disc.glb", generate::bumpy_disc(24, 72, 6, 11));
+  io::write_plain_mesh(dir / "disc.glb", generate::bumpy_disc(24, 72, 6, 11));
   std::ofstream(dir / "lift.json")
       << R"({"operations": [{"select": {"sphere": {"center": [0, 0, 0], "radius": 0.3}}, "translate": [0, 0, 0.3]}]})";
   const auto out = dir / "compare";
@@ -53,7 +53,7 @@ TEST(CliFourier, WritesBothResultsAndReportsTheirSpread) {
 // with the Coons residual the border edit spreads (the check can fail).
 TEST(CliFourier, ProbeReportsABorderAndAnInteriorEdit) {
   const auto dir = test::temp_dir("fourier_probe");
-  write_plain_mesh(dir / "disc.glb", generate::bumpy_disc(24, 72, 6, 11));
+  io::write_plain_mesh(dir / "disc.glb", generate::bumpy_disc(24, 72, 6, 11));
   auto probe = [&](const char* boundary, const char* far_in = "uv") {
     const auto out = dir / (std::string(boundary) + "_" + far_in);
     const test::ToolResult r =
@@ -100,7 +100,7 @@ TEST(CliFourier, ProbeReportsABorderAndAnInteriorEdit) {
 // edits spread (measured 1.4e-4 and 1.3e-5 at 128; 7.5e-8 and 1.4e-8 at 256).
 TEST(CliFourier, AdaptiveSamplingFarFieldInTheGridsSpace) {
   const auto dir = test::temp_dir("fourier_probe_adaptive");
-  write_plain_mesh(dir / "cap.glb", generate::spherical_cap(24, 72, 0.8 * 3.14159265358979));
+  io::write_plain_mesh(dir / "cap.glb", generate::spherical_cap(24, 72, 0.8 * 3.14159265358979));
   auto probe = [&](const char* boundary) {
     const test::ToolResult r =
         test::run_tool({"fourier", (dir / "cap.glb").string(), "--probe", "-o", (dir / boundary).string(),

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "tests/mesh_test_gltf.h"
+#include "tests/io_test_gltf.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave {
@@ -179,7 +179,7 @@ TEST(CliInfo, ExitCodesOfTheTool) {
 }
 
 TEST(CliInfo, AHugeViewlessAccessorIsOneLineAndExit1) {
-  // 2^27 zero positions asked for by a 300-byte file (tests/mesh_bad_input_test.cpp has the loader's side).
+  // 2^27 zero positions asked for by a 300-byte file (tests/io_bad_input_test.cpp has the loader's side).
   const auto dir = test::temp_dir("cli_info_viewless");
   const auto path = dir / "huge.gltf";
   test::write_viewless_gltf(path, 134217728);

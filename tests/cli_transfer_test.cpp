@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/generate/generate.h"
-#include "host/mesh/io.h"
 #include "tests/support/test_support.h"
 #include "tests/transfer_test_meshes.h"
 
@@ -18,8 +18,8 @@ constexpr double kWave = test::kTransferWave;
 
 TEST(CliTransfer, WritesAValidGltfAndReports) {
   const auto dir = test::temp_dir("transfer_cli");
-  write_plain_mesh(dir / "base.glb", generate::square_grid(65));
-  write_plain_mesh(dir / "detail.glb", test::wavy_saddle());
+  io::write_plain_mesh(dir / "base.glb", generate::square_grid(65));
+  io::write_plain_mesh(dir / "detail.glb", test::wavy_saddle());
   const auto out = dir / "out.glb";
   const test::ToolResult r =
       test::run_tool({"transfer", (dir / "base.glb").string(), (dir / "detail.glb").string(), "-o",
@@ -32,7 +32,7 @@ TEST(CliTransfer, WritesAValidGltfAndReports) {
   EXPECT_GT(report["transfer"]["max_displacement"].get<double>(), 0.5 * kWave);
   const test::ValidatorReport validated = test::validate_gltf(out);
   EXPECT_EQ(validated.errors, 0) << validated.json;
-  EXPECT_EQ(load_mesh(out).mesh.positions.size(), 65u * 65u);
+  EXPECT_EQ(io::load_mesh(out).mesh.positions.size(), 65u * 65u);
 
   // Bad input: exit 1 (or 2 for usage), one line, nothing written.
   const auto missing = dir / "never.glb";

@@ -8,10 +8,10 @@
 #include <optional>
 #include <set>
 
+#include "gltf_io/asset.h"
 #include "host/common/errors.h"
 #include "host/generate/generate.h"
 #include "host/mesh/cut.h"
-#include "host/mesh/io.h"
 #include "host/mesh/topology.h"
 #include "tests/support/test_support.h"
 
@@ -181,7 +181,7 @@ TEST(MeshCut, ClosedMeshesOfSharedData) {
     const auto path = test::shared_data(name);
     if (path.empty()) continue;
     ++found;
-    const Asset asset = load_asset(path);
+    const io::Asset asset = io::load_asset(path);
     const Mesh& mesh = asset.meshes.at(0).mesh;
     for (const MeshPart& part : split_parts(mesh)) {
       if (part.mesh.triangles.size() < 64) continue;

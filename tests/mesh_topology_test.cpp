@@ -2,14 +2,15 @@
 // welding, and angle-weighted normals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <random>
 
 #include "host/common/errors.h"
-#include "host/mesh/io.h"
 #include "host/mesh/normals.h"
 #include "host/mesh/topology.h"
+#include "host/mesh/weld.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave {
@@ -230,6 +231,33 @@ TEST(MeshWeld, ToleranceWeldMatchesBruteForceOnRandomPoints) {
   }
   EXPECT_EQ(welded.size(), clusters);
   EXPECT_GT(p.size() - clusters, 100u) << "the test should weld a good share of the points";
+}
+
+// Tolerance welding is transitive and independent of vertex order: a chain
+// of points each 0.6 tolerance from the next is one vertex in any order.
+TEST(MeshWeld, ToleranceWeldingIsTransitiveAndOrderIndependent) {
+  const double tolerance = 1e-3;
+  std::vector<glm::dvec3> chain;
+  for (int i = 0; i < 5; ++i) chain.push_back({0.6e-3 * i, 0.0, 0.0});
+  chain.push_back({1.0, 0.0, 0.0});  // far away: its own vertex
+  std::vector<std::size_t> order = {0, 1, 2, 3, 4, 5};
+  std::mt19937 rng(test::seed(7));
+  for (int trial = 0; trial < 20; ++trial) {
+    std::shuffle(order.begin(), order.end(), rng);
+    std::vector<glm::dvec3> points;
+    for (std::size_t i : order) points.push_back(chain[i]);
+    std::vector<glm::dvec3> welded;
+    const std::vector<std::uint32_t> map = weld_positions(points, tolerance, welded);
+    ASSERT_EQ(welded.size(), 2u) << "trial " << trial;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const bool far = order[k] == 5;
+      EXPECT_EQ(map[k] == map[std::find(order.begin(), order.end(), 5) - order.begin()], far)
+          << "trial " << trial << " point " << order[k];
+    }
+    // Clusters are numbered by their first vertex, represented by it.
+    EXPECT_EQ(map[0], 0u);
+    EXPECT_EQ(welded[0], points[0]);
+  }
 }
 
 TEST(MeshNormals, AngleWeightedNormalsOfATetrahedronAndAGrid) {

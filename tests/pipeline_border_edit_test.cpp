@@ -12,8 +12,8 @@
 #include <memory>
 #include <vector>
 
+#include "gltf_io/asset.h"
 #include "host/generate/generate.h"
-#include "host/mesh/io.h"
 #include "host/pipeline/session.h"
 #include "host/synth/filter.h"
 #include "tests/support/test_support.h"
@@ -162,7 +162,7 @@ TEST(BorderEdit, EveryRealDiscEveryFamilyAndPreset) {
                         {"TransmissionTest.glb", 0}};
   for (const Disc& disc : discs) {
     MESHWAVE_SHARED_DATA_OR_SKIP(path, disc.file);
-    const Asset asset = load_asset(path);
+    const io::Asset asset = io::load_asset(path);
     const Mesh& mesh = asset.meshes.at(disc.mesh).mesh;
     for (const char* family : {"haar", "db2", "db3", "db4", "cdf97"}) {
       pipeline::SessionOptions options = options_for(family, wavelet::BoundaryHandling::odd_extension);
@@ -217,7 +217,7 @@ TEST(BorderEdit, GeneratedDiscsUnderAdaptiveSamplingInTheGridsSpace) {
 TEST(BorderEdit, RealDiscsWithTheDefaultFilterAndAdaptiveSampling) {
   for (const char* name : {"mushroom.off", "nefertiti.off", "mannequin-devil.off"}) {
     MESHWAVE_SHARED_DATA_OR_SKIP(path, name);
-    const Asset asset = load_asset(path);
+    const io::Asset asset = io::load_asset(path);
     pipeline::SessionOptions options = options_for("cdf97", wavelet::BoundaryHandling::odd_extension);
     options.sampling.mode = sampling::SamplingMode::adaptive;
     EditSession s(asset.meshes.at(0).mesh, options);

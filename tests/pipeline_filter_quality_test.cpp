@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "gltf_io/asset.h"
 #include "host/generate/generate.h"
-#include "host/mesh/io.h"
 #include "host/mesh/surface_change.h"
 #include "host/pipeline/session.h"
 #include "host/synth/filter.h"
@@ -128,7 +128,7 @@ TEST(FilterQuality, SmoothingARippledSaddleGivesItsKnownBase) {
 TEST(FilterQuality, RealDiscs) {
   for (const char* name : {"mushroom.off", "nefertiti.off"}) {
     MESHWAVE_SHARED_DATA_OR_SKIP(path, name);
-    const Asset asset = load_asset(path);
+    const io::Asset asset = io::load_asset(path);
     EditSession s(asset.meshes.at(0).mesh, options());
     const double diagonal = pipeline::bounding_box_diagonal(s.mesh().positions);
     for (const std::string preset :

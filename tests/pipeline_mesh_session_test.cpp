@@ -11,9 +11,9 @@
 #include <memory>
 #include <set>
 
+#include "gltf_io/asset.h"
 #include "host/common/errors.h"
 #include "host/generate/generate.h"
-#include "host/mesh/io.h"
 #include "host/mesh/surface_change.h"
 #include "host/mesh/topology.h"
 #include "host/pipeline/mesh_session.h"
@@ -226,7 +226,7 @@ TEST_F(MeshSessionTest, ClosedMeshesOfSharedData) {
     const auto path = test::shared_data(name);
     if (path.empty()) continue;
     ++found;
-    const Asset asset = load_asset(path);
+    const io::Asset asset = io::load_asset(path);
     const Mesh& mesh = asset.meshes.at(0).mesh;
     auto session = open(mesh, Backend::gpu, 128);
     const double diagonal = pipeline::bounding_box_diagonal(mesh.positions);

@@ -3,7 +3,7 @@
 // vertex located once. mannequin-devil.off has an ear (DESIGN.md §1).
 #include <gtest/gtest.h>
 
-#include "host/mesh/io.h"
+#include "gltf_io/asset.h"
 #include "host/param/parameterize.h"
 #include "host/proxy/proxy.h"
 #include "tests/param_test_checks.h"
@@ -13,7 +13,7 @@ namespace meshwave {
 namespace {
 
 void check_file(const std::filesystem::path& path, int mesh_index, size_t expect_vertices) {
-  const LoadedMesh loaded = load_mesh(path, mesh_index);
+  const io::LoadedMesh loaded = io::load_mesh(path, mesh_index);
   const Mesh& mesh = loaded.mesh;
   ASSERT_EQ(mesh.positions.size(), expect_vertices) << path;
   const Parameterization param = parameterize(mesh);
@@ -58,7 +58,7 @@ TEST(SharedData, MorphPrimitivesWeldedDisc) {
 
 TEST(SharedData, ClosedMeshIsRejectedWithTheReason) {
   MESHWAVE_SHARED_DATA_OR_SKIP(path, "bunny00.off");
-  const LoadedMesh loaded = load_mesh(path, 0);
+  const io::LoadedMesh loaded = io::load_mesh(path, 0);
   try {
     parameterize(loaded.mesh);
     FAIL() << "expected TopologyError";

@@ -14,10 +14,10 @@
 #include "host/common/errors.h"
 #include "host/common/parallel.h"
 #include "host/generate/generate.h"
+#include "host/pipeline/surface_source.h"
 #include "host/sampling/equalize.h"
 #include "host/sampling/measures.h"
 #include "host/sampling/sample.h"
-#include "host/sampling/surface_io.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave::sampling {
@@ -185,7 +185,7 @@ std::pair<double, double> density_ratio_range(const SamplingGrid& grid) {
 // (EqualizeOptions::fold_clip) it kept none (0.774 at N = 128, then the relaxation ran).
 TEST(SamplingEqualizeTest, FlowEqualizesASurfaceWhoseDensitySpansDecades) {
   const SampledSurface surface =
-      parameterized_surface(generate::spherical_cap(48, 96, 0.95 * std::numbers::pi));
+      pipeline::parameterized_surface(generate::spherical_cap(48, 96, 0.95 * std::numbers::pi));
   for (uint32_t n : {128u, 256u}) {
     SamplingOptions options;
     options.resolution = n;
@@ -214,7 +214,7 @@ TEST(SamplingEqualizeTest, FlowEqualizesASurfaceWhoseDensitySpansDecades) {
 // The hard rounds (clipped fields, the fold guard) give the same grid for every thread count too.
 TEST(SamplingEqualizeTest, SameGridForEveryThreadCountWhereTheDensitySpansDecades) {
   const SampledSurface surface =
-      parameterized_surface(generate::spherical_cap(48, 96, 0.95 * std::numbers::pi));
+      pipeline::parameterized_surface(generate::spherical_cap(48, 96, 0.95 * std::numbers::pi));
   SamplingOptions options;
   options.resolution = 128;
   options.flow_options.fold_clip = 8.0;  // the hard rounds, opt-in

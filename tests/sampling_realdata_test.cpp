@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <map>
 
+#include "gltf_io/asset.h"
 #include "host/mesh/cut.h"
-#include "host/mesh/io.h"
+#include "host/pipeline/surface_source.h"
 #include "host/sampling/measures.h"
 #include "host/sampling/sample.h"
-#include "host/sampling/surface_io.h"
 #include "tests/support/test_support.h"
 
 namespace meshwave::sampling {
@@ -25,7 +25,7 @@ class SamplingRealDataTest : public test::GpuTest, public ::testing::WithParamIn
 
 TEST_P(SamplingRealDataTest, AdaptiveIsUniformAndNeverWorse) {
   MESHWAVE_SHARED_DATA_OR_SKIP(path, GetParam().file);
-  const LoadedSurface loaded = load_sampled_surface(path, GetParam().mesh);
+  const pipeline::LoadedSurface loaded = pipeline::load_sampled_surface(path, GetParam().mesh);
   std::map<SamplingMode, double> uniformity;
   for (SamplingMode mode :
        {SamplingMode::regular, SamplingMode::zhou, SamplingMode::adaptive, SamplingMode::adaptive_literal}) {
@@ -60,7 +60,7 @@ TEST_P(SamplingRealDataTest, AdaptiveIsUniformAndNeverWorse) {
 // at 256 (wall time, asserted loosely at 3x for a loaded machine; docs/SAMPLING.md has the figures).
 TEST_P(SamplingRealDataTest, AdaptiveConvergesAtWorkingResolutions) {
   MESHWAVE_SHARED_DATA_OR_SKIP(path, GetParam().file);
-  const LoadedSurface loaded = load_sampled_surface(path, GetParam().mesh);
+  const pipeline::LoadedSurface loaded = pipeline::load_sampled_surface(path, GetParam().mesh);
   std::vector<uint32_t> resolutions = {128, 256};
   if (std::string(GetParam().file).find("SheenCloth") != std::string::npos) resolutions.push_back(512);
   for (uint32_t n : resolutions) {
@@ -93,12 +93,12 @@ class SamplingCutRealDataTest : public test::GpuTest {};
 
 TEST_F(SamplingCutRealDataTest, CutBunnyConvergesAtWorkingResolutions) {
   MESHWAVE_SHARED_DATA_OR_SKIP(path, "bunny00.off");
-  const Asset asset = load_asset(path);
+  const io::Asset asset = io::load_asset(path);
   const std::vector<MeshPart> parts = split_parts(asset.meshes.at(0).mesh);
   ASSERT_EQ(parts.size(), 1u);
   const DiscCut cut = cut_to_disc(parts[0].mesh);
   ASSERT_TRUE(cut.was_cut);
-  const SampledSurface surface = parameterized_surface(cut.disc);
+  const SampledSurface surface = pipeline::parameterized_surface(cut.disc);
   for (uint32_t n : {128u, 256u}) {
     SamplingOptions options;
     options.resolution = n;

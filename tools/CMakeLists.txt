@@ -4,7 +4,7 @@
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(meshwave meshwave.cpp cli.cpp ${command_sources})
 target_link_libraries(meshwave PRIVATE
-  meshwave_common meshwave_gpu meshwave_plot meshwave_mesh meshwave_generate meshwave_param
+  meshwave_common meshwave_gpu meshwave_plot meshwave_mesh meshwave_io meshwave_generate meshwave_param
   meshwave_proxy meshwave_sampling meshwave_wavelet meshwave_synth meshwave_pipeline meshwave_render
   nlohmann_json::nlohmann_json)
 target_include_directories(meshwave PRIVATE ${CMAKE_SOURCE_DIR})

@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "gltf_io/asset.h"
 #include "host/common/progress.h"
 #include "host/generate/generate.h"
 #include "host/mesh/cut.h"
-#include "host/mesh/io.h"
 #include "host/param/parameterize.h"
 #include "host/pipeline/mesh_session.h"
 #include "host/proxy/proxy.h"
@@ -22,8 +22,8 @@ int bench_cut(const Args& args) {
   const int runs = int(std::max(1LL, args.int_or("runs", 5)));
   std::vector<std::pair<std::string, Mesh>> meshes;
   if (!args.positional().empty()) {
-    const Asset asset = load_asset(args.positional()[0]);
-    for (const LoadedMesh& lm : asset.meshes)
+    const io::Asset asset = io::load_asset(args.positional()[0]);
+    for (const io::LoadedMesh& lm : asset.meshes)
       if (!lm.mesh.triangles.empty())
         meshes.push_back({std::filesystem::path(args.positional()[0]).filename().string() + " mesh " +
                               std::to_string(lm.index),

@@ -16,9 +16,9 @@
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
+#include "host/pipeline/surface_source.h"
 #include "host/sampling/measures.h"
 #include "host/sampling/sample.h"
-#include "host/sampling/surface_io.h"
 #include "tools/cli.h"
 
 namespace meshwave::cli {
@@ -56,7 +56,7 @@ int run_bench_sampling(const Args& args) {
   const long long mesh_arg = args.int_or("mesh", -1);
 
   progress("bench", "reading and parameterizing " + input.string());
-  const sampling::LoadedSurface loaded = sampling::load_sampled_surface(input, int(mesh_arg));
+  const pipeline::LoadedSurface loaded = pipeline::load_sampled_surface(input, int(mesh_arg));
   nlohmann::json report;
   report["stage"] = "sampling";
   report["input"] = input.string();

@@ -6,12 +6,12 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/common/progress.h"
 #include "host/generate/generate.h"
-#include "host/mesh/io.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/session.h"
 #include "host/render/render.h"
@@ -40,18 +40,18 @@ int run_demo(const Args& args) {
     throw IoError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
 
   const auto input = dir / "disc.glb";
-  PlainMeshOptions plain;
+  io::PlainMeshOptions plain;
   plain.name = "meshwave demo disc";
-  write_plain_mesh(input, detailed_disc(), plain);
+  io::write_plain_mesh(input, detailed_disc(), plain);
   progress("demo", "generated " + input.string());
-  const Asset asset = load_asset(input);
-  const LoadedMesh& loaded = select_mesh(asset, 0);
+  const io::Asset asset = io::load_asset(input);
+  const io::LoadedMesh& loaded = io::select_mesh(asset, 0);
   pipeline::EditSession session(loaded.mesh, options);
 
-  PlainMeshOptions proxy_glb;
+  io::PlainMeshOptions proxy_glb;
   proxy_glb.name = "meshwave demo proxy";
   proxy_glb.uv = session.proxy().uv;
-  write_plain_mesh(dir / "proxy.glb", session.proxy().mesh, proxy_glb);
+  io::write_plain_mesh(dir / "proxy.glb", session.proxy().mesh, proxy_glb);
 
   // The edit: lift the proxy vertices within 0.35 of the disc's centre.
   const char* edits_text = R"({
@@ -71,7 +71,7 @@ int run_demo(const Args& args) {
   auto run = [&](const std::string& name, const std::vector<glm::dvec3>& proxy, const std::string& filter) {
     const auto positions = session.edit(proxy, synth::preset_filter(filter));
     const auto file = dir / (name + ".glb");
-    write_asset(asset, loaded.index, positions, file);
+    io::write_asset(asset, loaded.index, positions, file);
     // Before/after picture beside the glTF, coloured by displacement.
     Mesh after = loaded.mesh;
     after.positions = positions;

@@ -10,12 +10,12 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
-#include "host/mesh/io.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/session.h"
 #include "tools/cli.h"
@@ -38,10 +38,10 @@ int run_edit(const Args& args) {
   const ProxyEditSource edit_source = proxy_edit_from(args, "edit");
 
   progress("edit", "reading " + input.string());
-  const Asset asset = load_asset(input);
-  const std::vector<const LoadedMesh*> meshes = meshes_from(args, asset);
+  const io::Asset asset = io::load_asset(input);
+  const std::vector<const io::LoadedMesh*> meshes = meshes_from(args, asset);
   std::vector<MeshResult> results;
-  for (const LoadedMesh* loaded : meshes) {
+  for (const io::LoadedMesh* loaded : meshes) {
     auto session = mesh_session_from(args, asset, *loaded, options);
     session->set_filter(filter);
     const std::vector<glm::dvec3> proxy_positions =
@@ -91,8 +91,8 @@ int run_edit_bench(const Args& args) {
   if (runs < 1 || runs > 10000) throw UsageError("--runs must be in 1..10000");
   const synth::Filter filter = synth::preset_filter(synth::kDefaultFilter);
   const pipeline::SessionOptions options = session_options_from(args, filter);
-  const Asset asset = load_asset(input);
-  const LoadedMesh& loaded = select_mesh(asset, mesh_index_from(args));
+  const io::Asset asset = io::load_asset(input);
+  const io::LoadedMesh& loaded = io::select_mesh(asset, mesh_index_from(args));
   Stopwatch prepare;
   pipeline::EditSession session(loaded.mesh, options);
   const double prepare_ms = prepare.ms();

@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/common/progress.h"
-#include "host/mesh/io.h"
 #include "host/pipeline/session.h"
 #include "tools/cli.h"
 #include "tools/edit_common.h"
@@ -30,9 +30,9 @@ int run_filter(const Args& args) {
   const pipeline::SessionOptions options = session_options_from(args, filter);
 
   progress("filter", "reading " + input.string());
-  const Asset asset = load_asset(input);
+  const io::Asset asset = io::load_asset(input);
   std::vector<MeshResult> results;
-  for (const LoadedMesh* loaded : meshes_from(args, asset)) {
+  for (const io::LoadedMesh* loaded : meshes_from(args, asset)) {
     auto session = mesh_session_from(args, asset, *loaded, options);
     progress("filter", "synthesizing mesh " + std::to_string(loaded->index) + " (" + filter.name + ")");
     std::vector<glm::dvec3> positions = session->edit(session->proxy().positions, filter);

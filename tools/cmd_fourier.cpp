@@ -10,11 +10,11 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/common/progress.h"
-#include "host/mesh/io.h"
 #include "host/mesh/normals.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/fourier_compare.h"
@@ -61,11 +61,11 @@ std::vector<glm::dvec3> lifted_proxy(const pipeline::EditSession& session, uint3
   return positions;
 }
 
-void write_comparison(const pipeline::FourierComparison& c, const Asset& asset, const LoadedMesh& loaded,
-                      const pipeline::EditSession& session, const Args& args, Backend backend,
-                      const std::filesystem::path& dir, const std::string& prefix) {
-  write_asset(asset, loaded.index, c.wavelet_positions, dir / (prefix + "wavelet.glb"));
-  write_asset(asset, loaded.index, c.fourier_positions, dir / (prefix + "fourier.glb"));
+void write_comparison(const pipeline::FourierComparison& c, const io::Asset& asset,
+                      const io::LoadedMesh& loaded, const pipeline::EditSession& session, const Args& args,
+                      Backend backend, const std::filesystem::path& dir, const std::string& prefix) {
+  io::write_asset(asset, loaded.index, c.wavelet_positions, dir / (prefix + "wavelet.glb"));
+  io::write_asset(asset, loaded.index, c.fourier_positions, dir / (prefix + "fourier.glb"));
   // Both coloured by log10 of the displacement relative to the largest move.
   const double peak = std::max({c.wavelet.max_displacement, c.fourier.max_displacement, 1e-300});
   Mesh wavelet_mesh = loaded.mesh, fourier_mesh = loaded.mesh;
@@ -126,8 +126,8 @@ int run_fourier(const Args& args) {
     throw UsageError("--lift must be a non-zero share of the diagonal in (-1, 1)");
 
   progress("fourier", "reading " + input.string());
-  const Asset asset = load_asset(input);
-  const LoadedMesh& loaded = select_mesh(asset, mesh_index_from(args));
+  const io::Asset asset = io::load_asset(input);
+  const io::LoadedMesh& loaded = io::select_mesh(asset, mesh_index_from(args));
   auto session = session_from(args, asset, loaded, options);
   pipeline::FourierCompareOptions compare;
   compare.far_distance = far_distance;

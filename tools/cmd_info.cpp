@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "gltf_io/asset.h"
 #include "host/common/errors.h"
-#include "host/mesh/io.h"
 #include "host/mesh/topology.h"
 #include "host/pipeline/mesh_session.h"
 #include "tools/cli.h"
@@ -13,28 +13,28 @@
 namespace meshwave::cli {
 namespace {
 
-const char* format_name(AssetFormat f) {
+const char* format_name(io::AssetFormat f) {
   switch (f) {
-    case AssetFormat::gltf:
+    case io::AssetFormat::gltf:
       return "gltf";
-    case AssetFormat::glb:
+    case io::AssetFormat::glb:
       return "glb";
-    case AssetFormat::off:
+    case io::AssetFormat::off:
       return "off";
-    case AssetFormat::obj:
+    case io::AssetFormat::obj:
       return "obj";
-    case AssetFormat::ply:
+    case io::AssetFormat::ply:
       return "ply";
   }
   return "?";
 }
 
 int run_info(const Args& args) {
-  LoadOptions options;
+  io::LoadOptions options;
   options.weld_tolerance = args.double_or("weld-tolerance", 0.0);
   if (!(options.weld_tolerance >= 0.0))
     throw UsageError("--weld-tolerance must be >= 0 (got " + args.value_or("weld-tolerance", "") + ")");
-  const Asset asset = load_asset(args.positional().at(0), options);
+  const io::Asset asset = io::load_asset(args.positional().at(0), options);
 
   nlohmann::json out;
   out["file"] = asset.path.string();
@@ -48,7 +48,7 @@ int run_info(const Args& args) {
   std::size_t scene_instances = 0, scene_vertices = 0, scene_faces = 0, scene_loops = 0, scene_components = 0;
   long long scene_genus = 0;
   bool scene_genus_defined = true;
-  for (const LoadedMesh& lm : asset.meshes) {
+  for (const io::LoadedMesh& lm : asset.meshes) {
     const TopologyReport r = topology(lm.mesh);
     const std::size_t n = lm.instances.size();
     scene_instances += n;

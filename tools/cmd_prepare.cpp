@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
@@ -19,7 +20,6 @@
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/generate/generate.h"
-#include "host/mesh/io.h"
 #include "host/param/parameterize.h"
 #include "host/pipeline/prepare_cache.h"
 #include "host/proxy/locate.h"
@@ -51,15 +51,15 @@ int run_prepare(const Args& args) {
   proxy_options.target_vertices = uint32_t(target);
 
   progress("prepare", "reading " + input.string());
-  const Asset asset = load_asset(input);
+  const io::Asset asset = io::load_asset(input);
   const pipeline::MeshPartsOptions parts = parts_options_from(args);
   // Step 4 at prepare time: the relaxed grid is kept in the cache, so an edit with
   // --prep at this resolution and sampling does not relax again.
   const sampling::SamplingOptions sampling = sampling_options_from(args);
   const Backend backend = parse_backend(args.value_or("backend", "gpu"));
-  const std::vector<const LoadedMesh*> meshes = meshes_from(args, asset);
+  const std::vector<const io::LoadedMesh*> meshes = meshes_from(args, asset);
   std::vector<pipeline::PreparedMesh> prepared;
-  for (const LoadedMesh* loaded : meshes) {
+  for (const io::LoadedMesh* loaded : meshes) {
     progress("prepare", "mesh " + std::to_string(loaded->index) + " (" +
                             std::to_string(loaded->mesh.positions.size()) + " V, " +
                             std::to_string(loaded->mesh.triangles.size()) + " F, " +
@@ -87,7 +87,7 @@ int run_prepare(const Args& args) {
   nlohmann::json order_meshes = nlohmann::json::array();
   std::vector<std::pair<int, const pipeline::PreparedMesh*>> cache_entries;
   for (std::size_t m = 0; m < meshes.size(); ++m) {
-    const LoadedMesh& loaded = *meshes[m];
+    const io::LoadedMesh& loaded = *meshes[m];
     const pipeline::PreparedMesh& prep = prepared[m];
     cache_entries.push_back({loaded.index, &prep});
     const std::string suffix = one ? "" : "_mesh" + std::to_string(loaded.index);
@@ -95,13 +95,13 @@ int run_prepare(const Args& args) {
     const Mesh proxy = pipeline::welded_proxy(prep, &mesh_vertex);
     const std::filesystem::path proxy_file = dir / ("proxy" + suffix + ".glb");
     if (!proxy.triangles.empty()) {
-      PlainMeshOptions glb;
+      io::PlainMeshOptions glb;
       glb.name = "meshwave proxy of " + (loaded.name.empty() ? input.filename().string() : loaded.name);
       // TEXCOORD_0 = the proxy's uv when the mesh is one disc (a cut mesh's seam vertices have two).
       if (prep.parts.size() == 1 && !prep.parts[0].cut.was_cut &&
           prep.parts[0].action == pipeline::PartAction::edited)
         glb.uv = prep.parts[0].proxy.uv;
-      write_plain_mesh(proxy_file, proxy, glb);
+      io::write_plain_mesh(proxy_file, proxy, glb);
     }
     nlohmann::json order;
     order["mesh"] = loaded.index;
@@ -271,7 +271,7 @@ struct BenchMesh {
 std::vector<BenchMesh> bench_meshes(const Args& args, uint32_t n, bool with_grid = true) {
   std::vector<BenchMesh> out;
   if (!args.positional().empty()) {
-    const LoadedMesh m = load_mesh(args.positional()[0], int(args.int_or("mesh", -1)));
+    const io::LoadedMesh m = io::load_mesh(args.positional()[0], int(args.int_or("mesh", -1)));
     out.push_back({std::filesystem::path(args.positional()[0]).filename().string(), m.mesh});
     return out;
   }

@@ -8,13 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "gltf_io/asset.h"
 #include "host/common/backend.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/common/progress.h"
 #include "host/generate/generate.h"
 #include "host/gpu/context.h"
-#include "host/mesh/io.h"
 #include "host/render/render.h"
 #include "host/render/world_mesh.h"
 #include "tools/cli.h"
@@ -56,15 +56,15 @@ std::pair<double, double> parse_view(const std::string& text) {
 
 // The mesh of `path` to draw: --mesh I, else the file's only mesh, else the
 // one disc select_mesh() picks (which lists the meshes when ambiguous).
-LoadedMesh load_for_render(const std::filesystem::path& path, int mesh_index) {
-  const Asset asset = load_asset(path);
+io::LoadedMesh load_for_render(const std::filesystem::path& path, int mesh_index) {
+  const io::Asset asset = io::load_asset(path);
   if (mesh_index < 0) {
     int with_triangles = 0, last = -1;
-    for (const LoadedMesh& lm : asset.meshes)
+    for (const io::LoadedMesh& lm : asset.meshes)
       if (!lm.mesh.triangles.empty()) ++with_triangles, last = lm.index;
     if (with_triangles == 1) mesh_index = last;
   }
-  return select_mesh(asset, mesh_index);
+  return io::select_mesh(asset, mesh_index);
 }
 
 int run_render(const Args& args) {
@@ -121,7 +121,7 @@ int run_render(const Args& args) {
   const int mesh_index = static_cast<int>(args.int_or("mesh", -1));
   const int compare_index = static_cast<int>(args.int_or("compare-mesh", mesh_index));
   Stopwatch clock;
-  const LoadedMesh first = load_for_render(input, mesh_index);
+  const io::LoadedMesh first = load_for_render(input, mesh_index);
   const Mesh first_mesh = render::world_space_mesh(first);
   nlohmann::json report;
   report["output"] = output.string();
@@ -136,7 +136,7 @@ int run_render(const Args& args) {
     std::vector<Mesh> meshes{first_mesh};
     std::vector<std::string> labels{label_of(0, input)};
     for (const std::string& other : compares) {
-      const LoadedMesh loaded = load_for_render(other, compare_index);
+      const io::LoadedMesh loaded = load_for_render(other, compare_index);
       meshes.push_back(render::world_space_mesh(loaded));
       labels.push_back(label_of(labels.size(), other));
       report["panels"].push_back({{"file", other},
@@ -150,7 +150,7 @@ int run_render(const Args& args) {
     result = render::render_panels(panels, options);
   } else if (compares.size() == 1) {
     const std::string* compare = &compares.front();
-    const LoadedMesh second = load_for_render(*compare, compare_index);
+    const io::LoadedMesh second = load_for_render(*compare, compare_index);
     const Mesh second_mesh = render::world_space_mesh(second);
     report["panels"].push_back({{"file", *compare},
                                 {"mesh", second.index},

@@ -14,10 +14,10 @@
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
 #include "host/pipeline/feature_loss.h"
+#include "host/pipeline/surface_source.h"
 #include "host/sampling/measures.h"
 #include "host/sampling/sample.h"
 #include "host/sampling/samples_plot.h"
-#include "host/sampling/surface_io.h"
 #include "tools/cli.h"
 
 namespace meshwave::cli {
@@ -84,7 +84,7 @@ int run_resample(const Args& args) {
   }
 
   progress("resample", "reading and parameterizing " + input.string());
-  const sampling::LoadedSurface loaded = sampling::load_sampled_surface(input, int(mesh_arg));
+  const pipeline::LoadedSurface loaded = pipeline::load_sampled_surface(input, int(mesh_arg));
   progress("resample", "mesh " + std::to_string(loaded.mesh_index) + " (" +
                            std::to_string(loaded.surface.positions.size()) + " V, " +
                            std::to_string(loaded.surface.triangles.size()) + " F) parameterized in " +
@@ -113,10 +113,10 @@ int run_resample(const Args& args) {
     Mesh resampled;
     resampled.positions = grid.positions;
     resampled.triangles = grid.triangles();
-    PlainMeshOptions mesh_options;
+    io::PlainMeshOptions mesh_options;
     mesh_options.name = "resampled";
     mesh_options.uv = grid.uv;
-    write_plain_mesh(dir / "resampled.glb", resampled, mesh_options);
+    io::write_plain_mesh(dir / "resampled.glb", resampled, mesh_options);
     progress("resample",
              "wrote " + (dir / "samples.png").string() + " and " + (dir / "resampled.glb").string());
   }

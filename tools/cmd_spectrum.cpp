@@ -10,10 +10,10 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "gltf_io/asset.h"
 #include "host/common/backend.h"
 #include "host/common/errors.h"
 #include "host/common/progress.h"
-#include "host/mesh/io.h"
 #include "host/param/parameterize.h"
 #include "host/sampling/sample.h"
 #include "host/wavelet/signal.h"
@@ -46,7 +46,7 @@ int run_spectrum(const Args& args) {
   set_progress_enabled(!args.flag("quiet"));
 
   progress("spectrum", "reading " + input.string());
-  const LoadedMesh loaded = load_mesh(input, static_cast<int>(mesh_arg));
+  const io::LoadedMesh loaded = io::load_mesh(input, static_cast<int>(mesh_arg));
   Parameterization param;
   try {
     param = parameterize(loaded.mesh);

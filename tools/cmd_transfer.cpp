@@ -5,13 +5,13 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/common/memory.h"
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
-#include "host/mesh/io.h"
 #include "host/mesh/surface_change.h"
 #include "host/pipeline/transfer.h"
 #include "host/synth/filter.h"
@@ -57,15 +57,15 @@ int run_transfer(const Args& args) {
   if (auto c = args.value("detail-corners")) options.detail.corners = parse_corners("detail-corners", *c);
 
   progress("transfer", "reading " + base_path.string() + " and " + detail_path.string());
-  const Asset base_asset = load_asset(base_path);
-  const LoadedMesh& base = select_mesh(base_asset, mesh_index(args, "base-mesh"));
-  const Asset detail_asset = load_asset(detail_path);
-  const LoadedMesh& detail = select_mesh(detail_asset, mesh_index(args, "detail-mesh"));
+  const io::Asset base_asset = io::load_asset(base_path);
+  const io::LoadedMesh& base = io::select_mesh(base_asset, mesh_index(args, "base-mesh"));
+  const io::Asset detail_asset = io::load_asset(detail_path);
+  const io::LoadedMesh& detail = io::select_mesh(detail_asset, mesh_index(args, "detail-mesh"));
   const pipeline::TransferResult result = pipeline::transfer_details(base.mesh, detail.mesh, options);
 
-  WriteOptions write;
+  io::WriteOptions write;
   write.as_morph_target = args.flag("as-morph-target");
-  write_asset(base_asset, base.index, result.positions, *output, write);
+  io::write_asset(base_asset, base.index, result.positions, *output, write);
   progress("transfer", "wrote " + *output);
   const SurfaceChange change = measure_surface_change(base.mesh, result.positions);
   if (change.folded > 0)

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/common/backend.h"
 #include "host/common/errors.h"
 #include "host/common/memory.h"
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
-#include "host/mesh/io.h"
 #include "host/mesh/surface_change.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/mesh_session.h"
@@ -112,8 +112,8 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
 }
 
 // The session of `loaded`: prepared from scratch, or from --prep DIR's cache.
-inline std::unique_ptr<pipeline::EditSession> session_from(const Args& args, const Asset& asset,
-                                                           const LoadedMesh& loaded,
+inline std::unique_ptr<pipeline::EditSession> session_from(const Args& args, const io::Asset& asset,
+                                                           const io::LoadedMesh& loaded,
                                                            const pipeline::SessionOptions& options) {
   const std::filesystem::path prep = args.value_or("prep", "");
   return pipeline::open_session(asset, loaded, args.has("prep") ? &prep : nullptr, options);
@@ -178,13 +178,13 @@ inline nlohmann::json surface_change_json(const SurfaceChange& change) {
 // ---- every mesh, every part (host/pipeline/mesh_session.h) ---------------------
 
 // The meshes a command works on: --mesh I, or every mesh with triangles.
-inline std::vector<const LoadedMesh*> meshes_from(const Args& args, const Asset& asset) {
+inline std::vector<const io::LoadedMesh*> meshes_from(const Args& args, const io::Asset& asset) {
   const int index = mesh_index_from(args);
-  std::vector<const LoadedMesh*> meshes;
+  std::vector<const io::LoadedMesh*> meshes;
   if (index >= 0) {
-    meshes.push_back(&select_mesh(asset, index));
+    meshes.push_back(&io::select_mesh(asset, index));
   } else {
-    for (const LoadedMesh& lm : asset.meshes)
+    for (const io::LoadedMesh& lm : asset.meshes)
       if (!lm.mesh.triangles.empty()) meshes.push_back(&lm);
   }
   if (meshes.empty()) throw InputError(asset.path.string() + ": no mesh has triangles");
@@ -194,7 +194,7 @@ inline std::vector<const LoadedMesh*> meshes_from(const Args& args, const Asset&
   // Meshes are worked one after the other: each must fit, with its grid,
   // before any work starts (issue 22).
   const uint32_t n = pipeline::checked_resolution(args.int_or("resolution", 256), "--resolution");
-  for (const LoadedMesh* m : meshes)
+  for (const io::LoadedMesh* m : meshes)
     pipeline::check_mesh_memory(asset.path.string() + ": mesh " + std::to_string(m->index),
                                 m->mesh.positions.size(), n, kSessionBytesPerSample);
   return meshes;
@@ -209,8 +209,8 @@ inline pipeline::MeshPartsOptions parts_options_from(const Args& args) {
   return parts;
 }
 
-inline std::unique_ptr<pipeline::MeshSession> mesh_session_from(const Args& args, const Asset& asset,
-                                                                const LoadedMesh& loaded,
+inline std::unique_ptr<pipeline::MeshSession> mesh_session_from(const Args& args, const io::Asset& asset,
+                                                                const io::LoadedMesh& loaded,
                                                                 const pipeline::SessionOptions& options) {
   const std::filesystem::path prep = args.value_or("prep", "");
   return pipeline::open_mesh_session(asset, loaded, args.has("prep") ? &prep : nullptr, options,
@@ -357,7 +357,7 @@ struct MeshResult {
 };
 
 // The result of one mesh's session; warns on stderr of folds.
-inline MeshResult mesh_result(const std::string& command, const LoadedMesh& loaded,
+inline MeshResult mesh_result(const std::string& command, const io::LoadedMesh& loaded,
                               const pipeline::MeshSession& session, std::vector<glm::dvec3> positions,
                               const std::string& filter_name) {
   MeshResult r;
@@ -390,13 +390,13 @@ inline MeshResult mesh_result(const std::string& command, const LoadedMesh& load
 // Writes the edited asset (every mesh's POSITION, or morph targets with
 // --as-morph-target) and, with --json, the report: "meshes" lists every
 // mesh; "edit" is the mesh's report when there is one mesh.
-inline void write_mesh_results(const Args& args, const std::string& command, const Asset& asset,
+inline void write_mesh_results(const Args& args, const std::string& command, const io::Asset& asset,
                                const std::vector<MeshResult>& results, const std::string& output) {
-  WriteOptions write;
+  io::WriteOptions write;
   write.as_morph_target = args.flag("as-morph-target");
-  std::vector<MeshPositions> edits;
+  std::vector<io::MeshPositions> edits;
   for (const MeshResult& r : results) edits.push_back({r.mesh_index, r.positions});
-  write_asset(asset, edits, output, write);
+  io::write_asset(asset, edits, output, write);
   progress(command, "wrote " + output);
   if (args.flag("json")) {
     nlohmann::json meshes = nlohmann::json::array();

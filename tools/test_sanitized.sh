@@ -8,7 +8,7 @@
 # (docs/TESTING.md "Sanitizers"); MESHWAVE_ASAN_TARGETS=all builds and runs
 # the whole suite. The GPU tests run on lavapipe with the validation layer as
 # in the Release stage. LeakSanitizer checks the modules that never load the
-# Vulkan driver (mesh, generate, param, proxy); the others run with
+# Vulkan driver (mesh, io, generate, param, proxy); the others run with
 # detect_leaks=0: lavapipe keeps an allocation in a global it initializes
 # once (pthread_once), the Vulkan loader unloads the driver at
 # vkDestroyInstance, and LeakSanitizer then reports it from an unnamed
@@ -30,8 +30,8 @@ start=$(date +%s)
 cmake -S . -B build-asan -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -g1" -DCMAKE_C_FLAGS_FUZZ="-O1 -g1" \
   -DMESHWAVE_FUZZ=ON -DMESHWAVE_BUILD_PYTHON=OFF >/dev/null
-default_targets="mesh_adjacency_test mesh_bad_input_test mesh_cut_test mesh_io_test mesh_surface_change_test
-  mesh_topology_test mesh_vertex_rotations_test mesh_write_test generate_meshes_test param_amg_test param_parameterize_test proxy_build_test
+default_targets="mesh_adjacency_test io_bad_input_test mesh_cut_test io_asset_test mesh_surface_change_test
+  mesh_topology_test mesh_vertex_rotations_test io_write_test generate_meshes_test param_amg_test param_parameterize_test proxy_build_test
   sampling_input_test sampling_locate_test sampling_measures_test sampling_equalize_test wavelet_signal_test
   wavelet_transform_test synth_filter_test synth_mask_test synth_synthesize_test fourier_fft_test
   fourier_edit_test gpu_reduce_test gpu_texel_gather_test pipeline_edits_test pipeline_session_test
@@ -52,7 +52,7 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 # excluded tests are the longest of the built ones (over ~5 s in Release),
 # which the Release stage runs.
 exclude="${MESHWAVE_ASAN_EXCLUDE:-_NOT_BUILT|^CliEdit.PrepCacheMustMatchEveryPrepareOptionOfTheEdit\$}"
-cpu_labels='^(mesh|generate|param|proxy)$'
+cpu_labels='^(mesh|io|generate|param|proxy)$'
 ASAN_OPTIONS="detect_leaks=1:$asan_options" ctest --test-dir build-asan -L "$cpu_labels" -E "$exclude" \
   --no-tests=error --output-on-failure -j2 --timeout 900 "$@"
 ASAN_OPTIONS="detect_leaks=0:$asan_options" ctest --test-dir build-asan -LE "$cpu_labels" -E "$exclude" \

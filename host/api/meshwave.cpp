@@ -9,12 +9,12 @@
 #include <glm/vec3.hpp>
 #include <utility>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
+#include "gltf_io/write_back.h"
 #include "host/common/backend.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
-#include "host/mesh/io.h"
-#include "host/mesh/write_back.h"
 #include "host/pipeline/mesh_session.h"
 #include "host/pipeline/resolution.h"
 #include "host/pipeline/session.h"
@@ -30,12 +30,12 @@
 namespace meshwave::api {
 
 struct Asset::Impl {
-  meshwave::Asset asset;
+  io::Asset asset;
 };
 
 struct EditSession::Impl {
   std::shared_ptr<const Asset::Impl> asset;  // keeps `loaded` alive
-  const LoadedMesh* loaded = nullptr;
+  const io::LoadedMesh* loaded = nullptr;
   bool from_arrays = false;
   std::vector<Triangle> array_triangles;  // arrays: written by save() as given
   std::unique_ptr<pipeline::MeshSession> session;
@@ -67,10 +67,10 @@ std::vector<glm::dvec3> to_glm(const std::vector<Vec3>& points, const std::strin
 }
 
 // The mesh's raw vertices: every used primitive's POSITION values, in order.
-std::vector<glm::dvec3> raw_positions(const LoadedMesh& lm) {
+std::vector<glm::dvec3> raw_positions(const io::LoadedMesh& lm) {
   std::vector<glm::dvec3> raw;
   raw.reserve(lm.raw_vertices);
-  for (const PrimitiveInfo& info : lm.primitives)
+  for (const io::PrimitiveInfo& info : lm.primitives)
     if (info.used) raw.insert(raw.end(), info.positions.begin(), info.positions.end());
   return raw;
 }
@@ -78,30 +78,30 @@ std::vector<glm::dvec3> raw_positions(const LoadedMesh& lm) {
 // New welded positions -> one per raw vertex, as gltf_io/write.h writes them
 // (x + (new - old), exactly `new` where x is the welded position; a vertex no
 // triangle uses keeps its position).
-std::vector<Vec3> raw_from_welded(const LoadedMesh& lm, const std::vector<glm::dvec3>& welded) {
+std::vector<Vec3> raw_from_welded(const io::LoadedMesh& lm, const std::vector<glm::dvec3>& welded) {
   std::vector<Vec3> raw;
   raw.reserve(lm.raw_vertices);
   for (std::size_t p = 0; p < lm.primitives.size(); ++p)
     if (lm.primitives[p].used)
-      for (const glm::dvec3& y : moved_primitive_positions(lm, p, welded)) raw.push_back({y.x, y.y, y.z});
+      for (const glm::dvec3& y : io::moved_primitive_positions(lm, p, welded)) raw.push_back({y.x, y.y, y.z});
   return raw;
 }
 
 // Raw positions -> welded: each welded vertex moves by the mean displacement
 // of its copies (exactly the copies' position when they all agree, so
 // raw_from_welded's output comes back bit for bit).
-std::vector<glm::dvec3> welded_from_raw(const LoadedMesh& lm, const std::vector<glm::dvec3>& raw) {
+std::vector<glm::dvec3> welded_from_raw(const io::LoadedMesh& lm, const std::vector<glm::dvec3>& raw) {
   const std::size_t n = lm.mesh.positions.size();
   std::vector<glm::dvec3> sum(n, glm::dvec3(0.0)), first(n, glm::dvec3(0.0));
   std::vector<std::uint32_t> count(n, 0);
   std::vector<char> agree(n, 1);
   std::size_t k = 0;
   for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
-    const PrimitiveInfo& info = lm.primitives[p];
+    const io::PrimitiveInfo& info = lm.primitives[p];
     if (!info.used) continue;
     for (std::size_t v = 0; v < info.positions.size(); ++v, ++k) {
       const std::uint32_t w = lm.source.welded_of[p][v];
-      if (w == kUnreferencedVertex) continue;
+      if (w == io::kUnreferencedVertex) continue;
       if (count[w] == 0)
         first[w] = raw[k];
       else if (raw[k] != first[w])
@@ -112,7 +112,7 @@ std::vector<glm::dvec3> welded_from_raw(const LoadedMesh& lm, const std::vector<
   }
   std::vector<glm::dvec3> welded(n);
   for (std::size_t w = 0; w < n; ++w) {
-    const SourceMap::Origin o = lm.source.first_origin[w];
+    const io::SourceMap::Origin o = lm.source.first_origin[w];
     const glm::dvec3 x = lm.primitives[o.primitive].positions[o.vertex];
     const glm::dvec3 old = lm.mesh.positions[w];
     if (count[w] == 0)
@@ -135,13 +135,13 @@ void check_triangle(const Triangle& t, std::size_t f, std::size_t vertices) {
 
 // Vertices and triangles as a one-mesh asset ("arrays", read like an OFF
 // file): every index checked, then welded as a file's mesh is.
-meshwave::Asset asset_from_arrays(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles) {
+io::Asset asset_from_arrays(const std::vector<Vec3>& vertices, const std::vector<Triangle>& triangles) {
   if (vertices.empty()) throw InputError("vertices: the array is empty");
   if (triangles.empty()) throw InputError("triangles: the array is empty");
   if (vertices.size() > 0xfffffff0ull)
     throw InputError("vertices: " + std::to_string(vertices.size()) +
                      " vertices is more than 32-bit indices hold");
-  PrimitiveInfo info;
+  io::PrimitiveInfo info;
   info.mode = 4;
   info.used = true;
   info.positions = to_glm(vertices, "vertices");
@@ -153,17 +153,17 @@ meshwave::Asset asset_from_arrays(const std::vector<Vec3>& vertices, const std::
   }
   info.vertex_count = info.positions.size();
   info.triangle_count = info.triangles.size();
-  LoadedMesh lm;
+  io::LoadedMesh lm;
   lm.index = 0;
   lm.name = "meshwave";
   lm.instances.push_back(glm::dmat4(1.0));
   lm.primitives.push_back(std::move(info));
-  weld_loaded_mesh(lm, 0.0);
+  io::weld_loaded_mesh(lm, 0.0);
   if (lm.mesh.triangles.empty())
     throw InputError("triangles: every triangle has fewer than three distinct vertices");
-  meshwave::Asset asset;
+  io::Asset asset;
   asset.path = kArraysName;
-  asset.format = AssetFormat::off;
+  asset.format = io::AssetFormat::off;
   asset.meshes.push_back(std::move(lm));
   return asset;
 }
@@ -172,10 +172,10 @@ meshwave::Asset asset_from_arrays(const std::vector<Vec3>& vertices, const std::
 // mesh is not welded, so the file keeps their order).
 void write_arrays(const std::filesystem::path& path, const std::vector<glm::dvec3>& vertices,
                   const std::vector<Triangle>& triangles) {
-  meshwave::Asset asset;
+  io::Asset asset;
   asset.path = kArraysName;
-  asset.format = AssetFormat::off;
-  LoadedMesh lm;
+  asset.format = io::AssetFormat::off;
+  io::LoadedMesh lm;
   lm.name = "meshwave";
   lm.mesh.positions = vertices;
   lm.mesh.triangles.reserve(triangles.size());
@@ -185,7 +185,7 @@ void write_arrays(const std::filesystem::path& path, const std::vector<glm::dvec
     lm.mesh.triangles.push_back({t[0], t[1], t[2]});
   }
   asset.meshes.push_back(std::move(lm));
-  write_asset(asset, 0, vertices, path);
+  io::write_asset(asset, 0, vertices, path);
 }
 
 // The session options `meshwave edit` / `filter` build from the same option
@@ -209,14 +209,14 @@ pipeline::SessionOptions session_options(const EditSessionOptions& o) {
 }
 
 // The mesh a session edits: options.mesh, or the asset's only mesh with triangles.
-const LoadedMesh& session_mesh(const meshwave::Asset& asset, int mesh) {
-  if (mesh >= 0) return select_mesh(asset, mesh);
+const io::LoadedMesh& session_mesh(const io::Asset& asset, int mesh) {
+  if (mesh >= 0) return io::select_mesh(asset, mesh);
   if (mesh != -1)
     throw UsageError("mesh " + std::to_string(mesh) +
                      ": expected a mesh index >= 0 (or none: the only mesh with triangles)");
-  std::vector<const LoadedMesh*> with_triangles;
+  std::vector<const io::LoadedMesh*> with_triangles;
   std::string listing;
-  for (const LoadedMesh& lm : asset.meshes)
+  for (const io::LoadedMesh& lm : asset.meshes)
     if (!lm.mesh.triangles.empty()) {
       with_triangles.push_back(&lm);
       listing += (listing.empty() ? "" : ", ") + std::to_string(lm.index) +
@@ -257,13 +257,13 @@ const std::filesystem::path& Asset::path() const {
 
 std::vector<MeshSummary> Asset::meshes() const {
   std::vector<MeshSummary> out;
-  for (const LoadedMesh& lm : impl_->asset.meshes)
+  for (const io::LoadedMesh& lm : impl_->asset.meshes)
     out.push_back({lm.index, lm.name, lm.raw_vertices, lm.raw_triangles, lm.mesh.positions.size()});
   return out;
 }
 
 std::vector<Vec3> Asset::positions(int index) const {
-  const meshwave::Asset& asset = impl_->asset;
+  const io::Asset& asset = impl_->asset;
   if (index < 0 || static_cast<std::size_t>(index) >= asset.meshes.size())
     throw InputError(asset.path.string() + ": mesh " + std::to_string(index) +
                      " does not exist (the file has " + std::to_string(asset.meshes.size()) + " meshes)");
@@ -272,7 +272,7 @@ std::vector<Vec3> Asset::positions(int index) const {
 
 Asset load_asset(const std::filesystem::path& path) {
   auto impl = std::make_shared<Asset::Impl>();
-  impl->asset = meshwave::load_asset(path);
+  impl->asset = io::load_asset(path);
   return Asset(std::move(impl));
 }
 
@@ -358,7 +358,7 @@ std::vector<Vec3> EditSession::filter(const std::string& filter) {
 }
 
 void EditSession::save(const std::filesystem::path& path, const std::vector<Vec3>& positions) const {
-  const LoadedMesh& lm = *impl_->loaded;
+  const io::LoadedMesh& lm = *impl_->loaded;
   if (positions.size() != lm.raw_vertices)
     throw InputError("positions: " + std::to_string(positions.size()) + " positions for the " +
                      std::to_string(lm.raw_vertices) + " vertices of " +
@@ -367,7 +367,7 @@ void EditSession::save(const std::filesystem::path& path, const std::vector<Vec3
                           : impl_->asset->asset.path.string() + " mesh " + std::to_string(lm.index)));
   const std::vector<glm::dvec3> raw = to_glm(positions, "positions");
   if (impl_->from_arrays) return write_arrays(path, raw, impl_->array_triangles);
-  write_asset(impl_->asset->asset, lm.index, welded_from_raw(lm, raw), path);
+  io::write_asset(impl_->asset->asset, lm.index, welded_from_raw(lm, raw), path);
 }
 
 }  // namespace meshwave::api

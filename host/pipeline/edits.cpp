@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "gltf_io/asset.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/common/json_reader.h"
-#include "host/mesh/io.h"
 
 namespace meshwave::pipeline {
 
@@ -263,12 +263,12 @@ std::vector<glm::dvec3> apply_edit_script(const EditScript& script,
 }
 
 std::vector<glm::dvec3> read_edited_proxy(const std::filesystem::path& path, const Mesh& proxy) {
-  LoadOptions options;
+  io::LoadOptions options;
   options.weld_tolerance = 0.0;
-  const Asset asset = load_asset(path, options);
+  const io::Asset asset = io::load_asset(path, options);
   const std::string name = path.string();
-  for (const LoadedMesh& loaded : asset.meshes) {
-    for (const PrimitiveInfo& primitive : loaded.primitives) {
+  for (const io::LoadedMesh& loaded : asset.meshes) {
+    for (const io::PrimitiveInfo& primitive : loaded.primitives) {
       if (primitive.mode != 4) continue;
       if (primitive.positions.size() != proxy.positions.size())
         throw InputError(name + ": the edited proxy has " + std::to_string(primitive.positions.size()) +

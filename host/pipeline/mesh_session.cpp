@@ -445,18 +445,18 @@ std::string parts_options_text(const MeshPartsOptions& options) {
   return text;
 }
 
-PrepareCacheKey prepare_cache_key(const Asset& asset, const ParameterizeOptions& param,
+PrepareCacheKey prepare_cache_key(const io::Asset& asset, const ParameterizeOptions& param,
                                   const ProxyOptions& proxy, const MeshPartsOptions& parts) {
   return {hash_input(asset, -1), prepare_options_text(param, proxy) + parts_options_text(parts)};
 }
 
 namespace {
 
-std::string mesh_name(const Asset& asset, const LoadedMesh& loaded) {
+std::string mesh_name(const io::Asset& asset, const io::LoadedMesh& loaded) {
   return asset.path.string() + " mesh " + std::to_string(loaded.index);
 }
 
-PreparedMesh cut_mesh(const Asset& asset, const LoadedMesh& loaded, uint32_t resolution,
+PreparedMesh cut_mesh(const io::Asset& asset, const io::LoadedMesh& loaded, uint32_t resolution,
                       const MeshPartsOptions& parts) {
   try {
     return cut_parts(loaded.mesh, resolution, parts);
@@ -469,9 +469,10 @@ PreparedMesh cut_mesh(const Asset& asset, const LoadedMesh& loaded, uint32_t res
 
 }  // namespace
 
-PreparedMesh prepare_mesh(const Asset& asset, const LoadedMesh& loaded, const ParameterizeOptions& param,
-                          const ProxyOptions& proxy, const sampling::SamplingOptions& sampling,
-                          Backend backend, const MeshPartsOptions& parts) {
+PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
+                          const ParameterizeOptions& param, const ProxyOptions& proxy,
+                          const sampling::SamplingOptions& sampling, Backend backend,
+                          const MeshPartsOptions& parts) {
   PreparedMesh prepared = cut_mesh(asset, loaded, sampling.resolution, parts);
   try {
     parameterize_parts(prepared, param, proxy);
@@ -496,7 +497,7 @@ PreparedMesh prepare_mesh(const Asset& asset, const LoadedMesh& loaded, const Pa
   return prepared;
 }
 
-std::unique_ptr<MeshSession> open_mesh_session(const Asset& asset, const LoadedMesh& loaded,
+std::unique_ptr<MeshSession> open_mesh_session(const io::Asset& asset, const io::LoadedMesh& loaded,
                                                const std::filesystem::path* prep_dir,
                                                const SessionOptions& options, const MeshPartsOptions& parts) {
   PreparedMesh prepared = cut_mesh(asset, loaded, options.sampling.resolution, parts);

@@ -32,8 +32,8 @@
 #include <string>
 #include <vector>
 
+#include "gltf_io/asset.h"
 #include "host/mesh/cut.h"
-#include "host/mesh/io.h"
 #include "host/mesh/mesh.h"
 #include "host/pipeline/prepare_cache.h"
 #include "host/pipeline/session.h"
@@ -172,13 +172,13 @@ class MeshSession {
 std::string parts_options_text(const MeshPartsOptions& options);
 
 // The key of a prepare cache for `asset` (every mesh; entries carry their mesh index).
-PrepareCacheKey prepare_cache_key(const Asset& asset, const ParameterizeOptions& param,
+PrepareCacheKey prepare_cache_key(const io::Asset& asset, const ParameterizeOptions& param,
                                   const ProxyOptions& proxy, const MeshPartsOptions& parts);
 
 // Steps 1-2 of mesh `loaded` (its parts cut; parameterization and proxy
 // computed, or read from prep_dir/prepare.cache when prep_dir is given) and
 // the session over them. Errors name the file and mesh.
-std::unique_ptr<MeshSession> open_mesh_session(const Asset& asset, const LoadedMesh& loaded,
+std::unique_ptr<MeshSession> open_mesh_session(const io::Asset& asset, const io::LoadedMesh& loaded,
                                                const std::filesystem::path* prep_dir,
                                                const SessionOptions& options,
                                                const MeshPartsOptions& parts = {});
@@ -186,9 +186,10 @@ std::unique_ptr<MeshSession> open_mesh_session(const Asset& asset, const LoadedM
 // Cuts and prepares mesh `loaded`, and relaxes each edited part's grid with
 // `sampling` on `backend` (its resolution each part's share; none for regular
 // sampling): what `meshwave prepare` writes.
-PreparedMesh prepare_mesh(const Asset& asset, const LoadedMesh& loaded, const ParameterizeOptions& param,
-                          const ProxyOptions& proxy, const sampling::SamplingOptions& sampling,
-                          Backend backend, const MeshPartsOptions& parts = {});
+PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
+                          const ParameterizeOptions& param, const ProxyOptions& proxy,
+                          const sampling::SamplingOptions& sampling, Backend backend,
+                          const MeshPartsOptions& parts = {});
 
 // Writes the prepare cache of several meshes' preparations (mesh index, preparation).
 void write_mesh_preparations(const std::filesystem::path& file, const PrepareCacheKey& key,

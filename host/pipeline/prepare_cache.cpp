@@ -99,7 +99,7 @@ uint64_t PrepareCacheKey::hash() const {
   return fnv1a64(std::span(reinterpret_cast<const uint8_t*>(options.data()), options.size()), h);
 }
 
-uint64_t hash_input(const Asset& asset, int mesh_index) {
+uint64_t hash_input(const io::Asset& asset, int mesh_index) {
   const std::vector<uint8_t> file = read_file_bytes(asset.path);
   uint64_t h = fnv1a64(file);
   for (const auto& buffer : asset.buffers) h = fnv1a64(buffer, h);

@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-#include "host/mesh/io.h"
+#include "gltf_io/asset.h"
 #include "host/param/parameterize.h"
 #include "host/proxy/proxy.h"
 #include "host/sampling/sample.h"
@@ -55,7 +55,7 @@ uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed = 0xcbf29ce484222
 
 // Hash of an input: the file's bytes, every buffer the asset loaded (external .bin included)
 // and the selected mesh index.
-uint64_t hash_input(const Asset& asset, int mesh_index);
+uint64_t hash_input(const io::Asset& asset, int mesh_index);
 
 // Canonical options text of every option that changes the cached parameterization or proxy:
 // "param=meanvalue;corners=auto;proxy_vertices=0;solver=umfpack;ordering=nested_dissection",

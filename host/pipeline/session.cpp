@@ -732,7 +732,7 @@ void EditSession::edit_gpu(std::span<const glm::dvec3> proxy_delta, std::span<gl
   timings_.displace = recorder.elapsed_ms(t_blend, t_displace);
 }
 
-std::unique_ptr<EditSession> open_session(const Asset& asset, const LoadedMesh& loaded,
+std::unique_ptr<EditSession> open_session(const io::Asset& asset, const io::LoadedMesh& loaded,
                                           const std::filesystem::path* prep_dir,
                                           const SessionOptions& options) {
   if (!prep_dir) return std::make_unique<EditSession>(loaded.mesh, options);

@@ -45,8 +45,8 @@
 #include <string>
 #include <vector>
 
+#include "gltf_io/asset.h"
 #include "host/common/backend.h"
-#include "host/mesh/io.h"
 #include "host/mesh/mesh.h"
 #include "host/mesh/vertex_rotations.h"
 #include "host/param/parameterize.h"
@@ -217,7 +217,7 @@ class EditSession {
 // `meshwave prepare` with the same param/proxy options; InputError naming the
 // difference when it was made from another input or with other options);
 // otherwise they are computed.
-std::unique_ptr<EditSession> open_session(const Asset& asset, const LoadedMesh& loaded,
+std::unique_ptr<EditSession> open_session(const io::Asset& asset, const io::LoadedMesh& loaded,
                                           const std::filesystem::path* prep_dir,
                                           const SessionOptions& options);
 

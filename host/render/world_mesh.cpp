@@ -5,7 +5,7 @@
 
 namespace meshwave::render {
 
-Mesh world_space_mesh(const LoadedMesh& loaded) {
+Mesh world_space_mesh(const io::LoadedMesh& loaded) {
   Mesh mesh = loaded.mesh;
   if (loaded.instances.empty()) return mesh;
   const glm::dmat4& m = loaded.instances.front();

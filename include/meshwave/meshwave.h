@@ -12,7 +12,7 @@
 // glTF: every triangle primitive's POSITION accessor, primitives in order;
 // for OFF/OBJ/PLY and for arrays: the file's or the arrays' vertices). The
 // pipeline itself works on the welded mesh (vertices at the same position
-// merged, host/mesh/io.h); copies of one welded vertex get the same
+// merged, gltf_io/asset.h); copies of one welded vertex get the same
 // displacement, and a vertex no triangle uses keeps its position.
 //
 // Errors are the exceptions of <meshwave/errors.h>: InputError (bad file,
@@ -65,7 +65,7 @@ class MESHWAVE_API Asset {
   std::shared_ptr<const Impl> impl_;
 };
 
-// Reads and checks every mesh of `path` (host/mesh/io.h: every reference,
+// Reads and checks every mesh of `path` (gltf_io/asset.h: every reference,
 // range and type is checked). Throws IoError / InputError naming the file,
 // mesh, primitive and accessor.
 MESHWAVE_API Asset load_asset(const std::filesystem::path& path);

@@ -1,11 +1,11 @@
 # libFuzzer harnesses (configured with -DMESHWAVE_FUZZ=ON and clang; built and
 # run by tools/fuzz.sh in build-fuzz/). The parsers are compiled once here
-# from their sources beside the mesh and param libraries, so the fuzz build
+# from their sources beside the io and param libraries, so the fuzz build
 # stays small (none of the GPU, sampling or pipeline modules).
 set(src ${CMAKE_SOURCE_DIR}/host)
 add_library(meshwave_fuzz_parsers OBJECT ${src}/pipeline/edits.cpp ${src}/pipeline/prepare_cache.cpp
             ${src}/synth/filter.cpp ${src}/synth/spectrum_layout.cpp)
-target_link_libraries(meshwave_fuzz_parsers PUBLIC meshwave_param nlohmann_json::nlohmann_json)
+target_link_libraries(meshwave_fuzz_parsers PUBLIC meshwave_io meshwave_param nlohmann_json::nlohmann_json)
 target_compile_options(meshwave_fuzz_parsers PRIVATE -fsanitize=fuzzer-no-link)
 
 set(harnesses fuzz_gltf fuzz_off_obj_ply fuzz_edits fuzz_filter fuzz_prepare_cache)

@@ -1,4 +1,4 @@
-// libFuzzer harness: the glTF / .glb asset loader (host/mesh/io.h
+// libFuzzer harness: the glTF / .glb asset loader (gltf_io/asset.h
 // load_gltf_bytes: container, JSON, buffers, views, accessors, sparse,
 // primitives, node hierarchy, welding), then what every command does next
 // with a loaded asset: topology and picking the disc, and welding with a
@@ -9,10 +9,10 @@
 #include <fstream>
 #include <span>
 
-#include "host/mesh/io.h"
+#include "gltf_io/asset.h"
 #include "host/mesh/topology.h"
 #include "tests/fuzz/fuzz_support.h"
-#include "tests/mesh_test_gltf.h"
+#include "tests/io_test_gltf.h"
 
 namespace {
 std::filesystem::path asset_path() {
@@ -28,14 +28,14 @@ std::filesystem::path asset_path() {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::filesystem::path path = asset_path();
   meshwave::fuzz::guarded([&] {
-    meshwave::LoadOptions options;
+    meshwave::io::LoadOptions options;
     options.require_triangles = false;
-    meshwave::Asset asset = meshwave::load_gltf_bytes(std::span(data, size), path, options);
-    for (meshwave::LoadedMesh& lm : asset.meshes) {
+    meshwave::io::Asset asset = meshwave::io::load_gltf_bytes(std::span(data, size), path, options);
+    for (meshwave::io::LoadedMesh& lm : asset.meshes) {
       (void)meshwave::topology(lm.mesh);
-      meshwave::weld_loaded_mesh(lm, 1e-3);
+      meshwave::io::weld_loaded_mesh(lm, 1e-3);
     }
-    (void)meshwave::select_mesh(asset, -1);
+    (void)meshwave::io::select_mesh(asset, -1);
   });
   return 0;
 }

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <string_view>
 
-#include "host/mesh/io.h"
+#include "gltf_io/asset.h"
 #include "host/mesh/topology.h"
 #include "tests/fuzz/fuzz_support.h"
 
@@ -36,10 +36,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   meshwave::fuzz::guarded([&] {
-    meshwave::LoadOptions options;
+    meshwave::io::LoadOptions options;
     options.require_triangles = false;
-    meshwave::Asset asset = meshwave::load_asset(path, options);
-    for (meshwave::LoadedMesh& lm : asset.meshes) (void)meshwave::topology(lm.mesh);
+    meshwave::io::Asset asset = meshwave::io::load_asset(path, options);
+    for (meshwave::io::LoadedMesh& lm : asset.meshes) (void)meshwave::topology(lm.mesh);
   });
   std::remove(path.c_str());
   return 0;

@@ -2,7 +2,7 @@
 // tools/fuzz.sh before fuzzing; nothing here is checked in as data):
 //   gltf            the test glTF grid as .gltf (data URI, external buffer.bin),
 //                   .glb, strips, fans, sparse, quantized, node hierarchies,
-//                   write_plain_mesh's output, and tests/mesh_test_gltf.h's
+//                   write_plain_mesh's output, and tests/io_test_gltf.h's
 //                   bad-input corpus
 //   off_obj_ply     small ASCII and binary OFF, OBJ and PLY files
 //   edits, filter   the scripts and filters of docs/EDITS.md and docs/FILTERS.md
@@ -14,13 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
-#include "host/mesh/io.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/prepare_cache.h"
 #include "host/synth/filter.h"
 #include "tests/fuzz/fuzz_support.h"
-#include "tests/mesh_test_gltf.h"
+#include "tests/io_test_gltf.h"
 
 namespace fs = std::filesystem;
 using meshwave::test::TestGltf;
@@ -120,17 +120,17 @@ void gltf_seeds(const fs::path& dir) {
     write_bytes(dir / "hierarchy.glb", glb_bytes(g));
   }
   {
-    meshwave::PlainMeshOptions options;
+    meshwave::io::PlainMeshOptions options;
     for (int i = 0; i < 9; ++i) options.uv.push_back({0.5 * (i % 3), 0.5 * (i / 3)});
-    meshwave::write_plain_mesh(dir / "plain.glb", meshwave::fuzz::prepare_cache_mesh(), options);
-    meshwave::write_plain_mesh(dir / "plain.gltf", meshwave::fuzz::prepare_cache_mesh());
+    meshwave::io::write_plain_mesh(dir / "plain.glb", meshwave::fuzz::prepare_cache_mesh(), options);
+    meshwave::io::write_plain_mesh(dir / "plain.gltf", meshwave::fuzz::prepare_cache_mesh());
   }
   write_viewless_gltf(dir / "viewless.gltf", 9);
   // The good seeds must load (buffer.bin beside external.gltf is the harness's).
   write_bytes(dir / "buffer.bin", grid.bin);
   for (const char* name : {"grid.gltf", "grid.glb", "external.gltf", "strip.gltf", "fan.gltf", "sparse.gltf",
                            "quantized.gltf", "hierarchy.glb", "plain.glb", "plain.gltf"})
-    (void)meshwave::load_asset(dir / name);
+    (void)meshwave::io::load_asset(dir / name);
   fs::remove(dir / "buffer.bin");
   // The bad-input corpus of the mesh tests (only its glTF files).
   const fs::path bad = dir / "bad-input";
@@ -211,7 +211,7 @@ void off_obj_ply_seeds(const fs::path& dir) {
   for (const char* name :
        {"square.off", "quads.off", "colored.off", "normals.off", "binary_le.off", "square.obj", "quads.obj",
         "ascii.ply", "colored.ply", "binary_le.ply", "binary_be.ply"})
-    (void)meshwave::load_asset(dir / name);  // the good seeds must load
+    (void)meshwave::io::load_asset(dir / name);  // the good seeds must load
   write_text(dir / "truncated.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n");
   write_text(dir / "nan.off", "OFF\n3 1 0\n0 0 0\n1 0 nan\n0 1 0\n3 0 1 2\n");
 }

@@ -1,6 +1,6 @@
-// A SampledSurface from a mesh file: read + weld (host/mesh/io.h), then the
-// parameterization of step 1 (host/param/parameterize.h, mean-value map onto
-// the square).
+// A SampledSurface from a mesh or a mesh file: read + weld (gltf_io/asset.h),
+// then the parameterization of step 1 (host/param/parameterize.h, mean-value
+// map onto the square), the input of sampling (host/sampling/sample.h).
 #pragma once
 
 #include <filesystem>
@@ -9,10 +9,10 @@
 #include "host/mesh/mesh.h"
 #include "host/sampling/sample.h"
 
-namespace meshwave::sampling {
+namespace meshwave::pipeline {
 
 struct LoadedSurface {
-  SampledSurface surface;
+  sampling::SampledSurface surface;
   std::string name;     // glTF mesh name or file stem
   int mesh_index = 0;   // the mesh picked
   int flipped = 0;      // parameterization triangles with non-positive uv area (ears are zero-area)
@@ -20,10 +20,11 @@ struct LoadedSurface {
 };
 
 // Parameterizes `mesh`; TopologyError when it is not a disc.
-SampledSurface parameterized_surface(const Mesh& mesh, int* flipped = nullptr, double* ms = nullptr);
+sampling::SampledSurface parameterized_surface(const Mesh& mesh, int* flipped = nullptr,
+                                               double* ms = nullptr);
 
 // Loads `path`, picks mesh `mesh_index` (-1: the only disc) and parameterizes it.
 // Errors name the file and the mesh.
 LoadedSurface load_sampled_surface(const std::filesystem::path& path, int mesh_index = -1);
 
-}  // namespace meshwave::sampling
+}  // namespace meshwave::pipeline

@@ -1,4 +1,4 @@
-// The generated bad-input corpus (tests/mesh_test_gltf.h), read in process:
+// The generated bad-input corpus (tests/io_test_gltf.h), read in process:
 // every file must raise InputError or IoError with one line that names the
 // file and the fault, never crash (tools/test_sanitized.sh runs this under
 // AddressSanitizer and UBSan). The control: the same builder's unmodified
@@ -7,17 +7,17 @@
 
 #include <fstream>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/common/errors.h"
-#include "host/mesh/io.h"
 #include "host/mesh/topology.h"
-#include "tests/mesh_test_gltf.h"
+#include "tests/io_test_gltf.h"
 #include "tests/support/test_support.h"
 
-namespace meshwave {
+namespace meshwave::io {
 namespace {
 
-TEST(MeshBadInput, UnmodifiedCorpusBaseLoadsAsGltfAndGlb) {
+TEST(IoBadInput, UnmodifiedCorpusBaseLoadsAsGltfAndGlb) {
   const auto dir = test::temp_dir("bad_input_base");
   test::write_gltf(dir / "grid.gltf", test::grid_gltf());
   test::write_bytes(dir / "grid.glb", test::glb_bytes(test::grid_gltf()));
@@ -31,7 +31,7 @@ TEST(MeshBadInput, UnmodifiedCorpusBaseLoadsAsGltfAndGlb) {
   }
 }
 
-TEST(MeshBadInput, EveryCorpusFileFailsWithOneLineNamingFileAndFault) {
+TEST(IoBadInput, EveryCorpusFileFailsWithOneLineNamingFileAndFault) {
   const auto dir = test::temp_dir("bad_input_corpus");
   const std::vector<test::BadInput> cases = test::write_bad_input_corpus(dir);
   ASSERT_GE(cases.size(), 40u);
@@ -59,7 +59,7 @@ TEST(MeshBadInput, EveryCorpusFileFailsWithOneLineNamingFileAndFault) {
   }
 }
 
-TEST(MeshBadInput, AnAccessorWithoutABufferViewCannotAskForGigabytes) {
+TEST(IoBadInput, AnAccessorWithoutABufferViewCannotAskForGigabytes) {
   // 2^27 zero positions from a 300-byte file: refused before any allocation, in one line.
   const auto dir = test::temp_dir("bad_input_viewless");
   const auto path = dir / "huge.gltf";
@@ -80,7 +80,7 @@ TEST(MeshBadInput, AnAccessorWithoutABufferViewCannotAskForGigabytes) {
   EXPECT_NO_THROW(load_asset(small, options));
 }
 
-TEST(MeshBadInput, WritingToAnUncreatableFileThrowsAndWritesNothing) {
+TEST(IoBadInput, WritingToAnUncreatableFileThrowsAndWritesNothing) {
   const auto dir = test::temp_dir("bad_output");
   test::write_gltf(dir / "grid.gltf", test::grid_gltf());
   const Asset asset = load_asset(dir / "grid.gltf");
@@ -103,4 +103,4 @@ TEST(MeshBadInput, WritingToAnUncreatableFileThrowsAndWritesNothing) {
 }
 
 }  // namespace
-}  // namespace meshwave
+}  // namespace meshwave::io

@@ -1,14 +1,14 @@
-#include "host/sampling/surface_io.h"
+#include "host/pipeline/surface_source.h"
 
+#include "gltf_io/asset.h"
 #include "host/common/errors.h"
-#include "host/mesh/io.h"
 #include "host/param/parameterize.h"
 
-namespace meshwave::sampling {
+namespace meshwave::pipeline {
 
-SampledSurface parameterized_surface(const Mesh& mesh, int* flipped, double* ms) {
+sampling::SampledSurface parameterized_surface(const Mesh& mesh, int* flipped, double* ms) {
   const Parameterization param = parameterize(mesh);
-  SampledSurface s;
+  sampling::SampledSurface s;
   s.uv = param.uv;
   s.positions = mesh.positions;
   s.triangles = mesh.triangles;
@@ -18,8 +18,8 @@ SampledSurface parameterized_surface(const Mesh& mesh, int* flipped, double* ms)
 }
 
 LoadedSurface load_sampled_surface(const std::filesystem::path& path, int mesh_index) {
-  const Asset asset = load_asset(path);
-  const LoadedMesh& loaded = select_mesh(asset, mesh_index);
+  const io::Asset asset = io::load_asset(path);
+  const io::LoadedMesh& loaded = io::select_mesh(asset, mesh_index);
   LoadedSurface out;
   out.name = loaded.name;
   out.mesh_index = loaded.index;
@@ -34,4 +34,4 @@ LoadedSurface load_sampled_surface(const std::filesystem::path& path, int mesh_i
   return out;
 }
 
-}  // namespace meshwave::sampling
+}  // namespace meshwave::pipeline

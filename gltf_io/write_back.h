@@ -10,9 +10,9 @@
 #include <glm/vec3.hpp>
 #include <vector>
 
-#include "host/mesh/io.h"
+#include "gltf_io/asset.h"
 
-namespace meshwave {
+namespace meshwave::io {
 
 // The new positions of primitive `primitive`'s vertices of `lm`, given one
 // new position per welded vertex.
@@ -33,4 +33,4 @@ inline std::vector<glm::dvec3> moved_primitive_positions(const LoadedMesh& lm, s
   return out;
 }
 
-}  // namespace meshwave
+}  // namespace meshwave::io

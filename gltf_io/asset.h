@@ -1,7 +1,8 @@
 // Reading meshes: glTF 2.0 (.gltf with external files or base64 data URIs,
-// .glb) and OFF/OBJ/PLY (meshwave's own bounded readers; OpenMesh's importer
-// builds the mesh, so faces are kept or dropped as OpenMesh's readers did). DESIGN.md "The pipeline":
-// the first arrow, glTF -> Mesh M (welded, checked).
+// .glb; gltf_io/read_gltf.h) and OFF/OBJ/PLY (meshwave's own bounded
+// readers; OpenMesh's importer builds the mesh, so faces are kept or dropped
+// as OpenMesh's readers did; gltf_io/read_off_obj_ply.h). DESIGN.md "The pipeline":
+// the first arrow, glTF -> Mesh M (welded by host/mesh/weld.h, checked).
 //
 // Semantics (decided here, relied on by every later stage):
 // - Each glTF *mesh* (not each node instance) becomes one LoadedMesh. Its
@@ -49,7 +50,7 @@
 
 #include "host/mesh/mesh.h"
 
-namespace meshwave {
+namespace meshwave::io {
 
 // Marks an original vertex that no triangle references (it keeps its position
 // on write-back).
@@ -162,13 +163,4 @@ LoadedMesh load_mesh(const std::filesystem::path& path, int mesh_index = -1, con
 // lm.primitives (the used ones), welding with `tolerance`.
 void weld_loaded_mesh(LoadedMesh& lm, double tolerance);
 
-// Welds a triangle soup by position (exact when tolerance == 0). Returns the
-// welded index of every input vertex (clusters numbered by their first
-// vertex); `welded_positions` receives one position per welded vertex (the
-// first vertex of each cluster). With a tolerance, clusters are transitive:
-// a chain of vertices each within the tolerance of the next is one vertex. Exposed for
-// tests and for other loaders.
-std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& positions, double tolerance,
-                                          std::vector<glm::dvec3>& welded_positions);
-
-}  // namespace meshwave
+}  // namespace meshwave::io

@@ -10,13 +10,13 @@
 #include <random>
 #include <tuple>
 
+#include "gltf_io/asset.h"
 #include "host/common/errors.h"
-#include "host/mesh/io.h"
 #include "host/mesh/topology.h"
-#include "tests/mesh_test_gltf.h"
+#include "tests/io_test_gltf.h"
 #include "tests/support/test_support.h"
 
-namespace meshwave {
+namespace meshwave::io {
 namespace {
 
 using json = nlohmann::ordered_json;
@@ -55,7 +55,7 @@ int add_vec3_view(test::TestGltf& g, const std::vector<double>& raw, int type, s
   return int(g.json["bufferViews"].size() - 1);
 }
 
-TEST(MeshIo, DecodesEveryPositionComponentTypeWithStride) {
+TEST(IoAsset, DecodesEveryPositionComponentTypeWithStride) {
   const auto dir = test::temp_dir("component_types");
   // Raw integer values of the 9 grid vertices, scaled per type.
   struct Case {
@@ -98,7 +98,7 @@ TEST(MeshIo, DecodesEveryPositionComponentTypeWithStride) {
   }
 }
 
-TEST(MeshIo, EveryIndexTypeAndNonIndexedGiveTheSameTopology) {
+TEST(IoAsset, EveryIndexTypeAndNonIndexedGiveTheSameTopology) {
   const auto dir = test::temp_dir("index_types");
   const test::TestGltf base = test::grid_gltf();
   // uint16 from the builder; rewrite as uint8 and uint32 and as non-indexed.
@@ -147,7 +147,7 @@ TEST(MeshIo, EveryIndexTypeAndNonIndexedGiveTheSameTopology) {
   EXPECT_EQ(load_asset(dir / "non_indexed.gltf").meshes[0].raw_vertices, 24u);
 }
 
-TEST(MeshIo, SparseAccessorWithoutBufferViewIsApplied) {
+TEST(IoAsset, SparseAccessorWithoutBufferViewIsApplied) {
   const auto dir = test::temp_dir("sparse");
   test::TestGltf g = test::grid_gltf();
   // POSITION = zeros + sparse values for all 9 vertices.
@@ -173,7 +173,7 @@ TEST(MeshIo, SparseAccessorWithoutBufferViewIsApplied) {
 // The 3x3 grid as one TRIANGLE_STRIP (two rows joined by degenerate restart
 // triangles) and as one TRIANGLE_FAN around the centre: both give the grid's 8
 // counter-clockwise triangles (the spec's winding), the restarts dropped.
-TEST(MeshIo, TriangleStripsAndFansBecomeTriangles) {
+TEST(IoAsset, TriangleStripsAndFansBecomeTriangles) {
   const auto dir = test::temp_dir("strips");
   const std::vector<std::vector<std::uint16_t>> index_lists = {
       {3, 0, 4, 1, 5, 2, 2, 6, 6, 3, 7, 4, 8, 5},  // mode 5
@@ -221,7 +221,7 @@ TEST(MeshIo, TriangleStripsAndFansBecomeTriangles) {
 }
 
 // OFF comments (`#` to the end of a line) are allowed anywhere.
-TEST(MeshIo, OffCommentsAreAllowed) {
+TEST(IoAsset, OffCommentsAreAllowed) {
   const auto dir = test::temp_dir("off_comments");
   test::write_text(dir / "commented.off",
                    "OFF # a square\n# vertices and faces\n4 2 0\n0 0 0 # corner\n1 0 0\n1 1 0\n"
@@ -238,7 +238,7 @@ TEST(MeshIo, OffCommentsAreAllowed) {
 // the OFF, OBJ and PLY readers take: ASCII and binary, both PLY byte orders,
 // extra properties, elements and list properties read past, CRLF line ends,
 // OBJ references with texture and normal indices, negative and forward ones.
-TEST(MeshIo, OffObjPlyReadTheSameSquare) {
+TEST(IoAsset, OffObjPlyReadTheSameSquare) {
   const auto dir = test::temp_dir("off_obj_ply");
   const std::vector<glm::dvec3> corners = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 0.25}};
   const std::string vertices = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 0.5 0.25\n";
@@ -321,7 +321,7 @@ TEST(MeshIo, OffObjPlyReadTheSameSquare) {
 // file it read: after a binary OFF it read a commented ASCII OFF (handed to it
 // as text) as binary, and reserved what its bytes said (found by tests/fuzz:
 // the harness reads one file after another, as `meshwave transfer` does).
-TEST(MeshIo, ACommentedOffAfterABinaryOffIsReadAsText) {
+TEST(IoAsset, ACommentedOffAfterABinaryOffIsReadAsText) {
   const auto dir = test::temp_dir("off_after_binary");
   std::string bin = "OFF BINARY\n";
   auto u32 = [&](std::uint32_t v) { bin.append(reinterpret_cast<const char*>(&v), 4); };
@@ -339,7 +339,7 @@ TEST(MeshIo, ACommentedOffAfterABinaryOffIsReadAsText) {
   EXPECT_EQ(r.faces, 4u);
 }
 
-TEST(MeshIo, NonTriangleModesAreSkippedAndMeshesWeldSeparately) {
+TEST(IoAsset, NonTriangleModesAreSkippedAndMeshesWeldSeparately) {
   const auto dir = test::temp_dir("modes");
   test::TestGltf g = test::grid_gltf();
   json prim = g.json["meshes"][0]["primitives"][0];
@@ -373,7 +373,7 @@ TEST(MeshIo, NonTriangleModesAreSkippedAndMeshesWeldSeparately) {
   EXPECT_THROW(select_mesh(asset, 2), InputError);
 }
 
-TEST(MeshIo, SourceMapReachesEveryOriginalVertex) {
+TEST(IoAsset, SourceMapReachesEveryOriginalVertex) {
   MESHWAVE_SHARED_DATA_OR_SKIP(duck, "Duck.glb");
   const Asset asset = load_asset(duck);
   const LoadedMesh& lm = asset.meshes[0];
@@ -392,7 +392,7 @@ TEST(MeshIo, SourceMapReachesEveryOriginalVertex) {
   }
 }
 
-TEST(MeshIo, SharedDataSparseQuantizedAndSelection) {
+TEST(IoAsset, SharedDataSparseQuantizedAndSelection) {
   MESHWAVE_SHARED_DATA_OR_SKIP(sparse, "SimpleSparseAccessor.gltf");
   const Asset s = load_asset(sparse);
   const auto& positions = s.meshes[0].primitives[0].positions;
@@ -425,7 +425,7 @@ TEST(MeshIo, SharedDataSparseQuantizedAndSelection) {
   EXPECT_EQ(load_mesh(sparse.parent_path() / "nefertiti.off").mesh.positions.size(), 299u);
 }
 
-TEST(MeshIo, WeldToleranceJoinsNearbyVertices) {
+TEST(IoAsset, WeldToleranceJoinsNearbyVertices) {
   const auto dir = test::temp_dir("tolerance");
   test::TestGltf g = test::grid_gltf();
   // Split the grid into two primitives whose shared column differs by 1e-6.
@@ -453,37 +453,4 @@ TEST(MeshIo, WeldToleranceJoinsNearbyVertices) {
 }
 
 }  // namespace
-}  // namespace meshwave
-
-namespace meshwave {
-namespace {
-
-// Tolerance welding is transitive and independent of vertex order: a chain
-// of points each 0.6 tolerance from the next is one vertex in any order.
-TEST(MeshIo, ToleranceWeldingIsTransitiveAndOrderIndependent) {
-  const double tolerance = 1e-3;
-  std::vector<glm::dvec3> chain;
-  for (int i = 0; i < 5; ++i) chain.push_back({0.6e-3 * i, 0.0, 0.0});
-  chain.push_back({1.0, 0.0, 0.0});  // far away: its own vertex
-  std::vector<std::size_t> order = {0, 1, 2, 3, 4, 5};
-  std::mt19937 rng(test::seed(7));
-  for (int trial = 0; trial < 20; ++trial) {
-    std::shuffle(order.begin(), order.end(), rng);
-    std::vector<glm::dvec3> points;
-    for (std::size_t i : order) points.push_back(chain[i]);
-    std::vector<glm::dvec3> welded;
-    const std::vector<std::uint32_t> map = weld_positions(points, tolerance, welded);
-    ASSERT_EQ(welded.size(), 2u) << "trial " << trial;
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      const bool far = order[k] == 5;
-      EXPECT_EQ(map[k] == map[std::find(order.begin(), order.end(), 5) - order.begin()], far)
-          << "trial " << trial << " point " << order[k];
-    }
-    // Clusters are numbered by their first vertex, represented by it.
-    EXPECT_EQ(map[0], 0u);
-    EXPECT_EQ(welded[0], points[0]);
-  }
-}
-
-}  // namespace
-}  // namespace meshwave
+}  // namespace meshwave::io

@@ -6,19 +6,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <glm/geometric.hpp>
 #include <set>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
-#include "host/mesh/io.h"
 #include "host/mesh/topology.h"
-#include "tests/mesh_test_gltf.h"
+#include "tests/io_test_gltf.h"
 #include "tests/support/test_support.h"
 
-namespace meshwave {
+namespace meshwave::io {
 namespace {
 
 using json = nlohmann::ordered_json;
@@ -66,7 +65,7 @@ bool is_repointed(const std::string& pointer) {
           pointer.ends_with("/attributes/TANGENT"));
 }
 
-TEST(MeshWrite, RoundTripOfEverySharedAssetKeepsEverythingButPositionAndNormal) {
+TEST(IoWrite, RoundTripOfEverySharedAssetKeepsEverythingButPositionAndNormal) {
   MESHWAVE_SHARED_DATA_OR_SKIP(readme, "README.md");
   const auto data = readme.parent_path();
   const auto dir = test::temp_dir("round_trip");
@@ -121,7 +120,7 @@ TEST(MeshWrite, RoundTripOfEverySharedAssetKeepsEverythingButPositionAndNormal) 
   }
 }
 
-TEST(MeshWrite, CrossFormatOutputsAreSelfContainedOrCarryTheirFiles) {
+TEST(IoWrite, CrossFormatOutputsAreSelfContainedOrCarryTheirFiles) {
   MESHWAVE_SHARED_DATA_OR_SKIP(sheen, "SheenCloth/SheenCloth.gltf");
   const auto dir = test::temp_dir("cross_format");
   const Asset cloth = load_asset(sheen);
@@ -149,7 +148,7 @@ TEST(MeshWrite, CrossFormatOutputsAreSelfContainedOrCarryTheirFiles) {
   expect_valid_like_input(sheen.parent_path().parent_path() / "Duck.glb", dir / "duck.gltf");
 }
 
-TEST(MeshWrite, EditedPositionsLandOnEveryOriginalVertex) {
+TEST(IoWrite, EditedPositionsLandOnEveryOriginalVertex) {
   MESHWAVE_SHARED_DATA_OR_SKIP(duck_path, "Duck.glb");
   const auto dir = test::temp_dir("edit");
   const Asset duck = load_asset(duck_path);
@@ -173,7 +172,7 @@ TEST(MeshWrite, EditedPositionsLandOnEveryOriginalVertex) {
   expect_valid_like_input(duck_path, dir / "moved.glb");
 }
 
-TEST(MeshWrite, HardEdgesStaySplitAndSmoothSeamsStaySmooth) {
+TEST(IoWrite, HardEdgesStaySplitAndSmoothSeamsStaySmooth) {
   // A cube of 24 vertices with per-face normals (hard edges), and a grid
   // split along a seam with shared normals (a UV seam).
   const auto dir = test::temp_dir("normals");
@@ -230,7 +229,7 @@ TEST(MeshWrite, HardEdgesStaySplitAndSmoothSeamsStaySmooth) {
   expect_valid_like_input(dir / "cube.gltf", dir / "cube_out.gltf");
 }
 
-TEST(MeshWrite, MorphTargetHoldsTheDisplacement) {
+TEST(IoWrite, MorphTargetHoldsTheDisplacement) {
   MESHWAVE_SHARED_DATA_OR_SKIP(morph, "MorphPrimitivesTest.glb");
   const auto dir = test::temp_dir("morph");
   const Asset asset = load_asset(morph);
@@ -272,7 +271,7 @@ TEST(MeshWrite, MorphTargetHoldsTheDisplacement) {
   expect_valid_like_input(morph, dir / "morph.glb");
 }
 
-TEST(MeshWrite, PlainMeshAndOffOutputs) {
+TEST(IoWrite, PlainMeshAndOffOutputs) {
   const auto dir = test::temp_dir("plain");
   Mesh m;
   std::vector<glm::dvec2> uv;
@@ -329,4 +328,4 @@ TEST(MeshWrite, PlainMeshAndOffOutputs) {
 }
 
 }  // namespace
-}  // namespace meshwave
+}  // namespace meshwave::io

@@ -1,5 +1,5 @@
-// Test helpers (header-only) for the mesh tests: a tiny glTF builder and the
-// generated bad-input corpus used by tests/mesh_bad_input_test.cpp (in
+// Test helpers (header-only) for the I/O tests: a tiny glTF builder and the
+// generated bad-input corpus used by tests/io_bad_input_test.cpp (in
 // process, also under ASan/UBSan) and tests/cli_info_test.cpp (through
 // `meshwave info`).
 #pragma once
