@@ -64,7 +64,7 @@ Signals signals(int n, uint32_t seed) {
 }
 
 synth::BandGains preset_gains(const char* preset, uint32_t levels) {
-  return synth::resolve_global_gains(synth::load_filter(preset), levels);
+  return synth::resolve_global_gains(synth::preset_filter(preset), levels);
 }
 
 TEST(FourierEdit, IdentityFilterGivesTheRawDeformation) {

@@ -32,7 +32,7 @@ TEST(FourierCompare, WaveletsStayLocalWhereFourierRings) {
     if (glm::length(glm::dvec2(p)) < 0.3) p.z += 0.3, ++lifted;
   ASSERT_GT(lifted, 2);
   const pipeline::FourierComparison c =
-      pipeline::compare_with_fourier(session, moved, synth::load_filter("smooth-deformation"));
+      pipeline::compare_with_fourier(session, moved, synth::preset_filter("smooth-deformation"));
   std::cout << "far vertices " << c.far_vertices << "; far max / RMS: raw " << c.raw.far_max << " / "
             << c.raw.far_rms << ", wavelet " << c.wavelet.far_max << " / " << c.wavelet.far_rms
             << ", fourier " << c.fourier.far_max << " / " << c.fourier.far_rms << "; max "

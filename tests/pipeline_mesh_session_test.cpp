@@ -111,7 +111,7 @@ TEST_F(MeshSessionTest, IdentityAndTranslationOnEveryKind) {
     EXPECT_EQ(proxy_topology.boundary_loops, mesh_topology.boundary_loops) << kind.name;
     EXPECT_EQ(proxy_topology.genus, mesh_topology.genus) << kind.name;
     const std::vector<glm::dvec3> same =
-        session->edit(proxy.positions, synth::load_filter("smooth-deformation"));
+        session->edit(proxy.positions, synth::preset_filter("smooth-deformation"));
     EXPECT_LE(max_error(same, kind.mesh.positions), 1e-5 * diagonal) << kind.name;
     std::vector<glm::dvec3> moved = proxy.positions, expected = kind.mesh.positions;
     const glm::dvec3 shift(0.3, -0.2, 0.1);
@@ -132,7 +132,7 @@ TEST_F(MeshSessionTest, NoCreaseAlongTheSeamAfterFiltersAndProxyEdits) {
     std::vector<glm::dvec3> smoothed;
     for (const char* preset : {"smooth-details=3", "enhance-details=2"}) {
       const std::vector<glm::dvec3> out =
-          session->edit(session->proxy().positions, synth::load_filter(preset));
+          session->edit(session->proxy().positions, synth::preset_filter(preset));
       const SeamFigures f = seam_figures(*session, out);
       std::printf(
           "%-13s %-18s seam edges %4zu: dihedral change max %.3g p90 %.3g | away max %.3g p90 %.3g (rad)\n",
@@ -160,7 +160,7 @@ TEST_F(MeshSessionTest, NoCreaseAlongTheSeamAfterFiltersAndProxyEdits) {
       const double a = 0.5 * p.z, c = std::cos(a), s = std::sin(a);
       p = glm::dvec3(c * p.x - s * p.y, s * p.x + c * p.y, p.z);
     }
-    const std::vector<glm::dvec3> out = session->edit(twisted, synth::load_filter("smooth-deformation"));
+    const std::vector<glm::dvec3> out = session->edit(twisted, synth::preset_filter("smooth-deformation"));
     const SeamFigures f = seam_figures(*session, out);
     std::printf(
         "%-13s %-18s seam edges %4zu: dihedral change max %.3g p90 %.3g | away max %.3g p90 %.3g (rad)\n",
@@ -176,7 +176,7 @@ TEST_F(MeshSessionTest, BothBackendsAgreeOnAClosedMesh) {
   ASSERT_EQ(cpu->proxy().positions, gpu->proxy().positions);
   std::vector<glm::dvec3> moved = cpu->proxy().positions;
   for (auto& p : moved) p.z += 0.2 * std::exp(-4 * (p.x - 1) * (p.x - 1) - 4 * p.y * p.y);
-  const synth::Filter filter = synth::load_filter("enhance-details=2");
+  const synth::Filter filter = synth::preset_filter("enhance-details=2");
   const auto a = cpu->edit(moved, filter), b = gpu->edit(moved, filter);
   const double diagonal = pipeline::bounding_box_diagonal(torus.positions);
   const test::Comparison d = test::compare(a, b, 1e-4 * diagonal, test::EuclideanDistance{});
@@ -200,7 +200,7 @@ TEST_F(MeshSessionTest, SeveralPartsEachOnItsOwnAndSmallPartsFollowTheirProxy) {
   EXPECT_LE(parts[2].resolution, parts[0].resolution);
   EXPECT_GE(parts[2].resolution, 64u);
   // A filter leaves the cube as it is and changes the others.
-  const auto filtered = session->edit(session->proxy().positions, synth::load_filter("smooth-details=2"));
+  const auto filtered = session->edit(session->proxy().positions, synth::preset_filter("smooth-details=2"));
   for (uint32_t v : parts[1].part.vertex_of) EXPECT_EQ(filtered[v], all.positions[v]);
   EXPECT_GT(max_error(filtered, all.positions), 1e-3);
   // Moving the cube's proxy vertices moves the cube exactly; the other parts stay.
@@ -208,7 +208,7 @@ TEST_F(MeshSessionTest, SeveralPartsEachOnItsOwnAndSmallPartsFollowTheirProxy) {
   std::vector<char> is_cube(moved.size(), 0);
   for (std::size_t i = 0; i < moved.size(); ++i)
     if (session->proxy_vertices()[i].part == 1) moved[i] += glm::dvec3(0, 0, 1), is_cube[i] = 1;
-  const auto out = session->edit(moved, synth::load_filter("smooth-deformation"));
+  const auto out = session->edit(moved, synth::preset_filter("smooth-deformation"));
   for (uint32_t v : parts[1].part.vertex_of) EXPECT_EQ(out[v], all.positions[v] + glm::dvec3(0, 0, 1));
   for (uint32_t v : parts[0].part.vertex_of) EXPECT_LE(glm::length(out[v] - all.positions[v]), 1e-9);
   // --part 2 only: the sphere stays and has no proxy vertices.
@@ -233,10 +233,10 @@ TEST_F(MeshSessionTest, ClosedMeshesOfSharedData) {
     const TopologyReport before = topology(mesh), proxy = topology(session->proxy());
     EXPECT_EQ(proxy.genus, before.genus) << name;
     EXPECT_EQ(proxy.boundary_loops, before.boundary_loops) << name;
-    const auto same = session->edit(session->proxy().positions, synth::load_filter("smooth-deformation"));
+    const auto same = session->edit(session->proxy().positions, synth::preset_filter("smooth-deformation"));
     EXPECT_LE(max_error(same, mesh.positions), 1e-5 * diagonal) << name;
     for (const char* preset : {"smooth-details=2", "enhance-details=2"}) {
-      const auto out = session->edit(session->proxy().positions, synth::load_filter(preset));
+      const auto out = session->edit(session->proxy().positions, synth::preset_filter(preset));
       const SeamFigures f = seam_figures(*session, out);
       const SurfaceChange change = measure_surface_change(mesh, out);
       std::printf(
@@ -279,13 +279,13 @@ TEST_F(MeshSessionTest, MoreKindsThanTheSuiteWasBuiltOn) {
     EXPECT_EQ(proxy.genus, before.genus) << kind.name;
     EXPECT_EQ(proxy.boundary_loops, before.boundary_loops) << kind.name;
     const double diagonal = pipeline::bounding_box_diagonal(kind.mesh.positions);
-    const auto same = session->edit(session->proxy().positions, synth::load_filter("smooth-deformation"));
+    const auto same = session->edit(session->proxy().positions, synth::preset_filter("smooth-deformation"));
     EXPECT_LE(max_error(same, kind.mesh.positions), 1e-9 * diagonal) << kind.name;
     std::vector<glm::dvec3> moved = session->proxy().positions, expected = kind.mesh.positions;
     for (auto& p : moved) p += glm::dvec3(1, 2, 3);
     for (auto& p : expected) p += glm::dvec3(1, 2, 3);
     EXPECT_LE(max_error(session->edit(moved), expected), 1e-9 * diagonal) << kind.name;
-    const auto filtered = session->edit(session->proxy().positions, synth::load_filter("smooth-details=2"));
+    const auto filtered = session->edit(session->proxy().positions, synth::preset_filter("smooth-details=2"));
     EXPECT_EQ(measure_surface_change(kind.mesh, filtered).folded, 0u) << kind.name;
   }
 }

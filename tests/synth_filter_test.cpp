@@ -2,7 +2,6 @@
 // malformed input (every error names the key and the expected form).
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <string>
 
 #include "host/common/errors.h"
@@ -97,12 +96,6 @@ TEST(SynthFilter, BadPresetsNameTheChoices) {
       EXPECT_NE(std::string(e.what()).find(spec), std::string::npos) << e.what();
     }
   }
-  try {
-    synth::load_filter("no-such-preset");
-    ADD_FAILURE();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("smooth-deformation"), std::string::npos) << e.what();
-  }
 }
 
 TEST(SynthFilter, RulesApplyInOrderWithLevelsBandsChannels) {
@@ -196,18 +189,10 @@ TEST(SynthFilter, MalformedJsonNamesTheKey) {
                {"regions[0].original[0].bands"});
 }
 
-TEST(SynthFilter, LoadsFilesAndPresets) {
-  const auto dir = test::temp_dir("synth_filter");
-  const auto path = dir / "soft.json";
-  { std::ofstream(path) << R"({"preset": "smooth-details=1", "deformation": [{"gain": 0, "levels": 1}]})"; }
-  const auto filter = synth::load_filter(path.string());
+TEST(SynthFilter, NamedByTheSourceFileName) {
+  const auto filter = synth::parse_filter_json(R"({"preset": "smooth-details=1"})", "some/dir/soft.json");
   EXPECT_EQ(filter.name, "soft.json");
-  const auto g = synth::resolve_global_gains(filter, 3);
-  EXPECT_EQ(original_gain(g, 1, Subband::HH), 0.0f);
-  EXPECT_EQ(deformation_gain(g, 1, Subband::LL), 1.0f);  // level 1 has no LL band at 3 levels
-  EXPECT_EQ(deformation_gain(g, 1, Subband::HL), 0.0f);
-  EXPECT_EQ(synth::load_filter("enhance-details=3").name, "enhance-details=3");
-  EXPECT_THROW(synth::load_filter((dir / "missing.json").string()), InputError);
+  EXPECT_EQ(synth::preset_filter("enhance-details=3").name, "enhance-details=3");
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/mesh/surface_change.h"
+#include "host/pipeline/filter_source.h"
 #include "host/pipeline/transfer.h"
 #include "host/synth/filter.h"
 #include "host/wavelet/dwt.h"
@@ -47,7 +48,7 @@ int run_transfer(const Args& args) {
   options.replace = args.flag("replace");
   options.match_scale = !args.flag("no-match-scale");
   options.frames = pipeline::parse_detail_frames(args.value_or("frames", "normal"));
-  options.filter = synth::load_filter(args.value_or("filter", "identity"));
+  options.filter = pipeline::load_filter(args.value_or("filter", "identity"));
   options.transform = pipeline::parse_detail_transform(args.value_or("transform", "wavelet"));
   if (auto path = args.value("landmarks")) {
     const auto bytes = read_file_bytes(*path);

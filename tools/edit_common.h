@@ -20,6 +20,7 @@
 #include "host/common/progress.h"
 #include "host/mesh/surface_change.h"
 #include "host/pipeline/edits.h"
+#include "host/pipeline/filter_source.h"
 #include "host/pipeline/mesh_session.h"
 #include "host/pipeline/session.h"
 #include "host/synth/filter.h"
@@ -70,7 +71,7 @@ inline std::vector<OptionSpec> session_option_specs() {
 // The filter the options name (default smooth-deformation) and the wavelet
 // the session uses: --wavelet, else the filter's, else cdf97.
 inline synth::Filter filter_from(const Args& args) {
-  return synth::load_filter(args.value_or("filter", synth::kDefaultFilter));
+  return pipeline::load_filter(args.value_or("filter", synth::kDefaultFilter));
 }
 
 // --sampling (default adaptive) and --resolution (default 256) on top of the

@@ -15,6 +15,7 @@
 #include "host/common/backend.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
+#include "host/pipeline/filter_source.h"
 #include "host/pipeline/mesh_session.h"
 #include "host/pipeline/resolution.h"
 #include "host/pipeline/session.h"
@@ -346,7 +347,8 @@ std::vector<Vec3> EditSession::edit(const std::vector<Vec3>& proxy_positions, co
   }
   if (impl_->filter_spec.empty() || filter != impl_->filter_spec || text != impl_->filter_text) {
     impl_->filter_spec.clear();
-    impl_->session->set_filter(is_file ? synth::parse_filter_json(text, filter) : synth::load_filter(filter));
+    impl_->session->set_filter(is_file ? synth::parse_filter_json(text, filter)
+                                       : pipeline::load_filter(filter));
     impl_->filter_spec = filter;
     impl_->filter_text = std::move(text);
   }

@@ -4,6 +4,7 @@
 #include <glm/geometric.hpp>
 
 #include "host/common/errors.h"
+#include "host/pipeline/filter_source.h"
 #include "host/synth/filter.h"
 
 namespace meshwave::pipeline {
@@ -80,7 +81,7 @@ FeatureLoss find_peak(const Mesh& mesh) {
 FeatureLoss feature_loss(const Mesh& mesh, const FeatureLossOptions& options) {
   FeatureLoss loss = find_peak(mesh);
   EditSession session(mesh, options.session);
-  const synth::Filter filter = synth::load_filter(options.filter);
+  const synth::Filter filter = load_filter(options.filter);
   const std::vector<glm::dvec3> filtered = session.edit(session.proxy().mesh.positions, filter);
   loss.height_after = glm::dot(filtered.at(loss.peak_vertex) - loss.centroid, loss.normal);
   loss.lost = loss.height_before > 0 ? 1 - loss.height_after / loss.height_before : 0.0;

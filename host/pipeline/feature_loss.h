@@ -21,7 +21,7 @@
 namespace meshwave::pipeline {
 
 struct FeatureLossOptions {
-  // The low-pass: a filter preset or JSON file (synth::load_filter).
+  // The low-pass: a filter preset or JSON file (pipeline::load_filter, host/pipeline/filter_source.h).
   std::string filter = "smooth-details=3";
   // The session the filter runs in (sampling mode and N, backend, wavelet, ...).
   SessionOptions session{};

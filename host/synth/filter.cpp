@@ -8,7 +8,6 @@
 #include <set>
 
 #include "host/common/errors.h"
-#include "host/common/files.h"
 #include "host/common/json_reader.h"
 
 namespace meshwave::synth {
@@ -312,16 +311,6 @@ bool is_filter_preset(const std::string& spec) {
   for (const char* preset : {"identity", "smooth-deformation", "enhance-details", "smooth-details"})
     if (name == preset) return true;
   return false;
-}
-
-Filter load_filter(const std::string& preset_or_path) {
-  if (is_filter_preset(preset_or_path)) return preset_filter(preset_or_path);
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(preset_or_path, ec))
-    throw InputError("filter '" + preset_or_path + "' is neither a preset (" + presets_list() +
-                     ") nor a readable JSON file");
-  const auto bytes = read_file_bytes(preset_or_path);
-  return parse_filter_json(std::string(bytes.begin(), bytes.end()), preset_or_path);
 }
 
 // ---- gains -------------------------------------------------------------------

@@ -85,17 +85,16 @@ std::vector<std::string> preset_names();
 // K = 2, g_D as smooth-deformation). Throws InputError naming the presets.
 Filter preset_filter(const std::string& spec);
 
-// Parses filter JSON; `source` names the file in messages. Throws InputError
-// naming the offending key and the expected form.
+// Parses filter JSON (the text of a file, read by the caller:
+// host/pipeline/filter_source.h); `source` names the file in messages and
+// gives the filter its name (its file name). Throws InputError naming the
+// offending key and the expected form.
 Filter parse_filter_json(const std::string& text, const std::string& source);
 
 // True when `spec` names a preset (its name before any "=K"), which
-// load_filter takes before any file of that name.
+// pipeline::load_filter (host/pipeline/filter_source.h) takes before any file
+// of that name.
 bool is_filter_preset(const std::string& spec);
-
-// A preset spec, or else the path of a filter JSON file (IoError if it
-// cannot be read).
-Filter load_filter(const std::string& preset_or_path);
 
 // Gains of one synthesis, resolved for a decomposition of `levels` levels.
 // Index: ((level - 1) * 4 + band) * 3 + channel, for level 1..L (only the

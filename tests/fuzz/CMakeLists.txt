@@ -4,7 +4,7 @@
 # stays small (none of the GPU, sampling or pipeline modules).
 set(src ${CMAKE_SOURCE_DIR}/host)
 add_library(meshwave_fuzz_parsers OBJECT ${src}/pipeline/edits.cpp ${src}/pipeline/prepare_cache.cpp
-            ${src}/synth/filter.cpp ${src}/synth/spectrum_layout.cpp)
+            ${src}/pipeline/filter_source.cpp ${src}/synth/filter.cpp ${src}/synth/spectrum_layout.cpp)
 target_link_libraries(meshwave_fuzz_parsers PUBLIC meshwave_io meshwave_param nlohmann_json::nlohmann_json)
 target_compile_options(meshwave_fuzz_parsers PRIVATE -fsanitize=fuzzer-no-link)
 

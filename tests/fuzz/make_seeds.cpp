@@ -17,6 +17,7 @@
 #include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/pipeline/edits.h"
+#include "host/pipeline/filter_source.h"
 #include "host/pipeline/prepare_cache.h"
 #include "host/synth/filter.h"
 #include "tests/fuzz/fuzz_support.h"
@@ -253,7 +254,7 @@ void filter_seeds(const fs::path& dir) {
   "regions": [{"polygon": [[0.1, 0.1], [0.9, 0.1], [0.5, 0.9]], "soft_edge": 0, "deformation": 0.5}]})");
   write_text(dir / "preset.json", R"({"preset": "smooth-details=3", "deformation": 2})");
   for (const char* name : {"smooth.json", "relief.json", "regions.json", "polygon.json", "preset.json"})
-    (void)meshwave::synth::load_filter((dir / name).string());  // every seed must parse
+    (void)meshwave::pipeline::load_filter((dir / name).string());  // every seed must parse
 }
 
 void prepare_cache_seeds(const fs::path& dir) {
