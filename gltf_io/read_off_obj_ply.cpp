@@ -54,7 +54,12 @@ class MeshBuilder {
  public:
   MeshBuilder(OmMesh& mesh, std::vector<int>& file_vertices)
       : importer_(mesh), file_vertices_(file_vertices) {}
-  void vertex(float x, float y, float z) {
+  // Not inlined, so that a position read as double is rounded to single
+  // precision here whatever the caller: GCC 12.2's SLP vectorizer (-O2)
+  // compiles the round trip double -> float -> double of two adjacent values
+  // as a plain copy (once inlined into read_ply, it kept x and y of a PLY's
+  // double properties unrounded, z rounded).
+  [[gnu::noinline]] void vertex(float x, float y, float z) {
     file_vertices_.push_back(importer_.add_vertex(OpenMesh::Vec3f(x, y, z)).idx());
   }
   // Indices as read; one that is not a vertex index (negative, too large) makes the face invalid.
