@@ -5,11 +5,12 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "gltf_io/asset.h"
 #include "gltf_io/write.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/common/progress.h"
-#include "host/mesh/io.h"
+#include "host/gpu/context.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/session.h"
 #include "tools/cli.h"
@@ -32,10 +33,10 @@ int run_edit(const Args& args) {
   const ProxyEditSource edit_source = proxy_edit_from(args, "edit");
 
   progress("edit", "reading " + input.string());
-  const Asset asset = load_asset(input);
-  const std::vector<const LoadedMesh*> meshes = meshes_from(args, asset);
+  const io::Asset asset = io::load_asset(input);
+  const std::vector<const io::LoadedMesh*> meshes = meshes_from(args, asset);
   std::vector<MeshResult> results;
-  for (const LoadedMesh* loaded : meshes) {
+  for (const io::LoadedMesh* loaded : meshes) {
     auto session = mesh_session_from(args, asset, *loaded, options);
     session->set_filter(filter);
     const std::vector<glm::dvec3> proxy_positions =

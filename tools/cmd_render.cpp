@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "gltf_io/asset.h"
 #include "host/common/backend.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
-#include "host/mesh/io.h"
 #include "host/pipeline/option_names.h"
 #include "host/render/render.h"
 #include "host/render/world_mesh.h"
@@ -108,7 +108,7 @@ int run_render(const Args& args) {
   const int mesh_index = static_cast<int>(args.int_or("mesh", -1));
   const int compare_index = static_cast<int>(args.int_or("compare-mesh", mesh_index));
   Stopwatch clock;
-  const LoadedMesh first = load_for_render(input, mesh_index);
+  const io::LoadedMesh first = load_for_render(input, mesh_index);
   const Mesh first_mesh = render::world_space_mesh(first);
   nlohmann::json report;
   report["output"] = output.string();
@@ -123,7 +123,7 @@ int run_render(const Args& args) {
     std::vector<Mesh> meshes{first_mesh};
     std::vector<std::string> labels{label_of(0, input)};
     for (const std::string& other : compares) {
-      const LoadedMesh loaded = load_for_render(other, compare_index);
+      const io::LoadedMesh loaded = load_for_render(other, compare_index);
       meshes.push_back(render::world_space_mesh(loaded));
       labels.push_back(label_of(labels.size(), other));
       report["panels"].push_back({{"file", other},
@@ -137,7 +137,7 @@ int run_render(const Args& args) {
     result = render::render_panels(panels, options);
   } else if (compares.size() == 1) {
     const std::string* compare = &compares.front();
-    const LoadedMesh second = load_for_render(*compare, compare_index);
+    const io::LoadedMesh second = load_for_render(*compare, compare_index);
     const Mesh second_mesh = render::world_space_mesh(second);
     report["panels"].push_back({{"file", *compare},
                                 {"mesh", second.index},

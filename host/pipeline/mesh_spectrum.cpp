@@ -2,7 +2,7 @@
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
-#include "host/sampling/surface_io.h"
+#include "host/pipeline/surface_source.h"
 
 namespace meshwave::pipeline {
 
@@ -10,7 +10,7 @@ MeshSpectrum mesh_spectrum(const Mesh& mesh, const std::string& mesh_name,
                            const MeshSpectrumOptions& options) {
   sampling::SampledSurface surface;
   try {
-    surface = sampling::parameterized_surface(mesh);
+    surface = pipeline::parameterized_surface(mesh);
   } catch (const InputError& e) {
     throw InputError(mesh_name + ": " + e.what());
   }

@@ -15,7 +15,7 @@
 #include "host/common/errors.h"
 #include "host/common/progress.h"
 #include "host/gpu/context.h"
-#include "host/mesh/io.h"
+#include "gltf_io/asset.h"
 #include "host/pipeline/session.h"
 #include "host/synth/filter.h"
 #include "tools/bench/stages.h"
@@ -35,8 +35,8 @@ int run_edit_bench(const Args& args) {
   if (runs < 1 || runs > 10000) throw UsageError("--runs must be in 1..10000");
   const synth::Filter filter = synth::preset_filter(synth::kDefaultFilter);
   const pipeline::SessionOptions options = session_options_from(args, filter);
-  const Asset asset = load_asset(input);
-  const LoadedMesh& loaded = select_mesh(asset, mesh_index_from(args));
+  const io::Asset asset = io::load_asset(input);
+  const io::LoadedMesh& loaded = io::select_mesh(asset, mesh_index_from(args));
   Stopwatch prepare;
   pipeline::EditSession session(loaded.mesh, options);
   const double prepare_ms = prepare.ms();

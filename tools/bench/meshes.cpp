@@ -4,14 +4,14 @@
 #include <filesystem>
 
 #include "host/generate/generate.h"
-#include "host/mesh/io.h"
+#include "gltf_io/asset.h"
 
 namespace meshwave::cli {
 
 std::vector<BenchMesh> bench_meshes(const Args& args, uint32_t n, bool with_grid) {
   std::vector<BenchMesh> out;
   if (!args.positional().empty()) {
-    const LoadedMesh m = load_mesh(args.positional()[0], int(args.int_or("mesh", -1)));
+    const io::LoadedMesh m = io::load_mesh(args.positional()[0], int(args.int_or("mesh", -1)));
     out.push_back({std::filesystem::path(args.positional()[0]).filename().string(), m.mesh});
     return out;
   }
