@@ -7,7 +7,8 @@
 // y[(j / ns) * 2 ns + k] and that + ns. After log2(n) passes with
 // ns = 1, 2, ..., n/2 the lines hold their DFTs in natural order (no bit
 // reversal). The last pass multiplies by `scale` (1/n^2 after the inverse's
-// column passes). Mirrors meshwave::gpu::FourierPassPush.
+// column passes). Mirrors meshwave::fourier::FourierPassPush
+// (host/fourier/fft_gpu_structs.h).
 layout(local_size_x = 64, local_size_y = 4) in;
 
 layout(std430, binding = 0) writeonly buffer Out { vec2 y[]; };

@@ -2,7 +2,8 @@
 // Partial sums of a float array: each workgroup of 256 invocations sums
 // 256 * per_thread consecutive values (each invocation a strided run, then a
 // shared-memory tree) and writes one partial. Run again on the partials until
-// one value is left. Mirrors meshwave::gpu::ReduceSumPush.
+// one value is left. Mirrors meshwave::gpu::ReduceSumPush
+// (host/gpu/reduce_gpu_structs.h).
 layout(local_size_x = 256) in;
 
 layout(std430, binding = 0) writeonly buffer Partials { float partials[]; };

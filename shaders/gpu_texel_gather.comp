@@ -1,7 +1,8 @@
 #version 450
 // out_values[i] = values[indices[i]] through a uniform texel buffer (vec4
 // texels): the kernel that checks the texel-view path of host/gpu (views at an
-// offset, R32G32B32A32 formats). Mirrors meshwave::gpu::TexelGatherPush.
+// offset, R32G32B32A32 formats). Mirrors meshwave::gpu::TexelGatherPush
+// (host/gpu/texel_gather_gpu_structs.h).
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) writeonly buffer Out { vec4 out_values[]; };

@@ -15,7 +15,8 @@
 // (host/sampling/sample.h SamplingGrid::triangles()), so no index buffer is
 // read. Every read is a texel fetch (one vector gather on llvmpipe, where a
 // storage-buffer load at a per-invocation address is a per-lane loop).
-// Mirrors meshwave::gpu::PipelineDisplacePush.
+// Mirrors meshwave::pipeline::PipelineDisplacePush
+// (host/pipeline/inverse_sampling_gpu_structs.h).
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) writeonly buffer Out { float displacement[]; };

@@ -7,7 +7,8 @@
 // (one vector gather on llvmpipe, where a storage-buffer load at a
 // per-invocation address is a per-lane loop); the output is planar, the
 // layout the Coons residual and the DWT read. Mirrors
-// meshwave::gpu::PipelineGatherPush.
+// meshwave::pipeline::PipelineGatherPush
+// (host/pipeline/deformation_gather_gpu_structs.h).
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) writeonly buffer Out { float out_values[]; };

@@ -1,5 +1,5 @@
 // Shared declarations of the sampling kernels (host mirrors in
-// host/gpu/shader_structs.h, sampling section). Grid sample (x, y) of an n x n
+// host/sampling/locate_gpu_structs.h and relax_gpu_structs.h). Grid sample (x, y) of an n x n
 // grid has index y*n + x; cell (x, y) is split along its diagonal
 // (x,y)-(x+1,y+1) into the counter-clockwise triangles (a,b,c) and (a,c,d),
 // a=(x,y), b=(x+1,y), c=(x+1,y+1), d=(x,y+1).

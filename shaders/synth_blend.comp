@@ -2,7 +2,8 @@
 // Blend of two synthesized signals by a region's per-sample mask (paper
 // Fig. 5f-h: a different wavelet per region), one invocation per sample,
 // three channels: out = base + mask * (region - base). Mirrors
-// meshwave::gpu::SynthBlendPush and blend_signals_cpu (host/synth/synthesize.cpp).
+// meshwave::synth::SynthBlendPush (host/synth/synthesize_gpu_structs.h) and
+// blend_signals_cpu (host/synth/synthesize.cpp).
 layout(local_size_x = 16, local_size_y = 16) in;
 
 layout(std430, binding = 0) writeonly buffer Out { float out_signal[]; };

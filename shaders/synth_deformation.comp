@@ -18,7 +18,8 @@
 // there the level and band follow from gl_WorkGroupID alone and the gain
 // loads are invariant; only the top-left tile, which holds the bands of side
 // < 16, finds them per cell. Needs planar-like storage: column stride 1, row
-// and channel strides multiples of 4. Mirrors meshwave::gpu::SynthSpectrumPush.
+// and channel strides multiples of 4. Mirrors meshwave::synth::SynthSpectrumPush
+// (host/synth/synthesize_gpu_structs.h).
 layout(local_size_x = 64) in;  // a 16 x 16 tile: 4 columns x 16 rows of invocations
 
 layout(std430, binding = 0) writeonly buffer Out { float out_coefficients[]; };

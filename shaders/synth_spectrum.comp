@@ -7,8 +7,8 @@
 // with the gains of the cell's (level, subband, channel) from table 0, then
 // blended towards each region's table by the region's mask, box-filtered to
 // the band's resolution (host/synth/region_mask.h). Mirrors
-// meshwave::gpu::SynthSpectrumPush and host/synth/synthesize.cpp
-// (synthesize_spectrum_cpu).
+// meshwave::synth::SynthSpectrumPush (host/synth/synthesize_gpu_structs.h) and
+// host/synth/synthesize.cpp (synthesize_spectrum_cpu).
 layout(local_size_x = 16, local_size_y = 16) in;
 
 layout(std430, binding = 0) writeonly buffer Out { float out_coefficients[]; };

@@ -1,6 +1,7 @@
 // Shared by the wavelet shaders: the polyphase taps and boundary mode as
 // specialization constants (meshwave::wavelet::PolyphaseTaps, host/wavelet/dwt.h),
-// the index extension, and the push constants (meshwave::gpu::WaveletLevelPush).
+// the index extension, and the push constants (meshwave::wavelet::WaveletLevelPush,
+// host/wavelet/dwt_gpu_structs.h).
 //   forward y[p] = sum_m T[p % 2][m] x[ext(p + m)]   (y interleaved: y[2k] low, y[2k+1] high)
 //   inverse x[q] = sum_m T[q % 2][m] y[ext(q + m)]
 #define MAX_RADIUS 4
@@ -26,7 +27,7 @@ layout(constant_id = 17) const float O7 = 0.0;
 layout(constant_id = 18) const float O8 = 0.0;
 layout(constant_id = 19) const int SYMMETRIC = 0;  // 0: periodization, 1: whole-sample mirror
 
-// Where the bands of one level lie (meshwave::gpu::WaveletLevelPush), in floats.
+// Where the bands of one level lie (meshwave::wavelet::WaveletLevelPush), in floats.
 layout(push_constant) uniform Push {
   uint n;                      // side of the plain band; the subbands have side n/2
   uint block_shift;            // log2(n / 16) (fused passes)

@@ -3,7 +3,8 @@
 // shared memory (with the boundary mode's index extension), filters the rows,
 // then the columns, and writes a 2x2 block per invocation. Included by
 // wavelet_forward.comp (WAVELET_FORWARD 1) and wavelet_inverse.comp
-// (WAVELET_FORWARD 0). Mirrors meshwave::gpu::WaveletLevelPush; the taps are
+// (WAVELET_FORWARD 0). Mirrors meshwave::wavelet::WaveletLevelPush
+// (host/wavelet/dwt_gpu_structs.h); the taps are
 // meshwave::wavelet::PolyphaseTaps (host/wavelet/dwt.h):
 //   forward y[p] = sum_m T[p % 2][m] x[ext(p + m)]   (y interleaved: y[2k] low, y[2k+1] high)
 //   inverse x[q] = sum_m T[q % 2][m] y[ext(q + m)]

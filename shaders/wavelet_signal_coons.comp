@@ -14,7 +14,7 @@
 // An invocation computes 4 consecutive samples of one row; a workgroup row
 // is one grid row (gl_WorkGroupID.y = y), so the row's two border values and
 // the corners are fetched at invocation-invariant addresses. Needs N % 4 == 0.
-// Mirrors meshwave::gpu::WaveletCoonsPush.
+// Mirrors meshwave::wavelet::WaveletCoonsPush (host/wavelet/signal_gpu_structs.h).
 layout(local_size_x = 64) in;
 
 layout(std430, binding = 0) writeonly buffer Residual { float residual[]; };

@@ -15,7 +15,8 @@
 // row block). The real samples start at column N/2, a multiple of 4, so 4
 // columns are either all inside (their row reads are one RGBA32F texel each)
 // or all in the band (two runs of 4 reflected samples, 2 texels each, per
-// row term). Needs N % 8 == 0. Mirrors meshwave::gpu::WaveletExtendPush.
+// row term). Needs N % 8 == 0. Mirrors meshwave::wavelet::WaveletExtendPush
+// (host/wavelet/signal_gpu_structs.h).
 layout(local_size_x = 64) in;
 const int kRows = 16;  // output rows per workgroup (host: kExtendRows)
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "host/common/errors.h"
-#include "host/gpu/shader_structs.h"
+#include "host/fourier/fft_gpu_structs.h"
 #include "meshwave/spirv/fourier_stockham_comp.h"
 
 namespace meshwave::fourier {
@@ -63,7 +63,7 @@ Fft2Gpu::Fft2Gpu(gpu::Context& context, int resolution, int channels)
   state_->pass = &gpu::cached_pipeline(
       context, fourier_stockham_comp,
       {BindingKind::storage_buffer, BindingKind::uniform_texel_buffer, BindingKind::uniform_texel_buffer},
-      sizeof(gpu::FourierPassPush));
+      sizeof(FourierPassPush));
   const int half_n = std::max(resolution / 2, 1);
   // The inverse table starts at a 256-byte boundary (texel views need 16).
   const std::size_t table_bytes = (std::size_t(half_n) * 8 + 255) / 256 * 256;
@@ -98,7 +98,7 @@ void Fft2Gpu::record(gpu::CommandRecorder& recorder, const gpu::Buffer& out, con
   for (int p = 0; p < passes; ++p) {
     const bool columns = p >= bits;
     const gpu::Buffer* target = p == passes - 1 ? &out : &state_->scratch[p % 2];
-    gpu::FourierPassPush push{};
+    FourierPassPush push{};
     push.n = n;
     push.ns = 1u << (columns ? p - bits : p);
     push.element_stride = columns ? n : 1u;

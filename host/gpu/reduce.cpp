@@ -3,7 +3,7 @@
 #include <map>
 #include <memory>
 
-#include "host/gpu/shader_structs.h"
+#include "host/gpu/reduce_gpu_structs.h"
 #include "meshwave/spirv/gpu_reduce_sum_comp.h"
 
 namespace meshwave::gpu {

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "host/common/errors.h"
-#include "host/gpu/shader_structs.h"
+#include "host/gpu/texel_gather_gpu_structs.h"
 #include "meshwave/spirv/gpu_texel_gather_comp.h"
 
 namespace meshwave::gpu {

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "host/common/errors.h"
-#include "host/gpu/shader_structs.h"
+#include "host/pipeline/deformation_gather_gpu_structs.h"
 #include "meshwave/spirv/pipeline_gather_comp.h"
 
 namespace meshwave::pipeline {
@@ -31,7 +31,7 @@ const gpu::ComputePipeline& gather_pipeline(gpu::Context& context) {
   return gpu::cached_pipeline(context, pipeline_gather_comp,
                               {BindingKind::storage_buffer, BindingKind::uniform_texel_buffer,
                                BindingKind::uniform_texel_buffer, BindingKind::uniform_texel_buffer},
-                              sizeof(gpu::PipelineGatherPush));
+                              sizeof(PipelineGatherPush));
 }
 
 }  // namespace
@@ -79,7 +79,7 @@ void gather_planar_cpu(std::span<float> out, const GatherTable& table, std::span
 void record_gather_planar(gpu::CommandRecorder& recorder, const gpu::Buffer& out, const gpu::Buffer& vertices,
                           const gpu::Buffer& weights, std::size_t count, const gpu::Buffer& values,
                           std::size_t value_count) {
-  const gpu::PipelineGatherPush push{static_cast<uint32_t>(count)};
+  const PipelineGatherPush push{static_cast<uint32_t>(count)};
   recorder.dispatch(gather_pipeline(recorder.context()),
                     {out, gpu::Binding::texels(vertices, VK_FORMAT_R32G32B32A32_UINT, 0, count * 16),
                      gpu::Binding::texels(weights, VK_FORMAT_R32G32B32A32_SFLOAT, 0, count * 16),

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "host/common/errors.h"
-#include "host/gpu/shader_structs.h"
+#include "host/pipeline/inverse_sampling_gpu_structs.h"
 #include "meshwave/spirv/pipeline_displace_comp.h"
 
 namespace meshwave::pipeline {
@@ -43,7 +43,7 @@ const gpu::ComputePipeline& displace_pipeline(gpu::Context& context) {
       context, pipeline_displace_comp,
       {BindingKind::storage_buffer, BindingKind::uniform_texel_buffer, BindingKind::uniform_texel_buffer,
        BindingKind::uniform_texel_buffer, BindingKind::uniform_texel_buffer},
-      sizeof(gpu::PipelineDisplacePush));
+      sizeof(PipelineDisplacePush));
 }
 
 }  // namespace
@@ -96,8 +96,8 @@ void record_displace_at_vertices(gpu::CommandRecorder& recorder, const gpu::Buff
                                  const gpu::Buffer* patch, const gpu::Buffer* offset,
                                  const DisplaceOptions& options) {
   const uint32_t side = options.inverse_side == 0 ? options.resolution : options.inverse_side;
-  const gpu::PipelineDisplacePush push{static_cast<uint32_t>(count), options.resolution,
-                                       (offset ? 1u : 0u) | (patch ? 2u : 0u), side};
+  const PipelineDisplacePush push{static_cast<uint32_t>(count), options.resolution,
+                                  (offset ? 1u : 0u) | (patch ? 2u : 0u), side};
   const std::size_t signal_bytes = 3 * std::size_t(options.resolution) * options.resolution * sizeof(float);
   auto signal = [&](const gpu::Buffer& b, std::size_t bytes) {
     return gpu::Binding::texels(b, VK_FORMAT_R32_SFLOAT, 0, bytes);

@@ -16,7 +16,7 @@
 #include <span>
 #include <vector>
 
-#include "host/gpu/shader_structs.h"
+#include "host/render/rasterize_gpu_structs.h"
 
 namespace meshwave::render {
 
@@ -38,11 +38,11 @@ struct RasterMesh {
 // Camera and shading shared by every mesh of one target. A world point p maps
 // to x_ndc = dot(p - center, right), y_ndc = -dot(p - center, up) (up is up on
 // screen), depth = dot(p - center, forward) + forward.w in [0, 1] (smaller is
-// nearer); see gpu::RenderPush for the field layout.
+// nearer); see RenderPush for the field layout.
 struct RasterParams {
   int width = 0, height = 0;                // target size in pixels
   glm::vec3 clear_color{1.0f, 1.0f, 1.0f};  // background rgb; its alpha is 0
-  gpu::RenderPush push{};                   // camera, light, flags (pushed as is)
+  RenderPush push{};                        // camera, light, flags (pushed as is)
 };
 
 inline constexpr uint32_t kRenderSmooth = 1u;     // RenderPush::flags: smooth shading

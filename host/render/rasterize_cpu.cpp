@@ -97,7 +97,7 @@ void rasterize_cpu(std::span<uint8_t> rgba, std::span<const RasterMesh> meshes, 
     rgba[4 * i + 3] = 0;
   }
   std::vector<float> depth(std::size_t(width) * height, 1.0f);
-  const gpu::RenderPush& push = params.push;
+  const RenderPush& push = params.push;
   const glm::vec3 center = xyz(push.center), right = xyz(push.right), up = xyz(push.up),
                   forward = xyz(push.forward), light = xyz(push.light), wire_color = xyz(push.wire_color);
   const glm::vec3 view_dir = glm::normalize(forward);

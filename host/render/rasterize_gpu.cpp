@@ -201,7 +201,7 @@ void create_pipeline(Objects& o) {
   set_info.pBindings = bindings.data();
   VK_CHECK(vkCreateDescriptorSetLayout(device, &set_info, nullptr, &o.set_layout));
 
-  VkPushConstantRange range{kPushStages, 0, sizeof(gpu::RenderPush)};
+  VkPushConstantRange range{kPushStages, 0, sizeof(RenderPush)};
   VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   layout_info.setLayoutCount = 1;
   layout_info.pSetLayouts = &o.set_layout;
@@ -377,7 +377,7 @@ void rasterize_gpu(std::span<uint8_t> rgba, std::span<const RasterMesh> meshes, 
   begin.pClearValues = clears.data();
   vkCmdBeginRenderPass(cb, &begin, VK_SUBPASS_CONTENTS_INLINE);
   vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, o.pipeline);
-  vkCmdPushConstants(cb, o.pipeline_layout, kPushStages, 0, sizeof(gpu::RenderPush), &params.push);
+  vkCmdPushConstants(cb, o.pipeline_layout, kPushStages, 0, sizeof(RenderPush), &params.push);
   for (std::size_t m = 0; m < drawn.size(); ++m) {
     const Viewport& v = drawn[m]->viewport;
     const VkViewport viewport{float(v.x), float(v.y), float(v.width), float(v.height), 0.0f, 1.0f};

@@ -199,7 +199,7 @@ RenderResult render_panels(std::span<const Panel> panels, const RenderOptions& o
   params.width = panel_width * count * ss;
   params.height = panel_height * ss;
   params.clear_color = to_linear(options.background);
-  gpu::RenderPush& push = params.push;
+  RenderPush& push = params.push;
   double depth_radius = 0.0;
   for (const Mesh* mesh : meshes)
     for (const glm::dvec3& p : mesh->positions)

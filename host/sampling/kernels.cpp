@@ -6,7 +6,8 @@
 #include <tuple>
 #include <utility>
 
-#include "host/gpu/shader_structs.h"
+#include "host/sampling/locate_gpu_structs.h"
+#include "host/sampling/relax_gpu_structs.h"
 #include "meshwave/spirv/sampling_cell_area_comp.h"
 #include "meshwave/spirv/sampling_density_comp.h"
 #include "meshwave/spirv/sampling_finish_comp.h"
@@ -34,17 +35,16 @@ const gpu::ComputePipeline& pipeline(gpu::Context& context, Kernel kernel, Varia
   if (slot) return *slot;
   using gpu::BindingKind;
   using gpu::ComputePipeline;
-  const uint32_t relax_push = sizeof(gpu::SamplingRelaxPush);
+  const uint32_t relax_push = sizeof(SamplingRelaxPush);
   constexpr BindingKind S = BindingKind::storage_buffer, T = BindingKind::uniform_texel_buffer;
   switch (kernel) {
     case Kernel::locate:
-      slot = std::make_unique<ComputePipeline>(
-          context, sampling_locate_comp, std::vector<BindingKind>{S, T, T, T, T, T, T, S, S, T},
-          sizeof(gpu::SamplingLocatePush), gpu::Specialization{{variant}});
+      slot = std::make_unique<ComputePipeline>(context, sampling_locate_comp,
+                                               std::vector<BindingKind>{S, T, T, T, T, T, T, S, S, T},
+                                               sizeof(SamplingLocatePush), gpu::Specialization{{variant}});
       break;
     case Kernel::gather:
-      slot = std::make_unique<ComputePipeline>(context, sampling_gather_comp, 5,
-                                               sizeof(gpu::SamplingGatherPush));
+      slot = std::make_unique<ComputePipeline>(context, sampling_gather_comp, 5, sizeof(SamplingGatherPush));
       break;
     case Kernel::density:
       slot = std::make_unique<ComputePipeline>(

@@ -9,6 +9,7 @@
 
 #include "host/common/errors.h"
 #include "host/sampling/kernels.h"
+#include "host/sampling/relax_gpu_structs.h"
 
 namespace meshwave::sampling {
 namespace {
@@ -285,9 +286,9 @@ GpuLocateIndex::GpuLocateIndex(gpu::Context& context, const LocateIndex& index)
       bucket_start(make_buffer(context, index.bucket_start.data(), index.bucket_start.size() * 4)),
       bucket_triangles(
           make_buffer(context, index.bucket_triangles.data(), index.bucket_triangles.size() * 4)),
-      idle_state(context, sizeof(gpu::SamplingRelaxState)),
+      idle_state(context, sizeof(SamplingRelaxState)),
       triangle_count(index.triangle_count()) {
-  const gpu::SamplingRelaxState zero{};
+  const SamplingRelaxState zero{};
   idle_state.upload(&zero, sizeof(zero));
   push.grid_size = index.grid_size;
   push.origin_x = index.origin.x;
@@ -302,7 +303,7 @@ void detail::dispatch_locate(gpu::CommandRecorder& recorder, const gpu::Buffer& 
                              bool use_hint, const gpu::Buffer* state, const gpu::Buffer* values,
                              const gpu::Buffer* vertex_values, const gpu::Buffer* indirect,
                              std::size_t indirect_offset) {
-  gpu::SamplingLocatePush push = index.push;
+  SamplingLocatePush push = index.push;
   push.count = static_cast<uint32_t>(count);
   push.use_hint = use_hint ? 1u : 0u;
   push.check_state = state ? 1u : 0u;
@@ -334,7 +335,7 @@ void record_locate(gpu::CommandRecorder& recorder, const gpu::Buffer& locations,
 void record_gather(gpu::CommandRecorder& recorder, const gpu::Buffer& values, const gpu::Buffer& locations,
                    std::size_t count, const GpuLocateIndex& index, const gpu::Buffer& vertex_values,
                    const gpu::Buffer* state) {
-  const gpu::SamplingGatherPush push{static_cast<uint32_t>(count), state ? 1u : 0u};
+  const SamplingGatherPush push{static_cast<uint32_t>(count), state ? 1u : 0u};
   recorder.dispatch(detail::pipeline(recorder.context(), detail::Kernel::gather),
                     {values, locations, index.triangles, vertex_values, state ? *state : index.idle_state},
                     push, gpu::group_count(count, detail::kLocalSize));

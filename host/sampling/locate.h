@@ -20,14 +20,13 @@
 
 #include "host/gpu/context.h"
 #include "host/gpu/resources.h"
-#include "host/gpu/shader_structs.h"
+#include "host/sampling/locate_gpu_structs.h"
 
 namespace meshwave::sampling {
 
-// Triangle index + barycentric coordinates (b0, b1, b2) of a point with
-// respect to the triangle's vertices 0, 1, 2. triangle == kNoTriangle when the
+// Location (locate_gpu_structs.h): triangle index + barycentric coordinates (b0, b1, b2) of a
+// point with respect to the triangle's vertices 0, 1, 2. triangle == kNoTriangle when the
 // triangulation has no valid triangle at all.
-using Location = gpu::SamplingLocation;
 inline constexpr uint32_t kNoTriangle = 0xffffffffu;
 
 struct LocateOptions {
@@ -77,7 +76,7 @@ struct GpuLocateIndex {
   GpuLocateIndex(gpu::Context& context, const LocateIndex& index);
   gpu::Buffer uv, triangles, adjacency, bucket_start, bucket_triangles;
   gpu::Buffer idle_state;  // a zeroed relaxation state for dispatches outside a relaxation
-  gpu::SamplingLocatePush push{};
+  SamplingLocatePush push{};
   std::size_t triangle_count = 0;
 };
 

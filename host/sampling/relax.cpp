@@ -12,10 +12,10 @@
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
-#include "host/gpu/shader_structs.h"
 #include "host/sampling/area_density.h"
 #include "host/sampling/fold_guard.h"
 #include "host/sampling/kernels.h"
+#include "host/sampling/relax_gpu_structs.h"
 
 namespace meshwave::sampling {
 namespace {
@@ -252,8 +252,8 @@ bool step_control_enabled(const RelaxParameters& p) {
   return !p.literal && p.step_shrink > 0.0f;
 }
 
-gpu::SamplingRelaxPush make_push(const RelaxParameters& p) {
-  gpu::SamplingRelaxPush push{};
+SamplingRelaxPush make_push(const RelaxParameters& p) {
+  SamplingRelaxPush push{};
   push.n = p.n;
   push.mode = p.literal ? 1u : 0u;
   push.zhou_target = p.zhou_target ? 1u : 0u;
@@ -406,8 +406,8 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   // Per-sample step control (controlled_step): zeroed = every step factor 1; bound but unused when off.
   const bool step_control = step_control_enabled(p);
   gpu::Buffer step_memory(context, step_control ? count * sizeof(glm::vec4) : 16);
-  gpu::Buffer state(context, sizeof(gpu::SamplingRelaxState));
-  gpu::SamplingRelaxState initial{};
+  gpu::Buffer state(context, sizeof(SamplingRelaxState));
+  SamplingRelaxState initial{};
   initial.max_step_bits = std::bit_cast<uint32_t>(3.0e38f);
   state.upload(&initial, sizeof(initial));
 
@@ -432,7 +432,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   const gpu::ComputePipeline& finish_kernel = detail::pipeline(context, detail::Kernel::finish);
   const gpu::ComputePipeline& relax_kernel =
       detail::pipeline(context, detail::Kernel::relax, p.literal ? 1u : 0u);
-  gpu::SamplingRelaxPush push = make_push(p);
+  SamplingRelaxPush push = make_push(p);
   push.partial_count = static_cast<uint32_t>(groups);
   // Workgroup counts (VkDispatchIndirectCommand x 2) of the per-sample kernels and of the colour
   // passes (one colour's samples, packed by colour_sample); the finish step zeroes them once the
@@ -452,7 +452,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
     push.patch_samples = p.patch_samples;
   }
   const gpu::Binding area_texels = gpu::Binding::texels(area_density, VK_FORMAT_R32_SFLOAT);
-  gpu::SamplingRelaxPush push_stage1 = push;
+  SamplingRelaxPush push_stage1 = push;
   push_stage1.stage = 1;
   // The relax passes re-locate what they move: the surface's bucket grid and walk length.
   push.max_walk = index.push.max_walk;
@@ -461,7 +461,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   push.origin_y = index.push.origin_y;
   push.cell_w = index.push.cell_w;
   push.cell_h = index.push.cell_h;
-  gpu::SamplingRelaxPush push_colour[3] = {push, push, push};
+  SamplingRelaxPush push_colour[3] = {push, push, push};
   for (uint32_t c = 0; c < 3; ++c) push_colour[c].colour = c;
 
   // MESHWAVE_SAMPLING_PROFILE=1: per-kernel times averaged over cycles 1..kProfiled of the first
@@ -482,7 +482,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   const int first_locate_end = profile ? recorder.timestamp() : -1;
   int first_cycle_end = -1;
   RelaxResult result;
-  gpu::SamplingRelaxState read{};
+  SamplingRelaxState read{};
   const uint32_t per_submission = std::max<uint32_t>(1, p.check_every);
   while (true) {
     Stopwatch record_watch;
@@ -544,7 +544,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
     recorder.submit();
     submit_ms += submit_watch.ms();
     if (profile && result.submissions == 0) {
-      gpu::SamplingRelaxState first{};
+      SamplingRelaxState first{};
       state.download(&first, sizeof(first));
       const std::size_t cycles = std::min<std::size_t>(stamps.size() / (kKernels + 1),
                                                        first.iterations > 1 ? first.iterations - 1 : 0);

@@ -6,7 +6,7 @@
 #include <mutex>
 
 #include "host/common/errors.h"
-#include "host/gpu/shader_structs.h"
+#include "host/synth/synthesize_gpu_structs.h"
 #include "meshwave/spirv/synth_blend_comp.h"
 #include "meshwave/spirv/synth_deformation_comp.h"
 #include "meshwave/spirv/synth_spectrum_comp.h"
@@ -42,14 +42,14 @@ const Pipelines& pipelines(gpu::Context& context) {
   auto& slot = cache[&context];
   if (!slot) {
     slot = std::make_unique<Pipelines>();
-    slot->spectrum = gpu::ComputePipeline(context, synth_spectrum_comp, 6, sizeof(gpu::SynthSpectrumPush));
-    slot->blend = gpu::ComputePipeline(context, synth_blend_comp, 4, sizeof(gpu::SynthBlendPush));
+    slot->spectrum = gpu::ComputePipeline(context, synth_spectrum_comp, 6, sizeof(SynthSpectrumPush));
+    slot->blend = gpu::ComputePipeline(context, synth_blend_comp, 4, sizeof(SynthBlendPush));
     slot->deformation =
         gpu::ComputePipeline(context, synth_deformation_comp,
                              std::vector<gpu::BindingKind>{
                                  gpu::BindingKind::storage_buffer, gpu::BindingKind::uniform_texel_buffer,
                                  gpu::BindingKind::uniform_texel_buffer, gpu::BindingKind::storage_buffer},
-                             sizeof(gpu::SynthSpectrumPush));
+                             sizeof(SynthSpectrumPush));
   }
   return *slot;
 }
@@ -278,7 +278,7 @@ GpuSynthesizer::GpuSynthesizer(gpu::Context& context, const SynthesisPlan& plan)
 void GpuSynthesizer::record(gpu::CommandRecorder& recorder, const gpu::Buffer& out,
                             const gpu::Buffer& original, const gpu::Buffer& proxy,
                             const gpu::Buffer& edited) const {
-  const gpu::SynthSpectrumPush push{
+  const SynthSpectrumPush push{
       layout_.resolution,     layout_.levels,     region_count_,         static_cast<uint32_t>(pyramid_size_),
       layout_.channel_stride, layout_.row_stride, layout_.column_stride, 0};
   const uint32_t groups = gpu::group_count(layout_.resolution, kTile);
@@ -288,7 +288,7 @@ void GpuSynthesizer::record(gpu::CommandRecorder& recorder, const gpu::Buffer& o
 
 void GpuSynthesizer::record_deformation(gpu::CommandRecorder& recorder, const gpu::Buffer& out,
                                         const gpu::Buffer& deformation) const {
-  const gpu::SynthSpectrumPush push{
+  const SynthSpectrumPush push{
       layout_.resolution,     layout_.levels,     region_count_,         static_cast<uint32_t>(pyramid_size_),
       layout_.channel_stride, layout_.row_stride, layout_.column_stride, 0};
   if (layout_.column_stride != 1 || layout_.row_stride % 4 != 0 || layout_.channel_stride % 4 != 0 ||
@@ -310,8 +310,8 @@ void GpuSynthesizer::record_deformation(gpu::CommandRecorder& recorder, const gp
 void GpuSynthesizer::record_blend(gpu::CommandRecorder& recorder, const gpu::Buffer& out,
                                   const gpu::Buffer& base, const gpu::Buffer& region,
                                   const gpu::Buffer& mask) const {
-  const gpu::SynthBlendPush push{layout_.resolution, layout_.channel_stride, layout_.row_stride,
-                                 layout_.column_stride};
+  const SynthBlendPush push{layout_.resolution, layout_.channel_stride, layout_.row_stride,
+                            layout_.column_stride};
   const uint32_t groups = gpu::group_count(layout_.resolution, kTile);
   recorder.dispatch(pipelines(*context_).blend, {out, base, region, mask}, push, groups, groups);
 }

@@ -7,7 +7,7 @@
 #include <tuple>
 
 #include "host/common/errors.h"
-#include "host/gpu/shader_structs.h"
+#include "host/wavelet/dwt_gpu_structs.h"
 #include "meshwave/spirv/wavelet_forward_comp.h"
 #include "meshwave/spirv/wavelet_forward_fused_comp.h"
 #include "meshwave/spirv/wavelet_forward_fused_vec4_comp.h"
@@ -90,7 +90,7 @@ Dwt2Gpu::Dwt2Gpu(gpu::Context& context, int resolution, int channels, const DwtO
       const PolyphaseTaps taps = polyphase_taps(options.family);
       const gpu::Specialization fwd = specialization(taps, taps.forward, options.mode);
       const gpu::Specialization inv = specialization(taps, taps.inverse, options.mode);
-      constexpr uint32_t push = sizeof(gpu::WaveletLevelPush);
+      constexpr uint32_t push = sizeof(WaveletLevelPush);
       auto p = std::make_shared<Pipelines>();
       p->forward_fused = gpu::ComputePipeline(
           context,
@@ -130,8 +130,8 @@ BandPlace scratch_band(const gpu::Buffer& scratch, uint32_t full, uint32_t chann
   return {&scratch, offset, side, side * side};
 }
 
-gpu::WaveletLevelPush level_push(uint32_t n, const BandPlace& plain, const BandPlace& low, uint32_t full) {
-  gpu::WaveletLevelPush p{};
+WaveletLevelPush level_push(uint32_t n, const BandPlace& plain, const BandPlace& low, uint32_t full) {
+  WaveletLevelPush p{};
   p.n = n;
   p.block_shift = n >= kFusedMin ? log2_of(n / 16) : 0;
   p.plain_offset = plain.offset;
@@ -167,7 +167,7 @@ void Dwt2Gpu::record_forward(gpu::CommandRecorder& recorder, const gpu::Buffer& 
     const uint32_t n = full >> (level - 1);
     const BandPlace low = level == levels_ ? BandPlace{&coefficients, 0, full, full * full}
                                            : scratch_band(scratch_, full, ch, level);
-    const gpu::WaveletLevelPush push = level_push(n, plain, low, full);
+    const WaveletLevelPush push = level_push(n, plain, low, full);
     if (n >= kFusedMin) {
       const uint32_t blocks = (n / 16) * gpu::group_count(n, kStripRows);
       recorder.dispatch(pipelines_->forward_fused, {texels(*plain.buffer), coefficients, *low.buffer}, push,
@@ -199,7 +199,7 @@ void Dwt2Gpu::record_inverse(gpu::CommandRecorder& recorder, const gpu::Buffer& 
     const uint32_t n = full >> (level - 1);
     const BandPlace plain =
         level == 1 ? BandPlace{&signal, 0, full, full * full} : scratch_band(scratch_, full, ch, level - 1);
-    const gpu::WaveletLevelPush push = level_push(n, plain, low, full);
+    const WaveletLevelPush push = level_push(n, plain, low, full);
     if (n >= kFusedMin) {
       const uint32_t blocks = (n / 16) * gpu::group_count(n, kStripRows);
       recorder.dispatch(pipelines_->inverse_fused, {*plain.buffer, texels(*low.buffer), texels(coefficients)},

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "host/common/errors.h"
-#include "host/gpu/shader_structs.h"
 #include "host/wavelet/dwt_gpu.h"
+#include "host/wavelet/signal_gpu_structs.h"
 #include "meshwave/spirv/wavelet_signal_coons_comp.h"
 #include "meshwave/spirv/wavelet_signal_extend_comp.h"
 
@@ -100,7 +100,7 @@ const gpu::ComputePipeline& coons_pipeline(gpu::Context& context) {
   return gpu::cached_pipeline(
       context, wavelet_signal_coons_comp,
       {BindingKind::storage_buffer, BindingKind::storage_buffer, BindingKind::uniform_texel_buffer},
-      sizeof(gpu::WaveletCoonsPush));
+      sizeof(WaveletCoonsPush));
 }
 
 constexpr uint32_t kExtendLocalSize = 64;  // local_size_x of shaders/wavelet_signal_extend.comp
@@ -161,7 +161,7 @@ const gpu::ComputePipeline& extend_pipeline(gpu::Context& context) {
   return gpu::cached_pipeline(context, wavelet_signal_extend_comp,
                               {BindingKind::storage_buffer, BindingKind::storage_buffer,
                                BindingKind::uniform_texel_buffer, BindingKind::uniform_texel_buffer},
-                              sizeof(gpu::WaveletExtendPush));
+                              sizeof(WaveletExtendPush));
 }
 
 }  // namespace
@@ -219,7 +219,7 @@ void odd_extension_cpu(std::span<double> extended, std::span<double> patch, std:
 
 void record_odd_extension(gpu::CommandRecorder& recorder, const gpu::Buffer& extended,
                           const gpu::Buffer& patch, const gpu::Buffer& samples, int resolution) {
-  const gpu::WaveletExtendPush push{static_cast<uint32_t>(resolution)};
+  const WaveletExtendPush push{static_cast<uint32_t>(resolution)};
   const std::size_t bytes = 3 * std::size_t(resolution) * resolution * sizeof(float);
   const uint32_t side = static_cast<uint32_t>(extended_side(resolution));
   recorder.dispatch(extend_pipeline(recorder.context()),
@@ -281,7 +281,7 @@ void coons_residual_cpu(std::span<double> residual, std::span<double> patch,
 
 void record_coons_residual(gpu::CommandRecorder& recorder, const gpu::Buffer& residual,
                            const gpu::Buffer& patch, const gpu::Buffer& samples, int resolution) {
-  const gpu::WaveletCoonsPush push{static_cast<uint32_t>(resolution)};
+  const WaveletCoonsPush push{static_cast<uint32_t>(resolution)};
   const std::size_t bytes = 3 * std::size_t(resolution) * resolution * sizeof(float);
   recorder.dispatch(coons_pipeline(recorder.context()),
                     {residual, patch, gpu::Binding::texels(samples, VK_FORMAT_R32G32B32A32_SFLOAT, 0, bytes)},
