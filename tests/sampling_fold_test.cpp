@@ -83,25 +83,27 @@ TEST_F(SamplingFoldRelaxTest, LongStepsNeverFoldTheGrid) {
   for (SamplingMode mode : {SamplingMode::zhou, SamplingMode::adaptive_literal, SamplingMode::adaptive}) {
     for (Backend backend : {Backend::cpu, Backend::gpu}) {
       SCOPED_TRACE(std::string(to_string(mode)) + (backend == Backend::gpu ? " gpu" : " cpu"));
-      RelaxParameters p;
-      p.n = 32;
-      p.literal = mode == SamplingMode::adaptive_literal;
-      p.zhou_target = mode == SamplingMode::zhou;
-      p.lambda = 2.0f;
-      p.epsilon = 0.0f;
-      p.step_tolerance = 0.0f;
-      p.check_every = 5;
-      std::vector<glm::vec2> u = jittered_sampling_grid(p.n, seed + 1, 0.24f);
-      ASSERT_EQ(grid_samples_on_folds(u, p.n), 0u);
+      RelaxOptions options;
+      options.lambda = 2.0;
+      options.literal_step_tolerance = 0.0;
+      options.step_shrink = 0.0;  // the plain steps
+      options.iteration_cap = 10;
+      options.check_every = 5;
+      RelaxLevel level;
+      level.n = 32;
+      level.literal = mode == SamplingMode::adaptive_literal;
+      level.zhou_target = mode == SamplingMode::zhou;
+      level.epsilon = 0.0;
+      std::vector<glm::vec2> u = jittered_sampling_grid(level.n, seed + 1, 0.24f);
+      ASSERT_EQ(grid_samples_on_folds(u, level.n), 0u);
       std::vector<float> log_weight(u.size(), 0.0f);
       std::vector<Location> locations(u.size(), Location{kNoTriangle, 0, 0, 0});
       for (int round = 0; round < 4; ++round) {
-        p.cap = 10;
         if (backend == Backend::gpu)
-          relax_level_gpu(test::gpu(), u, log_weight, locations, data, p);
+          relax_level_gpu(test::gpu(), u, log_weight, locations, data, options, level);
         else
-          relax_level_cpu(u, log_weight, locations, data, p);
-        ASSERT_EQ(grid_samples_on_folds(u, p.n), 0u) << "after " << 10 * (round + 1) << " iterations";
+          relax_level_cpu(u, log_weight, locations, data, options, level);
+        ASSERT_EQ(grid_samples_on_folds(u, level.n), 0u) << "after " << 10 * (round + 1) << " iterations";
       }
     }
   }

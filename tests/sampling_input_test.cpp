@@ -57,7 +57,7 @@ TEST(SamplingInput, RejectsBadArrays) {
   empty.triangles.clear();
   EXPECT_FALSE(error_of([&] { validate(empty, SamplingOptions{}); }).empty());
   SamplingOptions bad;
-  bad.lambda = 0;
+  bad.relax.lambda = 0;
   EXPECT_FALSE(error_of([&] { validate(s, bad); }).empty());
 }
 
@@ -65,16 +65,16 @@ TEST(SamplingInput, RejectsBadScheduleOptions) {
   const SampledSurface s = make_test_surface(TestSurface::cap, 5);
   SamplingOptions options;
   options.resolution = 64;
-  options.levels = 13;
+  options.relax.levels = 13;
   EXPECT_NE(error_of([&] { validate(s, options); }).find("levels 13"), std::string::npos);
-  options.levels = 0;  // automatic: 16, 32, 64
+  options.relax.levels = 0;  // automatic: 16, 32, 64
   EXPECT_EQ(level_count(options), 3u);
   options.resolution = 512;
   EXPECT_EQ(level_count(options), 6u);
-  options.patch_samples = 0;
+  options.relax.patch_samples = 0;
   EXPECT_NE(error_of([&] { validate(s, options); }).find("patch samples 0"), std::string::npos);
-  options.patch_samples = 2;
-  options.coarse_stall_improvement = 1.5;
+  options.relax.patch_samples = 2;
+  options.relax.coarse_stall_improvement = 1.5;
   EXPECT_NE(error_of([&] { validate(s, options); }).find("stall improvement"), std::string::npos);
 }
 
@@ -89,7 +89,7 @@ TEST(SamplingInput, CapReachedIsAWarningWithTheFigures) {
   SamplingOptions options;
   options.resolution = 64;
   options.flow = false;  // the relaxation's cap
-  options.iteration_cap = 3;
+  options.relax.iteration_cap = 3;
   const SamplingGrid grid = sample(s, options, Backend::cpu);
   EXPECT_FALSE(grid.converged);
   ASSERT_FALSE(grid.warnings.empty());

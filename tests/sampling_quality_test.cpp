@@ -31,7 +31,8 @@ TEST_P(SamplingQualityTest, AdaptiveIsUniformAndNeverWorse) {
     // zhou and adaptive-literal do not reach their criterion on these surfaces
     // (Eq. 2's border bias in zhou's target; the paper's step-size stop): a
     // lower cap keeps the suite fast and changes their uniformity by < 0.01.
-    if (mode == SamplingMode::zhou || mode == SamplingMode::adaptive_literal) options.iteration_cap = 300;
+    if (mode == SamplingMode::zhou || mode == SamplingMode::adaptive_literal)
+      options.relax.iteration_cap = 300;
     // The CPU reference is faster than lavapipe's dispatch overhead at N = 64; the
     // default mode runs on the GPU.
     const Backend backend = mode == SamplingMode::adaptive ? Backend::gpu : Backend::cpu;

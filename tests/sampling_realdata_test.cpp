@@ -33,7 +33,8 @@ TEST_P(SamplingRealDataTest, AdaptiveIsUniformAndNeverWorse) {
     options.mode = mode;
     options.resolution = 64;
     // As in sampling_quality_test: zhou/literal never reach their criterion; a lower cap keeps it fast.
-    if (mode == SamplingMode::zhou || mode == SamplingMode::adaptive_literal) options.iteration_cap = 300;
+    if (mode == SamplingMode::zhou || mode == SamplingMode::adaptive_literal)
+      options.relax.iteration_cap = 300;
     const SamplingGrid grid =
         sample(loaded.surface, options, mode == SamplingMode::adaptive ? Backend::gpu : Backend::cpu);
     const SamplingMeasures m = measure(loaded.surface, grid, mode == SamplingMode::adaptive);

@@ -30,13 +30,13 @@ uint32_t fresh_seed() {
   return test::seed(0);
 }
 
-// The GPU's small-grid variant (RelaxParameters::fused_finish_max_samples and
+// The GPU's small-grid variant (RelaxOptions::fused_finish_max_samples and
 // inline_cells_max_samples: reductions finished in the last subgroup, cell areas inline) or its
 // large-grid one (finish and cell-area dispatches).
 enum class Finish { fused, dispatched };
 
 // patch: the coarse-level patch density (area density of the 128^2 regular grid); n: grid side.
-// step_control: the finest level's per-sample step control (SamplingOptions::step_shrink).
+// step_control: the finest level's per-sample step control (RelaxOptions::step_shrink).
 void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, uint32_t seed,
                      bool patch = false, uint32_t n = 64, Finish finish = Finish::fused,
                      bool step_control = false) {
@@ -47,30 +47,32 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
   const SampledSurface surface = make_test_surface(TestSurface::bumpy, 29, seed, 0.5);
   SurfaceData data = prepare_surface(surface);
   if (patch) data.finest_area_density = regular_grid_area_density(data.index, data.vertex_values, 128);
-  RelaxParameters p;
-  p.patch_density = patch;
-  p.n = n;
-  p.fused_finish_max_samples = finish == Finish::fused ? n * n : 0;
-  p.inline_cells_max_samples = finish == Finish::fused ? n * n : 0;
-  p.literal = mode == SamplingMode::adaptive_literal;
-  p.zhou_target = mode == SamplingMode::zhou;
-  p.epsilon = 0.0f;  // never stops on the criterion: exactly `iterations` steps
-  p.step_tolerance = 0.0f;
-  p.cap = iterations;
-  p.check_every = 7;  // several submissions, one not full
-  if (step_control) {
-    const SamplingOptions defaults;
-    p.step_shrink = float(defaults.step_shrink);
-    p.step_grow = float(defaults.step_grow);
-    p.step_scale_min = float(defaults.step_scale_min);
-    p.step_control_after = 2;  // (default 10) so that it acts within the 10-iteration comparison
-  }
-  const std::vector<glm::vec2> start = jittered_sampling_grid(p.n, seed + 1, 0.2f);
+  // One level: a coarse one with the patch density, else the finest (with or without the step
+  // control); no criterion, stall or budget stop, so exactly `iterations` steps.
+  RelaxOptions options;
+  options.fused_finish_max_samples = finish == Finish::fused ? n * n : 0;
+  options.inline_cells_max_samples = finish == Finish::fused ? n * n : 0;
+  options.literal_step_tolerance = 0.0;
+  options.iteration_cap = iterations;
+  options.coarse_iteration_cap = 0;
+  options.coarse_stall_window = 0;
+  options.check_every = 7;  // several submissions, one not full
+  if (step_control)
+    options.step_control_after = 2;  // (default 10) so that it acts within the 10-iteration comparison
+  else
+    options.step_shrink = 0.0;
+  RelaxLevel level;
+  level.n = n;
+  level.literal = mode == SamplingMode::adaptive_literal;
+  level.zhou_target = mode == SamplingMode::zhou;
+  level.coarse = patch;
+  level.epsilon = 0.0;  // never stops on the criterion
+  const std::vector<glm::vec2> start = jittered_sampling_grid(n, seed + 1, 0.2f);
   std::vector<glm::vec2> u_cpu = start, u_gpu = start;
   std::vector<float> w_cpu(start.size(), 0.0f), w_gpu = w_cpu;
   std::vector<Location> l_cpu(start.size(), Location{kNoTriangle, 0, 0, 0}), l_gpu = l_cpu;
-  const RelaxResult cpu = relax_level_cpu(u_cpu, w_cpu, l_cpu, data, p);
-  const RelaxResult gpu_result = relax_level_gpu(test::gpu(), u_gpu, w_gpu, l_gpu, data, p);
+  const RelaxResult cpu = relax_level_cpu(u_cpu, w_cpu, l_cpu, data, options, level);
+  const RelaxResult gpu_result = relax_level_gpu(test::gpu(), u_gpu, w_gpu, l_gpu, data, options, level);
   EXPECT_EQ(cpu.iterations, iterations);
   EXPECT_EQ(gpu_result.iterations, iterations);
   EXPECT_EQ(cpu.status, 2u);
@@ -116,12 +118,12 @@ void run_and_compare(SamplingMode mode, uint32_t iterations, double tolerance, u
   if (step_control && iterations > 1) {
     // The control is at work: without it the grid ends elsewhere (the first step never scales:
     // there is no previous step to reverse).
-    RelaxParameters off = p;
-    off.step_shrink = 0.0f;
+    RelaxOptions off = options;
+    off.step_shrink = 0.0;
     std::vector<glm::vec2> u_off = start;
     std::vector<float> w_off(start.size(), 0.0f);
     std::vector<Location> l_off(start.size(), Location{kNoTriangle, 0, 0, 0});
-    relax_level_cpu(u_off, w_off, l_off, data, off);
+    relax_level_cpu(u_off, w_off, l_off, data, off, level);
     const double changed = test::compare(u_cpu, u_off, tolerance).max_error;
     std::printf("  step control moved the grid by up to %.3g against no control\n", changed);
     EXPECT_GT(changed, 2e-5);
@@ -188,8 +190,8 @@ TEST_F(SamplingRelaxTest, GpuAndCpuSampleTheSameGrid) {
   const SampledSurface surface = make_test_surface(TestSurface::cap, 33, 5, 0.3);
   SamplingOptions options;
   options.resolution = 64;
-  options.flow = false;            // the relaxation's kernels
-  options.gpu_min_resolution = 0;  // every level on the GPU
+  options.flow = false;                  // the relaxation's kernels
+  options.relax.gpu_min_resolution = 0;  // every level on the GPU
   const SamplingGrid cpu = sample(surface, options, Backend::cpu);
   const SamplingGrid gpu_grid = sample(surface, options, Backend::gpu);
   ASSERT_EQ(cpu.levels.size(), 3u);
@@ -207,16 +209,16 @@ TEST_F(SamplingRelaxTest, GpuAndCpuSampleTheSameGrid) {
   EXPECT_LE(max_diff, 1e-3);
 }
 
-// SamplingOptions::gpu_min_resolution: the GPU backend runs the levels below it on the CPU
+// RelaxOptions::gpu_min_resolution: the GPU backend runs the levels below it on the CPU
 // reference (the same function), and says so per level.
 TEST_F(SamplingRelaxTest, GpuBackendRunsLevelsBelowItsMinimumOnTheCpu) {
   const SampledSurface surface = make_test_surface(TestSurface::cap, 33, 5, 0.3);
   SamplingOptions options;
   options.resolution = 64;
   options.flow = false;  // the relaxation's levels
-  options.gpu_min_resolution = 32;
+  options.relax.gpu_min_resolution = 32;
   const SamplingGrid hybrid = sample(surface, options, Backend::gpu);
-  options.gpu_min_resolution = 0;
+  options.relax.gpu_min_resolution = 0;
   const SamplingGrid gpu_only = sample(surface, options, Backend::gpu);
   ASSERT_EQ(hybrid.levels.size(), 3u);
   ASSERT_EQ(gpu_only.levels.size(), 3u);

@@ -2,7 +2,7 @@
 // a whole relaxation (every level, each to its stop criterion) on the GPU and
 // with the single-threaded CPU reference, in one run, with the iterations per
 // level. Default input: ../shared/data/SheenCloth/SheenCloth.gltf at N = 512.
-// The GPU runs twice: as shipped (levels below SamplingOptions::gpu_min_resolution
+// The GPU runs twice: as shipped (levels below RelaxOptions::gpu_min_resolution
 // on the CPU reference) and GPU-only. Each run also reports the process CPU time.
 #include <algorithm>
 #include <cstdio>
@@ -45,9 +45,9 @@ int run_bench_sampling(const Args& args) {
   options.mode = sampling::parse_sampling_mode(args.value_or("sampling", "adaptive"));
   options.resolution = uint32_t(std::clamp<long long>(args.int_or("resolution", 512), 0, 1 << 20));
   options.flow = parse_adaptive_method(args.value_or("method", "flow"));
-  const long long cap = args.int_or("iterations", options.iteration_cap);
+  const long long cap = args.int_or("iterations", options.relax.iteration_cap);
   if (cap < 0 || cap > 10'000'000) throw UsageError("--iterations must be an iteration cap per level >= 0");
-  options.iteration_cap = uint32_t(cap);
+  options.relax.iteration_cap = uint32_t(cap);
   const long long runs = args.int_or("runs", 1);
   if (runs < 1 || runs > 1000) throw UsageError("--runs must be in [1, 1000]");
   const std::string only = args.value_or("backend", "both");
@@ -67,8 +67,8 @@ int run_bench_sampling(const Args& args) {
   report["host_threads"] = host_threads();
   report["resolution"] = options.resolution;
   report["runs"] = runs;
-  report["iteration_cap"] = options.iteration_cap;
-  // "gpu": the GPU backend as shipped (levels below SamplingOptions::gpu_min_resolution on the CPU
+  report["iteration_cap"] = options.relax.iteration_cap;
+  // "gpu": the GPU backend as shipped (levels below RelaxOptions::gpu_min_resolution on the CPU
   // reference); "gpu-only": every level on the GPU; "cpu": the single-threaded CPU reference.
   struct Configuration {
     std::string label;
@@ -79,17 +79,17 @@ int run_bench_sampling(const Args& args) {
   std::vector<Configuration> backends;
   if (only != "cpu") {
     const std::string device = gpu::Context::shared().device_name();
-    backends.push_back({"gpu", Backend::gpu, options.gpu_min_resolution, device});
+    backends.push_back({"gpu", Backend::gpu, options.relax.gpu_min_resolution, device});
     backends.push_back({"gpu-only", Backend::gpu, 0, device});
   }
   if (only != "gpu") backends.push_back({"cpu", Backend::cpu, 0, "cpu reference (single thread)"});
-  report["gpu_min_resolution"] = options.gpu_min_resolution;
+  report["gpu_min_resolution"] = options.relax.gpu_min_resolution;
   if (only != "cpu") {
     // Untimed warm-up: one iteration per level on the GPU compiles every pipeline variant the
     // timed runs use, so that no configuration pays the compilation.
     sampling::SamplingOptions warm_up = options;
-    warm_up.iteration_cap = 1;
-    warm_up.gpu_min_resolution = 0;
+    warm_up.relax.iteration_cap = 1;
+    warm_up.relax.gpu_min_resolution = 0;
     progress("bench", "warm-up (one iteration per level, untimed)");
     (void)sampling::sample(loaded.surface, warm_up, Backend::gpu);
   }
@@ -98,7 +98,7 @@ int run_bench_sampling(const Args& args) {
     std::vector<double> times, cpu_times;
     sampling::SamplingGrid grid;
     sampling::SamplingOptions run_options = options;
-    run_options.gpu_min_resolution = gpu_min_resolution;
+    run_options.relax.gpu_min_resolution = gpu_min_resolution;
     for (long long r = 0; r < runs; ++r) {
       const double cpu_start = process_cpu_ms();
       grid = sampling::sample(loaded.surface, run_options, backend);

@@ -31,21 +31,21 @@ int run_resample(const Args& args) {
   if (resolution < 1 || resolution > (1 << 20))
     throw InputError("--resolution " + std::to_string(resolution) + " must be a power of two in [64, 4096]");
   options.resolution = uint32_t(resolution);
-  const long long cap = args.int_or("iterations", options.iteration_cap);
+  const long long cap = args.int_or("iterations", options.relax.iteration_cap);
   if (cap < 0 || cap > 10'000'000) throw UsageError("--iterations must be an iteration cap per level >= 0");
-  options.iteration_cap = uint32_t(cap);
-  options.lambda = args.double_or("lambda", options.lambda);
+  options.relax.iteration_cap = uint32_t(cap);
+  options.relax.lambda = args.double_or("lambda", options.relax.lambda);
   options.epsilon = args.double_or("epsilon", options.epsilon);
-  options.beta = args.double_or("beta", options.beta);
-  options.p_relative = args.double_or("density-offset", options.p_relative);
-  options.rho_max = args.double_or("rho-max", options.rho_max);
-  options.step_shrink = args.double_or("step-shrink", options.step_shrink);
-  options.step_grow = args.double_or("step-grow", options.step_grow);
-  options.step_scale_min = args.double_or("step-min", options.step_scale_min);
-  const long long levels = args.int_or("levels", options.levels);
+  options.relax.beta = args.double_or("beta", options.relax.beta);
+  options.relax.p_relative = args.double_or("density-offset", options.relax.p_relative);
+  options.relax.rho_max = args.double_or("rho-max", options.relax.rho_max);
+  options.relax.step_shrink = args.double_or("step-shrink", options.relax.step_shrink);
+  options.relax.step_grow = args.double_or("step-grow", options.relax.step_grow);
+  options.relax.step_scale_min = args.double_or("step-min", options.relax.step_scale_min);
+  const long long levels = args.int_or("levels", options.relax.levels);
   if (levels < 0 || levels > 12) throw UsageError("--levels must be in [0, 12] (0: from 16 x 16 up)");
-  options.levels = uint32_t(levels);
-  if (args.flag("chord-coarse")) options.patch_density = false;
+  options.relax.levels = uint32_t(levels);
+  if (args.flag("chord-coarse")) options.relax.patch_density = false;
   options.flow = parse_adaptive_method(args.value_or("method", "flow"));
   const long long flow_rounds = args.int_or("flow-rounds", options.flow_options.max_rounds);
   if (flow_rounds < 0 || flow_rounds > 10000) throw UsageError("--flow-rounds must be in [0, 10000]");
@@ -59,13 +59,13 @@ int run_resample(const Args& args) {
   options.flow_options.fold_clip = args.double_or("fold-clip", options.flow_options.fold_clip);
   if (!(options.flow_options.fold_clip == 0 || options.flow_options.fold_clip > 1))
     throw UsageError("--fold-clip must be 0 (off) or > 1");
-  const long long stall = args.int_or("coarse-stall", options.coarse_stall_window);
+  const long long stall = args.int_or("coarse-stall", options.relax.coarse_stall_window);
   if (stall < 0 || stall > 10'000'000) throw UsageError("--coarse-stall must be a window of iterations >= 0");
-  options.coarse_stall_window = uint32_t(stall);
-  const long long coarse_cap = args.int_or("coarse-iterations", options.coarse_iteration_cap);
+  options.relax.coarse_stall_window = uint32_t(stall);
+  const long long coarse_cap = args.int_or("coarse-iterations", options.relax.coarse_iteration_cap);
   if (coarse_cap < 0 || coarse_cap > 10'000'000)
     throw UsageError("--coarse-iterations must be an iteration budget per coarse level >= 0");
-  options.coarse_iteration_cap = uint32_t(coarse_cap);
+  options.relax.coarse_iteration_cap = uint32_t(coarse_cap);
   const Backend backend = parse_backend(args.value_or("backend", "gpu"));
   const long long mesh_arg = args.int_or("mesh", -1);
   if (mesh_arg < -1 || mesh_arg > 1000000) throw UsageError("--mesh must be a mesh index >= 0");

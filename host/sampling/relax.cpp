@@ -15,7 +15,6 @@
 #include "host/sampling/area_density.h"
 #include "host/sampling/fold_guard.h"
 #include "host/sampling/kernels.h"
-#include "host/sampling/relax_gpu_structs.h"
 
 namespace meshwave::sampling {
 namespace {
@@ -24,10 +23,15 @@ inline float cross2(glm::vec2 a, glm::vec2 b) {
   return a.x * b.y - a.y * b.x;
 }
 
+// The CPU reference reads the level's parameters from the GPU's push constants (relax_push), so
+// that both compute with the same float values.
+inline bool is_literal(const SamplingRelaxPush& p) {
+  return p.mode == 1u;
+}
+
 void check_sizes(std::span<glm::vec2> u, std::span<float> log_weight, std::span<Location> locations,
-                 const SurfaceData& surface, const RelaxParameters& p) {
+                 const SurfaceData& surface, const SamplingRelaxPush& p) {
   const std::size_t count = std::size_t(p.n) * p.n;
-  if (p.n < 2) throw InputError("relax: grid side " + std::to_string(p.n) + " is below 2");
   if (u.size() != count || log_weight.size() != count || locations.size() != count)
     throw InputError("relax: buffers of " + std::to_string(u.size()) + "/" +
                      std::to_string(log_weight.size()) + "/" + std::to_string(locations.size()) +
@@ -43,7 +47,7 @@ float triangle_area(glm::vec3 a, glm::vec3 b, glm::vec3 c) {
 
 // The chord-quad or patch area of one cell (x, y) of the grid (shaders/sampling_cell_area.glsl).
 float cell_area_cpu(const std::vector<glm::vec4>& v, const std::vector<glm::vec2>& u, int n, int cx, int cy,
-                    const AreaDensityRaster* patch, const RelaxParameters& p) {
+                    const AreaDensityRaster* patch, const SamplingRelaxPush& p) {
   auto at = [&](int x, int y) { return glm::vec3(v[std::size_t(y) * n + x]); };
   auto uv_at = [&](int x, int y) { return u[std::size_t(y) * n + x]; };
   if (!patch) {
@@ -67,10 +71,12 @@ float cell_area_cpu(const std::vector<glm::vec4>& v, const std::vector<glm::vec2
 // each cell's area once (`cells`, (n-1)^2, as sampling_cell_area.comp), then each sample's
 // incident cells summed in the shader's order.
 void density_cpu(std::vector<float>& density, std::vector<float>& cells, const std::vector<glm::vec4>& v,
-                 const std::vector<glm::vec2>& u, const AreaDensityRaster* patch, const RelaxParameters& p) {
+                 const std::vector<glm::vec2>& u, const AreaDensityRaster* patch,
+                 const SamplingRelaxPush& p) {
   const int n = int(p.n);
+  const bool literal = is_literal(p);
   auto at = [&](int x, int y) { return glm::vec3(v[std::size_t(y) * n + x]); };
-  if (!p.literal) {
+  if (!literal) {
     cells.resize(std::size_t(n - 1) * (n - 1));
     for (int cy = 0; cy < n - 1; ++cy)
       for (int cx = 0; cx < n - 1; ++cx)
@@ -79,7 +85,7 @@ void density_cpu(std::vector<float>& density, std::vector<float>& cells, const s
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x) {
       float d;
-      if (!p.literal) {
+      if (!literal) {
         float area = 0.0f, quads = 0.0f;
         for (int cy = y - 1; cy <= y; ++cy)
           for (int cx = x - 1; cx <= x; ++cx) {
@@ -125,10 +131,10 @@ struct CpuState {
   uint32_t best_check = 0;
 };
 
-// Per-sample step control (RelaxParameters::step_shrink; shaders/sampling_relax.comp
+// Per-sample step control (RelaxOptions::step_shrink; shaders/sampling_relax.comp
 // controlled_step): memory holds the sample's previous step (xy) and 1 - its step factor (z, so
 // that a zeroed buffer starts every factor at 1). Returns the scaled step and remembers it.
-glm::vec2 controlled_step(glm::vec4& memory, glm::vec2 step, const RelaxParameters& p) {
+glm::vec2 controlled_step(glm::vec4& memory, glm::vec2 step, const SamplingRelaxPush& p) {
   const glm::vec2 previous(memory);
   const float previous_scale = 1.0f - memory.z;
   // The cosine of the turn between the two steps: a reversal (-1) shrinks the factor by
@@ -146,11 +152,11 @@ glm::vec2 controlled_step(glm::vec4& memory, glm::vec2 step, const RelaxParamete
 // Mirrors shaders/sampling_relax.comp for sample i of the colour pass that holds it: its step
 // from the grid as the previous passes left it (u, v, locations), applied in place, halved
 // against folds; if it moved, re-located and its 3D point gathered (`iteration`: the level's
-// iteration, 1-based, for RelaxParameters::step_control_after). Reads no sample of i's
+// iteration, 1-based, for RelaxOptions::step_control_after). Reads no sample of i's
 // colour except i.
 void relax_sample(std::vector<glm::vec2>& u, std::span<float> log_weight,
                   const std::vector<glm::vec2>& ratio_log, std::vector<glm::vec4>& v,
-                  std::span<Location> locations, const SurfaceData& surface, const RelaxParameters& p,
+                  std::span<Location> locations, const SurfaceData& surface, const SamplingRelaxPush& p,
                   float mean_log, std::span<glm::vec4> step_memory, uint32_t iteration, uint32_t i,
                   float& max_step) {
   const uint32_t n = p.n;
@@ -185,7 +191,7 @@ void relax_sample(std::vector<glm::vec2>& u, std::span<float> log_weight,
   }
   const glm::vec3 v_i = glm::vec3(v[i]);
   glm::vec2 delta(0.0f);
-  if (!p.literal) {
+  if (!is_literal(p)) {
     glm::vec2 numerator(0.0f);
     float denominator = 0.0f;
     static constexpr int offsets[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
@@ -240,39 +246,12 @@ void relax_sample(std::vector<glm::vec2>& u, std::span<float> log_weight,
              surface.vertex_values);
 }
 
-// The area density of a patch-density level: the finest raster box-averaged onto 2k(n-1) texels.
-AreaDensityRaster level_area_density(const SurfaceData& surface, const RelaxParameters& p) {
+// The area density of a patch-density level: the finest raster box-averaged onto
+// SamplingRelaxPush::patch_side = 2k(n-1) texels.
+AreaDensityRaster level_area_density(const SurfaceData& surface, const SamplingRelaxPush& p) {
   if (surface.finest_area_density.side == 0)
     throw InputError("relax: a patch-density level needs the surface's finest area density");
-  return resample_area_density(surface.finest_area_density, 2 * p.patch_samples * (p.n - 1));
-}
-
-// Whether a level runs the per-sample step control (corrected modes, step_shrink > 0).
-bool step_control_enabled(const RelaxParameters& p) {
-  return !p.literal && p.step_shrink > 0.0f;
-}
-
-SamplingRelaxPush make_push(const RelaxParameters& p) {
-  SamplingRelaxPush push{};
-  push.n = p.n;
-  push.mode = p.literal ? 1u : 0u;
-  push.zhou_target = p.zhou_target ? 1u : 0u;
-  push.lambda = p.lambda;
-  push.beta = p.beta;
-  push.p_relative = p.p_relative;
-  push.epsilon = p.epsilon;
-  push.log_clip = p.log_clip;
-  push.rho_max = p.rho_max;
-  push.max_halvings = p.max_halvings;
-  push.cap = p.cap;
-  push.step_tolerance = p.step_tolerance;
-  push.stall_window = p.stall_window;
-  push.stall_improvement = p.stall_improvement;
-  push.step_shrink = step_control_enabled(p) ? p.step_shrink : 0.0f;
-  push.step_grow = p.step_grow;
-  push.step_scale_min = p.step_scale_min;
-  push.step_control_after = p.step_control_after;
-  return push;
+  return resample_area_density(surface.finest_area_density, p.patch_side);
 }
 
 }  // namespace
@@ -303,10 +282,68 @@ const GpuSurface& gpu_surface(gpu::Context& context, const SurfaceData& surface)
 
 }  // namespace
 
+bool uses_patch_density(const RelaxOptions& options, const RelaxLevel& level) {
+  return level.coarse && !level.literal && options.patch_density;
+}
+
+uint32_t level_iteration_cap(const RelaxOptions& options, const RelaxLevel& level) {
+  const bool budgeted = level.coarse && !level.literal && options.coarse_iteration_cap > 0 &&
+                        options.coarse_iteration_cap < options.iteration_cap;
+  return budgeted ? options.coarse_iteration_cap : options.iteration_cap;
+}
+
+SamplingRelaxPush relax_push(const RelaxOptions& options, const RelaxLevel& level,
+                             const SurfaceData& surface) {
+  if (level.n < 2) throw InputError("relax: grid side " + std::to_string(level.n) + " is below 2");
+  SamplingRelaxPush push{};
+  push.n = level.n;
+  push.mode = level.literal ? 1u : 0u;
+  push.zhou_target = level.zhou_target ? 1u : 0u;
+  push.lambda = float(options.lambda);
+  push.beta = float(options.beta);
+  push.p_relative = float(options.p_relative);
+  push.epsilon = float(level.epsilon);
+  push.log_clip = float(std::log(options.weight_clip));
+  push.rho_max = float(options.rho_max);
+  push.max_halvings = options.max_halvings;
+  push.cap = level_iteration_cap(options, level);
+  push.partial_count =
+      static_cast<uint32_t>(gpu::group_count(std::size_t(level.n) * level.n, detail::kLocalSize));
+  push.step_tolerance = float(options.literal_step_tolerance / double(level.n - 1));
+  if (uses_patch_density(options, level)) {
+    push.patch_side = 2 * options.patch_samples * (level.n - 1);
+    push.patch_samples = options.patch_samples;
+  }
+  // The stall stop on coarse levels of the corrected modes only (0: never).
+  if (level.coarse && !level.literal) {
+    push.stall_window = options.coarse_stall_window;
+    push.stall_improvement = float(options.coarse_stall_improvement);
+  }
+  // The relax passes re-locate what they move: the surface's bucket grid and walk length.
+  const LocateIndex& index = surface.index;
+  push.max_walk = index.max_walk;
+  push.grid_size = index.grid_size;
+  push.origin_x = index.origin.x;
+  push.origin_y = index.origin.y;
+  push.cell_w = index.cell.x;
+  push.cell_h = index.cell.y;
+  // Step control on the finest level of the corrected modes only: on every level it changed the
+  // coarse grids that seed the finest (docs/SAMPLING.md "Step control"). step_shrink 0: off.
+  if (!level.coarse && !level.literal && options.step_shrink > 0.0) {
+    push.step_shrink = float(options.step_shrink);
+    push.step_grow = float(options.step_grow);
+    push.step_scale_min = float(options.step_scale_min);
+    push.step_control_after = options.step_control_after;
+  }
+  return push;
+}
+
 RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
                             std::span<Location> locations, const SurfaceData& surface,
-                            const RelaxParameters& p) {
+                            const RelaxOptions& options, const RelaxLevel& level) {
+  const SamplingRelaxPush p = relax_push(options, level, surface);
   check_sizes(u, log_weight, locations, surface, p);
+  const bool literal = is_literal(p);
   const std::size_t count = std::size_t(p.n) * p.n;
   std::vector<glm::vec2> current(u.begin(), u.end());
   std::vector<glm::vec4> v(count);
@@ -315,11 +352,11 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
   locate_cpu(locations, current, surface.index, true);
   gather_cpu(v, locations, surface.index, surface.vertex_values);
   AreaDensityRaster raster;
-  if (p.patch_density && !p.literal) raster = level_area_density(surface, p);
+  if (p.patch_side) raster = level_area_density(surface, p);
   const AreaDensityRaster* patch = raster.side ? &raster : nullptr;
   CpuState s;
   // Per-sample step control: previous step and 1 - step factor (controlled_step).
-  std::vector<glm::vec4> step_memory(step_control_enabled(p) ? count : 0, glm::vec4(0.0f));
+  std::vector<glm::vec4> step_memory(p.step_shrink > 0.0f ? count : 0, glm::vec4(0.0f));
   while (true) {
     // density + finish stage 0
     density_cpu(density, cells, v, current, patch, p);
@@ -336,7 +373,7 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
       const float d = density[i] / s.mean_density;
       const float t = p.zhou_target ? v[i].w / s.mean_target : 1.0f;
       const float r = (t + p.p_relative) / (d + p.p_relative);
-      const float l = !p.literal ? log_weight[i] + p.beta * std::log(r) : 0.0f;
+      const float l = !literal ? log_weight[i] + p.beta * std::log(r) : 0.0f;
       ratio_log[i] = glm::vec2(r, l);
       sum_log += l;
       sum_error += std::abs(d - t);
@@ -350,7 +387,7 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
     }
     s.checks += 1;
     uint32_t status = 0;
-    if (!p.literal) {
+    if (!literal) {
       if (s.error < p.epsilon) status = 1;
     } else if (s.checks > 1 && s.max_step < p.step_tolerance) {
       status = 1;
@@ -383,11 +420,13 @@ RelaxResult relax_level_cpu(std::span<glm::vec2> u, std::span<float> log_weight,
 
 RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::span<float> log_weight,
                             std::span<Location> locations, const SurfaceData& surface,
-                            const RelaxParameters& p) {
-  check_sizes(u, log_weight, locations, surface, p);
+                            const RelaxOptions& options, const RelaxLevel& level) {
+  const SamplingRelaxPush push = relax_push(options, level, surface);
+  check_sizes(u, log_weight, locations, surface, push);
+  const bool literal = is_literal(push);
   Stopwatch level_watch;
   double record_ms = 0, submit_ms = 0, setup_ms = 0;
-  const std::size_t count = std::size_t(p.n) * p.n;
+  const std::size_t count = std::size_t(push.n) * push.n;
   const std::size_t groups = gpu::group_count(count, detail::kLocalSize);
   const GpuSurface& resident = gpu_surface(context, surface);
   const GpuLocateIndex& index = resident.index;
@@ -404,7 +443,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   // One partial sum per subgroup of density and weights (at most one per sample).
   gpu::Buffer partials(context, count * sizeof(glm::vec2));
   // Per-sample step control (controlled_step): zeroed = every step factor 1; bound but unused when off.
-  const bool step_control = step_control_enabled(p);
+  const bool step_control = push.step_shrink > 0.0f;
   gpu::Buffer step_memory(context, step_control ? count * sizeof(glm::vec4) : 16);
   gpu::Buffer state(context, sizeof(SamplingRelaxState));
   SamplingRelaxState initial{};
@@ -412,15 +451,15 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   state.upload(&initial, sizeof(initial));
 
   AreaDensityRaster raster;
-  if (p.patch_density && !p.literal) raster = level_area_density(surface, p);
+  if (push.patch_side) raster = level_area_density(surface, push);
   // Small grids: the last subgroup of density / weights sums the partials and updates the state
   // (two dispatches less per iteration); large ones: sampling_finish.comp, one workgroup.
-  const bool fused_finish = count <= p.fused_finish_max_samples;
-  const bool inline_cells = count <= p.inline_cells_max_samples && !p.literal;
+  const bool fused_finish = count <= options.fused_finish_max_samples;
+  const bool inline_cells = count <= options.inline_cells_max_samples && !literal;
   const detail::Variant density_variant =
-      (p.literal ? 1u : 0u) | (fused_finish ? 2u : 0u) | (inline_cells ? 4u : 0u) | (raster.side ? 8u : 0u);
+      (literal ? 1u : 0u) | (fused_finish ? 2u : 0u) | (inline_cells ? 4u : 0u) | (raster.side ? 8u : 0u);
   const detail::Variant weights_variant =
-      (p.literal ? 1u : 0u) | (p.zhou_target ? 2u : 0u) | (fused_finish ? 4u : 0u);
+      (literal ? 1u : 0u) | (push.zhou_target ? 2u : 0u) | (fused_finish ? 4u : 0u);
   const gpu::ComputePipeline& density_kernel =
       detail::pipeline(context, detail::Kernel::density, density_variant);
   const gpu::ComputePipeline& weights_kernel =
@@ -428,16 +467,14 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   const gpu::ComputePipeline& cell_area_kernel =
       detail::pipeline(context, detail::Kernel::cell_area, raster.side ? 1u : 0u);
   // Cell areas of sampling_cell_area.comp (unused, but bound, when inline or literal).
-  gpu::Buffer cell_area(context, inline_cells || p.literal ? 16 : count * 4);
+  gpu::Buffer cell_area(context, inline_cells || literal ? 16 : count * 4);
   const gpu::ComputePipeline& finish_kernel = detail::pipeline(context, detail::Kernel::finish);
   const gpu::ComputePipeline& relax_kernel =
-      detail::pipeline(context, detail::Kernel::relax, p.literal ? 1u : 0u);
-  SamplingRelaxPush push = make_push(p);
-  push.partial_count = static_cast<uint32_t>(groups);
+      detail::pipeline(context, detail::Kernel::relax, literal ? 1u : 0u);
   // Workgroup counts (VkDispatchIndirectCommand x 2) of the per-sample kernels and of the colour
   // passes (one colour's samples, packed by colour_sample); the finish step zeroes them once the
   // level stops.
-  const std::size_t pass = detail::colour_sample_count(p.n);
+  const std::size_t pass = detail::colour_sample_count(push.n);
   const uint32_t indirect_init[8] = {
       uint32_t(groups), 1, 1, 0, uint32_t(gpu::group_count(pass, detail::kLocalSize)), 1, 1, 0};
   gpu::Buffer indirect(context, sizeof(indirect_init));
@@ -446,21 +483,11 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   auto texels2 = [](const gpu::Buffer& b) { return gpu::Binding::texels(b, VK_FORMAT_R32G32_SFLOAT); };
   auto texels4 = [](const gpu::Buffer& b) { return gpu::Binding::texels(b, VK_FORMAT_R32G32B32A32_SFLOAT); };
   gpu::Buffer area_density(context, std::max<std::size_t>(16, raster.sigma.size() * 4));
-  if (raster.side) {
-    area_density.upload(raster.sigma.data(), raster.sigma.size() * 4);
-    push.patch_side = raster.side;
-    push.patch_samples = p.patch_samples;
-  }
+  if (raster.side) area_density.upload(raster.sigma.data(), raster.sigma.size() * 4);
   const gpu::Binding area_texels = gpu::Binding::texels(area_density, VK_FORMAT_R32_SFLOAT);
+  // The dispatch selectors: the finish step's stage, the relax pass's colour.
   SamplingRelaxPush push_stage1 = push;
   push_stage1.stage = 1;
-  // The relax passes re-locate what they move: the surface's bucket grid and walk length.
-  push.max_walk = index.push.max_walk;
-  push.grid_size = index.push.grid_size;
-  push.origin_x = index.push.origin_x;
-  push.origin_y = index.push.origin_y;
-  push.cell_w = index.push.cell_w;
-  push.cell_h = index.push.cell_h;
   SamplingRelaxPush push_colour[3] = {push, push, push};
   for (uint32_t c = 0; c < 3; ++c) push_colour[c].colour = c;
 
@@ -483,7 +510,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
   int first_cycle_end = -1;
   RelaxResult result;
   SamplingRelaxState read{};
-  const uint32_t per_submission = std::max<uint32_t>(1, p.check_every);
+  const uint32_t per_submission = std::max<uint32_t>(1, options.check_every);
   while (true) {
     Stopwatch record_watch;
     for (uint32_t k = 0; k < per_submission; ++k) {
@@ -494,7 +521,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
         if (timed) stamp();
       };
       mark();
-      if (!p.literal && !inline_cells) {
+      if (!literal && !inline_cells) {
         recorder.dispatch_indirect(cell_area_kernel,
                                    {cell_area, texels4(v), texels2(from), area_texels, state}, push, indirect,
                                    kGroups256);
@@ -551,7 +578,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
       static const char* names[kKernels] = {"cell_area+density+means", "weights+stop", "relax colours 0, 1",
                                             "relax colour 2"};
       std::string line =
-          "n=" + std::to_string(p.n) + ", mean of " + std::to_string(cycles) + " cycles" +
+          "n=" + std::to_string(push.n) + ", mean of " + std::to_string(cycles) + " cycles" +
           (fused_finish ? (inline_cells ? " (finish fused, cells inline)" : " (finish fused)") : "") +
           ", ms:";
       double total = 0;
@@ -585,7 +612,7 @@ RelaxResult relax_level_gpu(gpu::Context& context, std::span<glm::vec2> u, std::
     std::fprintf(stderr,
                  "meshwave: sampling profile: n=%u host ms: setup %.2f, recording %.2f, submit+wait %.2f "
                  "(%u submissions), read-back %.2f, level %.2f\n",
-                 p.n, setup_ms, record_ms, submit_ms, result.submissions, level_watch.ms() - loop_ms,
+                 push.n, setup_ms, record_ms, submit_ms, result.submissions, level_watch.ms() - loop_ms,
                  level_watch.ms());
   return result;
 }

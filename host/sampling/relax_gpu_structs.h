@@ -26,7 +26,10 @@ struct SamplingRelaxState {
 };
 static_assert(sizeof(SamplingRelaxState) == 64);
 
-// Push constants shared by sampling_cell_area/density/weights/finish/relax.comp.
+// Push constants shared by sampling_cell_area/density/weights/finish/relax.comp: the parameters
+// of one relaxation level, which the CPU reference reads as well. relax_push() (relax.h) fills
+// every field from RelaxOptions and the level except the two that select a dispatch (stage,
+// colour).
 struct SamplingRelaxPush {
   uint32_t n;               // grid is n x n samples
   uint32_t mode;            // 0 corrected (adaptive, zhou), 1 literal (paper Eq. 2/5/9)
@@ -36,7 +39,7 @@ struct SamplingRelaxPush {
   float beta;               // exponent of the integrating weight update
   float p_relative;         // p / mean density
   float epsilon;            // stop threshold of the criterion
-  float log_clip;           // |log W| bound (log 100)
+  float log_clip;           // |log W| bound
   float rho_max;            // bound of the stretch ratio rho (0: rho = 1)
   uint32_t max_halvings;    // step halvings tried against a fold
   uint32_t cap;             // iteration cap of this level
@@ -53,7 +56,7 @@ struct SamplingRelaxPush {
   uint32_t grid_size;
   float origin_x, origin_y;
   float cell_w, cell_h;
-  // sampling_relax.comp: per-sample step control (RelaxParameters::step_shrink; 0: off).
+  // sampling_relax.comp: per-sample step control (RelaxOptions::step_shrink; 0: off).
   float step_shrink;
   float step_grow;
   float step_scale_min;

@@ -118,7 +118,7 @@ std::vector<glm::uvec3> SamplingGrid::triangles() const {
 }
 
 uint32_t level_count(const SamplingOptions& options) {
-  if (options.levels > 0) return options.levels;
+  if (options.relax.levels > 0) return options.relax.levels;
   uint32_t levels = 1;
   while ((options.resolution >> levels) >= 16) ++levels;
   return levels;
@@ -126,34 +126,34 @@ uint32_t level_count(const SamplingOptions& options) {
 
 void validate(const SampledSurface& surface, const SamplingOptions& options) {
   const uint32_t n = options.resolution;
+  const RelaxOptions& relax = options.relax;
   if (!is_power_of_two(n) || n < 64 || n > 4096)
     throw InputError("sampling resolution " + std::to_string(n) + " must be a power of two in [64, 4096]");
-  if (options.levels > 12 || (options.levels > 0 && (n >> (options.levels - 1)) < 4))
-    throw InputError("sampling levels " + std::to_string(options.levels) +
+  if (relax.levels > 12 || (relax.levels > 0 && (n >> (relax.levels - 1)) < 4))
+    throw InputError("sampling levels " + std::to_string(relax.levels) +
                      " leave a coarsest grid below 4 at N = " + std::to_string(n));
-  if (!(options.coarse_stall_improvement >= 0.0 && options.coarse_stall_improvement < 1.0))
+  if (!(relax.coarse_stall_improvement >= 0.0 && relax.coarse_stall_improvement < 1.0))
     throw InputError("sampling coarse stall improvement must be in [0, 1)");
-  if (options.patch_samples < 1 || options.patch_samples > 8)
-    throw InputError("sampling patch samples " + std::to_string(options.patch_samples) +
-                     " must be in [1, 8]");
-  if (!(options.lambda > 0.0 && options.lambda <= 2.0))
-    throw InputError("sampling lambda " + std::to_string(options.lambda) + " must be in (0, 2]");
-  if (!(options.beta >= 0.0 && options.beta <= 1.0))
-    throw InputError("sampling beta " + std::to_string(options.beta) + " must be in [0, 1]");
-  if (!(options.p_relative > 0.0))
-    throw InputError("sampling density offset p " + std::to_string(options.p_relative) +
+  if (relax.patch_samples < 1 || relax.patch_samples > 8)
+    throw InputError("sampling patch samples " + std::to_string(relax.patch_samples) + " must be in [1, 8]");
+  if (!(relax.lambda > 0.0 && relax.lambda <= 2.0))
+    throw InputError("sampling lambda " + std::to_string(relax.lambda) + " must be in (0, 2]");
+  if (!(relax.beta >= 0.0 && relax.beta <= 1.0))
+    throw InputError("sampling beta " + std::to_string(relax.beta) + " must be in [0, 1]");
+  if (!(relax.p_relative > 0.0))
+    throw InputError("sampling density offset p " + std::to_string(relax.p_relative) +
                      " must be positive (a fraction of the mean density)");
   if (!(options.epsilon >= 0.0)) throw InputError("sampling epsilon must be >= 0");
-  if (!(options.weight_clip >= 1.0)) throw InputError("sampling weight clip must be >= 1");
-  if (!(options.rho_max >= 0.0))
-    throw InputError("sampling rho bound " + std::to_string(options.rho_max) + " must be >= 0 (0: rho = 1)");
-  if (!(options.step_shrink >= 0.0 && options.step_shrink < 1.0))
-    throw InputError("sampling step shrink " + std::to_string(options.step_shrink) +
+  if (!(relax.weight_clip >= 1.0)) throw InputError("sampling weight clip must be >= 1");
+  if (!(relax.rho_max >= 0.0))
+    throw InputError("sampling rho bound " + std::to_string(relax.rho_max) + " must be >= 0 (0: rho = 1)");
+  if (!(relax.step_shrink >= 0.0 && relax.step_shrink < 1.0))
+    throw InputError("sampling step shrink " + std::to_string(relax.step_shrink) +
                      " must be in [0, 1) (0: no step control)");
-  if (!(options.step_grow >= 1.0 && options.step_grow <= 10.0))
-    throw InputError("sampling step growth " + std::to_string(options.step_grow) + " must be in [1, 10]");
-  if (!(options.step_scale_min > 0.0 && options.step_scale_min <= 1.0))
-    throw InputError("sampling step factor bound " + std::to_string(options.step_scale_min) +
+  if (!(relax.step_grow >= 1.0 && relax.step_grow <= 10.0))
+    throw InputError("sampling step growth " + std::to_string(relax.step_grow) + " must be in [1, 10]");
+  if (!(relax.step_scale_min > 0.0 && relax.step_scale_min <= 1.0))
+    throw InputError("sampling step factor bound " + std::to_string(relax.step_scale_min) +
                      " must be in (0, 1]");
   if (surface.uv.size() != surface.positions.size())
     throw InputError("sampling: " + std::to_string(surface.uv.size()) + " uv for " +
@@ -335,10 +335,9 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
     }
   }
   if (relax) {
+    const RelaxOptions& relax_options = options.relax;
     const uint32_t levels = level_count(options);
     uint32_t level_n = n >> (levels - 1);
-    const bool patch = options.patch_density && levels > 1 && options.mode != SamplingMode::adaptive_literal;
-    if (patch) data.finest_area_density = regular_grid_area_density(data.index, data.vertex_values, n);
     u = regular_grid(level_n);
     std::vector<float> log_weight(u.size(), 0.0f);
     for (uint32_t level = 0; level < levels; ++level) {
@@ -348,55 +347,36 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
         log_weight = upsample(log_weight, level_n, fine);
         level_n = fine;
         if (const uint32_t folded = grid_samples_on_folds(u, level_n); folded > 0) {
-          const uint32_t off = untangle_grid(u, level_n, options.max_halvings);
+          const uint32_t off = untangle_grid(u, level_n, relax_options.max_halvings);
           progress("sampling", "level " + std::to_string(level_n) + "x" + std::to_string(level_n) +
                                    ": the upsampled grid folded at " + std::to_string(folded) +
                                    " samples; untangled (" + std::to_string(off) +
                                    " samples left off their upsampled position)");
         }
       }
-      RelaxParameters p;
-      p.n = level_n;
-      p.literal = options.mode == SamplingMode::adaptive_literal;
-      p.zhou_target = options.mode == SamplingMode::zhou;
-      p.lambda = float(options.lambda);
-      p.beta = float(options.beta);
-      p.p_relative = float(options.p_relative);
-      p.epsilon = float(options.epsilon);
-      p.log_clip = float(std::log(options.weight_clip));
-      p.rho_max = float(options.rho_max);
-      p.max_halvings = options.max_halvings;
-      p.cap = options.iteration_cap;
-      p.step_tolerance = float(options.literal_step_tolerance / double(level_n - 1));
-      p.check_every = options.check_every;
-      p.patch_density = patch && level + 1 < levels;
-      p.patch_samples = options.patch_samples;
-      // Step control on the finest level only: on every level it changed the coarse grids that
-      // seed the finest and left SimpleSparseAccessor on the cap (docs/SAMPLING.md "Step control").
-      if (level + 1 == levels && !p.literal) {
-        p.step_shrink = float(options.step_shrink);
-        p.step_grow = float(options.step_grow);
-        p.step_scale_min = float(options.step_scale_min);
-        p.step_control_after = options.step_control_after;
-      }
-      if (level + 1 < levels && !p.literal) {
-        p.stall_window = options.coarse_stall_window;
-        p.stall_improvement = float(options.coarse_stall_improvement);
-      }
+      RelaxLevel relax_level;
+      relax_level.n = level_n;
+      relax_level.literal = options.mode == SamplingMode::adaptive_literal;
+      relax_level.zhou_target = options.mode == SamplingMode::zhou;
+      relax_level.coarse = level + 1 < levels;
+      relax_level.epsilon = options.epsilon;
+      // The coarse levels' patch density is measured on the finest regular grid, once.
+      if (uses_patch_density(relax_options, relax_level) && data.finest_area_density.side == 0)
+        data.finest_area_density = regular_grid_area_density(data.index, data.vertex_values, n);
       // A coarse level's budget: reaching it is a stop, not a failure (it only seeds the next level).
-      const bool budgeted = level + 1 < levels && !p.literal && options.coarse_iteration_cap > 0 &&
-                            options.coarse_iteration_cap < options.iteration_cap;
-      if (budgeted) p.cap = options.coarse_iteration_cap;
+      const bool budgeted = level_iteration_cap(relax_options, relax_level) < relax_options.iteration_cap;
       // The walk of the first locate starts at the coarse level's location of the
       // nearest coarse sample (reused instead of a bucket search per sample).
       locations = level == 0 ? std::vector<Location>(u.size(), Location{kNoTriangle, 0, 0, 0})
                              : upsample_hints(locations, level_n / 2, level_n);
       Stopwatch watch;
-      const Backend level_backend =
-          backend == Backend::gpu && level_n >= options.gpu_min_resolution ? Backend::gpu : Backend::cpu;
+      const Backend level_backend = backend == Backend::gpu && level_n >= relax_options.gpu_min_resolution
+                                        ? Backend::gpu
+                                        : Backend::cpu;
       const RelaxResult r = level_backend == Backend::gpu
-                                ? relax_level_gpu(gpu::Context::shared(), u, log_weight, locations, data, p)
-                                : relax_level_cpu(u, log_weight, locations, data, p);
+                                ? relax_level_gpu(gpu::Context::shared(), u, log_weight, locations, data,
+                                                  relax_options, relax_level)
+                                : relax_level_cpu(u, log_weight, locations, data, relax_options, relax_level);
       LevelReport report;
       report.backend = level_backend;
       report.resolution = level_n;
@@ -423,7 +403,7 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
         grid.converged = false;
         std::ostringstream warning;
         warning << "level " << level_n << "x" << level_n << " did not converge within "
-                << options.iteration_cap << " iterations: criterion " << r.error << " (threshold "
+                << relax_options.iteration_cap << " iterations: criterion " << r.error << " (threshold "
                 << options.epsilon << "), last max step " << r.max_step;
         grid.warnings.push_back(warning.str());
       }
@@ -465,13 +445,14 @@ std::string grid_key(const SamplingOptions& o, Backend backend) {
         << "," << f.guard_keep << ";epsilon=" << o.epsilon;
     return key.str();
   }
-  key << ";levels=" << o.levels << ";patch=" << o.patch_density << "," << o.patch_samples
-      << ";coarse=" << o.coarse_stall_window << "," << o.coarse_stall_improvement << ","
-      << o.coarse_iteration_cap << ";lambda=" << o.lambda << ";beta=" << o.beta << ";p=" << o.p_relative
-      << ";epsilon=" << o.epsilon << ";clip=" << o.weight_clip << ";rho=" << o.rho_max
-      << ";halvings=" << o.max_halvings << ";step=" << o.step_shrink << "," << o.step_grow << ","
-      << o.step_scale_min << "," << o.step_control_after << ";cap=" << o.iteration_cap
-      << ";literal_tolerance=" << o.literal_step_tolerance << ";gpu_min=" << o.gpu_min_resolution;
+  const RelaxOptions& r = o.relax;
+  key << ";levels=" << r.levels << ";patch=" << r.patch_density << "," << r.patch_samples
+      << ";coarse=" << r.coarse_stall_window << "," << r.coarse_stall_improvement << ","
+      << r.coarse_iteration_cap << ";lambda=" << r.lambda << ";beta=" << r.beta << ";p=" << r.p_relative
+      << ";epsilon=" << o.epsilon << ";clip=" << r.weight_clip << ";rho=" << r.rho_max
+      << ";halvings=" << r.max_halvings << ";step=" << r.step_shrink << "," << r.step_grow << ","
+      << r.step_scale_min << "," << r.step_control_after << ";cap=" << r.iteration_cap
+      << ";literal_tolerance=" << r.literal_step_tolerance << ";gpu_min=" << r.gpu_min_resolution;
   return key.str();
 }
 
