@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+#include <limits>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +18,39 @@
 #include "host/proxy/proxy.h"
 
 namespace meshwave::test {
+
+// Where a uv point lies in a triangulation, by brute force in double: the tests' own reference
+// (the library locates in float, as its GPU kernel does: host/sampling/locate.h). `triangle` is
+// the lowest-index one whose closed region contains the point (orientation tests in a canonical
+// vertex order per edge, so that two triangles sharing an edge agree on the side the point is
+// on), with the point's barycentric coordinates in it; `inside` is false when none contains it,
+// and `triangle` is then the one whose smallest barycentric coordinate is largest.
+struct UvPointLocation {
+  uint32_t triangle = 0;
+  glm::dvec3 barycentric{0.0};
+  bool inside = false;
+};
+
+inline UvPointLocation locate_brute_force(std::span<const glm::dvec2> uv,
+                                          std::span<const glm::uvec3> triangles, glm::dvec2 p) {
+  auto orient = [](glm::dvec2 a, glm::dvec2 b, glm::dvec2 q) {
+    const bool ab = a.x < b.x || (a.x == b.x && a.y < b.y);
+    return ab ? (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x)
+              : -((a.x - b.x) * (q.y - b.y) - (a.y - b.y) * (q.x - b.x));
+  };
+  UvPointLocation best;
+  double best_min = -std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < triangles.size(); ++i) {
+    const glm::dvec2 a = uv[triangles[i].x], b = uv[triangles[i].y], c = uv[triangles[i].z];
+    const glm::dvec3 w(orient(b, c, p), orient(c, a, p), orient(a, b, p));
+    const double sum = w.x + w.y + w.z;
+    const glm::dvec3 normalized = sum != 0.0 ? w / sum : glm::dvec3(1.0 / 3.0);
+    if (w.x >= 0.0 && w.y >= 0.0 && w.z >= 0.0 && sum > 0.0) return {uint32_t(i), normalized, true};
+    const double m = std::min({normalized.x, normalized.y, normalized.z});
+    if (m > best_min) best_min = m, best = {uint32_t(i), normalized, false};
+  }
+  return best;
+}
 
 // A valid map onto the square: no flip, area 1, corners and boundary on the square.
 inline void expect_valid_square_map(const Mesh& mesh, const Parameterization& p, const std::string& what) {
@@ -52,7 +88,7 @@ inline void expect_valid_square_map(const Mesh& mesh, const Parameterization& p,
 }
 
 // A valid proxy: survivors keep uv/position, its uv triangulation tiles the square, every
-// original vertex is located once with barycentrics reproducing its uv.
+// original vertex lies in a proxy triangle, with barycentrics reproducing its uv.
 inline void expect_valid_proxy(const Mesh& mesh, const Parameterization& param, const Proxy& proxy,
                                const std::string& what) {
   const size_t pn = proxy.mesh.positions.size();
@@ -94,16 +130,13 @@ inline void expect_valid_proxy(const Mesh& mesh, const Parameterization& param, 
                            (ua.y == 1 && ub.y == 1);
     ASSERT_TRUE(same_side) << what << ": proxy boundary edge (" << a << ", " << b << ") leaves the perimeter";
   }
-  // Every original vertex located once, its barycentrics reproducing its uv.
-  ASSERT_EQ(proxy.locations.size(), mesh.positions.size()) << what;
-  EXPECT_EQ(proxy.located_by_fallback, 0u) << what;
+  // Every original vertex inside a proxy triangle, its barycentrics reproducing its uv.
   double worst = 0.0;
   size_t worst_v = 0;
   for (size_t v = 0; v < mesh.positions.size(); ++v) {
-    const UvLocation& l = proxy.locations[v];
-    ASSERT_LT(l.triangle, proxy.mesh.triangles.size()) << what << " vertex " << v;
+    const UvPointLocation l = locate_brute_force(proxy.uv, proxy.mesh.triangles, param.uv[v]);
+    ASSERT_TRUE(l.inside) << what << ": vertex " << v << " in no proxy triangle";
     const glm::uvec3 t = proxy.mesh.triangles[l.triangle];
-    ASSERT_GE(std::min({l.barycentric.x, l.barycentric.y, l.barycentric.z}), 0.0) << what << " vertex " << v;
     const glm::dvec2 back =
         l.barycentric.x * proxy.uv[t.x] + l.barycentric.y * proxy.uv[t.y] + l.barycentric.z * proxy.uv[t.z];
     const double e = glm::length(back - param.uv[v]);

@@ -54,11 +54,6 @@ TEST(PrepareCache, RoundTrip) {
   EXPECT_EQ(d.proxy.uv, p.proxy.uv);
   EXPECT_EQ(d.proxy.original_vertex, p.proxy.original_vertex);
   EXPECT_EQ(d.proxy.corners, p.proxy.corners);
-  ASSERT_EQ(d.proxy.locations.size(), p.proxy.locations.size());
-  for (size_t i = 0; i < d.proxy.locations.size(); ++i) {
-    ASSERT_EQ(d.proxy.locations[i].triangle, p.proxy.locations[i].triangle) << i;
-    ASSERT_EQ(d.proxy.locations[i].barycentric, p.proxy.locations[i].barycentric) << i;
-  }
 }
 
 TEST(PrepareCache, RefusesOtherInputOptionsVersionAndCorruption) {
@@ -80,6 +75,16 @@ TEST(PrepareCache, RefusesOtherInputOptionsVersionAndCorruption) {
   versioned[8] = 99;  // version field
   write_file_atomic(dir / "v.cache", versioned);
   EXPECT_NE(error_reading(dir / "v.cache", p.key, p.mesh).find("version 99"), std::string::npos);
+  // A cache of the version before (4: it held the proxy's per-vertex locations) is refused with
+  // the version and what to do.
+  versioned[8] = uint8_t(kPrepareCacheVersion - 1);
+  write_file_atomic(dir / "v4.cache", versioned);
+  const std::string old = error_reading(dir / "v4.cache", p.key, p.mesh);
+  EXPECT_NE(old.find("prepare cache version " + std::to_string(kPrepareCacheVersion - 1) +
+                     ", this build reads version " + std::to_string(kPrepareCacheVersion)),
+            std::string::npos)
+      << old;
+  EXPECT_NE(old.find("re-run meshwave prepare"), std::string::npos) << old;
   std::vector<uint8_t> corrupt = bytes;
   corrupt[corrupt.size() / 2] ^= 0x40;
   write_file_atomic(dir / "c.cache", corrupt);

@@ -1,6 +1,6 @@
-// The editable proxy (host/proxy/proxy.h) and point location in uv (host/proxy/locate.h):
-// the proxy's uv triangulation tiles the square with no flip, corners and boundary stay on
-// the square, survivors keep uv and position, and every original vertex is located once.
+// The editable proxy (host/proxy/proxy.h): the proxy's uv triangulation tiles the square with
+// no flip, corners and boundary stay on the square, survivors keep uv and position, and every
+// original vertex lies in a proxy triangle.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,13 +8,11 @@
 #include <cmath>
 #include <cstdio>
 #include <glm/geometric.hpp>
-#include <random>
 #include <string>
 
 #include "host/common/errors.h"
 #include "host/generate/generate.h"
 #include "host/param/parameterize.h"
-#include "host/proxy/locate.h"
 #include "host/proxy/proxy.h"
 #include "tests/param_test_checks.h"
 #include "tests/support/test_support.h"
@@ -107,14 +105,13 @@ double quadric_error(const Mesh& mesh, const Parameterization& param, const Prox
       for (int i = 0, idx = 0; i < 4; ++i)
         for (int j = i; j < 4; ++j) q[t[k]][idx++] += area * plane[i] * plane[j];
   }
-  std::vector<UvLocation> where(mesh.positions.size());
-  locate_points(where, param.uv, proxy.uv, proxy.mesh.triangles);
   double sum = 0.0;
-  for (size_t v = 0; v < where.size(); ++v) {
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    const test::UvPointLocation where = test::locate_brute_force(proxy.uv, proxy.mesh.triangles, param.uv[v]);
     int k = 0;
     for (int i = 1; i < 3; ++i)
-      if (where[v].barycentric[i] > where[v].barycentric[k]) k = i;
-    const glm::dvec3 x = proxy.mesh.positions[proxy.mesh.triangles[where[v].triangle][k]];
+      if (where.barycentric[i] > where.barycentric[k]) k = i;
+    const glm::dvec3 x = proxy.mesh.positions[proxy.mesh.triangles[where.triangle][k]];
     const double p[4] = {x.x, x.y, x.z, 1.0};
     for (int i = 0, idx = 0; i < 4; ++i)
       for (int j = i; j < 4; ++j) sum += (i == j ? 1.0 : 2.0) * q[v][idx++] * p[i] * p[j];
@@ -136,7 +133,6 @@ TEST(Proxy, LazyDriverKeepsThePlainDecimaterQuality) {
     const Parameterization param = parameterize(mesh);
     ProxyOptions lazy, plain;
     lazy.target_vertices = plain.target_vertices = c.target;
-    lazy.locate_vertices = plain.locate_vertices = false;
     plain.driver = ProxyDriver::openmesh;
     plain.guard_uv = false;
     const Proxy a = build_proxy(mesh, param, lazy), b = build_proxy(mesh, param, plain);
@@ -187,46 +183,6 @@ TEST(Proxy, RejectsBadTargetsAndForeignParameterizations) {
   }
   const Parameterization other = parameterize(generate::square_grid(5));
   EXPECT_THROW(build_proxy(mesh, other, {}), InputError);
-}
-
-// Brute-force reference of the tie rule: lowest-index closed triangle containing p.
-int64_t lowest_containing(std::span<const glm::dvec2> uv, std::span<const glm::uvec3> tris, glm::dvec2 p) {
-  for (size_t i = 0; i < tris.size(); ++i) {
-    const glm::dvec2 a = uv[tris[i].x], b = uv[tris[i].y], c = uv[tris[i].z];
-    auto o = [](glm::dvec2 q, glm::dvec2 r, glm::dvec2 s) {
-      const bool qr = q.x < r.x || (q.x == r.x && q.y < r.y);
-      return qr ? (r.x - q.x) * (s.y - q.y) - (r.y - q.y) * (s.x - q.x)
-                : -((q.x - r.x) * (s.y - r.y) - (q.y - r.y) * (s.x - r.x));
-    };
-    if (o(b, c, p) >= 0 && o(c, a, p) >= 0 && o(a, b, p) >= 0) return int64_t(i);
-  }
-  return -1;
-}
-
-TEST(Locate, MatchesBruteForceIncludingVerticesAndEdges) {
-  const Mesh mesh = generate::sliver_disc(10, 60, 10, 3);
-  const Parameterization param = parameterize(mesh);
-  std::mt19937_64 rng(test::seed(1234));
-  std::vector<glm::dvec2> points = param.uv;  // every vertex: ties between many triangles
-  for (int i = 0; i < 2000; ++i)
-    points.push_back({double(rng() >> 11) * 0x1.0p-53, double(rng() >> 11) * 0x1.0p-53});
-  for (const glm::uvec3& t : mesh.triangles)
-    points.push_back(0.5 * (param.uv[t.x] + param.uv[t.y]));  // on edges
-  std::vector<UvLocation> out(points.size());
-  EXPECT_EQ(locate_points(out, points, param.uv, mesh.triangles), 0u);
-  for (size_t i = 0; i < points.size(); ++i) {
-    const int64_t expect = lowest_containing(param.uv, mesh.triangles, points[i]);
-    ASSERT_GE(expect, 0) << "point " << i << " in no triangle";
-    ASSERT_EQ(out[i].triangle, uint32_t(expect)) << "point " << i;
-  }
-}
-
-TEST(Locate, PointOutsideUsesTheFallback) {
-  const Mesh mesh = generate::square_grid(3);
-  const Parameterization param = parameterize(mesh);
-  const std::vector<glm::dvec2> points = {{1.5, 0.5}};
-  std::vector<UvLocation> out(1);
-  EXPECT_EQ(locate_points(out, points, param.uv, mesh.triangles), 1u);
 }
 
 }  // namespace

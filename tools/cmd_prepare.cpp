@@ -22,9 +22,9 @@
 #include "host/mesh/io.h"
 #include "host/param/parameterize.h"
 #include "host/pipeline/prepare_cache.h"
-#include "host/proxy/locate.h"
 #include "host/proxy/param_plot.h"
 #include "host/proxy/proxy.h"
+#include "host/sampling/sample.h"
 #include "tools/cli.h"
 #include "tools/edit_common.h"
 
@@ -71,9 +71,6 @@ int run_prepare(const Args& args) {
         progress("prepare", "warning: " + std::to_string(p.param.flipped) +
                                 " triangles have non-positive uv area with " + to_string(p.param.method) +
                                 " weights (the map is not bijective)");
-      if (p.proxy.located_by_fallback > 0)
-        progress("prepare", "warning: " + std::to_string(p.proxy.located_by_fallback) +
-                                " vertices were located in the proxy by the nearest-triangle fallback");
     }
   }
 
@@ -177,9 +174,7 @@ int run_prepare(const Args& args) {
                     {"flipped", proxy.flipped},
                     {"target_vertices", proxy.target_vertices},
                     {"uv_area_sum", proxy.uv_area_sum},
-                    {"located_by_fallback", proxy.located_by_fallback},
-                    {"ms", proxy.ms},
-                    {"locate_ms", proxy.locate_ms}};
+                    {"ms", proxy.ms}};
   }
   out["files"] = {{"proxy", one ? (dir / "proxy.glb").string() : dir.string() + "/proxy_mesh<I>.glb"},
                   {"proxy_vertices", (dir / "proxy_vertices.json").string()},
@@ -471,7 +466,6 @@ int bench_proxy(const Args& args) {
       o.target_vertices = std::min<uint32_t>(2000, uint32_t(bm.mesh.positions.size()));
       o.guard_uv = variant.guard;
       o.driver = variant.driver;
-      o.locate_vertices = false;
       std::vector<double> ms, cpu;
       Proxy proxy;
       for (int r = 0; r < runs; ++r) {
@@ -498,14 +492,15 @@ int bench_proxy(const Args& args) {
       // Quadric error: each original vertex's plane quadric at the proxy vertex it went to (the
       // vertex of largest barycentric weight where its uv lies in the proxy), summed; relative to
       // diagonal^2 times the mesh's 3D area (both quadrics and distances scale so).
-      std::vector<UvLocation> where(bm.mesh.positions.size());
-      locate_points(where, param.uv, proxy.uv, proxy.mesh.triangles);
+      const std::vector<sampling::Location> where =
+          sampling::locate(param.uv, proxy.uv, proxy.mesh.triangles, Backend::cpu);
       double quadric_error = 0.0, area = 0.0;
       for (size_t v = 0; v < where.size(); ++v) {
-        const UvLocation& at = where[v];
+        const sampling::Location& at = where[v];
+        const float barycentric[3] = {at.b0, at.b1, at.b2};
         int k = 0;
         for (int i = 1; i < 3; ++i)
-          if (at.barycentric[i] > at.barycentric[k]) k = i;
+          if (barycentric[i] > barycentric[k]) k = i;
         quadric_error +=
             quadric_at(&quadrics[v * 10], proxy.mesh.positions[proxy.mesh.triangles[at.triangle][k]]);
       }

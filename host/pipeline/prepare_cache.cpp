@@ -120,7 +120,7 @@ std::string prepare_options_text(const ParameterizeOptions& param, const ProxyOp
   if (param.method == ParamMethod::stretch)
     text += ";stretch_iterations=" + std::to_string(param.stretch_iterations);
   // Proxy options that change the decimation (defaults: nothing added, so
-  // the common text stays short). locate_vertices must be on for a cache.
+  // the common text stays short).
   if (proxy.min_uv_shape != ProxyOptions{}.min_uv_shape) {
     char shape[40];
     std::snprintf(shape, sizeof shape, "%.17g", proxy.min_uv_shape);
@@ -161,13 +161,6 @@ std::vector<uint8_t> prepared_payload(const Mesh& mesh, const Parameterization& 
   payload.put(proxy.uv_area_sum);
   payload.put(proxy.target_vertices);
   payload.put(proxy.ms);
-  payload.put(proxy.located_by_fallback);
-  if (proxy.locations.size() != mesh.positions.size())
-    throw InputError("write_prepare_cache: the proxy has no location for every original vertex");
-  for (const UvLocation& l : proxy.locations) {
-    payload.put(l.triangle);
-    payload.put(l.barycentric);
-  }
 
   return std::move(payload.bytes);
 }
@@ -369,13 +362,6 @@ PreparedData decode_prepared(const PreparedEntry& entry, const Mesh& mesh, const
   d.proxy.uv_area_sum = p.get<double>();
   d.proxy.target_vertices = p.get<uint32_t>();
   d.proxy.ms = p.get<double>();
-  d.proxy.located_by_fallback = p.get<uint32_t>();
-  d.proxy.locations.resize(n);
-  for (UvLocation& l : d.proxy.locations) {
-    l.triangle = p.get<uint32_t>();
-    l.barycentric = p.get<glm::dvec3>();
-    if (l.triangle >= pt) throw InputError(name + ": corrupt prepare cache (location out of range)");
-  }
   if (p.remaining() != 0) throw InputError(name + ": corrupt prepare cache (trailing bytes)");
   for (uint32_t v : d.proxy.original_vertex)
     if (v >= n) throw InputError(name + ": corrupt prepare cache (proxy vertex out of range)");

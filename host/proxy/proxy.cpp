@@ -16,7 +16,6 @@
 #include "host/common/errors.h"
 #include "host/common/progress.h"
 #include "host/param/huge_pages.h"
-#include "host/proxy/locate.h"
 
 namespace meshwave {
 namespace {
@@ -722,13 +721,6 @@ Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOp
     if (!(a > 0.0)) ++proxy.flipped;
   }
   proxy.ms = clock.ms();
-
-  if (options.locate_vertices) {
-    Stopwatch locate_clock;
-    proxy.locations.resize(n);
-    proxy.located_by_fallback = locate_points(proxy.locations, param.uv, proxy.uv, proxy.mesh.triangles);
-    proxy.locate_ms = locate_clock.ms();
-  }
   return proxy;
 }
 

@@ -8,13 +8,12 @@
 // rejects any collapse that would flip or degenerate a triangle in uv, never removes one of
 // the four corners, and lets a boundary vertex collapse only along a boundary edge onto a
 // vertex on the same side of the square. The proxy's uv triangulation therefore tiles the
-// square. Every original vertex is then located in it (locate.h).
+// square.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <glm/vec2.hpp>
-#include <glm/vec3.hpp>
 #include <vector>
 
 #include "host/mesh/mesh.h"
@@ -45,8 +44,6 @@ struct ProxyOptions {
   // Reject collapses that flip/degenerate a uv triangle or leave the square (our module).
   // false gives OpenMesh's plain quadric decimation, for benchmarks only: it may flip.
   bool guard_uv = true;
-  // Also locate every original vertex in the proxy's uv triangulation (Proxy::locations).
-  bool locate_vertices = true;
   // Vertices no collapse may remove (indices into the mesh), besides the corners: the seam
   // copies of a cut closed mesh (host/mesh/cut.h), so that both sides of a seam keep the same
   // vertices and the welded proxy is watertight.
@@ -57,27 +54,16 @@ struct ProxyOptions {
   std::vector<uint32_t> weld_of;
 };
 
-// Where a uv point lies in a triangulation: the triangle that contains it and the
-// barycentric coordinates of the point in it (weights of its vertices x, y, z).
-struct UvLocation {
-  uint32_t triangle = 0;
-  glm::dvec3 barycentric{0.0};
-};
-
 struct Proxy {
   Mesh mesh;                              // the proxy M_i (survivors' original positions)
   std::vector<glm::dvec2> uv;             // P_i: one uv per proxy vertex (the survivor's uv)
   std::vector<uint32_t> original_vertex;  // per proxy vertex: its index in the original mesh
   std::array<uint32_t, 4> corners{};      // proxy vertices at (0,0), (1,0), (1,1), (0,1)
-  // Per original vertex: its uv's location in the proxy's uv triangulation (when located).
-  std::vector<UvLocation> locations;
-  uint32_t located_by_fallback = 0;  // locations found only by the nearest-triangle fallback
   // Checks of the result:
   int flipped = 0;               // proxy triangles with signed uv area <= 0
   double uv_area_sum = 0.0;      // sum of signed proxy uv areas (1 when it tiles the square)
   uint32_t target_vertices = 0;  // the target the decimation aimed at
-  double ms = 0.0;               // wall time of the decimation (without locating)
-  double locate_ms = 0.0;        // wall time of locating the original vertices
+  double ms = 0.0;               // wall time of the decimation
 };
 
 // Builds the proxy of `mesh` with parameterization `param` (from parameterize(mesh)).

@@ -8,7 +8,9 @@
 // before (relaxation iterations move points a little). gather: a per-vertex
 // vec4 attribute interpolated at located points. Each has a CPU reference
 // (same float arithmetic as the GLSL) and a GPU kernel
-// (shaders/sampling_locate.comp, shaders/sampling_gather.comp).
+// (shaders/sampling_locate.comp, shaders/sampling_gather.comp). This is the
+// pipeline's one point location: float, because the relaxation re-locates every
+// sample it moves inside its GPU kernels and the CPU reference must match them.
 #pragma once
 
 #include <cstdint>

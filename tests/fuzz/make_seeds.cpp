@@ -274,12 +274,6 @@ void prepare_cache_seeds(const fs::path& dir) {
   proxy.corners = {0, 1, 2, 3};
   proxy.uv_area_sum = 1.0;
   proxy.target_vertices = 4;
-  for (const auto& uv : param.uv) {
-    meshwave::UvLocation l;
-    l.triangle = uv.x >= uv.y ? 0 : 1;
-    l.barycentric = {1.0 / 3, 1.0 / 3, 1.0 / 3};
-    proxy.locations.push_back(l);
-  }
   meshwave::sampling::GridSamples grid;
   grid.key = "mode=adaptive;N=2;fuzz";
   grid.resolution = 2;
