@@ -86,8 +86,8 @@ enum class BindingKind : uint8_t {
   uniform_texel_buffer,  // GLSL `uniform samplerBuffer` read with texelFetch: read-only,
                          // a typed view (e.g. R32G32B32A32_SFLOAT). On llvmpipe a
                          // texelFetch with a per-invocation address is a vector gather,
-                         // while a storage-buffer load is a per-lane loop: 2-3x cheaper
-                         // per element (measured, docs/BENCHMARKS.md "GPU core").
+                         // while a storage-buffer load is a per-lane loop: cheaper per
+                         // element (docs/BENCHMARKS.md "GPU core" measures by how much).
 };
 
 // A compute pipeline over descriptor bindings 0..n-1 of set 0 (all storage

@@ -25,10 +25,11 @@ namespace meshwave {
 enum class ProxyDriver {
   lazy_queue,  // our loop over the OpenMesh mesh: the same quadric cost and uv guard, a lazy
                // 4-ary priority queue whose entries are lower bounds, legality tested only when
-               // an entry reaches the top (about 1.2 tests per collapse), each vertex's cheapest
-               // collapse kept up to date incrementally (after v0 -> v1 a neighbour compares
-               // its cheapest with its new collapse into v1), OpenMesh's collapse steps on the
-               // kernel's arrays, no garbage collection of the whole mesh (default)
+               // an entry reaches the top (docs/BENCHMARKS.md "Proxy" counts the tests), each
+               // vertex's cheapest collapse kept up to date incrementally (after v0 -> v1 a
+               // neighbour compares its cheapest with its new collapse into v1), OpenMesh's
+               // collapse steps on the kernel's arrays, no garbage collection of the whole mesh
+               // (default)
   openmesh,    // OpenMesh DecimaterT + ModQuadricT + ModUvGuard (the reference)
 };
 

@@ -5,16 +5,15 @@
 //
 // The finest level's criterion measures M_R with chord quads of about 1/N of
 // the square. A coarse cell covers many such quads; its chord quad through 4
-// far-apart corners misses the surface that folds in between (SheenCloth at
-// 16^2: patch area 1.46x the chord area, varying by 22% where the chords vary
-// by 5%), so a coarse level relaxed on chords starts the next level far from
-// uniform. The coarse levels instead use sigma, the 3D area per unit uv area
-// of S as the finest regular grid sees it: texel (i, j) of the (N-1)^2 raster
-// is the chord-quad area of the regular N x N grid's cell (i, j) over its uv
-// area. A level of side n box-averages it onto 2k(n-1) texels and estimates a
-// cell's patch area as its uv area times the mean of sigma sampled
-// bilinearly at k x k points of the cell — smooth in the corners' positions
-// and consistent with what the finest level measures.
+// far-apart corners misses the surface that folds in between (docs/SAMPLING.md
+// "Convergence" measures by how much), so a coarse level relaxed on chords
+// starts the next level far from uniform. The coarse levels instead use sigma,
+// the 3D area per unit uv area of S as the finest regular grid sees it: texel
+// (i, j) of the (N-1)^2 raster is the chord-quad area of the regular N x N
+// grid's cell (i, j) over its uv area. A level of side n box-averages it onto
+// 2k(n-1) texels and estimates a cell's patch area as its uv area times the
+// mean of sigma sampled bilinearly at k x k points of the cell — smooth in the
+// corners' positions and consistent with what the finest level measures.
 #pragma once
 
 #include <cstdint>

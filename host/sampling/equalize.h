@@ -3,8 +3,8 @@
 //
 // The relaxation (relax.h) moves each sample towards a weighted mean of its four
 // neighbours. It removes a density error a few cells wide in a few steps, one that spans the
-// square in O(N^2) steps: at N = 256 on a scan with ears it ended on its cap
-// (mannequin-devil: 0.027). The flow corrects the whole error at once.
+// square in O(N^2) steps: at working resolutions it ends on its cap on a scan with ears
+// (docs/SAMPLING.md "The flow"). The flow corrects the whole error at once.
 //
 // The grid is a map Phi from the index square (node i at xi_i = i / (N-1)) to uv, piecewise
 // linear over the grid's triangles (diagonal (x,y)-(x+1,y+1)). Let a(xi) be the surface area
@@ -18,7 +18,7 @@
 // re-measures. The map runs coarse to fine (32, 64, ..., N nodes, each level measured on the
 // N x N lattice, so a coarse map already equalizes what the finest grid will measure); the
 // finest level's later rounds take a damped step (the surface answers a move more strongly
-// than the piecewise-linear map predicts: undamped, mannequin-devil stalled at 0.0077).
+// than the piecewise-linear map predicts: undamped rounds stall, docs/SAMPLING.md "The flow").
 // Fold-free by construction: the flow of a Lipschitz field is a bijection that keeps the
 // square's sides (zero normal velocity), and a round whose discrete grid folds anyway is
 // retried with g moved halfway towards 1 (never kept folded). Where g spans decades (a cut
@@ -47,28 +47,26 @@ struct EqualizeOptions {
   uint32_t max_rounds = 8;
   // A round whose full field folds at every step or does not lower the criterion is retried
   // with g clipped (flow_field) to [1/(2 clip), 2 clip], then to [1/clip, clip]: where
-  // the surface is stretched thousands of times (a cut closed surface: the bunny's g spans
-  // 0.006..113 at N = 256) the whole map in one round folds, and its halvings made it worse.
-  // 0: never clipped (the default: with clipping on, mushroom and mannequin-devil lost rounds at
-  // the coarse levels and SimpleSparseAccessor at 128 did not reach the criterion).
+  // the surface is stretched thousands of times (a cut closed surface) the whole map in one
+  // round folds, and its halvings made it worse. 0: never clipped (the default: with clipping
+  // on, other discs lost rounds and missed the criterion; docs/SAMPLING.md "Hard surfaces").
   double round_clip = 0.0;
   // Where the flow does not reach epsilon, a second pass runs whose levels may turn "hard": a
   // level where a round's full field folds at its first step while g = a / mean(a) exceeds
-  // hard_g on the N x N lattice (a surface stretched thousands of times, a cut closed scan: the
-  // cut bunny's g reaches 30 at N = 128 and 113 at N = 256; its damped rounds,
-  // g -> 1 + alpha (g - 1), still span decades and fold or gain little), and the levels after
-  // it. (The first pass is cut short at a coarse level that keeps no round where a level would
-  // turn hard.) A hard level's rounds first try g clipped to [1/c, c] (flow_field: every cell
-  // moves towards 1, none past it), c = fold_clip at first, doubled after each round it helped
-  // (at most max_fold_clip); then the full field; then square roots of c down to
-  // min_fold_clip; each step halved while it does not help. A hard coarse level keeps a round
-  // that lowers the log-spread of g (the criterion, on the density, is ruled there by the few
-  // smallest cells), and runs up to max_hard_rounds rounds (instead of coarse_rounds,
-  // max_rounds) while each one gains min_gain. fold_clip 0 (the default): no second pass.
-  // Opt-in (8 converges the cut bunny at N = 128 and 256): the equal-area grid it gives has
-  // cells far longer than wide where the map was squeezed, and the filters then roughen the
-  // surface there (bunny, smooth-details=2 at N = 256: roughness x1.39, streaks at the ears'
-  // bases, against x1.09 on the relaxation's grid that ends at 0.051; docs/SAMPLING.md).
+  // hard_g on the N x N lattice (a surface stretched thousands of times, a cut closed scan,
+  // whose damped rounds, g -> 1 + alpha (g - 1), still span decades and fold or gain little;
+  // docs/SAMPLING.md "Hard surfaces"), and the levels after it. (The first pass is cut short
+  // at a coarse level that keeps no round where a level would turn hard.) A hard level's
+  // rounds first try g clipped to [1/c, c] (flow_field: every cell moves towards 1, none past
+  // it), c = fold_clip at first, doubled after each round it helped (at most max_fold_clip);
+  // then the full field; then square roots of c down to min_fold_clip; each step halved while
+  // it does not help. A hard coarse level keeps a round that lowers the log-spread of g (the
+  // criterion, on the density, is ruled there by the few smallest cells), and runs up to
+  // max_hard_rounds rounds (instead of coarse_rounds, max_rounds) while each one gains
+  // min_gain. fold_clip 0 (the default): no second pass. Opt-in (8 converges the cut bunny at
+  // N = 128 and 256): the equal-area grid it gives has cells far longer than wide where the
+  // map was squeezed, and the filters then roughen the surface there (docs/SAMPLING.md "Hard
+  // surfaces", "Off by default").
   double hard_g = 16.0;
   double fold_clip = 0.0;
   double max_fold_clip = 64.0;

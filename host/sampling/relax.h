@@ -39,8 +39,8 @@ struct SurfaceData {
   // levels with patch_density, empty otherwise.
   AreaDensityRaster finest_area_density;
   // GPU: `index` and `vertex_values` as uploaded by the first relax_level_gpu,
-  // reused by the next levels (on lavapipe each upload allocates and zeroes
-  // ~4 MB for SheenCloth). Filled on first use; rebuilt when the context or
+  // reused by the next levels (each upload allocates and zeroes the buffers;
+  // docs/BENCHMARKS.md "Sampling"). Filled on first use; rebuilt when the context or
   // the sizes differ, so change index or vertex_values only with a reset.
   mutable std::shared_ptr<const GpuSurface> gpu_cache;
 };

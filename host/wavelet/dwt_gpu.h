@@ -29,8 +29,8 @@ namespace meshwave::wavelet {
 // records into its own recorder).
 // How the fused passes store their results: `widest` uses 64-bit stores of
 // the float bits where the device has shaderInt64 (llvmpipe stores every
-// component of every lane on its own, so this halves that work, ~15 % of a
-// transform's instructions), else vec4 stores; `vec4` always uses vec4
+// component of every lane on its own, so this halves that work; docs/BENCHMARKS.md
+// "Wavelet transform"), else vec4 stores; `vec4` always uses vec4
 // stores. Both give bit-identical results.
 enum class GpuStores { widest, vec4 };
 
