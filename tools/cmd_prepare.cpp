@@ -19,6 +19,7 @@
 #include "host/pipeline/prepare_cache.h"
 #include "host/proxy/param_plot.h"
 #include "host/proxy/proxy.h"
+#include "host/sampling/sample.h"
 #include "tools/cli.h"
 #include "tools/edit_common.h"
 
@@ -66,9 +67,6 @@ int run_prepare(const Args& args) {
         progress("prepare", "warning: " + std::to_string(p.param.flipped) +
                                 " triangles have non-positive uv area with " + to_string(p.param.method) +
                                 " weights (the map is not bijective)");
-      if (p.proxy.located_by_fallback > 0)
-        progress("prepare", "warning: " + std::to_string(p.proxy.located_by_fallback) +
-                                " vertices were located in the proxy by the nearest-triangle fallback");
     }
   }
 
@@ -172,9 +170,7 @@ int run_prepare(const Args& args) {
                     {"flipped", proxy.flipped},
                     {"target_vertices", proxy.target_vertices},
                     {"uv_area_sum", proxy.uv_area_sum},
-                    {"located_by_fallback", proxy.located_by_fallback},
-                    {"ms", proxy.ms},
-                    {"locate_ms", proxy.locate_ms}};
+                    {"ms", proxy.ms}};
   }
   out["files"] = {{"proxy", one ? (dir / "proxy.glb").string() : dir.string() + "/proxy_mesh<I>.glb"},
                   {"proxy_vertices", (dir / "proxy_vertices.json").string()},
