@@ -44,6 +44,13 @@ target_link_libraries(proxy_shared_data_test PRIVATE meshwave_io)
 target_link_libraries(sampling_equalize_test PRIVATE meshwave_pipeline)
 target_link_libraries(sampling_realdata_test PRIVATE meshwave_pipeline)
 
+# The module graph of docs/ARCHITECTURE.md: every #include within the
+# dependencies of its module (tools/check_layout.py), and a breach refused.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME layout COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.py -v)
+endif()
+
 # The Python module (python/): its results against the CLI's on the same
 # inputs, and its errors (tests/python_module_test.py). Two entries, so ctest
 # -j2 runs them side by side.

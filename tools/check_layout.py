@@ -28,10 +28,10 @@ ALLOWED = {
     "wavelet": ["gpu", "plot"],
     "synth": ["gpu"],
     "fourier": ["wavelet", "synth"],
-    "render": ["mesh", "gpu", "plot"],
+    "render": ["mesh", "io", "gpu", "plot"],
     "pipeline": ["io", "fourier", "synth", "proxy", "sampling", "wavelet", "generate"],
     "api": ["pipeline"],
-    "cli": ["pipeline", "render"],
+    "cli": ["pipeline", "render", "bench"],
     "bench": ["cli"],
 }
 

@@ -5,7 +5,7 @@
 namespace meshwave {
 
 const char* to_string(Backend backend) {
-  return backend == Backend::cpu ? "cpu" : "gpu";
+  return name_of<Backend>(kBackendNames, backend);
 }
 
 }  // namespace meshwave

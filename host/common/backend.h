@@ -4,11 +4,13 @@
 
 #include <string>
 
+#include "host/common/enum_names.h"
+
 namespace meshwave {
 
 enum class Backend { cpu, gpu };
 
-// "cpu" or "gpu"; throws UsageError naming the valid choices otherwise.
-const char* to_string(Backend backend);
+inline constexpr EnumName<Backend> kBackendNames[] = {{Backend::gpu, "gpu"}, {Backend::cpu, "cpu"}};
+const char* to_string(Backend backend);  // its name in kBackendNames
 
 }  // namespace meshwave

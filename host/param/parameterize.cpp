@@ -509,29 +509,11 @@ glm::dvec2 perimeter_point(int side, double t) {
 }  // namespace
 
 const char* to_string(ParamMethod method) {
-  switch (method) {
-    case ParamMethod::mean_value:
-      return "meanvalue";
-    case ParamMethod::uniform:
-      return "uniform";
-    case ParamMethod::cotangent:
-      return "cotangent";
-    case ParamMethod::stretch:
-      return "stretch";
-  }
-  return "?";
+  return name_of<ParamMethod>(kParamMethodNames, method);
 }
 
 const char* to_string(ParamSolver solver) {
-  switch (solver) {
-    case ParamSolver::amg:
-      return "amg";
-    case ParamSolver::umfpack:
-      return "umfpack";
-    case ParamSolver::eigen_sparse_lu:
-      return "sparselu";
-  }
-  return "?";
+  return name_of<ParamSolver>(kParamSolverNames, solver);
 }
 
 double signed_uv_area(std::span<const glm::dvec2> uv, const glm::uvec3& t) {

@@ -31,6 +31,7 @@
 #include <string_view>
 #include <vector>
 
+#include "host/common/enum_names.h"
 #include "host/mesh/mesh.h"
 #include "host/param/amg.h"
 
@@ -43,7 +44,11 @@ enum class ParamMethod {
   cotangent,   // discrete harmonic (cot a + cot b)/2; may be negative and flip
   stretch,     // mean-value, then Yoshizawa 2004 stretch-minimizing reweighting
 };
-// "meanvalue" | "uniform" | "cotangent" | "stretch" (host/pipeline/option_names.h parses them).
+// The names a user types (host/pipeline/option_names.h parses them).
+inline constexpr EnumName<ParamMethod> kParamMethodNames[] = {{ParamMethod::mean_value, "meanvalue"},
+                                                              {ParamMethod::uniform, "uniform"},
+                                                              {ParamMethod::cotangent, "cotangent"},
+                                                              {ParamMethod::stretch, "stretch"}};
 const char* to_string(ParamMethod method);
 
 // Linear solver for the (non-symmetric) Tutte system.
@@ -56,6 +61,8 @@ enum class ParamSolver {
                     // back to UMFPACK (said on stderr and in Parameterization) when it does not
                     // converge
 };
+inline constexpr EnumName<ParamSolver> kParamSolverNames[] = {
+    {ParamSolver::amg, "amg"}, {ParamSolver::umfpack, "umfpack"}, {ParamSolver::eigen_sparse_lu, "sparselu"}};
 const char* to_string(ParamSolver solver);
 
 // Fill-reducing ordering of UMFPACK's factorization (the answer is the same to rounding).

@@ -10,6 +10,7 @@
 #include <queue>
 #include <unordered_map>
 
+#include "host/common/enum_names.h"
 #include "host/common/errors.h"
 #include "host/common/progress.h"
 #include "host/mesh/adjacency.h"
@@ -80,15 +81,10 @@ void append_part_proxy(const PreparedPart& p, Mesh& proxy, std::vector<uint32_t>
 }  // namespace
 
 const char* to_string(PartAction action) {
-  switch (action) {
-    case PartAction::edited:
-      return "edited";
-    case PartAction::follows_proxy:
-      return "follows_proxy";
-    case PartAction::not_selected:
-      return "not_selected";
-  }
-  return "?";
+  static constexpr EnumName<PartAction> kNames[] = {{PartAction::edited, "edited"},
+                                                    {PartAction::follows_proxy, "follows_proxy"},
+                                                    {PartAction::not_selected, "not_selected"}};
+  return name_of<PartAction>(kNames, action);
 }
 
 PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOptions& options) {

@@ -1,23 +1,21 @@
 #include "host/pipeline/option_names.h"
 
-#include <initializer_list>
+#include <span>
 #include <string>
-#include <utility>
 
 #include "host/common/errors.h"
 
 namespace meshwave::pipeline {
 namespace {
 
-// The value whose name is `name` among `choices` (name, value), else
-// UsageError "unknown <what> '<name>' (choices: a, b, c)".
-template <typename T>
-T parse_choice(std::string_view what, std::string_view name,
-               std::initializer_list<std::pair<std::string_view, T>> choices) {
+// The value whose name is `name` in `names`, else UsageError
+// "unknown <what> '<name>' (choices: a, b, c)".
+template <typename E>
+E parse_choice(std::string_view what, std::string_view name, std::span<const EnumName<E>> names) {
   std::string listed;
-  for (const auto& [choice, value] : choices) {
-    if (name == choice) return value;
-    listed += (listed.empty() ? "" : ", ") + std::string(choice);
+  for (const EnumName<E>& choice : names) {
+    if (name == choice.name) return choice.value;
+    listed += (listed.empty() ? "" : ", ") + std::string(choice.name);
   }
   throw UsageError("unknown " + std::string(what) + " '" + std::string(name) + "' (choices: " + listed + ")");
 }
@@ -25,65 +23,40 @@ T parse_choice(std::string_view what, std::string_view name,
 }  // namespace
 
 Backend parse_backend(std::string_view name) {
-  return parse_choice<Backend>("backend", name, {{"gpu", Backend::gpu}, {"cpu", Backend::cpu}});
+  return parse_choice<Backend>("backend", name, kBackendNames);
 }
 
 sampling::SamplingMode parse_sampling_mode(std::string_view name) {
-  using sampling::SamplingMode;
-  return parse_choice<SamplingMode>("sampling mode", name,
-                                    {{"regular", SamplingMode::regular},
-                                     {"zhou", SamplingMode::zhou},
-                                     {"adaptive", SamplingMode::adaptive},
-                                     {"adaptive-literal", SamplingMode::adaptive_literal}});
+  return parse_choice<sampling::SamplingMode>("sampling mode", name, sampling::kSamplingModeNames);
 }
 
 ParamMethod parse_param_method(std::string_view name) {
   if (name == "mean_value" || name == "mean-value") return ParamMethod::mean_value;
-  return parse_choice<ParamMethod>("parameterization method", name,
-                                   {{"meanvalue", ParamMethod::mean_value},
-                                    {"uniform", ParamMethod::uniform},
-                                    {"cotangent", ParamMethod::cotangent},
-                                    {"stretch", ParamMethod::stretch}});
+  return parse_choice<ParamMethod>("parameterization method", name, kParamMethodNames);
 }
 
 ParamSolver parse_param_solver(std::string_view name) {
-  return parse_choice<ParamSolver>("solver", name,
-                                   {{"amg", ParamSolver::amg},
-                                    {"umfpack", ParamSolver::umfpack},
-                                    {"sparselu", ParamSolver::eigen_sparse_lu}});
+  return parse_choice<ParamSolver>("solver", name, kParamSolverNames);
 }
 
 wavelet::Family parse_family(std::string_view name) {
-  using wavelet::Family;
-  return parse_choice<Family>("wavelet family", name,
-                              {{"haar", Family::haar},
-                               {"db2", Family::db2},
-                               {"db3", Family::db3},
-                               {"db4", Family::db4},
-                               {"cdf97", Family::cdf97}});
+  return parse_choice<wavelet::Family>("wavelet family", name, wavelet::kFamilyNames);
 }
 
 wavelet::Mode parse_mode(std::string_view name) {
-  using wavelet::Mode;
-  return parse_choice<Mode>("wavelet mode", name,
-                            {{"periodization", Mode::periodization}, {"symmetric", Mode::symmetric}});
+  return parse_choice<wavelet::Mode>("wavelet mode", name, wavelet::kModeNames);
 }
 
 EditFrames parse_edit_frames(std::string_view name) {
-  return parse_choice<EditFrames>("frames", name,
-                                  {{"world", EditFrames::world}, {"local", EditFrames::local}});
+  return parse_choice<EditFrames>("frames", name, kEditFramesNames);
 }
 
 DetailTransform parse_detail_transform(std::string_view name) {
-  return parse_choice<DetailTransform>(
-      "detail transform", name,
-      {{"wavelet", DetailTransform::wavelet}, {"fourier", DetailTransform::fourier}});
+  return parse_choice<DetailTransform>("detail transform", name, kDetailTransformNames);
 }
 
 DetailFrames parse_detail_frames(std::string_view name) {
-  return parse_choice<DetailFrames>(
-      "detail frames", name,
-      {{"normal", DetailFrames::normal}, {"local", DetailFrames::local}, {"world", DetailFrames::world}});
+  return parse_choice<DetailFrames>("detail frames", name, kDetailFramesNames);
 }
 
 }  // namespace meshwave::pipeline

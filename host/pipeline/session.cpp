@@ -59,7 +59,7 @@ struct EditSession::GpuState {
 };
 
 const char* to_string(EditFrames frames) {
-  return frames == EditFrames::local ? "local" : "world";
+  return name_of<EditFrames>(kEditFramesNames, frames);
 }
 
 struct EditSession::CpuState {

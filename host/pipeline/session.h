@@ -47,6 +47,7 @@
 
 #include "gltf_io/asset.h"
 #include "host/common/backend.h"
+#include "host/common/enum_names.h"
 #include "host/mesh/mesh.h"
 #include "host/mesh/vertex_rotations.h"
 #include "host/param/parameterize.h"
@@ -65,7 +66,9 @@ enum class EditFrames {
   local,  // details carried in the local frames of the lowpass proxy surface: a rigid motion of
           // the proxy is the same rigid motion of the mesh (docs/FILTERS.md "Frames")
 };
-const char* to_string(EditFrames frames);  // "world" | "local" (option_names.h parses them)
+inline constexpr EnumName<EditFrames> kEditFramesNames[] = {{EditFrames::world, "world"},
+                                                            {EditFrames::local, "local"}};
+const char* to_string(EditFrames frames);  // its name in kEditFramesNames (option_names.h parses them)
 
 struct SessionOptions {
   ParameterizeOptions param{};                   // step 1 (when the session parameterizes itself)

@@ -87,19 +87,11 @@ bool frame_at(const std::vector<glm::dvec3>& low, int n, int x, int y, glm::dvec
 }  // namespace
 
 const char* to_string(DetailFrames frames) {
-  switch (frames) {
-    case DetailFrames::normal:
-      return "normal";
-    case DetailFrames::local:
-      return "local";
-    case DetailFrames::world:
-      return "world";
-  }
-  return "?";
+  return name_of<DetailFrames>(kDetailFramesNames, frames);
 }
 
 const char* to_string(DetailTransform transform) {
-  return transform == DetailTransform::fourier ? "fourier" : "wavelet";
+  return name_of<DetailTransform>(kDetailTransformNames, transform);
 }
 
 TransferResult transfer_details(const Mesh& base, const Mesh& detail, const TransferOptions& options) {

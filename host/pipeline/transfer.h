@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "host/common/backend.h"
+#include "host/common/enum_names.h"
 #include "host/mesh/mesh.h"
 #include "host/param/parameterize.h"
 #include "host/pipeline/fold_repair.h"
@@ -47,14 +48,18 @@ enum class DetailFrames {
   local,   // detail vectors in the tangent frame of each lowpass surface, tangential part included
   world,   // detail vectors added in xyz as they are
 };
-const char* to_string(DetailFrames frames);
+inline constexpr EnumName<DetailFrames> kDetailFramesNames[] = {
+    {DetailFrames::normal, "normal"}, {DetailFrames::local, "local"}, {DetailFrames::world, "world"}};
+const char* to_string(DetailFrames frames);  // its name in kDetailFramesNames
 
 // Where the detail is separated from the shape.
 enum class DetailTransform {
   wavelet,  // the K finest wavelet levels (default; paper §4)
   fourier,  // the K finest dyadic frequency levels of a 2D DFT (the paper's Fig. 6d comparison)
 };
-const char* to_string(DetailTransform transform);  // "wavelet" | "fourier" (option_names.h parses them)
+inline constexpr EnumName<DetailTransform> kDetailTransformNames[] = {{DetailTransform::wavelet, "wavelet"},
+                                                                      {DetailTransform::fourier, "fourier"}};
+const char* to_string(DetailTransform transform);  // its name in kDetailTransformNames
 
 struct TransferOptions {
   ParameterizeOptions base{};                  // parameterization of the base B (set corners to match A's)

@@ -68,17 +68,7 @@ std::vector<Location> upsample_hints(const std::vector<Location>& coarse, uint32
 }  // namespace
 
 const char* to_string(SamplingMode mode) {
-  switch (mode) {
-    case SamplingMode::regular:
-      return "regular";
-    case SamplingMode::zhou:
-      return "zhou";
-    case SamplingMode::adaptive:
-      return "adaptive";
-    case SamplingMode::adaptive_literal:
-      return "adaptive-literal";
-  }
-  return "?";
+  return name_of<SamplingMode>(kSamplingModeNames, mode);
 }
 
 const char* to_string(LevelMethod method) {

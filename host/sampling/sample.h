@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "host/common/backend.h"
+#include "host/common/enum_names.h"
 #include "host/sampling/equalize.h"
 #include "host/sampling/locate.h"
 #include "host/sampling/relax.h"
@@ -34,7 +35,12 @@ namespace meshwave::sampling {
 
 enum class SamplingMode { regular, zhou, adaptive, adaptive_literal };
 
-// The name a user types for the mode (host/pipeline/option_names.h parses it).
+// The names a user types for the modes (host/pipeline/option_names.h parses them).
+inline constexpr EnumName<SamplingMode> kSamplingModeNames[] = {
+    {SamplingMode::regular, "regular"},
+    {SamplingMode::zhou, "zhou"},
+    {SamplingMode::adaptive, "adaptive"},
+    {SamplingMode::adaptive_literal, "adaptive-literal"}};
 const char* to_string(SamplingMode mode);
 
 // The surface to sample: a planar parameterization (uv per vertex in

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "host/common/enum_names.h"
 #include "host/common/errors.h"
 
 namespace meshwave::sampling {
@@ -24,19 +25,12 @@ TestSurface parse_test_surface(const std::string& name) {
 }
 
 const char* to_string(TestSurface surface) {
-  switch (surface) {
-    case TestSurface::bump:
-      return "bump";
-    case TestSurface::cap:
-      return "cap";
-    case TestSurface::corner_refined:
-      return "corner-refined";
-    case TestSurface::strip:
-      return "strip";
-    case TestSurface::bumpy:
-      return "bumpy";
-  }
-  return "?";
+  static constexpr EnumName<TestSurface> kNames[] = {{TestSurface::bump, "bump"},
+                                                     {TestSurface::cap, "cap"},
+                                                     {TestSurface::corner_refined, "corner-refined"},
+                                                     {TestSurface::strip, "strip"},
+                                                     {TestSurface::bumpy, "bumpy"}};
+  return name_of<TestSurface>(kNames, surface);
 }
 
 SampledSurface make_test_surface(TestSurface kind, uint32_t side, uint64_t seed, double jitter) {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "host/common/enum_names.h"
 #include "host/common/errors.h"
 
 namespace meshwave::wavelet {
@@ -30,16 +31,6 @@ constexpr double kK = 1.230174104914001;
 // (PyWavelets' bior4.4 up to the sign of the highpass).
 const double kLowScale = std::sqrt(2.0) / kK;
 const double kHighScale = kK / std::sqrt(2.0);
-
-struct FamilyInfo {
-  Family family;
-  const char* name;
-};
-constexpr FamilyInfo kFamilies[] = {{Family::haar, "haar"},
-                                    {Family::db2, "db2"},
-                                    {Family::db3, "db3"},
-                                    {Family::db4, "db4"},
-                                    {Family::cdf97, "cdf97"}};
 
 // Orthogonal periodized convolution, PyWavelets' indexing: low[k] =
 // sum_j h[j] x[(2k + F/2 - j) mod n]; the inverse is the transpose.
@@ -140,13 +131,11 @@ void check_sizes(std::size_t a, std::size_t b, int resolution, const char* what)
 }  // namespace
 
 const char* to_string(Family family) {
-  for (const auto& f : kFamilies)
-    if (family == f.family) return f.name;
-  return "?";
+  return name_of<Family>(kFamilyNames, family);
 }
 
 const char* to_string(Mode mode) {
-  return mode == Mode::periodization ? "periodization" : "symmetric";
+  return name_of<Mode>(kModeNames, mode);
 }
 
 bool supports(Family family, Mode mode) {
@@ -158,17 +147,9 @@ Mode default_mode(Family family) {
 }
 
 const char* to_string(Band band) {
-  switch (band) {
-    case Band::LL:
-      return "LL";
-    case Band::HL:
-      return "HL";
-    case Band::LH:
-      return "LH";
-    case Band::HH:
-      return "HH";
-  }
-  return "?";
+  static constexpr EnumName<Band> kNames[] = {
+      {Band::LL, "LL"}, {Band::HL, "HL"}, {Band::LH, "LH"}, {Band::HH, "HH"}};
+  return name_of<Band>(kNames, band);
 }
 
 int resolve_levels(int resolution, const DwtOptions& options) {

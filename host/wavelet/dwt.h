@@ -27,11 +27,21 @@
 #include <string>
 #include <vector>
 
+#include "host/common/enum_names.h"
+
 namespace meshwave::wavelet {
 
 enum class Family { haar, db2, db3, db4, cdf97 };
 enum class Mode { periodization, symmetric };
 
+// The names a user types (host/pipeline/option_names.h parses them).
+inline constexpr EnumName<Family> kFamilyNames[] = {{Family::haar, "haar"},
+                                                    {Family::db2, "db2"},
+                                                    {Family::db3, "db3"},
+                                                    {Family::db4, "db4"},
+                                                    {Family::cdf97, "cdf97"}};
+inline constexpr EnumName<Mode> kModeNames[] = {{Mode::periodization, "periodization"},
+                                                {Mode::symmetric, "symmetric"}};
 const char* to_string(Family family);
 const char* to_string(Mode mode);
 // Modes a family supports: periodization always; symmetric for cdf97 and haar.

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <string>
 
+#include "host/common/enum_names.h"
 #include "host/common/errors.h"
 #include "host/wavelet/dwt_gpu.h"
 #include "host/wavelet/signal_gpu_structs.h"
@@ -300,15 +301,10 @@ void coons_residual_gpu(gpu::Context& context, std::span<float> residual, std::s
 }
 
 const char* to_string(BoundaryHandling boundary) {
-  switch (boundary) {
-    case BoundaryHandling::odd_extension:
-      return "odd";
-    case BoundaryHandling::coons_residual:
-      return "coons";
-    case BoundaryHandling::none:
-      return "none";
-  }
-  return "?";
+  static constexpr EnumName<BoundaryHandling> kNames[] = {{BoundaryHandling::odd_extension, "odd"},
+                                                          {BoundaryHandling::coons_residual, "coons"},
+                                                          {BoundaryHandling::none, "none"}};
+  return name_of<BoundaryHandling>(kNames, boundary);
 }
 
 BoundaryHandling parse_boundary_handling(const std::string& name) {
