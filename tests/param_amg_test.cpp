@@ -21,7 +21,7 @@
 #include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
-namespace meshwave {
+namespace meshwave::param {
 namespace {
 
 struct Named {
@@ -55,11 +55,11 @@ std::pair<double, size_t> max_uv_difference(const Parameterization& a, const Par
 TEST(Amg, MatchesUmfpackOnEveryDiscKind) {
   for (const Named& d : discs()) {
     ParameterizeOptions amg, lu;
-    amg.solver = ParamSolver::amg;
-    lu.solver = ParamSolver::umfpack;
+    amg.solver = Solver::amg;
+    lu.solver = Solver::umfpack;
     const Parameterization pa = parameterize(d.mesh, amg), pl = parameterize(d.mesh, lu);
     test::expect_valid_square_map(d.mesh, pa, d.name);
-    EXPECT_EQ(pa.solver, ParamSolver::amg) << d.name << ": fell back to UMFPACK";
+    EXPECT_EQ(pa.solver, Solver::amg) << d.name << ": fell back to UMFPACK";
     EXPECT_FALSE(pa.solver_fell_back) << d.name;
     EXPECT_GT(pa.solver_iterations, 0) << d.name;
     EXPECT_LE(pa.solver_iterations, 30) << d.name;
@@ -71,13 +71,13 @@ TEST(Amg, MatchesUmfpackOnEveryDiscKind) {
 
 TEST(Amg, StretchAndUniformMatchUmfpack) {
   const Mesh mesh = generate::bumpy_disc(24, 150, 8, 5);
-  for (ParamMethod method : {ParamMethod::stretch, ParamMethod::uniform}) {
+  for (Method method : {Method::stretch, Method::uniform}) {
     ParameterizeOptions amg, lu;
     amg.method = lu.method = method;
-    amg.solver = ParamSolver::amg;
-    lu.solver = ParamSolver::umfpack;
+    amg.solver = Solver::amg;
+    lu.solver = Solver::umfpack;
     const Parameterization pa = parameterize(mesh, amg), pl = parameterize(mesh, lu);
-    EXPECT_EQ(pa.solver, ParamSolver::amg) << to_string(method);
+    EXPECT_EQ(pa.solver, Solver::amg) << to_string(method);
     EXPECT_EQ(pa.stretch_rounds, pl.stretch_rounds) << to_string(method);
     const auto [diff, at] = max_uv_difference(pa, pl);
     EXPECT_LE(diff, 1e-9) << to_string(method) << ": vertex " << at;
@@ -87,12 +87,12 @@ TEST(Amg, StretchAndUniformMatchUmfpack) {
 TEST(Amg, TooFewIterationsFallsBackToUmfpack) {
   const Mesh mesh = generate::sliver_disc(30, 190, 60, 7);
   ParameterizeOptions amg, lu;
-  amg.solver = ParamSolver::amg;
+  amg.solver = Solver::amg;
   amg.amg.max_iterations = 1;
-  lu.solver = ParamSolver::umfpack;
+  lu.solver = Solver::umfpack;
   const Parameterization pa = parameterize(mesh, amg), pl = parameterize(mesh, lu);
   EXPECT_TRUE(pa.solver_fell_back);
-  EXPECT_EQ(pa.solver, ParamSolver::umfpack);
+  EXPECT_EQ(pa.solver, Solver::umfpack);
   EXPECT_EQ(pa.solver_iterations, 1);
   EXPECT_LE(pa.residual, 1e-12);
   EXPECT_LE(max_uv_difference(pa, pl).first, 1e-12);
@@ -103,9 +103,9 @@ TEST(Amg, CotangentAnswersAsUmfpackDoes) {
   // the answer is UMFPACK's.
   const Mesh mesh = generate::sliver_disc(20, 120, 40, 3);
   ParameterizeOptions amg, lu;
-  amg.method = lu.method = ParamMethod::cotangent;
-  amg.solver = ParamSolver::amg;
-  lu.solver = ParamSolver::umfpack;
+  amg.method = lu.method = Method::cotangent;
+  amg.solver = Solver::amg;
+  lu.solver = Solver::umfpack;
   const Parameterization pa = parameterize(mesh, amg), pl = parameterize(mesh, lu);
   EXPECT_LE(pa.residual, 1e-12);
   EXPECT_LE(max_uv_difference(pa, pl).first, 1e-9);
@@ -285,4 +285,4 @@ TEST(Amg, RejectsBadInput) {
 }
 
 }  // namespace
-}  // namespace meshwave
+}  // namespace meshwave::param

@@ -10,10 +10,8 @@
 #include "host/param/huge_pages.h"
 #include "tests/support/test_support.h"
 
-namespace meshwave {
+namespace meshwave::param {
 namespace {
-
-namespace pm = param_memory;
 
 // Fills `bytes` bytes with a seeded pattern; checks a prefix against the same pattern.
 void fill(void* p, size_t bytes, uint32_t seed) {
@@ -30,29 +28,29 @@ size_t first_mismatch(const void* p, size_t bytes, uint32_t seed) {
 }
 
 TEST(HugePages, AllocateIsAlignedAndWritable) {
-  for (size_t bytes : {size_t(1), size_t(1000), pm::kHugeBlockBytes - 1, pm::kHugeBlockBytes, size_t(5) << 20,
-                       (size_t(2) << 20) - 64}) {
-    void* p = pm::allocate(bytes);
+  for (size_t bytes : {size_t(1), size_t(1000), memory::kHugeBlockBytes - 1, memory::kHugeBlockBytes,
+                       size_t(5) << 20, (size_t(2) << 20) - 64}) {
+    void* p = memory::allocate(bytes);
     ASSERT_NE(p, nullptr) << bytes;
     EXPECT_EQ(reinterpret_cast<uintptr_t>(p) % 64, 0u) << bytes;
     fill(p, bytes, test::seed(7));
     EXPECT_EQ(first_mismatch(p, bytes, test::seed(7)), SIZE_MAX) << bytes;
-    pm::release(p);
+    memory::release(p);
   }
-  pm::release(nullptr);  // like free(nullptr)
+  memory::release(nullptr);  // like free(nullptr)
 }
 
 TEST(HugePages, AllocateZeroedIsZero) {
   for (size_t count : {size_t(10), size_t(300000)}) {  // below and above the threshold
-    auto* p = static_cast<const double*>(pm::allocate_zeroed(count, sizeof(double)));
+    auto* p = static_cast<const double*>(memory::allocate_zeroed(count, sizeof(double)));
     ASSERT_NE(p, nullptr);
     size_t nonzero = SIZE_MAX;
     for (size_t i = 0; i < count && nonzero == SIZE_MAX; ++i)
       if (p[i] != 0.0) nonzero = i;
     EXPECT_EQ(nonzero, SIZE_MAX) << count << " doubles: first nonzero index";
-    pm::release(const_cast<double*>(p));
+    memory::release(const_cast<double*>(p));
   }
-  EXPECT_EQ(pm::allocate_zeroed(SIZE_MAX / 2, 4), nullptr);  // count * size overflows
+  EXPECT_EQ(memory::allocate_zeroed(SIZE_MAX / 2, 4), nullptr);  // count * size overflows
 }
 
 TEST(HugePages, ReallocateKeepsContentsAcrossTheThreshold) {
@@ -60,10 +58,10 @@ TEST(HugePages, ReallocateKeepsContentsAcrossTheThreshold) {
   // common prefix, as realloc does.
   const size_t steps[] = {100, 5000, size_t(3) << 20, size_t(9) << 20, size_t(1) << 21, 2000};
   size_t bytes = 64;
-  void* p = pm::allocate(bytes);
+  void* p = memory::allocate(bytes);
   fill(p, bytes, test::seed(1));
   for (size_t next : steps) {
-    void* q = pm::reallocate(p, next);
+    void* q = memory::reallocate(p, next);
     ASSERT_NE(q, nullptr) << next;
     const size_t kept = std::min(bytes, next);
     EXPECT_EQ(first_mismatch(q, kept, test::seed(1)), SIZE_MAX) << bytes << " -> " << next;
@@ -71,14 +69,14 @@ TEST(HugePages, ReallocateKeepsContentsAcrossTheThreshold) {
     p = q;
     bytes = next;
   }
-  pm::release(p);
-  void* fresh = pm::reallocate(nullptr, 100);  // like realloc(nullptr, n)
+  memory::release(p);
+  void* fresh = memory::reallocate(nullptr, 100);  // like realloc(nullptr, n)
   ASSERT_NE(fresh, nullptr);
-  pm::release(fresh);
+  memory::release(fresh);
 }
 
 TEST(HugePages, VectorWithTheAllocator) {
-  pm::HugeVector<double> v(500000);
+  memory::HugeVector<double> v(500000);
   for (size_t i = 0; i < v.size(); ++i) v[i] = double(i);
   v.resize(2000000, -1.0);
   EXPECT_EQ(v[499999], 499999.0);
@@ -88,4 +86,4 @@ TEST(HugePages, VectorWithTheAllocator) {
 }
 
 }  // namespace
-}  // namespace meshwave
+}  // namespace meshwave::param

@@ -12,7 +12,7 @@
 #include "host/param/parameterize.h"
 #include "tests/param_test_checks.h"
 
-namespace meshwave {
+namespace meshwave::param {
 namespace {
 
 using test::expect_valid_square_map;
@@ -51,7 +51,7 @@ TEST(Parameterize, GridMeanValueIsIdentity) {
 
 TEST(Parameterize, GeneratedDiscsAllMethodsAreValid) {
   for (const Named& d : generated_discs()) {
-    for (ParamMethod m : {ParamMethod::mean_value, ParamMethod::uniform}) {
+    for (Method m : {Method::mean_value, Method::uniform}) {
       ParameterizeOptions o;
       o.method = m;
       expect_valid_square_map(d.mesh, parameterize(d.mesh, o), std::string(d.name) + "/" + to_string(m));
@@ -64,7 +64,7 @@ TEST(Parameterize, CotangentFlipsAreCountedNotHidden) {
   // the reported count must be the true one.
   for (const Named& d : generated_discs()) {
     ParameterizeOptions o;
-    o.method = ParamMethod::cotangent;
+    o.method = Method::cotangent;
     const Parameterization p = parameterize(d.mesh, o);
     int flipped = 0;
     for (const glm::uvec3& t : d.mesh.triangles) flipped += signed_uv_area(p.uv, t) > 0.0 ? 0 : 1;
@@ -75,8 +75,8 @@ TEST(Parameterize, CotangentFlipsAreCountedNotHidden) {
 TEST(Parameterize, UmfpackAndSparseLuAgree) {
   const Mesh mesh = generate::bumpy_disc(30, 180, 10, 3);
   ParameterizeOptions a, b;
-  a.solver = ParamSolver::umfpack;  // the default is AMG (tests/param_amg_test.cpp)
-  b.solver = ParamSolver::eigen_sparse_lu;
+  a.solver = Solver::umfpack;  // the default is AMG (tests/param_amg_test.cpp)
+  b.solver = Solver::eigen_sparse_lu;
   const Parameterization pa = parameterize(mesh, a), pb = parameterize(mesh, b);
   double worst = 0.0;
   for (size_t v = 0; v < pa.uv.size(); ++v) worst = std::max(worst, glm::length(pa.uv[v] - pb.uv[v]));
@@ -89,13 +89,13 @@ TEST(Parameterize, UmfpackAndSparseLuAgree) {
 // symbolic analysis; cotangent rows are not diagonally dominant).
 TEST(Parameterize, OrderingsAndSolversAgree) {
   for (const Named& d : generated_discs()) {
-    for (ParamMethod method : {ParamMethod::mean_value, ParamMethod::cotangent, ParamMethod::stretch}) {
+    for (Method method : {Method::mean_value, Method::cotangent, Method::stretch}) {
       ParameterizeOptions amd, nd, lu;
       amd.method = nd.method = lu.method = method;
-      amd.solver = nd.solver = ParamSolver::umfpack;
-      amd.ordering = ParamOrdering::amd;
-      nd.ordering = ParamOrdering::nested_dissection;
-      lu.solver = ParamSolver::eigen_sparse_lu;
+      amd.solver = nd.solver = Solver::umfpack;
+      amd.ordering = Ordering::amd;
+      nd.ordering = Ordering::nested_dissection;
+      lu.solver = Solver::eigen_sparse_lu;
       const Parameterization pa = parameterize(d.mesh, amd), pn = parameterize(d.mesh, nd),
                              pl = parameterize(d.mesh, lu);
       double worst = 0.0;
@@ -163,7 +163,7 @@ TEST(Parameterize, GivenCornersLeavingAnEarAreRejected) {
 TEST(Parameterize, StretchDoesNotIncreaseL2Stretch) {
   for (const Mesh& mesh : {generate::spherical_cap(16, 96), generate::bump_disc(20, 120, 1.0, 0.15)}) {
     ParameterizeOptions o;
-    o.method = ParamMethod::stretch;
+    o.method = Method::stretch;
     const Parameterization p = parameterize(mesh, o);
     expect_valid_square_map(mesh, p, "stretch");
     EXPECT_GE(p.stretch_rounds, 1);
@@ -227,4 +227,4 @@ TEST(Parameterize, RejectsBadCorners) {
 }
 
 }  // namespace
-}  // namespace meshwave
+}  // namespace meshwave::param

@@ -53,13 +53,14 @@ inline UvPointLocation locate_brute_force(std::span<const glm::dvec2> uv,
 }
 
 // A valid map onto the square: no flip, area 1, corners and boundary on the square.
-inline void expect_valid_square_map(const Mesh& mesh, const Parameterization& p, const std::string& what) {
+inline void expect_valid_square_map(const Mesh& mesh, const param::Parameterization& p,
+                                    const std::string& what) {
   ASSERT_EQ(p.uv.size(), mesh.positions.size()) << what;
   int flipped = 0;
   int64_t first_flip = -1;
   double area = 0.0;
   for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const double a = signed_uv_area(p.uv, mesh.triangles[t]);
+    const double a = param::signed_uv_area(p.uv, mesh.triangles[t]);
     area += a;
     if (!(a > 0.0)) {
       if (first_flip < 0) first_flip = int64_t(t);
@@ -89,8 +90,8 @@ inline void expect_valid_square_map(const Mesh& mesh, const Parameterization& p,
 
 // A valid proxy: survivors keep uv/position, its uv triangulation tiles the square, every
 // original vertex lies in a proxy triangle, with barycentrics reproducing its uv.
-inline void expect_valid_proxy(const Mesh& mesh, const Parameterization& param, const Proxy& proxy,
-                               const std::string& what) {
+inline void expect_valid_proxy(const Mesh& mesh, const param::Parameterization& param,
+                               const proxy::Proxy& proxy, const std::string& what) {
   const size_t pn = proxy.mesh.positions.size();
   ASSERT_EQ(proxy.uv.size(), pn) << what;
   ASSERT_EQ(proxy.original_vertex.size(), pn) << what;
@@ -108,7 +109,7 @@ inline void expect_valid_proxy(const Mesh& mesh, const Parameterization& param, 
   int flipped = 0;
   double area = 0.0;
   for (size_t t = 0; t < proxy.mesh.triangles.size(); ++t) {
-    const double a = signed_uv_area(proxy.uv, proxy.mesh.triangles[t]);
+    const double a = param::signed_uv_area(proxy.uv, proxy.mesh.triangles[t]);
     area += a;
     if (!(a > 0.0)) {
       ADD_FAILURE() << what << ": proxy triangle " << t << " has uv area " << a;

@@ -53,8 +53,8 @@ TEST(OptionNames, EveryNameRoundTripsThroughToString) {
 }
 
 TEST(OptionNames, TheMeanValueMethodHasItsSpellings) {
-  EXPECT_EQ(pipeline::parse_param_method("mean_value"), ParamMethod::mean_value);
-  EXPECT_EQ(pipeline::parse_param_method("mean-value"), ParamMethod::mean_value);
+  EXPECT_EQ(pipeline::parse_param_method("mean_value"), param::Method::mean_value);
+  EXPECT_EQ(pipeline::parse_param_method("mean-value"), param::Method::mean_value);
 }
 
 // One kind of error for every option, so a typo gives exit code 2 wherever it is made

@@ -17,15 +17,15 @@ namespace {
 
 struct Prepared {
   Mesh mesh = generate::bumpy_disc(12, 80, 5, 3);
-  ParameterizeOptions param_options;
-  ProxyOptions proxy_options;
-  Parameterization param;
-  Proxy proxy;
+  param::ParameterizeOptions param_options;
+  proxy::Options proxy_options;
+  param::Parameterization param;
+  proxy::Proxy proxy;
   PrepareCacheKey key;
   Prepared() {
     proxy_options.target_vertices = 64;
-    param = parameterize(mesh, param_options);
-    proxy = build_proxy(mesh, param, proxy_options);
+    param = param::parameterize(mesh, param_options);
+    proxy = proxy::build_proxy(mesh, param, proxy_options);
     key = {0x1234abcdull, prepare_options_text(param_options, proxy_options)};
   }
 };
@@ -64,7 +64,7 @@ TEST(PrepareCache, RefusesOtherInputOptionsVersionAndCorruption) {
   PrepareCacheKey other_input = p.key;
   other_input.input_hash ^= 1;
   EXPECT_NE(error_reading(file, other_input, p.mesh).find("another input"), std::string::npos);
-  ProxyOptions more;
+  proxy::Options more;
   more.target_vertices = 100;
   PrepareCacheKey other_options{p.key.input_hash, prepare_options_text(p.param_options, more)};
   EXPECT_NE(error_reading(file, other_options, p.mesh).find("other options"), std::string::npos);
@@ -98,50 +98,51 @@ TEST(PrepareCache, RefusesOtherInputOptionsVersionAndCorruption) {
 }
 
 TEST(PrepareCache, OptionsTextCoversEveryOption) {
-  ParameterizeOptions a;
-  ProxyOptions b;
+  param::ParameterizeOptions a;
+  proxy::Options b;
   // The ordering's default belongs to host/param; the text names whichever it is.
   const std::string ordering =
-      a.ordering == ParamOrdering::amd ? ";ordering=amd" : ";ordering=nested_dissection";
+      a.ordering == param::Ordering::amd ? ";ordering=amd" : ";ordering=nested_dissection";
   // So does the default solver (host/param's too).
   const std::string solver = std::string(";solver=") + to_string(a.solver);
   EXPECT_EQ(prepare_options_text(a, b), "param=meanvalue;corners=auto;proxy_vertices=0" + solver + ordering);
   a.corners = std::array<uint32_t, 4>{1, 2, 3, 4};
-  a.method = ParamMethod::cotangent;
+  a.method = param::Method::cotangent;
   b.target_vertices = 70;
   EXPECT_EQ(prepare_options_text(a, b),
             "param=cotangent;corners=1,2,3,4;proxy_vertices=70" + solver + ordering);
   // Every option that changes the parameterization or the proxy changes the text.
-  const std::string base = prepare_options_text(ParameterizeOptions{}, ProxyOptions{});
-  std::vector<std::pair<std::string, std::pair<ParameterizeOptions, ProxyOptions>>> variants;
+  const std::string base = prepare_options_text(param::ParameterizeOptions{}, proxy::Options{});
+  std::vector<std::pair<std::string, std::pair<param::ParameterizeOptions, proxy::Options>>> variants;
   auto variant = [&](const std::string& name, auto change) {
-    ParameterizeOptions p;
-    ProxyOptions q;
+    param::ParameterizeOptions p;
+    proxy::Options q;
     change(p, q);
     variants.push_back({name, {p, q}});
   };
-  variant("method", [](auto& p, auto&) { p.method = ParamMethod::uniform; });
+  variant("method", [](auto& p, auto&) { p.method = param::Method::uniform; });
   variant("corners", [](auto& p, auto&) { p.corners = std::array<uint32_t, 4>{0, 1, 2, 3}; });
-  variant("solver", [](auto& p, auto&) { p.solver = ParamSolver::eigen_sparse_lu; });
+  variant("solver", [](auto& p, auto&) { p.solver = param::Solver::eigen_sparse_lu; });
   variant("ordering", [](auto& p, auto&) {
-    p.ordering = p.ordering == ParamOrdering::amd ? ParamOrdering::nested_dissection : ParamOrdering::amd;
+    p.ordering =
+        p.ordering == param::Ordering::amd ? param::Ordering::nested_dissection : param::Ordering::amd;
   });
   variant("stretch iterations", [](auto& p, auto&) {
-    p.method = ParamMethod::stretch;
+    p.method = param::Method::stretch;
     p.stretch_iterations = 3;
   });
   variant("proxy vertices", [](auto&, auto& q) { q.target_vertices = 12; });
   variant("min uv shape", [](auto&, auto& q) { q.min_uv_shape = 1e-6; });
-  variant("driver", [](auto&, auto& q) { q.driver = ProxyDriver::openmesh; });
+  variant("driver", [](auto&, auto& q) { q.driver = proxy::Driver::openmesh; });
   variant("uv guard", [](auto&, auto& q) { q.guard_uv = false; });
   std::set<std::string> texts = {base};
   for (const auto& [name, options] : variants) {
     const std::string text = prepare_options_text(options.first, options.second);
     EXPECT_TRUE(texts.insert(text).second) << name << " does not change the key text: " << text;
   }
-  ParameterizeOptions stretch;
-  stretch.method = ParamMethod::stretch;
-  ParameterizeOptions stretch3 = stretch;
+  param::ParameterizeOptions stretch;
+  stretch.method = param::Method::stretch;
+  param::ParameterizeOptions stretch3 = stretch;
   stretch3.stretch_iterations = 3;
   EXPECT_NE(prepare_options_text(stretch, {}), prepare_options_text(stretch3, {}));
 }

@@ -17,7 +17,7 @@
 #include "tests/param_test_checks.h"
 #include "tests/support/test_support.h"
 
-namespace meshwave {
+namespace meshwave::proxy {
 namespace {
 
 using test::expect_valid_proxy;
@@ -39,11 +39,10 @@ TEST(Proxy, GeneratedDiscsGiveValidProxies) {
       {"bumpy_disc", generate::bumpy_disc(24, 150, 8, 9), 100},
   };
   for (const Named& d : discs) {
-    const Parameterization param = parameterize(d.mesh);
-    for (ProxyDriver driver : {ProxyDriver::lazy_queue, ProxyDriver::openmesh}) {
-      const std::string what =
-          std::string(d.name) + (driver == ProxyDriver::openmesh ? "/openmesh" : "/lazy");
-      ProxyOptions o;
+    const param::Parameterization param = param::parameterize(d.mesh);
+    for (Driver driver : {Driver::lazy_queue, Driver::openmesh}) {
+      const std::string what = std::string(d.name) + (driver == Driver::openmesh ? "/openmesh" : "/lazy");
+      Options o;
       o.target_vertices = d.target;
       o.driver = driver;
       const Proxy proxy = build_proxy(d.mesh, param, o);
@@ -92,7 +91,7 @@ double rms_distance(const Mesh& mesh, const Proxy& proxy) {
 // Quadric error of a proxy: each original vertex's area-weighted plane quadric (Garland &
 // Heckbert) evaluated at the proxy vertex it went to (the vertex of largest barycentric weight
 // where its uv lies in the proxy), summed.
-double quadric_error(const Mesh& mesh, const Parameterization& param, const Proxy& proxy) {
+double quadric_error(const Mesh& mesh, const param::Parameterization& param, const Proxy& proxy) {
   std::vector<std::array<double, 10>> q(mesh.positions.size(), std::array<double, 10>{});
   for (const glm::uvec3& t : mesh.triangles) {
     const glm::dvec3 a = mesh.positions[t.x];
@@ -130,10 +129,10 @@ TEST(Proxy, LazyDriverKeepsThePlainDecimaterQuality) {
   };
   for (const Case c : {Case{30, 190, 300}, Case{30, 190, 1000}, Case{56, 350, 600}}) {
     const Mesh mesh = generate::bumpy_disc(c.rings, c.segments, 8, 4);
-    const Parameterization param = parameterize(mesh);
-    ProxyOptions lazy, plain;
+    const param::Parameterization param = param::parameterize(mesh);
+    Options lazy, plain;
     lazy.target_vertices = plain.target_vertices = c.target;
-    plain.driver = ProxyDriver::openmesh;
+    plain.driver = Driver::openmesh;
     plain.guard_uv = false;
     const Proxy a = build_proxy(mesh, param, lazy), b = build_proxy(mesh, param, plain);
     const double qa = quadric_error(mesh, param, a), qb = quadric_error(mesh, param, b);
@@ -151,7 +150,7 @@ TEST(Proxy, DefaultTargetIsOnePercentAtLeast64) {
   EXPECT_EQ(default_proxy_vertices(3000), 64u);
   EXPECT_EQ(default_proxy_vertices(50), 50u);
   const Mesh mesh = generate::bumpy_disc(40, 250, 6, 1);  // ~ 10k vertices
-  const Parameterization param = parameterize(mesh);
+  const param::Parameterization param = param::parameterize(mesh);
   const Proxy proxy = build_proxy(mesh, param);
   EXPECT_EQ(proxy.target_vertices, default_proxy_vertices(uint32_t(mesh.positions.size())));
   EXPECT_LE(proxy.mesh.positions.size(), proxy.target_vertices + 8);
@@ -160,8 +159,8 @@ TEST(Proxy, DefaultTargetIsOnePercentAtLeast64) {
 
 TEST(Proxy, FullTargetKeepsTheMesh) {
   const Mesh mesh = generate::square_grid(6);
-  const Parameterization param = parameterize(mesh);
-  ProxyOptions o;
+  const param::Parameterization param = param::parameterize(mesh);
+  Options o;
   o.target_vertices = uint32_t(mesh.positions.size());
   const Proxy proxy = build_proxy(mesh, param, o);
   EXPECT_EQ(proxy.mesh.triangles, mesh.triangles);
@@ -170,8 +169,8 @@ TEST(Proxy, FullTargetKeepsTheMesh) {
 
 TEST(Proxy, RejectsBadTargetsAndForeignParameterizations) {
   const Mesh mesh = generate::square_grid(10);
-  const Parameterization param = parameterize(mesh);
-  ProxyOptions o;
+  const param::Parameterization param = param::parameterize(mesh);
+  Options o;
   o.target_vertices = 3;
   EXPECT_THROW(build_proxy(mesh, param, o), InputError);
   o.target_vertices = 101;
@@ -181,9 +180,9 @@ TEST(Proxy, RejectsBadTargetsAndForeignParameterizations) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("[4, 100]"), std::string::npos) << e.what();
   }
-  const Parameterization other = parameterize(generate::square_grid(5));
+  const param::Parameterization other = param::parameterize(generate::square_grid(5));
   EXPECT_THROW(build_proxy(mesh, other, {}), InputError);
 }
 
 }  // namespace
-}  // namespace meshwave
+}  // namespace meshwave::proxy

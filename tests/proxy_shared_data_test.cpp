@@ -9,14 +9,14 @@
 #include "tests/param_test_checks.h"
 #include "tests/support/test_support.h"
 
-namespace meshwave {
+namespace meshwave::proxy {
 namespace {
 
 void check_file(const std::filesystem::path& path, int mesh_index, size_t expect_vertices) {
   const io::LoadedMesh loaded = io::load_mesh(path, mesh_index);
   const Mesh& mesh = loaded.mesh;
   ASSERT_EQ(mesh.positions.size(), expect_vertices) << path;
-  const Parameterization param = parameterize(mesh);
+  const param::Parameterization param = param::parameterize(mesh);
   test::expect_valid_square_map(mesh, param, path.filename().string());
   const Proxy proxy = build_proxy(mesh, param);
   test::expect_valid_proxy(mesh, param, proxy, path.filename().string() + " proxy");
@@ -60,7 +60,7 @@ TEST(SharedData, ClosedMeshIsRejectedWithTheReason) {
   MESHWAVE_SHARED_DATA_OR_SKIP(path, "bunny00.off");
   const io::LoadedMesh loaded = io::load_mesh(path, 0);
   try {
-    parameterize(loaded.mesh);
+    param::parameterize(loaded.mesh);
     FAIL() << "expected TopologyError";
   } catch (const TopologyError& e) {
     EXPECT_NE(std::string(e.what()).find("boundary"), std::string::npos) << e.what();
@@ -68,4 +68,4 @@ TEST(SharedData, ClosedMeshIsRejectedWithTheReason) {
 }
 
 }  // namespace
-}  // namespace meshwave
+}  // namespace meshwave::proxy

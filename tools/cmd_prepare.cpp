@@ -33,12 +33,12 @@ int run_prepare(const Args& args) {
   if (!output) throw UsageError("prepare needs an output folder: -o DIR");
   const std::filesystem::path dir = *output;
 
-  ParameterizeOptions param_options;
+  param::ParameterizeOptions param_options;
   param_options.method = pipeline::parse_param_method(args.value_or("param", "meanvalue"));
   if (auto c = args.value("corners")) param_options.corners = parse_corners("corners", *c);
   param_options.solver =
-      pipeline::parse_param_solver(args.value_or("solver", to_string(ParameterizeOptions{}.solver)));
-  ProxyOptions proxy_options;
+      pipeline::parse_param_solver(args.value_or("solver", to_string(param::ParameterizeOptions{}.solver)));
+  proxy::Options proxy_options;
   const long long target = args.int_or("proxy-vertices", 0);
   if (target < 0 || target > 0xffffffffll)
     throw InputError("--proxy-vertices " + std::to_string(target) + " is out of range (a vertex count >= 4)");
@@ -112,7 +112,7 @@ int run_prepare(const Args& args) {
       const std::string picture = one && prep.parts.size() == 1
                                       ? "param.png"
                                       : "param" + suffix + "_part" + std::to_string(k) + ".png";
-      draw_parameterization(p.param.uv, p.cut.disc.triangles, &p.proxy).write_png(dir / picture);
+      proxy::draw_parameterization(p.param.uv, p.cut.disc.triangles, &p.proxy).write_png(dir / picture);
       files.push_back((dir / picture).string());
     }
     nlohmann::json report;
@@ -151,8 +151,8 @@ int run_prepare(const Args& args) {
     single = &prepared[0].parts[0];
   if (one) out["mesh"] = meshes[0]->index;
   if (single) {
-    const Parameterization& param = single->param;
-    const Proxy& proxy = single->proxy;
+    const param::Parameterization& param = single->param;
+    const proxy::Proxy& proxy = single->proxy;
     out["parameterization"] = {{"method", to_string(param.method)},
                                {"vertices", single->cut.disc.positions.size()},
                                {"faces", single->cut.disc.triangles.size()},

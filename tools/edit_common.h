@@ -110,7 +110,7 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
   // --prep: these must match the options the cache was prepared with (its key covers them).
   if (auto c = args.value("corners")) options.param.corners = parse_corners("corners", *c);
   options.param.solver =
-      pipeline::parse_param_solver(args.value_or("solver", to_string(ParameterizeOptions{}.solver)));
+      pipeline::parse_param_solver(args.value_or("solver", to_string(param::ParameterizeOptions{}.solver)));
   return options;
 }
 

@@ -2,6 +2,10 @@
 // this adds what only the command-line tool needs: its exit codes (0 ok,
 // input/topology/solver/io -> 1, usage -> 2, vulkan and anything else -> 3;
 // tools/meshwave.cpp).
+//
+// The vocabulary types every module shares (Mesh, the errors, Backend, Stopwatch,
+// progress) live in namespace meshwave; each module's own names live in its
+// namespace (meshwave::param, meshwave::proxy, meshwave::sampling, ...).
 #pragma once
 
 #include <exception>

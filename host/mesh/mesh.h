@@ -1,6 +1,10 @@
 // The plain triangle mesh every stage exchanges. Positions are doubles (a
 // float from a file converts exactly, so writing back as float is
 // bit-identical); triangles are counter-clockwise vertex index triples.
+//
+// The vocabulary types every module shares (Mesh, the errors, Backend, Stopwatch,
+// progress) live in namespace meshwave; each module's own names live in its
+// namespace (meshwave::param, meshwave::proxy, meshwave::sampling, ...).
 #pragma once
 
 #include <cstdint>

@@ -17,10 +17,10 @@
 #include "host/common/progress.h"
 #include "host/param/huge_pages.h"
 
-namespace meshwave {
+namespace meshwave::param {
 namespace {
 
-using param_memory::HugeVector;
+using memory::HugeVector;
 
 // An owned compressed-row matrix (rows x cols).
 struct Csr {
@@ -747,4 +747,4 @@ AmgReport amg_solve(std::span<double> x_u, std::span<double> x_v, const CsrMatri
   return report;
 }
 
-}  // namespace meshwave
+}  // namespace meshwave::param

@@ -32,7 +32,7 @@
 #include <span>
 #include <string>
 
-namespace meshwave {
+namespace meshwave::param {
 
 struct AmgOptions {
   // Strength-of-connection drop tolerance theta: off-diagonal a_ij is strong when
@@ -89,4 +89,4 @@ struct CsrMatrixView {
 AmgReport amg_solve(std::span<double> x_u, std::span<double> x_v, const CsrMatrixView& a,
                     std::span<const double> b_u, std::span<const double> b_v, const AmgOptions& options = {});
 
-}  // namespace meshwave
+}  // namespace meshwave::param

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <mutex>
 
-namespace meshwave::param_memory {
+namespace meshwave::param::memory {
 namespace {
 
 constexpr size_t kHugePage = size_t(2) << 20;
@@ -127,4 +127,4 @@ void route_suitesparse_allocations() {
   });
 }
 
-}  // namespace meshwave::param_memory
+}  // namespace meshwave::param::memory

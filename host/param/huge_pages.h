@@ -11,7 +11,7 @@
 #include <new>
 #include <vector>
 
-namespace meshwave::param_memory {
+namespace meshwave::param::memory {
 
 // malloc/calloc/realloc/free with the same contracts as the C functions (nullptr on failure;
 // memory from here must be given back through here). Blocks of at least kHugeBlockBytes are
@@ -37,11 +37,11 @@ struct HugePageAllocator {
   HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
   T* allocate(size_t n) {
     if (n > size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
-    void* p = param_memory::allocate(n * sizeof(T));
+    void* p = memory::allocate(n * sizeof(T));
     if (!p) throw std::bad_alloc();
     return static_cast<T*>(p);
   }
-  void deallocate(T* p, size_t) noexcept { param_memory::release(p); }
+  void deallocate(T* p, size_t) noexcept { memory::release(p); }
   template <class U>
   bool operator==(const HugePageAllocator<U>&) const noexcept {
     return true;
@@ -51,4 +51,4 @@ struct HugePageAllocator {
 template <class T>
 using HugeVector = std::vector<T, HugePageAllocator<T>>;
 
-}  // namespace meshwave::param_memory
+}  // namespace meshwave::param::memory

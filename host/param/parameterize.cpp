@@ -23,11 +23,11 @@
 #include "host/param/amg.h"
 #include "host/param/huge_pages.h"
 
-namespace meshwave {
+namespace meshwave::param {
 namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
-using param_memory::HugeVector;
+using memory::HugeVector;
 
 double angle_half_tan(const glm::dvec3& e1, const glm::dvec3& e2) {
   // tan(theta/2) = |e1 x e2| / (|e1||e2| + e1.e2), stable for every angle in (0, pi).
@@ -56,15 +56,14 @@ struct TutteRows {
 // per-row sorts; no triplet list and no global sort.
 TutteRows mean_value_rows(const Mesh& mesh, const std::vector<uint8_t>& on_boundary);
 
-TutteRows tutte_rows(const Mesh& mesh, ParamMethod method, const std::vector<uint8_t>& on_boundary) {
-  if (method == ParamMethod::mean_value || method == ParamMethod::stretch)
-    return mean_value_rows(mesh, on_boundary);
+TutteRows tutte_rows(const Mesh& mesh, Method method, const std::vector<uint8_t>& on_boundary) {
+  if (method == Method::mean_value || method == Method::stretch) return mean_value_rows(mesh, on_boundary);
   const uint32_t n = uint32_t(mesh.positions.size());
   // Pass 1: entries per row (with duplicates): two per triangle corner.
   HugeVector<uint32_t> start(n + 1, 0);
   for (const glm::uvec3& tri : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
-      if (method == ParamMethod::cotangent) {
+      if (method == Method::cotangent) {
         ++start[tri[k] + 1];
         ++start[tri[(k + 1) % 3] + 1];
       } else {
@@ -86,12 +85,12 @@ TutteRows tutte_rows(const Mesh& mesh, ParamMethod method, const std::vector<uin
     for (int k = 0; k < 3; ++k) {
       const uint32_t i = tri[k], j = tri[(k + 1) % 3], l = tri[(k + 2) % 3];
       switch (method) {
-        case ParamMethod::uniform:
+        case Method::uniform:
           // Each undirected interior edge is seen from two triangles: 0.5 each.
           emit(i, j, 0.5);
           emit(i, l, 0.5);
           break;
-        case ParamMethod::cotangent: {
+        case Method::cotangent: {
           // The angle at l is opposite edge (i, j): contributes to w_ij and w_ji.
           if (on_boundary[i] && on_boundary[j]) break;
           const glm::dvec3 xl = mesh.positions[l];
@@ -100,8 +99,8 @@ TutteRows tutte_rows(const Mesh& mesh, ParamMethod method, const std::vector<uin
           emit(j, i, c);
           break;
         }
-        case ParamMethod::mean_value:
-        case ParamMethod::stretch: {
+        case Method::mean_value:
+        case Method::stretch: {
           // tan(angle at i / 2) contributes to w_ij and w_il, each divided by the edge length.
           const glm::dvec3 xi = mesh.positions[i];
           const glm::dvec3 eij = mesh.positions[j] - xi, eil = mesh.positions[l] - xi;
@@ -301,12 +300,12 @@ HugeVector<int> nested_dissection_order(const InteriorSystem& s) {
 // the same pattern (the stretch rounds change the weights, never the pattern).
 class UmfpackSolver {
  public:
-  explicit UmfpackSolver(ParamOrdering ordering) {
-    param_memory::route_suitesparse_allocations();
+  explicit UmfpackSolver(Ordering ordering) {
+    memory::route_suitesparse_allocations();
     umfpack_di_defaults(control_);
     // Nested dissection: METIS_NodeND called here and given to UMFPACK as its initial column
     // order (UMFPACK's own METIS path goes through CHOLMOD for the same ordering).
-    nested_dissection_ = ordering == ParamOrdering::nested_dissection;
+    nested_dissection_ = ordering == Ordering::nested_dissection;
     control_[UMFPACK_ORDERING] = nested_dissection_ ? UMFPACK_ORDERING_GIVEN : UMFPACK_ORDERING_AMD;
     // The pattern is symmetric and (mean-value, uniform weights) every row of A is diagonally
     // dominant: the symmetric strategy (ordering of A + A^T, diagonal pivots preferred) fits it;
@@ -367,9 +366,9 @@ class UmfpackSolver {
 // What one interior solve did.
 struct SolveInfo {
   double residual = 0.0;
-  ParamSolver solver = ParamSolver::umfpack;  // the solver that produced the answer
-  int iterations = 0;                         // AMG: GMRES iterations
-  bool fell_back = false;                     // AMG did not converge; UMFPACK solved it
+  Solver solver = Solver::umfpack;  // the solver that produced the answer
+  int iterations = 0;               // AMG: GMRES iterations
+  bool fell_back = false;           // AMG did not converge; UMFPACK solved it
 };
 
 // Solves the Tutte system for the interior vertices with the boundary uv fixed. uv holds the
@@ -381,9 +380,9 @@ SolveInfo solve_interior(const TutteRows& rows, const std::vector<int>& unknown,
   if (count == 0) return info;
   const InteriorSystem s = interior_system(rows, unknown, count, vertex_scale, uv);
   HugeVector<double> xu, xv;
-  ParamSolver solver_kind = options.solver;
+  Solver solver_kind = options.solver;
   double amg_residual = 0.0;
-  if (solver_kind == ParamSolver::amg) {
+  if (solver_kind == Solver::amg) {
     xu.assign(count, 0.0);
     xv.assign(count, 0.0);
     for (uint32_t v = 0; v < unknown.size(); ++v)
@@ -403,7 +402,7 @@ SolveInfo solve_interior(const TutteRows& rows, const std::vector<int>& unknown,
     info.iterations = amg.iterations;
     amg_residual = amg.residual;  // the same relative max-norm residual as relative_residual()
     if (amg.converged) {
-      info.solver = ParamSolver::amg;
+      info.solver = Solver::amg;
     } else {
       if (!amg.failure.empty()) {
         progress("param", "AMG: " + amg.failure + "; falling back to UMFPACK");
@@ -415,14 +414,14 @@ SolveInfo solve_interior(const TutteRows& rows, const std::vector<int>& unknown,
         progress("param", text);
       }
       info.fell_back = true;
-      solver_kind = ParamSolver::umfpack;
+      solver_kind = Solver::umfpack;
     }
   }
-  info.solver = solver_kind == ParamSolver::amg ? ParamSolver::amg : solver_kind;
-  if (solver_kind == ParamSolver::umfpack) {
+  info.solver = solver_kind == Solver::amg ? Solver::amg : solver_kind;
+  if (solver_kind == Solver::umfpack) {
     if (!umfpack) umfpack = std::make_unique<UmfpackSolver>(options.ordering);
     umfpack->solve(s, xu, xv);
-  } else if (solver_kind == ParamSolver::eigen_sparse_lu) {
+  } else if (solver_kind == Solver::eigen_sparse_lu) {
     using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
     const Eigen::Map<const RowMatrix> rows_view(count, count, int(s.value.size()), s.row_start.data(),
                                                 s.column.data(), s.value.data());
@@ -444,7 +443,7 @@ SolveInfo solve_interior(const TutteRows& rows, const std::vector<int>& unknown,
       throw SolverError("parameterize: the Tutte solve returned non-finite uv");
   for (uint32_t v = 0; v < unknown.size(); ++v)
     if (unknown[v] >= 0) uv[v] = {xu[unknown[v]], xv[unknown[v]]};
-  info.residual = info.solver == ParamSolver::amg ? amg_residual : relative_residual(s, xu, xv);
+  info.residual = info.solver == Solver::amg ? amg_residual : relative_residual(s, xu, xv);
   return info;
 }
 
@@ -508,27 +507,27 @@ glm::dvec2 perimeter_point(int side, double t) {
 
 }  // namespace
 
-const char* to_string(ParamMethod method) {
+const char* to_string(Method method) {
   switch (method) {
-    case ParamMethod::mean_value:
+    case Method::mean_value:
       return "meanvalue";
-    case ParamMethod::uniform:
+    case Method::uniform:
       return "uniform";
-    case ParamMethod::cotangent:
+    case Method::cotangent:
       return "cotangent";
-    case ParamMethod::stretch:
+    case Method::stretch:
       return "stretch";
   }
   return "?";
 }
 
-const char* to_string(ParamSolver solver) {
+const char* to_string(Solver solver) {
   switch (solver) {
-    case ParamSolver::amg:
+    case Solver::amg:
       return "amg";
-    case ParamSolver::umfpack:
+    case Solver::umfpack:
       return "umfpack";
-    case ParamSolver::eigen_sparse_lu:
+    case Solver::eigen_sparse_lu:
       return "sparselu";
   }
   return "?";
@@ -693,7 +692,7 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& optio
   }
 
   // Interior.
-  const ParamMethod base = options.method == ParamMethod::stretch ? ParamMethod::mean_value : options.method;
+  const Method base = options.method == Method::stretch ? Method::mean_value : options.method;
   mark("boundary");
   const TutteRows rows = tutte_rows(mesh, base, on_boundary);
   mark("weights");
@@ -713,7 +712,7 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& optio
   result.stretch_l2_initial = sander_l2_stretch(mesh, result.uv);
   result.stretch_l2 = result.stretch_l2_initial;
 
-  if (options.method == ParamMethod::stretch && std::isfinite(result.stretch_l2)) {
+  if (options.method == Method::stretch && std::isfinite(result.stretch_l2)) {
     // Yoshizawa 2004: per-vertex stretch sigma(v) = sqrt(sum_T A3(T) L2(T)^2 / sum_T A3(T)) over
     // the triangles around v; w_ij <- w_ij / sigma(v_j), cumulative; stop when L2 stops falling.
     std::vector<double> scale(n, 1.0);
@@ -768,4 +767,4 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& optio
   return result;
 }
 
-}  // namespace meshwave
+}  // namespace meshwave::param

@@ -10,7 +10,7 @@
 // & Seidel 2004 ("A fast and simple stretch-minimizing mesh parameterization", Eq. 5:
 // w_ij <- w_ij / sigma(v_j)), reporting Sander et al. 2001's L2 stretch before/after.
 //
-// Solve (ParamSolver): by default algebraic multigrid (smoothed aggregation, Vanek, Mandel &
+// Solve (Solver): by default algebraic multigrid (smoothed aggregation, Vanek, Mandel &
 // Brezina 1996) preconditioned GMRES on the interior M-matrix, both uv columns at once, to a
 // relative residual of 1e-14 (host/param/amg.h); UMFPACK when it does not converge. Measured
 // here (docs/BENCHMARKS.md, Parameterization): 2-2.6x faster than UMFPACK at 100k vertices and
@@ -34,20 +34,20 @@
 #include "host/mesh/mesh.h"
 #include "host/param/amg.h"
 
-namespace meshwave {
+namespace meshwave::param {
 
 // Interior weights of the Tutte system.
-enum class ParamMethod {
+enum class Method {
   mean_value,  // Floater's mean-value weights (default; never flips)
   uniform,     // w_ij = 1 (Tutte's barycentric map; never flips)
   cotangent,   // discrete harmonic (cot a + cot b)/2; may be negative and flip
   stretch,     // mean-value, then Yoshizawa 2004 stretch-minimizing reweighting
 };
 // "meanvalue" | "uniform" | "cotangent" | "stretch" (host/pipeline/option_names.h parses them).
-const char* to_string(ParamMethod method);
+const char* to_string(Method method);
 
 // Linear solver for the (non-symmetric) Tutte system.
-enum class ParamSolver {
+enum class Solver {
   umfpack,          // SuiteSparse UMFPACK (symmetric strategy, AMD or METIS ordering, no
                     // iterative refinement, huge-page memory)
   eigen_sparse_lu,  // Eigen's own SparseLU (COLAMD); for comparison
@@ -56,10 +56,10 @@ enum class ParamSolver {
                     // back to UMFPACK (said on stderr and in Parameterization) when it does not
                     // converge
 };
-const char* to_string(ParamSolver solver);
+const char* to_string(Solver solver);
 
 // Fill-reducing ordering of UMFPACK's factorization (the answer is the same to rounding).
-enum class ParamOrdering {
+enum class Ordering {
   amd,                // approximate minimum degree of A + A^T (default: fastest in total here)
   nested_dissection,  // METIS nested dissection: 2.8x fewer flops at 1M vertices, but METIS
                       // itself takes about as long as the flops it saves (docs/BENCHMARKS.md)
@@ -67,15 +67,15 @@ enum class ParamOrdering {
 
 struct ParameterizeOptions {
   // Interior weights.
-  ParamMethod method = ParamMethod::mean_value;
+  Method method = Method::mean_value;
   // Corner vertices (indices into Mesh::positions) mapped to (0,0), (1,0), (1,1), (0,1); they
   // must be boundary vertices in boundary (counter-clockwise) order. Unset: automatic, the
   // boundary cut into four arcs of equal length starting at the lowest-index boundary vertex.
   std::optional<std::array<uint32_t, 4>> corners;
   // Linear solver.
-  ParamSolver solver = ParamSolver::amg;
+  Solver solver = Solver::amg;
   // UMFPACK only (also the AMG fallback): the fill-reducing ordering.
-  ParamOrdering ordering = ParamOrdering::amd;
+  Ordering ordering = Ordering::amd;
   // AMG only: the hierarchy, cycle and stopping residual.
   AmgOptions amg;
   // `stretch` only: the most reweighting rounds (it stops earlier when stretch stops falling).
@@ -86,16 +86,16 @@ struct Parameterization {
   std::vector<glm::dvec2> uv;       // one per vertex of the mesh, in [0,1]^2
   std::array<uint32_t, 4> corners;  // vertices at (0,0), (1,0), (1,1), (0,1)
   std::vector<uint32_t> boundary;   // the boundary loop, counter-clockwise, from corners[0]
-  ParamMethod method = ParamMethod::mean_value;
+  Method method = Method::mean_value;
   // Checks of the result (every result is checked; nothing here is assumed):
-  int flipped = 0;                            // triangles with signed uv area <= 0 (degenerate included)
-  double uv_area_sum = 0.0;                   // sum of signed uv triangle areas (1 for a bijection)
-  double boundary_offset = 0.0;               // largest distance of a boundary vertex from the perimeter
-  double residual = 0.0;                      // relative max-norm residual of the last linear solve
-  ParamSolver solver = ParamSolver::umfpack;  // the solver that gave the last solve's answer
-  int solver_iterations = 0;                  // AMG: GMRES iterations of the last solve (0 for LU)
-  bool solver_fell_back = false;              // AMG did not converge in some solve; UMFPACK solved it
-  double stretch_l2 = 0.0;                    // Sander L2 stretch of the result (1 = best possible)
+  int flipped = 0;                  // triangles with signed uv area <= 0 (degenerate included)
+  double uv_area_sum = 0.0;         // sum of signed uv triangle areas (1 for a bijection)
+  double boundary_offset = 0.0;     // largest distance of a boundary vertex from the perimeter
+  double residual = 0.0;            // relative max-norm residual of the last linear solve
+  Solver solver = Solver::umfpack;  // the solver that gave the last solve's answer
+  int solver_iterations = 0;        // AMG: GMRES iterations of the last solve (0 for LU)
+  bool solver_fell_back = false;    // AMG did not converge in some solve; UMFPACK solved it
+  double stretch_l2 = 0.0;          // Sander L2 stretch of the result (1 = best possible)
   double stretch_l2_initial = 0.0;  // the same of the mean-value start (= stretch_l2 unless stretch)
   int stretch_rounds = 0;           // reweighting rounds taken (stretch only)
   int corners_moved = 0;            // automatic corners moved to resolve ears
@@ -115,4 +115,4 @@ double signed_uv_area(std::span<const glm::dvec2> uv, const glm::uvec3& t);
 // degenerate or flipped in uv.
 double sander_l2_stretch(const Mesh& mesh, std::span<const glm::dvec2> uv);
 
-}  // namespace meshwave
+}  // namespace meshwave::param

@@ -91,7 +91,7 @@ FourierComparison compare_with_fourier(EditSession& session, std::span<const glm
   watch.reset();
   const Backend backend = session.edit_backend();
   const sampling::SamplingGrid& grid = session.grid();
-  const Proxy& proxy = session.proxy();
+  const proxy::Proxy& proxy = session.proxy();
   const auto samples_in_proxy = sampling::locate(grid.uv, proxy.uv, proxy.mesh.triangles, backend);
   const auto proxy_samples = sampling::gather(samples_in_proxy, proxy.mesh.triangles, proxy.mesh.positions);
   const auto edited_samples = sampling::gather(samples_in_proxy, proxy.mesh.triangles, proxy_positions);

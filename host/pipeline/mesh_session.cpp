@@ -143,9 +143,10 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
   return prepared;
 }
 
-ProxyOptions part_proxy_options(const PreparedMesh& prepared, std::size_t part, const ProxyOptions& proxy) {
+proxy::Options part_proxy_options(const PreparedMesh& prepared, std::size_t part,
+                                  const proxy::Options& proxy) {
   const PreparedPart& p = prepared.parts.at(part);
-  ProxyOptions options = proxy;
+  proxy::Options options = proxy;
   options.locked_vertices = p.cut.seam_copies;
   if (p.cut.was_cut) {
     const uint32_t part_vertices = uint32_t(p.part.mesh.positions.size());
@@ -155,9 +156,9 @@ ProxyOptions part_proxy_options(const PreparedMesh& prepared, std::size_t part, 
   }
   const uint32_t disc_vertices = uint32_t(p.cut.disc.positions.size());
   if (proxy.target_vertices == 0) {
-    options.target_vertices =
-        std::min<uint32_t>(disc_vertices, default_proxy_vertices(uint32_t(p.part.mesh.positions.size())) +
-                                              uint32_t(p.cut.seam_copies.size()));
+    options.target_vertices = std::min<uint32_t>(
+        disc_vertices, proxy::default_proxy_vertices(uint32_t(p.part.mesh.positions.size())) +
+                           uint32_t(p.cut.seam_copies.size()));
   } else {
     // Shared out over every part large enough to edit, selected or not, so that a part's
     // proxy does not depend on --part (one prepare cache serves every --part).
@@ -170,7 +171,8 @@ ProxyOptions part_proxy_options(const PreparedMesh& prepared, std::size_t part, 
   return options;
 }
 
-void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param, const ProxyOptions& proxy) {
+void parameterize_parts(PreparedMesh& prepared, const param::ParameterizeOptions& param,
+                        const proxy::Options& proxy) {
   if (proxy.target_vertices != 0 && prepared.editable_vertices > 0 &&
       (proxy.target_vertices < 4 || proxy.target_vertices > prepared.editable_vertices))
     throw InputError("--proxy-vertices " + std::to_string(proxy.target_vertices) +
@@ -206,15 +208,15 @@ void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param
     progress("prepare", "parameterizing part " + std::to_string(k) + " (" +
                             std::to_string(p.cut.disc.positions.size()) + " V" +
                             (p.cut.was_cut ? ", cut open" : "") + ")");
-    ParameterizeOptions part_param = param;
+    param::ParameterizeOptions part_param = param;
     part_param.corners.reset();
     if (k == corner_part) part_param.corners = corners;
     Stopwatch watch;
-    p.param = parameterize(p.cut.disc, part_param);
+    p.param = param::parameterize(p.cut.disc, part_param);
     prepared.parameterize_ms += watch.ms();
     watch.reset();
-    const ProxyOptions options = part_proxy_options(prepared, k, proxy);
-    p.proxy = build_proxy(p.cut.disc, p.param, options);
+    const proxy::Options options = part_proxy_options(prepared, k, proxy);
+    p.proxy = proxy::build_proxy(p.cut.disc, p.param, options);
     prepared.proxy_ms += watch.ms();
     progress("prepare",
              "part " + std::to_string(k) + ": " + std::to_string(p.part.mesh.positions.size()) +
@@ -445,8 +447,8 @@ std::string parts_options_text(const MeshPartsOptions& options) {
   return text;
 }
 
-PrepareCacheKey prepare_cache_key(const io::Asset& asset, const ParameterizeOptions& param,
-                                  const ProxyOptions& proxy, const MeshPartsOptions& parts) {
+PrepareCacheKey prepare_cache_key(const io::Asset& asset, const param::ParameterizeOptions& param,
+                                  const proxy::Options& proxy, const MeshPartsOptions& parts) {
   return {hash_input(asset, -1), prepare_options_text(param, proxy) + parts_options_text(parts)};
 }
 
@@ -470,7 +472,7 @@ PreparedMesh cut_mesh(const io::Asset& asset, const io::LoadedMesh& loaded, uint
 }  // namespace
 
 PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
-                          const ParameterizeOptions& param, const ProxyOptions& proxy,
+                          const param::ParameterizeOptions& param, const proxy::Options& proxy,
                           const sampling::SamplingOptions& sampling, Backend backend,
                           const MeshPartsOptions& parts) {
   PreparedMesh prepared = cut_mesh(asset, loaded, sampling.resolution, parts);

@@ -72,8 +72,8 @@ struct PreparedPart {
   double area = 0;                           // surface area
   uint32_t resolution = 0;                   // grid side N of its session (edited parts)
   DiscCut cut;                               // edited parts: the disc (the part itself when it was one)
-  Parameterization param;                    // edited parts: of cut.disc
-  Proxy proxy;                               // edited parts: of cut.disc, seam copies locked
+  param::Parameterization param;             // edited parts: of cut.disc
+  proxy::Proxy proxy;                        // edited parts: of cut.disc, seam copies locked
   std::vector<sampling::GridSamples> grids;  // edited parts: relaxed grids kept (the prepare cache)
   TopologyReport topology;  // of the part (edited parts: genus and boundary_loops only, from the cut)
 };
@@ -94,10 +94,12 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
 
 // The proxy options of one edited part: the seam copies locked, and a
 // requested proxy size shared out by the parts' vertex counts.
-ProxyOptions part_proxy_options(const PreparedMesh& prepared, std::size_t part, const ProxyOptions& proxy);
+proxy::Options part_proxy_options(const PreparedMesh& prepared, std::size_t part,
+                                  const proxy::Options& proxy);
 
 // Steps 1-2 of every edited part (parameterization and proxy of its disc).
-void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param, const ProxyOptions& proxy);
+void parameterize_parts(PreparedMesh& prepared, const param::ParameterizeOptions& param,
+                        const proxy::Options& proxy);
 
 // Milliseconds of the last edit summed over the parts' sessions.
 struct MeshEditReport {
@@ -172,8 +174,8 @@ class MeshSession {
 std::string parts_options_text(const MeshPartsOptions& options);
 
 // The key of a prepare cache for `asset` (every mesh; entries carry their mesh index).
-PrepareCacheKey prepare_cache_key(const io::Asset& asset, const ParameterizeOptions& param,
-                                  const ProxyOptions& proxy, const MeshPartsOptions& parts);
+PrepareCacheKey prepare_cache_key(const io::Asset& asset, const param::ParameterizeOptions& param,
+                                  const proxy::Options& proxy, const MeshPartsOptions& parts);
 
 // Steps 1-2 of mesh `loaded` (its parts cut; parameterization and proxy
 // computed, or read from prep_dir/prepare.cache when prep_dir is given) and
@@ -187,7 +189,7 @@ std::unique_ptr<MeshSession> open_mesh_session(const io::Asset& asset, const io:
 // `sampling` on `backend` (its resolution each part's share; none for regular
 // sampling): what `meshwave prepare` writes.
 PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
-                          const ParameterizeOptions& param, const ProxyOptions& proxy,
+                          const param::ParameterizeOptions& param, const proxy::Options& proxy,
                           const sampling::SamplingOptions& sampling, Backend backend,
                           const MeshPartsOptions& parts = {});
 

@@ -37,20 +37,20 @@ sampling::SamplingMode parse_sampling_mode(std::string_view name) {
                                      {"adaptive-literal", SamplingMode::adaptive_literal}});
 }
 
-ParamMethod parse_param_method(std::string_view name) {
-  if (name == "mean_value" || name == "mean-value") return ParamMethod::mean_value;
-  return parse_choice<ParamMethod>("parameterization method", name,
-                                   {{"meanvalue", ParamMethod::mean_value},
-                                    {"uniform", ParamMethod::uniform},
-                                    {"cotangent", ParamMethod::cotangent},
-                                    {"stretch", ParamMethod::stretch}});
+param::Method parse_param_method(std::string_view name) {
+  if (name == "mean_value" || name == "mean-value") return param::Method::mean_value;
+  return parse_choice<param::Method>("parameterization method", name,
+                                     {{"meanvalue", param::Method::mean_value},
+                                      {"uniform", param::Method::uniform},
+                                      {"cotangent", param::Method::cotangent},
+                                      {"stretch", param::Method::stretch}});
 }
 
-ParamSolver parse_param_solver(std::string_view name) {
-  return parse_choice<ParamSolver>("solver", name,
-                                   {{"amg", ParamSolver::amg},
-                                    {"umfpack", ParamSolver::umfpack},
-                                    {"sparselu", ParamSolver::eigen_sparse_lu}});
+param::Solver parse_param_solver(std::string_view name) {
+  return parse_choice<param::Solver>("solver", name,
+                                     {{"amg", param::Solver::amg},
+                                      {"umfpack", param::Solver::umfpack},
+                                      {"sparselu", param::Solver::eigen_sparse_lu}});
 }
 
 wavelet::Family parse_family(std::string_view name) {

@@ -22,9 +22,9 @@ Backend parse_backend(std::string_view name);
 // "regular" | "zhou" | "adaptive" | "adaptive-literal".
 sampling::SamplingMode parse_sampling_mode(std::string_view name);
 // "meanvalue" (also "mean_value", "mean-value") | "uniform" | "cotangent" | "stretch".
-ParamMethod parse_param_method(std::string_view name);
+param::Method parse_param_method(std::string_view name);
 // "amg" | "umfpack" | "sparselu".
-ParamSolver parse_param_solver(std::string_view name);
+param::Solver parse_param_solver(std::string_view name);
 // "haar" | "db2" | "db3" | "db4" | "cdf97".
 wavelet::Family parse_family(std::string_view name);
 // "periodization" | "symmetric".

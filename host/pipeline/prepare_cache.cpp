@@ -107,7 +107,7 @@ uint64_t hash_input(const io::Asset& asset, int mesh_index) {
   return fnv1a64(std::span(reinterpret_cast<const uint8_t*>(&index), sizeof(index)), h);
 }
 
-std::string prepare_options_text(const ParameterizeOptions& param, const ProxyOptions& proxy) {
+std::string prepare_options_text(const param::ParameterizeOptions& param, const proxy::Options& proxy) {
   std::string corners = "auto";
   if (param.corners)
     corners = std::to_string((*param.corners)[0]) + "," + std::to_string((*param.corners)[1]) + "," +
@@ -115,26 +115,28 @@ std::string prepare_options_text(const ParameterizeOptions& param, const ProxyOp
   std::string text = std::string("param=") + to_string(param.method) + ";corners=" + corners +
                      ";proxy_vertices=" + std::to_string(proxy.target_vertices) +
                      ";solver=" + to_string(param.solver);
-  if (param.solver == ParamSolver::umfpack || param.solver == ParamSolver::amg)  // amg: its fallback
-    text += std::string(";ordering=") + (param.ordering == ParamOrdering::amd ? "amd" : "nested_dissection");
-  if (param.method == ParamMethod::stretch)
+  if (param.solver == param::Solver::umfpack || param.solver == param::Solver::amg)  // amg: its fallback
+    text +=
+        std::string(";ordering=") + (param.ordering == param::Ordering::amd ? "amd" : "nested_dissection");
+  if (param.method == param::Method::stretch)
     text += ";stretch_iterations=" + std::to_string(param.stretch_iterations);
   // Proxy options that change the decimation (defaults: nothing added, so
   // the common text stays short).
-  if (proxy.min_uv_shape != ProxyOptions{}.min_uv_shape) {
+  if (proxy.min_uv_shape != proxy::Options{}.min_uv_shape) {
     char shape[40];
     std::snprintf(shape, sizeof shape, "%.17g", proxy.min_uv_shape);
     text += std::string(";min_uv_shape=") + shape;
   }
-  if (proxy.driver != ProxyOptions{}.driver)
-    text += std::string(";driver=") + (proxy.driver == ProxyDriver::openmesh ? "openmesh" : "lazy_queue");
-  if (proxy.guard_uv != ProxyOptions{}.guard_uv) text += ";guard_uv=off";
+  if (proxy.driver != proxy::Options{}.driver)
+    text += std::string(";driver=") + (proxy.driver == proxy::Driver::openmesh ? "openmesh" : "lazy_queue");
+  if (proxy.guard_uv != proxy::Options{}.guard_uv) text += ";guard_uv=off";
   return text;
 }
 
 namespace {
 
-std::vector<uint8_t> prepared_payload(const Mesh& mesh, const Parameterization& param, const Proxy& proxy) {
+std::vector<uint8_t> prepared_payload(const Mesh& mesh, const param::Parameterization& param,
+                                      const proxy::Proxy& proxy) {
   Writer payload;
   payload.put(uint32_t(mesh.positions.size()));
   payload.put(uint32_t(mesh.triangles.size()));
@@ -240,7 +242,7 @@ void write_prepare_cache_entries(const std::filesystem::path& file, const Prepar
 }
 
 void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key, const Mesh& mesh,
-                         const Parameterization& param, const Proxy& proxy) {
+                         const param::Parameterization& param, const proxy::Proxy& proxy) {
   write_prepare_cache(file, key, {PreparedEntryRef{0, 0, &mesh, &param, &proxy}});
 }
 
@@ -339,8 +341,8 @@ PreparedData decode_prepared(const PreparedEntry& entry, const Mesh& mesh, const
                      "input); re-run meshwave prepare");
   PreparedData d;
   const uint32_t method = p.get<uint32_t>();
-  if (method > uint32_t(ParamMethod::stretch)) throw InputError(name + ": corrupt prepare cache (method)");
-  d.param.method = ParamMethod(method);
+  if (method > uint32_t(param::Method::stretch)) throw InputError(name + ": corrupt prepare cache (method)");
+  d.param.method = param::Method(method);
   p.get_array(d.param.uv, n);
   d.param.corners = p.get<std::array<uint32_t, 4>>();
   p.get_array(d.param.boundary, p.get<uint32_t>());

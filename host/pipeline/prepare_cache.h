@@ -62,11 +62,11 @@ uint64_t hash_input(const io::Asset& asset, int mesh_index);
 // "param=meanvalue;corners=auto;proxy_vertices=0;solver=umfpack;ordering=nested_dissection",
 // plus stretch_iterations (stretch only) and the proxy's min_uv_shape, driver and guard_uv
 // when they differ from their defaults.
-std::string prepare_options_text(const ParameterizeOptions& param, const ProxyOptions& proxy);
+std::string prepare_options_text(const param::ParameterizeOptions& param, const proxy::Options& proxy);
 
 struct PreparedData {
-  Parameterization param;
-  Proxy proxy;
+  param::Parameterization param;
+  proxy::Proxy proxy;
 };
 
 // One prepared part to write: the disc it was made for, its parameterization and proxy.
@@ -74,8 +74,8 @@ struct PreparedEntryRef {
   int mesh_index = 0;
   uint32_t part = 0;
   const Mesh* mesh = nullptr;
-  const Parameterization* param = nullptr;
-  const Proxy* proxy = nullptr;
+  const param::Parameterization* param = nullptr;
+  const proxy::Proxy* proxy = nullptr;
   const std::vector<sampling::GridSamples>* grids = nullptr;  // relaxed grids to keep (or none)
 };
 
@@ -95,7 +95,7 @@ void write_prepare_cache_entries(const std::filesystem::path& file, const Prepar
                                  const std::vector<PreparedEntry>& entries);
 // One entry (mesh 0, part 0).
 void write_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& key, const Mesh& mesh,
-                         const Parameterization& param, const Proxy& proxy);
+                         const param::Parameterization& param, const proxy::Proxy& proxy);
 
 // Reads every entry of a cache made with `expect`. Throws IoError or InputError (not a
 // cache, other version, corrupt, another input, other options).

@@ -74,18 +74,19 @@ struct EditSession::CpuState {
 
 EditSession::EditSession(const Mesh& mesh, const SessionOptions& options) : mesh_(mesh), options_(options) {
   Stopwatch watch;
-  param_ = parameterize(mesh_, options_.param);
+  param_ = param::parameterize(mesh_, options_.param);
   prepare_timings_.parameterize = watch.ms();
   progress("prepare", "parameterized " + std::to_string(mesh_.positions.size()) + " vertices");
   watch.reset();
-  proxy_ = build_proxy(mesh_, param_, options_.proxy);
+  proxy_ = proxy::build_proxy(mesh_, param_, options_.proxy);
   prepare_timings_.proxy = watch.ms();
   progress("prepare", "proxy of " + std::to_string(proxy_.mesh.positions.size()) + " vertices");
   prepare();
   prepare_timings_.total += prepare_timings_.parameterize + prepare_timings_.proxy;
 }
 
-EditSession::EditSession(const Mesh& mesh, Parameterization param, Proxy proxy, const SessionOptions& options)
+EditSession::EditSession(const Mesh& mesh, param::Parameterization param, proxy::Proxy proxy,
+                         const SessionOptions& options)
     : mesh_(mesh), param_(std::move(param)), proxy_(std::move(proxy)), options_(options) {
   if (param_.uv.size() != mesh_.positions.size())
     throw InputError("edit session: the parameterization has " + std::to_string(param_.uv.size()) +

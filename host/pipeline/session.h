@@ -68,8 +68,8 @@ enum class EditFrames {
 const char* to_string(EditFrames frames);  // "world" | "local" (option_names.h parses them)
 
 struct SessionOptions {
-  ParameterizeOptions param{};                   // step 1 (when the session parameterizes itself)
-  ProxyOptions proxy{};                          // step 2 (when the session builds the proxy itself)
+  param::ParameterizeOptions param{};            // step 1 (when the session parameterizes itself)
+  proxy::Options proxy{};                        // step 2 (when the session builds the proxy itself)
   sampling::SamplingOptions sampling{};          // step 4: mode (adaptive) and resolution N (256)
   std::string wavelet = synth::kDefaultWavelet;  // step 5: family of the base synthesis
   int levels = 0;                                // step 5: DWT depth, 0 = down to an 8x8 LL band (of N)
@@ -113,7 +113,8 @@ class EditSession {
   // Prepares everything from the mesh (a manifold disc).
   EditSession(const Mesh& mesh, const SessionOptions& options);
   // Prepares from a parameterization and proxy made before (the prepare cache).
-  EditSession(const Mesh& mesh, Parameterization param, Proxy proxy, const SessionOptions& options);
+  EditSession(const Mesh& mesh, param::Parameterization param, proxy::Proxy proxy,
+              const SessionOptions& options);
   ~EditSession();
   EditSession(const EditSession&) = delete;
   EditSession& operator=(const EditSession&) = delete;
@@ -133,8 +134,8 @@ class EditSession {
   Backend edit_backend() const { return edit_backend_; }
 
   const Mesh& mesh() const { return mesh_; }
-  const Parameterization& parameterization() const { return param_; }
-  const Proxy& proxy() const { return proxy_; }
+  const param::Parameterization& parameterization() const { return param_; }
+  const proxy::Proxy& proxy() const { return proxy_; }
   const sampling::SamplingGrid& grid() const { return grid_; }
   // Each original vertex in the sampling grid's index space, (column, row) /
   // (N - 1) in [0, 1]^2: where the transform sees it, the space its filters'
@@ -179,8 +180,8 @@ class EditSession {
   GpuState& gpu_state();
 
   Mesh mesh_;
-  Parameterization param_;
-  Proxy proxy_;
+  param::Parameterization param_;
+  proxy::Proxy proxy_;
   SessionOptions options_;
   std::string base_wavelet_;
   Backend edit_backend_ = Backend::gpu;

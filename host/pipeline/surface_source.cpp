@@ -7,7 +7,7 @@
 namespace meshwave::pipeline {
 
 sampling::SampledSurface parameterized_surface(const Mesh& mesh, int* flipped, double* ms) {
-  const Parameterization param = parameterize(mesh);
+  const param::Parameterization param = param::parameterize(mesh);
   sampling::SampledSurface s;
   s.uv = param.uv;
   s.positions = mesh.positions;

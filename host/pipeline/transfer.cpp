@@ -126,8 +126,8 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
   progress("transfer", "parameterizing the base (" + std::to_string(base.positions.size()) +
                            " vertices) and the detail (" + std::to_string(detail.positions.size()) +
                            " vertices)");
-  result.base_param = parameterize(base, options.base);
-  result.detail_param = parameterize(detail, options.detail);
+  result.base_param = param::parameterize(base, options.base);
+  result.detail_param = param::parameterize(detail, options.detail);
   if (!options.landmarks.empty()) {
     std::vector<uint32_t> vertices;
     std::vector<glm::dvec2> targets;

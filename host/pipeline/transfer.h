@@ -57,8 +57,8 @@ enum class DetailTransform {
 const char* to_string(DetailTransform transform);  // "wavelet" | "fourier" (option_names.h parses them)
 
 struct TransferOptions {
-  ParameterizeOptions base{};                  // parameterization of the base B (set corners to match A's)
-  ParameterizeOptions detail{};                // parameterization of the detail source A
+  param::ParameterizeOptions base{};           // parameterization of the base B (set corners to match A's)
+  param::ParameterizeOptions detail{};         // parameterization of the detail source A
   sampling::SamplingOptions sampling{};        // the grid R over B (mode, resolution N)
   std::string wavelet = "cdf97";               // wavelet family of the analysis
   int levels = 0;                              // DWT depth, 0 = down to an 8x8 LL band
@@ -92,7 +92,7 @@ struct TransferResult {
   FoldRepairReport fold_repair;       // what the fold guard did
   LandmarkWarpReport landmarks;       // the warp of BASE's map onto the landmarks
   double scale = 1;                   // the factor applied to A's detail (match_scale)
-  Parameterization base_param, detail_param;
+  param::Parameterization base_param, detail_param;
   uint32_t resolution = 0;  // N
   int levels = 0;           // resolved DWT depth
   sampling::SamplingMode sampling_mode = sampling::SamplingMode::adaptive;

@@ -6,7 +6,7 @@
 
 #include "host/param/parameterize.h"
 
-namespace meshwave {
+namespace meshwave::proxy {
 
 plot::Image draw_parameterization(std::span<const glm::dvec2> uv, std::span<const glm::uvec3> triangles,
                                   const Proxy* proxy, const ParamPlotOptions& options) {
@@ -17,7 +17,7 @@ plot::Image draw_parameterization(std::span<const glm::dvec2> uv, std::span<cons
   const double alpha = std::clamp(0.9 / (1.0 + 4.0 * density), 0.08, 0.9);
   int flipped = 0;
   for (const glm::uvec3& t : triangles) {
-    if (signed_uv_area(uv, t) > 0.0) continue;
+    if (param::signed_uv_area(uv, t) > 0.0) continue;
     ++flipped;
     image.fill_triangle(frame.px(uv[t.x].x), frame.py(uv[t.x].y), frame.px(uv[t.y].x), frame.py(uv[t.y].y),
                         frame.px(uv[t.z].x), frame.py(uv[t.z].y), plot::kRed);
@@ -51,4 +51,4 @@ plot::Image draw_parameterization(std::span<const glm::dvec2> uv, std::span<cons
   return image;
 }
 
-}  // namespace meshwave
+}  // namespace meshwave::proxy

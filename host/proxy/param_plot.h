@@ -10,7 +10,7 @@
 #include "host/plot/image.h"
 #include "host/proxy/proxy.h"
 
-namespace meshwave {
+namespace meshwave::proxy {
 
 struct ParamPlotOptions {
   int size = 1024;  // width and height in pixels
@@ -20,4 +20,4 @@ struct ParamPlotOptions {
 plot::Image draw_parameterization(std::span<const glm::dvec2> uv, std::span<const glm::uvec3> triangles,
                                   const Proxy* proxy, const ParamPlotOptions& options = {});
 
-}  // namespace meshwave
+}  // namespace meshwave::proxy

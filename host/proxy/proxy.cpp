@@ -17,7 +17,7 @@
 #include "host/common/progress.h"
 #include "host/param/huge_pages.h"
 
-namespace meshwave {
+namespace meshwave::proxy {
 namespace {
 
 struct ProxyTraits : public OpenMesh::DefaultTraits {
@@ -139,10 +139,10 @@ class QuaternaryHeap {
   }
 
  private:
-  param_memory::HugeVector<T> items_;
+  param::memory::HugeVector<T> items_;
 };
 
-// The lazy-queue driver (ProxyDriver::lazy_queue): the same cost as ModQuadricT (area-weighted
+// The lazy-queue driver (Driver::lazy_queue): the same cost as ModQuadricT (area-weighted
 // plane quadrics, cost (Q0 + Q1)(p1) of collapsing v0 into v1), the same topological tests as
 // OpenMesh's is_collapse_ok + BaseDecimaterT::is_collapse_legal, and the uv guard. It works on
 // the OpenMesh mesh's own arrays (halfedge connectivity through the kernel's inline accessors,
@@ -594,9 +594,9 @@ class LazyDecimator {
   OpenMesh::Attributes::StatusInfo* vertex_status_;
   OpenMesh::Attributes::StatusInfo* edge_status_;
   OpenMesh::Attributes::StatusInfo* face_status_;
-  param_memory::HugeVector<VertexData> vertex_;
-  param_memory::HugeVector<Live> live_;  // per vertex: its live heap entry's collapse
-  param_memory::HugeVector<uint32_t> tag_;
+  param::memory::HugeVector<VertexData> vertex_;
+  param::memory::HugeVector<Live> live_;  // per vertex: its live heap entry's collapse
+  param::memory::HugeVector<uint32_t> tag_;
   uint32_t tag_id_ = 0;
   std::vector<uint8_t> on_boundary_;
   std::vector<Candidate> candidates_;
@@ -628,7 +628,7 @@ uint32_t default_proxy_vertices(uint32_t vertices) {
   return std::min(vertices, std::max<uint32_t>(64, vertices / 100));
 }
 
-Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOptions& options) {
+Proxy build_proxy(const Mesh& mesh, const param::Parameterization& param, const Options& options) {
   Stopwatch clock;
   const uint32_t n = uint32_t(mesh.positions.size());
   if (param.uv.size() != n)
@@ -662,7 +662,7 @@ Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOp
 
   // Vertex and face indices stay those of `mesh` while decimating (deleted ones are only
   // flagged), so uv and quadric inputs are plain arrays indexed like the mesh.
-  if (target < n && options.driver == ProxyDriver::lazy_queue) {
+  if (target < n && options.driver == Driver::lazy_queue) {
     if (!options.weld_of.empty() && options.weld_of.size() != n)
       throw InputError("build_proxy: weld_of has " + std::to_string(options.weld_of.size()) +
                        " entries for " + std::to_string(n) + " vertices");
@@ -716,7 +716,7 @@ Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOp
       throw Error("build_proxy: internal: corner " + std::to_string(k) + " was removed");
   }
   for (const glm::uvec3& t : proxy.mesh.triangles) {
-    const double a = signed_uv_area(proxy.uv, t);
+    const double a = param::signed_uv_area(proxy.uv, t);
     proxy.uv_area_sum += a;
     if (!(a > 0.0)) ++proxy.flipped;
   }
@@ -724,4 +724,4 @@ Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOp
   return proxy;
 }
 
-}  // namespace meshwave
+}  // namespace meshwave::proxy

@@ -19,10 +19,10 @@
 #include "host/mesh/mesh.h"
 #include "host/param/parameterize.h"
 
-namespace meshwave {
+namespace meshwave::proxy {
 
 // Which collapse loop drives the decimation.
-enum class ProxyDriver {
+enum class Driver {
   lazy_queue,  // our loop over the OpenMesh mesh: the same quadric cost and uv guard, a lazy
                // 4-ary priority queue whose entries are lower bounds, legality tested only when
                // an entry reaches the top (docs/BENCHMARKS.md "Proxy" counts the tests), each
@@ -33,7 +33,7 @@ enum class ProxyDriver {
   openmesh,    // OpenMesh DecimaterT + ModQuadricT + ModUvGuard (the reference)
 };
 
-struct ProxyOptions {
+struct Options {
   // Proxy vertex count to reach. 0: 1% of the mesh's vertices, at least 64 (and at most all).
   // Must be in [4, vertices] otherwise.
   uint32_t target_vertices = 0;
@@ -41,7 +41,7 @@ struct ProxyOptions {
   // uv edge)^2, i.e. a smallest angle below about min_uv_shape radians (degenerate in uv).
   double min_uv_shape = 1e-9;
   // Collapse driver.
-  ProxyDriver driver = ProxyDriver::lazy_queue;
+  Driver driver = Driver::lazy_queue;
   // Reject collapses that flip/degenerate a uv triangle or leave the square (our module).
   // false gives OpenMesh's plain quadric decimation, for benchmarks only: it may flip.
   bool guard_uv = true;
@@ -69,9 +69,9 @@ struct Proxy {
 
 // Builds the proxy of `mesh` with parameterization `param` (from parameterize(mesh)).
 // Throws InputError when the target count is out of range or param does not belong to mesh.
-Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOptions& options = {});
+Proxy build_proxy(const Mesh& mesh, const param::Parameterization& param, const Options& options = {});
 
-// The target a ProxyOptions::target_vertices of 0 means for a mesh of `vertices` vertices.
+// The target an Options::target_vertices of 0 means for a mesh of `vertices` vertices.
 uint32_t default_proxy_vertices(uint32_t vertices);
 
-}  // namespace meshwave
+}  // namespace meshwave::proxy

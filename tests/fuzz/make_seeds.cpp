@@ -259,13 +259,13 @@ void filter_seeds(const fs::path& dir) {
 
 void prepare_cache_seeds(const fs::path& dir) {
   const meshwave::Mesh mesh = meshwave::fuzz::prepare_cache_mesh();
-  meshwave::Parameterization param;
+  meshwave::param::Parameterization param;
   for (const auto& p : mesh.positions) param.uv.push_back({p.x, p.y});
   param.corners = {0, 2, 8, 6};
   param.boundary = {0, 1, 2, 5, 8, 7, 6, 3};
   param.uv_area_sum = 1.0;
   // The proxy: the four corners, two triangles.
-  meshwave::Proxy proxy;
+  meshwave::proxy::Proxy proxy;
   proxy.original_vertex = {0, 2, 8, 6};
   for (std::uint32_t v : proxy.original_vertex) {
     proxy.mesh.positions.push_back(mesh.positions[v]);

@@ -48,16 +48,16 @@ int bench_cut(const Args& args) {
     for (std::size_t k = 0; k < prepared.parts.size(); ++k) {
       const pipeline::PreparedPart& part = prepared.parts[k];
       if (part.action != pipeline::PartAction::edited) continue;
-      const ProxyOptions proxy_options = pipeline::part_proxy_options(prepared, k, {});
+      const proxy::Options proxy_options = pipeline::part_proxy_options(prepared, k, {});
       std::vector<double> cut_ms, param_ms, proxy_ms;
       DiscCut cut;
       for (int r = 0; r < runs; ++r) {
         cut = cut_to_disc(part.part.mesh);
         cut_ms.push_back(cut.ms);
-        const Parameterization param = parameterize(cut.disc);
+        const param::Parameterization param = param::parameterize(cut.disc);
         param_ms.push_back(param.ms);
         Stopwatch watch;
-        build_proxy(cut.disc, param, proxy_options);
+        proxy::build_proxy(cut.disc, param, proxy_options);
         proxy_ms.push_back(watch.ms());
       }
       const double c = median(cut_ms), p = median(param_ms), x = median(proxy_ms);

@@ -27,14 +27,14 @@ int bench_param(const Args& args) {
   const char* blas_threads = std::getenv("OPENBLAS_NUM_THREADS");
   struct Variant {
     const char* name;
-    ParamSolver solver;
-    ParamOrdering ordering;
+    param::Solver solver;
+    param::Ordering ordering;
   };
   // The first row is the reference of max_uv_difference_to_first.
-  const Variant variants[] = {{"umfpack-amd", ParamSolver::umfpack, ParamOrdering::amd},
-                              {"amg", ParamSolver::amg, ParamOrdering::amd},
-                              {"umfpack-nd", ParamSolver::umfpack, ParamOrdering::nested_dissection},
-                              {"sparselu", ParamSolver::eigen_sparse_lu, ParamOrdering::amd}};
+  const Variant variants[] = {{"umfpack-amd", param::Solver::umfpack, param::Ordering::amd},
+                              {"amg", param::Solver::amg, param::Ordering::amd},
+                              {"umfpack-nd", param::Solver::umfpack, param::Ordering::nested_dissection},
+                              {"sparselu", param::Solver::eigen_sparse_lu, param::Ordering::amd}};
   nlohmann::json results = nlohmann::json::array();
   for (const BenchMesh& bm : bench_meshes(args, n)) {
     std::vector<glm::dvec2> reference;
@@ -49,14 +49,14 @@ int bench_param(const Args& args) {
               (token.find('-') == std::string::npos && pipeline::parse_param_solver(token) == variant.solver);
         if (!wanted) continue;
       }
-      ParameterizeOptions o;
+      param::ParameterizeOptions o;
       o.solver = variant.solver;
       o.ordering = variant.ordering;
       std::vector<double> ms, cpu;
-      Parameterization p;
+      param::Parameterization p;
       for (int r = 0; r < runs; ++r) {
         const double c0 = thread_cpu_ms();
-        p = parameterize(bm.mesh, o);
+        p = param::parameterize(bm.mesh, o);
         cpu.push_back(thread_cpu_ms() - c0);
         ms.push_back(p.ms);
       }

@@ -74,19 +74,19 @@ int bench_proxy(const Args& args) {
   for (const BenchMesh& bm : bench_meshes(args, n, false)) {
     // The input uv come from one fixed solver (UMFPACK), so proxy figures do not move with the
     // parameterization's default.
-    ParameterizeOptions param_options;
-    param_options.solver = ParamSolver::umfpack;
-    const Parameterization param = parameterize(bm.mesh, param_options);
+    param::ParameterizeOptions param_options;
+    param_options.solver = param::Solver::umfpack;
+    const param::Parameterization param = param::parameterize(bm.mesh, param_options);
     glm::dvec3 lo(1e300), hi(-1e300);
     for (const glm::dvec3& p : bm.mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
     const double diagonal = glm::length(hi - lo);
     struct Variant {
       const char* name;
       bool guard;
-      ProxyDriver driver;
+      proxy::Driver driver;
     };
-    std::vector<Variant> variants = {Variant{"lazy-uvguard", true, ProxyDriver::lazy_queue},
-                                     Variant{"lazy-plain", false, ProxyDriver::lazy_queue}};
+    std::vector<Variant> variants = {Variant{"lazy-uvguard", true, proxy::Driver::lazy_queue},
+                                     Variant{"lazy-plain", false, proxy::Driver::lazy_queue}};
     // On a flat mesh every quadric cost is 0 and OpenMesh's DecimaterT (which breaks no ties)
     // grows fans around a few vertices: at 100k vertices it did not finish in 120 s here.
     const bool flat = is_flat(bm.mesh);
@@ -101,20 +101,20 @@ int bench_proxy(const Args& args) {
                    "proxy %-12s %zu vertices: OpenMesh DecimaterT variants skipped (--openmesh runs them)\n",
                    bm.name.c_str(), bm.mesh.positions.size());
     if (!flat && !large) {
-      variants.push_back({"openmesh-plain", false, ProxyDriver::openmesh});
-      variants.push_back({"openmesh-uvguard", true, ProxyDriver::openmesh});
+      variants.push_back({"openmesh-plain", false, proxy::Driver::openmesh});
+      variants.push_back({"openmesh-uvguard", true, proxy::Driver::openmesh});
     }
     const std::vector<double> quadrics = vertex_quadrics(bm.mesh);
     for (const Variant& variant : variants) {
-      ProxyOptions o;
+      proxy::Options o;
       o.target_vertices = std::min<uint32_t>(2000, uint32_t(bm.mesh.positions.size()));
       o.guard_uv = variant.guard;
       o.driver = variant.driver;
       std::vector<double> ms, cpu;
-      Proxy proxy;
+      proxy::Proxy proxy;
       for (int r = 0; r < runs; ++r) {
         const double c0 = thread_cpu_ms();
-        proxy = build_proxy(bm.mesh, param, o);
+        proxy = proxy::build_proxy(bm.mesh, param, o);
         cpu.push_back(thread_cpu_ms() - c0);
         ms.push_back(proxy.ms);
       }
