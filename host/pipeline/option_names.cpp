@@ -30,13 +30,13 @@ sampling::SamplingMode parse_sampling_mode(std::string_view name) {
   return parse_choice<sampling::SamplingMode>("sampling mode", name, sampling::kSamplingModeNames);
 }
 
-ParamMethod parse_param_method(std::string_view name) {
-  if (name == "mean_value" || name == "mean-value") return ParamMethod::mean_value;
-  return parse_choice<ParamMethod>("parameterization method", name, kParamMethodNames);
+param::Method parse_param_method(std::string_view name) {
+  if (name == "mean_value" || name == "mean-value") return param::Method::mean_value;
+  return parse_choice<param::Method>("parameterization method", name, param::kMethodNames);
 }
 
-ParamSolver parse_param_solver(std::string_view name) {
-  return parse_choice<ParamSolver>("solver", name, kParamSolverNames);
+param::Solver parse_param_solver(std::string_view name) {
+  return parse_choice<param::Solver>("solver", name, param::kSolverNames);
 }
 
 wavelet::Family parse_family(std::string_view name) {
