@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "host/common/files.h"
 #include "tests/support/test_support.h"
@@ -50,6 +52,26 @@ TEST(CliPrepare, QuietSilencesProgressOnly) {
   const nlohmann::json a = nlohmann::json::parse(loud.out), b = nlohmann::json::parse(quiet.out);
   EXPECT_EQ(a["proxy"]["vertices"], b["proxy"]["vertices"]);
   EXPECT_EQ(a["parameterization"]["stretch_l2"], b["parameterization"]["stretch_l2"]);
+}
+
+// The cache holds results only (no wall times): two runs on the same input write the same bytes,
+// while --json still reports the times.
+TEST(CliPrepare, TwoRunsWriteTheSameCache) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(input, "mushroom.off");
+  const auto dir = test::temp_dir("cli_prepare_twice");
+  std::vector<uint8_t> caches[2];
+  for (int run = 0; run < 2; ++run) {
+    const auto out = dir / ("run" + std::to_string(run));
+    const test::ToolResult r = test::run_tool({"prepare", input.string(), "-o", out.string(), "--resolution",
+                                               "64", "--backend", "cpu", "--json", "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_GT(j["parameterization"]["ms"].get<double>(), 0.0);
+    EXPECT_GT(j["meshes"][0]["ms"]["parameterize"].get<double>(), 0.0);
+    caches[run] = read_file_bytes(out / "prepare.cache");
+  }
+  ASSERT_FALSE(caches[0].empty());
+  EXPECT_TRUE(caches[0] == caches[1]) << "the two runs' prepare.cache differ";
 }
 
 TEST(CliPrepare, OptionsReachTheResult) {

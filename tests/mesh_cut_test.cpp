@@ -66,7 +66,8 @@ TEST(MeshCut, EveryGeneratedKindBecomesADiscWithItsGenusAndLoops) {
     ASSERT_TRUE(before.genus.has_value()) << kind.name;
     ASSERT_EQ(*before.genus, kind.genus) << kind.name << ": the generator is wrong";
     ASSERT_EQ(before.boundary_loops, kind.loops) << kind.name;
-    const DiscCut cut = cut_to_disc(kind.mesh);
+    StageTimes times;
+    const DiscCut cut = cut_to_disc(kind.mesh, {}, &times);
     EXPECT_TRUE(cut.was_cut) << kind.name;
     EXPECT_EQ(cut.genus, kind.genus) << kind.name;
     EXPECT_EQ(cut.boundary_loops, kind.loops) << kind.name;
@@ -74,7 +75,7 @@ TEST(MeshCut, EveryGeneratedKindBecomesADiscWithItsGenusAndLoops) {
     expect_cut_is_consistent(kind.mesh, cut, kind.name);
     std::printf("%-13s V %6zu  seam edges %4zu  seam vertices %4zu  branches %zu  chords %zu  %.1f ms\n",
                 kind.name, kind.mesh.positions.size(), cut.seam_edges, cut.seam_vertices, cut.branches,
-                cut.chords_split, cut.ms);
+                cut.chords_split, times.ms("cut"));
   }
 }
 
@@ -185,14 +186,15 @@ TEST(MeshCut, ClosedMeshesOfSharedData) {
     const Mesh& mesh = asset.meshes.at(0).mesh;
     for (const MeshPart& part : split_parts(mesh)) {
       if (part.mesh.triangles.size() < 64) continue;
-      const DiscCut cut = cut_to_disc(part.mesh);
+      StageTimes times;
+      const DiscCut cut = cut_to_disc(part.mesh, {}, &times);
       expect_cut_is_consistent(part.mesh, cut, name);
       std::printf(
           "%-28s V %6zu genus %d loops %zu seam edges %4zu (%.3g of the edges) branches %zu chords %zu %.1f "
           "ms\n",
           name, part.mesh.positions.size(), cut.genus, cut.boundary_loops, cut.seam_edges,
           double(cut.seam_edges) / (1.5 * part.mesh.triangles.size()), cut.branches, cut.chords_split,
-          cut.ms);
+          times.ms("cut"));
     }
   }
 }

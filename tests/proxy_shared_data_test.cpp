@@ -16,14 +16,16 @@ void check_file(const std::filesystem::path& path, int mesh_index, size_t expect
   const io::LoadedMesh loaded = io::load_mesh(path, mesh_index);
   const Mesh& mesh = loaded.mesh;
   ASSERT_EQ(mesh.positions.size(), expect_vertices) << path;
-  const Parameterization param = parameterize(mesh);
+  StageTimes times;
+  const Parameterization param = parameterize(mesh, {}, &times);
   test::expect_valid_square_map(mesh, param, path.filename().string());
-  const Proxy proxy = build_proxy(mesh, param);
+  const Proxy proxy = build_proxy(mesh, param, {}, &times);
   test::expect_valid_proxy(mesh, param, proxy, path.filename().string() + " proxy");
   EXPECT_LE(proxy.mesh.positions.size(), proxy.target_vertices + proxy.target_vertices / 10) << path;
-  std::cout << path.filename().string() << ": " << mesh.positions.size() << " V, param " << param.ms
-            << " ms (corners moved for ears: " << param.corners_moved << ", L2 stretch " << param.stretch_l2
-            << "), proxy " << proxy.mesh.positions.size() << " V in " << proxy.ms << " ms\n";
+  std::cout << path.filename().string() << ": " << mesh.positions.size() << " V, param "
+            << times.ms("parameterize") << " ms (corners moved for ears: " << param.corners_moved
+            << ", L2 stretch " << param.stretch_l2 << "), proxy " << proxy.mesh.positions.size() << " V in "
+            << times.ms("proxy") << " ms\n";
 }
 
 TEST(SharedData, Nefertiti) {

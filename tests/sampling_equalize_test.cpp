@@ -194,13 +194,14 @@ TEST(SamplingEqualizeTest, FlowEqualizesASurfaceWhoseDensitySpansDecades) {
     regular_options.mode = SamplingMode::regular;
     const SamplingGrid regular = sample(surface, regular_options, Backend::cpu);
     const auto [lo, hi] = density_ratio_range(regular);
-    const SamplingGrid grid = sample(surface, options, Backend::cpu);
+    StageTimes times;
+    const SamplingGrid grid = sample(surface, options, Backend::cpu, &times);
     const SamplingMeasures m = measure(surface, grid, false);
     const SamplingMeasures m_regular = measure(surface, regular, false);
     std::printf(
         "cap 0.95 pi N = %u: g %.4g..%.4g, uniformity regular %.4f, flow %.4f, %u rounds and sweeps, %.0f "
         "ms\n",
-        n, lo, hi, m_regular.uniformity, m.uniformity, grid.iterations(), grid.ms);
+        n, lo, hi, m_regular.uniformity, m.uniformity, grid.iterations(), times.ms("sample"));
     EXPECT_GT(hi / lo, 1e3) << "N = " << n;
     ASSERT_FALSE(grid.levels.empty());
     EXPECT_EQ(grid.levels.back().method, LevelMethod::flow) << "N = " << n << ": the relaxation ran";

@@ -67,7 +67,8 @@ TEST_P(SamplingRealDataTest, AdaptiveConvergesAtWorkingResolutions) {
   for (uint32_t n : resolutions) {
     SamplingOptions options;
     options.resolution = n;
-    const SamplingGrid grid = sample(loaded.surface, options, Backend::gpu);
+    StageTimes times;
+    const SamplingGrid grid = sample(loaded.surface, options, Backend::gpu, &times);
     const SamplingMeasures m = measure(loaded.surface, grid, false);
     SamplingOptions regular_options = options;
     regular_options.mode = SamplingMode::regular;
@@ -75,13 +76,13 @@ TEST_P(SamplingRealDataTest, AdaptiveConvergesAtWorkingResolutions) {
         measure(loaded.surface, sample(loaded.surface, regular_options, Backend::gpu), false);
     std::printf("%-26s N = %4u adaptive %.4f (regular %.4f), folded %llu, %u rounds and sweeps, %.0f ms\n",
                 GetParam().file, n, m.uniformity, regular.uniformity, (unsigned long long)m.folded_cells,
-                grid.iterations(), grid.ms);
+                grid.iterations(), times.ms("sample"));
     EXPECT_TRUE(grid.converged) << "N = " << n;
     EXPECT_LE(m.uniformity, 0.01) << "N = " << n;
     EXPECT_LE(m.uniformity, regular.uniformity + 1e-4) << "N = " << n;  // flat: both ~1e-6
     EXPECT_EQ(m.folded_cells, 0u) << "N = " << n;
     if (n == 256) {
-      EXPECT_LT(grid.ms, 9000.0);
+      EXPECT_LT(times.ms("sample"), 9000.0);
     }
   }
 }
@@ -104,14 +105,16 @@ TEST_F(SamplingCutRealDataTest, CutBunnyConvergesAtWorkingResolutions) {
     SamplingOptions options;
     options.resolution = n;
     options.flow_options.fold_clip = 8.0;  // the hard rounds, opt-in (EqualizeOptions::fold_clip)
-    const SamplingGrid grid = sample(surface, options, Backend::gpu);
+    StageTimes times;
+    const SamplingGrid grid = sample(surface, options, Backend::gpu, &times);
     const SamplingMeasures m = measure(surface, grid, false);
     SamplingOptions regular_options = options;
     regular_options.mode = SamplingMode::regular;
     const SamplingMeasures regular = measure(surface, sample(surface, regular_options, Backend::gpu), false);
     std::printf(
         "cut bunny00.off N = %4u adaptive %.4f (regular %.4f), folded %llu, %u rounds and sweeps, %.0f ms\n",
-        n, m.uniformity, regular.uniformity, (unsigned long long)m.folded_cells, grid.iterations(), grid.ms);
+        n, m.uniformity, regular.uniformity, (unsigned long long)m.folded_cells, grid.iterations(),
+        times.ms("sample"));
     ASSERT_FALSE(grid.levels.empty());
     EXPECT_EQ(grid.levels.back().method, LevelMethod::flow)
         << "N = " << n << ": the relaxation's grid was kept";
@@ -120,7 +123,7 @@ TEST_F(SamplingCutRealDataTest, CutBunnyConvergesAtWorkingResolutions) {
     EXPECT_LT(m.uniformity, regular.uniformity) << "N = " << n;
     EXPECT_EQ(m.folded_cells, 0u) << "N = " << n;
     if (n == 256) {
-      EXPECT_LT(grid.ms, 9000.0);
+      EXPECT_LT(times.ms("sample"), 9000.0);
     }
   }
 }

@@ -15,6 +15,7 @@
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/mesh/normals.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/fourier_compare.h"
@@ -35,9 +36,9 @@ std::vector<double> log_displacement(const Mesh& mesh, const std::vector<glm::dv
   return values;
 }
 
-nlohmann::json measures_json(const pipeline::FourierComparison::Measures& m) {
+nlohmann::json measures_json(const pipeline::FourierComparison::Measures& m, double ms) {
   return {
-      {"max_displacement", m.max_displacement}, {"far_max", m.far_max}, {"far_rms", m.far_rms}, {"ms", m.ms}};
+      {"max_displacement", m.max_displacement}, {"far_max", m.far_max}, {"far_rms", m.far_rms}, {"ms", ms}};
 }
 
 // The proxy vertex nearest the middle of the square's bottom side, and the
@@ -87,11 +88,12 @@ void write_comparison(const pipeline::FourierComparison& c, const io::Asset& ass
                           "fourier.glb and " + prefix + "compare.png");
 }
 
-nlohmann::json comparison_json(const pipeline::FourierComparison& c) {
+// `times`: compare_with_fourier's (the raw deformation is not timed: 0).
+nlohmann::json comparison_json(const pipeline::FourierComparison& c, const StageTimes& times) {
   return {{"far_vertices", c.far_vertices},
-          {"raw", measures_json(c.raw)},
-          {"wavelet_synthesis", measures_json(c.wavelet)},
-          {"fourier_synthesis", measures_json(c.fourier)}};
+          {"raw", measures_json(c.raw, 0.0)},
+          {"wavelet_synthesis", measures_json(c.wavelet, times.ms("wavelet"))},
+          {"fourier_synthesis", measures_json(c.fourier, times.ms("fourier"))}};
 }
 
 void print_comparison(const char* what, const pipeline::FourierComparison& c, double far_distance,
@@ -149,16 +151,17 @@ int run_fourier(const Args& args) {
     const double lift = lift_share * pipeline::bounding_box_diagonal(loaded.mesh.positions);
     progress("fourier", "probing border proxy vertex " + std::to_string(border) + " and interior vertex " +
                             std::to_string(interior));
-    const auto at_border =
-        pipeline::compare_with_fourier(*session, lifted_proxy(*session, border, lift), filter, compare);
+    StageTimes border_times, inside_times;
+    const auto at_border = pipeline::compare_with_fourier(*session, lifted_proxy(*session, border, lift),
+                                                          filter, compare, &border_times);
     write_comparison(at_border, asset, loaded, *session, args, options.backend, dir, "border-");
-    const auto inside =
-        pipeline::compare_with_fourier(*session, lifted_proxy(*session, interior, lift), filter, compare);
+    const auto inside = pipeline::compare_with_fourier(*session, lifted_proxy(*session, interior, lift),
+                                                       filter, compare, &inside_times);
     write_comparison(inside, asset, loaded, *session, args, options.backend, dir, "interior-");
     j["fourier"]["lift"] = lift;
-    j["fourier"]["border"] = comparison_json(at_border);
+    j["fourier"]["border"] = comparison_json(at_border, border_times);
     j["fourier"]["border"]["proxy_vertex"] = border;
-    j["fourier"]["interior"] = comparison_json(inside);
+    j["fourier"]["interior"] = comparison_json(inside, inside_times);
     j["fourier"]["interior"]["proxy_vertex"] = interior;
     if (args.flag("json")) {
       j["output"] = dir.string();
@@ -173,12 +176,13 @@ int run_fourier(const Args& args) {
   }
   const std::vector<glm::dvec3> proxy_positions = edited_proxy_positions(*edit_source, *session);
   progress("fourier", "synthesizing with wavelets (" + session->wavelet() + ") and with the 2D DFT");
+  StageTimes times;
   const pipeline::FourierComparison c =
-      pipeline::compare_with_fourier(*session, proxy_positions, filter, compare);
+      pipeline::compare_with_fourier(*session, proxy_positions, filter, compare, &times);
   write_comparison(c, asset, loaded, *session, args, options.backend, dir, "");
 
   if (args.flag("json")) {
-    const nlohmann::json measured = comparison_json(c);
+    const nlohmann::json measured = comparison_json(c, times);
     for (auto item = measured.begin(); item != measured.end(); ++item)
       j["fourier"][item.key()] = item.value();
     j["output"] = dir.string();

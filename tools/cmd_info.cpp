@@ -5,6 +5,7 @@
 
 #include "gltf_io/asset.h"
 #include "host/common/errors.h"
+#include "host/common/timings.h"
 #include "host/mesh/topology.h"
 #include "host/pipeline/mesh_session.h"
 #include "tools/cli.h"
@@ -88,8 +89,9 @@ int run_info(const Args& args) {
     std::string plan_line;
     if (!lm.mesh.triangles.empty()) {
       try {
-        const pipeline::PreparedMesh prepared = pipeline::cut_parts(lm.mesh, 256);
-        plan["parts"] = parts_json(prepared);
+        StageTimes times;
+        const pipeline::PreparedMesh prepared = pipeline::cut_parts(lm.mesh, 256, {}, &times);
+        plan["parts"] = parts_json(prepared, times);
         std::size_t cut = 0, discs = 0, small = 0, seam = 0;
         for (const auto& p : prepared.parts) {
           if (p.action == pipeline::PartAction::follows_proxy)

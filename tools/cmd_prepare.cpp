@@ -12,6 +12,7 @@
 #include "host/common/memory.h"
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/generate/generate.h"
 #include "host/param/parameterize.h"
 #include "host/pipeline/mesh_session.h"
@@ -55,13 +56,14 @@ int run_prepare(const Args& args) {
   const Backend backend = pipeline::parse_backend(args.value_or("backend", "gpu"));
   const std::vector<const io::LoadedMesh*> meshes = meshes_from(args, asset);
   std::vector<pipeline::PreparedMesh> prepared;
+  std::vector<StageTimes> prepare_times;  // per mesh, as `prepared`
   for (const io::LoadedMesh* loaded : meshes) {
     progress("prepare", "mesh " + std::to_string(loaded->index) + " (" +
                             std::to_string(loaded->mesh.positions.size()) + " V, " +
                             std::to_string(loaded->mesh.triangles.size()) + " F, " +
                             to_string(param_options.method) + ")");
-    prepared.push_back(
-        pipeline::prepare_mesh(asset, *loaded, param_options, proxy_options, sampling, backend, parts));
+    prepared.push_back(pipeline::prepare_mesh(asset, *loaded, param_options, proxy_options, sampling, backend,
+                                              parts, &prepare_times.emplace_back()));
     for (const pipeline::PreparedPart& p : prepared.back().parts) {
       if (p.param.flipped > 0)
         progress("prepare", "warning: " + std::to_string(p.param.flipped) +
@@ -82,6 +84,7 @@ int run_prepare(const Args& args) {
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const io::LoadedMesh& loaded = *meshes[m];
     const pipeline::PreparedMesh& prep = prepared[m];
+    const StageTimes& times = prepare_times[m];
     cache_entries.push_back({loaded.index, &prep});
     const std::string suffix = one ? "" : "_mesh" + std::to_string(loaded.index);
     std::vector<uint32_t> mesh_vertex;
@@ -120,8 +123,9 @@ int run_prepare(const Args& args) {
     report["proxy"] = {{"vertices", proxy.positions.size()},
                        {"faces", proxy.triangles.size()},
                        {"file", proxy_file.string()}};
-    report["parts"] = parts_json(prep);
-    report["ms"] = {{"cut", prep.cut_ms}, {"parameterize", prep.parameterize_ms}, {"proxy", prep.proxy_ms}};
+    report["parts"] = parts_json(prep, times);
+    report["ms"] = {
+        {"cut", times.ms("cut")}, {"parameterize", times.ms("parameterize")}, {"proxy", times.ms("proxy")}};
     mesh_reports.push_back(report);
   }
   // Vertex order of each proxy: proxy vertex i is welded input vertex original_vertex[i]
@@ -149,6 +153,9 @@ int run_prepare(const Args& args) {
   if (one && prepared[0].parts.size() == 1 && prepared[0].parts[0].action == pipeline::PartAction::edited &&
       !prepared[0].parts[0].cut.was_cut)
     single = &prepared[0].parts[0];
+  const auto single_ms = [&](std::string_view stage) {
+    return prepare_times[0].ms(pipeline::part_stage(0, stage));
+  };
   if (one) out["mesh"] = meshes[0]->index;
   if (single) {
     const Parameterization& param = single->param;
@@ -164,13 +171,13 @@ int run_prepare(const Args& args) {
                                {"uv_area_sum", param.uv_area_sum},
                                {"residual", param.residual},
                                {"solver", to_string(param_options.solver)},
-                               {"ms", param.ms}};
+                               {"ms", single_ms("parameterize")}};
     out["proxy"] = {{"vertices", mesh_reports[0]["proxy"]["vertices"]},
                     {"faces", mesh_reports[0]["proxy"]["faces"]},
                     {"flipped", proxy.flipped},
                     {"target_vertices", proxy.target_vertices},
                     {"uv_area_sum", proxy.uv_area_sum},
-                    {"ms", proxy.ms}};
+                    {"ms", single_ms("proxy")}};
   }
   out["files"] = {{"proxy", one ? (dir / "proxy.glb").string() : dir.string() + "/proxy_mesh<I>.glb"},
                   {"proxy_vertices", (dir / "proxy_vertices.json").string()},
@@ -197,8 +204,9 @@ int run_prepare(const Args& args) {
                       p.cut.genus, p.cut.boundary_loops);
         std::printf(
             "parameterization %s, %d flipped, L2 stretch %.4g, %.1f ms; proxy %zu V, %d flipped, %.1f ms\n",
-            to_string(p.param.method), p.param.flipped, p.param.stretch_l2, p.param.ms,
-            p.proxy.mesh.positions.size(), p.proxy.flipped, p.proxy.ms);
+            to_string(p.param.method), p.param.flipped, p.param.stretch_l2,
+            prepare_times[m].ms(pipeline::part_stage(k, "parameterize")), p.proxy.mesh.positions.size(),
+            p.proxy.flipped, prepare_times[m].ms(pipeline::part_stage(k, "proxy")));
       }
     }
     std::printf("wrote %s, %s, %zu picture(s), %s\n",

@@ -12,6 +12,7 @@
 #include "host/common/backend.h"
 #include "host/common/errors.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/gpu/context.h"
 #include "host/pipeline/feature_loss.h"
 #include "host/pipeline/option_names.h"
@@ -85,17 +86,19 @@ int run_resample(const Args& args) {
   }
 
   progress("resample", "reading and parameterizing " + input.string());
-  const pipeline::LoadedSurface loaded = pipeline::load_sampled_surface(input, int(mesh_arg));
+  StageTimes param_times;
+  const pipeline::LoadedSurface loaded = pipeline::load_sampled_surface(input, int(mesh_arg), &param_times);
   progress("resample", "mesh " + std::to_string(loaded.mesh_index) + " (" +
                            std::to_string(loaded.surface.positions.size()) + " V, " +
                            std::to_string(loaded.surface.triangles.size()) + " F) parameterized in " +
-                           std::to_string(int(loaded.param_ms)) + " ms");
+                           std::to_string(int(param_times.ms("parameterize"))) + " ms");
   std::string device = "cpu (single thread)";
   if (backend == Backend::gpu) device = gpu::Context::shared().device_name();
   progress("resample", std::string(sampling::to_string(options.mode)) + " sampling at " +
                            std::to_string(options.resolution) + "x" + std::to_string(options.resolution) +
                            " on " + device);
-  const sampling::SamplingGrid grid = sampling::sample(loaded.surface, options, backend);
+  StageTimes times;
+  const sampling::SamplingGrid grid = sampling::sample(loaded.surface, options, backend, &times);
   for (const std::string& w : grid.warnings)
     std::fprintf(stderr, "meshwave resample: warning: %s\n", w.c_str());
   progress("resample", "measuring");
@@ -140,7 +143,8 @@ int run_resample(const Args& args) {
 
   if (args.flag("json")) {
     nlohmann::json levels_json = nlohmann::json::array();
-    for (const auto& l : grid.levels)
+    for (std::size_t k = 0; k < grid.levels.size(); ++k) {
+      const sampling::LevelReport& l = grid.levels[k];
       levels_json.push_back({{"method", sampling::to_string(l.method)},
                              {"resolution", l.resolution},
                              {"iterations", l.iterations},
@@ -151,7 +155,8 @@ int run_resample(const Args& args) {
                              {"criterion_start", l.first_error},
                              {"criterion", l.error},
                              {"max_step", l.max_step},
-                             {"ms", l.ms}});
+                             {"ms", times.ms(indexed_stage("level", k))}});
+    }
     nlohmann::json j;
     if (feature) {
       j["feature"] = {{"filter", *feature_filter},
@@ -173,7 +178,7 @@ int run_resample(const Args& args) {
                      {"fidelity_max", m.fidelity_max},
                      {"backend", to_string(backend)},
                      {"device", device},
-                     {"ms", grid.ms},
+                     {"ms", times.ms("sample")},
                      {"converged", grid.converged},
                      {"levels", levels_json},
                      {"warnings", grid.warnings}};
@@ -187,7 +192,7 @@ int run_resample(const Args& args) {
         grid.iterations());
     for (std::size_t k = 0; k < grid.levels.size(); ++k)
       std::printf("%s%u", k ? "+" : "", grid.levels[k].iterations);
-    std::printf("), %.0f ms%s\n", grid.ms, grid.converged ? "" : " (did not converge)");
+    std::printf("), %.0f ms%s\n", times.ms("sample"), grid.converged ? "" : " (did not converge)");
   }
   return 0;
 }

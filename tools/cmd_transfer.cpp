@@ -12,6 +12,7 @@
 #include "host/common/memory.h"
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/mesh/surface_change.h"
 #include "host/pipeline/filter_source.h"
 #include "host/pipeline/option_names.h"
@@ -63,7 +64,8 @@ int run_transfer(const Args& args) {
   const io::LoadedMesh& base = io::select_mesh(base_asset, mesh_index(args, "base-mesh"));
   const io::Asset detail_asset = io::load_asset(detail_path);
   const io::LoadedMesh& detail = io::select_mesh(detail_asset, mesh_index(args, "detail-mesh"));
-  const pipeline::TransferResult result = pipeline::transfer_details(base.mesh, detail.mesh, options);
+  StageTimes times;
+  const pipeline::TransferResult result = pipeline::transfer_details(base.mesh, detail.mesh, options, &times);
 
   io::WriteOptions write;
   write.as_morph_target = args.flag("as-morph-target");
@@ -102,13 +104,13 @@ int run_transfer(const Args& args) {
                       {"flipped", result.landmarks.flipped}};
     t["backend"] = to_string(options.backend);
     t["flipped"] = {{"base", result.base_param.flipped}, {"detail", result.detail_param.flipped}};
-    t["ms"] = {{"parameterize", result.ms.parameterize},
-               {"sample", result.ms.sample},
-               {"locate", result.ms.locate},
-               {"analyse", result.ms.analyse},
-               {"combine", result.ms.combine},
-               {"displace", result.ms.displace},
-               {"total", result.ms.total}};
+    t["ms"] = {{"parameterize", times.ms("parameterize")},
+               {"sample", times.ms("sample")},
+               {"locate", times.ms("locate")},
+               {"analyse", times.ms("analyse")},
+               {"combine", times.ms("combine")},
+               {"displace", times.ms("displace")},
+               {"total", times.ms("total")}};
     j["output"] = *output;
     j["peak_memory_bytes"] = peak_memory_bytes();
     j["threads"] = host_threads();

@@ -18,6 +18,7 @@
 #include "host/common/memory.h"
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/mesh/surface_change.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/filter_source.h"
@@ -244,8 +245,9 @@ inline std::vector<glm::dvec3> edited_proxy_positions(const ProxyEditSource& sou
   return positions;
 }
 
-// What was done to each part, for --json and `info`.
-inline nlohmann::json parts_json(const pipeline::PreparedMesh& prepared) {
+// What was done to each part, for --json and `info`; `times`: of making `prepared`
+// (cut_parts, parameterize_parts).
+inline nlohmann::json parts_json(const pipeline::PreparedMesh& prepared, const StageTimes& times) {
   nlohmann::json parts = nlohmann::json::array();
   for (std::size_t k = 0; k < prepared.parts.size(); ++k) {
     const pipeline::PreparedPart& p = prepared.parts[k];
@@ -264,7 +266,7 @@ inline nlohmann::json parts_json(const pipeline::PreparedMesh& prepared) {
       if (p.cut.was_cut)
         j["cut"] = {{"seam_edges", p.cut.seam_edges},     {"seam_vertices", p.cut.seam_vertices},
                     {"seam_length", p.cut.seam_length},   {"branches", p.cut.branches},
-                    {"chords_split", p.cut.chords_split}, {"ms", p.cut.ms}};
+                    {"chords_split", p.cut.chords_split}, {"ms", times.ms(pipeline::part_stage(k, "cut"))}};
       if (!p.proxy.mesh.positions.empty())
         // Of the cut disc: a seam vertex counts once per copy.
         j["disc_proxy"] = {{"vertices", p.proxy.mesh.positions.size()},
@@ -272,8 +274,9 @@ inline nlohmann::json parts_json(const pipeline::PreparedMesh& prepared) {
                            {"flipped", p.proxy.flipped},
                            {"target_vertices", p.proxy.target_vertices}};
       if (!p.param.uv.empty())
-        j["parameterization"] = {
-            {"flipped", p.param.flipped}, {"stretch_l2", p.param.stretch_l2}, {"ms", p.param.ms}};
+        j["parameterization"] = {{"flipped", p.param.flipped},
+                                 {"stretch_l2", p.param.stretch_l2},
+                                 {"ms", times.ms(pipeline::part_stage(k, "parameterize"))}};
       nlohmann::json grids = nlohmann::json::array();
       for (const auto& g : p.grids) {
         uint32_t iterations = 0;
@@ -339,15 +342,17 @@ inline nlohmann::json mesh_edit_report(const pipeline::MeshSession& session,
                    {"grids_added_to_cache", session.grids_added()}};
   const pipeline::PrepareTimings p = session.prepare_timings();
   // Parameterization and proxy: made before the parts' sessions (0 when read from --prep).
-  const auto& prepared = session.prepared();
-  j["prepare_ms"] = {{"cut", prepared.cut_ms},
-                     {"parameterize", prepared.parameterize_ms},
-                     {"proxy", prepared.proxy_ms},
+  const StageTimes& times = session.prepare_times();
+  const double cut_ms = times.ms("cut"), parameterize_ms = times.ms("parameterize"),
+               proxy_ms = times.ms("proxy");
+  j["prepare_ms"] = {{"cut", cut_ms},
+                     {"parameterize", parameterize_ms},
+                     {"proxy", proxy_ms},
                      {"sampling", p.sampling},
                      {"locate", p.locate},
                      {"analyse", p.analyse},
-                     {"total", prepared.cut_ms + prepared.parameterize_ms + prepared.proxy_ms + p.total}};
-  j["parts"] = parts_json(session.prepared());
+                     {"total", cut_ms + parameterize_ms + proxy_ms + p.total}};
+  j["parts"] = parts_json(session.prepared(), times);
   return j;
 }
 

@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "host/common/errors.h"
+#include "host/common/timings.h"
 #include "host/mesh/union_find.h"
 
 namespace meshwave {
@@ -317,7 +318,7 @@ std::string first_manifold_problem(const Mesh& mesh) {
   return manifold_problem(mesh, edge_table(mesh));
 }
 
-DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
+DiscCut cut_to_disc(const Mesh& part, const CutOptions& options, StageTimes* times) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = part.positions.size(), nf = part.triangles.size();
   if (nf == 0) throw TopologyError("cut_to_disc: the part has no triangles");
@@ -358,7 +359,8 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
     cut.disc = part;
     cut.original_of.resize(n);
     std::iota(cut.original_of.begin(), cut.original_of.end(), 0u);
-    cut.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    add_time(times, "cut",
+             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     return cut;
   }
   cut.was_cut = true;
@@ -552,7 +554,8 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options) {
                           "; a part this small cannot be cut)");
   }
   assert(topology(cut.disc).is_disc);
-  cut.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  add_time(times, "cut",
+           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   return cut;
 }
 

@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "host/common/timings.h"
 #include "host/mesh/mesh.h"
 #include "host/mesh/topology.h"
 
@@ -77,14 +78,13 @@ struct DiscCut {
   std::size_t branches = 0;        // paths added towards far vertices
   std::size_t chords_split = 0;    // vertices inserted to split chords
   double seam_length = 0.0;        // total 3D length of the seam edges
-  double ms = 0.0;                 // wall time
 };
 
 // Cuts one connected, manifold, orientable part into a disc. Throws
 // TopologyError when it is not one connected part, or names the first
 // non-manifold edge or vertex, or the first edge whose two triangles disagree
-// in orientation.
-DiscCut cut_to_disc(const Mesh& part, const CutOptions& options = {});
+// in orientation. With `times`, adds its wall time to stage "cut".
+DiscCut cut_to_disc(const Mesh& part, const CutOptions& options = {}, StageTimes* times = nullptr);
 
 // The first problem that stops a mesh being cut (non-manifold edge or vertex,
 // inconsistent orientation), as one line naming the vertex indices; empty when

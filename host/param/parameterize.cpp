@@ -19,6 +19,7 @@
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/mesh/topology.h"
 #include "host/param/amg.h"
 #include "host/param/huge_pages.h"
@@ -560,7 +561,7 @@ double sander_l2_stretch(const Mesh& mesh, std::span<const glm::dvec2> uv) {
   return std::sqrt(weighted / area3) * std::sqrt(area2 / area3);
 }
 
-Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& options) {
+Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& options, StageTimes* times) {
   Stopwatch clock;
   // MESHWAVE_PARAM_PROFILE=1: wall time of each step on stderr.
   const bool profile = std::getenv("MESHWAVE_PARAM_PROFILE") != nullptr;
@@ -764,7 +765,7 @@ Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& optio
         std::max(result.boundary_offset, inside ? d : std::numeric_limits<double>::infinity());
   }
   mark("checks");
-  result.ms = clock.ms();
+  add_time(times, "parameterize", clock.ms());
   return result;
 }
 

@@ -31,6 +31,7 @@
 #include <string_view>
 #include <vector>
 
+#include "host/common/timings.h"
 #include "host/mesh/mesh.h"
 #include "host/param/amg.h"
 
@@ -99,13 +100,13 @@ struct Parameterization {
   double stretch_l2_initial = 0.0;  // the same of the mean-value start (= stretch_l2 unless stretch)
   int stretch_rounds = 0;           // reweighting rounds taken (stretch only)
   int corners_moved = 0;            // automatic corners moved to resolve ears
-  double ms = 0.0;                  // wall time of parameterize()
 };
 
 // Parameterizes a disc mesh. Throws TopologyError when the mesh is not a disc (the message
 // says why), InputError for bad corners or fewer than four boundary vertices, SolverError
-// when the linear solve fails.
-Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& options = {});
+// when the linear solve fails. With `times`, adds its wall time to stage "parameterize".
+Parameterization parameterize(const Mesh& mesh, const ParameterizeOptions& options = {},
+                              StageTimes* times = nullptr);
 
 // Signed area of triangle t in uv (positive when counter-clockwise).
 double signed_uv_area(std::span<const glm::dvec2> uv, const glm::uvec3& t);

@@ -7,6 +7,7 @@
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/fourier/fourier_edit.h"
 #include "host/sampling/sample.h"
 
@@ -78,14 +79,15 @@ FarDistances parse_far_distances(const std::string& name) {
 }
 
 FourierComparison compare_with_fourier(EditSession& session, std::span<const glm::dvec3> proxy_positions,
-                                       const synth::Filter& filter, const FourierCompareOptions& options) {
+                                       const synth::Filter& filter, const FourierCompareOptions& options,
+                                       StageTimes* times) {
   if (!(options.far_distance > 0 && options.far_distance < 1))
     throw InputError("fourier comparison: far_distance must be in (0, 1)");
   FourierComparison result;
   const Mesh& mesh = session.mesh();
   Stopwatch watch;
   result.wavelet_positions = session.edit(proxy_positions, filter);
-  result.wavelet.ms = watch.ms();
+  add_time(times, "wavelet", watch.ms());
 
   // The raw deformation s_M'i - s_Mi on the grid and at the vertices.
   watch.reset();
@@ -111,7 +113,7 @@ FourierComparison compare_with_fourier(EditSession& session, std::span<const glm
   result.fourier_positions.resize(mesh.positions.size());
   for (std::size_t v = 0; v < mesh.positions.size(); ++v)
     result.fourier_positions[v] = mesh.positions[v] + vertex_displacement[v];
-  result.fourier.ms = watch.ms();
+  add_time(times, "fourier", watch.ms());
 
   // Far vertices: beyond far_distance of every vertex the raw deformation moves.
   std::vector<glm::dvec3> delta(proxy_samples.size());
@@ -131,11 +133,8 @@ FourierComparison compare_with_fourier(EditSession& session, std::span<const glm
   const std::vector<bool> far = far_from(where, support, options.far_distance);
   result.far_vertices = static_cast<std::size_t>(std::count(far.begin(), far.end(), true));
   result.raw = measure(mesh.positions, raw_positions, far);
-  const double wavelet_ms = result.wavelet.ms, fourier_ms = result.fourier.ms;
   result.wavelet = measure(mesh.positions, result.wavelet_positions, far);
-  result.wavelet.ms = wavelet_ms;
   result.fourier = measure(mesh.positions, result.fourier_positions, far);
-  result.fourier.ms = fourier_ms;
   return result;
 }
 

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "host/common/timings.h"
 #include "host/pipeline/session.h"
 #include "host/synth/filter.h"
 
@@ -41,7 +42,6 @@ struct FourierComparison {
     double max_displacement = 0;  // largest vertex move
     double far_max = 0;           // largest move of a far vertex
     double far_rms = 0;           // RMS move over the far vertices
-    double ms = 0;                // wall time of this synthesis
   };
   std::vector<glm::dvec3> wavelet_positions, fourier_positions;
   Measures raw;                  // the proxy's own deformation interpolated (the identity filter)
@@ -51,9 +51,10 @@ struct FourierComparison {
 };
 
 // Runs both on `proxy_positions` with `filter` (the session's current filter
-// is replaced by it). Throws InputError as EditSession::edit does.
+// is replaced by it). Throws InputError as EditSession::edit does. With `times`, adds the
+// wall times of the two syntheses to stages "wavelet" and "fourier".
 FourierComparison compare_with_fourier(EditSession& session, std::span<const glm::dvec3> proxy_positions,
-                                       const synth::Filter& filter,
-                                       const FourierCompareOptions& options = {});
+                                       const synth::Filter& filter, const FourierCompareOptions& options = {},
+                                       StageTimes* times = nullptr);
 
 }  // namespace meshwave::pipeline

@@ -12,6 +12,7 @@
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/mesh/adjacency.h"
 
 namespace meshwave::pipeline {
@@ -91,7 +92,12 @@ const char* to_string(PartAction action) {
   return "?";
 }
 
-PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOptions& options) {
+std::string part_stage(std::size_t part, std::string_view stage) {
+  return indexed_stage("part", part) + "." + std::string(stage);
+}
+
+PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOptions& options,
+                       StageTimes* times) {
   PreparedMesh prepared;
   if (std::string problem = first_manifold_problem(mesh); !problem.empty())
     throw TopologyError(problem + " (the mesh must be manifold and consistently oriented to be cut)");
@@ -123,7 +129,9 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
     } else {
       CutOptions cut = options.cut;
       cut.manifold_checked = true;  // checked on the whole mesh above, naming its vertex indices
-      p.cut = cut_to_disc(p.part.mesh, cut);
+      StageTimes cut_times;
+      p.cut = cut_to_disc(p.part.mesh, cut, &cut_times);
+      add_time(times, part_stage(k, "cut"), cut_times.ms("cut"));
       p.topology.genus = p.cut.genus;
       p.topology.boundary_loops = p.cut.boundary_loops;
       const double share = total_area > 0 ? p.area / total_area : 1.0;
@@ -139,7 +147,7 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
     if (editable) prepared.editable_vertices += p.part.mesh.positions.size();
     prepared.parts.push_back(std::move(p));
   }
-  prepared.cut_ms = watch.ms();
+  add_time(times, "cut", watch.ms());
   return prepared;
 }
 
@@ -170,7 +178,8 @@ ProxyOptions part_proxy_options(const PreparedMesh& prepared, std::size_t part, 
   return options;
 }
 
-void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param, const ProxyOptions& proxy) {
+void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param, const ProxyOptions& proxy,
+                        StageTimes* times) {
   if (proxy.target_vertices != 0 && prepared.editable_vertices > 0 &&
       (proxy.target_vertices < 4 || proxy.target_vertices > prepared.editable_vertices))
     throw InputError("--proxy-vertices " + std::to_string(proxy.target_vertices) +
@@ -209,13 +218,16 @@ void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param
     ParameterizeOptions part_param = param;
     part_param.corners.reset();
     if (k == corner_part) part_param.corners = corners;
+    StageTimes part_times;
     Stopwatch watch;
-    p.param = parameterize(p.cut.disc, part_param);
-    prepared.parameterize_ms += watch.ms();
+    p.param = parameterize(p.cut.disc, part_param, &part_times);
+    add_time(times, "parameterize", watch.ms());
     watch.reset();
     const ProxyOptions options = part_proxy_options(prepared, k, proxy);
-    p.proxy = build_proxy(p.cut.disc, p.param, options);
-    prepared.proxy_ms += watch.ms();
+    p.proxy = build_proxy(p.cut.disc, p.param, options, &part_times);
+    add_time(times, "proxy", watch.ms());
+    add_time(times, part_stage(k, "parameterize"), part_times.ms("parameterize"));
+    add_time(times, part_stage(k, "proxy"), part_times.ms("proxy"));
     progress("prepare",
              "part " + std::to_string(k) + ": " + std::to_string(p.part.mesh.positions.size()) +
                  " V, proxy of " + std::to_string(p.proxy.mesh.positions.size()) + " V" +
@@ -238,8 +250,12 @@ struct MeshSession::SeamBlend {
 };
 
 MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionOptions& options,
-                         const MeshPartsOptions& parts_options)
-    : mesh_(mesh), prepared_(std::move(prepared)), options_(options), parts_options_(parts_options) {
+                         const MeshPartsOptions& parts_options, StageTimes prepare_times)
+    : mesh_(mesh),
+      prepared_(std::move(prepared)),
+      options_(options),
+      parts_options_(parts_options),
+      prepare_times_(std::move(prepare_times)) {
   const std::size_t parts = prepared_.parts.size();
   sessions_.resize(parts);
   part_proxy_to_welded_.resize(parts);
@@ -457,9 +473,9 @@ std::string mesh_name(const io::Asset& asset, const io::LoadedMesh& loaded) {
 }
 
 PreparedMesh cut_mesh(const io::Asset& asset, const io::LoadedMesh& loaded, uint32_t resolution,
-                      const MeshPartsOptions& parts) {
+                      const MeshPartsOptions& parts, StageTimes* times) {
   try {
-    return cut_parts(loaded.mesh, resolution, parts);
+    return cut_parts(loaded.mesh, resolution, parts, times);
   } catch (const TopologyError& e) {
     throw TopologyError(mesh_name(asset, loaded) + ": " + e.what());
   } catch (const InputError& e) {
@@ -472,10 +488,10 @@ PreparedMesh cut_mesh(const io::Asset& asset, const io::LoadedMesh& loaded, uint
 PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
                           const ParameterizeOptions& param, const ProxyOptions& proxy,
                           const sampling::SamplingOptions& sampling, Backend backend,
-                          const MeshPartsOptions& parts) {
-  PreparedMesh prepared = cut_mesh(asset, loaded, sampling.resolution, parts);
+                          const MeshPartsOptions& parts, StageTimes* times) {
+  PreparedMesh prepared = cut_mesh(asset, loaded, sampling.resolution, parts, times);
   try {
-    parameterize_parts(prepared, param, proxy);
+    parameterize_parts(prepared, param, proxy, times);
   } catch (const TopologyError& e) {
     throw TopologyError(mesh_name(asset, loaded) + ": " + e.what());
   } catch (const InputError& e) {
@@ -500,10 +516,11 @@ PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
 std::unique_ptr<MeshSession> open_mesh_session(const io::Asset& asset, const io::LoadedMesh& loaded,
                                                const std::filesystem::path* prep_dir,
                                                const SessionOptions& options, const MeshPartsOptions& parts) {
-  PreparedMesh prepared = cut_mesh(asset, loaded, options.sampling.resolution, parts);
+  StageTimes times;
+  PreparedMesh prepared = cut_mesh(asset, loaded, options.sampling.resolution, parts, &times);
   if (!prep_dir) {
     try {
-      parameterize_parts(prepared, options.param, options.proxy);
+      parameterize_parts(prepared, options.param, options.proxy, &times);
     } catch (const TopologyError& e) {
       throw TopologyError(mesh_name(asset, loaded) + ": " + e.what());
     } catch (const InputError& e) {
@@ -531,7 +548,7 @@ std::unique_ptr<MeshSession> open_mesh_session(const io::Asset& asset, const io:
       p.grids = it->grids;
     }
     progress("prepare", "read " + file.string());
-    auto session = std::make_unique<MeshSession>(loaded.mesh, std::move(prepared), options, parts);
+    auto session = std::make_unique<MeshSession>(loaded.mesh, std::move(prepared), options, parts, times);
     if (session->grids_added()) {
       // Keep the new grids: the next edit at this resolution and sampling does not relax.
       std::vector<PreparedEntry> updated = entries;
@@ -544,7 +561,7 @@ std::unique_ptr<MeshSession> open_mesh_session(const io::Asset& asset, const io:
     }
     return session;
   }
-  return std::make_unique<MeshSession>(loaded.mesh, std::move(prepared), options, parts);
+  return std::make_unique<MeshSession>(loaded.mesh, std::move(prepared), options, parts, std::move(times));
 }
 
 void write_mesh_preparations(const std::filesystem::path& file, const PrepareCacheKey& key,

@@ -30,9 +30,11 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gltf_io/asset.h"
+#include "host/common/timings.h"
 #include "host/mesh/cut.h"
 #include "host/mesh/mesh.h"
 #include "host/pipeline/prepare_cache.h"
@@ -83,21 +85,29 @@ struct PreparedMesh {
   // Vertices of the parts large enough to edit (MeshPartsOptions::min_faces),
   // selected or not: a requested proxy size is shared out over these.
   std::size_t editable_vertices = 0;
-  double cut_ms = 0, parameterize_ms = 0, proxy_ms = 0;
 };
+
+// The StageTimes name of part k's `stage`: part_stage(2, "cut") = "part[2].cut".
+std::string part_stage(std::size_t part, std::string_view stage);
 
 // Splits `mesh` into parts, picks each part's action and grid side (from the
 // requested `resolution`), and cuts the edited ones to discs. Throws
 // TopologyError naming the first non-manifold edge or vertex, or the first
-// inconsistently oriented edge (with the mesh's vertex indices).
-PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOptions& options = {});
+// inconsistently oriented edge (with the mesh's vertex indices). With `times`,
+// adds the wall time of all of it to stage "cut" and that of cutting part k to
+// part_stage(k, "cut").
+PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOptions& options = {},
+                       StageTimes* times = nullptr);
 
 // The proxy options of one edited part: the seam copies locked, and a
 // requested proxy size shared out by the parts' vertex counts.
 ProxyOptions part_proxy_options(const PreparedMesh& prepared, std::size_t part, const ProxyOptions& proxy);
 
-// Steps 1-2 of every edited part (parameterization and proxy of its disc).
-void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param, const ProxyOptions& proxy);
+// Steps 1-2 of every edited part (parameterization and proxy of its disc). With `times`,
+// adds their wall times to stages "parameterize" and "proxy" (all parts) and
+// part_stage(k, "parameterize"), part_stage(k, "proxy") (part k).
+void parameterize_parts(PreparedMesh& prepared, const ParameterizeOptions& param, const ProxyOptions& proxy,
+                        StageTimes* times = nullptr);
 
 // Milliseconds of the last edit summed over the parts' sessions.
 struct MeshEditReport {
@@ -110,8 +120,10 @@ struct MeshEditReport {
 class MeshSession {
  public:
   // Builds one EditSession per edited part (sampling and f_M, step 4-5).
+  // `prepare_times`: the times of making `prepared` (cut_parts, parameterize_parts), for the
+  // report.
   MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionOptions& options,
-              const MeshPartsOptions& parts_options = {});
+              const MeshPartsOptions& parts_options = {}, StageTimes prepare_times = {});
   ~MeshSession();
   MeshSession(const MeshSession&) = delete;
   MeshSession& operator=(const MeshSession&) = delete;
@@ -143,6 +155,9 @@ class MeshSession {
   const SessionOptions& options() const { return options_; }
   // Sum of the parts' prepare timings.
   PrepareTimings prepare_timings() const;
+  // The times of making prepared() (stages of cut_parts and parameterize_parts; those not
+  // run here, such as the parameterization read from a prepare cache, are 0).
+  const StageTimes& prepare_times() const { return prepare_times_; }
   // Relaxation steps run to build the sessions (0 when every grid came from
   // PreparedPart::grids), and how many parts' grids were reused.
   uint32_t relaxation_iterations() const;
@@ -165,6 +180,7 @@ class MeshSession {
   Mesh proxy_;
   std::vector<ProxyVertex> proxy_vertex_;
   MeshEditReport report_;
+  StageTimes prepare_times_;
   bool grids_added_ = false;
 };
 
@@ -185,11 +201,12 @@ std::unique_ptr<MeshSession> open_mesh_session(const io::Asset& asset, const io:
 
 // Cuts and prepares mesh `loaded`, and relaxes each edited part's grid with
 // `sampling` on `backend` (its resolution each part's share; none for regular
-// sampling): what `meshwave prepare` writes.
+// sampling): what `meshwave prepare` writes. With `times`, the stages of cut_parts and
+// parameterize_parts.
 PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
                           const ParameterizeOptions& param, const ProxyOptions& proxy,
                           const sampling::SamplingOptions& sampling, Backend backend,
-                          const MeshPartsOptions& parts = {});
+                          const MeshPartsOptions& parts = {}, StageTimes* times = nullptr);
 
 // Writes the prepare cache of several meshes' preparations (mesh index, preparation).
 void write_mesh_preparations(const std::filesystem::path& file, const PrepareCacheKey& key,

@@ -150,7 +150,6 @@ std::vector<uint8_t> prepared_payload(const Mesh& mesh, const Parameterization& 
     payload.put(d);
   payload.put(int32_t(param.stretch_rounds));
   payload.put(int32_t(param.corners_moved));
-  payload.put(param.ms);
   payload.put(uint32_t(proxy.mesh.positions.size()));
   payload.put(uint32_t(proxy.mesh.triangles.size()));
   payload.put_array(proxy.original_vertex);
@@ -160,7 +159,6 @@ std::vector<uint8_t> prepared_payload(const Mesh& mesh, const Parameterization& 
   payload.put(int32_t(proxy.flipped));
   payload.put(proxy.uv_area_sum);
   payload.put(proxy.target_vertices);
-  payload.put(proxy.ms);
 
   return std::move(payload.bytes);
 }
@@ -208,7 +206,7 @@ void write_raw_entries(const std::filesystem::path& file, const PrepareCacheKey&
         for (bool b : {l.converged, l.stalled, l.budget}) w.put(uint8_t(b));
         w.put(uint8_t(l.backend == Backend::gpu));
         w.put(uint8_t(l.method == sampling::LevelMethod::flow));
-        for (double d : {l.first_error, l.error, l.max_step, l.ms}) w.put(d);
+        for (double d : {l.first_error, l.error, l.max_step}) w.put(d);
         w.put(l.submissions);
         w.put(l.retries);
       }
@@ -310,7 +308,6 @@ std::vector<PreparedEntry> parse_prepare_cache_entries(std::span<const uint8_t> 
         level.first_error = r.get<double>();
         level.error = r.get<double>();
         level.max_step = r.get<double>();
-        level.ms = r.get<double>();
         level.submissions = r.get<uint32_t>();
         level.retries = r.get<uint32_t>();
         grid.levels.push_back(level);
@@ -352,7 +349,6 @@ PreparedData decode_prepared(const PreparedEntry& entry, const Mesh& mesh, const
   d.param.stretch_l2_initial = p.get<double>();
   d.param.stretch_rounds = p.get<int32_t>();
   d.param.corners_moved = p.get<int32_t>();
-  d.param.ms = p.get<double>();
   const uint32_t pn = p.get<uint32_t>(), pt = p.get<uint32_t>();
   p.get_array(d.proxy.original_vertex, pn);
   p.get_array(d.proxy.mesh.triangles, pt);
@@ -361,7 +357,6 @@ PreparedData decode_prepared(const PreparedEntry& entry, const Mesh& mesh, const
   d.proxy.flipped = p.get<int32_t>();
   d.proxy.uv_area_sum = p.get<double>();
   d.proxy.target_vertices = p.get<uint32_t>();
-  d.proxy.ms = p.get<double>();
   if (p.remaining() != 0) throw InputError(name + ": corrupt prepare cache (trailing bytes)");
   for (uint32_t v : d.proxy.original_vertex)
     if (v >= n) throw InputError(name + ": corrupt prepare cache (proxy vertex out of range)");

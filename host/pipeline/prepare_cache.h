@@ -14,18 +14,20 @@
 //            to cross-check)
 //     param: u32 method, f64 uv[vertices][2], u32 corners[4], u32 boundary count + u32[],
 //            i32 flipped, f64 uv_area_sum, boundary_offset, residual, stretch_l2,
-//            stretch_l2_initial, i32 stretch_rounds, i32 corners_moved, f64 ms
+//            stretch_l2_initial, i32 stretch_rounds, i32 corners_moved
 //     proxy: u32 vertices, u32 triangles, u32 original_vertex[], u32 triangles[][3],
-//            f64 uv[][2], u32 corners[4], i32 flipped, f64 uv_area_sum, u32 target, f64 ms
+//            f64 uv[][2], u32 corners[4], i32 flipped, f64 uv_area_sum, u32 target
 //   grids    u32 count, then per relaxed sampling grid of the part (host/sampling/sample.h
 //            GridSamples): u64 length + bytes, followed by u64 FNV-1a-64 of the bytes:
 //            u32 key length + UTF-8 key, u32 N, f32 uv[N*N][2], u32 levels, per level:
 //            u32 resolution, u32 iterations, u8 converged, stalled, budget, backend,
-//            f64 first_error, error, max_step, ms, u32 submissions
+//            f64 first_error, error, max_step, u32 submissions
 // A reader refuses (InputError) a file with another magic, another version, a bad checksum,
 // or a key made from another input or with other options. Version 5 dropped the proxy's
 // per-vertex locations of version 4 (no stage read them): a version 4 file is refused as
-// any other version, with "re-run meshwave prepare".
+// any other version, with "re-run meshwave prepare". Version 6 dropped the wall times
+// (parameterization, proxy, per grid level) of version 5: the cache holds results only, so two
+// runs on the same input write the same bytes.
 #pragma once
 
 #include <cstdint>
@@ -41,7 +43,7 @@
 
 namespace meshwave {
 
-inline constexpr uint32_t kPrepareCacheVersion = 5;
+inline constexpr uint32_t kPrepareCacheVersion = 6;
 inline constexpr const char* kPrepareCacheFile = "prepare.cache";
 
 // What a cache is made from: the input's content hash and the options.

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "host/common/timings.h"
 #include "host/mesh/mesh.h"
 #include "host/sampling/sample.h"
 
@@ -13,18 +14,19 @@ namespace meshwave::pipeline {
 
 struct LoadedSurface {
   sampling::SampledSurface surface;
-  std::string name;     // glTF mesh name or file stem
-  int mesh_index = 0;   // the mesh picked
-  int flipped = 0;      // parameterization triangles with non-positive uv area (ears are zero-area)
-  double param_ms = 0;  // time of the parameterization
+  std::string name;    // glTF mesh name or file stem
+  int mesh_index = 0;  // the mesh picked
+  int flipped = 0;     // parameterization triangles with non-positive uv area (ears are zero-area)
 };
 
-// Parameterizes `mesh`; TopologyError when it is not a disc.
+// Parameterizes `mesh`; TopologyError when it is not a disc. With `times`, adds the
+// parameterization's wall time to stage "parameterize".
 sampling::SampledSurface parameterized_surface(const Mesh& mesh, int* flipped = nullptr,
-                                               double* ms = nullptr);
+                                               StageTimes* times = nullptr);
 
 // Loads `path`, picks mesh `mesh_index` (-1: the only disc) and parameterizes it.
-// Errors name the file and the mesh.
-LoadedSurface load_sampled_surface(const std::filesystem::path& path, int mesh_index = -1);
+// Errors name the file and the mesh. With `times`, as parameterized_surface.
+LoadedSurface load_sampled_surface(const std::filesystem::path& path, int mesh_index = -1,
+                                   StageTimes* times = nullptr);
 
 }  // namespace meshwave::pipeline

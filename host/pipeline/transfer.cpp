@@ -9,6 +9,7 @@
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/fourier/fourier_edit.h"
 #include "host/mesh/topology.h"
 #include "host/pipeline/option_names.h"
@@ -102,7 +103,8 @@ const char* to_string(DetailTransform transform) {
   return transform == DetailTransform::fourier ? "fourier" : "wavelet";
 }
 
-TransferResult transfer_details(const Mesh& base, const Mesh& detail, const TransferOptions& options) {
+TransferResult transfer_details(const Mesh& base, const Mesh& detail, const TransferOptions& options,
+                                StageTimes* times) {
   Stopwatch total, watch;
   TransferResult result;
   const int n = static_cast<int>(options.sampling.resolution);
@@ -146,7 +148,7 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
                              " landmarks (largest move " + std::to_string(result.landmarks.largest_offset) +
                              " in uv)");
   }
-  result.ms.parameterize = watch.ms();
+  add_time(times, "parameterize", watch.ms());
   watch.reset();
 
   progress("transfer", std::string("sampling the base: ") + sampling::to_string(options.sampling.mode) +
@@ -157,7 +159,7 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
   result.resolution = grid.resolution;
   result.sampling_mode = grid.mode;
   for (const std::string& w : grid.warnings) progress("transfer", "warning: " + w);
-  result.ms.sample = watch.ms();
+  add_time(times, "sample", watch.ms());
   watch.reset();
 
   // s_A: the detail mesh at R's uv, located in A's uv triangulation.
@@ -176,7 +178,7 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
   for (std::size_t v = 0; v < vertices_in_grid.size(); ++v)
     if (vertices_in_grid[v].triangle == UINT32_MAX)
       throw InputError("transfer: base vertex " + std::to_string(v) + " lies in no triangle of the grid");
-  result.ms.locate = watch.ms();
+  add_time(times, "locate", watch.ms());
   watch.reset();
 
   progress("transfer", "analysing both (" + options.wavelet + ", " + std::to_string(options.detail_levels) +
@@ -234,7 +236,7 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
     }
   }
   const std::vector<glm::dvec3>& base_high = base_parts.high;
-  result.ms.analyse = watch.ms();
+  add_time(times, "analyse", watch.ms());
   watch.reset();
 
   result.scale = 1.0;
@@ -276,7 +278,7 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
       displacement[i] = factor * moved - removed;
       if (!base_parts.change.empty()) displacement[i] += base_parts.change[i];  // (g_M - 1) f_B
     }
-  result.ms.combine = watch.ms();
+  add_time(times, "combine", watch.ms());
   watch.reset();
 
   const std::vector<glm::dvec3> vertex_displacement =
@@ -290,8 +292,8 @@ TransferResult transfer_details(const Mesh& base, const Mesh& detail, const Tran
   for (std::size_t v = 0; v < base.positions.size(); ++v)
     result.max_displacement =
         std::max(result.max_displacement, glm::length(result.positions[v] - base.positions[v]));
-  result.ms.displace = watch.ms();
-  result.ms.total = total.ms();
+  add_time(times, "displace", watch.ms());
+  add_time(times, "total", total.ms());
   return result;
 }
 

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "host/common/backend.h"
+#include "host/common/timings.h"
 #include "host/mesh/mesh.h"
 #include "host/param/parameterize.h"
 #include "host/pipeline/fold_repair.h"
@@ -96,14 +97,14 @@ struct TransferResult {
   uint32_t resolution = 0;  // N
   int levels = 0;           // resolved DWT depth
   sampling::SamplingMode sampling_mode = sampling::SamplingMode::adaptive;
-  struct Timings {
-    double parameterize = 0, sample = 0, locate = 0, analyse = 0, combine = 0, displace = 0, total = 0;
-  } ms;
 };
 
 // Moves B's vertices by A's fine detail. Throws TopologyError when a mesh is
 // not a disc, InputError on bad options (detail_levels outside 1..levels, a
-// non-finite gain) or when the two maps do not both cover the square.
-TransferResult transfer_details(const Mesh& base, const Mesh& detail, const TransferOptions& options = {});
+// non-finite gain) or when the two maps do not both cover the square. With `times`, adds the
+// wall times of its stages: "parameterize", "sample", "locate", "analyse", "combine",
+// "displace" and "total".
+TransferResult transfer_details(const Mesh& base, const Mesh& detail, const TransferOptions& options = {},
+                                StageTimes* times = nullptr);
 
 }  // namespace meshwave::pipeline

@@ -15,6 +15,7 @@
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/param/huge_pages.h"
 
 namespace meshwave {
@@ -628,7 +629,8 @@ uint32_t default_proxy_vertices(uint32_t vertices) {
   return std::min(vertices, std::max<uint32_t>(64, vertices / 100));
 }
 
-Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOptions& options) {
+Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOptions& options,
+                  StageTimes* times) {
   Stopwatch clock;
   const uint32_t n = uint32_t(mesh.positions.size());
   if (param.uv.size() != n)
@@ -720,7 +722,7 @@ Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOp
     proxy.uv_area_sum += a;
     if (!(a > 0.0)) ++proxy.flipped;
   }
-  proxy.ms = clock.ms();
+  add_time(times, "proxy", clock.ms());
   return proxy;
 }
 

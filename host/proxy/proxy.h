@@ -16,6 +16,7 @@
 #include <glm/vec2.hpp>
 #include <vector>
 
+#include "host/common/timings.h"
 #include "host/mesh/mesh.h"
 #include "host/param/parameterize.h"
 
@@ -64,12 +65,13 @@ struct Proxy {
   int flipped = 0;               // proxy triangles with signed uv area <= 0
   double uv_area_sum = 0.0;      // sum of signed proxy uv areas (1 when it tiles the square)
   uint32_t target_vertices = 0;  // the target the decimation aimed at
-  double ms = 0.0;               // wall time of the decimation
 };
 
 // Builds the proxy of `mesh` with parameterization `param` (from parameterize(mesh)).
 // Throws InputError when the target count is out of range or param does not belong to mesh.
-Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOptions& options = {});
+// With `times`, adds the decimation's wall time to stage "proxy".
+Proxy build_proxy(const Mesh& mesh, const Parameterization& param, const ProxyOptions& options = {},
+                  StageTimes* times = nullptr);
 
 // The target a ProxyOptions::target_vertices of 0 means for a mesh of `vertices` vertices.
 uint32_t default_proxy_vertices(uint32_t vertices);

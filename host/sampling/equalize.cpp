@@ -12,6 +12,7 @@
 #include "host/common/errors.h"
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/sampling/fold_guard.h"
 #include "host/sampling/measures.h"
 
@@ -557,7 +558,7 @@ namespace {
 // level that keeps no round where a hard one would start.
 EqualizeResult equalize_pass(std::span<glm::vec2> u, std::span<Location> locations,
                              const SurfaceData& surface, uint32_t n, const EqualizeOptions& options,
-                             bool allow_hard, bool* aborted) {
+                             bool allow_hard, bool* aborted, std::vector<double>& level_ms) {
   EqualizeResult result;
   *aborted = false;
   bool would_be_hard = false;  // the plain pass met a level that would turn hard
@@ -749,14 +750,14 @@ EqualizeResult equalize_pass(std::span<glm::vec2> u, std::span<Location> locatio
       }
     }
     level.error = error;
-    level.ms = watch.ms();
+    level_ms.push_back(watch.ms());
     result.levels.push_back(level);
     std::ostringstream line;
     line << "flow " << nodes_n << "x" << nodes_n << " nodes: " << level.rounds << " rounds"
          << (level.clipped ? " (" + std::to_string(level.clipped) + " clipped)" : "")
          << (level.halvings ? " (" + std::to_string(level.halvings) + " retried against folds)" : "")
          << (level.guarded ? " (" + std::to_string(level.guarded) + " guarded)" : "") << ", criterion "
-         << level.first_error << " -> " << level.error << " (" << level.ms << " ms)";
+         << level.first_error << " -> " << level.error << " (" << level_ms.back() << " ms)";
     progress("sampling", line.str());
     if (finest) break;
     // The same map on twice the nodes per side.
@@ -786,7 +787,8 @@ EqualizeResult equalize_pass(std::span<glm::vec2> u, std::span<Location> locatio
 }  // namespace
 
 EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> locations,
-                                const SurfaceData& surface, uint32_t n, const EqualizeOptions& options) {
+                                const SurfaceData& surface, uint32_t n, const EqualizeOptions& options,
+                                StageTimes* times) {
   if (n < 2 || u.size() != std::size_t(n) * n || locations.size() != u.size())
     throw InputError("equalize: " + std::to_string(u.size()) + " samples and " +
                      std::to_string(locations.size()) + " locations for a " + std::to_string(n) + "^2 grid");
@@ -795,23 +797,34 @@ EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> loca
   // equalizes gets exactly its grid: the Duck's g also reaches 50 at N = 128 and its full
   // rounds fold, but the plain flow equalizes it, and its hard grid moved the filters' seam
   // figures (tests/pipeline_mesh_session_test.cpp, enhance-details=2: seam p90 0.321 -> 0.375).
+  // Each reported level's time (the levels' times add up to the whole flow's).
+  const auto report_times = [times](const std::vector<double>& level_ms) {
+    for (std::size_t k = 0; k < level_ms.size(); ++k) add_time(times, indexed_stage("level", k), level_ms[k]);
+  };
   bool aborted = false;
-  EqualizeResult result = equalize_pass(u, locations, surface, n, options, false, &aborted);
-  if (!aborted && (result.converged || !(options.fold_clip > 1))) return result;
+  std::vector<double> level_ms;
+  EqualizeResult result = equalize_pass(u, locations, surface, n, options, false, &aborted, level_ms);
+  if (!aborted && (result.converged || !(options.fold_clip > 1))) {
+    report_times(level_ms);
+    return result;
+  }
   std::vector<glm::vec2> hard_u(u.size());
   std::vector<Location> hard_locations(u.size());
   bool unused = false;
-  EqualizeResult hard = equalize_pass(hard_u, hard_locations, surface, n, options, true, &unused);
+  std::vector<double> hard_ms;
+  EqualizeResult hard = equalize_pass(hard_u, hard_locations, surface, n, options, true, &unused, hard_ms);
   if (!aborted && !(hard.error < result.error)) {
     // The plain pass's grid is kept; its levels are reported, the hard pass's time added.
-    for (const EqualizeLevel& level : hard.levels) result.levels.back().ms += level.ms;
+    for (const double ms : hard_ms) level_ms.back() += ms;
+    report_times(level_ms);
     return result;
   }
   std::copy(hard_u.begin(), hard_u.end(), u.begin());
   std::copy(hard_locations.begin(), hard_locations.end(), locations.begin());
   double first_pass_ms = 0;
-  for (const EqualizeLevel& level : result.levels) first_pass_ms += level.ms;
-  hard.levels.front().ms += first_pass_ms;  // the levels' times add up to the whole flow's
+  for (const double ms : level_ms) first_pass_ms += ms;
+  hard_ms.front() += first_pass_ms;  // the levels' times add up to the whole flow's
+  report_times(hard_ms);
   return hard;
 }
 

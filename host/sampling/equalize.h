@@ -31,6 +31,7 @@
 #include <span>
 #include <vector>
 
+#include "host/common/timings.h"
 #include "host/sampling/locate.h"
 #include "host/sampling/relax.h"
 
@@ -112,7 +113,6 @@ struct EqualizeLevel {
   uint32_t sweeps = 0;     // smoothing sweeps (finest level)
   double first_error = 0;  // criterion before the level's first round
   double error = 0;        // criterion after its last kept round
-  double ms = 0;
 };
 
 struct EqualizeResult {
@@ -164,8 +164,10 @@ double density_criterion(std::span<const glm::vec4> points, uint32_t n);
 
 // Equalizes the n x n grid: `u` (out, index y*n + x) and `locations` (out: the samples in
 // `surface`). Starts from the regular grid. Host code, the same for both backends;
-// deterministic whatever the thread count.
+// deterministic whatever the thread count. With `times`, adds the wall time of level k
+// (EqualizeResult::levels[k]) to stage indexed_stage("level", k).
 EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> locations,
-                                const SurfaceData& surface, uint32_t n, const EqualizeOptions& options);
+                                const SurfaceData& surface, uint32_t n, const EqualizeOptions& options,
+                                StageTimes* times = nullptr);
 
 }  // namespace meshwave::sampling

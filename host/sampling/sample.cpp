@@ -10,6 +10,7 @@
 
 #include "host/common/errors.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/gpu/context.h"
 #include "host/sampling/fold_guard.h"
 #include "host/sampling/relax.h"
@@ -266,7 +267,8 @@ std::vector<Location> locate(std::span<const glm::dvec2> points, std::span<const
   return out;
 }
 
-SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& options, Backend backend) {
+SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& options, Backend backend,
+                    StageTimes* times) {
   validate(surface, options);
   Stopwatch total;
   SamplingGrid grid;
@@ -297,8 +299,10 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
     locations.assign(u.size(), Location{kNoTriangle, 0, 0, 0});
     EqualizeOptions flow = options.flow_options;
     flow.epsilon = options.epsilon;
-    const EqualizeResult r = equalize_density(u, locations, data, n, flow);
-    for (const EqualizeLevel& level : r.levels) {
+    StageTimes flow_times;
+    const EqualizeResult r = equalize_density(u, locations, data, n, flow, &flow_times);
+    for (std::size_t k = 0; k < r.levels.size(); ++k) {
+      const EqualizeLevel& level = r.levels[k];
       LevelReport report;
       report.method = LevelMethod::flow;
       report.backend = Backend::cpu;
@@ -307,7 +311,7 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
       report.retries = level.halvings;
       report.first_error = level.first_error;
       report.error = level.error;
-      report.ms = level.ms;
+      add_time(times, indexed_stage("level", grid.levels.size()), flow_times.ms(indexed_stage("level", k)));
       report.converged = level.nodes < n || r.converged;
       grid.levels.push_back(report);
     }
@@ -379,7 +383,8 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
       report.error = r.error;
       report.max_step = r.max_step;
       report.submissions = r.submissions;
-      report.ms = watch.ms();
+      const double level_ms = watch.ms();
+      add_time(times, indexed_stage("level", grid.levels.size()), level_ms);
       grid.levels.push_back(report);
       std::ostringstream line;
       line << to_string(options.mode) << " level " << level_n << "x" << level_n << ": " << r.iterations
@@ -388,7 +393,7 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
                : report.budget    ? "coarse level at its budget"
                : report.converged ? "converged"
                                   : "stopped on the cap")
-           << ", " << report.ms << " ms)";
+           << ", " << level_ms << " ms)";
       progress("sampling", line.str());
       if (!report.converged) {
         grid.converged = false;
@@ -418,7 +423,7 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
   for (std::size_t i = 0; i < u.size(); ++i) grid.uv[i] = glm::dvec2(u[i]);
   grid.locations = std::move(locations);
   grid.positions = gather(grid.locations, surface.triangles, surface.positions);
-  grid.ms = total.ms();
+  add_time(times, "sample", total.ms());
   return grid;
 }
 
@@ -458,7 +463,7 @@ GridSamples keep_grid(const SamplingGrid& grid, const SamplingOptions& options, 
 }
 
 SamplingGrid grid_from_samples(const SampledSurface& surface, const GridSamples& samples,
-                               const SamplingOptions& options, Backend backend) {
+                               const SamplingOptions& options, Backend backend, StageTimes* times) {
   validate(surface, options);
   Stopwatch total;
   const uint32_t n = options.resolution;
@@ -486,7 +491,7 @@ SamplingGrid grid_from_samples(const SampledSurface& surface, const GridSamples&
   for (std::size_t i = 0; i < samples.uv.size(); ++i) grid.uv[i] = glm::dvec2(samples.uv[i]);
   grid.locations = std::move(locations);
   grid.positions = gather(grid.locations, surface.triangles, surface.positions);
-  grid.ms = total.ms();
+  add_time(times, "sample", total.ms());
   return grid;
 }
 

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "host/common/backend.h"
+#include "host/common/timings.h"
 #include "host/sampling/equalize.h"
 #include "host/sampling/locate.h"
 #include "host/sampling/relax.h"
@@ -83,7 +84,6 @@ struct LevelReport {
   double max_step = 0;             // largest step of the last step (uv units)
   uint32_t submissions = 0;        // GPU submissions
   Backend backend = Backend::cpu;  // where this level ran (RelaxOptions::gpu_min_resolution)
-  double ms = 0;
 };
 
 struct SamplingGrid {
@@ -96,7 +96,6 @@ struct SamplingGrid {
   std::vector<LevelReport> levels;    // empty for regular
   bool converged = true;              // no level stopped on its cap (LevelReport::converged)
   std::vector<std::string> warnings;  // e.g. a level that stopped on its cap, with its figures
-  double ms = 0;                      // wall time of sample()
 
   // Total relaxation steps over all levels.
   uint32_t iterations() const;
@@ -116,7 +115,10 @@ uint32_t level_count(const SamplingOptions& options);
 
 // Samples `surface` with R. Runs on `backend` (GPU: one submission per
 // RelaxOptions::check_every iterations). A level that reaches its cap adds a warning.
-SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& options, Backend backend);
+// With `times`, adds the wall time of sample() to stage "sample" and that of level k
+// (SamplingGrid::levels[k]) to stage indexed_stage("level", k).
+SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& options, Backend backend,
+                    StageTimes* times = nullptr);
 
 // A relaxed grid kept for later (the prepare cache, host/pipeline/prepare_cache.h): the
 // samples as the relaxation left them (float, exactly SamplingGrid::uv), what each level
@@ -139,8 +141,9 @@ GridSamples keep_grid(const SamplingGrid& grid, const SamplingOptions& options, 
 // A grid rebuilt from kept samples without relaxing: the samples located in
 // `surface` and M's positions gathered at them. Throws InputError when the
 // samples do not fit (another N, not finite, outside [0,1]^2).
+// With `times`, adds its wall time to stage "sample".
 SamplingGrid grid_from_samples(const SampledSurface& surface, const GridSamples& samples,
-                               const SamplingOptions& options, Backend backend);
+                               const SamplingOptions& options, Backend backend, StageTimes* times = nullptr);
 
 // The surface prepared for the relaxation (normalized positions + D_M).
 SurfaceData prepare_surface(const SampledSurface& surface);

@@ -8,6 +8,7 @@
 
 #include "gltf_io/asset.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/generate/generate.h"
 #include "host/mesh/cut.h"
 #include "host/param/parameterize.h"
@@ -52,10 +53,11 @@ int bench_cut(const Args& args) {
       std::vector<double> cut_ms, param_ms, proxy_ms;
       DiscCut cut;
       for (int r = 0; r < runs; ++r) {
-        cut = cut_to_disc(part.part.mesh);
-        cut_ms.push_back(cut.ms);
-        const Parameterization param = parameterize(cut.disc);
-        param_ms.push_back(param.ms);
+        StageTimes times;
+        cut = cut_to_disc(part.part.mesh, {}, &times);
+        cut_ms.push_back(times.ms("cut"));
+        const Parameterization param = parameterize(cut.disc, {}, &times);
+        param_ms.push_back(times.ms("parameterize"));
         Stopwatch watch;
         build_proxy(cut.disc, param, proxy_options);
         proxy_ms.push_back(watch.ms());

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "host/common/timings.h"
 #include "host/param/parameterize.h"
 #include "host/pipeline/option_names.h"
 #include "tools/bench/meshes.h"
@@ -56,9 +57,10 @@ int bench_param(const Args& args) {
       Parameterization p;
       for (int r = 0; r < runs; ++r) {
         const double c0 = thread_cpu_ms();
-        p = parameterize(bm.mesh, o);
+        StageTimes times;
+        p = parameterize(bm.mesh, o, &times);
         cpu.push_back(thread_cpu_ms() - c0);
-        ms.push_back(p.ms);
+        ms.push_back(times.ms("parameterize"));
       }
       double diff = 0.0;
       if (reference.empty()) reference = p.uv;

@@ -11,10 +11,11 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "host/common/timings.h"
 #include "host/param/parameterize.h"
 #include "host/proxy/proxy.h"
-#include "host/sampling/sample.h"
 #include "host/render/surface_distance.h"
+#include "host/sampling/sample.h"
 #include "tools/bench/meshes.h"
 #include "tools/bench/stages.h"
 #include "tools/bench/timing.h"
@@ -114,9 +115,10 @@ int bench_proxy(const Args& args) {
       Proxy proxy;
       for (int r = 0; r < runs; ++r) {
         const double c0 = thread_cpu_ms();
-        proxy = build_proxy(bm.mesh, param, o);
+        StageTimes times;
+        proxy = build_proxy(bm.mesh, param, o, &times);
         cpu.push_back(thread_cpu_ms() - c0);
-        ms.push_back(proxy.ms);
+        ms.push_back(times.ms("proxy"));
       }
       // Quality: distance of 4000 seeded original vertices to the proxy surface (RMS, max,
       // relative to the bounding-box diagonal), and slivers (min 3D angle < 5 degrees).

@@ -14,6 +14,7 @@
 #include "host/common/files.h"
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
+#include "host/common/timings.h"
 #include "host/gpu/context.h"
 #include "host/pipeline/option_names.h"
 #include "host/pipeline/surface_source.h"
@@ -91,17 +92,21 @@ int run_bench_sampling(const Args& args) {
   for (const auto& [label, backend, gpu_min_resolution, device] : backends) {
     std::vector<double> times, cpu_times;
     sampling::SamplingGrid grid;
+    StageTimes grid_times;  // of the last run
     sampling::SamplingOptions run_options = options;
     run_options.relax.gpu_min_resolution = gpu_min_resolution;
     for (long long r = 0; r < runs; ++r) {
       const double cpu_start = process_cpu_ms();
-      grid = sampling::sample(loaded.surface, run_options, backend);
+      grid_times = {};
+      grid = sampling::sample(loaded.surface, run_options, backend, &grid_times);
       cpu_times.push_back(process_cpu_ms() - cpu_start);
-      times.push_back(grid.ms);
+      times.push_back(grid_times.ms("sample"));
     }
     const sampling::SamplingMeasures m = sampling::measure(loaded.surface, grid, false);
     nlohmann::json levels = nlohmann::json::array();
-    for (const auto& l : grid.levels)
+    const auto level_ms = [&](std::size_t k) { return grid_times.ms(indexed_stage("level", k)); };
+    for (std::size_t k = 0; k < grid.levels.size(); ++k) {
+      const sampling::LevelReport& l = grid.levels[k];
       levels.push_back({{"method", sampling::to_string(l.method)},
                         {"resolution", l.resolution},
                         {"iterations", l.iterations},
@@ -109,9 +114,10 @@ int run_bench_sampling(const Args& args) {
                         {"backend", to_string(l.backend)},
                         {"stalled", l.stalled},
                         {"coarse_budget", l.budget},
-                        {"ms", l.ms},
-                        {"ms_per_iteration", l.iterations ? l.ms / l.iterations : 0.0},
+                        {"ms", level_ms(k)},
+                        {"ms_per_iteration", l.iterations ? level_ms(k) / l.iterations : 0.0},
                         {"submissions", l.submissions}});
+    }
     const double ms = median(times);
     medians[label] = ms;
     const double cpu_ms = median(cpu_times);
@@ -129,9 +135,11 @@ int run_bench_sampling(const Args& args) {
           "%s on %s: %.0f ms (median of %lld; process CPU time %.0f ms), uniformity %.4f, folded %llu, "
           "iterations",
           label.c_str(), device.c_str(), ms, runs, cpu_ms, m.uniformity, (unsigned long long)m.folded_cells);
-      for (const auto& l : grid.levels)
+      for (std::size_t k = 0; k < grid.levels.size(); ++k) {
+        const sampling::LevelReport& l = grid.levels[k];
         std::printf(" %u@%u (%s, %.0f ms, %.2f ms/it)", l.iterations, l.resolution, to_string(l.backend),
-                    l.ms, l.iterations ? l.ms / l.iterations : 0.0);
+                    level_ms(k), l.iterations ? level_ms(k) / l.iterations : 0.0);
+      }
       std::printf("\n");
     }
   }
