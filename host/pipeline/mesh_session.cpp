@@ -175,8 +175,8 @@ proxy::Options part_proxy_options(const PreparedMesh& prepared, std::size_t part
   return options;
 }
 
-void parameterize_parts(PreparedMesh& prepared, const param::ParameterizeOptions& param, const proxy::Options& proxy,
-                        StageTimes* times) {
+void parameterize_parts(PreparedMesh& prepared, const param::ParameterizeOptions& param,
+                        const proxy::Options& proxy, StageTimes* times) {
   if (proxy.target_vertices != 0 && prepared.editable_vertices > 0 &&
       (proxy.target_vertices < 4 || proxy.target_vertices > prepared.editable_vertices))
     throw InputError("--proxy-vertices " + std::to_string(proxy.target_vertices) +

@@ -107,8 +107,8 @@ proxy::Options part_proxy_options(const PreparedMesh& prepared, std::size_t part
 // Steps 1-2 of every edited part (parameterization and proxy of its disc). With `times`,
 // adds their wall times to stages "parameterize" and "proxy" (all parts) and
 // part_stage(k, "parameterize"), part_stage(k, "proxy") (part k).
-void parameterize_parts(PreparedMesh& prepared, const param::ParameterizeOptions& param, const proxy::Options& proxy,
-                        StageTimes* times = nullptr);
+void parameterize_parts(PreparedMesh& prepared, const param::ParameterizeOptions& param,
+                        const proxy::Options& proxy, StageTimes* times = nullptr);
 
 // Milliseconds of the last edit summed over the parts' sessions.
 struct MeshEditReport {
