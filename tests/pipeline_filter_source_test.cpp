@@ -8,6 +8,7 @@
 #include "host/common/errors.h"
 #include "host/pipeline/filter_source.h"
 #include "tests/support/test_support.h"
+#include "tests/synth_test_gains.h"
 
 namespace meshwave {
 namespace {
@@ -15,12 +16,8 @@ namespace {
 using synth::BandGains;
 using synth::Subband;
 
-float original_gain(const BandGains& g, uint32_t level, Subband band, uint32_t channel = 0) {
-  return g.original[BandGains::index(level, band, channel)];
-}
-float deformation_gain(const BandGains& g, uint32_t level, Subband band, uint32_t channel = 0) {
-  return g.deformation[BandGains::index(level, band, channel)];
-}
+using test::deformation_gain;
+using test::original_gain;
 
 TEST(PipelineFilterSource, LoadsFilesAndPresets) {
   const auto dir = test::temp_dir("pipeline_filter_source");

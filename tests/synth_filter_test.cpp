@@ -7,6 +7,7 @@
 #include "host/common/errors.h"
 #include "host/synth/filter.h"
 #include "tests/support/test_support.h"
+#include "tests/synth_test_gains.h"
 
 namespace meshwave {
 namespace {
@@ -14,12 +15,8 @@ namespace {
 using synth::BandGains;
 using synth::Subband;
 
-float original_gain(const BandGains& g, uint32_t level, Subband band, uint32_t channel = 0) {
-  return g.original[BandGains::index(level, band, channel)];
-}
-float deformation_gain(const BandGains& g, uint32_t level, Subband band, uint32_t channel = 0) {
-  return g.deformation[BandGains::index(level, band, channel)];
-}
+using test::deformation_gain;
+using test::original_gain;
 
 // Every gain entry a decomposition of `levels` levels uses (LL only at the coarsest).
 std::vector<std::size_t> used_entries(uint32_t levels) {
