@@ -75,12 +75,12 @@ TEST(PrepareCache, RefusesOtherInputOptionsVersionAndCorruption) {
   versioned[8] = 99;  // version field
   write_file_atomic(dir / "v.cache", versioned);
   EXPECT_NE(error_reading(dir / "v.cache", p.key, p.mesh).find("version 99"), std::string::npos);
-  // A cache of the version before (5: it held wall times) is refused with the version and what
-  // to do.
-  static_assert(kPrepareCacheVersion == 6);
+  // A cache of the version before (6: its grids kept no sample locations) is refused with the
+  // version and what to do.
+  static_assert(kPrepareCacheVersion == 7);
   versioned[8] = uint8_t(kPrepareCacheVersion - 1);
-  write_file_atomic(dir / "v5.cache", versioned);
-  const std::string old = error_reading(dir / "v5.cache", p.key, p.mesh);
+  write_file_atomic(dir / "v6.cache", versioned);
+  const std::string old = error_reading(dir / "v6.cache", p.key, p.mesh);
   EXPECT_NE(old.find("prepare cache version " + std::to_string(kPrepareCacheVersion - 1) +
                      ", this build reads version " + std::to_string(kPrepareCacheVersion)),
             std::string::npos)

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "host/common/errors.h"
+#include "host/common/parallel.h"
 #include "host/generate/generate.h"
 #include "host/param/parameterize.h"
 #include "host/proxy/proxy.h"
@@ -182,6 +183,52 @@ TEST(Proxy, RejectsBadTargetsAndForeignParameterizations) {
   }
   const param::Parameterization other = param::parameterize(generate::square_grid(5));
   EXPECT_THROW(build_proxy(mesh, other, {}), InputError);
+}
+
+// The tiled first phase of large discs (Options::tiles; forced here on smaller ones through
+// tile_min_vertices): a valid proxy whose quadric error stays within 10 % of one phase over
+// the whole mesh, and the same proxy, bit for bit, whatever the thread count.
+TEST(Proxy, TiledFirstPhaseKeepsTheQualityAndIgnoresTheThreadCount) {
+  struct Case {
+    const char* name;
+    Mesh mesh;
+    uint32_t target;
+  };
+  const std::vector<Case> cases = {{"bumpy_disc", generate::bumpy_disc(60, 380, 8, 4), 400},
+                                   {"finer_bumpy_disc", generate::bumpy_disc(90, 500, 12, 7), 450},
+                                   {"tall_bump", generate::bump_disc(60, 380, 2.0, 0.08), 300}};
+  for (const Case& c : cases) {
+    const param::Parameterization param = param::parameterize(c.mesh);
+    Options tiled, whole;
+    tiled.target_vertices = whole.target_vertices = c.target;
+    tiled.tile_min_vertices = 1000;
+    whole.tiles = 1;
+    const std::string what = std::string(c.name) + " (" + std::to_string(c.mesh.positions.size()) + " V)";
+    const Proxy a = build_proxy(c.mesh, param, tiled), b = build_proxy(c.mesh, param, whole);
+    expect_valid_proxy(c.mesh, param, a, what + " tiled");
+    EXPECT_NE(a.mesh.triangles, b.mesh.triangles) << what << ": the tiled phase did not run";
+    const double qa = quadric_error(c.mesh, param, a), qb = quadric_error(c.mesh, param, b);
+    EXPECT_LE(qa, 1.1 * qb) << what << ": tiled " << qa << " vs one phase " << qb;
+    std::printf("%s: quadric error tiled %.4g, one phase %.4g; RMS %.4g vs %.4g\n", what.c_str(), qa, qb,
+                rms_distance(c.mesh, a), rms_distance(c.mesh, b));
+    for (unsigned threads : {1u, 3u}) {
+      set_host_threads(threads);
+      const Proxy again = build_proxy(c.mesh, param, tiled);
+      set_host_threads(0);
+      EXPECT_EQ(again.original_vertex, a.original_vertex) << what << ", " << threads << " threads";
+      EXPECT_EQ(again.mesh.triangles, a.mesh.triangles) << what << ", " << threads << " threads";
+    }
+  }
+}
+
+TEST(Proxy, TilesOutOfRangeAreRefused) {
+  const Mesh mesh = generate::square_grid(10);
+  const param::Parameterization param = param::parameterize(mesh);
+  Options o;
+  o.tiles = 0;
+  EXPECT_THROW(build_proxy(mesh, param, o), InputError);
+  o.tiles = 65;
+  EXPECT_THROW(build_proxy(mesh, param, o), InputError);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <glm/geometric.hpp>
 
 #include "host/common/errors.h"
 #include "host/sampling/sample.h"
@@ -92,6 +94,44 @@ TEST(SamplingInput, CapReachedIsAWarningWithTheFigures) {
       << grid.warnings[0];
   EXPECT_NE(grid.warnings[0].find("criterion"), std::string::npos) << grid.warnings[0];
   EXPECT_EQ(grid.levels[0].iterations, 3u);
+}
+
+// A grid rebuilt from kept samples (the prepare cache's form) gathers at the kept locations
+// exactly, and agrees with the grid whose samples are located again; a kept location that
+// names no triangle of the surface is refused with the sample's index.
+TEST(SamplingInput, KeptGridLocationsRebuildTheGridAndBadOnesAreRefused) {
+  const SampledSurface s = make_test_surface(TestSurface::cap, 24);
+  SamplingOptions options;
+  options.resolution = 64;
+  const SamplingGrid grid = sample(s, options, Backend::cpu);
+  const GridSamples kept = keep_grid(grid, options, Backend::cpu);
+  ASSERT_EQ(kept.locations.size(), kept.uv.size());
+  const SamplingGrid rebuilt = grid_from_samples(s, kept, options, Backend::cpu);
+  ASSERT_EQ(rebuilt.positions.size(), grid.positions.size());
+  for (std::size_t i = 0; i < grid.positions.size(); ++i)
+    ASSERT_EQ(rebuilt.positions[i], grid.positions[i]) << "first differing sample " << i;
+
+  GridSamples unlocated = kept;
+  unlocated.locations.clear();
+  const SamplingGrid relocated = grid_from_samples(s, unlocated, options, Backend::cpu);
+  double worst = 0, sum = 0;
+  std::size_t first_bad = SIZE_MAX;
+  for (std::size_t i = 0; i < grid.positions.size(); ++i) {
+    const double d = glm::length(relocated.positions[i] - grid.positions[i]);
+    if (d > 1e-6 && first_bad == SIZE_MAX) first_bad = i;
+    worst = std::max(worst, d), sum += d;
+  }
+  EXPECT_LE(worst, 1e-6) << "first sample over 1e-6: " << first_bad;
+  EXPECT_LE(sum / double(grid.positions.size()), 1e-7);
+
+  GridSamples bad = kept;
+  bad.locations[77].triangle = uint32_t(s.triangles.size());
+  const std::string message = error_of([&] { grid_from_samples(s, bad, options, Backend::cpu); });
+  EXPECT_NE(message.find("sample 77"), std::string::npos) << message;
+  bad = kept;
+  bad.locations.resize(10);
+  EXPECT_NE(error_of([&] { grid_from_samples(s, bad, options, Backend::cpu); }).find("10 locations"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -43,7 +43,8 @@ int run_edit(const Args& args) {
         edited_proxy_positions(edit_source, *session, meshes.size());
     progress("edit", "synthesizing mesh " + std::to_string(loaded->index) + " (" + filter.name + ")");
     std::vector<glm::dvec3> positions = session->edit(proxy_positions);
-    results.push_back(mesh_result("edit", *loaded, *session, std::move(positions), filter.name));
+    results.push_back(
+        mesh_result("edit", *loaded, *session, std::move(positions), filter.name, args.flag("json")));
   }
   write_mesh_results(args, "edit", asset, results, *output);
   return 0;

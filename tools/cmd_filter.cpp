@@ -36,7 +36,8 @@ int run_filter(const Args& args) {
     auto session = mesh_session_from(args, asset, *loaded, options);
     progress("filter", "synthesizing mesh " + std::to_string(loaded->index) + " (" + filter.name + ")");
     std::vector<glm::dvec3> positions = session->edit(session->proxy().positions, filter);
-    results.push_back(mesh_result("filter", *loaded, *session, std::move(positions), filter.name));
+    results.push_back(
+        mesh_result("filter", *loaded, *session, std::move(positions), filter.name, args.flag("json")));
   }
   write_mesh_results(args, "filter", asset, results, *output);
   return 0;

@@ -364,13 +364,16 @@ struct MeshResult {
   nlohmann::json report;
 };
 
-// The result of one mesh's session; warns on stderr of folds.
+// The result of one mesh's session; warns on stderr of folds. The roughness and
+// curvature energy are measured only for the --json report (`energies`).
 inline MeshResult mesh_result(const std::string& command, const io::LoadedMesh& loaded,
                               const pipeline::MeshSession& session, std::vector<glm::dvec3> positions,
-                              const std::string& filter_name) {
+                              const std::string& filter_name, bool energies) {
   MeshResult r;
   r.mesh_index = loaded.index;
-  const SurfaceChange change = measure_surface_change(session.mesh(), positions);
+  SurfaceChangeOptions measure;
+  measure.energies = energies;
+  const SurfaceChange change = measure_surface_change(session.mesh(), positions, measure);
   const auto& repair = session.last_report().fold_repair;
   if (command == "filter" && change.folded > 0)
     std::fprintf(

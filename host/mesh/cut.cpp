@@ -34,33 +34,52 @@ struct EdgeTable {
   std::vector<uint32_t> face_edges;  // 3 per face: edge of face corner k -> k+1
 };
 
+// Half-edges bucketed by their lower vertex (a counting sort), then each bucket sorted by
+// (upper vertex, half-edge index): the order of sorting (a, b, half-edge) pairs, so the
+// table is the one a full sort gives, in linear time and half the memory.
 EdgeTable edge_table(const Mesh& mesh) {
   const std::size_t nf = mesh.triangles.size();
-  std::vector<std::pair<uint64_t, uint32_t>> half(nf * 3);
+  const std::size_t nv = mesh.positions.size();
+  std::vector<uint32_t> start(nv + 2, 0);
+  for (const glm::uvec3& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++start[std::min(t[k], t[(k + 1) % 3]) + 2];
+  for (std::size_t v = 0; v + 2 < start.size(); ++v) start[v + 2] += start[v + 1];
+  // bucket[start[a + 1] ...]: (upper vertex, half-edge index) of the half-edges with lower vertex a.
+  std::vector<std::pair<uint32_t, uint32_t>> bucket(nf * 3);
   for (std::size_t f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k) {
       const uint32_t a = mesh.triangles[f][k], b = mesh.triangles[f][(k + 1) % 3];
-      half[f * 3 + k] = {uint64_t(std::min(a, b)) << 32 | std::max(a, b), uint32_t(f * 3 + k)};
+      bucket[start[std::min(a, b) + 1]++] = {std::max(a, b), uint32_t(f * 3 + k)};
     }
-  std::sort(half.begin(), half.end());
+  // start[a] .. start[a + 1] is now vertex a's bucket.
   EdgeTable table;
   table.face_edges.resize(nf * 3);
-  for (std::size_t i = 0; i < half.size();) {
-    std::size_t j = i;
-    Edge e;
-    e.a = uint32_t(half[i].first >> 32);
-    e.b = uint32_t(half[i].first & 0xffffffffu);
-    for (; j < half.size() && half[j].first == half[i].first; ++j) {
-      const uint32_t f = half[j].second / 3, k = half[j].second % 3;
-      if (e.count < 2) {
-        e.face[e.count] = f;
-        e.forward[e.count] = mesh.triangles[f][k] == e.a;
+  table.edges.reserve(nf * 3 / 2 + nv / 8 + 16);
+  for (std::size_t a = 0; a < nv; ++a) {
+    const auto first = bucket.begin() + start[a], last = bucket.begin() + start[a + 1];
+    // Buckets are small (a vertex's higher neighbours, twice): insertion sort, unless a fan is large.
+    if (last - first > 32)
+      std::sort(first, last);
+    else
+      for (auto i = first; i != last; ++i)
+        for (auto j = i; j != first && *j < *(j - 1); --j) std::iter_swap(j, j - 1);
+    for (auto i = first; i != last;) {
+      Edge e;
+      e.a = uint32_t(a);
+      e.b = i->first;
+      auto j = i;
+      for (; j != last && j->first == i->first; ++j) {
+        const uint32_t f = j->second / 3, k = j->second % 3;
+        if (e.count < 2) {
+          e.face[e.count] = f;
+          e.forward[e.count] = mesh.triangles[f][k] == e.a;
+        }
+        ++e.count;
+        table.face_edges[j->second] = uint32_t(table.edges.size());
       }
-      ++e.count;
-      table.face_edges[half[j].second] = uint32_t(table.edges.size());
+      table.edges.push_back(e);
+      i = j;
     }
-    table.edges.push_back(e);
-    i = j;
   }
   return table;
 }

@@ -93,6 +93,14 @@ SurfaceChange measure_surface_change(const Mesh& before, std::span<const glm::dv
     out.folded_share = double(out.folded) / double(out.faces);
     out.turned_share = double(out.turned) / double(out.faces);
   }
+  double squares = 0;
+  for (std::size_t v = 0; v < after.size(); ++v) {
+    const double d = glm::length(after[v] - before.positions[v]);
+    out.max_move = std::max(out.max_move, d);
+    squares += d * d;
+  }
+  if (!after.empty()) out.rms_move = std::sqrt(squares / double(after.size()));
+  if (!options.energies) return out;
   // One adjacency for both states: the connectivity is the same.
   const VertexAdjacency adjacency = vertex_adjacency(before);
   const Mesh moved{std::vector<glm::dvec3>(after.begin(), after.end()), before.triangles};
@@ -107,13 +115,6 @@ SurfaceChange measure_surface_change(const Mesh& before, std::span<const glm::dv
   out.curvature_energy_ratio = out.curvature_energy_before > 0
                                    ? out.curvature_energy_after / out.curvature_energy_before
                                    : (out.curvature_energy_after > 0 ? INFINITY : 1.0);
-  double squares = 0;
-  for (std::size_t v = 0; v < after.size(); ++v) {
-    const double d = glm::length(after[v] - before.positions[v]);
-    out.max_move = std::max(out.max_move, d);
-    squares += d * d;
-  }
-  if (!after.empty()) out.rms_move = std::sqrt(squares / double(after.size()));
   return out;
 }
 

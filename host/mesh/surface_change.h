@@ -31,6 +31,10 @@ namespace meshwave {
 struct SurfaceChangeOptions {
   double folded_degrees = 90.0;  // a face turned past this is folded
   double turned_degrees = 45.0;  // a face turned past this is turned
+  // Also the roughness and the curvature energy of both states (their vertex normals and
+  // adjacency are most of the cost: about 0.8 s at 1M vertices). false: those fields keep
+  // their defaults (0 and ratio 1); the turned faces and the moves are always measured.
+  bool energies = true;
 };
 
 struct SurfaceChange {

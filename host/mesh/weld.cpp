@@ -32,15 +32,36 @@ std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& positio
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
     throw InputError("weld tolerance must be a finite number >= 0 (got " + std::to_string(tolerance) + ")");
   if (tolerance == 0.0) {
-    std::unordered_map<glm::dvec3, std::uint32_t, ExactPositionHash> index;
-    index.reserve(positions.size());
+    // Open addressing (linear probing) on the exact bits: one array of welded indices, no node
+    // per vertex (a std::unordered_map took 0.5 s for 1M vertices; docs/BENCHMARKS.md).
+    std::size_t capacity = 16;
+    while (capacity < 2 * positions.size()) capacity *= 2;
+    const std::size_t mask = capacity - 1;
+    std::vector<std::uint32_t> slot(capacity, kNoCluster);
+    std::vector<glm::dvec3> keys;
+    keys.reserve(positions.size());
     for (std::size_t i = 0; i < positions.size(); ++i) {
       glm::dvec3 key = positions[i];
       for (int k = 0; k < 3; ++k)
         if (key[k] == 0.0) key[k] = 0.0;  // -0.0 and +0.0 are one value
-      auto [it, inserted] = index.emplace(key, static_cast<std::uint32_t>(welded_positions.size()));
-      if (inserted) welded_positions.push_back(positions[i]);
-      map[i] = it->second;
+      std::size_t h = ExactPositionHash{}(key);
+      h ^= h >> 29;
+      h *= 0xbf58476d1ce4e5b9ull;
+      h ^= h >> 32;
+      for (std::size_t at = h & mask;; at = (at + 1) & mask) {
+        const std::uint32_t w = slot[at];
+        if (w == kNoCluster) {
+          slot[at] = static_cast<std::uint32_t>(welded_positions.size());
+          map[i] = slot[at];
+          welded_positions.push_back(positions[i]);
+          keys.push_back(key);
+          break;
+        }
+        if (keys[w] == key) {  // NaN never equals itself: each NaN vertex stays its own
+          map[i] = w;
+          break;
+        }
+      }
     }
     return map;
   }

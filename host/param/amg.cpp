@@ -637,12 +637,21 @@ AmgReport amg_solve(std::span<double> x_u, std::span<double> x_v, const CsrMatri
 
   double inner_scale = std::sqrt(double(n));
   double previous_scaled = std::numeric_limits<double>::infinity();
+  // Progress: the residual's fall from the first restart's towards the tolerance, on a log scale.
+  ProgressMeter meter("parameterize", "solving for " + std::to_string(n) + " interior vertices", 1.0, "", 1);
+  double first_scaled = 0;
+  auto solved_share = [&](double scaled) {
+    if (!(first_scaled > options.tolerance) || !(scaled > 0)) return 0.0;
+    return std::log(first_scaled / scaled) / std::log(first_scaled / options.tolerance);
+  };
   for (;;) {
     residual2(a, b.data(), x.data(), r.data());
     const double x_norm = max_abs(x);
     report.residual = max_abs(r) / (a_norm * x_norm + b_norm + 1e-300);
     scale_rows(inv_row_scale, r.data(), r.data());
     const double scaled = max_abs(r) / (x_norm + scaled_b_norm + 1e-300);  // |S^-1 A|_inf = 1
+    if (first_scaled == 0) first_scaled = scaled;
+    meter.update(solved_share(scaled));
     if (scaled <= options.tolerance && report.residual <= options.tolerance) {
       report.converged = true;
       break;
@@ -715,6 +724,9 @@ AmgReport amg_solve(std::span<double> x_u, std::span<double> x_v, const CsrMatri
         if (trace && c == 0)
           std::fprintf(stderr, "  it %d: %.3e (target %.3e)\n", report.iterations, std::abs(g[c][j + 1]),
                        target);
+        if (c == 0)
+          meter.update(
+              solved_share(std::abs(g[c][j + 1]) / ((x_norm + scaled_b_norm) * std::sqrt(double(n)))));
         if (std::abs(g[c][j + 1]) <= target || norm[c] == 0.0) active[c] = false;
       }
       for (size_t k = 0; k < n2; k += 2) w[k] *= scale[0], w[k + 1] *= scale[1];

@@ -201,6 +201,8 @@ void write_raw_entries(const std::filesystem::path& file, const PrepareCacheKey&
       w.bytes.insert(w.bytes.end(), grid.key.begin(), grid.key.end());
       w.put(grid.resolution);
       w.put_array(grid.uv);
+      w.put(uint32_t(grid.locations.size()));
+      w.put_array(grid.locations);
       w.put(uint32_t(grid.levels.size()));
       for (const sampling::LevelReport& l : grid.levels) {
         w.put(l.resolution);
@@ -296,6 +298,10 @@ std::vector<PreparedEntry> parse_prepare_cache_entries(std::span<const uint8_t> 
       if (grid.resolution == 0 || grid.resolution > 4096)
         throw InputError(name + ": corrupt prepare cache (grid size)");
       r.get_array(grid.uv, std::size_t(grid.resolution) * grid.resolution);
+      const uint32_t located = r.get<uint32_t>();
+      if (located != 0 && located != grid.uv.size())
+        throw InputError(name + ": corrupt prepare cache (grid locations)");
+      r.get_array(grid.locations, located);
       const uint32_t levels = r.get<uint32_t>();
       if (levels > 16) throw InputError(name + ": corrupt prepare cache (grid levels)");
       for (uint32_t l = 0; l < levels; ++l) {

@@ -19,7 +19,8 @@
 //            f64 uv[][2], u32 corners[4], i32 flipped, f64 uv_area_sum, u32 target
 //   grids    u32 count, then per relaxed sampling grid of the part (host/sampling/sample.h
 //            GridSamples): u64 length + bytes, followed by u64 FNV-1a-64 of the bytes:
-//            u32 key length + UTF-8 key, u32 N, f32 uv[N*N][2], u32 levels, per level:
+//            u32 key length + UTF-8 key, u32 N, f32 uv[N*N][2], u32 located (0 or N*N),
+//            per located sample u32 triangle, f32 barycentrics[3], u32 levels, per level:
 //            u32 resolution, u32 iterations, u8 converged, stalled, budget, backend,
 //            f64 first_error, error, max_step, u32 submissions
 // A reader refuses (InputError) a file with another magic, another version, a bad checksum,
@@ -27,7 +28,8 @@
 // per-vertex locations of version 4 (no stage read them): a version 4 file is refused as
 // any other version, with "re-run meshwave prepare". Version 6 dropped the wall times
 // (parameterization, proxy, per grid level) of version 5: the cache holds results only, so two
-// runs on the same input write the same bytes.
+// runs on the same input write the same bytes. Version 7 added each kept grid's sample
+// locations in the surface, so an edit from the cache locates nothing in the mesh.
 #pragma once
 
 #include <cstdint>
@@ -43,7 +45,7 @@
 
 namespace meshwave {
 
-inline constexpr uint32_t kPrepareCacheVersion = 6;
+inline constexpr uint32_t kPrepareCacheVersion = 7;
 inline constexpr const char* kPrepareCacheFile = "prepare.cache";
 
 // What a cache is made from: the input's content hash and the options.

@@ -22,12 +22,15 @@ plot::Image draw_parameterization(std::span<const glm::dvec2> uv, std::span<cons
     image.fill_triangle(frame.px(uv[t.x].x), frame.py(uv[t.x].y), frame.px(uv[t.y].x), frame.py(uv[t.y].y),
                         frame.px(uv[t.z].x), frame.py(uv[t.z].y), plot::kRed);
   }
-  // Each interior edge is drawn twice (once per triangle) and boundary edges once.
+  // Each edge once: from the triangle that runs it from its lower to its higher vertex (in a
+  // consistently oriented disc every interior edge has one such triangle; a boundary edge
+  // that runs the other way lies on the square's outline, drawn below).
   for (const glm::uvec3& t : triangles)
     for (int k = 0; k < 3; ++k) {
       const uint32_t a = t[k], b = t[(k + 1) % 3];
+      if (a > b) continue;
       image.line(frame.px(uv[a].x), frame.py(uv[a].y), frame.px(uv[b].x), frame.py(uv[b].y), plot::kGray,
-                 alpha * 0.5);
+                 alpha * 0.75);  // as two strokes of alpha * 0.5 blended
     }
   if (proxy) {
     for (const glm::uvec3& t : proxy->mesh.triangles)

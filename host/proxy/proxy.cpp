@@ -7,13 +7,18 @@
 #include <OpenMesh/Tools/Decimater/ModBaseT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 #include <algorithm>
+#include <atomic>
 #include <cfloat>
+#include <cmath>
 #include <limits>
+#include <mutex>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "host/common/errors.h"
+#include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/common/timings.h"
 #include "host/param/huge_pages.h"
@@ -153,8 +158,11 @@ class LazyDecimator {
  public:
   // `m`, `uv` (per vertex) and `quadric_source` (the triangles, in the order they were added to
   // `m`) describe the same mesh.
+  // `initial_quadrics` (per vertex; empty: none) replaces the quadrics of `quadric_source`'s
+  // triangles: the merged quadrics of an earlier decimation (the tiled first phase).
   LazyDecimator(OMesh& m, const Mesh& quadric_source, const glm::dvec2* uv, bool guard, double min_shape,
-                std::vector<uint32_t> weld_of = {})
+                std::vector<uint32_t> weld_of = {},
+                std::span<const OpenMesh::Geometry::Quadricd> initial_quadrics = {})
       : m_(m),
         uv_(uv),
         guard_(guard),
@@ -169,18 +177,21 @@ class LazyDecimator {
     const OMesh::Point* points = m.points();
     for (size_t v = 0; v < vertex_.size(); ++v) vertex_[v].p = points[v];
     // Quadrics as ModQuadricT builds them (same arithmetic, same face order).
-    for (const glm::uvec3& t : quadric_source.triangles) {
-      const OMesh::Point p[3] = {points[t.x], points[t.y], points[t.z]};
-      OpenMesh::Vec3d n = (p[1] - p[0]) % (p[2] - p[0]);
-      double area = n.norm();
-      if (area > FLT_MIN) {
-        n /= area;
-        area *= 0.5;
+    if (!initial_quadrics.empty())
+      for (size_t v = 0; v < vertex_.size(); ++v) vertex_[v].q = initial_quadrics[v];
+    else
+      for (const glm::uvec3& t : quadric_source.triangles) {
+        const OMesh::Point p[3] = {points[t.x], points[t.y], points[t.z]};
+        OpenMesh::Vec3d n = (p[1] - p[0]) % (p[2] - p[0]);
+        double area = n.norm();
+        if (area > FLT_MIN) {
+          n /= area;
+          area *= 0.5;
+        }
+        OpenMesh::Geometry::Quadricd q(n[0], n[1], n[2], -(p[0] | n));
+        q *= area;
+        for (int i = 0; i < 3; ++i) vertex_[t[i]].q += q;
       }
-      OpenMesh::Geometry::Quadricd q(n[0], n[1], n[2], -(p[0] | n));
-      q *= area;
-      for (int i = 0; i < 3; ++i) vertex_[t[i]].q += q;
-    }
     // A vertex's side never changes: collapses keep boundary vertices on the boundary (a
     // boundary vertex moves only along it) and interior ones inside.
     for (auto vh : m_.vertices()) on_boundary_[vh.idx()] = m_.is_boundary(vh);
@@ -195,6 +206,9 @@ class LazyDecimator {
       for (uint32_t v = 0; v < weld_of_.size(); ++v) copies_[fill[weld_of_[v]]++] = v;
     }
   }
+  // Vertex v's quadric (its own plus those of the vertices merged into it).
+  const OpenMesh::Geometry::Quadricd& quadric(int v) const { return vertex_[v].q; }
+
   std::span<const uint32_t> copies_of(uint32_t weld) const {
     return {copies_.data() + copy_offsets_[weld], copies_.data() + copy_offsets_[weld + 1]};
   }
@@ -211,14 +225,20 @@ class LazyDecimator {
   // v0 into v1 changes only v1's quadric and replaces the neighbours' collapse u -> v0 by
   // u -> v1, so a neighbour whose cheapest collapse went elsewhere compares that one with its
   // new u -> v1 (one quadric evaluation) instead of re-evaluating all of its collapses.
-  void decimate_to(size_t target) {
+  void decimate_to(size_t target, bool show_progress = true) {
     heap_.reserve(vertex_.size() + vertex_.size() / 2);
     for (auto vh : m_.vertices()) {
       recollect(vh.idx());
       offer(vh.idx());
     }
     size_t alive = m_.n_vertices();
+    std::optional<ProgressMeter> meter;
+    if (show_progress)
+      meter.emplace("proxy", "decimating " + std::to_string(alive) + " vertices to " + std::to_string(target),
+                    double(alive - std::min(alive, target)), "collapses");
+    const size_t first_alive = alive;
     while (alive > target && !heap_.empty()) {
+      if (meter) meter->update(double(first_alive - alive));
       const Entry e = heap_.top();
       heap_.pop();
       const int i0 = e.vertex;
@@ -256,6 +276,7 @@ class LazyDecimator {
         g = m_.cw_rotated_halfedge_handle(g);
       } while (g != start);
     }
+    if (meter) meter->finish(double(first_alive - alive));
   }
 
  private:
@@ -623,6 +644,213 @@ std::vector<uint32_t> garbage_collection_order(uint32_t count, IsDeleted is_dele
   return slot;
 }
 
+using Quadrics = std::vector<OpenMesh::Geometry::Quadricd>;
+
+// One decimation of `mesh` (uv per vertex) to `target` vertices: the survivors (indices into
+// `mesh`, in the order OpenMesh's garbage collection leaves them) and the surviving triangles
+// in the survivors' numbering. `initial` (per vertex; empty: from the triangles) seeds the
+// quadrics and `final_quadrics` (when given) receives each survivor's merged quadric.
+struct Decimation {
+  std::vector<uint32_t> survivors;
+  std::vector<glm::uvec3> triangles;
+};
+
+Decimation decimate(const Mesh& mesh, const std::vector<glm::dvec2>& uv, const std::vector<uint32_t>& locked,
+                    const std::vector<uint32_t>& weld_of, const Options& options, uint32_t target,
+                    std::span<const OpenMesh::Geometry::Quadricd> initial = {},
+                    Quadrics* final_quadrics = nullptr, bool show_progress = true) {
+  const uint32_t n = uint32_t(mesh.positions.size());
+  OMesh om;
+  om.reserve(n, size_t(n) + mesh.triangles.size(), mesh.triangles.size());
+  for (uint32_t v = 0; v < n; ++v)
+    om.add_vertex(OMesh::Point(mesh.positions[v].x, mesh.positions[v].y, mesh.positions[v].z));
+  for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    const glm::uvec3 tri = mesh.triangles[t];
+    const auto fh = om.add_face(OMesh::VertexHandle(int(tri.x)), OMesh::VertexHandle(int(tri.y)),
+                                OMesh::VertexHandle(int(tri.z)));
+    if (!fh.is_valid())
+      throw TopologyError(
+          "build_proxy: triangle " + std::to_string(t) +
+          " makes the mesh non-manifold (OpenMesh refused it); the proxy needs a manifold disc");
+  }
+  for (uint32_t v : locked) om.status(OMesh::VertexHandle(int(v))).set_locked(true);
+
+  // Vertex and face indices stay those of `mesh` while decimating (deleted ones are only
+  // flagged), so uv and quadric inputs are plain arrays indexed like the mesh.
+  if (target < n && options.driver == Driver::lazy_queue) {
+    LazyDecimator decimator(om, mesh, uv.data(), options.guard_uv, options.min_uv_shape, weld_of, initial);
+    decimator.decimate_to(target, show_progress);
+    if (final_quadrics) {
+      final_quadrics->assign(n, OpenMesh::Geometry::Quadricd());
+      for (uint32_t v = 0; v < n; ++v) (*final_quadrics)[v] = decimator.quadric(int(v));
+    }
+  } else if (target < n) {
+    OpenMesh::Decimater::DecimaterT<OMesh> decimater(om);
+    OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
+    ModUvGuardT<OMesh>::Handle guard;
+    decimater.add(quadric);
+    if (options.guard_uv) {
+      decimater.add(guard);
+      decimater.module(guard).setup(uv.data(), options.min_uv_shape);
+    }
+    if (!decimater.initialize()) throw Error("build_proxy: the OpenMesh decimater did not initialize");
+    decimater.decimate_to(target);
+  }
+
+  // The survivors, numbered as om.garbage_collection() would number them (without compacting
+  // all of the mesh's arrays: only the few survivors are read).
+  Decimation out;
+  out.survivors = garbage_collection_order(
+      n, [&](uint32_t v) { return om.status(OMesh::VertexHandle(int(v))).deleted(); });
+  const std::vector<uint32_t> surviving_faces = garbage_collection_order(
+      uint32_t(om.n_faces()), [&](uint32_t f) { return om.status(OMesh::FaceHandle(int(f))).deleted(); });
+  std::vector<uint32_t> local(n, UINT32_MAX);
+  for (uint32_t i = 0; i < out.survivors.size(); ++i) local[out.survivors[i]] = i;
+  out.triangles.reserve(surviving_faces.size());
+  for (uint32_t f : surviving_faces) {
+    glm::uvec3 t;
+    int k = 0;
+    for (auto vh : om.fv_range(OMesh::FaceHandle(int(f)))) t[k++] = local[vh.idx()];
+    out.triangles.push_back(t);
+  }
+  if (final_quadrics) {
+    Quadrics kept(out.survivors.size());
+    for (uint32_t i = 0; i < out.survivors.size(); ++i) kept[i] = (*final_quadrics)[out.survivors[i]];
+    *final_quadrics = std::move(kept);
+  }
+  return out;
+}
+
+// The tiled first phase (Options::tiles): the mesh reduced by independent decimations of its
+// tiles, with their merged quadrics: the vertices that may move keep survivors / n of their
+// number, and the seams between tiles stay whole.
+struct Reduced {
+  Mesh mesh;                       // the survivors' positions and the surviving triangles
+  std::vector<glm::dvec2> uv;      // per survivor
+  std::vector<uint32_t> original;  // per survivor: its vertex in the full mesh
+  Quadrics quadrics;               // per survivor: the quadric merged into it
+};
+
+Reduced decimate_tiles(const Mesh& mesh, const param::Parameterization& param,
+                       const std::vector<char>& locked, const Options& options, uint32_t survivors) {
+  const uint32_t n = uint32_t(mesh.positions.size());
+  const uint32_t side = options.tiles;
+  const uint32_t tiles = side * side;
+  // Each triangle's tile: where its uv centroid falls on a side x side grid over the square.
+  std::vector<uint32_t> tile_of_face(mesh.triangles.size());
+  for (size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const glm::uvec3 t = mesh.triangles[f];
+    const glm::dvec2 c = (param.uv[t.x] + param.uv[t.y] + param.uv[t.z]) / 3.0;
+    const uint32_t i = uint32_t(std::clamp(c.x * side, 0.0, double(side - 1)));
+    const uint32_t j = uint32_t(std::clamp(c.y * side, 0.0, double(side - 1)));
+    tile_of_face[f] = i + side * j;
+  }
+  // Seams between tiles: a vertex with triangles in two tiles, and every vertex beside one,
+  // stays put in this phase. So a vertex that moves, and every vertex it may move onto, has all
+  // of its triangles in its tile: each tile's collapses, legality tests and costs are those the
+  // whole mesh would see, and no tile touches another's triangles.
+  constexpr uint32_t kMixed = UINT32_MAX - 1, kNoTile = UINT32_MAX;
+  std::vector<uint32_t> vertex_tile(n, kNoTile);
+  for (size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      uint32_t& at = vertex_tile[mesh.triangles[f][k]];
+      at = at == kNoTile || at == tile_of_face[f] ? tile_of_face[f] : kMixed;
+    }
+  std::vector<char> stays(n, 0);
+  for (uint32_t v = 0; v < n; ++v) stays[v] = vertex_tile[v] == kMixed || locked[v];
+  std::vector<char> seam_neighbour(n, 0);
+  for (const glm::uvec3& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (vertex_tile[t[k]] == kMixed) seam_neighbour[t[(k + 1) % 3]] = seam_neighbour[t[(k + 2) % 3]] = 1;
+  for (uint32_t v = 0; v < n; ++v) stays[v] = stays[v] || seam_neighbour[v];
+
+  // Per tile: its triangles (in mesh order) and vertices (in order of first use).
+  std::vector<std::vector<uint32_t>> faces_of(tiles);
+  for (size_t f = 0; f < mesh.triangles.size(); ++f) faces_of[tile_of_face[f]].push_back(uint32_t(f));
+  struct TileResult {
+    std::vector<uint32_t> vertices;  // tile vertex -> mesh vertex
+    Decimation decimation;
+    Quadrics quadrics;
+  };
+  std::vector<TileResult> results(tiles);
+  const double keep = double(survivors) / double(n);
+  ProgressMeter meter("proxy",
+                      "decimating " + std::to_string(n) + " vertices in " + std::to_string(tiles) + " tiles",
+                      double(tiles), "tiles", 1);
+  std::mutex meter_mutex;
+  std::atomic<uint32_t> tiles_done{0};
+  std::atomic<bool> refused{false};  // a tile OpenMesh would not build (a pinched vertex): one phase
+  parallel_for(
+      tiles,
+      [&](size_t begin, size_t end) {
+        std::vector<uint32_t> local(n, UINT32_MAX);
+        for (size_t t = begin; t < end && !refused; ++t) {
+          TileResult& r = results[t];
+          if (faces_of[t].empty()) continue;
+          Mesh tile;
+          std::vector<glm::dvec2> uv;
+          std::vector<uint32_t> tile_locked;
+          for (uint32_t f : faces_of[t]) {
+            glm::uvec3 tri;
+            for (int k = 0; k < 3; ++k) {
+              const uint32_t v = mesh.triangles[f][k];
+              if (local[v] == UINT32_MAX) {
+                local[v] = uint32_t(r.vertices.size());
+                r.vertices.push_back(v);
+                tile.positions.push_back(mesh.positions[v]);
+                uv.push_back(param.uv[v]);
+                if (stays[v]) tile_locked.push_back(local[v]);
+              }
+              tri[k] = local[v];
+            }
+            tile.triangles.push_back(tri);
+          }
+          for (uint32_t v : r.vertices) local[v] = UINT32_MAX;
+          // The vertices that may move keep `keep` of their number (the seams stay on top of it), so
+          // every tile's inside reaches the same density, tile_keep x the proxy's.
+          const uint32_t count = uint32_t(r.vertices.size()), fixed = uint32_t(tile_locked.size());
+          const uint32_t tile_target = std::min(count, fixed + uint32_t(std::ceil(keep * (count - fixed))));
+          try {
+            r.decimation = decimate(tile, uv, tile_locked, {}, options, tile_target, {}, &r.quadrics, false);
+          } catch (const TopologyError&) {
+            refused = true;
+          }
+          const std::lock_guard<std::mutex> lock(meter_mutex);
+          meter.update(double(++tiles_done));
+        }
+      },
+      1);
+  meter.finish(double(tiles_done));
+  if (refused) return {};
+
+  // Stitch the tiles: every vertex that survived its tile (a seam vertex survives all of its
+  // tiles, and its quadric is the sum of their parts), numbered in mesh order.
+  std::vector<uint32_t> new_index(n, UINT32_MAX);
+  Quadrics merged(n);
+  for (const TileResult& r : results)
+    for (uint32_t i = 0; i < r.decimation.survivors.size(); ++i) {
+      const uint32_t v = r.vertices[r.decimation.survivors[i]];
+      new_index[v] = 0;
+      merged[v] += r.quadrics[i];
+    }
+  Reduced out;
+  for (uint32_t v = 0; v < n; ++v)
+    if (new_index[v] == 0) {
+      new_index[v] = uint32_t(out.original.size());
+      out.original.push_back(v);
+      out.mesh.positions.push_back(mesh.positions[v]);
+      out.uv.push_back(param.uv[v]);
+      out.quadrics.push_back(merged[v]);
+    }
+  // Triangles in mesh order of their tiles' first triangle... kept simple: tile by tile.
+  for (const TileResult& r : results)
+    for (const glm::uvec3& t : r.decimation.triangles)
+      out.mesh.triangles.push_back(glm::uvec3(new_index[r.vertices[r.decimation.survivors[t.x]]],
+                                              new_index[r.vertices[r.decimation.survivors[t.y]]],
+                                              new_index[r.vertices[r.decimation.survivors[t.z]]]));
+  return out;
+}
+
 }  // namespace
 
 uint32_t default_proxy_vertices(uint32_t vertices) {
@@ -640,78 +868,63 @@ Proxy build_proxy(const Mesh& mesh, const param::Parameterization& param, const 
     throw InputError("build_proxy: proxy vertex count " + std::to_string(options.target_vertices) +
                      " is out of range: it must be in [4, " + std::to_string(n) +
                      "] (the mesh's vertex count)");
+  if (options.tiles < 1 || options.tiles > 64)
+    throw InputError("build_proxy: tiles " + std::to_string(options.tiles) + " is out of range [1, 64]");
   const uint32_t target = options.target_vertices ? options.target_vertices : default_proxy_vertices(n);
-
-  OMesh om;
-  om.reserve(n, size_t(n) + mesh.triangles.size(), mesh.triangles.size());
-  for (uint32_t v = 0; v < n; ++v)
-    om.add_vertex(OMesh::Point(mesh.positions[v].x, mesh.positions[v].y, mesh.positions[v].z));
-  for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
-    const glm::uvec3 tri = mesh.triangles[t];
-    const auto fh = om.add_face(OMesh::VertexHandle(int(tri.x)), OMesh::VertexHandle(int(tri.y)),
-                                OMesh::VertexHandle(int(tri.z)));
-    if (!fh.is_valid())
-      throw TopologyError(
-          "build_proxy: triangle " + std::to_string(t) +
-          " makes the mesh non-manifold (OpenMesh refused it); the proxy needs a manifold disc");
-  }
+  std::vector<char> is_locked(n, 0);
   if (options.guard_uv)
-    for (uint32_t c : param.corners) om.status(OMesh::VertexHandle(int(c))).set_locked(true);
+    for (uint32_t c : param.corners) is_locked[c] = 1;
   for (uint32_t v : options.locked_vertices) {
     if (v >= n) throw InputError("build_proxy: locked vertex " + std::to_string(v) + " is out of range");
-    om.status(OMesh::VertexHandle(int(v))).set_locked(true);
+    is_locked[v] = 1;
+  }
+  if (target < n && options.driver == Driver::openmesh && !options.weld_of.empty())
+    throw InputError("build_proxy: a welded proxy (weld_of) needs the lazy_queue driver");
+  if (!options.weld_of.empty() && options.weld_of.size() != n)
+    throw InputError("build_proxy: weld_of has " + std::to_string(options.weld_of.size()) + " entries for " +
+                     std::to_string(n) + " vertices");
+
+  // Large discs: the tiles first, then the whole mesh from their survivors. Cut closed meshes
+  // (weld_of) are decimated in one piece: their seam copies' checks see the whole mesh.
+  const uint32_t first_phase = uint32_t(std::min<uint64_t>(n, uint64_t(options.tile_keep) * target));
+  const bool tiled = options.tiles > 1 && n >= options.tile_min_vertices &&
+                     options.driver == Driver::lazy_queue && options.guard_uv && options.weld_of.empty() &&
+                     first_phase < n;
+  Decimation decimation;
+  std::vector<uint32_t> original;  // decimated vertex -> mesh vertex
+  Reduced reduced;
+  if (tiled) reduced = decimate_tiles(mesh, param, is_locked, options, first_phase);
+  if (!reduced.original.empty()) {
+    std::vector<uint32_t> locked;
+    for (uint32_t i = 0; i < reduced.original.size(); ++i)
+      if (is_locked[reduced.original[i]]) locked.push_back(i);
+    decimation = decimate(reduced.mesh, reduced.uv, locked, {}, options,
+                          std::min<uint32_t>(target, uint32_t(reduced.original.size())), reduced.quadrics);
+    original = std::move(reduced.original);
+  } else {
+    std::vector<uint32_t> locked;
+    for (uint32_t v = 0; v < n; ++v)
+      if (is_locked[v]) locked.push_back(v);
+    decimation = decimate(mesh, param.uv, locked, options.weld_of, options, target);
+    original.resize(n);
+    for (uint32_t v = 0; v < n; ++v) original[v] = v;
   }
 
-  // Vertex and face indices stay those of `mesh` while decimating (deleted ones are only
-  // flagged), so uv and quadric inputs are plain arrays indexed like the mesh.
-  if (target < n && options.driver == Driver::lazy_queue) {
-    if (!options.weld_of.empty() && options.weld_of.size() != n)
-      throw InputError("build_proxy: weld_of has " + std::to_string(options.weld_of.size()) +
-                       " entries for " + std::to_string(n) + " vertices");
-    LazyDecimator decimator(om, mesh, param.uv.data(), options.guard_uv, options.min_uv_shape,
-                            options.weld_of);
-    decimator.decimate_to(target);
-  } else if (target < n) {
-    if (!options.weld_of.empty())
-      throw InputError("build_proxy: a welded proxy (weld_of) needs the lazy_queue driver");
-    OpenMesh::Decimater::DecimaterT<OMesh> decimater(om);
-    OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
-    ModUvGuardT<OMesh>::Handle guard;
-    decimater.add(quadric);
-    if (options.guard_uv) {
-      decimater.add(guard);
-      decimater.module(guard).setup(param.uv.data(), options.min_uv_shape);
-    }
-    if (!decimater.initialize()) throw Error("build_proxy: the OpenMesh decimater did not initialize");
-    decimater.decimate_to(target);
-  }
-
-  // The survivors, numbered as om.garbage_collection() would number them (without compacting
-  // all of the mesh's arrays: only the few survivors are read).
-  const std::vector<uint32_t> survivors = garbage_collection_order(
-      n, [&](uint32_t v) { return om.status(OMesh::VertexHandle(int(v))).deleted(); });
-  const std::vector<uint32_t> surviving_faces = garbage_collection_order(
-      uint32_t(om.n_faces()), [&](uint32_t f) { return om.status(OMesh::FaceHandle(int(f))).deleted(); });
   Proxy proxy;
   proxy.target_vertices = target;
-  const uint32_t pn = uint32_t(survivors.size());
+  const uint32_t pn = uint32_t(decimation.survivors.size());
   proxy.mesh.positions.resize(pn);
   proxy.uv.resize(pn);
-  proxy.original_vertex = survivors;
+  proxy.original_vertex.resize(pn);
   std::vector<uint32_t> proxy_of(n, UINT32_MAX);
   for (uint32_t i = 0; i < pn; ++i) {
-    const uint32_t v = survivors[i];
+    const uint32_t v = original[decimation.survivors[i]];
+    proxy.original_vertex[i] = v;
     proxy.mesh.positions[i] = mesh.positions[v];
     proxy.uv[i] = param.uv[v];
     proxy_of[v] = i;
   }
-  proxy.mesh.triangles.reserve(surviving_faces.size());
-  for (uint32_t f : surviving_faces) {
-    glm::uvec3 t;
-    int k = 0;
-    for (auto vh : om.fv_range(OMesh::FaceHandle(int(f)))) t[k++] = proxy_of[vh.idx()];
-    proxy.mesh.triangles.push_back(t);
-  }
+  proxy.mesh.triangles = std::move(decimation.triangles);
   for (int k = 0; k < 4; ++k) {
     proxy.corners[k] = proxy_of[param.corners[k]];
     if (proxy.corners[k] == UINT32_MAX && options.guard_uv)

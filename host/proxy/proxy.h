@@ -54,6 +54,16 @@ struct Options {
   // vertex. No collapse may then give the welded proxy an edge twice or an edge between two
   // copies (lazy_queue driver only).
   std::vector<uint32_t> weld_of;
+  // Large discs are decimated in two phases (issue 22): first each tile of a tiles x tiles grid
+  // over the square, independently and on the host threads, down to about tile_keep x the
+  // target; then the whole mesh from the tiles' survivors, with their merged quadrics. A vertex
+  // on a seam between tiles, or beside one, stays put in the first phase, so every collapse a
+  // tile takes is tested and costed as on the whole mesh. The result does not depend on the
+  // thread count. 1: one phase. Meshes under tile_min_vertices, cut closed meshes (weld_of),
+  // the openmesh driver and unguarded decimation take one phase.
+  uint32_t tiles = 4;
+  uint32_t tile_keep = 8;
+  uint32_t tile_min_vertices = 200000;
 };
 
 struct Proxy {

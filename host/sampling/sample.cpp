@@ -449,6 +449,7 @@ GridSamples keep_grid(const SamplingGrid& grid, const SamplingOptions& options, 
   kept.uv.resize(grid.uv.size());
   for (std::size_t i = 0; i < grid.uv.size(); ++i) kept.uv[i] = glm::vec2(grid.uv[i]);
   kept.levels = grid.levels;
+  kept.locations = grid.locations;
   return kept;
 }
 
@@ -471,12 +472,29 @@ SamplingGrid grid_from_samples(const SampledSurface& surface, const GridSamples&
   grid.backend = backend;
   grid.levels = samples.levels;
   for (const LevelReport& level : grid.levels) grid.converged = grid.converged && level.converged;
-  const SurfaceData data = prepare_surface(surface);
-  std::vector<Location> locations(samples.uv.size(), Location{kNoTriangle, 0, 0, 0});
-  if (backend == Backend::gpu)
-    locate_gpu(gpu::Context::shared(), locations, samples.uv, data.index, false);
-  else
-    locate_cpu(locations, samples.uv, data.index, false);
+  std::vector<Location> locations;
+  if (samples.locations.size() == samples.uv.size()) {
+    // Kept with the grid: no locate index over the surface (most of the work at 1M vertices).
+    for (std::size_t i = 0; i < samples.locations.size(); ++i) {
+      const Location& l = samples.locations[i];
+      if ((l.triangle != kNoTriangle && l.triangle >= surface.triangles.size()) || !std::isfinite(l.b0) ||
+          !std::isfinite(l.b1) || !std::isfinite(l.b2))
+        throw InputError("kept grid: sample " + std::to_string(i) + " names triangle " +
+                         std::to_string(l.triangle) + " of " + std::to_string(surface.triangles.size()) +
+                         " (or its barycentrics are not finite)");
+    }
+    locations = samples.locations;
+  } else {
+    if (!samples.locations.empty())
+      throw InputError("kept grid: " + std::to_string(samples.locations.size()) + " locations for " +
+                       std::to_string(samples.uv.size()) + " samples");
+    const LocateIndex index = build_locate_index(surface.uv, surface.triangles);
+    locations.assign(samples.uv.size(), Location{kNoTriangle, 0, 0, 0});
+    if (backend == Backend::gpu)
+      locate_gpu(gpu::Context::shared(), locations, samples.uv, index, false);
+    else
+      locate_cpu(locations, samples.uv, index, false);
+  }
   grid.uv.resize(samples.uv.size());
   for (std::size_t i = 0; i < samples.uv.size(); ++i) grid.uv[i] = glm::dvec2(samples.uv[i]);
   grid.locations = std::move(locations);

@@ -134,6 +134,9 @@ struct GridSamples {
   uint32_t resolution = 0;          // N
   std::vector<glm::vec2> uv;        // N*N samples
   std::vector<LevelReport> levels;  // the relaxation's levels
+  // N*N: each sample's triangle of the surface and barycentrics, as the grid had them (so a
+  // grid rebuilt from these samples needs no point location); empty: located again.
+  std::vector<Location> locations;
 };
 
 // Canonical text of everything that changes a grid: the mode, N and every
@@ -144,9 +147,10 @@ std::string grid_key(const SamplingOptions& options, Backend backend);
 // The kept form of a grid (made with `options` on `backend`).
 GridSamples keep_grid(const SamplingGrid& grid, const SamplingOptions& options, Backend backend);
 
-// A grid rebuilt from kept samples without relaxing: the samples located in
-// `surface` and M's positions gathered at them. Throws InputError when the
-// samples do not fit (another N, not finite, outside [0,1]^2).
+// A grid rebuilt from kept samples without relaxing: the kept locations (or, when
+// there are none, the samples located in `surface`) and M's positions gathered at
+// them. Throws InputError when the samples do not fit (another N, not finite,
+// outside [0,1]^2, a location naming no triangle of `surface`).
 // With `times`, adds its wall time to stage "sample".
 SamplingGrid grid_from_samples(const SampledSurface& surface, const GridSamples& samples,
                                const SamplingOptions& options, Backend backend, StageTimes* times = nullptr);

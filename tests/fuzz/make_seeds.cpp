@@ -279,6 +279,8 @@ void prepare_cache_seeds(const fs::path& dir) {
   grid.key = "mode=adaptive;N=2;fuzz";
   grid.resolution = 2;
   grid.uv = {{0.25f, 0.25f}, {0.75f, 0.25f}, {0.25f, 0.75f}, {0.75f, 0.75f}};
+  grid.locations = {
+      {0, 0.5f, 0.25f, 0.25f}, {0, 0.25f, 0.5f, 0.25f}, {1, 0.25f, 0.25f, 0.5f}, {1, 0.5f, 0.25f, 0.25f}};
   meshwave::sampling::LevelReport level;
   level.resolution = 2;
   level.iterations = 3;

@@ -85,9 +85,14 @@ int bench_proxy(const Args& args) {
       const char* name;
       bool guard;
       proxy::Driver driver;
+      uint32_t tiles = proxy::Options{}.tiles;
     };
     std::vector<Variant> variants = {Variant{"lazy-uvguard", true, proxy::Driver::lazy_queue},
                                      Variant{"lazy-plain", false, proxy::Driver::lazy_queue}};
+    // Large discs: the default's tiled first phase beside one phase over the whole mesh.
+    if (bm.mesh.positions.size() >= proxy::Options{}.tile_min_vertices)
+      variants.insert(variants.begin() + 1,
+                      Variant{"lazy-uvguard-1phase", true, proxy::Driver::lazy_queue, 1});
     // On a flat mesh every quadric cost is 0 and OpenMesh's DecimaterT (which breaks no ties)
     // grows fans around a few vertices: at 100k vertices it did not finish in 120 s here.
     const bool flat = is_flat(bm.mesh);
@@ -111,6 +116,7 @@ int bench_proxy(const Args& args) {
       o.target_vertices = std::min<uint32_t>(2000, uint32_t(bm.mesh.positions.size()));
       o.guard_uv = variant.guard;
       o.driver = variant.driver;
+      o.tiles = variant.tiles;
       std::vector<double> ms, cpu;
       proxy::Proxy proxy;
       for (int r = 0; r < runs; ++r) {
