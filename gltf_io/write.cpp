@@ -97,7 +97,16 @@ std::vector<std::vector<glm::dvec3>> recompute_normals(
     const LoadedMesh& lm, const std::vector<std::vector<glm::dvec3>>& out_positions) {
   const double kSameNormal = 0.9998;
   std::vector<std::vector<std::uint32_t>> group(lm.primitives.size());
-  std::vector<std::vector<std::pair<glm::dvec3, std::uint32_t>>> groups_at(lm.mesh.positions.size());
+  // Each welded vertex's normal groups in order of creation: a list through `next` in one flat
+  // array (one group per vertex is the common case; no allocation per vertex).
+  struct GroupNode {
+    glm::dvec3 normal;
+    std::uint32_t id, next;
+  };
+  std::vector<GroupNode> nodes;
+  nodes.reserve(lm.mesh.positions.size());
+  std::vector<std::uint32_t> head(lm.mesh.positions.size(), kUnreferencedVertex),
+      tail(lm.mesh.positions.size(), kUnreferencedVertex);
   std::uint32_t group_count = 0;
   for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
     const PrimitiveInfo& info = lm.primitives[p];
@@ -110,34 +119,61 @@ std::vector<std::vector<glm::dvec3>> recompute_normals(
       const glm::dvec3 n = info.normals.empty() ? glm::dvec3(0.0) : info.normals[v];
       const double length = glm::length(n);
       std::uint32_t g = kUnreferencedVertex;
-      for (const auto& [normal, id] : groups_at[w]) {
-        const double ln = glm::length(normal);
-        if (length == 0.0 || ln == 0.0 || glm::dot(n, normal) >= kSameNormal * length * ln) {
-          g = id;
+      for (std::uint32_t at = head[w]; at != kUnreferencedVertex; at = nodes[at].next) {
+        const double ln = glm::length(nodes[at].normal);
+        if (length == 0.0 || ln == 0.0 || glm::dot(n, nodes[at].normal) >= kSameNormal * length * ln) {
+          g = nodes[at].id;
           break;
         }
       }
       if (g == kUnreferencedVertex) {
         g = group_count++;
-        groups_at[w].push_back({n, g});
+        const auto node = static_cast<std::uint32_t>(nodes.size());
+        nodes.push_back({n, g, kUnreferencedVertex});
+        (tail[w] == kUnreferencedVertex ? head[w] : nodes[tail[w]].next) = node;
+        tail[w] = node;
       }
       group[p][v] = g;
     }
   }
-  std::vector<glm::dvec3> sums(group_count, glm::dvec3(0.0));
+  // The triangles that add to the normals, in primitive and triangle order, and each group's
+  // corners among them: the sums are gathered per group on the host threads, in that order.
+  struct TriangleRef {
+    std::uint32_t primitive, triangle;
+  };
+  std::vector<TriangleRef> refs;
+  CornerLists lists;
+  lists.offsets.assign(std::size_t(group_count) + 1, 0);
   for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
     const PrimitiveInfo& info = lm.primitives[p];
     if (!info.used) continue;
-    for (const glm::uvec3& t : info.triangles) {
+    for (std::size_t i = 0; i < info.triangles.size(); ++i) {
+      const glm::uvec3 t = info.triangles[i];
       const std::uint32_t g0 = group[p][t.x], g1 = group[p][t.y], g2 = group[p][t.z];
       if (g0 == kUnreferencedVertex || g1 == kUnreferencedVertex || g2 == kUnreferencedVertex) continue;
       const std::uint32_t w0 = lm.source.welded_of[p][t.x], w1 = lm.source.welded_of[p][t.y],
                           w2 = lm.source.welded_of[p][t.z];
       if (w0 == w1 || w1 == w2 || w0 == w2) continue;  // collapsed by welding
-      add_angle_weighted_contribution(out_positions[p][t.x], out_positions[p][t.y], out_positions[p][t.z],
-                                      sums[g0], sums[g1], sums[g2]);
+      refs.push_back({std::uint32_t(p), std::uint32_t(i)});
+      ++lists.offsets[g0 + 1], ++lists.offsets[g1 + 1], ++lists.offsets[g2 + 1];
     }
   }
+  for (std::size_t g = 0; g < group_count; ++g) lists.offsets[g + 1] += lists.offsets[g];
+  lists.corners.resize(lists.offsets[group_count]);
+  {
+    std::vector<std::uint32_t> fill(lists.offsets.begin(), lists.offsets.end() - 1);
+    for (std::size_t r = 0; r < refs.size(); ++r) {
+      const glm::uvec3 t = lm.primitives[refs[r].primitive].triangles[refs[r].triangle];
+      for (int k = 0; k < 3; ++k)
+        lists.corners[fill[group[refs[r].primitive][t[k]]]++] = std::uint32_t(3 * r + k);
+    }
+  }
+  std::vector<glm::dvec3> sums(group_count, glm::dvec3(0.0));
+  gather_angle_weighted_sums(sums, lists, [&](std::uint32_t r, glm::dvec3* x) {
+    const std::vector<glm::dvec3>& at = out_positions[refs[r].primitive];
+    const glm::uvec3 t = lm.primitives[refs[r].primitive].triangles[refs[r].triangle];
+    x[0] = at[t.x], x[1] = at[t.y], x[2] = at[t.z];
+  });
   std::vector<std::vector<glm::dvec3>> normals(lm.primitives.size());
   for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
     const PrimitiveInfo& info = lm.primitives[p];

@@ -176,6 +176,7 @@ int run_prepare(const Args& args) {
                     {"faces", mesh_reports[0]["proxy"]["faces"]},
                     {"flipped", proxy.flipped},
                     {"target_vertices", proxy.target_vertices},
+                    {"first_phase_tiles", proxy.first_phase_tiles},
                     {"uv_area_sum", proxy.uv_area_sum},
                     {"ms", single_ms("proxy")}};
   }

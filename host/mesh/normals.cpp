@@ -27,15 +27,38 @@ void add_angle_weighted_contribution(const glm::dvec3& a, const glm::dvec3& b, c
   sum_c += unit * angle_at(c, a, b);
 }
 
+bool angle_weighted_corner(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, int k,
+                           glm::dvec3& contribution) {
+  const glm::dvec3 cross = glm::cross(b - a, c - a);
+  const double length = glm::length(cross);
+  if (!(length > 0.0)) return false;
+  const glm::dvec3 unit = cross / length;
+  contribution = unit * (k == 0 ? angle_at(a, b, c) : k == 1 ? angle_at(b, c, a) : angle_at(c, a, b));
+  return true;
+}
+
 std::vector<glm::dvec3> angle_weighted_normals(const Mesh& mesh) {
-  std::vector<glm::dvec3> sums(mesh.positions.size(), glm::dvec3(0.0));
+  const std::size_t n = mesh.positions.size();
+  CornerLists lists;
+  lists.offsets.assign(n + 1, 0);
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     const glm::uvec3 t = mesh.triangles[f];
-    if (t.x >= sums.size() || t.y >= sums.size() || t.z >= sums.size())
+    if (t.x >= n || t.y >= n || t.z >= n)
       throw InputError("triangle " + std::to_string(f) + " references a vertex out of range");
-    add_angle_weighted_contribution(mesh.positions[t.x], mesh.positions[t.y], mesh.positions[t.z], sums[t.x],
-                                    sums[t.y], sums[t.z]);
+    for (int k = 0; k < 3; ++k) ++lists.offsets[t[k] + 1];
   }
+  for (std::size_t v = 0; v < n; ++v) lists.offsets[v + 1] += lists.offsets[v];
+  lists.corners.resize(lists.offsets[n]);
+  {
+    std::vector<uint32_t> fill(lists.offsets.begin(), lists.offsets.end() - 1);
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+      for (int k = 0; k < 3; ++k) lists.corners[fill[mesh.triangles[f][k]]++] = uint32_t(3 * f + k);
+  }
+  std::vector<glm::dvec3> sums(n, glm::dvec3(0.0));
+  gather_angle_weighted_sums(sums, lists, [&](uint32_t f, glm::dvec3* p) {
+    const glm::uvec3 t = mesh.triangles[f];
+    p[0] = mesh.positions[t.x], p[1] = mesh.positions[t.y], p[2] = mesh.positions[t.z];
+  });
   for (glm::dvec3& n : sums) {
     const double length = glm::length(n);
     n = length > 0.0 ? n / length : glm::dvec3(0.0, 0.0, 1.0);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <glm/ext/vector_int3_sized.hpp>
 #include <string>
 #include <unordered_map>
@@ -34,30 +35,38 @@ std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& positio
   if (tolerance == 0.0) {
     // Open addressing (linear probing) on the exact bits: one array of welded indices, no node
     // per vertex (a std::unordered_map took 0.5 s for 1M vertices; docs/BENCHMARKS.md).
+    // Each slot holds a welded index and 32 bits of its key's hash, so a probe reads the key
+    // only when those bits match (about once per duplicate): one cache miss per vertex.
     std::size_t capacity = 16;
     while (capacity < 2 * positions.size()) capacity *= 2;
     const std::size_t mask = capacity - 1;
-    std::vector<std::uint32_t> slot(capacity, kNoCluster);
+    constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
+    std::vector<std::uint64_t> slot(capacity, kEmpty);
     std::vector<glm::dvec3> keys;
     keys.reserve(positions.size());
     for (std::size_t i = 0; i < positions.size(); ++i) {
       glm::dvec3 key = positions[i];
-      for (int k = 0; k < 3; ++k)
+      std::uint64_t h = 0x9e3779b97f4a7c15ull;
+      for (int k = 0; k < 3; ++k) {
         if (key[k] == 0.0) key[k] = 0.0;  // -0.0 and +0.0 are one value
-      std::size_t h = ExactPositionHash{}(key);
-      h ^= h >> 29;
-      h *= 0xbf58476d1ce4e5b9ull;
-      h ^= h >> 32;
+        std::uint64_t bits;
+        std::memcpy(&bits, &key[k], sizeof bits);
+        h = (h ^ bits) * 0xbf58476d1ce4e5b9ull;
+        h ^= h >> 31;
+      }
+      const std::uint64_t tag = h >> 32;
       for (std::size_t at = h & mask;; at = (at + 1) & mask) {
-        const std::uint32_t w = slot[at];
-        if (w == kNoCluster) {
-          slot[at] = static_cast<std::uint32_t>(welded_positions.size());
-          map[i] = slot[at];
+        const std::uint64_t s = slot[at];
+        if (s == kEmpty) {
+          const auto w = static_cast<std::uint32_t>(welded_positions.size());
+          slot[at] = tag << 32 | w;
+          map[i] = w;
           welded_positions.push_back(positions[i]);
           keys.push_back(key);
           break;
         }
-        if (keys[w] == key) {  // NaN never equals itself: each NaN vertex stays its own
+        const auto w = static_cast<std::uint32_t>(s);
+        if ((s >> 32) == tag && keys[w] == key) {  // NaN never equals itself: each NaN vertex stays its own
           map[i] = w;
           break;
         }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "host/common/errors.h"
+#include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/param/huge_pages.h"
 
@@ -288,23 +289,38 @@ void gauss_seidel(const CsrRef& a, const double* inv_diag, const double* b, doub
 }
 
 // y = A x.
+// Rows per host thread at least (below, one thread: a thread's start costs about as much).
+constexpr std::size_t kRowsPerThread = 65536;
+
+// Both on the host threads, rows in contiguous blocks: each row's sum is the same whatever the
+// thread count.
 void multiply2(const CsrRef& a, const double* x, double* y) {
-  for (int i = 0; i < a.rows; ++i) {
-    Pair sum = {0.0, 0.0};
-    for (int e = a.start[i]; e < a.start[i + 1]; ++e)
-      sum += a.value[e] * load_pair(x + 2 * size_t(a.column[e]));
-    store_pair(y + 2 * size_t(i), sum);
-  }
+  parallel_for(
+      std::size_t(a.rows),
+      [&](std::size_t begin, std::size_t end) {
+        for (int i = int(begin); i < int(end); ++i) {
+          Pair sum = {0.0, 0.0};
+          for (int e = a.start[i]; e < a.start[i + 1]; ++e)
+            sum += a.value[e] * load_pair(x + 2 * size_t(a.column[e]));
+          store_pair(y + 2 * size_t(i), sum);
+        }
+      },
+      kRowsPerThread);
 }
 
 // r = b - A x.
 void residual2(const CsrRef& a, const double* b, const double* x, double* r) {
-  for (int i = 0; i < a.rows; ++i) {
-    Pair sum = load_pair(b + 2 * size_t(i));
-    for (int e = a.start[i]; e < a.start[i + 1]; ++e)
-      sum -= a.value[e] * load_pair(x + 2 * size_t(a.column[e]));
-    store_pair(r + 2 * size_t(i), sum);
-  }
+  parallel_for(
+      std::size_t(a.rows),
+      [&](std::size_t begin, std::size_t end) {
+        for (int i = int(begin); i < int(end); ++i) {
+          Pair sum = load_pair(b + 2 * size_t(i));
+          for (int e = a.start[i]; e < a.start[i + 1]; ++e)
+            sum -= a.value[e] * load_pair(x + 2 * size_t(a.column[e]));
+          store_pair(r + 2 * size_t(i), sum);
+        }
+      },
+      kRowsPerThread);
 }
 
 // ---- the hierarchy -----------------------------------------------------------------------

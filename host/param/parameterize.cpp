@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "host/common/errors.h"
+#include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/common/timings.h"
 #include "host/mesh/topology.h"
@@ -168,25 +169,27 @@ TutteRows mean_value_rows(const Mesh& mesh, const std::vector<uint8_t>& on_bound
       for (int k = 0; k < 3; ++k)
         if (!on_boundary[mesh.triangles[t][k]]) incident[fill[mesh.triangles[t][k]]++] = t << 2 | uint32_t(k);
   }
-  TutteRows rows;
-  rows.offset.assign(size_t(n) + 1, 0);
-  rows.neighbour.reserve(incident.size() + n);
-  rows.weight.reserve(incident.size() + n);
-  std::vector<std::pair<uint32_t, double>> row;
-  auto add = [&](uint32_t j, double w) {
-    for (auto& entry : row)
-      if (entry.first == j) {
-        entry.second += w;
-        return;
-      }
-    row.emplace_back(j, w);
-  };
-  for (uint32_t i = 0; i < n; ++i) {
+  // Two passes over the rows on the host threads, each row depending only on its own
+  // triangles: the distinct neighbours of each row (its length), then the weights written in
+  // place. The same rows for every thread count, and no second copy of them.
+  auto row_of = [&](uint32_t i, std::vector<std::pair<uint32_t, double>>& row, bool weights) {
     row.clear();
+    auto add = [&](uint32_t j, double w) {
+      for (auto& entry : row)
+        if (entry.first == j) {
+          entry.second += w;
+          return;
+        }
+      row.emplace_back(j, w);
+    };
     for (uint32_t e = incident_start[i]; e < incident_start[i + 1]; ++e) {
       const glm::uvec3 tri = mesh.triangles[incident[e] >> 2];
       const int k = int(incident[e] & 3u);
       const uint32_t j = tri[(k + 1) % 3], l = tri[(k + 2) % 3];
+      if (!weights) {
+        add(j, 0.0), add(l, 0.0);
+        continue;
+      }
       // tan(angle at i / 2) contributes to w_ij and w_il, each divided by the edge length.
       const glm::dvec3 xi = mesh.positions[i];
       const glm::dvec3 eij = mesh.positions[j] - xi, eil = mesh.positions[l] - xi;
@@ -194,10 +197,34 @@ TutteRows mean_value_rows(const Mesh& mesh, const std::vector<uint8_t>& on_bound
       add(j, h / glm::length(eij));
       add(l, h / glm::length(eil));
     }
-    std::sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [j, w] : row) rows.neighbour.push_back(j), rows.weight.push_back(w);
-    rows.offset[i + 1] = uint32_t(rows.neighbour.size());
-  }
+  };
+  TutteRows rows;
+  rows.offset.assign(size_t(n) + 1, 0);
+  parallel_for(
+      n,
+      [&](std::size_t begin, std::size_t end) {
+        std::vector<std::pair<uint32_t, double>> row;
+        for (std::size_t i = begin; i < end; ++i) {
+          row_of(uint32_t(i), row, false);
+          rows.offset[i + 1] = uint32_t(row.size());
+        }
+      },
+      4096);
+  for (uint32_t v = 0; v < n; ++v) rows.offset[v + 1] += rows.offset[v];
+  rows.neighbour.resize(rows.offset[n]);
+  rows.weight.resize(rows.offset[n]);
+  parallel_for(
+      n,
+      [&](std::size_t begin, std::size_t end) {
+        std::vector<std::pair<uint32_t, double>> row;
+        for (std::size_t i = begin; i < end; ++i) {
+          row_of(uint32_t(i), row, true);
+          std::sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+          uint32_t at = rows.offset[i];
+          for (const auto& [j, w] : row) rows.neighbour[at] = j, rows.weight[at] = w, ++at;
+        }
+      },
+      4096);
   return rows;
 }
 

@@ -95,8 +95,9 @@ std::string part_stage(std::size_t part, std::string_view stage) {
 PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOptions& options,
                        StageTimes* times) {
   PreparedMesh prepared;
-  if (std::string problem = first_manifold_problem(mesh); !problem.empty())
-    throw TopologyError(problem + " (the mesh must be manifold and consistently oriented to be cut)");
+  if (!options.manifold_known)
+    if (std::string problem = first_manifold_problem(mesh); !problem.empty())
+      throw TopologyError(problem + " (the mesh must be manifold and consistently oriented to be cut)");
   std::vector<MeshPart> parts = split_parts(mesh);
   if (parts.empty()) throw InputError("the mesh has no triangles");
   if (options.only_part >= int(parts.size()))
@@ -514,8 +515,8 @@ std::unique_ptr<MeshSession> open_mesh_session(const io::Asset& asset, const io:
                                                const std::filesystem::path* prep_dir,
                                                const SessionOptions& options, const MeshPartsOptions& parts) {
   StageTimes times;
-  PreparedMesh prepared = cut_mesh(asset, loaded, options.sampling.resolution, parts, &times);
   if (!prep_dir) {
+    PreparedMesh prepared = cut_mesh(asset, loaded, options.sampling.resolution, parts, &times);
     try {
       parameterize_parts(prepared, options.param, options.proxy, &times);
     } catch (const TopologyError& e) {
@@ -523,10 +524,15 @@ std::unique_ptr<MeshSession> open_mesh_session(const io::Asset& asset, const io:
     } catch (const InputError& e) {
       throw InputError(mesh_name(asset, loaded) + ": " + e.what());
     }
+    return std::make_unique<MeshSession>(loaded.mesh, std::move(prepared), options, parts, std::move(times));
   } else {
     const std::filesystem::path file = *prep_dir / kPrepareCacheFile;
-    const std::vector<PreparedEntry> entries =
-        read_prepare_cache_entries(file, prepare_cache_key(asset, options.param, options.proxy, parts));
+    const PrepareCacheKey key = prepare_cache_key(asset, options.param, options.proxy, parts);
+    const std::vector<PreparedEntry> entries = read_prepare_cache_entries(file, key);
+    // The cache was made from this very input (its hash matched), which prepare checked.
+    MeshPartsOptions known = parts;
+    known.manifold_known = true;
+    PreparedMesh prepared = cut_mesh(asset, loaded, options.sampling.resolution, known, &times);
     for (std::size_t k = 0; k < prepared.parts.size(); ++k) {
       PreparedPart& p = prepared.parts[k];
       if (p.action != PartAction::edited) continue;
@@ -552,13 +558,11 @@ std::unique_ptr<MeshSession> open_mesh_session(const io::Asset& asset, const io:
       for (PreparedEntry& e : updated)
         if (e.mesh_index == loaded.index && e.part < session->prepared().parts.size())
           e.grids = session->prepared().parts[e.part].grids;
-      write_prepare_cache_entries(file, prepare_cache_key(asset, options.param, options.proxy, parts),
-                                  updated);
+      write_prepare_cache_entries(file, key, updated);
       progress("prepare", "kept the relaxed grid in " + file.string());
     }
     return session;
   }
-  return std::make_unique<MeshSession>(loaded.mesh, std::move(prepared), options, parts, std::move(times));
 }
 
 void write_mesh_preparations(const std::filesystem::path& file, const PrepareCacheKey& key,

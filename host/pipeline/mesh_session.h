@@ -58,6 +58,10 @@ struct MeshPartsOptions {
   // Only this part is edited (-1: every part); the others stay as they are
   // and have no proxy vertices.
   int only_part = -1;
+  // The mesh is known to be manifold and consistently oriented: a prepare cache made from this
+  // very input (its content hash matched) says so, since prepare checked it. cut_parts then
+  // skips that check (an edge table and a fan count over the whole mesh). Changes no result.
+  bool manifold_known = false;
 };
 
 enum class PartAction {

@@ -74,37 +74,39 @@ class Reader {
 }  // namespace
 
 namespace {
-uint64_t fnv1a64_bytes(const void* data, std::size_t size, uint64_t h = 0xcbf29ce484222325ull) {
-  const auto* b = static_cast<const uint8_t*>(data);
-  for (std::size_t i = 0; i < size; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
-  return h;
+uint64_t hash64_bytes(const void* data, std::size_t size, uint64_t h = 0xcbf29ce484222325ull) {
+  return hash64(std::span(static_cast<const uint8_t*>(data), size), h);
 }
 // The triangles a preparation was made for (the cut disc's, in order).
 uint64_t triangles_hash(const Mesh& mesh) {
-  return fnv1a64_bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
+  return hash64_bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
 }
 }  // namespace
 
-uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed) {
+uint64_t hash64(std::span<const uint8_t> bytes, uint64_t seed) {
   uint64_t h = seed;
-  for (uint8_t b : bytes) {
-    h ^= b;
-    h *= 0x100000001b3ull;
+  std::size_t i = 0;
+  for (; i + 8 <= bytes.size(); i += 8) {
+    uint64_t word;
+    std::memcpy(&word, bytes.data() + i, sizeof word);
+    h = (h ^ word) * 0x100000001b3ull;
+    h ^= h >> 32;
   }
+  for (; i < bytes.size(); ++i) h = (h ^ bytes[i]) * 0x100000001b3ull;
   return h;
 }
 
 uint64_t PrepareCacheKey::hash() const {
-  const uint64_t h = fnv1a64(std::span(reinterpret_cast<const uint8_t*>(&input_hash), sizeof(input_hash)));
-  return fnv1a64(std::span(reinterpret_cast<const uint8_t*>(options.data()), options.size()), h);
+  const uint64_t h = hash64(std::span(reinterpret_cast<const uint8_t*>(&input_hash), sizeof(input_hash)));
+  return hash64(std::span(reinterpret_cast<const uint8_t*>(options.data()), options.size()), h);
 }
 
 uint64_t hash_input(const io::Asset& asset, int mesh_index) {
   const std::vector<uint8_t> file = read_file_bytes(asset.path);
-  uint64_t h = fnv1a64(file);
-  for (const auto& buffer : asset.buffers) h = fnv1a64(buffer, h);
+  uint64_t h = hash64(file);
+  for (const auto& buffer : asset.buffers) h = hash64(buffer, h);
   const int32_t index = mesh_index;
-  return fnv1a64(std::span(reinterpret_cast<const uint8_t*>(&index), sizeof(index)), h);
+  return hash64(std::span(reinterpret_cast<const uint8_t*>(&index), sizeof(index)), h);
 }
 
 std::string prepare_options_text(const param::ParameterizeOptions& param, const proxy::Options& proxy) {
@@ -191,7 +193,7 @@ void write_raw_entries(const std::filesystem::path& file, const PrepareCacheKey&
     out.put(uint32_t(e.part));
     out.put(uint64_t(payload.size()));
     out.bytes.insert(out.bytes.end(), payload.begin(), payload.end());
-    out.put(fnv1a64(payload));
+    out.put(hash64(payload));
     const std::size_t grids = e.grids ? e.grids->size() : 0;
     out.put(uint32_t(grids));
     for (std::size_t g = 0; g < grids; ++g) {
@@ -216,7 +218,7 @@ void write_raw_entries(const std::filesystem::path& file, const PrepareCacheKey&
       }
       out.put(uint64_t(w.bytes.size()));
       out.bytes.insert(out.bytes.end(), w.bytes.begin(), w.bytes.end());
-      out.put(fnv1a64(w.bytes));
+      out.put(hash64(w.bytes));
     }
   }
   write_file_atomic(file, out.bytes);
@@ -281,14 +283,14 @@ std::vector<PreparedEntry> parse_prepare_cache_entries(std::span<const uint8_t> 
     const uint64_t payload_size = in.get<uint64_t>();
     const auto payload_bytes = in.take(payload_size);
     const uint64_t checksum = in.get<uint64_t>();
-    if (checksum != fnv1a64(payload_bytes))
+    if (checksum != hash64(payload_bytes))
       throw InputError(name + ": corrupt prepare cache (checksum mismatch)");
     e.payload.assign(payload_bytes.begin(), payload_bytes.end());
     const uint32_t grids = in.get<uint32_t>();
     for (uint32_t g = 0; g < grids; ++g) {
       const uint64_t size = in.get<uint64_t>();
       const auto bytes = in.take(size);
-      if (in.get<uint64_t>() != fnv1a64(bytes))
+      if (in.get<uint64_t>() != hash64(bytes))
         throw InputError(name + ": corrupt prepare cache (grid checksum)");
       Reader r(bytes, name);
       sampling::GridSamples grid;

@@ -9,8 +9,8 @@
 //   options  u32 length + UTF-8: the options the key covers, canonical text (for messages)
 //   entries  u32 count, then per prepared part (a disc, or a part cut to one, host/pipeline/
 //            mesh_session.h): i32 glTF mesh index, u32 part index,
-//   payload  u64 length + bytes, followed by u64 FNV-1a-64 of the payload:
-//     mesh:  u32 vertices, u32 triangles, u64 FNV-1a-64 of the triangles (of the part's disc,
+//   payload  u64 length + bytes, followed by u64 hash64 of the payload:
+//     mesh:  u32 vertices, u32 triangles, u64 hash64 of the triangles (of the part's disc,
 //            to cross-check)
 //     param: u32 method, f64 uv[vertices][2], u32 corners[4], u32 boundary count + u32[],
 //            i32 flipped, f64 uv_area_sum, boundary_offset, residual, stretch_l2,
@@ -18,7 +18,7 @@
 //     proxy: u32 vertices, u32 triangles, u32 original_vertex[], u32 triangles[][3],
 //            f64 uv[][2], u32 corners[4], i32 flipped, f64 uv_area_sum, u32 target
 //   grids    u32 count, then per relaxed sampling grid of the part (host/sampling/sample.h
-//            GridSamples): u64 length + bytes, followed by u64 FNV-1a-64 of the bytes:
+//            GridSamples): u64 length + bytes, followed by u64 hash64 of the bytes:
 //            u32 key length + UTF-8 key, u32 N, f32 uv[N*N][2], u32 located (0 or N*N),
 //            per located sample u32 triangle, f32 barycentrics[3], u32 levels, per level:
 //            u32 resolution, u32 iterations, u8 converged, stalled, budget, backend,
@@ -29,7 +29,8 @@
 // any other version, with "re-run meshwave prepare". Version 6 dropped the wall times
 // (parameterization, proxy, per grid level) of version 5: the cache holds results only, so two
 // runs on the same input write the same bytes. Version 7 added each kept grid's sample
-// locations in the surface, so an edit from the cache locates nothing in the mesh.
+// locations in the surface, so an edit from the cache locates nothing in the mesh, and hashes
+// by words (hash64).
 #pragma once
 
 #include <cstdint>
@@ -50,13 +51,16 @@ inline constexpr const char* kPrepareCacheFile = "prepare.cache";
 
 // What a cache is made from: the input's content hash and the options.
 struct PrepareCacheKey {
-  uint64_t input_hash = 0;  // FNV-1a-64 of the input file, its loaded buffers and the mesh index
+  uint64_t input_hash = 0;  // hash64 of the input file, its loaded buffers and the mesh index
   std::string options;      // canonical text of every option that changes the result
   uint64_t hash() const;    // combined key written to the file
 };
 
-// FNV-1a 64-bit over bytes, continuing from `seed`.
-uint64_t fnv1a64(std::span<const uint8_t> bytes, uint64_t seed = 0xcbf29ce484222325ull);
+// The cache's 64-bit hash, continuing from `seed`: FNV-1a's multiply over little-endian 64-bit
+// words, each step folded (h ^= h >> 32), then FNV-1a over the tail bytes. A word that changes
+// always changes the result (each step is a bijection of h). Eight times fewer multiplies than
+// byte-wise FNV-1a, which the cache used up to version 6.
+uint64_t hash64(std::span<const uint8_t> bytes, uint64_t seed = 0xcbf29ce484222325ull);
 
 // Hash of an input: the file's bytes, every buffer the asset loaded (external .bin included)
 // and the selected mesh index.

@@ -892,6 +892,7 @@ Proxy build_proxy(const Mesh& mesh, const param::Parameterization& param, const 
                      first_phase < n;
   Decimation decimation;
   std::vector<uint32_t> original;  // decimated vertex -> mesh vertex
+  uint32_t first_phase_tiles = 1;
   Reduced reduced;
   if (tiled) reduced = decimate_tiles(mesh, param, is_locked, options, first_phase);
   if (!reduced.original.empty()) {
@@ -901,6 +902,7 @@ Proxy build_proxy(const Mesh& mesh, const param::Parameterization& param, const 
     decimation = decimate(reduced.mesh, reduced.uv, locked, {}, options,
                           std::min<uint32_t>(target, uint32_t(reduced.original.size())), reduced.quadrics);
     original = std::move(reduced.original);
+    first_phase_tiles = options.tiles * options.tiles;
   } else {
     std::vector<uint32_t> locked;
     for (uint32_t v = 0; v < n; ++v)
@@ -912,6 +914,7 @@ Proxy build_proxy(const Mesh& mesh, const param::Parameterization& param, const 
 
   Proxy proxy;
   proxy.target_vertices = target;
+  proxy.first_phase_tiles = first_phase_tiles;
   const uint32_t pn = uint32_t(decimation.survivors.size());
   proxy.mesh.positions.resize(pn);
   proxy.uv.resize(pn);

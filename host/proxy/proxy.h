@@ -75,6 +75,9 @@ struct Proxy {
   int flipped = 0;               // proxy triangles with signed uv area <= 0
   double uv_area_sum = 0.0;      // sum of signed proxy uv areas (1 when it tiles the square)
   uint32_t target_vertices = 0;  // the target the decimation aimed at
+  // Tiles of the first phase (Options::tiles squared), 1 when the mesh was decimated in one
+  // phase. Not kept in the prepare cache (a proxy read from it says 1).
+  uint32_t first_phase_tiles = 1;
 };
 
 // Builds the proxy of `mesh` with parameterization `param` (from parameterize(mesh)).
