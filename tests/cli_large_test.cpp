@@ -42,7 +42,8 @@ TEST(CliLarge, A250kDiscIsTheSameWithOneAndTwoThreads) {
         {"prepare", input.string(), "-o", prep.string(), "--threads", threads, "--json", "--quiet"});
     ASSERT_EQ(prepared.exit_code, 0) << prepared.err;
     const auto p = nlohmann::json::parse(prepared.out);
-    EXPECT_EQ(p["proxy"]["first_phase_tiles"].get<int>(), 16) << "the tiled first phase did not run";
+    EXPECT_EQ(p["proxy"]["first_phase_tiles"].get<int>(), 4)
+        << "the tiled first phase did not run (2 x 2 tiles at 250k)";
     EXPECT_EQ(p["proxy"]["flipped"].get<int>(), 0);
     EXPECT_EQ(p["parameterization"]["flipped"].get<int>(), 0);
     EXPECT_LE(p["peak_memory_bytes"].get<double>(), budget) << "prepare, " << threads << " thread(s)";

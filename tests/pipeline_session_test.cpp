@@ -11,12 +11,16 @@
 #include <glm/vec2.hpp>
 #include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "host/common/errors.h"
 #include "host/generate/generate.h"
+#include "host/param/parameterize.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/session.h"
+#include "host/proxy/proxy.h"
+#include "host/sampling/sample.h"
 #include "tests/support/compare.h"
 #include "tests/support/test_support.h"
 
@@ -522,6 +526,58 @@ TEST_F(SessionBackendsTest, CpuAndGpuAgree) {
     EXPECT_LE(error, 1e-4 * diagonal(s)) << filter << ": vertex " << worst;
     EXPECT_GT(pipeline::max_displacement(s.mesh().positions, a), 0.05) << filter;
   }
+}
+
+// A grid kept with its vertices' places in it (what prepare writes into the cache) gives the
+// same edit, bit for bit, as the same grid whose vertices the session locates itself; a kept
+// place naming no grid triangle, or a count that does not fit the mesh, is refused.
+TEST(SessionKeptGrid, KeptVertexLocationsGiveTheSameEditAndBadOnesAreRefused) {
+  const Mesh mesh = generate::bumpy_disc(20, 90, 6, 3);
+  param::Parameterization param = param::parameterize(mesh);
+  proxy::Options proxy_options;
+  proxy_options.target_vertices = 80;
+  const proxy::Proxy proxy = proxy::build_proxy(mesh, param, proxy_options);
+  pipeline::SessionOptions options;
+  options.sampling.resolution = 64;
+  options.backend = Backend::cpu;
+  const sampling::SampledSurface surface{param.uv, mesh.positions, mesh.triangles};
+  const sampling::SamplingGrid grid = sampling::sample(surface, options.sampling, options.backend);
+  sampling::GridSamples kept = sampling::keep_grid(grid, options.sampling, options.backend);
+  const sampling::SamplingGrid rebuilt =
+      sampling::grid_from_samples(surface, kept, options.sampling, options.backend);
+  sampling::GridSamples located = kept;
+  located.vertices = sampling::locate(param.uv, rebuilt.uv, rebuilt.triangles(), options.backend);
+  ASSERT_EQ(located.vertices.size(), mesh.positions.size());
+
+  pipeline::SessionOptions without = options, with = options;
+  without.grid = std::make_shared<const sampling::GridSamples>(kept);
+  with.grid = std::make_shared<const sampling::GridSamples>(located);
+  EditSession a(mesh, param, proxy, without), b(mesh, param, proxy, with);
+  ASSERT_TRUE(a.grid_reused() && b.grid_reused());
+  std::vector<glm::dvec3> moved = proxy.mesh.positions;
+  for (glm::dvec3& p : moved) p.z += 0.1 * p.x;
+  const std::vector<glm::dvec3> ea = a.edit(moved), eb = b.edit(moved);
+  ASSERT_EQ(ea.size(), eb.size());
+  for (std::size_t v = 0; v < ea.size(); ++v) ASSERT_EQ(ea[v], eb[v]) << "first differing vertex " << v;
+  double moved_most = 0;
+  for (std::size_t v = 0; v < ea.size(); ++v)
+    moved_most = std::max(moved_most, glm::length(ea[v] - mesh.positions[v]));
+  EXPECT_GT(moved_most, 1e-3) << "the edit moved nothing";
+
+  sampling::GridSamples bad = located;
+  bad.vertices[5].triangle = 2 * 63 * 63;
+  pipeline::SessionOptions bad_options = options;
+  bad_options.grid = std::make_shared<const sampling::GridSamples>(bad);
+  try {
+    EditSession c(mesh, param, proxy, bad_options);
+    FAIL() << "a kept vertex location outside the grid was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("vertex 5"), std::string::npos) << e.what();
+  }
+  bad = located;
+  bad.vertices.pop_back();
+  bad_options.grid = std::make_shared<const sampling::GridSamples>(bad);
+  EXPECT_THROW(EditSession(mesh, param, proxy, bad_options), InputError);
 }
 
 }  // namespace

@@ -202,6 +202,7 @@ TEST(Proxy, TiledFirstPhaseKeepsTheQualityAndIgnoresTheThreadCount) {
     Options tiled, whole;
     tiled.target_vertices = whole.target_vertices = c.target;
     tiled.tile_min_vertices = 1000;
+    tiled.tiles = 4;
     whole.tiles = 1;
     const std::string what = std::string(c.name) + " (" + std::to_string(c.mesh.positions.size()) + " V)";
     const Proxy a = build_proxy(c.mesh, param, tiled), b = build_proxy(c.mesh, param, whole);
@@ -225,8 +226,6 @@ TEST(Proxy, TilesOutOfRangeAreRefused) {
   const Mesh mesh = generate::square_grid(10);
   const param::Parameterization param = param::parameterize(mesh);
   Options o;
-  o.tiles = 0;
-  EXPECT_THROW(build_proxy(mesh, param, o), InputError);
   o.tiles = 65;
   EXPECT_THROW(build_proxy(mesh, param, o), InputError);
 }

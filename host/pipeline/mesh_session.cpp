@@ -274,8 +274,10 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
                "part " + std::to_string(k) + ": sampling at " + std::to_string(p.resolution) + "^2");
     sessions_[k] = std::make_unique<EditSession>(p.cut.disc, p.param, p.proxy, part_options);
     if (!sessions_[k]->grid_reused() && part_options.sampling.mode != sampling::SamplingMode::regular) {
-      prepared_.parts[k].grids.push_back(
-          sampling::keep_grid(sessions_[k]->grid(), part_options.sampling, part_options.backend));
+      sampling::GridSamples kept =
+          sampling::keep_grid(sessions_[k]->grid(), part_options.sampling, part_options.backend);
+      kept.vertices = sessions_[k]->vertices_in_grid();
+      prepared_.parts[k].grids.push_back(std::move(kept));
       grids_added_ = true;
     }
     if (!p.cut.was_cut) continue;
@@ -506,7 +508,13 @@ PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
       const sampling::SampledSurface surface{p.param.uv, p.cut.disc.positions, p.cut.disc.triangles};
       const sampling::SamplingGrid grid = sampling::sample(surface, part_sampling, backend);
       for (const auto& w : grid.warnings) progress("prepare", "sampling: " + w);
-      p.grids.push_back(sampling::keep_grid(grid, part_sampling, backend));
+      sampling::GridSamples kept = sampling::keep_grid(grid, part_sampling, backend);
+      // The vertices' places in the grid as an edit from the cache would find them: in the grid
+      // rebuilt from the kept (float) samples, on the same backend.
+      const sampling::SamplingGrid rebuilt =
+          sampling::grid_from_samples(surface, kept, part_sampling, backend);
+      kept.vertices = sampling::locate(p.param.uv, rebuilt.uv, rebuilt.triangles(), backend);
+      p.grids.push_back(std::move(kept));
     }
   return prepared;
 }

@@ -205,6 +205,8 @@ void write_raw_entries(const std::filesystem::path& file, const PrepareCacheKey&
       w.put_array(grid.uv);
       w.put(uint32_t(grid.locations.size()));
       w.put_array(grid.locations);
+      w.put(uint32_t(grid.vertices.size()));
+      w.put_array(grid.vertices);
       w.put(uint32_t(grid.levels.size()));
       for (const sampling::LevelReport& l : grid.levels) {
         w.put(l.resolution);
@@ -304,6 +306,9 @@ std::vector<PreparedEntry> parse_prepare_cache_entries(std::span<const uint8_t> 
       if (located != 0 && located != grid.uv.size())
         throw InputError(name + ": corrupt prepare cache (grid locations)");
       r.get_array(grid.locations, located);
+      const uint32_t vertices = r.get<uint32_t>();
+      if (vertices > (1u << 28)) throw InputError(name + ": corrupt prepare cache (grid vertex locations)");
+      r.get_array(grid.vertices, vertices);
       const uint32_t levels = r.get<uint32_t>();
       if (levels > 16) throw InputError(name + ": corrupt prepare cache (grid levels)");
       for (uint32_t l = 0; l < levels; ++l) {

@@ -20,7 +20,9 @@
 //   grids    u32 count, then per relaxed sampling grid of the part (host/sampling/sample.h
 //            GridSamples): u64 length + bytes, followed by u64 hash64 of the bytes:
 //            u32 key length + UTF-8 key, u32 N, f32 uv[N*N][2], u32 located (0 or N*N),
-//            per located sample u32 triangle, f32 barycentrics[3], u32 levels, per level:
+//            per located sample u32 triangle, f32 barycentrics[3], u32 vertices (0 or the
+//            disc's), per vertex its grid triangle and barycentrics (the same 16 bytes),
+//            u32 levels, per level:
 //            u32 resolution, u32 iterations, u8 converged, stalled, budget, backend,
 //            f64 first_error, error, max_step, u32 submissions
 // A reader refuses (InputError) a file with another magic, another version, a bad checksum,
@@ -29,8 +31,8 @@
 // any other version, with "re-run meshwave prepare". Version 6 dropped the wall times
 // (parameterization, proxy, per grid level) of version 5: the cache holds results only, so two
 // runs on the same input write the same bytes. Version 7 added each kept grid's sample
-// locations in the surface, so an edit from the cache locates nothing in the mesh, and hashes
-// by words (hash64).
+// locations in the surface and the disc's vertex locations in the grid, so an edit from the
+// cache locates nothing, and hashes by words (hash64).
 #pragma once
 
 #include <cstdint>

@@ -140,6 +140,8 @@ class EditSession {
   const param::Parameterization& parameterization() const { return param_; }
   const proxy::Proxy& proxy() const { return proxy_; }
   const sampling::SamplingGrid& grid() const { return grid_; }
+  // Each vertex of the mesh in the grid's triangulation (inverse sampling's locations).
+  const std::vector<sampling::Location>& vertices_in_grid() const { return vertices_in_grid_; }
   // Each original vertex in the sampling grid's index space, (column, row) /
   // (N - 1) in [0, 1]^2: where the transform sees it, the space its filters'
   // reach (2^K samples) is measured in. The uv themselves for regular

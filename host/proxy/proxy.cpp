@@ -731,10 +731,17 @@ struct Reduced {
   Quadrics quadrics;               // per survivor: the quadric merged into it
 };
 
+// Options::tiles, or its automatic choice for a mesh of n vertices.
+uint32_t tile_side(const Options& options, uint32_t n) {
+  if (options.tiles != 0) return options.tiles;
+  const double side = std::round(std::sqrt(double(n) / double(std::max(1u, options.tile_vertices))));
+  return uint32_t(std::clamp(side, 2.0, 64.0));
+}
+
 Reduced decimate_tiles(const Mesh& mesh, const param::Parameterization& param,
                        const std::vector<char>& locked, const Options& options, uint32_t survivors) {
   const uint32_t n = uint32_t(mesh.positions.size());
-  const uint32_t side = options.tiles;
+  const uint32_t side = tile_side(options, n);
   const uint32_t tiles = side * side;
   // Each triangle's tile: where its uv centroid falls on a side x side grid over the square.
   std::vector<uint32_t> tile_of_face(mesh.triangles.size());
@@ -868,8 +875,8 @@ Proxy build_proxy(const Mesh& mesh, const param::Parameterization& param, const 
     throw InputError("build_proxy: proxy vertex count " + std::to_string(options.target_vertices) +
                      " is out of range: it must be in [4, " + std::to_string(n) +
                      "] (the mesh's vertex count)");
-  if (options.tiles < 1 || options.tiles > 64)
-    throw InputError("build_proxy: tiles " + std::to_string(options.tiles) + " is out of range [1, 64]");
+  if (options.tiles > 64)
+    throw InputError("build_proxy: tiles " + std::to_string(options.tiles) + " is out of range [0, 64]");
   const uint32_t target = options.target_vertices ? options.target_vertices : default_proxy_vertices(n);
   std::vector<char> is_locked(n, 0);
   if (options.guard_uv)
@@ -887,7 +894,7 @@ Proxy build_proxy(const Mesh& mesh, const param::Parameterization& param, const 
   // Large discs: the tiles first, then the whole mesh from their survivors. Cut closed meshes
   // (weld_of) are decimated in one piece: their seam copies' checks see the whole mesh.
   const uint32_t first_phase = uint32_t(std::min<uint64_t>(n, uint64_t(options.tile_keep) * target));
-  const bool tiled = options.tiles > 1 && n >= options.tile_min_vertices &&
+  const bool tiled = options.tiles != 1 && n >= options.tile_min_vertices &&
                      options.driver == Driver::lazy_queue && options.guard_uv && options.weld_of.empty() &&
                      first_phase < n;
   Decimation decimation;
@@ -902,7 +909,7 @@ Proxy build_proxy(const Mesh& mesh, const param::Parameterization& param, const 
     decimation = decimate(reduced.mesh, reduced.uv, locked, {}, options,
                           std::min<uint32_t>(target, uint32_t(reduced.original.size())), reduced.quadrics);
     original = std::move(reduced.original);
-    first_phase_tiles = options.tiles * options.tiles;
+    first_phase_tiles = tile_side(options, n) * tile_side(options, n);
   } else {
     std::vector<uint32_t> locked;
     for (uint32_t v = 0; v < n; ++v)

@@ -59,9 +59,11 @@ struct Options {
   // target; then the whole mesh from the tiles' survivors, with their merged quadrics. A vertex
   // on a seam between tiles, or beside one, stays put in the first phase, so every collapse a
   // tile takes is tested and costed as on the whole mesh. The result does not depend on the
-  // thread count. 1: one phase. Meshes under tile_min_vertices, cut closed meshes (weld_of),
-  // the openmesh driver and unguarded decimation take one phase.
-  uint32_t tiles = 4;
+  // thread count. 0: automatic, about tile_vertices vertices per tile (at least 2 x 2 tiles);
+  // 1: one phase. Meshes under tile_min_vertices, cut closed meshes (weld_of), the openmesh
+  // driver and unguarded decimation take one phase.
+  uint32_t tiles = 0;
+  uint32_t tile_vertices = 65536;
   uint32_t tile_keep = 8;
   uint32_t tile_min_vertices = 200000;
 };

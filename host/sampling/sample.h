@@ -137,6 +137,9 @@ struct GridSamples {
   // N*N: each sample's triangle of the surface and barycentrics, as the grid had them (so a
   // grid rebuilt from these samples needs no point location); empty: located again.
   std::vector<Location> locations;
+  // Per vertex of the surface: its triangle of the grid (SamplingGrid::triangles()) and
+  // barycentrics, for inverse sampling; empty: located again by the edit session.
+  std::vector<Location> vertices;
 };
 
 // Canonical text of everything that changes a grid: the mode, N and every
