@@ -172,6 +172,9 @@ TEST(Proxy, RejectsBadTargetsAndForeignParameterizations) {
   const Mesh mesh = generate::square_grid(10);
   const param::Parameterization param = param::parameterize(mesh);
   Options o;
+  o.tiles = 65;  // tiles in [0, 64]
+  EXPECT_THROW(build_proxy(mesh, param, o), InputError);
+  o = {};
   o.target_vertices = 3;
   EXPECT_THROW(build_proxy(mesh, param, o), InputError);
   o.target_vertices = 101;
@@ -220,14 +223,6 @@ TEST(Proxy, TiledFirstPhaseKeepsTheQualityAndIgnoresTheThreadCount) {
       EXPECT_EQ(again.mesh.triangles, a.mesh.triangles) << what << ", " << threads << " threads";
     }
   }
-}
-
-TEST(Proxy, TilesOutOfRangeAreRefused) {
-  const Mesh mesh = generate::square_grid(10);
-  const param::Parameterization param = param::parameterize(mesh);
-  Options o;
-  o.tiles = 65;
-  EXPECT_THROW(build_proxy(mesh, param, o), InputError);
 }
 
 }  // namespace

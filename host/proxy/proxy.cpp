@@ -849,7 +849,7 @@ Reduced decimate_tiles(const Mesh& mesh, const param::Parameterization& param,
       out.uv.push_back(param.uv[v]);
       out.quadrics.push_back(merged[v]);
     }
-  // Triangles in mesh order of their tiles' first triangle... kept simple: tile by tile.
+  // The surviving triangles, tile by tile (the second phase numbers its result itself).
   for (const TileResult& r : results)
     for (const glm::uvec3& t : r.decimation.triangles)
       out.mesh.triangles.push_back(glm::uvec3(new_index[r.vertices[r.decimation.survivors[t.x]]],
