@@ -50,6 +50,7 @@ class Reader {
   void get_array(std::vector<T>& v, size_t count) {
     need(count * sizeof(T));
     v.resize(count);
+    if (count == 0) return;  // an empty vector's data() may be null, which memcpy may not take
     std::memcpy(v.data(), bytes_.data() + pos_, count * sizeof(T));
     pos_ += count * sizeof(T);
   }

@@ -281,6 +281,8 @@ void prepare_cache_seeds(const fs::path& dir) {
   grid.uv = {{0.25f, 0.25f}, {0.75f, 0.25f}, {0.25f, 0.75f}, {0.75f, 0.75f}};
   grid.locations = {
       {0, 0.5f, 0.25f, 0.25f}, {0, 0.25f, 0.5f, 0.25f}, {1, 0.25f, 0.25f, 0.5f}, {1, 0.5f, 0.25f, 0.25f}};
+  for (std::uint32_t v = 0; v < mesh.positions.size(); ++v)  // the 9 vertices in the grid's 2 triangles
+    grid.vertices.push_back({v % 2, 0.25f, 0.25f, 0.5f});
   meshwave::sampling::LevelReport level;
   level.resolution = 2;
   level.iterations = 3;
