@@ -56,6 +56,42 @@ TEST(PrepareCache, RoundTrip) {
   EXPECT_EQ(d.proxy.corners, p.proxy.corners);
 }
 
+// Kept grids round-trip with their sample and vertex locations, and with none (empty arrays:
+// reading those once passed memcpy a null pointer, which UBSan reported in the fuzz seeds).
+TEST(PrepareCache, GridsRoundTripWithAndWithoutLocations) {
+  const Prepared p;
+  sampling::GridSamples located;
+  located.key = "mode=adaptive;n=2;test";
+  located.resolution = 2;
+  located.uv = {{0.25f, 0.25f}, {0.75f, 0.25f}, {0.25f, 0.75f}, {0.75f, 0.75f}};
+  located.locations = {{0, 0.5f, 0.25f, 0.25f}, {1, 0.2f, 0.3f, 0.5f}, {2, 1, 0, 0}, {3, 0, 1, 0}};
+  for (uint32_t v = 0; v < p.mesh.positions.size(); ++v)
+    located.vertices.push_back({v % 2, 0.5f, 0.5f, 0.0f});
+  sampling::GridSamples bare = located;
+  bare.key += ";bare";
+  bare.locations.clear();
+  bare.vertices.clear();
+  const std::vector<sampling::GridSamples> grids = {located, bare};
+  const auto file = test::temp_dir("prepare_cache_grids") / "prepare.cache";
+  write_prepare_cache(file, p.key, {PreparedEntryRef{0, 0, &p.mesh, &p.param, &p.proxy, &grids}});
+  const std::vector<PreparedEntry> entries = read_prepare_cache_entries(file, p.key);
+  ASSERT_EQ(entries.size(), 1u);
+  ASSERT_EQ(entries[0].grids.size(), 2u);
+  for (std::size_t g = 0; g < 2; ++g) {
+    const sampling::GridSamples& read = entries[0].grids[g];
+    EXPECT_EQ(read.key, grids[g].key);
+    EXPECT_EQ(read.uv, grids[g].uv);
+    ASSERT_EQ(read.locations.size(), grids[g].locations.size()) << g;
+    ASSERT_EQ(read.vertices.size(), grids[g].vertices.size()) << g;
+    for (std::size_t i = 0; i < read.locations.size(); ++i)
+      EXPECT_TRUE(read.locations[i].triangle == grids[g].locations[i].triangle &&
+                  read.locations[i].b1 == grids[g].locations[i].b1)
+          << "sample " << i;
+    for (std::size_t i = 0; i < read.vertices.size(); ++i)
+      EXPECT_EQ(read.vertices[i].triangle, grids[g].vertices[i].triangle) << "vertex " << i;
+  }
+}
+
 TEST(PrepareCache, RefusesOtherInputOptionsVersionAndCorruption) {
   const Prepared p;
   const auto dir = test::temp_dir("prepare_cache_bad");
