@@ -142,8 +142,6 @@ std::vector<std::vector<glm::dvec3>> recompute_normals(
     std::uint32_t primitive, triangle;
   };
   std::vector<TriangleRef> refs;
-  CornerLists lists;
-  lists.offsets.assign(std::size_t(group_count) + 1, 0);
   for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
     const PrimitiveInfo& info = lm.primitives[p];
     if (!info.used) continue;
@@ -155,19 +153,11 @@ std::vector<std::vector<glm::dvec3>> recompute_normals(
                           w2 = lm.source.welded_of[p][t.z];
       if (w0 == w1 || w1 == w2 || w0 == w2) continue;  // collapsed by welding
       refs.push_back({std::uint32_t(p), std::uint32_t(i)});
-      ++lists.offsets[g0 + 1], ++lists.offsets[g1 + 1], ++lists.offsets[g2 + 1];
     }
   }
-  for (std::size_t g = 0; g < group_count; ++g) lists.offsets[g + 1] += lists.offsets[g];
-  lists.corners.resize(lists.offsets[group_count]);
-  {
-    std::vector<std::uint32_t> fill(lists.offsets.begin(), lists.offsets.end() - 1);
-    for (std::size_t r = 0; r < refs.size(); ++r) {
-      const glm::uvec3 t = lm.primitives[refs[r].primitive].triangles[refs[r].triangle];
-      for (int k = 0; k < 3; ++k)
-        lists.corners[fill[group[refs[r].primitive][t[k]]]++] = std::uint32_t(3 * r + k);
-    }
-  }
+  const CornerLists lists = corner_lists(group_count, refs.size(), [&](std::size_t r, int k) {
+    return group[refs[r].primitive][lm.primitives[refs[r].primitive].triangles[refs[r].triangle][k]];
+  });
   std::vector<glm::dvec3> sums(group_count, glm::dvec3(0.0));
   gather_angle_weighted_sums(sums, lists, [&](std::uint32_t r, glm::dvec3* x) {
     const std::vector<glm::dvec3>& at = out_positions[refs[r].primitive];

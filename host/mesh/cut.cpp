@@ -57,12 +57,7 @@ EdgeTable edge_table(const Mesh& mesh) {
   table.edges.reserve(nf * 3 / 2 + nv / 8 + 16);
   for (std::size_t a = 0; a < nv; ++a) {
     const auto first = bucket.begin() + start[a], last = bucket.begin() + start[a + 1];
-    // Buckets are small (a vertex's higher neighbours, twice): insertion sort, unless a fan is large.
-    if (last - first > 32)
-      std::sort(first, last);
-    else
-      for (auto i = first; i != last; ++i)
-        for (auto j = i; j != first && *j < *(j - 1); --j) std::iter_swap(j, j - 1);
+    std::sort(first, last);  // small buckets (a vertex's higher neighbours, twice)
     for (auto i = first; i != last;) {
       Edge e;
       e.a = uint32_t(a);

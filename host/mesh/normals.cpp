@@ -39,21 +39,13 @@ bool angle_weighted_corner(const glm::dvec3& a, const glm::dvec3& b, const glm::
 
 std::vector<glm::dvec3> angle_weighted_normals(const Mesh& mesh) {
   const std::size_t n = mesh.positions.size();
-  CornerLists lists;
-  lists.offsets.assign(n + 1, 0);
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     const glm::uvec3 t = mesh.triangles[f];
     if (t.x >= n || t.y >= n || t.z >= n)
       throw InputError("triangle " + std::to_string(f) + " references a vertex out of range");
-    for (int k = 0; k < 3; ++k) ++lists.offsets[t[k] + 1];
   }
-  for (std::size_t v = 0; v < n; ++v) lists.offsets[v + 1] += lists.offsets[v];
-  lists.corners.resize(lists.offsets[n]);
-  {
-    std::vector<uint32_t> fill(lists.offsets.begin(), lists.offsets.end() - 1);
-    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
-      for (int k = 0; k < 3; ++k) lists.corners[fill[mesh.triangles[f][k]]++] = uint32_t(3 * f + k);
-  }
+  const CornerLists lists =
+      corner_lists(n, mesh.triangles.size(), [&](std::size_t f, int k) { return mesh.triangles[f][k]; });
   std::vector<glm::dvec3> sums(n, glm::dvec3(0.0));
   gather_angle_weighted_sums(sums, lists, [&](uint32_t f, glm::dvec3* p) {
     const glm::uvec3 t = mesh.triangles[f];

@@ -35,6 +35,22 @@ struct CornerLists {
   std::vector<uint32_t> corners;
 };
 
+// The corner lists of `triangles` triangles whose corner k goes to target_of(t, k) (a value
+// below `targets`): a counting sort, so each target's corners come in increasing t.
+template <class TargetOf>
+CornerLists corner_lists(std::size_t targets, std::size_t triangles, TargetOf&& target_of) {
+  CornerLists lists;
+  lists.offsets.assign(targets + 1, 0);
+  for (std::size_t t = 0; t < triangles; ++t)
+    for (int k = 0; k < 3; ++k) ++lists.offsets[target_of(t, k) + 1];
+  for (std::size_t g = 0; g < targets; ++g) lists.offsets[g + 1] += lists.offsets[g];
+  lists.corners.resize(lists.offsets[targets]);
+  std::vector<uint32_t> fill(lists.offsets.begin(), lists.offsets.end() - 1);
+  for (std::size_t t = 0; t < triangles; ++t)
+    for (int k = 0; k < 3; ++k) lists.corners[fill[target_of(t, k)]++] = uint32_t(3 * t + k);
+  return lists;
+}
+
 // The same sums as calling add_angle_weighted_contribution over triangles 0, 1, ... in order
 // (bit for bit: each target adds its corners in that order), gathered per target on the host
 // threads. positions_of(t, p) fills p[3] with triangle t's corner positions. sums has one entry

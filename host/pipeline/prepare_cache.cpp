@@ -75,12 +75,10 @@ class Reader {
 }  // namespace
 
 namespace {
-uint64_t hash64_bytes(const void* data, std::size_t size, uint64_t h = 0xcbf29ce484222325ull) {
-  return hash64(std::span(static_cast<const uint8_t*>(data), size), h);
-}
 // The triangles a preparation was made for (the cut disc's, in order).
 uint64_t triangles_hash(const Mesh& mesh) {
-  return hash64_bytes(mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
+  return hash64(std::span(reinterpret_cast<const uint8_t*>(mesh.triangles.data()),
+                          mesh.triangles.size() * sizeof(glm::uvec3)));
 }
 }  // namespace
 

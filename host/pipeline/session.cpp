@@ -133,20 +133,10 @@ void EditSession::prepare() {
   for (std::size_t i = 0; i < samples_in_proxy_.size(); ++i)
     if (samples_in_proxy_[i].triangle == sampling::kNoTriangle)
       throw Error("edit session: sample " + std::to_string(i) + " was not located in the proxy");
-  if (grid_reused_ && !options_.grid->vertices.empty() && options_.grid->vertices.size() != param_.uv.size())
-    throw InputError("kept grid: " + std::to_string(options_.grid->vertices.size()) +
-                     " vertex locations for " + std::to_string(param_.uv.size()) + " vertices");
-  if (grid_reused_ && options_.grid->vertices.size() == param_.uv.size()) {
+  const std::size_t grid_triangles = 2 * std::size_t(grid_.resolution - 1) * (grid_.resolution - 1);
+  if (grid_reused_ && sampling::kept_locations_fit(options_.grid->vertices, param_.uv.size(), grid_triangles,
+                                                   "vertex", false)) {
     // Kept with the grid (the prepare cache): checked, not located again.
-    const std::size_t grid_triangles = 2 * std::size_t(grid_.resolution - 1) * (grid_.resolution - 1);
-    for (std::size_t i = 0; i < options_.grid->vertices.size(); ++i) {
-      const sampling::Location& at = options_.grid->vertices[i];
-      if (at.triangle >= grid_triangles || !std::isfinite(at.b0) || !std::isfinite(at.b1) ||
-          !std::isfinite(at.b2))
-        throw InputError("kept grid: vertex " + std::to_string(i) + " names grid triangle " +
-                         std::to_string(at.triangle) + " of " + std::to_string(grid_triangles) +
-                         " (or its barycentrics are not finite)");
-    }
     vertices_in_grid_ = options_.grid->vertices;
   } else {
     vertices_in_grid_ = sampling::locate(param_.uv, grid_.uv, grid_.triangles(), backend);

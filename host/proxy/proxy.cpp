@@ -832,17 +832,18 @@ Reduced decimate_tiles(const Mesh& mesh, const param::Parameterization& param,
 
   // Stitch the tiles: every vertex that survived its tile (a seam vertex survives all of its
   // tiles, and its quadric is the sum of their parts), numbered in mesh order.
-  std::vector<uint32_t> new_index(n, UINT32_MAX);
+  std::vector<char> survived(n, 0);
   Quadrics merged(n);
   for (const TileResult& r : results)
     for (uint32_t i = 0; i < r.decimation.survivors.size(); ++i) {
       const uint32_t v = r.vertices[r.decimation.survivors[i]];
-      new_index[v] = 0;
+      survived[v] = 1;
       merged[v] += r.quadrics[i];
     }
   Reduced out;
+  std::vector<uint32_t> new_index(n, UINT32_MAX);
   for (uint32_t v = 0; v < n; ++v)
-    if (new_index[v] == 0) {
+    if (survived[v]) {
       new_index[v] = uint32_t(out.original.size());
       out.original.push_back(v);
       out.mesh.positions.push_back(mesh.positions[v]);

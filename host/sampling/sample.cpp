@@ -453,6 +453,24 @@ GridSamples keep_grid(const SamplingGrid& grid, const SamplingOptions& options, 
   return kept;
 }
 
+bool kept_locations_fit(std::span<const Location> kept, std::size_t points, std::size_t triangles,
+                        const char* what, bool may_miss) {
+  if (kept.empty()) return false;
+  if (kept.size() != points)
+    throw InputError("kept grid: " + std::to_string(kept.size()) + " locations for " +
+                     std::to_string(points) +
+                     (std::string(what) == "vertex" ? " vertices" : " " + std::string(what) + "s"));
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const Location& l = kept[i];
+    if ((l.triangle == kNoTriangle ? !may_miss : l.triangle >= triangles) || !std::isfinite(l.b0) ||
+        !std::isfinite(l.b1) || !std::isfinite(l.b2))
+      throw InputError("kept grid: " + std::string(what) + " " + std::to_string(i) + " names triangle " +
+                       std::to_string(l.triangle) + " of " + std::to_string(triangles) +
+                       " (or its barycentrics are not finite)");
+  }
+  return true;
+}
+
 SamplingGrid grid_from_samples(const SampledSurface& surface, const GridSamples& samples,
                                const SamplingOptions& options, Backend backend, StageTimes* times) {
   validate(surface, options);
@@ -473,21 +491,10 @@ SamplingGrid grid_from_samples(const SampledSurface& surface, const GridSamples&
   grid.levels = samples.levels;
   for (const LevelReport& level : grid.levels) grid.converged = grid.converged && level.converged;
   std::vector<Location> locations;
-  if (samples.locations.size() == samples.uv.size()) {
+  if (kept_locations_fit(samples.locations, samples.uv.size(), surface.triangles.size(), "sample", true)) {
     // Kept with the grid: no locate index over the surface (most of the work at 1M vertices).
-    for (std::size_t i = 0; i < samples.locations.size(); ++i) {
-      const Location& l = samples.locations[i];
-      if ((l.triangle != kNoTriangle && l.triangle >= surface.triangles.size()) || !std::isfinite(l.b0) ||
-          !std::isfinite(l.b1) || !std::isfinite(l.b2))
-        throw InputError("kept grid: sample " + std::to_string(i) + " names triangle " +
-                         std::to_string(l.triangle) + " of " + std::to_string(surface.triangles.size()) +
-                         " (or its barycentrics are not finite)");
-    }
     locations = samples.locations;
   } else {
-    if (!samples.locations.empty())
-      throw InputError("kept grid: " + std::to_string(samples.locations.size()) + " locations for " +
-                       std::to_string(samples.uv.size()) + " samples");
     const LocateIndex index = build_locate_index(surface.uv, surface.triangles);
     locations.assign(samples.uv.size(), Location{kNoTriangle, 0, 0, 0});
     if (backend == Backend::gpu)

@@ -150,6 +150,13 @@ std::string grid_key(const SamplingOptions& options, Backend backend);
 // The kept form of a grid (made with `options` on `backend`).
 GridSamples keep_grid(const SamplingGrid& grid, const SamplingOptions& options, Backend backend);
 
+// Whether kept locations (GridSamples::locations or ::vertices) are there for `points`
+// points: true when there is one per point, each naming one of `triangles` triangles (or
+// kNoTriangle, where `may_miss`) with finite barycentrics; false when none are kept. Throws
+// InputError naming `what` ("sample", "vertex") and the index otherwise.
+bool kept_locations_fit(std::span<const Location> kept, std::size_t points, std::size_t triangles,
+                        const char* what, bool may_miss);
+
 // A grid rebuilt from kept samples without relaxing: the kept locations (or, when
 // there are none, the samples located in `surface`) and M's positions gathered at
 // them. Throws InputError when the samples do not fit (another N, not finite,
