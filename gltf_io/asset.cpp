@@ -8,6 +8,8 @@
 #include "gltf_io/read_off_obj_ply.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
+#include "host/common/hash.h"
+#include "host/common/progress.h"
 #include "host/mesh/topology.h"
 #include "host/mesh/weld.h"
 
@@ -26,21 +28,29 @@ void weld_loaded_mesh(LoadedMesh& lm, double tolerance) {
   std::vector<glm::dvec3> all;
   std::vector<std::size_t> first(lm.primitives.size(), 0);
   lm.raw_vertices = lm.raw_triangles = lm.dropped_triangles = 0;
+  std::size_t used = 0;
+  const PrimitiveInfo* only = nullptr;
+  for (const PrimitiveInfo& info : lm.primitives)
+    if (info.used)
+      ++used, only = &info, lm.raw_vertices += info.positions.size(),
+              lm.raw_triangles += info.triangles.size();
+  // One primitive (the common case) is welded in place; several are put end to end.
+  if (used > 1) all.reserve(lm.raw_vertices);
   for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
-    first[p] = all.size();
+    first[p] = used > 1 ? all.size() : 0;
     const PrimitiveInfo& info = lm.primitives[p];
-    if (!info.used) continue;
-    all.insert(all.end(), info.positions.begin(), info.positions.end());
-    lm.raw_vertices += info.positions.size();
-    lm.raw_triangles += info.triangles.size();
+    if (info.used && used > 1) all.insert(all.end(), info.positions.begin(), info.positions.end());
   }
   std::vector<glm::dvec3> welded;
-  const std::vector<std::uint32_t> cluster = weld_positions(all, tolerance, welded);
+  const std::vector<std::uint32_t> cluster =
+      weld_positions(used == 1 ? only->positions : all, tolerance, welded);
 
   // Keep triangles with three distinct welded vertices; number the welded
   // vertices in order of first reference.
   std::vector<std::uint32_t> compact(welded.size(), kUnreferencedVertex);
   lm.mesh = Mesh{};
+  lm.mesh.positions.reserve(welded.size());
+  lm.mesh.triangles.reserve(lm.raw_triangles);
   lm.source = SourceMap{};
   lm.source.welded_of.resize(lm.primitives.size());
   for (std::size_t p = 0; p < lm.primitives.size(); ++p) {
@@ -132,7 +142,12 @@ Asset load_asset(const std::filesystem::path& path, const LoadOptions& options) 
   if (!std::filesystem::exists(path, ec)) throw IoError(path.string() + ": no such file");
   if (std::filesystem::is_directory(path, ec)) throw IoError(path.string() + ": is a directory");
   if (ext == ".gltf" || ext == ".glb") {
-    read_gltf_bytes(asset, read_file_bytes(path));
+    trace("load: start");
+    const std::vector<std::uint8_t> bytes = read_file_bytes(path);
+    trace("load: read the file");
+    if (options.hash_file) asset.file_hash = hash64(bytes);
+    read_gltf_bytes(asset, bytes);
+    trace("load: parsed");
   } else if (ext == ".off" || ext == ".obj" || ext == ".ply") {
     asset.format = ext == ".off" ? AssetFormat::off : ext == ".obj" ? AssetFormat::obj : AssetFormat::ply;
     read_off_obj_ply(asset);
@@ -141,6 +156,7 @@ Asset load_asset(const std::filesystem::path& path, const LoadOptions& options) 
                      "' (need .gltf, .glb, .off, .obj or .ply)");
   }
   finish_asset(asset, options);
+  trace("load: welded");
   return asset;
 }
 

@@ -44,6 +44,7 @@
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -127,6 +128,10 @@ struct Asset {
   // Compression extensions the input used, decoded when read (json and
   // buffers above hold the uncompressed asset; gltf_io/decompress.h).
   std::vector<std::string> decoded_extensions;
+  // hash64 (host/common/hash.h) of the file's bytes as read, when LoadOptions::hash_file asked
+  // for it (.gltf and .glb): a prepare cache's key is made from it without reading the file
+  // again.
+  std::optional<std::uint64_t> file_hash;
 };
 
 struct LoadOptions {
@@ -138,6 +143,8 @@ struct LoadOptions {
   // Require at least one triangle in the whole file (a file without any is an
   // InputError "no triangles").
   bool require_triangles = true;
+  // Fill Asset::file_hash (for a prepare cache's key: `prepare`, and commands given --prep).
+  bool hash_file = false;
 };
 
 // Reads, checks and welds every mesh of `path`. Throws InputError / IoError.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -353,9 +354,16 @@ class Reader {
   // Decodes an accessor into count * components doubles, sparse applied.
   std::vector<double> decode(int index, const std::string& what) const {
     const AccessorInfo& a = accessors_[index];
+    std::vector<double> out(a.count * type_components(a.type));
+    decode_to(out.data(), index, what);
+    return out;
+  }
+
+  // The same into `out` (count * components doubles; a dvec3 array for VEC3).
+  void decode_to(double* out, int index, const std::string& what) const {
+    const AccessorInfo& a = accessors_[index];
     const std::size_t components = type_components(a.type);
     const std::size_t csize = component_size(a.component_type);
-    std::vector<double> out(a.count * components, 0.0);
     auto read_element = [&](const std::uint8_t* p, double* dst) {
       // Matrix columns may be padded; only VEC/SCALAR accessors are decoded here.
       for (std::size_t c = 0; c < components; ++c)
@@ -364,7 +372,18 @@ class Reader {
     if (a.buffer_view >= 0) {
       const std::size_t stride = views_[a.buffer_view].stride ? views_[a.buffer_view].stride : a.element;
       const std::uint8_t* base = view_data(a.buffer_view) + a.offset;
-      for (std::size_t i = 0; i < a.count; ++i) read_element(base + i * stride, &out[i * components]);
+      if (a.component_type == kFloat && components <= 4) {
+        // The common case (every POSITION without quantization), without a switch per value.
+        for (std::size_t i = 0; i < a.count; ++i) {
+          float f[4];
+          std::memcpy(f, base + i * stride, components * sizeof(float));
+          for (std::size_t c = 0; c < components; ++c) out[i * components + c] = f[c];
+        }
+      } else {
+        for (std::size_t i = 0; i < a.count; ++i) read_element(base + i * stride, &out[i * components]);
+      }
+    } else {
+      std::fill(out, out + a.count * components, 0.0);
     }
     if (a.sparse) {
       const std::uint8_t* indices = view_data(a.sparse_index_view) + a.sparse_index_offset;
@@ -383,7 +402,6 @@ class Reader {
         read_element(values + k * a.element, &out[static_cast<std::size_t>(target) * components]);
       }
     }
-    return out;
   }
 
   void check_references() {
@@ -586,12 +604,13 @@ class Reader {
           fail(pwhat + ": componentType " + component_type_name(pa.component_type) +
                " is not allowed for POSITION" +
                (quantized ? "" : " (only FLOAT without KHR_mesh_quantization)"));
-        const std::vector<double> p3 = decode(info.position_accessor, pwhat);
+        static_assert(sizeof(glm::dvec3) == 3 * sizeof(double));
         info.vertex_count = pa.count;
         info.positions.resize(pa.count);
+        decode_to(&info.positions.data()->x, info.position_accessor, pwhat);
         for (std::size_t v = 0; v < pa.count; ++v) {
-          info.positions[v] = {p3[3 * v], p3[3 * v + 1], p3[3 * v + 2]};
-          if (!std::isfinite(p3[3 * v]) || !std::isfinite(p3[3 * v + 1]) || !std::isfinite(p3[3 * v + 2]))
+          const glm::dvec3& p3 = info.positions[v];
+          if (!std::isfinite(p3.x) || !std::isfinite(p3.y) || !std::isfinite(p3.z))
             fail(pwhat + ": vertex " + std::to_string(v) + " is not finite (NaN or Inf)");
         }
         for (const auto& [name, value] : attributes.items()) {
@@ -611,10 +630,8 @@ class Reader {
           if (!normal_type_ok)
             fail(nwhat + ": componentType " + component_type_name(na.component_type) +
                  (na.normalized ? " normalized" : "") + " is not allowed for NORMAL");
-          const std::vector<double> n3 = decode(info.normal_accessor, nwhat);
           info.normals.resize(na.count);
-          for (std::size_t v = 0; v < na.count; ++v)
-            info.normals[v] = {n3[3 * v], n3[3 * v + 1], n3[3 * v + 2]};
+          decode_to(&info.normals.data()->x, info.normal_accessor, nwhat);
         }
         if (attributes.contains("TANGENT")) {
           info.tangent_accessor = attributes["TANGENT"].get<int>();
@@ -665,14 +682,29 @@ class Reader {
               ia.component_type != kUnsignedInt)
             fail(iwhat + ": componentType " + component_type_name(ia.component_type) +
                  " is not an index type (UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT)");
-          const std::vector<double> values = decode(info.indices_accessor, iwhat);
-          corners.resize(values.size());
-          for (std::size_t k = 0; k < values.size(); ++k) {
-            if (values[k] >= static_cast<double>(pa.count))
-              fail(iwhat + ": index " + std::to_string(k) + " = " +
-                   std::to_string(static_cast<long long>(values[k])) + " is out of range (POSITION count " +
-                   std::to_string(pa.count) + ")");
-            corners[k] = static_cast<std::uint32_t>(values[k]);
+          auto out_of_range = [&](std::size_t k, double value) {
+            fail(iwhat + ": index " + std::to_string(k) + " = " +
+                 std::to_string(static_cast<long long>(value)) + " is out of range (POSITION count " +
+                 std::to_string(pa.count) + ")");
+          };
+          if (ia.component_type == kUnsignedInt && !ia.sparse && ia.buffer_view >= 0) {
+            // The common case, read as it is stored.
+            const std::size_t stride = views_[ia.buffer_view].stride ? views_[ia.buffer_view].stride : 4;
+            const std::uint8_t* base = view_data(ia.buffer_view) + ia.offset;
+            corners.resize(ia.count);
+            if (stride == 4)
+              std::memcpy(corners.data(), base, ia.count * 4);
+            else
+              for (std::size_t k = 0; k < ia.count; ++k) std::memcpy(&corners[k], base + k * stride, 4);
+            for (std::size_t k = 0; k < corners.size(); ++k)
+              if (corners[k] >= pa.count) out_of_range(k, corners[k]);
+          } else {
+            const std::vector<double> values = decode(info.indices_accessor, iwhat);
+            corners.resize(values.size());
+            for (std::size_t k = 0; k < values.size(); ++k) {
+              if (values[k] >= static_cast<double>(pa.count)) out_of_range(k, values[k]);
+              corners[k] = static_cast<std::uint32_t>(values[k]);
+            }
           }
         } else {
           corners.resize(pa.count);

@@ -12,6 +12,7 @@
 #include "gltf_io/write_back.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
+#include "host/common/progress.h"
 #include "host/mesh/normals.h"
 #include "host/mesh/vertex_rotations.h"
 
@@ -419,7 +420,12 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
         out_positions[p][v] = glm::dvec3(glm::vec3(y));
       }
     }
-    const std::vector<std::vector<glm::dvec3>> normals = options.recompute_normals
+    // Only a primitive with NORMAL gets normals (written, or carrying its TANGENT): a mesh
+    // without any skips the work (a quarter of an edit's time at a million vertices).
+    bool any_normal = false;
+    for (const PrimitiveInfo& info : lm.primitives)
+      any_normal = any_normal || (info.used && info.normal_accessor >= 0);
+    const std::vector<std::vector<glm::dvec3>> normals = options.recompute_normals && any_normal
                                                              ? recompute_normals(lm, out_positions)
                                                              : std::vector<std::vector<glm::dvec3>>{};
     const std::vector<std::vector<glm::dvec4>> tangents =
@@ -548,6 +554,7 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
     }
   }
 
+  trace("write: new attributes");
   // Place the blob and external resources.
   std::vector<std::pair<std::filesystem::path, std::vector<std::uint8_t>>> side_files;
   if (!j.contains("buffers")) j["buffers"] = json::array();
@@ -671,8 +678,11 @@ void write_asset(const Asset& asset, const std::vector<MeshPositions>& edits,
     write_file_atomic(path, bytes);
   }
   if (out_glb) {
+    trace("write: bin assembled");
     const std::vector<std::uint8_t> glb = build_glb(j.dump(), have_bin ? &bin : nullptr);
+    trace("write: glb built");
     write_file_atomic(output, glb);
+    trace("write: file written");
   } else {
     write_file_atomic(output, j.dump(2) + "\n");
   }

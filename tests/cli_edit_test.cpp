@@ -18,6 +18,7 @@
 
 #include "gltf_io/asset.h"
 #include "gltf_io/write.h"
+#include "host/common/files.h"
 #include "host/generate/generate.h"
 #include "host/pipeline/session.h"
 #include "tests/support/test_support.h"
@@ -147,6 +148,18 @@ open(sys.argv[2], 'wb').write(out + text + rest)
   // a grid cell's share (measured 1.1 %): 3 % tolerance.
   EXPECT_NEAR(moved.z, 0.3, 0.3 * 0.03);
   EXPECT_NEAR(moved.x, 0.0, 0.3 * 0.03);
+
+  // MESHWAVE_TRACE: the steps' wall times on stderr (also with --quiet, which with_fast gives), the
+  // same output.
+  r = test::run_tool(with_fast({"edit", input.string(), "--prep", prep.string(), "--proxy", edited.string(),
+                                "-o", (dir / "traced.glb").string(), "--filter", "identity"}),
+                     {"MESHWAVE_TRACE=1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* step : {"load: parsed", "session: read the cache", "session: cut the mesh", "edit: edited",
+                           "edit: wrote the output"})
+    EXPECT_NE(r.err.find(std::string(" ms ") + step), std::string::npos) << step << " missing in\n" << r.err;
+  EXPECT_EQ(r.err.find("meshwave: edit:"), std::string::npos) << "--quiet still silences progress";
+  EXPECT_EQ(read_file_bytes(dir / "traced.glb"), read_file_bytes(output));
 }
 
 // --threads (every command): checked before any work, and the host stages

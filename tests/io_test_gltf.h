@@ -281,6 +281,23 @@ inline std::vector<BadInput> write_bad_input_corpus(const std::filesystem::path&
     const std::uint16_t bad = 99;
     std::memcpy(g.bin.data() + g.json["bufferViews"][2]["byteOffset"].get<std::size_t>() + 10, &bad, 2);
   });
+  // The same with 32-bit indices (read as they are stored, not through doubles).
+  gltf_case("index_out_of_range_uint32.gltf", "index 5 = 99 is out of range (POSITION count 9)",
+            [](TestGltf& g) {
+              const std::size_t from = g.json["bufferViews"][2]["byteOffset"].get<std::size_t>();
+              while (g.bin.size() % 4) g.bin.push_back(0);
+              const std::size_t offset = g.bin.size();
+              for (int k = 0; k < 24; ++k) {
+                std::uint16_t i16;
+                std::memcpy(&i16, g.bin.data() + from + 2 * k, 2);
+                const std::uint32_t i32 = k == 5 ? 99u : i16;
+                append_bytes(g.bin, &i32, 4);
+              }
+              g.json["buffers"][0]["byteLength"] = g.bin.size();
+              g.json["bufferViews"][2]["byteOffset"] = offset;
+              g.json["bufferViews"][2]["byteLength"] = 96;
+              g.json["accessors"][2]["componentType"] = 5125;
+            });
   gltf_case("indices_not_multiple_of_3.gltf", "multiple of 3",
             [](TestGltf& g) { g.json["accessors"][2]["count"] = 22; });
   gltf_case("attribute_count_mismatch.gltf", "count",

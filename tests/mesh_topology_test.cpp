@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <map>
 #include <random>
 
 #include "host/common/errors.h"
@@ -200,6 +202,42 @@ TEST(MeshWeld, ExactWeldMergesSignedZerosAndKeepsFirstPosition) {
   EXPECT_EQ(welded.size(), 2u);
   EXPECT_EQ(loose[4], 1u);
   EXPECT_THROW(weld_positions(p, -1.0, welded), InputError);
+}
+
+// The exact weld (an open-addressing table, probes fetched ahead) against a std::map of the
+// positions' bits: many points drawn from a small pool, so most weld; -0.0 welds to +0.0;
+// every NaN stays its own vertex.
+TEST(MeshWeld, ExactWeldMatchesAMapOfTheBits) {
+  std::mt19937 rng(test::seed(11));
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<glm::dvec3> pool(1500);
+  for (auto& x : pool) x = {u(rng), u(rng), u(rng)};
+  pool[7] = {0.0, 0.5, 0.0};
+  std::vector<glm::dvec3> p(20000);
+  std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p[i] = pool[pick(rng)];
+    if (i % 97 == 0) p[i] = {-0.0, 0.5, -0.0};  // pool[7] with negative zeros
+    if (i % 331 == 0) p[i] = {std::nan(""), 0.0, 0.0};
+  }
+  std::vector<glm::dvec3> welded;
+  const auto map = weld_positions(p, 0.0, welded);
+  std::map<std::array<double, 3>, std::uint32_t> first;
+  std::uint32_t clusters = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    std::uint32_t expect;
+    if (std::isnan(p[i].x)) {
+      expect = clusters++;
+    } else {
+      const std::array<double, 3> key = {p[i].x + 0.0, p[i].y + 0.0, p[i].z + 0.0};  // -0.0 + 0.0 = +0.0
+      const auto [it, fresh] = first.emplace(key, clusters);
+      if (fresh) ++clusters;
+      expect = it->second;
+    }
+    ASSERT_EQ(map[i], expect) << "first differing vertex " << i;
+  }
+  EXPECT_EQ(welded.size(), clusters);
+  EXPECT_LT(clusters, 1600u) << "the test should weld most points";
 }
 
 TEST(MeshWeld, ToleranceWeldMatchesBruteForceOnRandomPoints) {

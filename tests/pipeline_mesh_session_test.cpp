@@ -101,6 +101,43 @@ SeamFigures seam_figures(const MeshSession& session, std::span<const glm::dvec3>
 
 class MeshSessionTest : public test::GpuTest {};
 
+// A part known to be a disc as it is (MeshPartsOptions::known_disc, what an edit from the
+// prepare cache says) is taken as its own disc, uncut: the same parts, maps and cut as the
+// edge table finds. Only the parts the hook names skip the cut: on a mesh of a disc and a
+// sphere, a hook naming the disc leaves the sphere cut as before.
+TEST(MeshParts, AKnownDiscIsItsOwnCut) {
+  const Mesh disc = generate::bumpy_disc(12, 60, 5, 3);
+  Mesh sphere = generate::uv_sphere(20, 32, 6, 3);
+  for (auto& p : sphere.positions) p += glm::dvec3(4, 0, 0);
+  for (const Mesh& mesh : {disc, generate::concatenate({disc, sphere})}) {
+    const pipeline::PreparedMesh plain = pipeline::cut_parts(mesh, 64, {});
+    pipeline::MeshPartsOptions known;
+    std::vector<std::size_t> asked;
+    known.known_disc = [&](std::size_t part, const Mesh& part_mesh) {
+      asked.push_back(part);
+      return part == 0 && part_mesh.triangles.size() == disc.triangles.size();
+    };
+    const pipeline::PreparedMesh fast = pipeline::cut_parts(mesh, 64, known);
+    ASSERT_EQ(fast.parts.size(), plain.parts.size());
+    EXPECT_EQ(fast.editable_vertices, plain.editable_vertices);
+    for (std::size_t k = 0; k < plain.parts.size(); ++k) {
+      const pipeline::PreparedPart &a = plain.parts[k], &b = fast.parts[k];
+      EXPECT_EQ(b.part.mesh.positions, a.part.mesh.positions) << "part " << k;
+      EXPECT_EQ(b.part.mesh.triangles, a.part.mesh.triangles) << "part " << k;
+      EXPECT_EQ(b.part.vertex_of, a.part.vertex_of) << "part " << k;
+      EXPECT_EQ(b.part.triangle_of, a.part.triangle_of) << "part " << k;
+      EXPECT_EQ(b.cut.was_cut, a.cut.was_cut) << "part " << k;
+      EXPECT_EQ(b.cut.disc.triangles, a.cut.disc.triangles) << "part " << k;
+      EXPECT_EQ(b.cut.disc.positions, a.cut.disc.positions) << "part " << k;
+      EXPECT_EQ(b.cut.original_of, a.cut.original_of) << "part " << k;
+      EXPECT_EQ(b.cut.genus, a.cut.genus) << "part " << k;
+      EXPECT_EQ(b.cut.boundary_loops, a.cut.boundary_loops) << "part " << k;
+      EXPECT_EQ(b.resolution, a.resolution) << "part " << k;
+    }
+    EXPECT_FALSE(asked.empty()) << "cut_parts never asked the hook";
+  }
+}
+
 TEST_F(MeshSessionTest, IdentityAndTranslationOnEveryKind) {
   for (const Kind& kind : kinds()) {
     auto session = open(kind.mesh, Backend::cpu);

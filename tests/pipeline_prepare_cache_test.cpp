@@ -6,6 +6,8 @@
 #include <fstream>
 #include <set>
 
+#include "gltf_io/asset.h"
+#include "gltf_io/write.h"
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/generate/generate.h"
@@ -54,6 +56,48 @@ TEST(PrepareCache, RoundTrip) {
   EXPECT_EQ(d.proxy.uv, p.proxy.uv);
   EXPECT_EQ(d.proxy.original_vertex, p.proxy.original_vertex);
   EXPECT_EQ(d.proxy.corners, p.proxy.corners);
+}
+
+// prepared_for: an entry names the very mesh it was made for (counts and triangles), so an edit
+// from the cache may take a part as its own disc without cutting it; one triangle's corners
+// turned, or one triangle fewer, and it is not that mesh.
+TEST(PrepareCache, AnEntryKnowsTheMeshItWasMadeFor) {
+  const Prepared p;
+  const auto file = test::temp_dir("prepare_cache_for") / "prepare.cache";
+  write_prepare_cache(file, p.key, p.mesh, p.param, p.proxy);
+  const std::vector<PreparedEntry> entries = read_prepare_cache_entries(file, p.key);
+  ASSERT_EQ(entries.size(), 1u);
+  EXPECT_TRUE(prepared_for(entries[0], p.mesh));
+  Mesh turned = p.mesh;
+  const glm::uvec3 t = turned.triangles[17];
+  turned.triangles[17] = {t.y, t.z, t.x};
+  EXPECT_FALSE(prepared_for(entries[0], turned));
+  Mesh fewer = p.mesh;
+  fewer.triangles.pop_back();
+  EXPECT_FALSE(prepared_for(entries[0], fewer));
+  Mesh more = p.mesh;
+  more.positions.push_back({9, 9, 9});
+  EXPECT_FALSE(prepared_for(entries[0], more));
+  PreparedEntry empty;
+  EXPECT_FALSE(prepared_for(empty, p.mesh));
+}
+
+// The input's hash is the same whether load_asset computed the file's part (hash_file, as
+// prepare and --prep ask) or hash_input reads the file itself; another file differs.
+TEST(PrepareCache, InputHashFromTheLoadEqualsTheFilesOwn) {
+  const auto dir = test::temp_dir("prepare_cache_hash");
+  const auto glb = dir / "disc.glb";
+  Mesh mesh = generate::bumpy_disc(12, 80, 5, 3);
+  io::write_plain_mesh(glb, mesh);
+  io::LoadOptions hashed;
+  hashed.hash_file = true;
+  const io::Asset with = io::load_asset(glb, hashed), without = io::load_asset(glb);
+  ASSERT_TRUE(with.file_hash.has_value());
+  EXPECT_FALSE(without.file_hash.has_value());
+  EXPECT_EQ(hash_input(with, -1), hash_input(without, -1));
+  mesh.positions[3].z += 0.25;
+  io::write_plain_mesh(dir / "other.glb", mesh);
+  EXPECT_NE(hash_input(io::load_asset(dir / "other.glb", hashed), -1), hash_input(with, -1));
 }
 
 // Kept grids round-trip with their sample and vertex locations, and with none (empty arrays:

@@ -33,7 +33,12 @@ int run_edit(const Args& args) {
   const ProxyEditSource edit_source = proxy_edit_from(args, "edit");
 
   progress("edit", "reading " + input.string());
-  const io::Asset asset = io::load_asset(input);
+  // The device starts while the asset is read.
+  const std::future<void> gpu_start =
+      options.backend == Backend::gpu ? gpu::Context::warm_up_shared() : std::future<void>();
+  io::LoadOptions load;
+  load.hash_file = args.has("prep");  // the prepare cache's key
+  const io::Asset asset = io::load_asset(input, load);
   const std::vector<const io::LoadedMesh*> meshes = meshes_from(args, asset);
   std::vector<MeshResult> results;
   for (const io::LoadedMesh* loaded : meshes) {
@@ -43,10 +48,13 @@ int run_edit(const Args& args) {
         edited_proxy_positions(edit_source, *session, meshes.size());
     progress("edit", "synthesizing mesh " + std::to_string(loaded->index) + " (" + filter.name + ")");
     std::vector<glm::dvec3> positions = session->edit(proxy_positions);
+    trace("edit: edited");
     results.push_back(
         mesh_result("edit", *loaded, *session, std::move(positions), filter.name, args.flag("json")));
+    trace("edit: measured the result");
   }
   write_mesh_results(args, "edit", asset, results, *output);
+  trace("edit: wrote the output");
   return 0;
 }
 

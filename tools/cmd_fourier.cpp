@@ -128,7 +128,9 @@ int run_fourier(const Args& args) {
     throw UsageError("--lift must be a non-zero share of the diagonal in (-1, 1)");
 
   progress("fourier", "reading " + input.string());
-  const io::Asset asset = io::load_asset(input);
+  io::LoadOptions load;
+  load.hash_file = args.has("prep");  // the prepare cache's key
+  const io::Asset asset = io::load_asset(input, load);
   const io::LoadedMesh& loaded = io::select_mesh(asset, mesh_index_from(args));
   auto session = session_from(args, asset, loaded, options);
   pipeline::FourierCompareOptions compare;

@@ -48,7 +48,9 @@ int run_prepare(const Args& args) {
   proxy_options.target_vertices = uint32_t(target);
 
   progress("prepare", "reading " + input.string());
-  const io::Asset asset = io::load_asset(input);
+  io::LoadOptions load;
+  load.hash_file = true;  // the prepare cache's key
+  const io::Asset asset = io::load_asset(input, load);
   const pipeline::MeshPartsOptions parts = parts_options_from(args);
   // Step 4 at prepare time: the relaxed grid is kept in the cache, so an edit with
   // --prep at this resolution and sampling does not relax again.

@@ -1,6 +1,10 @@
 // meshwave: wavelet-domain editing of glTF triangle meshes on Vulkan compute.
 #include <cstdio>
 #include <exception>
+#include <limits>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <string>
 #include <vector>
 
@@ -41,6 +45,17 @@ void print_command_help(const meshwave::cli::Command& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef __GLIBC__
+  // A command allocates and frees arrays of tens of MB (a million-vertex mesh's positions,
+  // triangles and maps) over and over. glibc maps each one freshly above its threshold and
+  // gives freed heap back to the kernel, so every array's first touch page-faults again: a
+  // quarter of `edit --prep`'s time at 1M vertices. Keep freed memory for reuse instead:
+  // the largest threshold glibc accepts (32 MiB), no trimming, and the heap grown by 64 MiB
+  // at a time (docs/BENCHMARKS.md, "Large assets").
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+  mallopt(M_TOP_PAD, 64 << 20);
+#endif
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_overview();
@@ -75,6 +90,7 @@ int main(int argc, char** argv) {
       meshwave::set_host_threads(static_cast<unsigned>(threads));
     }
     code = command.run(parsed);
+    meshwave::trace("command done");
   } catch (const std::exception& error) {
     std::fprintf(stderr, "meshwave %s: %s\n", command.name.c_str(), error.what());
     code = meshwave::exit_code_for(error);
@@ -86,6 +102,7 @@ int main(int argc, char** argv) {
   // the command, teardown: the context is destroyed here, before the count
   // is read) is a device error: exit 3, whatever the command returned.
   meshwave::gpu::Context::release_shared();
+  meshwave::trace("released the device");
   if (const uint64_t messages = meshwave::gpu::Context::validation_message_count()) {
     std::fprintf(stderr, "meshwave %s: %llu Vulkan validation message(s) (MESHWAVE_VALIDATION): exit %d\n",
                  command.name.c_str(), static_cast<unsigned long long>(messages), meshwave::kExitInternal);

@@ -3,10 +3,21 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 
 namespace meshwave {
 namespace {
 std::atomic<bool> g_progress{false};
+const std::chrono::steady_clock::time_point g_loaded = std::chrono::steady_clock::now();
+const bool g_trace = std::getenv("MESHWAVE_TRACE") != nullptr;
+}  // namespace
+
+void trace(const char* what) {
+  if (!g_trace) return;
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - g_loaded).count();
+  std::fprintf(stderr, "meshwave: trace: %8.1f ms %s\n", ms, what);
+  std::fflush(stderr);
 }
 
 void set_progress_enabled(bool enabled) {

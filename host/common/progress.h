@@ -16,6 +16,12 @@ bool progress_enabled();
 // Prints "meshwave: <stage>: <message>" on stderr when progress is enabled.
 void progress(const std::string& stage, const std::string& message);
 
+// With MESHWAVE_TRACE set in the environment, prints "meshwave: trace: <ms> <what>" on
+// stderr: the wall time since the process started (since this library was loaded), for
+// finding where a command's time goes (docs/BENCHMARKS.md, "Large assets"). Independent
+// of --quiet; costs one branch when the variable is unset.
+void trace(const char* what);
+
 // The progress of one long step, for steps that may take seconds (issue 22: a
 // million-vertex asset). Silent for its first second; then, at most once a
 // second, "meshwave: <stage>: <what> 42 % (310000 <unit>/s)" while update()

@@ -48,8 +48,7 @@ namespace {
 
 VKAPI_ATTR VkBool32 VKAPI_CALL debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                               VkDebugUtilsMessageTypeFlagsEXT,
-                                              const VkDebugUtilsMessengerCallbackDataEXT* data,
-                                              void* user) {
+                                              const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
   if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) {
     std::string message = data && data->pMessage ? data->pMessage : "(no message)";
     std::fprintf(stderr, "meshwave: vulkan validation: %s\n", message.c_str());
@@ -82,11 +81,16 @@ void probe(VkInstance instance, const char* when) {
 
 int device_rank(VkPhysicalDeviceType type) {
   switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 4;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 3;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 1;
-    default: return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return 4;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return 3;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return 1;
+    default:
+      return 0;
   }
 }
 
@@ -99,8 +103,7 @@ bool layer_available(const char* name) {
                      [&](const VkLayerProperties& l) { return std::strcmp(l.layerName, name) == 0; });
 }
 
-constexpr const char* kNoDevice =
-    "no Vulkan device: install mesa-vulkan-drivers, or pass --backend cpu";
+constexpr const char* kNoDevice = "no Vulkan device: install mesa-vulkan-drivers, or pass --backend cpu";
 
 }  // namespace
 
@@ -145,8 +148,8 @@ void Context::init(const ContextOptions& options) {
     instance_info.enabledLayerCount = 1;
     instance_info.ppEnabledLayerNames = &validation_layer;
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
-    messenger_info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
-                                     VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    messenger_info.messageSeverity =
+        VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
     messenger_info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
                                  VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
                                  VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
@@ -275,7 +278,9 @@ void Context::init(const ContextOptions& options) {
   VK_CHECK(vkCreateFence(device_, &fence_info, nullptr, &fence_));
 }
 
-Context::~Context() { destroy(); }
+Context::~Context() {
+  destroy();
+}
 
 namespace {
 std::atomic<uint64_t> g_validation_messages{0};
@@ -360,6 +365,16 @@ Context& Context::shared() {
   return *g_shared.context;
 }
 
+std::future<void> Context::warm_up_shared() {
+  return std::async(std::launch::async, [] {
+    try {
+      shared();
+    } catch (const std::exception&) {
+      // shared() throws again, with the same message, where the context is needed.
+    }
+  });
+}
+
 Context* Context::shared_if_created() {
   std::lock_guard<std::mutex> lock(g_shared_mutex);
   return g_shared.context.get();
@@ -403,8 +418,7 @@ void Context::submit_and_wait(VkCommandBuffer command_buffer) {
 
 uint32_t Context::find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags required) const {
   for (uint32_t i = 0; i < memory_properties_.memoryTypeCount; ++i)
-    if ((type_bits & (1u << i)) &&
-        (memory_properties_.memoryTypes[i].propertyFlags & required) == required)
+    if ((type_bits & (1u << i)) && (memory_properties_.memoryTypes[i].propertyFlags & required) == required)
       return i;
   return UINT32_MAX;
 }

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <future>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -19,10 +20,10 @@
 namespace meshwave::gpu {
 
 // Throws VulkanError "<call> failed: VK_ERROR_... (file:line)".
-#define VK_CHECK(call)                                                        \
-  do {                                                                        \
-    const VkResult vk_check_result_ = (call);                                 \
-    if (vk_check_result_ != VK_SUCCESS)                                       \
+#define VK_CHECK(call)                                                                  \
+  do {                                                                                  \
+    const VkResult vk_check_result_ = (call);                                           \
+    if (vk_check_result_ != VK_SUCCESS)                                                 \
       ::meshwave::gpu::throw_vulkan_error(#call, vk_check_result_, __FILE__, __LINE__); \
   } while (0)
 
@@ -54,6 +55,11 @@ class Context {
   // Throws VulkanError ("no Vulkan device: install mesa-vulkan-drivers, or pass
   // --backend cpu") when there is none.
   static Context& shared();
+  // Starts creating the process-wide context on another thread, so that the driver's start
+  // (instance, device, queue: tens of ms on lavapipe) overlaps the caller's work, such as
+  // reading an asset; the first shared() waits for it. A failure there is dropped: shared()
+  // then tries again and throws. The returned future waits for the thread when destroyed.
+  static std::future<void> warm_up_shared();
   // The process-wide context if shared() has created it, else nullptr.
   static Context* shared_if_created();
   // Destroys the process-wide context now (a later shared() makes a new

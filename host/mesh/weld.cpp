@@ -42,17 +42,32 @@ std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& positio
     const std::size_t mask = capacity - 1;
     constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
     std::vector<std::uint64_t> slot(capacity, kEmpty);
-    std::vector<glm::dvec3> keys;
-    keys.reserve(positions.size());
-    for (std::size_t i = 0; i < positions.size(); ++i) {
-      glm::dvec3 key = positions[i];
+    welded_positions.reserve(positions.size());
+    auto hash_of = [](const glm::dvec3& p) {
       std::uint64_t h = 0x9e3779b97f4a7c15ull;
       for (int k = 0; k < 3; ++k) {
-        if (key[k] == 0.0) key[k] = 0.0;  // -0.0 and +0.0 are one value
+        const double c = p[k] == 0.0 ? 0.0 : p[k];  // -0.0 and +0.0 are one value
         std::uint64_t bits;
-        std::memcpy(&bits, &key[k], sizeof bits);
+        std::memcpy(&bits, &c, sizeof bits);
         h = (h ^ bits) * 0xbf58476d1ce4e5b9ull;
         h ^= h >> 31;
+      }
+      return h;
+    };
+    // The slot of the vertex kAhead places on is fetched while this one probes: the table's
+    // misses overlap instead of coming one after another.
+    constexpr std::size_t kAhead = 16;
+    std::uint64_t ahead[kAhead];
+    for (std::size_t i = 0; i < std::min(kAhead, positions.size()); ++i) {
+      ahead[i] = hash_of(positions[i]);
+      __builtin_prefetch(&slot[ahead[i] & mask]);
+    }
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      const std::uint64_t h = ahead[i % kAhead];
+      if (i + kAhead < positions.size()) {
+        const std::uint64_t next = hash_of(positions[i + kAhead]);
+        ahead[i % kAhead] = next;
+        __builtin_prefetch(&slot[next & mask]);
       }
       const std::uint64_t tag = h >> 32;
       for (std::size_t at = h & mask;; at = (at + 1) & mask) {
@@ -62,11 +77,12 @@ std::vector<std::uint32_t> weld_positions(const std::vector<glm::dvec3>& positio
           slot[at] = tag << 32 | w;
           map[i] = w;
           welded_positions.push_back(positions[i]);
-          keys.push_back(key);
           break;
         }
         const auto w = static_cast<std::uint32_t>(s);
-        if ((s >> 32) == tag && keys[w] == key) {  // NaN never equals itself: each NaN vertex stays its own
+        // == treats -0.0 and +0.0 as equal, as the hash does; NaN never equals itself, so each
+        // NaN vertex stays its own.
+        if ((s >> 32) == tag && welded_positions[w] == positions[i]) {
           map[i] = w;
           break;
         }

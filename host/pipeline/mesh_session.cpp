@@ -7,6 +7,7 @@
 #include <functional>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <numeric>
 #include <queue>
 #include <unordered_map>
 
@@ -98,7 +99,19 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
   if (!options.manifold_known)
     if (std::string problem = first_manifold_problem(mesh); !problem.empty())
       throw TopologyError(problem + " (the mesh must be manifold and consistently oriented to be cut)");
-  std::vector<MeshPart> parts = split_parts(mesh);
+  std::vector<MeshPart> parts;
+  if (options.known_disc && options.known_disc(0, mesh)) {
+    // Part 0 is the whole mesh (its triangles, in order), a disc: split_parts would return the
+    // mesh itself (one part; a welded mesh references every vertex, numbered as split_parts does).
+    parts.resize(1);
+    parts[0].mesh = mesh;
+    parts[0].vertex_of.resize(mesh.positions.size());
+    std::iota(parts[0].vertex_of.begin(), parts[0].vertex_of.end(), 0u);
+    parts[0].triangle_of.resize(mesh.triangles.size());
+    std::iota(parts[0].triangle_of.begin(), parts[0].triangle_of.end(), 0u);
+  } else {
+    parts = split_parts(mesh);
+  }
   if (parts.empty()) throw InputError("the mesh has no triangles");
   if (options.only_part >= int(parts.size()))
     throw InputError("--part " + std::to_string(options.only_part) + ": the mesh has " +
@@ -127,7 +140,17 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
       CutOptions cut = options.cut;
       cut.manifold_checked = true;  // checked on the whole mesh above, naming its vertex indices
       StageTimes cut_times;
-      p.cut = cut_to_disc(p.part.mesh, cut, &cut_times);
+      if (options.known_disc && options.known_disc(k, p.part.mesh)) {
+        Stopwatch disc_watch;
+        p.cut.disc = p.part.mesh;
+        p.cut.original_of.resize(p.part.mesh.positions.size());
+        std::iota(p.cut.original_of.begin(), p.cut.original_of.end(), 0u);
+        p.cut.genus = 0;
+        p.cut.boundary_loops = 1;
+        add_time(&cut_times, "cut", disc_watch.ms());
+      } else {
+        p.cut = cut_to_disc(p.part.mesh, cut, &cut_times);
+      }
       add_time(times, part_stage(k, "cut"), cut_times.ms("cut"));
       p.topology.genus = p.cut.genus;
       p.topology.boundary_loops = p.cut.boundary_loops;
@@ -272,6 +295,7 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
     if (parts > 1 || p.cut.was_cut)
       progress("prepare",
                "part " + std::to_string(k) + ": sampling at " + std::to_string(p.resolution) + "^2");
+    trace("session: part options");
     sessions_[k] = std::make_unique<EditSession>(p.cut.disc, p.param, p.proxy, part_options);
     if (!sessions_[k]->grid_reused() && part_options.sampling.mode != sampling::SamplingMode::regular) {
       sampling::GridSamples kept =
@@ -536,11 +560,19 @@ std::unique_ptr<MeshSession> open_mesh_session(const io::Asset& asset, const io:
   } else {
     const std::filesystem::path file = *prep_dir / kPrepareCacheFile;
     const PrepareCacheKey key = prepare_cache_key(asset, options.param, options.proxy, parts);
+    trace("session: hashed the input");
     const std::vector<PreparedEntry> entries = read_prepare_cache_entries(file, key);
+    trace("session: read the cache");
     // The cache was made from this very input (its hash matched), which prepare checked.
     MeshPartsOptions known = parts;
     known.manifold_known = true;
+    known.known_disc = [&](std::size_t part, const Mesh& part_mesh) {
+      for (const PreparedEntry& e : entries)
+        if (e.mesh_index == loaded.index && e.part == part) return prepared_for(e, part_mesh);
+      return false;
+    };
     PreparedMesh prepared = cut_mesh(asset, loaded, options.sampling.resolution, known, &times);
+    trace("session: cut the mesh");
     for (std::size_t k = 0; k < prepared.parts.size(); ++k) {
       PreparedPart& p = prepared.parts[k];
       if (p.action != PartAction::edited) continue;
@@ -559,7 +591,9 @@ std::unique_ptr<MeshSession> open_mesh_session(const io::Asset& asset, const io:
       p.grids = it->grids;
     }
     progress("prepare", "read " + file.string());
+    trace("session: decoded the cache");
     auto session = std::make_unique<MeshSession>(loaded.mesh, std::move(prepared), options, parts, times);
+    trace("session: opened");
     if (session->grids_added()) {
       // Keep the new grids: the next edit at this resolution and sampling does not relax.
       std::vector<PreparedEntry> updated = entries;

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -62,6 +63,12 @@ struct MeshPartsOptions {
   // very input (its content hash matched) says so, since prepare checked it. cut_parts then
   // skips that check (an edge table and a fan count over the whole mesh). Changes no result.
   bool manifold_known = false;
+  // Says whether part k (its mesh as split_parts made it) is known to be a disc as it is: a
+  // prepare cache made from this very input holds its preparation for its own triangles
+  // (prepared_for), so prepare found it a disc and did not cut it. cut_parts then takes such
+  // a part as its disc without the edge table and the loop count. Unset: nothing is known.
+  // Changes no result.
+  std::function<bool(std::size_t part, const Mesh& part_mesh)> known_disc;
 };
 
 enum class PartAction {

@@ -82,27 +82,14 @@ uint64_t triangles_hash(const Mesh& mesh) {
 }
 }  // namespace
 
-uint64_t hash64(std::span<const uint8_t> bytes, uint64_t seed) {
-  uint64_t h = seed;
-  std::size_t i = 0;
-  for (; i + 8 <= bytes.size(); i += 8) {
-    uint64_t word;
-    std::memcpy(&word, bytes.data() + i, sizeof word);
-    h = (h ^ word) * 0x100000001b3ull;
-    h ^= h >> 32;
-  }
-  for (; i < bytes.size(); ++i) h = (h ^ bytes[i]) * 0x100000001b3ull;
-  return h;
-}
-
 uint64_t PrepareCacheKey::hash() const {
   const uint64_t h = hash64(std::span(reinterpret_cast<const uint8_t*>(&input_hash), sizeof(input_hash)));
   return hash64(std::span(reinterpret_cast<const uint8_t*>(options.data()), options.size()), h);
 }
 
 uint64_t hash_input(const io::Asset& asset, int mesh_index) {
-  const std::vector<uint8_t> file = read_file_bytes(asset.path);
-  uint64_t h = hash64(file);
+  // The file's hash as load_asset computed it (LoadOptions::hash_file), else from the file.
+  uint64_t h = asset.file_hash ? *asset.file_hash : hash64(read_file_bytes(asset.path));
   for (const auto& buffer : asset.buffers) h = hash64(buffer, h);
   const int32_t index = mesh_index;
   return hash64(std::span(reinterpret_cast<const uint8_t*>(&index), sizeof(index)), h);
@@ -380,6 +367,14 @@ PreparedData decode_prepared(const PreparedEntry& entry, const Mesh& mesh, const
   d.proxy.mesh.positions.resize(pn);
   for (uint32_t i = 0; i < pn; ++i) d.proxy.mesh.positions[i] = mesh.positions[d.proxy.original_vertex[i]];
   return d;
+}
+
+bool prepared_for(const PreparedEntry& entry, const Mesh& mesh) {
+  Reader p(std::span<const uint8_t>(entry.payload), "prepare cache");
+  if (p.remaining() < 16) return false;
+  const uint32_t n = p.get<uint32_t>(), nt = p.get<uint32_t>();
+  return n == mesh.positions.size() && nt == mesh.triangles.size() &&
+         p.get<uint64_t>() == triangles_hash(mesh);
 }
 
 PreparedData read_prepare_cache(const std::filesystem::path& file, const PrepareCacheKey& expect,

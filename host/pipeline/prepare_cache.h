@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "gltf_io/asset.h"
+#include "host/common/hash.h"
 #include "host/param/parameterize.h"
 #include "host/proxy/proxy.h"
 #include "host/sampling/sample.h"
@@ -58,14 +59,8 @@ struct PrepareCacheKey {
   uint64_t hash() const;    // combined key written to the file
 };
 
-// The cache's 64-bit hash, continuing from `seed`: FNV-1a's multiply over little-endian 64-bit
-// words, each step folded (h ^= h >> 32), then FNV-1a over the tail bytes. A word that changes
-// always changes the result (each step is a bijection of h). Eight times fewer multiplies than
-// byte-wise FNV-1a, which the cache used up to version 6.
-uint64_t hash64(std::span<const uint8_t> bytes, uint64_t seed = 0xcbf29ce484222325ull);
-
-// Hash of an input: the file's bytes, every buffer the asset loaded (external .bin included)
-// and the selected mesh index.
+// Hash of an input: the file's bytes (Asset::file_hash when the load computed it), every buffer the asset
+// loaded (external .bin included) and the selected mesh index.
 uint64_t hash_input(const io::Asset& asset, int mesh_index);
 
 // Canonical options text of every option that changes the cached parameterization or proxy:
@@ -117,6 +112,11 @@ std::vector<PreparedEntry> parse_prepare_cache_entries(std::span<const uint8_t> 
                                                        const PrepareCacheKey& expect);
 // Decodes one entry for `mesh` (the disc it was made for); `name` names the file in errors.
 PreparedData decode_prepared(const PreparedEntry& entry, const Mesh& mesh, const std::string& name);
+
+// Whether `entry` was made for `mesh` itself: the same vertex and triangle counts and the same
+// triangles (hash64). For a part of the input the cache was made from (its key matched), this
+// says that prepare found the part a disc and did not cut it (a cut adds seam copies).
+bool prepared_for(const PreparedEntry& entry, const Mesh& mesh);
 
 // Reads a cache of one entry made with `expect` for `mesh`. Throws IoError (unreadable) or InputError
 // (not a cache, other version, corrupt, another input, other options, other mesh).

@@ -116,6 +116,7 @@ void EditSession::prepare() {
   transform_options(base_wavelet_);  // reject an unknown family before the long work
   const Backend backend = options_.backend;
   Stopwatch watch;
+  trace("session: copied the part");
   sampling::SampledSurface surface{param_.uv, mesh_.positions, mesh_.triangles};
   if (options_.grid && options_.grid->key == sampling::grid_key(options_.sampling, backend)) {
     grid_ = sampling::grid_from_samples(surface, *options_.grid, options_.sampling, backend);
@@ -124,12 +125,14 @@ void EditSession::prepare() {
     grid_ = sampling::sample(surface, options_.sampling, backend);
   }
   prepare_timings_.sampling = watch.ms();
+  trace("session: grid");
   for (const auto& w : grid_.warnings) progress("prepare", "sampling: " + w);
   progress("prepare", std::string(grid_reused_ ? "read the kept " : "sampled ") +
                           std::to_string(grid_.resolution) + "x" + std::to_string(grid_.resolution) +
                           " grid (" + sampling::to_string(grid_.mode) + ")");
   watch.reset();
   samples_in_proxy_ = sampling::locate(grid_.uv, proxy_.uv, proxy_.mesh.triangles, backend);
+  trace("session: located the samples in the proxy");
   for (std::size_t i = 0; i < samples_in_proxy_.size(); ++i)
     if (samples_in_proxy_[i].triangle == sampling::kNoTriangle)
       throw Error("edit session: sample " + std::to_string(i) + " was not located in the proxy");
@@ -145,6 +148,7 @@ void EditSession::prepare() {
     if (vertices_in_grid_[i].triangle == sampling::kNoTriangle)
       throw Error("edit session: vertex " + std::to_string(i) + " was not located in the sampling grid");
   prepare_timings_.locate = watch.ms();
+  trace("session: vertices in the grid");
   watch.reset();
   side_ = wavelet::transform_side(options_.boundary, static_cast<int>(grid_.resolution));
   side_uv_ = side_ == static_cast<int>(grid_.resolution)
@@ -152,7 +156,9 @@ void EditSession::prepare() {
                  : wavelet::extend_evenly<glm::dvec2>(grid_.uv, static_cast<int>(grid_.resolution));
   spectra(base_wavelet_);
   prepare_timings_.analyse = watch.ms();
+  trace("session: analysed");
   set_filter(synth::preset_filter(synth::kDefaultFilter));
+  trace("session: filter set");
   prepare_timings_.total = total.ms();
 }
 

@@ -111,7 +111,13 @@ ToolResult run_shell(const std::string& command) {
 }
 
 ToolResult run_tool(const std::vector<std::string>& args) {
-  std::string command = shell_quote(MESHWAVE_TOOL);
+  return run_tool(args, {});
+}
+
+ToolResult run_tool(const std::vector<std::string>& args, const std::vector<std::string>& environment) {
+  std::string command = environment.empty() ? "" : "env ";
+  for (const auto& e : environment) command += shell_quote(e) + " ";
+  command += shell_quote(MESHWAVE_TOOL);
   for (const auto& a : args) command += " " + shell_quote(a);
   return run_shell(command);
 }

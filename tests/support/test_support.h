@@ -61,6 +61,8 @@ struct ToolResult {
 };
 // Runs the built `meshwave` with arguments (shell-quoted here), capturing both streams.
 ToolResult run_tool(const std::vector<std::string>& args);
+// The same with variables set in its environment ("NAME=value" each).
+ToolResult run_tool(const std::vector<std::string>& args, const std::vector<std::string>& environment);
 
 // Runs a shell command, capturing stdout and stderr.
 ToolResult run_shell(const std::string& command);
