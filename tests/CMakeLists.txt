@@ -44,6 +44,13 @@ target_link_libraries(proxy_shared_data_test PRIVATE meshwave_io)
 target_link_libraries(sampling_equalize_test PRIVATE meshwave_pipeline)
 target_link_libraries(sampling_realdata_test PRIVATE meshwave_pipeline)
 
+# The large-block allocator both ways: malloc (the default) and, with
+# MESHWAVE_HUGE_PAGES=1, separately mapped huge-page blocks
+# (host/param/huge_pages.h); each run checks which one it got.
+add_test(NAME param_huge_pages_mapped COMMAND param_huge_pages_test)
+set_tests_properties(param_huge_pages_mapped PROPERTIES LABELS param
+  ENVIRONMENT "MESHWAVE_HUGE_PAGES=1;MESHWAVE_EXPECT_HUGE_PAGES=1;MESHWAVE_VALIDATION=sync")
+
 # The module graph of docs/ARCHITECTURE.md: every #include within the
 # dependencies of its module (tools/check_layout.py), and a breach refused.
 find_package(Python3 COMPONENTS Interpreter)

@@ -1,8 +1,10 @@
-// The huge-page allocator behind the parameterization's sparse solve (host/param/huge_pages.h):
-// malloc/calloc/realloc/free contracts across the small/mapped threshold, contents kept.
+// The large-block allocator behind the parameterization's sparse solve (host/param/huge_pages.h):
+// malloc/calloc/realloc/free contracts across the small/mapped threshold, contents kept. ctest
+// runs it twice: with malloc only (the default) and with MESHWAVE_HUGE_PAGES=1 (mapped blocks).
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -25,6 +27,13 @@ size_t first_mismatch(const void* p, size_t bytes, uint32_t seed) {
   for (size_t i = 0; i < bytes; ++i)
     if (b[i] != uint8_t(rng())) return i;
   return SIZE_MAX;
+}
+
+// The run gets the allocator its environment asks for (MESHWAVE_EXPECT_HUGE_PAGES says which
+// ctest meant).
+TEST(HugePages, TheSwitchIsTheEnvironments) {
+  const char* expect = std::getenv("MESHWAVE_EXPECT_HUGE_PAGES");
+  EXPECT_EQ(memory::huge_pages_enabled(), expect && std::strcmp(expect, "1") == 0);
 }
 
 TEST(HugePages, AllocateIsAlignedAndWritable) {

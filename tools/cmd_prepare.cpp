@@ -66,6 +66,7 @@ int run_prepare(const Args& args) {
                             to_string(param_options.method) + ")");
     prepared.push_back(pipeline::prepare_mesh(asset, *loaded, param_options, proxy_options, sampling, backend,
                                               parts, &prepare_times.emplace_back()));
+    trace("prepare: prepared the mesh");
     for (const pipeline::PreparedPart& p : prepared.back().parts) {
       if (p.param.flipped > 0)
         progress("prepare", "warning: " + std::to_string(p.param.flipped) +
@@ -100,6 +101,7 @@ int run_prepare(const Args& args) {
           prep.parts[0].action == pipeline::PartAction::edited)
         glb.uv = prep.parts[0].proxy.uv;
       io::write_plain_mesh(proxy_file, proxy, glb);
+      trace("prepare: wrote the proxy");
     }
     nlohmann::json order;
     order["mesh"] = loaded.index;
@@ -119,6 +121,7 @@ int run_prepare(const Args& args) {
                                       : "param" + suffix + "_part" + std::to_string(k) + ".png";
       proxy::draw_parameterization(p.param.uv, p.cut.disc.triangles, &p.proxy).write_png(dir / picture);
       files.push_back((dir / picture).string());
+      trace("prepare: drew the parameterization");
     }
     nlohmann::json report;
     report["mesh"] = loaded.index;
@@ -145,6 +148,7 @@ int run_prepare(const Args& args) {
   pipeline::write_mesh_preparations(dir / kPrepareCacheFile,
                                     pipeline::prepare_cache_key(asset, param_options, proxy_options, parts),
                                     cache_entries);
+  trace("prepare: wrote the cache");
 
   nlohmann::json out;
   out["input"] = input.string();

@@ -526,28 +526,104 @@ double max_row_sum(const CsrRef& a) {
   return norm;
 }
 
+// ---- the Krylov vectors' passes, on the host threads --------------------------------------
+// Two-column vectors of n rows (2 n doubles, row-interleaved). A sum over the rows is taken per
+// block of kBlockRows rows and the blocks' sums are added in block order, so it is the same for
+// every thread count (issue 22: results do not depend on --threads).
+constexpr size_t kBlockRows = 8192;
+
+size_t block_count(size_t n) {
+  return (n + kBlockRows - 1) / kBlockRows;
+}
+
+// body(block, first row, end row) for every block, the blocks shared out over the host threads.
+template <class Body>
+void for_blocks(size_t n, Body&& body) {
+  parallel_for(
+      block_count(n),
+      [&](size_t begin, size_t end) {
+        for (size_t k = begin; k < end; ++k) body(k, k * kBlockRows, std::min(n, (k + 1) * kBlockRows));
+      },
+      4);
+}
+
+// Row-wise y = f(row) on the host threads (no sum across rows: any split gives the same bits).
+template <class Body>
+void for_rows(size_t n, Body&& body) {
+  parallel_for(
+      n,
+      [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) body(i);
+      },
+      kRowsPerThread);
+}
+
+// The sum over rows [begin, end) of x_i * y_i per column (two accumulators per column, so the
+// additions do not wait on each other).
+inline Pair block_dot(const double* x, const double* y, size_t begin, size_t end) {
+  Pair s0 = {0.0, 0.0}, s1 = {0.0, 0.0};
+  size_t i = begin;
+  for (; i + 2 <= end; i += 2) {
+    s0 += load_pair(x + 2 * i) * load_pair(y + 2 * i);
+    s1 += load_pair(x + 2 * i + 2) * load_pair(y + 2 * i + 2);
+  }
+  if (i < end) s0 += load_pair(x + 2 * i) * load_pair(y + 2 * i);
+  return s0 + s1;
+}
+
+// Per-column dot products of x and y.
+void dot2(const double* x, const double* y, size_t n, double& d0, double& d1) {
+  std::vector<Pair> partial(block_count(n));
+  for_blocks(n, [&](size_t k, size_t begin, size_t end) { partial[k] = block_dot(x, y, begin, end); });
+  Pair s = {0.0, 0.0};
+  for (const Pair& p : partial) s += p;
+  d0 = s[0], d1 = s[1];
+}
+
+// The largest |v_i| (a maximum: the same for any split).
 double max_abs(const HugeVector<double>& v) {
+  std::vector<double> partial(block_count(v.size() / 2), 0.0);
+  for_blocks(v.size() / 2, [&](size_t k, size_t begin, size_t end) {
+    double m = 0.0;
+    for (size_t i = 2 * begin; i < 2 * end; ++i) m = std::max(m, std::abs(v[i]));
+    partial[k] = m;
+  });
   double m = 0.0;
-  for (double x : v) m = std::max(m, std::abs(x));
+  for (double p : partial) m = std::max(m, p);
   return m;
 }
 
-// Per-column dot products of two-column vectors x, y (n2 = 2 n doubles): four partial sums per
-// column, so the additions do not wait on each other.
-void dot2(const double* x, const double* y, size_t n2, double& d0, double& d1) {
-  double s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  size_t k = 0;
-  for (; k + 8 <= n2; k += 8)
-    for (int q = 0; q < 8; ++q) s[q] += x[k + q] * y[k + q];
-  for (; k < n2; k += 2) s[0] += x[k] * y[k], s[1] += x[k + 1] * y[k + 1];
-  d0 = (s[0] + s[2]) + (s[4] + s[6]);
-  d1 = (s[1] + s[3]) + (s[5] + s[7]);
-}
-
-// y -= (a0, a1) x per column.
-void subtract2(double* y, const double* x, size_t n2, double a0, double a1) {
-  const Pair a = {a0, a1};
-  for (size_t k = 0; k < n2; k += 2) store_pair(y + k, load_pair(y + k) - a * load_pair(x + k));
+// One classical Gram-Schmidt step of the Arnoldi process, both columns: h_i = <w, v_i> for
+// i < count in one pass over w and the basis, then w -= sum_i h_i v_i and |w|^2 in a second
+// (modified Gram-Schmidt makes 2 passes per basis vector: twice the memory traffic, which
+// was half of the solve at 1M unknowns). The right-preconditioned operator is well
+// conditioned (a V-cycle per step), where classical Gram-Schmidt keeps the basis as
+// orthogonal as the modified one; the true residual at every restart decides convergence
+// either way. Columns not `active` get h = 0.
+void orthogonalize(double* w, const std::vector<HugeVector<double>>& basis, int count, size_t n,
+                   const bool active[2], std::vector<Pair>& h, Pair& norm2) {
+  const size_t blocks = block_count(n);
+  std::vector<Pair> partial(blocks * size_t(count));
+  for_blocks(n, [&](size_t k, size_t begin, size_t end) {
+    for (int i = 0; i < count; ++i) partial[k * count + i] = block_dot(w, basis[i].data(), begin, end);
+  });
+  h.assign(size_t(count), Pair{0.0, 0.0});
+  for (size_t k = 0; k < blocks; ++k)
+    for (int i = 0; i < count; ++i) h[i] += partial[k * count + i];
+  const Pair mask = {active[0] ? 1.0 : 0.0, active[1] ? 1.0 : 0.0};
+  for (Pair& d : h) d *= mask;
+  std::vector<Pair> norm_partial(blocks);
+  for_blocks(n, [&](size_t k, size_t begin, size_t end) {
+    for (int i = 0; i < count; ++i) {
+      const double* v = basis[i].data();
+      const Pair d = h[i];
+      for (size_t r = begin; r < end; ++r)
+        store_pair(w + 2 * r, load_pair(w + 2 * r) - d * load_pair(v + 2 * r));
+    }
+    norm_partial[k] = block_dot(w, w, begin, end);
+  });
+  norm2 = Pair{0.0, 0.0};
+  for (const Pair& p : norm_partial) norm2 += p;
 }
 
 // Givens rotation (c, s) that zeroes b in (a, b).
@@ -631,7 +707,7 @@ AmgReport amg_solve(std::span<double> x_u, std::span<double> x_v, const CsrMatri
   }
   // t = S v (two columns), or S^-1 v.
   auto scale_rows = [&](const HugeVector<double>& scale, const double* v, double* t) {
-    for (int i = 0; i < n; ++i) store_pair(t + 2 * size_t(i), load_pair(v + 2 * size_t(i)) * scale[i]);
+    for_rows(size_t(n), [&](size_t i) { store_pair(t + 2 * i, load_pair(v + 2 * i) * scale[i]); });
   };
   HugeVector<double> t(n2);
   if (zero_guess && options.max_iterations > 0) {
@@ -640,7 +716,9 @@ AmgReport amg_solve(std::span<double> x_u, std::span<double> x_v, const CsrMatri
   }
 
   const int m = options.restart;
-  std::vector<HugeVector<double>> basis;  // Arnoldi vectors (two columns each), grown on demand
+  std::vector<HugeVector<double>> basis;         // Arnoldi vectors (two columns each), grown on demand
+  std::vector<Pair> projections;                 // one Arnoldi step's <w, v_i>, both columns
+  double multiply_ms = 0, orthogonalize_ms = 0;  // for MESHWAVE_AMG_PROFILE
   // Per column: Hessenberg matrix (column-major, (m + 1) x m), rotations, rotated rhs.
   std::vector<double> hessenberg[2], cs[2], sn[2], g[2];
   for (int c = 0; c < 2; ++c) {
@@ -684,7 +762,7 @@ AmgReport amg_solve(std::span<double> x_u, std::span<double> x_v, const CsrMatri
     const double target = options.tolerance * (x_norm + scaled_b_norm) * inner_scale;
     inner_scale = std::max(1.0, inner_scale * 0.1);
     double beta[2];
-    dot2(r.data(), r.data(), n2, beta[0], beta[1]);
+    dot2(r.data(), r.data(), size_t(n), beta[0], beta[1]);
     bool active[2];
     int steps[2] = {0, 0};
     if (basis.empty()) basis.emplace_back(n2);
@@ -697,7 +775,9 @@ AmgReport amg_solve(std::span<double> x_u, std::span<double> x_v, const CsrMatri
     {
       const double s0 = active[0] ? 1.0 / beta[0] : 0.0, s1 = active[1] ? 1.0 / beta[1] : 0.0;
       HugeVector<double>& v0 = basis[0];
-      for (size_t k = 0; k < n2; k += 2) v0[k] = r[k] * s0, v0[k + 1] = r[k + 1] * s1;
+      const Pair s01 = {s0, s1};
+      for_rows(size_t(n),
+               [&](size_t i) { store_pair(v0.data() + 2 * i, load_pair(r.data() + 2 * i) * s01); });
     }
     for (int j = 0; j < m && (active[0] || active[1]) && report.iterations < options.max_iterations; ++j) {
       scale_rows(row_scale, basis[j].data(), t.data());
@@ -705,21 +785,17 @@ AmgReport amg_solve(std::span<double> x_u, std::span<double> x_v, const CsrMatri
       ++report.iterations;
       if (int(basis.size()) < j + 2) basis.emplace_back(n2);
       HugeVector<double>& w = basis[j + 1];
+      Stopwatch tm;
       multiply2(a, z.data(), w.data());
       scale_rows(inv_row_scale, w.data(), w.data());
-      // Modified Gram-Schmidt against v_0..v_j, both columns in one pass per vector.
-      for (int i = 0; i <= j; ++i) {
-        const HugeVector<double>& v = basis[i];
-        double d0, d1;
-        dot2(w.data(), v.data(), n2, d0, d1);
-        if (!active[0]) d0 = 0.0;
-        if (!active[1]) d1 = 0.0;
-        subtract2(w.data(), v.data(), n2, d0, d1);
-        h_at(0, i, j) = d0;
-        h_at(1, i, j) = d1;
-      }
-      double norm[2];
-      dot2(w.data(), w.data(), n2, norm[0], norm[1]);
+      multiply_ms += tm.ms();
+      tm.reset();
+      // Classical Gram-Schmidt against v_0..v_j, both columns.
+      Pair norm2;
+      orthogonalize(w.data(), basis, j + 1, size_t(n), active, projections, norm2);
+      orthogonalize_ms += tm.ms();
+      for (int i = 0; i <= j; ++i) h_at(0, i, j) = projections[i][0], h_at(1, i, j) = projections[i][1];
+      double norm[2] = {norm2[0], norm2[1]};
       double scale[2];
       for (int c = 0; c < 2; ++c) {
         norm[c] = std::sqrt(norm[c]);
@@ -745,33 +821,40 @@ AmgReport amg_solve(std::span<double> x_u, std::span<double> x_v, const CsrMatri
               solved_share(std::abs(g[c][j + 1]) / ((x_norm + scaled_b_norm) * std::sqrt(double(n)))));
         if (std::abs(g[c][j + 1]) <= target || norm[c] == 0.0) active[c] = false;
       }
-      for (size_t k = 0; k < n2; k += 2) w[k] *= scale[0], w[k + 1] *= scale[1];
+      const Pair w_scale = {scale[0], scale[1]};
+      for_rows(size_t(n),
+               [&](size_t i) { store_pair(w.data() + 2 * i, load_pair(w.data() + 2 * i) * w_scale); });
     }
     // x += M^-1 (V y), y solving each column's triangular system.
-    std::fill(r.begin(), r.end(), 0.0);
-    for (int c = 0; c < 2; ++c) {
-      std::vector<double> y(size_t(steps[c]), 0.0);
+    // y per column (0 beyond its own steps), then r = V y in one pass over the basis.
+    const int most_steps = std::max(steps[0], steps[1]);
+    std::vector<Pair> y(size_t(most_steps), Pair{0.0, 0.0});
+    for (int c = 0; c < 2; ++c)
       for (int i = steps[c] - 1; i >= 0; --i) {
         double s = g[c][i];
-        for (int k = i + 1; k < steps[c]; ++k) s -= h_at(c, i, k) * y[k];
-        y[i] = h_at(c, i, i) != 0.0 ? s / h_at(c, i, i) : 0.0;
+        for (int k = i + 1; k < steps[c]; ++k) s -= h_at(c, i, k) * y[k][c];
+        y[i][c] = h_at(c, i, i) != 0.0 ? s / h_at(c, i, i) : 0.0;
       }
-      for (int i = 0; i < steps[c]; ++i) {
-        const HugeVector<double>& v = basis[i];
-        for (size_t k = size_t(c); k < n2; k += 2) r[k] += y[i] * v[k];
-      }
-    }
     if (steps[0] == 0 && steps[1] == 0) break;  // nothing to add (no iteration left)
+    for_rows(size_t(n), [&](size_t row) {
+      Pair sum = {0.0, 0.0};
+      for (int i = 0; i < most_steps; ++i) sum += y[i] * load_pair(basis[i].data() + 2 * row);
+      store_pair(r.data() + 2 * row, sum);
+    });
     scale_rows(row_scale, r.data(), t.data());
     hierarchy.apply(t.data(), z.data());
-    for (size_t k = 0; k < n2; ++k) x[k] += z[k];
+    for_rows(size_t(n), [&](size_t row) {
+      store_pair(x.data() + 2 * row, load_pair(x.data() + 2 * row) + load_pair(z.data() + 2 * row));
+    });
   }
   for (int i = 0; i < n; ++i) x_u[i] = x[2 * i], x_v[i] = x[2 * i + 1];
   report.solve_ms = solve_clock.ms();
   if (verbose)
     progress("amg", "solve " + std::to_string(report.solve_ms) + " ms (V-cycles " +
-                        std::to_string(hierarchy.apply_ms) + " ms), " + std::to_string(report.iterations) +
-                        " iterations, residual " + std::to_string(report.residual));
+                        std::to_string(hierarchy.apply_ms) + " ms, A z " + std::to_string(multiply_ms) +
+                        " ms, Gram-Schmidt " + std::to_string(orthogonalize_ms) + " ms), " +
+                        std::to_string(report.iterations) + " iterations, residual " +
+                        std::to_string(report.residual));
   return report;
 }
 

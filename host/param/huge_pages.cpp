@@ -66,8 +66,16 @@ void* allocate_small(size_t bytes) {
 
 }  // namespace
 
+bool huge_pages_enabled() {
+  static const bool enabled = [] {
+    const char* text = std::getenv("MESHWAVE_HUGE_PAGES");
+    return text && std::strcmp(text, "1") == 0;
+  }();
+  return enabled;
+}
+
 void* allocate(size_t bytes) {
-  return bytes >= kHugeBlockBytes ? allocate_mapped(bytes) : allocate_small(bytes);
+  return bytes >= kHugeBlockBytes && huge_pages_enabled() ? allocate_mapped(bytes) : allocate_small(bytes);
 }
 
 void* allocate_zeroed(size_t count, size_t size) {
@@ -101,7 +109,7 @@ void* reallocate(void* block, size_t bytes) {
     h->bytes = bytes;
     return block;
   }
-  if (!h->mapped && bytes < kHugeBlockBytes) {
+  if (!h->mapped && (bytes < kHugeBlockBytes || !huge_pages_enabled())) {
     void* p = std::aligned_alloc(alignof(Header), round_up(bytes + sizeof(Header), alignof(Header)));
     if (!p) return nullptr;
     std::memcpy(p, h, sizeof(Header) + std::min(h->bytes, bytes));

@@ -1,10 +1,16 @@
-// Large allocations backed by transparent huge pages (2 MiB), for the parameterization's
-// sparse solve. On the CI machine (a VM) a first touch of a 4 KiB page costs a page fault
-// that took 20-30 % of the whole parameterization at 100k vertices (perf: UMFPACK's numeric
-// factorization writing its freshly allocated factors); with huge pages there are 512x
-// fewer faults. Used through SuiteSparse's allocator hooks (UMFPACK, AMD, CHOLMOD) and by
-// our own large arrays. Small blocks go to malloc. Where the kernel has no transparent huge
-// pages the memory is ordinary anonymous memory: correct, just not faster.
+// Large allocations of the parameterization's sparse solve, optionally backed by transparent
+// huge pages (2 MiB): with MESHWAVE_HUGE_PAGES=1 in the environment, blocks of at least
+// kHugeBlockBytes are mapped separately, 2 MiB aligned, and advised MADV_HUGEPAGE; otherwise
+// (the default) every block comes from malloc. Used through SuiteSparse's allocator hooks
+// (UMFPACK, AMD, CHOLMOD) and by our own large arrays.
+//
+// Why not by default: on the development VM (Debian 12 guest, kernel 7.3, free page reporting
+// on) a fresh mapping's first touch costs far more than reusing the freed memory malloc keeps:
+// measured on 2026-12-25 at 1M vertices, huge pages against malloc, the AMG setup took
+// 800 / 340 ms, the mean-value weights 590 / 150 ms, the solve's Krylov vectors 460 / 76 ms
+// (docs/BENCHMARKS.md, "Large assets"). An earlier VM of 2026-12 showed the opposite for
+// UMFPACK's factors (4 KiB faults 20-30 % of the parameterization at 100k vertices), hence
+// the switch.
 #pragma once
 
 #include <cstddef>
@@ -14,9 +20,11 @@
 namespace meshwave::param::memory {
 
 // malloc/calloc/realloc/free with the same contracts as the C functions (nullptr on failure;
-// memory from here must be given back through here). Blocks of at least kHugeBlockBytes are
-// mapped separately, 2 MiB aligned, and advised MADV_HUGEPAGE.
+// memory from here must be given back through here). With huge_pages_enabled(), blocks of at
+// least kHugeBlockBytes are mapped separately, 2 MiB aligned, and advised MADV_HUGEPAGE.
 inline constexpr size_t kHugeBlockBytes = size_t(1) << 20;
+// MESHWAVE_HUGE_PAGES=1 in the environment (read once).
+bool huge_pages_enabled();
 void* allocate(size_t bytes);
 void* allocate_zeroed(size_t count, size_t size);
 void* reallocate(void* block, size_t bytes);

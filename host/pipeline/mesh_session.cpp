@@ -242,6 +242,7 @@ void parameterize_parts(PreparedMesh& prepared, const param::ParameterizeOptions
     StageTimes part_times;
     Stopwatch watch;
     p.param = param::parameterize(p.cut.disc, part_param, &part_times);
+    trace("prepare: parameterized");
     add_time(times, "parameterize", watch.ms());
     watch.reset();
     const proxy::Options options = part_proxy_options(prepared, k, proxy);
@@ -514,8 +515,10 @@ PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
                           const sampling::SamplingOptions& sampling, Backend backend,
                           const MeshPartsOptions& parts, StageTimes* times) {
   PreparedMesh prepared = cut_mesh(asset, loaded, sampling.resolution, parts, times);
+  trace("prepare: cut");
   try {
     parameterize_parts(prepared, param, proxy, times);
+    trace("prepare: parameterized and decimated");
   } catch (const TopologyError& e) {
     throw TopologyError(mesh_name(asset, loaded) + ": " + e.what());
   } catch (const InputError& e) {
@@ -531,13 +534,17 @@ PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
                "part " + std::to_string(k) + ": relaxing the " + std::to_string(p.resolution) + "^2 grid");
       const sampling::SampledSurface surface{p.param.uv, p.cut.disc.positions, p.cut.disc.triangles};
       const sampling::SamplingGrid grid = sampling::sample(surface, part_sampling, backend);
+      trace("prepare: relaxed the grid");
       for (const auto& w : grid.warnings) progress("prepare", "sampling: " + w);
       sampling::GridSamples kept = sampling::keep_grid(grid, part_sampling, backend);
+      trace("prepare: kept the grid");
       // The vertices' places in the grid as an edit from the cache would find them: in the grid
       // rebuilt from the kept (float) samples, on the same backend.
       const sampling::SamplingGrid rebuilt =
           sampling::grid_from_samples(surface, kept, part_sampling, backend);
+      trace("prepare: rebuilt the grid from the kept samples");
       kept.vertices = sampling::locate(p.param.uv, rebuilt.uv, rebuilt.triangles(), backend);
+      trace("prepare: located the vertices in the grid");
       p.grids.push_back(std::move(kept));
     }
   return prepared;
