@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "host/common/errors.h"
+#include "host/common/parallel.h"
 #include "host/generate/generate.h"
 #include "host/param/amg.h"
 #include "host/param/parameterize.h"
@@ -67,6 +68,33 @@ TEST(Amg, MatchesUmfpackOnEveryDiscKind) {
     const auto [diff, at] = max_uv_difference(pa, pl);
     EXPECT_LE(diff, 1e-9) << d.name << ": first worst vertex " << at;
   }
+}
+
+// A disc large enough that its finest levels are smoothed in blocks on the host threads
+// (kSmoothBlockRows in host/param/amg.cpp: levels of 65,536 rows or more) and that the Krylov
+// vectors' sums run over many blocks: the same answer as UMFPACK, in as few iterations as
+// plain Gauss-Seidel takes here (25, measured with the blocks switched off), and the same bits
+// on one thread as on two.
+TEST(Amg, BlockSmoothedLevelsMatchUmfpackAndDoNotDependOnThreads) {
+  const Mesh mesh = generate::square_grid(380);  // 144,400 vertices, 142,884 interior
+  ParameterizeOptions amg, lu;
+  lu.solver = Solver::umfpack;
+  set_host_threads(2);
+  const Parameterization two = parameterize(mesh, amg);
+  set_host_threads(1);
+  const Parameterization one = parameterize(mesh, amg);
+  set_host_threads(0);
+  const Parameterization exact = parameterize(mesh, lu);
+  test::expect_valid_square_map(mesh, two, "grid 380");
+  EXPECT_EQ(two.solver, Solver::amg);
+  EXPECT_LE(two.solver_iterations, 25);
+  EXPECT_LE(two.residual, 1e-12);
+  const auto [diff, at] = max_uv_difference(two, exact);
+  EXPECT_LE(diff, 1e-9) << "first worst vertex " << at;
+  size_t first = SIZE_MAX;
+  for (size_t v = 0; v < one.uv.size() && first == SIZE_MAX; ++v)
+    if (one.uv[v] != two.uv[v]) first = v;
+  EXPECT_EQ(first, SIZE_MAX) << "one and two threads differ first at vertex " << first;
 }
 
 TEST(Amg, StretchAndUniformMatchUmfpack) {

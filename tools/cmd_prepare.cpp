@@ -119,9 +119,11 @@ int run_prepare(const Args& args) {
       const std::string picture = one && prep.parts.size() == 1
                                       ? "param.png"
                                       : "param" + suffix + "_part" + std::to_string(k) + ".png";
-      proxy::draw_parameterization(p.param.uv, p.cut.disc.triangles, &p.proxy).write_png(dir / picture);
-      files.push_back((dir / picture).string());
+      const plot::Image image = proxy::draw_parameterization(p.param.uv, p.cut.disc.triangles, &p.proxy);
       trace("prepare: drew the parameterization");
+      image.write_png(dir / picture);
+      files.push_back((dir / picture).string());
+      trace("prepare: wrote its picture");
     }
     nlohmann::json report;
     report["mesh"] = loaded.index;

@@ -292,6 +292,17 @@ void gauss_seidel(const CsrRef& a, const double* inv_diag, const double* b, doub
 // Rows per host thread at least (below, one thread: a thread's start costs about as much).
 constexpr std::size_t kRowsPerThread = 65536;
 
+// Row-wise y = f(row) on the host threads (no sum across rows: any split gives the same bits).
+template <class Body>
+void for_rows(size_t n, Body&& body) {
+  parallel_for(
+      n,
+      [&](size_t begin, size_t end) {
+        for (size_t i = begin; i < end; ++i) body(i);
+      },
+      kRowsPerThread);
+}
+
 // Both on the host threads, rows in contiguous blocks: each row's sum is the same whatever the
 // thread count.
 void multiply2(const CsrRef& a, const double* x, double* y) {
@@ -333,7 +344,20 @@ struct Level {
   HugeVector<double> inv_diag;  // 1 / a_ii
   Csr p;                        // prolongator to this level from the next (empty on the last)
   HugeVector<double> b, x;      // coarse levels: the cycle's right-hand side and correction
+  // Levels smoothed in blocks (kSmoothBlockRows): the restriction P^T as rows (a gather, so
+  // the host threads can share it out; same order of additions as the row-by-row scatter) and
+  // a two-column scratch vector (the scaled residual, then the sweep's old values).
+  Csr pt;
+  HugeVector<double> scratch;
 };
+
+// Levels of at least 2 kSmoothBlockRows rows are smoothed block by block on the host threads:
+// Gauss-Seidel within each block of kSmoothBlockRows consecutive rows, and Jacobi between
+// blocks (a row reads the other blocks' values from before the sweep). The blocks do not depend
+// on the thread count, so neither does the result; smaller levels (every level of a mesh
+// under 65,536 interior vertices) keep the plain row-by-row sweeps. Measured at 1M unknowns:
+// the same 26 iterations as plain Gauss-Seidel (docs/BENCHMARKS.md, "Large assets").
+constexpr int kSmoothBlockRows = 32768;
 
 class Hierarchy {
  public:
@@ -393,6 +417,10 @@ class Hierarchy {
       }
       if (!std::all_of(coarse_diag.begin(), coarse_diag.end(), [](double d) { return d > 0.0; })) break;
       level.p = std::move(p);
+      if (level.a.rows >= 2 * kSmoothBlockRows) {
+        level.pt = transpose(ref(level.p));
+        level.scratch.resize(size_t(level.a.rows) * 2);
+      }
       levels_.emplace_back();
       Level& next = levels_.back();
       next.owned = std::move(coarse);
@@ -459,6 +487,7 @@ class Hierarchy {
       for (int i = 0; i < n; ++i) x[2 * i] = solution(i, 0), x[2 * i + 1] = solution(i, 1);
       return;
     }
+    if (!level.pt.start.empty()) return block_cycle(l, b, x);
     const CsrRef& a = level.a;
     const Csr& p = level.p;
     const int* diagonal_at = level.diagonal_at.data();
@@ -508,6 +537,96 @@ class Hierarchy {
     for (int s = 0; s < options_.post_smoothing; ++s) gauss_seidel<false>(a, inv_diag, b, x);
   }
 
+  // The cycle of a level smoothed in blocks (see kSmoothBlockRows): the same steps as cycle().
+  void block_cycle(size_t l, const double* b, double* x) {
+    Level& level = levels_[l];
+    const CsrRef& a = level.a;
+    const int n = a.rows;
+    const int* diagonal_at = level.diagonal_at.data();
+    const double* inv_diag = level.inv_diag.data();
+    double* scratch = level.scratch.data();
+    const size_t blocks = size_t((n + kSmoothBlockRows - 1) / kSmoothBlockRows);
+    auto each_block = [&](auto&& body) {
+      parallel_for(
+          blocks,
+          [&](size_t begin, size_t end) {
+            for (size_t k = begin; k < end; ++k)
+              body(int(k) * kSmoothBlockRows, std::min(n, int(k + 1) * kSmoothBlockRows));
+          },
+          1);
+    };
+    // One sweep (forward or backward) from x: within the block the newest values, elsewhere
+    // the values before the sweep (copied to scratch first).
+    auto sweep = [&](bool forward) {
+      std::copy(x, x + 2 * size_t(n), scratch);
+      each_block([&](int lo, int hi) {
+        for (int k = 0; k < hi - lo; ++k) {
+          const int i = forward ? lo + k : hi - 1 - k;
+          Pair r = load_pair(b + 2 * size_t(i));
+          for (int e = a.start[i]; e < a.start[i + 1]; ++e) {
+            const int j = a.column[e];
+            r -= a.value[e] * load_pair((j >= lo && j < hi ? x : scratch) + 2 * size_t(j));
+          }
+          store_pair(x + 2 * size_t(i), load_pair(x + 2 * size_t(i)) + r * inv_diag[i]);
+        }
+      });
+    };
+    const int pre = options_.pre_smoothing;
+    if (pre >= 1) {
+      // From x = 0: within the block only the lower part counts (other blocks are 0 before).
+      each_block([&](int lo, int hi) {
+        for (int i = lo; i < hi; ++i) {
+          Pair r = load_pair(b + 2 * size_t(i));
+          int e = a.start[i];
+          while (a.column[e] < lo) ++e;
+          for (; e < diagonal_at[i]; ++e) r -= a.value[e] * load_pair(x + 2 * size_t(a.column[e]));
+          store_pair(x + 2 * size_t(i), r * inv_diag[i]);
+        }
+      });
+    } else {
+      std::fill(x, x + 2 * size_t(n), 0.0);
+    }
+    for (int s = 1; s < pre; ++s) sweep(true);
+    // The scaled residual D^-1 (b - A x) into scratch; after one sweep from zero a row's own
+    // block's lower part and diagonal are satisfied, which leaves the other blocks' lower part
+    // and the upper part.
+    each_block([&](int lo, int hi) {
+      for (int i = lo; i < hi; ++i) {
+        Pair r;
+        if (pre == 1) {
+          r = Pair{0.0, 0.0};
+          for (int e = a.start[i]; e < a.start[i + 1] && a.column[e] < lo; ++e)
+            r -= a.value[e] * load_pair(x + 2 * size_t(a.column[e]));
+          for (int e = diagonal_at[i] + 1; e < a.start[i + 1]; ++e)
+            r -= a.value[e] * load_pair(x + 2 * size_t(a.column[e]));
+        } else {
+          r = load_pair(b + 2 * size_t(i));
+          for (int e = a.start[i]; e < a.start[i + 1]; ++e)
+            r -= a.value[e] * load_pair(x + 2 * size_t(a.column[e]));
+        }
+        store_pair(scratch + 2 * size_t(i), r * inv_diag[i]);
+      }
+    });
+    // Coarse right-hand side P^T (D^-1 r), gathered per coarse row.
+    Level& next = levels_[l + 1];
+    const Csr& pt = level.pt;
+    for_rows(size_t(pt.rows), [&](size_t c) {
+      Pair sum = {0.0, 0.0};
+      for (int f = pt.start[c]; f < pt.start[c + 1]; ++f)
+        sum += pt.value[f] * load_pair(scratch + 2 * size_t(pt.column[f]));
+      store_pair(next.b.data() + 2 * c, sum);
+    });
+    cycle(l + 1, next.b.data(), next.x.data());
+    const Csr& p = level.p;
+    for_rows(size_t(n), [&](size_t i) {
+      Pair correction = {0.0, 0.0};
+      for (int f = p.start[i]; f < p.start[i + 1]; ++f)
+        correction += p.value[f] * load_pair(next.x.data() + 2 * size_t(p.column[f]));
+      store_pair(x + 2 * i, load_pair(x + 2 * i) + correction);
+    });
+    for (int s = 0; s < options_.post_smoothing; ++s) sweep(false);
+  }
+
   AmgOptions options_;
   std::string failed_;
   std::vector<Level> levels_;
@@ -545,17 +664,6 @@ void for_blocks(size_t n, Body&& body) {
         for (size_t k = begin; k < end; ++k) body(k, k * kBlockRows, std::min(n, (k + 1) * kBlockRows));
       },
       4);
-}
-
-// Row-wise y = f(row) on the host threads (no sum across rows: any split gives the same bits).
-template <class Body>
-void for_rows(size_t n, Body&& body) {
-  parallel_for(
-      n,
-      [&](size_t begin, size_t end) {
-        for (size_t i = begin; i < end; ++i) body(i);
-      },
-      kRowsPerThread);
 }
 
 // The sum over rows [begin, end) of x_i * y_i per column (two accumulators per column, so the

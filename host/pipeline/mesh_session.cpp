@@ -13,6 +13,7 @@
 
 #include "host/common/enum_names.h"
 #include "host/common/errors.h"
+#include "host/common/memory.h"
 #include "host/common/progress.h"
 #include "host/common/timings.h"
 #include "host/mesh/adjacency.h"
@@ -519,6 +520,7 @@ PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
   try {
     parameterize_parts(prepared, param, proxy, times);
     trace("prepare: parameterized and decimated");
+    release_free_memory();
   } catch (const TopologyError& e) {
     throw TopologyError(mesh_name(asset, loaded) + ": " + e.what());
   } catch (const InputError& e) {

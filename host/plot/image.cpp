@@ -67,8 +67,10 @@ void Image::blend(int x, int y, Color c, double alpha) {
   if (x < 0 || y < 0 || x >= width_ || y >= height_) return;
   alpha = std::clamp(alpha, 0.0, 1.0);
   const std::size_t i = (std::size_t(y) * width_ + x) * 3;
+  // Rounded half up (the value is in [0, 255]): lround's answer but for a value a hair below a
+  // half, inline; lround was most of drawing a million-vertex parameterization (30M calls).
   auto mix = [alpha](std::uint8_t under, std::uint8_t over) {
-    return static_cast<std::uint8_t>(std::lround(under + (over - under) * alpha));
+    return static_cast<std::uint8_t>(under + (over - under) * alpha + 0.5);
   };
   pixels_[i] = mix(pixels_[i], c.r);
   pixels_[i + 1] = mix(pixels_[i + 1], c.g);
