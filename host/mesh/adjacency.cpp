@@ -6,29 +6,41 @@ namespace meshwave {
 
 VertexAdjacency vertex_adjacency(const Mesh& mesh) {
   const std::size_t n = mesh.positions.size();
-  // Every undirected edge once per triangle using it, (lower, higher) in one key.
-  std::vector<uint64_t> edges;
-  edges.reserve(3 * mesh.triangles.size());
+  // Every undirected edge once per triangle using it, as its higher vertex in its lower vertex's
+  // bucket (a counting sort; each bucket then sorted, small): the order of sorting (lower,
+  // higher) pairs, without sorting six entries per triangle as a whole (std::sort was most of
+  // it at a million vertices).
+  std::vector<uint32_t> start(n + 1, 0);
   for (const glm::uvec3& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = t[k], b = t[(k + 1) % 3];
-      edges.push_back((uint64_t(std::min(a, b)) << 32) | std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
+    for (int k = 0; k < 3; ++k) ++start[std::min(t[k], t[(k + 1) % 3]) + 1];
+  for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<uint32_t> higher(start[n]);
+  {
+    std::vector<uint32_t> next(start.begin(), start.end() - 1);
+    for (const glm::uvec3& t : mesh.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = t[k], b = t[(k + 1) % 3];
+        higher[next[std::min(a, b)]++] = std::max(a, b);
+      }
+  }
   VertexAdjacency adjacency;
   adjacency.offsets.assign(n + 1, 0);
   adjacency.on_boundary.assign(n, 0);
   std::vector<uint64_t> unique;
-  unique.reserve(edges.size());
-  for (std::size_t i = 0; i < edges.size();) {
-    std::size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    const uint32_t a = uint32_t(edges[i] >> 32), b = uint32_t(edges[i] & 0xffffffffu);
-    if (j - i == 1) adjacency.on_boundary[a] = adjacency.on_boundary[b] = 1;
-    unique.push_back(edges[i]);
-    ++adjacency.offsets[a + 1];
-    ++adjacency.offsets[b + 1];
-    i = j;
+  unique.reserve(higher.size());
+  for (uint32_t a = 0; a < n; ++a) {
+    const auto first = higher.begin() + start[a], last = higher.begin() + start[a + 1];
+    std::sort(first, last);
+    for (auto i = first; i != last;) {
+      auto j = i;
+      while (j != last && *j == *i) ++j;
+      const uint32_t b = *i;
+      if (j - i == 1) adjacency.on_boundary[a] = adjacency.on_boundary[b] = 1;
+      unique.push_back((uint64_t(a) << 32) | b);
+      ++adjacency.offsets[a + 1];
+      ++adjacency.offsets[b + 1];
+      i = j;
+    }
   }
   for (std::size_t v = 0; v < n; ++v) adjacency.offsets[v + 1] += adjacency.offsets[v];
   adjacency.neighbours.resize(adjacency.offsets[n]);

@@ -400,11 +400,18 @@ void EditSession::compute_vertex_offset(std::span<const double> extended) {
           }
         },
         256);
-    for (std::size_t i = 0; i < count; ++i)
-      for (int k = 0; k < 3; ++k) {
-        per_vertex[mesh_.triangles[first + i][k]].add(corner[3 * i + k]);
-        surface += corner[3 * i + k].s;
-      }
+    // Each thread adds the corners of its own range of vertices, in triangle order.
+    parallel_for(
+        vertices,
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t i = 0; i < count; ++i)
+            for (int k = 0; k < 3; ++k) {
+              const uint32_t v = mesh_.triangles[first + i][k];
+              if (v >= begin && v < end) per_vertex[v].add(corner[3 * i + k]);
+            }
+        },
+        1 << 16);
+    for (std::size_t i = 0; i < 3 * count; ++i) surface += corner[i].s;
   }
   // The vertex's own point value joins with the weight of one grid sample's
   // share of the surface (where the mesh is finer than the grid it leads;
@@ -412,34 +419,40 @@ void EditSession::compute_vertex_offset(std::span<const double> extended) {
   const double sample_share = surface / double((n - 1) * (n - 1));
   if (adjacency_.offsets.empty()) adjacency_ = vertex_adjacency(mesh_);
   vertex_offset_.resize(vertices);
-  for (std::size_t v = 0; v < vertices; ++v) {
-    Moments m = per_vertex[v];
-    m.add(sample_share, glm::dvec2(0.0), value_at(at[v]));
-    // The first row of the inverse of the 3 x 3 normal matrix (a tiny ridge on
-    // the slopes); a star too thin for a plane takes the weighted mean.
-    const double ridge = 1e-9 * m.s;
-    const double A = m.s, B = m.sx, C = m.sy, D = m.sxx + ridge, E = m.sxy, G = m.syy + ridge;
-    const double c0 = D * G - E * E, c1 = -(B * G - C * E), c2 = B * E - C * D;
-    const double det = A * c0 + B * c1 + C * c2;
-    if (!adjacency_.on_boundary[v]) {
-      vertex_offset_[v] = det > 1e-10 * A * D * G ? (c0 * m.r + c1 * m.rx + c2 * m.ry) / det : m.r / m.s;
-      continue;
-    }
-    // A border vertex has half a star: a plane would extrapolate across the
-    // border, so only the slope along its side of the square is fitted (the
-    // mean at a corner).
-    const double lo = double(origin), hi = double(origin + n - 1), tolerance = 1e-6;
-    const bool on_x = std::abs(at[v].x - lo) < tolerance || std::abs(at[v].x - hi) < tolerance;
-    const bool on_y = std::abs(at[v].y - lo) < tolerance || std::abs(at[v].y - hi) < tolerance;
-    if (on_x != on_y) {
-      const double st = on_x ? m.sy : m.sx, stt = (on_x ? m.syy : m.sxx) + ridge;
-      const glm::dvec3 rt = on_x ? m.ry : m.rx;
-      const double det1 = m.s * stt - st * st;
-      vertex_offset_[v] = det1 > 1e-10 * m.s * stt ? (stt * m.r - st * rt) / det1 : m.r / m.s;
-    } else {
-      vertex_offset_[v] = m.r / m.s;
-    }
-  }
+  parallel_for(
+      vertices,
+      [&](std::size_t first_vertex, std::size_t end_vertex) {
+        for (std::size_t v = first_vertex; v < end_vertex; ++v) {
+          Moments m = per_vertex[v];
+          m.add(sample_share, glm::dvec2(0.0), value_at(at[v]));
+          // The first row of the inverse of the 3 x 3 normal matrix (a tiny ridge on
+          // the slopes); a star too thin for a plane takes the weighted mean.
+          const double ridge = 1e-9 * m.s;
+          const double A = m.s, B = m.sx, C = m.sy, D = m.sxx + ridge, E = m.sxy, G = m.syy + ridge;
+          const double c0 = D * G - E * E, c1 = -(B * G - C * E), c2 = B * E - C * D;
+          const double det = A * c0 + B * c1 + C * c2;
+          if (!adjacency_.on_boundary[v]) {
+            vertex_offset_[v] =
+                det > 1e-10 * A * D * G ? (c0 * m.r + c1 * m.rx + c2 * m.ry) / det : m.r / m.s;
+            continue;
+          }
+          // A border vertex has half a star: a plane would extrapolate across the
+          // border, so only the slope along its side of the square is fitted (the
+          // mean at a corner).
+          const double lo = double(origin), hi = double(origin + n - 1), tolerance = 1e-6;
+          const bool on_x = std::abs(at[v].x - lo) < tolerance || std::abs(at[v].x - hi) < tolerance;
+          const bool on_y = std::abs(at[v].y - lo) < tolerance || std::abs(at[v].y - hi) < tolerance;
+          if (on_x != on_y) {
+            const double st = on_x ? m.sy : m.sx, stt = (on_x ? m.syy : m.sxx) + ridge;
+            const glm::dvec3 rt = on_x ? m.ry : m.rx;
+            const double det1 = m.s * stt - st * st;
+            vertex_offset_[v] = det1 > 1e-10 * m.s * stt ? (stt * m.r - st * rt) / det1 : m.r / m.s;
+          } else {
+            vertex_offset_[v] = m.r / m.s;
+          }
+        }
+      },
+      1 << 14);
 }
 
 std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_positions,

@@ -787,11 +787,14 @@ Reduced decimate_tiles(const Mesh& mesh, const param::Parameterization& param,
   std::mutex meter_mutex;
   std::atomic<uint32_t> tiles_done{0};
   std::atomic<bool> refused{false};  // a tile OpenMesh would not build (a pinched vertex): one phase
+  // Each thread takes the next tile left (tiles of a scan differ in work); a tile's result
+  // depends on the tile only, so not on which thread took it.
+  std::atomic<size_t> next_tile{0};
   parallel_for(
-      tiles,
-      [&](size_t begin, size_t end) {
+      std::min<size_t>(tiles, host_threads()),
+      [&](size_t, size_t) {
         std::vector<uint32_t> local(n, UINT32_MAX);
-        for (size_t t = begin; t < end && !refused; ++t) {
+        for (size_t t = next_tile++; t < tiles && !refused; t = next_tile++) {
           TileResult& r = results[t];
           if (faces_of[t].empty()) continue;
           Mesh tile;

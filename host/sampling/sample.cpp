@@ -265,7 +265,9 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
   grid.resolution = options.resolution;
   grid.mode = options.mode;
   grid.backend = backend;
+  trace("sample: validated");
   SurfaceData data = prepare_surface(surface);
+  trace("sample: located and weighed the surface");
   const uint32_t n = options.resolution;
   std::vector<glm::vec2> u;
   std::vector<Location> locations;
@@ -291,6 +293,7 @@ SamplingGrid sample(const SampledSurface& surface, const SamplingOptions& option
     flow.epsilon = options.epsilon;
     StageTimes flow_times;
     const EqualizeResult r = equalize_density(u, locations, data, n, flow, &flow_times);
+    trace("sample: density flow");
     for (std::size_t k = 0; k < r.levels.size(); ++k) {
       const EqualizeLevel& level = r.levels[k];
       LevelReport report;
