@@ -31,7 +31,8 @@ cmake -S . -B build-asan -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=
   -DCMAKE_BUILD_TYPE=Fuzz -DCMAKE_CXX_FLAGS_FUZZ="-O1 -g1" -DCMAKE_C_FLAGS_FUZZ="-O1 -g1" \
   -DMESHWAVE_FUZZ=ON -DMESHWAVE_BUILD_PYTHON=OFF >/dev/null
 default_targets="mesh_adjacency_test io_bad_input_test mesh_cut_test io_asset_test mesh_surface_change_test
-  mesh_topology_test mesh_vertex_rotations_test io_write_test generate_meshes_test param_amg_test param_parameterize_test proxy_build_test
+  mesh_topology_test mesh_vertex_rotations_test io_write_test generate_meshes_test param_amg_test param_parameterize_test
+  param_huge_pages_test proxy_build_test
   sampling_input_test sampling_locate_test sampling_measures_test sampling_equalize_test wavelet_signal_test
   wavelet_transform_test synth_filter_test synth_mask_test synth_synthesize_test fourier_fft_test
   fourier_edit_test gpu_reduce_test gpu_texel_gather_test pipeline_edits_test pipeline_session_test

@@ -101,7 +101,8 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
     if (std::string problem = first_manifold_problem(mesh); !problem.empty())
       throw TopologyError(problem + " (the mesh must be manifold and consistently oriented to be cut)");
   std::vector<MeshPart> parts;
-  if (options.known_disc && options.known_disc(0, mesh)) {
+  const bool whole_known = options.known_disc && options.known_disc(0, mesh);
+  if (whole_known) {
     // Part 0 is the whole mesh (its triangles, in order), a disc: split_parts would return the
     // mesh itself (one part; a welded mesh references every vertex, numbered as split_parts does).
     parts.resize(1);
@@ -141,7 +142,7 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
       CutOptions cut = options.cut;
       cut.manifold_checked = true;  // checked on the whole mesh above, naming its vertex indices
       StageTimes cut_times;
-      if (options.known_disc && options.known_disc(k, p.part.mesh)) {
+      if ((k == 0 && whole_known) || (options.known_disc && options.known_disc(k, p.part.mesh))) {
         Stopwatch disc_watch;
         p.cut.disc = p.part.mesh;
         p.cut.original_of.resize(p.part.mesh.positions.size());

@@ -66,8 +66,11 @@ struct MeshPartsOptions {
   // Says whether part k (its mesh as split_parts made it) is known to be a disc as it is: a
   // prepare cache made from this very input holds its preparation for its own triangles
   // (prepared_for), so prepare found it a disc and did not cut it. cut_parts then takes such
-  // a part as its disc without the edge table and the loop count. Unset: nothing is known.
-  // Changes no result.
+  // a part as its disc without the edge table and the loop count. cut_parts first asks about
+  // part 0 with the whole mesh: true means the whole mesh is that part (every vertex and
+  // triangle, in order; prepared_for's counts and triangle hash say so), and the mesh is not
+  // split. The hook must answer from the mesh it is given, not from k alone. Unset: nothing
+  // is known. Changes no result.
   std::function<bool(std::size_t part, const Mesh& part_mesh)> known_disc;
 };
 
