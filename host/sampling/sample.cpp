@@ -184,20 +184,24 @@ std::vector<double> vertex_density(const std::vector<glm::dvec3>& positions,
       ++incident[t[k]];
     }
   }
-  // Valence from the undirected edges.
-  std::vector<std::vector<uint32_t>> neighbours(positions.size());
+  // Valence from the undirected edges: each vertex's triangle neighbours in one flat array
+  // (two per incident triangle, bucketed by a counting sort), each bucket sorted and counted
+  // without its repeats. A vector per vertex was most of this at a million vertices.
+  std::vector<uint32_t> start(positions.size() + 1, 0);
+  for (std::size_t i = 0; i < positions.size(); ++i) start[i + 1] = start[i] + 2 * incident[i];
+  std::vector<uint32_t> neighbours(start.back()), fill(start.begin(), start.end() - 1);
   for (const glm::uvec3& t : triangles)
     for (int k = 0; k < 3; ++k) {
-      neighbours[t[k]].push_back(t[(k + 1) % 3]);
-      neighbours[t[k]].push_back(t[(k + 2) % 3]);
+      neighbours[fill[t[k]]++] = t[(k + 1) % 3];
+      neighbours[fill[t[k]]++] = t[(k + 2) % 3];
     }
   const double count = double(positions.size());
   for (std::size_t i = 0; i < positions.size(); ++i) {
-    auto& nb = neighbours[i];
-    std::sort(nb.begin(), nb.end());
-    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+    const auto first = neighbours.begin() + start[i], last = neighbours.begin() + start[i + 1];
+    std::sort(first, last);
+    const std::size_t valence = std::size_t(std::unique(first, last) - first);
     const double area = std::max(ring_area[i], 1e-300);
-    density[i] = incident[i] ? (double(nb.size()) + 1.0) / (count * area / std::max(total, 1e-300)) : 0.0;
+    density[i] = incident[i] ? (double(valence) + 1.0) / (count * area / std::max(total, 1e-300)) : 0.0;
   }
   return density;
 }
