@@ -97,7 +97,7 @@ meshwave_module(io DIR gltf_io DEPS meshwave_mesh OpenMeshCore TinyGLTF::TinyGLT
 meshwave_module(generate DEPS meshwave_mesh)
 meshwave_module(param DEPS meshwave_mesh meshwave_plot Eigen3::Eigen meshwave_umfpack)
 meshwave_module(proxy DEPS meshwave_param OpenMeshCore OpenMeshTools)
-meshwave_module(sampling DEPS meshwave_gpu meshwave_plot)
+meshwave_module(sampling DEPS meshwave_mesh meshwave_gpu meshwave_plot)
 meshwave_module(wavelet DEPS meshwave_gpu meshwave_plot)
 meshwave_module(synth DEPS meshwave_gpu nlohmann_json::nlohmann_json)
 find_package(kissfft CONFIG REQUIRED COMPONENTS SHARED)  # Debian ships only the shared float build

@@ -10,7 +10,6 @@
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/common/progress.h"
-#include "host/gpu/context.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/session.h"
 #include "tools/cli.h"
@@ -33,12 +32,7 @@ int run_edit(const Args& args) {
   const ProxyEditSource edit_source = proxy_edit_from(args, "edit");
 
   progress("edit", "reading " + input.string());
-  // The device starts while the asset is read.
-  const std::future<void> gpu_start =
-      options.backend == Backend::gpu ? gpu::Context::warm_up_shared() : std::future<void>();
-  io::LoadOptions load;
-  load.hash_file = args.has("prep");  // the prepare cache's key
-  const io::Asset asset = io::load_asset(input, load);
+  const io::Asset asset = load_session_input(args, input, options.backend);
   const std::vector<const io::LoadedMesh*> meshes = meshes_from(args, asset);
   std::vector<MeshResult> results;
   for (const io::LoadedMesh* loaded : meshes) {

@@ -10,7 +10,6 @@
 #include "host/common/errors.h"
 #include "host/common/files.h"
 #include "host/common/progress.h"
-#include "host/gpu/context.h"
 #include "host/pipeline/session.h"
 #include "tools/cli.h"
 #include "tools/edit_common.h"
@@ -31,12 +30,7 @@ int run_filter(const Args& args) {
   const pipeline::SessionOptions options = session_options_from(args, filter);
 
   progress("filter", "reading " + input.string());
-  // The device starts while the asset is read.
-  const std::future<void> gpu_start =
-      options.backend == Backend::gpu ? gpu::Context::warm_up_shared() : std::future<void>();
-  io::LoadOptions load;
-  load.hash_file = args.has("prep");  // the prepare cache's key
-  const io::Asset asset = io::load_asset(input, load);
+  const io::Asset asset = load_session_input(args, input, options.backend);
   std::vector<MeshResult> results;
   for (const io::LoadedMesh* loaded : meshes_from(args, asset)) {
     auto session = mesh_session_from(args, asset, *loaded, options);

@@ -128,9 +128,7 @@ int run_fourier(const Args& args) {
     throw UsageError("--lift must be a non-zero share of the diagonal in (-1, 1)");
 
   progress("fourier", "reading " + input.string());
-  io::LoadOptions load;
-  load.hash_file = args.has("prep");  // the prepare cache's key
-  const io::Asset asset = io::load_asset(input, load);
+  const io::Asset asset = load_session_input(args, input, options.backend);
   const io::LoadedMesh& loaded = io::select_mesh(asset, mesh_index_from(args));
   auto session = session_from(args, asset, loaded, options);
   pipeline::FourierCompareOptions compare;

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -19,6 +20,7 @@
 #include "host/common/parallel.h"
 #include "host/common/progress.h"
 #include "host/common/timings.h"
+#include "host/gpu/context.h"
 #include "host/mesh/surface_change.h"
 #include "host/pipeline/edits.h"
 #include "host/pipeline/filter_source.h"
@@ -211,6 +213,17 @@ inline pipeline::MeshPartsOptions parts_options_from(const Args& args) {
     throw UsageError("--part must be a part index >= 0");
   parts.only_part = static_cast<int>(part);
   return parts;
+}
+
+// Reads the input of a command that opens a session (edit, filter, fourier): with --prep it
+// hashes the bytes it reads for the prepare cache's key, and on the GPU backend the device
+// starts on another thread meanwhile (waited for before returning; the session needs it next).
+inline io::Asset load_session_input(const Args& args, const std::filesystem::path& input, Backend backend) {
+  const std::future<void> gpu_start =
+      backend == Backend::gpu ? gpu::Context::warm_up_shared() : std::future<void>();
+  io::LoadOptions load;
+  load.hash_file = args.has("prep");
+  return io::load_asset(input, load);
 }
 
 inline std::unique_ptr<pipeline::MeshSession> mesh_session_from(const Args& args, const io::Asset& asset,

@@ -5,19 +5,22 @@
 namespace meshwave {
 
 VertexAdjacency vertex_adjacency(const Mesh& mesh) {
-  const std::size_t n = mesh.positions.size();
+  return vertex_adjacency(mesh.positions.size(), mesh.triangles);
+}
+
+VertexAdjacency vertex_adjacency(std::size_t n, std::span<const glm::uvec3> triangles) {
   // Every undirected edge once per triangle using it, as its higher vertex in its lower vertex's
   // bucket (a counting sort; each bucket then sorted, small): the order of sorting (lower,
   // higher) pairs, without sorting six entries per triangle as a whole (std::sort was most of
   // it at a million vertices).
   std::vector<uint32_t> start(n + 1, 0);
-  for (const glm::uvec3& t : mesh.triangles)
+  for (const glm::uvec3& t : triangles)
     for (int k = 0; k < 3; ++k) ++start[std::min(t[k], t[(k + 1) % 3]) + 1];
   for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
   std::vector<uint32_t> higher(start[n]);
   {
     std::vector<uint32_t> next(start.begin(), start.end() - 1);
-    for (const glm::uvec3& t : mesh.triangles)
+    for (const glm::uvec3& t : triangles)
       for (int k = 0; k < 3; ++k) {
         const uint32_t a = t[k], b = t[(k + 1) % 3];
         higher[next[std::min(a, b)]++] = std::max(a, b);

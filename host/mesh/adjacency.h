@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "host/mesh/mesh.h"
@@ -20,5 +21,7 @@ struct VertexAdjacency {
 };
 
 VertexAdjacency vertex_adjacency(const Mesh& mesh);
+// The same for `vertices` vertices and these triangles (no positions needed).
+VertexAdjacency vertex_adjacency(std::size_t vertices, std::span<const glm::uvec3> triangles);
 
 }  // namespace meshwave

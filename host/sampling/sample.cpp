@@ -12,6 +12,7 @@
 #include "host/common/progress.h"
 #include "host/common/timings.h"
 #include "host/gpu/context.h"
+#include "host/mesh/adjacency.h"
 #include "host/sampling/fold_guard.h"
 #include "host/sampling/relax.h"
 
@@ -184,24 +185,13 @@ std::vector<double> vertex_density(const std::vector<glm::dvec3>& positions,
       ++incident[t[k]];
     }
   }
-  // Valence from the undirected edges: each vertex's triangle neighbours in one flat array
-  // (two per incident triangle, bucketed by a counting sort), each bucket sorted and counted
-  // without its repeats. A vector per vertex was most of this at a million vertices.
-  std::vector<uint32_t> start(positions.size() + 1, 0);
-  for (std::size_t i = 0; i < positions.size(); ++i) start[i + 1] = start[i] + 2 * incident[i];
-  std::vector<uint32_t> neighbours(start.back()), fill(start.begin(), start.end() - 1);
-  for (const glm::uvec3& t : triangles)
-    for (int k = 0; k < 3; ++k) {
-      neighbours[fill[t[k]]++] = t[(k + 1) % 3];
-      neighbours[fill[t[k]]++] = t[(k + 2) % 3];
-    }
+  // Valence: the vertex's neighbours along edges.
+  const VertexAdjacency adjacency = vertex_adjacency(positions.size(), triangles);
   const double count = double(positions.size());
   for (std::size_t i = 0; i < positions.size(); ++i) {
-    const auto first = neighbours.begin() + start[i], last = neighbours.begin() + start[i + 1];
-    std::sort(first, last);
-    const std::size_t valence = std::size_t(std::unique(first, last) - first);
+    const double valence = double(adjacency.offsets[i + 1] - adjacency.offsets[i]);
     const double area = std::max(ring_area[i], 1e-300);
-    density[i] = incident[i] ? (double(valence) + 1.0) / (count * area / std::max(total, 1e-300)) : 0.0;
+    density[i] = incident[i] ? (valence + 1.0) / (count * area / std::max(total, 1e-300)) : 0.0;
   }
   return density;
 }
