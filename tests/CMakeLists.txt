@@ -43,6 +43,8 @@ target_link_libraries(mesh_cut_test PRIVATE meshwave_io)
 target_link_libraries(proxy_shared_data_test PRIVATE meshwave_io)
 target_link_libraries(sampling_equalize_test PRIVATE meshwave_pipeline)
 target_link_libraries(sampling_realdata_test PRIVATE meshwave_pipeline)
+# The stationary transform against the decimated Haar DWT averaged over every shift.
+target_link_libraries(synth_stationary_test PRIVATE meshwave_wavelet)
 
 # The large-block allocator both ways: malloc (the default) and, with
 # MESHWAVE_HUGE_PAGES=1, separately mapped huge-page blocks

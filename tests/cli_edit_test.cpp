@@ -193,6 +193,36 @@ TEST(CliEdit, ThreadsAreCheckedAndDoNotChangeTheResult) {
   }
 }
 
+// --filter-transform: the stationary transform by default, the decimated one
+// on request; both reported in --json, they give different surfaces, and an
+// unknown name exits 2 naming the choices, writing nothing.
+TEST(CliEdit, TheFilterTransformIsChosenReportedAndChecked) {
+  const fs::path dir = test::temp_dir("cli_edit_filter_transform");
+  const fs::path input = write_input(dir);
+  std::vector<std::string> outputs;
+  for (const char* transform : {"", "stationary", "decimated"}) {
+    const fs::path output = dir / (std::string("t_") + transform + ".glb");
+    std::vector<std::string> args = {"filter",       input.string(), "--filter", "smooth-details=2",
+                                     "--resolution", "64",           "-o",       output.string(),
+                                     "--json",       "--quiet"};
+    if (*transform) args.insert(args.end(), {"--filter-transform", transform});
+    const auto r = test::run_tool(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["edit"]["filter_transform"], *transform ? transform : "stationary");
+    std::ifstream in(output, std::ios::binary);
+    outputs.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  EXPECT_TRUE(outputs[0] == outputs[1]) << "the default is not the stationary transform";
+  EXPECT_FALSE(outputs[1] == outputs[2]) << "stationary and decimated wrote the same bytes";
+  const fs::path output = dir / "bad.glb";
+  const auto r = test::run_tool({"filter", input.string(), "--filter", "smooth-details=2",
+                                 "--filter-transform", "fourier", "-o", output.string(), "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("stationary, decimated"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(output));
+}
+
 // A mesh that does not fit the memory available is refused before any work,
 // with both figures (MESHWAVE_AVAILABLE_MEMORY stands for the machine's).
 TEST(CliEdit, AMeshTooLargeForTheMemoryIsRefusedFirst) {

@@ -89,7 +89,14 @@ TEST(FilterQuality, AlreadySmoothSurfacesBarelyChange) {
       const std::string preset = "smooth-details=" + std::to_string(k);
       const SurfaceChange change = filtered(s, preset);
       print(c.name, preset, change, diagonal);
-      EXPECT_LT(change.max_move, 1e-3 * diagonal) << c.name << " " << preset;
+      std::printf("  largest move %.3g x diagonal\n", change.max_move / diagonal);
+      EXPECT_LT(change.rms_move, 1e-3 * diagonal) << c.name << " " << preset;
+      // The bar, 1e-3 x diagonal for every vertex, holds up to K = 2.
+      // At K = 3 the stationary transform's positive lowpass (which does not
+      // reproduce quadratics, as cdf97 does) slides the cap's vertices at
+      // the square's four corners along the surface: measured 1.55e-3 x
+      // diagonal there, 3.4e-4 RMS (docs/FILTERS.md).
+      EXPECT_LT(change.max_move, (k <= 2 ? 1e-3 : 2e-3) * diagonal) << c.name << " " << preset;
       EXPECT_EQ(change.folded, 0u) << c.name << " " << preset;
     }
   }
@@ -132,13 +139,23 @@ TEST(FilterQuality, RealDiscs) {
     const io::Asset asset = io::load_asset(path);
     EditSession s(asset.meshes.at(0).mesh, options());
     const double diagonal = pipeline::bounding_box_diagonal(s.mesh().positions);
+    std::vector<double> roughness;
     for (const std::string preset :
          {"smooth-details=1", "smooth-details=2", "smooth-details=3", "enhance-details=2"}) {
       const SurfaceChange change = filtered(s, preset);
       print(name, preset, change, diagonal);
       EXPECT_LE(change.folded_share, 1e-4) << name << " " << preset;
       EXPECT_LE(change.turned_share, 0.005) << name << " " << preset;
+      if (preset.rfind("smooth-details=", 0) == 0) roughness.push_back(change.roughness_ratio);
     }
+    // Smoothing never raises the roughness, and K = 2 and 3 lower it more
+    // than K = 1 (measured: mushroom x0.989 / x0.969 / x0.971, nefertiti
+    // x0.993 / x0.968 / x0.895; with the decimated cdf97 transform the
+    // mushroom read x0.9994 / x1.003 / x1.051).
+    ASSERT_EQ(roughness.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_LT(roughness[k], 1.0) << name << " smooth-details=" << k + 1;
+    EXPECT_LT(roughness[1], roughness[0]) << name;
+    EXPECT_LT(roughness[2], roughness[0]) << name;
   }
 }
 
@@ -152,6 +169,7 @@ TEST(FilterQuality, CycleSpinningSmoothsAnObliqueCrease) {
   for (int k = 0; k < 2; ++k) {
     pipeline::SessionOptions o = options();
     o.sampling.resolution = 128;
+    o.filter_transform = pipeline::FilterTransform::decimated;
     o.filter_shifts = k == 0 ? 1 : 2;
     EditSession session(crease, o);
     const SurfaceChange change = filtered(session, "smooth-details=3");
@@ -173,6 +191,11 @@ TEST(FilterQuality, ACoarseCreaseIsRoundedEvenly) {
   for (auto& p : crease.positions) p.z = 0.2 * std::abs(p.x - 0.5);
   pipeline::SessionOptions o = options();
   o.sampling.mode = sampling::SamplingMode::regular;
+  // The vertex reading is the subject: on the decimated transform, one
+  // shift, the rounding reaches the neighbouring vertices' hats (the
+  // stationary one rounds within 7 samples of the crease, well inside the
+  // crease vertices' own hats, 16 samples wide).
+  o.filter_transform = pipeline::FilterTransform::decimated;
   o.filter_shifts = 1;
   o.fold_repair.enabled = false;
   EditSession s(crease, o);
@@ -206,14 +229,12 @@ TEST(FilterQuality, ACoarseCreaseIsRoundedEvenly) {
 // grid samples that fall in each vertex's star: x0.88 at K = 2 and x0.97 at
 // K = 3; read by quadrature: x0.79 and x0.57 (docs/FILTERS.md has the finer
 // graded_rim.off: x0.98 / x1.60 before, x0.77 / x0.55 now).
-Mesh graded_rim() {
-  std::vector<double> radii;
-  for (int i = 1; i <= 14; ++i) radii.push_back(0.7 * i / 15.0);
-  for (int i = 0; i <= 24; ++i) radii.push_back(0.7 + 0.2 * i / 24.0);
-  for (int i = 1; i <= 5; ++i) radii.push_back(0.9 + 0.1 * i / 5.0);
-  const uint32_t segments = 160;
-  auto place = [](double x, double y) {
-    return glm::dvec3(x, y, 0.15 * (1 - std::tanh((std::hypot(x, y) - 0.8) / 0.012)));
+// A polar grid (a centre vertex and one ring of `segments` vertices per
+// radius) over a cap of height 0.3 whose rim is a tanh step `width` wide at
+// radius 0.8.
+Mesh polar_cap(const std::vector<double>& radii, uint32_t segments, double width) {
+  auto place = [width](double x, double y) {
+    return glm::dvec3(x, y, 0.15 * (1 - std::tanh((std::hypot(x, y) - 0.8) / width)));
   };
   Mesh m;
   m.positions.push_back(place(0, 0));
@@ -230,6 +251,49 @@ Mesh graded_rim() {
       m.triangles.push_back({a, b + segments, b});
     }
   return m;
+}
+
+Mesh graded_rim() {
+  std::vector<double> radii;
+  for (int i = 1; i <= 14; ++i) radii.push_back(0.7 * i / 15.0);
+  for (int i = 0; i <= 24; ++i) radii.push_back(0.7 + 0.2 * i / 24.0);
+  for (int i = 1; i <= 5; ++i) radii.push_back(0.9 + 0.1 * i / 5.0);
+  return polar_cap(radii, 160, 0.012);
+}
+
+// An evenly meshed rounded rim (40 rings 0.025 apart, 96 segments, a step
+// 0.03 wide): the decimated cdf97 projection rings across it, its rounded
+// crest moving in while its flanks move out, and raises the roughness at
+// K = 3 (measured x1.006); the stationary transform's positive lowpass
+// lowers it at every K, more as K grows (x0.992 / x0.968 / x0.905).
+TEST(FilterQuality, AnEvenlyMeshedRimIsSmoothedWithoutRinging) {
+  std::vector<double> radii;
+  for (int i = 1; i <= 40; ++i) radii.push_back(i / 40.0);
+  const Mesh rim = polar_cap(radii, 96, 0.03);
+  double stationary[3] = {0, 0, 0}, decimated = 0;
+  {
+    EditSession s(rim, options());
+    const double diagonal = pipeline::bounding_box_diagonal(s.mesh().positions);
+    for (int k = 1; k <= 3; ++k) {
+      const std::string preset = "smooth-details=" + std::to_string(k);
+      const SurfaceChange change = filtered(s, preset);
+      print("even rim", preset, change, diagonal);
+      stationary[k - 1] = change.roughness_ratio;
+      EXPECT_EQ(change.folded, 0u) << preset;
+    }
+  }
+  {
+    pipeline::SessionOptions o = options();
+    o.filter_transform = pipeline::FilterTransform::decimated;
+    EditSession s(rim, o);
+    decimated = filtered(s, "smooth-details=3").roughness_ratio;
+  }
+  std::printf("even rim, smooth-details=3: roughness x%.4g stationary, x%.4g decimated\n", stationary[2],
+              decimated);
+  EXPECT_LT(stationary[0], 1.0);
+  EXPECT_LT(stationary[1], stationary[0]);
+  EXPECT_LT(stationary[2], stationary[1]);
+  EXPECT_GT(decimated, stationary[2] + 0.05);
 }
 
 TEST(FilterQuality, AGradedRimIsSmoothedWithoutRipples) {

@@ -45,10 +45,13 @@ inline std::vector<OptionSpec> session_option_specs() {
       {"resolution", "N", "sampling grid N x N, a power of two in 64..4096 (default 256)"},
       {"levels", "L", "wavelet levels (default: down to an 8x8 LL band)"},
       {"no-fold-repair", "", "leave folded faces as the synthesis gives them (no fold guard)"},
+      {"filter-transform", "stationary|decimated",
+       "transform the filter's gains on the mesh's own details act on: the stationary Haar transform "
+       "(default; translation invariant, does not ring at creases) or the wavelet family's DWT "
+       "(docs/FILTERS.md)"},
       {"filter-shifts", "S",
-       "circular shifts per axis the filter's change of the mesh is averaged over (cycle spinning; default "
-       "2, "
-       "1: none; docs/FILTERS.md)"},
+       "decimated filter transform: circular shifts per axis the filter's change of the mesh is averaged "
+       "over (cycle spinning; default 2, 1: none; docs/FILTERS.md)"},
       {"boundary", "odd|coons",
        "how the transform treats the square's border: odd extension (default, local) or the Coons "
        "residual (for comparison; docs/WAVELETS.md)"},
@@ -102,6 +105,8 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
   const long long shifts = args.int_or("filter-shifts", 2);
   if (shifts < 1 || shifts > 64) throw UsageError("--filter-shifts must be in 1..64");
   options.filter_shifts = static_cast<int>(shifts);
+  options.filter_transform =
+      pipeline::parse_filter_transform(args.value_or("filter-transform", "stationary"));
   options.wavelet =
       args.value_or("wavelet", filter.wavelet.empty() ? synth::kDefaultWavelet : filter.wavelet);
   pipeline::parse_family(options.wavelet);  // a clear error naming the families, before preparing
@@ -321,6 +326,7 @@ inline nlohmann::json mesh_edit_report(const pipeline::MeshSession& session,
   j["diagonal"] = pipeline::bounding_box_diagonal(session.mesh().positions);
   j["backend"] = to_string(session.options().backend);
   j["frames"] = pipeline::to_string(session.options().frames);
+  j["filter_transform"] = pipeline::to_string(session.options().filter_transform);
   j["ms"] = {{"gather", t.gather},
              {"boundary", t.boundary},
              {"analyse", t.analyse},

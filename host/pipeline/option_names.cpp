@@ -51,6 +51,10 @@ EditFrames parse_edit_frames(std::string_view name) {
   return parse_choice<EditFrames>("frames", name, kEditFramesNames);
 }
 
+FilterTransform parse_filter_transform(std::string_view name) {
+  return parse_choice<FilterTransform>("filter transform", name, kFilterTransformNames);
+}
+
 DetailTransform parse_detail_transform(std::string_view name) {
   return parse_choice<DetailTransform>("detail transform", name, kDetailTransformNames);
 }

@@ -31,6 +31,8 @@ wavelet::Family parse_family(std::string_view name);
 wavelet::Mode parse_mode(std::string_view name);
 // "world" | "local" (EditOptions' frames of the details).
 EditFrames parse_edit_frames(std::string_view name);
+// "stationary" | "decimated" (SessionOptions' filter transform).
+FilterTransform parse_filter_transform(std::string_view name);
 // "wavelet" | "fourier".
 DetailTransform parse_detail_transform(std::string_view name);
 // "normal" | "local" | "world".

@@ -19,6 +19,7 @@
 #include "host/pipeline/option_names.h"
 #include "host/pipeline/prepare_cache.h"
 #include "host/sampling/locate.h"
+#include "host/synth/stationary.h"
 #include "host/wavelet/dwt_gpu.h"
 
 namespace meshwave::pipeline {
@@ -60,6 +61,10 @@ struct EditSession::GpuState {
 
 const char* to_string(EditFrames frames) {
   return name_of<EditFrames>(kEditFramesNames, frames);
+}
+
+const char* to_string(FilterTransform transform) {
+  return name_of<FilterTransform>(kFilterTransformNames, transform);
 }
 
 struct EditSession::CpuState {
@@ -238,6 +243,14 @@ void EditSession::compute_offset() {
     const synth::SynthesisPlan& plan = slot_plan(slot);
     if (!synth::changes_original(plan)) {
       std::fill(out.begin(), out.end(), 0.0);
+      return;
+    }
+    // The stationary transform: the base slot (and its coefficient-domain
+    // regions) on the periodic extension; a region in another family keeps
+    // that family's DWT.
+    if (slot == 0 && options_.filter_transform == FilterTransform::stationary &&
+        !extended_original_.empty()) {
+      synth::stationary_change_cpu(out, extended_original_, plan);
       return;
     }
     const Spectra& s = spectra(plan.wavelet);

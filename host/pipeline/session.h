@@ -70,6 +70,17 @@ inline constexpr EnumName<EditFrames> kEditFramesNames[] = {{EditFrames::world, 
                                                             {EditFrames::local, "local"}};
 const char* to_string(EditFrames frames);  // its name in kEditFramesNames (option_names.h parses them)
 
+// The transform a filter's gains on the mesh's own spectrum (g_M) act on
+// (step 6; docs/FILTERS.md "A lowpass that does not ring").
+enum class FilterTransform {
+  stationary,  // the stationary Haar transform (host/synth/stationary.h): translation invariant, a
+               // positive lowpass that does not ring at creases
+  decimated,   // the DWT of the base wavelet family, averaged over filter_shifts^2 circular shifts
+};
+inline constexpr EnumName<FilterTransform> kFilterTransformNames[] = {
+    {FilterTransform::stationary, "stationary"}, {FilterTransform::decimated, "decimated"}};
+const char* to_string(FilterTransform transform);  // its name in kFilterTransformNames
+
 struct SessionOptions {
   param::ParameterizeOptions param{};            // step 1 (when the session parameterizes itself)
   proxy::Options proxy{};                        // step 2 (when the session builds the proxy itself)
@@ -82,9 +93,15 @@ struct SessionOptions {
   Backend backend = Backend::gpu;         // where sampling, transforms and synthesis run
   FoldRepairOptions fold_repair{};        // step 7: the fold guard on the vertex displacements
   EditFrames frames = EditFrames::world;  // steps 6-7: details in xyz or in the proxy's local frames
-  // Step 6: circular shifts per axis over which the filter's change of M
-  // itself is averaged (cycle spinning; 1: none). Costs shifts^2 transforms
-  // per filter, once.
+  // Step 6: the transform the filter's change of M itself (g_M) is computed
+  // on, once per filter. Stationary needs the odd extension (the default
+  // boundary); with the Coons residual the change is decimated. Region
+  // wavelets other than the base family are always decimated. Edits (g_D)
+  // always use the base family's DWT.
+  FilterTransform filter_transform = FilterTransform::stationary;
+  // Step 6, decimated filter transform: circular shifts per axis over which
+  // the filter's change of M is averaged (cycle spinning; 1: none). Costs
+  // shifts^2 transforms per filter, once.
   int filter_shifts = 2;
   // Step 4: a grid kept from an earlier relaxation (the prepare cache); used
   // instead of relaxing when its key is grid_key(sampling, backend).

@@ -1,0 +1,135 @@
+#include "host/synth/stationary.h"
+
+#include <algorithm>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "host/common/errors.h"
+#include "host/common/parallel.h"
+
+namespace meshwave::synth {
+
+void stationary_change_cpu(std::span<double> out, std::span<const double> signal, const SynthesisPlan& plan) {
+  const SpectrumLayout& layout = plan.layout;
+  const std::size_t side = layout.resolution, plane = side * side, levels = layout.levels;
+  if (layout.column_stride != 1 || layout.row_stride != side || layout.channel_stride != plane)
+    throw InputError("stationary transform: the layout must be planar (" + std::to_string(side) + " x " +
+                     std::to_string(side) + " x 3)");
+  if (levels < 1 || (std::size_t(1) << (levels - 1)) >= side)
+    throw InputError("stationary transform: " + std::to_string(levels) + " levels for a side of " +
+                     std::to_string(side));
+  if (out.size() != kChannelCount * plane || signal.size() != kChannelCount * plane)
+    throw InputError("stationary transform: expected " + std::to_string(kChannelCount * plane) +
+                     " values, got " + std::to_string(signal.size()) + " in and " +
+                     std::to_string(out.size()) + " out");
+  const uint32_t regions = plan.region_count();
+  const BandGains& base = plan.tables[0];
+  std::fill(out.begin(), out.end(), 0.0);
+  std::vector<double> coarse(signal.begin(), signal.end()), along_x(out.size()), along_y(out.size()),
+      both(out.size());
+  // Rows of all three channels at once: row r of channel c is index c * side + r.
+  const std::size_t rows = kChannelCount * side;
+  for (std::size_t level = 1; level <= levels; ++level) {
+    const std::size_t step = std::size_t(1) << (level - 1);
+    // h_x and h_y of c_{l-1}, then c_l = k *y h_x.
+    parallel_for(
+        rows,
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t row_index = begin; row_index < end; ++row_index) {
+            const std::size_t c = row_index / side, r = row_index % side;
+            const double* here = coarse.data() + c * plane + r * side;
+            const double* up = coarse.data() + c * plane + ((r + side - step) % side) * side;
+            const double* down = coarse.data() + c * plane + ((r + step) % side) * side;
+            double* x_out = along_x.data() + c * plane + r * side;
+            double* y_out = along_y.data() + c * plane + r * side;
+            for (std::size_t col = 0; col < side; ++col) {
+              const std::size_t left = (col + side - step) % side, right = (col + step) % side;
+              x_out[col] = 0.25 * (here[left] + here[right]) + 0.5 * here[col];
+              y_out[col] = 0.25 * (up[col] + down[col]) + 0.5 * here[col];
+            }
+          }
+        },
+        16);
+    parallel_for(
+        rows,
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t row_index = begin; row_index < end; ++row_index) {
+            const std::size_t c = row_index / side, r = row_index % side;
+            const double* here = along_x.data() + c * plane + r * side;
+            const double* up = along_x.data() + c * plane + ((r + side - step) % side) * side;
+            const double* down = along_x.data() + c * plane + ((r + step) % side) * side;
+            double* b = both.data() + c * plane + r * side;
+            for (std::size_t col = 0; col < side; ++col)
+              b[col] = 0.25 * (up[col] + down[col]) + 0.5 * here[col];
+          }
+        },
+        16);
+    // The bands and their gains (less one), per sample.
+    const uint32_t l = static_cast<uint32_t>(level);
+    const std::size_t band_side = side >> level;
+    parallel_for(
+        rows,
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t row_index = begin; row_index < end; ++row_index) {
+            const uint32_t c = static_cast<uint32_t>(row_index / side);
+            const std::size_t r = row_index % side;
+            const double g_base[3] = {double(base.original[BandGains::index(l, Subband::HL, c)]),
+                                      double(base.original[BandGains::index(l, Subband::LH, c)]),
+                                      double(base.original[BandGains::index(l, Subband::HH, c)])};
+            const std::size_t offset = std::size_t(c) * plane + r * side;
+            for (std::size_t col = 0; col < side; ++col) {
+              double g[3] = {g_base[0], g_base[1], g_base[2]};
+              if (regions > 0) {
+                const std::size_t cell =
+                    mask_pyramid_offset(layout.resolution, l) + (r >> level) * band_side + (col >> level);
+                for (uint32_t k = 0; k < regions; ++k) {
+                  const double weight = plan.mask_pyramids[k * plan.pyramid_size + cell];
+                  if (weight == 0.0) continue;
+                  const std::vector<float>& region = plan.tables[k + 1].original;
+                  g[0] += weight * (double(region[BandGains::index(l, Subband::HL, c)]) - g[0]);
+                  g[1] += weight * (double(region[BandGains::index(l, Subband::LH, c)]) - g[1]);
+                  g[2] += weight * (double(region[BandGains::index(l, Subband::HH, c)]) - g[2]);
+                }
+              }
+              const std::size_t i = offset + col;
+              const double hl = along_y[i] - both[i], lh = along_x[i] - both[i];
+              const double hh = coarse[i] - along_x[i] - along_y[i] + both[i];
+              out[i] += (g[0] - 1.0) * hl + (g[1] - 1.0) * lh + (g[2] - 1.0) * hh;
+            }
+          }
+        },
+        16);
+    std::swap(coarse, both);
+  }
+  // The coarsest lowpass c_L, with the LL gain (and its regions' at level L).
+  const uint32_t last = static_cast<uint32_t>(levels);
+  const std::size_t band_side = side >> levels;
+  parallel_for(
+      rows,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t row_index = begin; row_index < end; ++row_index) {
+          const uint32_t c = static_cast<uint32_t>(row_index / side);
+          const std::size_t r = row_index % side;
+          const double g_base = base.original[BandGains::index(last, Subband::LL, c)];
+          for (std::size_t col = 0; col < side; ++col) {
+            double g = g_base;
+            if (regions > 0) {
+              const std::size_t cell =
+                  mask_pyramid_offset(layout.resolution, last) + (r >> levels) * band_side + (col >> levels);
+              for (uint32_t k = 0; k < regions; ++k) {
+                const double weight = plan.mask_pyramids[k * plan.pyramid_size + cell];
+                if (weight != 0.0)
+                  g += weight *
+                       (double(plan.tables[k + 1].original[BandGains::index(last, Subband::LL, c)]) - g);
+              }
+            }
+            const std::size_t i = std::size_t(c) * plane + r * side + col;
+            if (g != 1.0) out[i] += (g - 1.0) * coarse[i];
+          }
+        }
+      },
+      16);
+}
+
+}  // namespace meshwave::synth
