@@ -15,6 +15,9 @@
   graded_rim.off     a mushroom-like cap: a flat top, a rim rounded over 3 %
                      of the radius and a flat skirt, with 40 of its 70 rings
                      packed at the rim (locally refined toward a crease).
+  even_rim.off       the same kind of cap meshed evenly: 40 rings 0.025 apart,
+                     96 segments, the rim's step 0.03 wide.
+  soft_rim.off       another: 60 rings, 120 segments, a step 0.05 wide.
 
 usage: make_test_surfaces.py DIR
 """
@@ -110,9 +113,13 @@ def main():
             z += 0.01 * math.exp(-d * d / (2 * (1 / 160) ** 2))
         return (s, t, z)
 
-    def cap(x, y):
-        r = math.hypot(x, y)
-        return (x, y, 0.15 * (1 - math.tanh((r - 0.8) / 0.012)))
+    def rim_cap(width):
+        def place(x, y):
+            r = math.hypot(x, y)
+            return (x, y, 0.15 * (1 - math.tanh((r - 0.8) / width)))
+        return place
+
+    cap = rim_cap(0.012)
 
     rim = [0.7 + 0.2 * (i + 1) / 40 for i in range(40)]
     radii = [0.7 * (i + 1) / 20 for i in range(19)] + rim + [0.9 + 0.1 * (i + 1) / 11 for i in range(11)]
@@ -122,6 +129,8 @@ def main():
     write_off(os.path.join(out, "wrinkled_sheet.off"), *grid(161, wrinkled))
     write_off(os.path.join(out, "graded_rim.off"), *polar(radii, 200, cap, 0.0))
     write_off(os.path.join(out, "rippled_saddle.off"), *grid(193, saddle))
+    write_off(os.path.join(out, "even_rim.off"), *polar([(i + 1) / 40 for i in range(40)], 96, rim_cap(0.03)))
+    write_off(os.path.join(out, "soft_rim.off"), *polar([(i + 1) / 60 for i in range(60)], 120, rim_cap(0.05)))
 
 
 if __name__ == "__main__":

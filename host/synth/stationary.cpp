@@ -26,27 +26,22 @@ void stationary_change_cpu(std::span<double> out, std::span<const double> signal
   const uint32_t regions = plan.region_count();
   const BandGains& base = plan.tables[0];
   std::fill(out.begin(), out.end(), 0.0);
-  std::vector<double> coarse(signal.begin(), signal.end()), along_x(out.size()), along_y(out.size()),
-      both(out.size());
+  std::vector<double> coarse(signal.begin(), signal.end()), along_x(out.size()), both(out.size());
   // Rows of all three channels at once: row r of channel c is index c * side + r.
   const std::size_t rows = kChannelCount * side;
   for (std::size_t level = 1; level <= levels; ++level) {
     const std::size_t step = std::size_t(1) << (level - 1);
-    // h_x and h_y of c_{l-1}, then c_l = k *y h_x.
+    // h_x of c_{l-1}, then c_l = k *y h_x (h_y is formed where the bands are).
     parallel_for(
         rows,
         [&](std::size_t begin, std::size_t end) {
           for (std::size_t row_index = begin; row_index < end; ++row_index) {
             const std::size_t c = row_index / side, r = row_index % side;
             const double* here = coarse.data() + c * plane + r * side;
-            const double* up = coarse.data() + c * plane + ((r + side - step) % side) * side;
-            const double* down = coarse.data() + c * plane + ((r + step) % side) * side;
             double* x_out = along_x.data() + c * plane + r * side;
-            double* y_out = along_y.data() + c * plane + r * side;
             for (std::size_t col = 0; col < side; ++col) {
               const std::size_t left = (col + side - step) % side, right = (col + step) % side;
               x_out[col] = 0.25 * (here[left] + here[right]) + 0.5 * here[col];
-              y_out[col] = 0.25 * (up[col] + down[col]) + 0.5 * here[col];
             }
           }
         },
@@ -78,6 +73,8 @@ void stationary_change_cpu(std::span<double> out, std::span<const double> signal
                                       double(base.original[BandGains::index(l, Subband::LH, c)]),
                                       double(base.original[BandGains::index(l, Subband::HH, c)])};
             const std::size_t offset = std::size_t(c) * plane + r * side;
+            const double* up = coarse.data() + std::size_t(c) * plane + ((r + side - step) % side) * side;
+            const double* down = coarse.data() + std::size_t(c) * plane + ((r + step) % side) * side;
             for (std::size_t col = 0; col < side; ++col) {
               double g[3] = {g_base[0], g_base[1], g_base[2]};
               if (regions > 0) {
@@ -93,8 +90,9 @@ void stationary_change_cpu(std::span<double> out, std::span<const double> signal
                 }
               }
               const std::size_t i = offset + col;
-              const double hl = along_y[i] - both[i], lh = along_x[i] - both[i];
-              const double hh = coarse[i] - along_x[i] - along_y[i] + both[i];
+              const double along_y = 0.25 * (up[col] + down[col]) + 0.5 * coarse[i];
+              const double hl = along_y - both[i], lh = along_x[i] - both[i];
+              const double hh = coarse[i] - along_x[i] - along_y + both[i];
               out[i] += (g[0] - 1.0) * hl + (g[1] - 1.0) * lh + (g[2] - 1.0) * hh;
             }
           }
