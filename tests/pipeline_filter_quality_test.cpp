@@ -94,8 +94,8 @@ TEST(FilterQuality, AlreadySmoothSurfacesBarelyChange) {
       // The bar, 1e-3 x diagonal for every vertex, holds up to K = 2.
       // At K = 3 the stationary transform's positive lowpass (which does not
       // reproduce quadratics, as cdf97 does) slides the cap's vertices at
-      // the square's four corners along the surface: measured 1.55e-3 x
-      // diagonal there, 3.4e-4 RMS (docs/FILTERS.md).
+      // the square's four corners along the surface: measured 1.66e-3 x
+      // diagonal there, 3.9e-4 RMS (docs/FILTERS.md).
       EXPECT_LT(change.max_move, (k <= 2 ? 1e-3 : 2e-3) * diagonal) << c.name << " " << preset;
       EXPECT_EQ(change.folded, 0u) << c.name << " " << preset;
     }

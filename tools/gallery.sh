@@ -121,11 +121,13 @@ section_transfer() {
 }
 if has_command transfer; then section_transfer || FAILED+=(transfer); fi
 
-# What the filters do to a surface (docs/FILTERS.md): the input, today's build
-# with the former border treatment and no fold guard, and the default.
+# What the filters do to a surface (docs/FILTERS.md): the input, the filter on
+# the decimated transform (the default before 2026-12-25: cdf97, cycle
+# spinning) and the default (the stationary Haar transform).
 section_filters() {
   local spec name path filter view
   for spec in "filter_mannequin-devil|$DATA/mannequin-devil.off|smooth-details=2|30,20" \
+              "filter_mushroom|$DATA/mushroom.off|smooth-details=3|30,10" \
               "filter_sheencloth|$DATA/SheenCloth/SheenCloth.gltf|smooth-details=3|30,35" \
               "filter_half_cylinder|$WORK/surfaces/half_cylinder.off|smooth-details=3|200,30"; do
     IFS='|' read -r name path filter view <<<"$spec"
@@ -134,11 +136,11 @@ section_filters() {
     fi
     echo "gallery.sh: meshwave filter ($name)" >&2
     "$MESHWAVE" filter "$path" --filter "$filter" -o "$WORK/$name-default.glb" --quiet >/dev/null 2>&1 || return 1
-    "$MESHWAVE" filter "$path" --filter "$filter" --boundary coons --no-fold-repair -o "$WORK/$name-coons.glb" \
+    "$MESHWAVE" filter "$path" --filter "$filter" --filter-transform decimated -o "$WORK/$name-decimated.glb" \
       --quiet >/dev/null 2>&1 || return 1
-    run "$name.png" "\`meshwave filter $(shown_command "$path") --filter $filter\`: the input, with \`--boundary coons --no-fold-repair\` (middle), and the default (right)" -- \
-      render "$path" --compare "$WORK/$name-coons.glb" --compare "$WORK/$name-default.glb" --label input \
-      --label "coons, no guard" --label default -o "$OUT/$name.png" --size 1500x520 --view "$view" \
+    run "$name.png" "\`meshwave filter $(shown_command "$path") --filter $filter\`: the input, with \`--filter-transform decimated\` (middle), and the default, the stationary transform (right)" -- \
+      render "$path" --compare "$WORK/$name-decimated.glb" --compare "$WORK/$name-default.glb" --label input \
+      --label "decimated cdf97" --label "stationary (default)" -o "$OUT/$name.png" --size 1500x520 --view "$view" \
       --shading flat || return 1
   done
 }
