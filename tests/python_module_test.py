@@ -198,6 +198,23 @@ class CliComparison(Fixture):
     def test_filter_gpu_matches_cli(self):
         self.check_filter("enhance-details=2", 64, "regular", "gpu")
 
+    def test_filter_transform_matches_cli(self):
+        # filter_transform="decimated" is `--filter-transform decimated`, and
+        # differs from the default (the stationary transform).
+        out = self.path("cli_decimated.glb")
+        code, _, err = run_tool("filter", self.disc, "--filter", "smooth-details=2", "--resolution", "64",
+                                "--backend", "cpu", "--filter-transform", "decimated", "-o", out)
+        self.assertEqual(code, 0, err)
+        decimated = meshwave.EditSession(meshwave.load(self.disc), resolution=64, backend="cpu",
+                                         filter_transform="decimated").filter("smooth-details=2")
+        self.assertClose(decimated, meshwave.load(out).positions(0), "filter_transform=decimated")
+        stationary = meshwave.EditSession(meshwave.load(self.disc), resolution=64,
+                                          backend="cpu").filter("smooth-details=2")
+        self.assertGreater(float(np.abs(stationary - decimated).max()), 100 * TOLERANCE * diagonal(self.vertices))
+        with self.assertRaises(meshwave.UsageError) as raised:
+            meshwave.EditSession(self.vertices, self.triangles, resolution=64, filter_transform="fourier")
+        self.assertIn("stationary, decimated", str(raised.exception))
+
     def test_edit_matches_cli(self):
         session = meshwave.EditSession(meshwave.load(self.disc), resolution=128, backend="cpu")
         proxy = session.proxy_positions()

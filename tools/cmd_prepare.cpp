@@ -3,6 +3,7 @@
 // steps 1-2 of the pipeline, parameterization and proxy, written to DIR for later stages.
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <nlohmann/json.hpp>
 
 #include "gltf_io/asset.h"
@@ -84,6 +85,14 @@ int run_prepare(const Args& args) {
   nlohmann::json mesh_reports = nlohmann::json::array(), files = nlohmann::json::array();
   nlohmann::json order_meshes = nlohmann::json::array();
   std::vector<std::pair<int, const pipeline::PreparedMesh*>> cache_entries;
+  // The parameterization pictures are drawn and written on a thread of their
+  // own while the proxy vertex order and the cache are written (each of the
+  // two takes about 0.2 s at 1M vertices, one core each).
+  struct PictureJob {
+    std::filesystem::path path;
+    const pipeline::PreparedPart* part;
+  };
+  std::vector<PictureJob> picture_jobs;
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const io::LoadedMesh& loaded = *meshes[m];
     const pipeline::PreparedMesh& prep = prepared[m];
@@ -119,11 +128,8 @@ int run_prepare(const Args& args) {
       const std::string picture = one && prep.parts.size() == 1
                                       ? "param.png"
                                       : "param" + suffix + "_part" + std::to_string(k) + ".png";
-      const plot::Image image = proxy::draw_parameterization(p.param.uv, p.cut.disc.triangles, &p.proxy);
-      trace("prepare: drew the parameterization");
-      image.write_png(dir / picture);
+      picture_jobs.push_back({dir / picture, &p});
       files.push_back((dir / picture).string());
-      trace("prepare: wrote its picture");
     }
     nlohmann::json report;
     report["mesh"] = loaded.index;
@@ -146,11 +152,19 @@ int run_prepare(const Args& args) {
   } else {
     order["meshes"] = order_meshes;
   }
+  std::future<void> pictures = std::async(std::launch::async, [&picture_jobs] {
+    for (const PictureJob& job : picture_jobs) {
+      const pipeline::PreparedPart& p = *job.part;
+      proxy::draw_parameterization(p.param.uv, p.cut.disc.triangles, &p.proxy).write_png(job.path);
+    }
+  });
   write_file_atomic(dir / "proxy_vertices.json", order.dump() + "\n");
   pipeline::write_mesh_preparations(dir / kPrepareCacheFile,
                                     pipeline::prepare_cache_key(asset, param_options, proxy_options, parts),
                                     cache_entries);
   trace("prepare: wrote the cache");
+  pictures.get();  // rethrows a failed picture's error
+  trace("prepare: drew and wrote the parameterization pictures");
 
   nlohmann::json out;
   out["input"] = input.string();

@@ -207,6 +207,7 @@ pipeline::SessionOptions session_options(const EditSessionOptions& o) {
                      " is out of range (a vertex count >= 4, or 0 for 1% of the vertices)");
   options.proxy.target_vertices = static_cast<std::uint32_t>(o.proxy_vertices);
   options.frames = pipeline::parse_edit_frames(o.frames);
+  options.filter_transform = pipeline::parse_filter_transform(o.filter_transform);
   return options;
 }
 

@@ -96,6 +96,11 @@ struct EditSessionOptions {
   // or "local" (turned with the proxy's local frames: a rigid motion of the
   // proxy moves the mesh rigidly; docs/FILTERS.md "Frames").
   std::string frames = "world";
+  // The transform a filter's gains on the mesh's own details act on:
+  // "stationary" (the stationary Haar transform, which does not ring at
+  // creases) or "decimated" (the wavelet family's DWT with cycle spinning;
+  // docs/FILTERS.md "A lowpass that does not ring").
+  std::string filter_transform = "stationary";
 };
 
 // The prepared pipeline of one mesh (host/pipeline/mesh_session.h: closed and
