@@ -118,6 +118,34 @@ TEST(MeshCut, PartsAreSplitAndMappedBack) {
       ASSERT_EQ(part.mesh.positions[v], all.positions[part.vertex_of[v]]);
 }
 
+// The whole mesh's edge table kept from the manifold check (what the prepare
+// step does for a mesh that is its own only part) gives the same cut as the
+// part's own; a one-part mesh is its own part, index for index, and a mesh
+// with a vertex no triangle uses is not.
+TEST(MeshCut, AKeptEdgeTableGivesTheSameCut) {
+  for (const Kind& kind : kinds()) {
+    const std::vector<MeshPart> parts = split_parts(kind.mesh);
+    ASSERT_EQ(parts.size(), 1u) << kind.name;
+    EXPECT_EQ(parts[0].mesh.triangles, kind.mesh.triangles) << kind.name;
+    EXPECT_EQ(parts[0].mesh.positions, kind.mesh.positions) << kind.name;
+    for (uint32_t v = 0; v < parts[0].vertex_of.size(); ++v) ASSERT_EQ(parts[0].vertex_of[v], v) << kind.name;
+    const MeshEdgeTable table = mesh_edge_table(kind.mesh);
+    EXPECT_EQ(first_manifold_problem(kind.mesh, table), "") << kind.name;
+    CutOptions options;
+    options.manifold_checked = true;
+    const DiscCut own = cut_to_disc(kind.mesh, options), kept = cut_to_disc(kind.mesh, table, options);
+    EXPECT_EQ(kept.disc.positions, own.disc.positions) << kind.name;
+    EXPECT_EQ(kept.disc.triangles, own.disc.triangles) << kind.name;
+    EXPECT_EQ(kept.original_of, own.original_of) << kind.name;
+    EXPECT_EQ(kept.seam_edges, own.seam_edges) << kind.name;
+  }
+  Mesh unused = generate::bumpy_disc(6, 12, 4, 3);
+  unused.positions.push_back(glm::dvec3(9.0));
+  const std::vector<MeshPart> parts = split_parts(unused);
+  ASSERT_EQ(parts.size(), 1u);
+  EXPECT_EQ(parts[0].mesh.positions.size(), unused.positions.size() - 1);
+}
+
 TEST(MeshCut, NonManifoldInputNamesTheFirstOffender) {
   // Three triangles on one edge (0, 1).
   Mesh fin;

@@ -21,18 +21,8 @@ namespace {
 
 constexpr uint32_t kNone = 0xffffffffu;
 
-// The undirected edges of a mesh with their (at most two, when manifold) faces.
-struct Edge {
-  uint32_t a = 0, b = 0;              // a < b
-  uint32_t face[2] = {kNone, kNone};  // faces in order of appearance
-  uint32_t count = 0;                 // triangles using the edge
-  bool forward[2] = {false, false};   // face k traverses a -> b
-};
-
-struct EdgeTable {
-  std::vector<Edge> edges;
-  std::vector<uint32_t> face_edges;  // 3 per face: edge of face corner k -> k+1
-};
+using Edge = MeshEdge;
+using EdgeTable = MeshEdgeTable;
 
 // Half-edges bucketed by their lower vertex (a counting sort), then each bucket sorted by
 // (upper vertex, half-edge index): the order of sorting (a, b, half-edge) pairs, so the
@@ -311,6 +301,13 @@ std::vector<MeshPart> split_parts(const Mesh& mesh) {
   }
   std::vector<char> referenced(n, 0);
   for (const glm::uvec3& t : mesh.triangles) referenced[t.x] = referenced[t.y] = referenced[t.z] = 1;
+  if (parts.size() == 1 && std::find(referenced.begin(), referenced.end(), 0) == referenced.end()) {
+    // One part with every vertex: the mesh itself, index for index.
+    parts[0].mesh = mesh;
+    parts[0].vertex_of.resize(n);
+    std::iota(parts[0].vertex_of.begin(), parts[0].vertex_of.end(), 0u);
+    return parts;
+  }
   std::vector<uint32_t> local(n, kNone);
   for (uint32_t v = 0; v < n; ++v) {
     if (!referenced[v]) continue;
@@ -332,14 +329,38 @@ std::string first_manifold_problem(const Mesh& mesh) {
   return manifold_problem(mesh, edge_table(mesh));
 }
 
+MeshEdgeTable mesh_edge_table(const Mesh& mesh) {
+  check_indices(mesh);
+  return edge_table(mesh);
+}
+
+std::string first_manifold_problem(const Mesh& mesh, const MeshEdgeTable& table) {
+  return manifold_problem(mesh, table);
+}
+
 DiscCut cut_to_disc(const Mesh& part, const CutOptions& options, StageTimes* times) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::size_t n = part.positions.size(), nf = part.triangles.size();
-  if (nf == 0) throw TopologyError("cut_to_disc: the part has no triangles");
+  if (part.triangles.empty()) throw TopologyError("cut_to_disc: the part has no triangles");
   if (!options.manifold_checked) check_indices(part);
+  const auto start = std::chrono::steady_clock::now();
   const EdgeTable table = edge_table(part);
   if (!options.manifold_checked)
     if (std::string problem = manifold_problem(part, table); !problem.empty()) throw TopologyError(problem);
+  StageTimes table_time;
+  add_time(&table_time, "cut",
+           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  DiscCut cut = cut_to_disc(part, table, options, times);
+  add_time(times, "cut", table_time.ms("cut"));
+  return cut;
+}
+
+DiscCut cut_to_disc(const Mesh& part, const MeshEdgeTable& table, const CutOptions& options,
+                    StageTimes* times) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t n = part.positions.size(), nf = part.triangles.size();
+  if (nf == 0) throw TopologyError("cut_to_disc: the part has no triangles");
+  if (table.face_edges.size() != 3 * nf)
+    throw Error("cut_to_disc: the edge table has " + std::to_string(table.face_edges.size()) +
+                " half-edges for " + std::to_string(nf) + " triangles");
   const std::vector<Edge>& edges = table.edges;
 
   std::vector<char> referenced(n, 0);

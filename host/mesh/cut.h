@@ -80,15 +80,42 @@ struct DiscCut {
   double seam_length = 0.0;        // total 3D length of the seam edges
 };
 
+// An undirected edge of a mesh with its (at most two, when manifold) faces.
+struct MeshEdge {
+  uint32_t a = 0, b = 0;                          // a < b
+  uint32_t face[2] = {0xffffffffu, 0xffffffffu};  // faces in order of appearance
+  uint32_t count = 0;                             // triangles using the edge
+  bool forward[2] = {false, false};               // face k traverses a -> b
+};
+
+// The edges of a mesh in the order of (lower vertex, upper vertex), and the
+// edge of each face corner k -> k + 1. The manifold check and the cut read it;
+// a caller that checks the whole mesh keeps it for the cut of a mesh that is
+// its own only part (split_parts: index for index).
+struct MeshEdgeTable {
+  std::vector<MeshEdge> edges;
+  std::vector<uint32_t> face_edges;  // 3 per face
+};
+
+// The table of `mesh` (a counting sort of its half-edges by lower vertex).
+// Throws InputError on a vertex index out of range.
+MeshEdgeTable mesh_edge_table(const Mesh& mesh);
+
 // Cuts one connected, manifold, orientable part into a disc. Throws
 // TopologyError when it is not one connected part, or names the first
 // non-manifold edge or vertex, or the first edge whose two triangles disagree
 // in orientation. With `times`, adds its wall time to stage "cut".
 DiscCut cut_to_disc(const Mesh& part, const CutOptions& options = {}, StageTimes* times = nullptr);
+// The same on the part's edge table built before (mesh_edge_table(part),
+// checked by first_manifold_problem): the manifold check is not repeated.
+DiscCut cut_to_disc(const Mesh& part, const MeshEdgeTable& table, const CutOptions& options,
+                    StageTimes* times = nullptr);
 
 // The first problem that stops a mesh being cut (non-manifold edge or vertex,
 // inconsistent orientation), as one line naming the vertex indices; empty when
 // there is none.
 std::string first_manifold_problem(const Mesh& mesh);
+// The same on the mesh's edge table (mesh_edge_table).
+std::string first_manifold_problem(const Mesh& mesh, const MeshEdgeTable& table);
 
 }  // namespace meshwave

@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <unordered_map>
 
@@ -97,9 +98,14 @@ std::string part_stage(std::size_t part, std::string_view stage) {
 PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOptions& options,
                        StageTimes* times) {
   PreparedMesh prepared;
-  if (!options.manifold_known)
-    if (std::string problem = first_manifold_problem(mesh); !problem.empty())
+  // The whole mesh's edge table, built for the manifold check and kept for the
+  // cut when the mesh is its own only part.
+  std::optional<MeshEdgeTable> edges;
+  if (!options.manifold_known) {
+    edges = mesh_edge_table(mesh);
+    if (std::string problem = first_manifold_problem(mesh, *edges); !problem.empty())
       throw TopologyError(problem + " (the mesh must be manifold and consistently oriented to be cut)");
+  }
   std::vector<MeshPart> parts;
   const bool whole_known = options.known_disc && options.known_disc(0, mesh);
   if (whole_known) {
@@ -151,7 +157,10 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
         p.cut.boundary_loops = 1;
         add_time(&cut_times, "cut", disc_watch.ms());
       } else {
-        p.cut = cut_to_disc(p.part.mesh, cut, &cut_times);
+        // One part with every vertex referenced: the mesh itself, index for index.
+        const bool whole = parts.size() == 1 && p.part.mesh.positions.size() == mesh.positions.size();
+        p.cut = edges && whole ? cut_to_disc(p.part.mesh, *edges, cut, &cut_times)
+                               : cut_to_disc(p.part.mesh, cut, &cut_times);
       }
       add_time(times, part_stage(k, "cut"), cut_times.ms("cut"));
       p.topology.genus = p.cut.genus;
