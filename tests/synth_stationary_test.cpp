@@ -20,6 +20,7 @@
 #include "host/common/errors.h"
 #include "host/common/parallel.h"
 #include "host/synth/filter.h"
+#include "host/synth/region_mask.h"
 #include "host/synth/stationary.h"
 #include "host/synth/synthesize.h"
 #include "host/wavelet/dwt.h"
@@ -220,6 +221,34 @@ TEST(StationaryChange, SmoothingAValleyDoesNotRing) {
       lowest_cdf = std::min(lowest_cdf, back[2 * plane + x]);
   std::printf("decimated cdf97: lowest change near the valley %.3g\n", lowest_cdf);
   EXPECT_LT(lowest_cdf, -1e-3);
+}
+
+// A coefficient-domain region: each sample takes its level's mask pyramid
+// block's weight. With the left half of the square masked (blocks aligned, so
+// every level's weights are exactly 1 or 0), the left half is the region's
+// gains' change and the right half the base gains', sample for sample.
+TEST(StationaryChange, ARegionTakesItsGainsWhereItsMaskIs) {
+  const uint32_t side = 64, levels = 4;
+  const std::vector<double> signal = random_planar(side, test::seed(19));
+  const BandGains base = random_gains(levels, test::seed(23)), region = random_gains(levels, test::seed(29));
+  synth::SynthesisPlan plan = plan_for(base, side);
+  std::vector<float> mask(std::size_t(side) * side, 0.0f);
+  for (uint32_t r = 0; r < side; ++r)
+    for (uint32_t c = 0; c < side / 2; ++c) mask[std::size_t(r) * side + c] = 1.0f;
+  plan.tables.push_back(region);
+  plan.pyramid_size = synth::mask_pyramid_size(side, levels);
+  plan.mask_pyramids = synth::mask_pyramid(mask, side, levels);
+  ASSERT_EQ(plan.region_count(), 1u);
+  std::vector<double> blended(signal.size()), with_base(signal.size()), with_region(signal.size());
+  synth::stationary_change_cpu(blended, signal, plan);
+  synth::stationary_change_cpu(with_base, signal, plan_for(base, side));
+  synth::stationary_change_cpu(with_region, signal, plan_for(region, side));
+  std::vector<double> expected(signal.size());
+  for (std::size_t i = 0; i < signal.size(); ++i)
+    expected[i] = (i % side) < side / 2 ? with_region[i] : with_base[i];
+  const test::Comparison cmp = test::compare(expected, blended, 1e-15);
+  EXPECT_TRUE(cmp.ok()) << cmp.describe();
+  EXPECT_FALSE(with_base == with_region);  // the two gain tables do differ
 }
 
 TEST(StationaryChange, DoesNotDependOnTheThreadCount) {

@@ -9,6 +9,23 @@
 #include "host/common/parallel.h"
 
 namespace meshwave::synth {
+namespace {
+
+// g_M of (level, band, channel) at mask pyramid cell `cell` of that level:
+// the base table's, then each coefficient-domain region's blended in with its
+// mask weight, as synthesize_spectrum_cpu does.
+double blended_gain(const SynthesisPlan& plan, uint32_t level, Subband band, uint32_t channel,
+                    std::size_t cell) {
+  const std::size_t e = BandGains::index(level, band, channel);
+  double g = plan.tables[0].original[e];
+  for (uint32_t k = 0; k < plan.region_count(); ++k) {
+    const double weight = plan.mask_pyramids[k * plan.pyramid_size + cell];
+    if (weight != 0.0) g += weight * (double(plan.tables[k + 1].original[e]) - g);
+  }
+  return g;
+}
+
+}  // namespace
 
 void stationary_change_cpu(std::span<double> out, std::span<const double> signal, const SynthesisPlan& plan) {
   const SpectrumLayout& layout = plan.layout;
@@ -75,19 +92,14 @@ void stationary_change_cpu(std::span<double> out, std::span<const double> signal
             const std::size_t offset = std::size_t(c) * plane + r * side;
             const double* up = coarse.data() + std::size_t(c) * plane + ((r + side - step) % side) * side;
             const double* down = coarse.data() + std::size_t(c) * plane + ((r + step) % side) * side;
+            const std::size_t cells = mask_pyramid_offset(layout.resolution, l) + (r >> level) * band_side;
             for (std::size_t col = 0; col < side; ++col) {
               double g[3] = {g_base[0], g_base[1], g_base[2]};
               if (regions > 0) {
-                const std::size_t cell =
-                    mask_pyramid_offset(layout.resolution, l) + (r >> level) * band_side + (col >> level);
-                for (uint32_t k = 0; k < regions; ++k) {
-                  const double weight = plan.mask_pyramids[k * plan.pyramid_size + cell];
-                  if (weight == 0.0) continue;
-                  const std::vector<float>& region = plan.tables[k + 1].original;
-                  g[0] += weight * (double(region[BandGains::index(l, Subband::HL, c)]) - g[0]);
-                  g[1] += weight * (double(region[BandGains::index(l, Subband::LH, c)]) - g[1]);
-                  g[2] += weight * (double(region[BandGains::index(l, Subband::HH, c)]) - g[2]);
-                }
+                const std::size_t cell = cells + (col >> level);
+                g[0] = blended_gain(plan, l, Subband::HL, c, cell);
+                g[1] = blended_gain(plan, l, Subband::LH, c, cell);
+                g[2] = blended_gain(plan, l, Subband::HH, c, cell);
               }
               const std::size_t i = offset + col;
               const double along_y = 0.25 * (up[col] + down[col]) + 0.5 * coarse[i];
@@ -110,18 +122,10 @@ void stationary_change_cpu(std::span<double> out, std::span<const double> signal
           const uint32_t c = static_cast<uint32_t>(row_index / side);
           const std::size_t r = row_index % side;
           const double g_base = base.original[BandGains::index(last, Subband::LL, c)];
+          const std::size_t cells = mask_pyramid_offset(layout.resolution, last) + (r >> levels) * band_side;
           for (std::size_t col = 0; col < side; ++col) {
-            double g = g_base;
-            if (regions > 0) {
-              const std::size_t cell =
-                  mask_pyramid_offset(layout.resolution, last) + (r >> levels) * band_side + (col >> levels);
-              for (uint32_t k = 0; k < regions; ++k) {
-                const double weight = plan.mask_pyramids[k * plan.pyramid_size + cell];
-                if (weight != 0.0)
-                  g += weight *
-                       (double(plan.tables[k + 1].original[BandGains::index(last, Subband::LL, c)]) - g);
-              }
-            }
+            const double g =
+                regions > 0 ? blended_gain(plan, last, Subband::LL, c, cells + (col >> levels)) : g_base;
             const std::size_t i = std::size_t(c) * plane + r * side + col;
             if (g != 1.0) out[i] += (g - 1.0) * coarse[i];
           }
