@@ -221,6 +221,18 @@ TEST(CliEdit, TheFilterTransformIsChosenReportedAndChecked) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("stationary, decimated"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(output));
+  // The Coons residual has no odd extension: its filters are decimated, and say so.
+  const fs::path coons = dir / "coons.glb";
+  const auto c = test::run_tool({"filter", input.string(), "--filter", "smooth-details=2", "--resolution",
+                                 "64", "--boundary", "coons", "-o", coons.string(), "--json", "--quiet"});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_EQ(nlohmann::json::parse(c.out)["edit"]["filter_transform"], "decimated");
+  const auto refused =
+      test::run_tool({"filter", input.string(), "--filter", "smooth-details=2", "--boundary", "coons",
+                      "--filter-transform", "stationary", "-o", output.string(), "--quiet"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("--boundary odd"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(output));
 }
 
 // A mesh that does not fit the memory available is refused before any work,

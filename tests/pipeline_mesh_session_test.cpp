@@ -14,6 +14,7 @@
 #include "gltf_io/asset.h"
 #include "host/common/errors.h"
 #include "host/generate/generate.h"
+#include "host/mesh/cut.h"
 #include "host/mesh/surface_change.h"
 #include "host/mesh/topology.h"
 #include "host/pipeline/mesh_session.h"
@@ -97,6 +98,27 @@ SeamFigures seam_figures(const MeshSession& session, std::span<const glm::dvec3>
   f.away_max = off.empty() ? 0 : *std::max_element(off.begin(), off.end());
   f.seam_p90 = p90(on), f.away_p90 = p90(off);
   return f;
+}
+
+// cut_parts cuts a mesh that is its own only part with the manifold check's
+// edge table, and a mesh with a vertex no triangle uses (renumbered by
+// split_parts) with the part's own: both give the cut of the part alone.
+TEST(MeshParts, TheKeptEdgeTableCutsOnlyAMeshThatIsItsOwnPart) {
+  const Mesh sphere = generate::uv_sphere(16, 24, 5, 3);
+  Mesh with_unused = sphere;
+  with_unused.positions.insert(with_unused.positions.begin(), glm::dvec3(9.0));  // vertex 0, used by none
+  for (auto& t : with_unused.triangles) t += glm::uvec3(1);
+  const DiscCut alone = cut_to_disc(sphere);
+  for (const Mesh* mesh : {&sphere, static_cast<const Mesh*>(&with_unused)}) {
+    const pipeline::PreparedMesh prepared = pipeline::cut_parts(*mesh, 64, {});
+    ASSERT_EQ(prepared.parts.size(), 1u);
+    const DiscCut& cut = prepared.parts[0].cut;
+    EXPECT_TRUE(cut.was_cut);
+    EXPECT_EQ(cut.disc.triangles, alone.disc.triangles);
+    EXPECT_EQ(cut.disc.positions, alone.disc.positions);
+    EXPECT_EQ(cut.original_of, alone.original_of);
+    EXPECT_EQ(cut.seam_edges, alone.seam_edges);
+  }
 }
 
 class MeshSessionTest : public test::GpuTest {};

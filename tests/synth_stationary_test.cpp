@@ -197,7 +197,8 @@ TEST(StationaryChange, SmoothingAValleyDoesNotRing) {
       if (distance(x, valley) <= reach && distance(x, peak) > reach) lowest_near = std::min(lowest_near, dz);
       if (distance(x, valley) > reach && distance(x, peak) > reach)
         largest_beyond = std::max(largest_beyond, std::abs(dz));
-      EXPECT_EQ(change[y * side + x], 0.0);  // x and y channels are zero: nothing moves there
+      EXPECT_EQ(change[y * side + x], 0.0);  // the x and y channels are zero: nothing moves there
+      EXPECT_EQ(change[plane + y * side + x], 0.0);
     }
   std::printf("stationary: lowest change near the valley %.3g, largest beyond the reach %.3g\n", lowest_near,
               largest_beyond);

@@ -105,8 +105,12 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
   const long long shifts = args.int_or("filter-shifts", 2);
   if (shifts < 1 || shifts > 64) throw UsageError("--filter-shifts must be in 1..64");
   options.filter_shifts = static_cast<int>(shifts);
+  // The stationary transform reads the odd extension; with the Coons residual the change is decimated.
+  const bool odd = options.boundary == wavelet::BoundaryHandling::odd_extension;
   options.filter_transform =
-      pipeline::parse_filter_transform(args.value_or("filter-transform", "stationary"));
+      pipeline::parse_filter_transform(args.value_or("filter-transform", odd ? "stationary" : "decimated"));
+  if (!odd && options.filter_transform == pipeline::FilterTransform::stationary)
+    throw UsageError("--filter-transform stationary needs the odd extension (--boundary odd)");
   options.wavelet =
       args.value_or("wavelet", filter.wavelet.empty() ? synth::kDefaultWavelet : filter.wavelet);
   pipeline::parse_family(options.wavelet);  // a clear error naming the families, before preparing

@@ -361,6 +361,15 @@ DiscCut cut_to_disc(const Mesh& part, const MeshEdgeTable& table, const CutOptio
   if (table.face_edges.size() != 3 * nf)
     throw Error("cut_to_disc: the edge table has " + std::to_string(table.face_edges.size()) +
                 " half-edges for " + std::to_string(nf) + " triangles");
+#ifndef NDEBUG
+  // The table is the part's own: each corner's edge joins that corner's two vertices.
+  for (std::size_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const MeshEdge& e = table.edges[table.face_edges[3 * f + k]];
+      const uint32_t a = part.triangles[f][k], b = part.triangles[f][(k + 1) % 3];
+      assert(e.a == std::min(a, b) && e.b == std::max(a, b));
+    }
+#endif
   const std::vector<Edge>& edges = table.edges;
 
   std::vector<char> referenced(n, 0);

@@ -98,7 +98,8 @@ struct MeshEdgeTable {
 };
 
 // The table of `mesh` (a counting sort of its half-edges by lower vertex).
-// Throws InputError on a vertex index out of range.
+// Throws InputError on a vertex index out of range or a triangle that repeats
+// a vertex.
 MeshEdgeTable mesh_edge_table(const Mesh& mesh);
 
 // Cuts one connected, manifold, orientable part into a disc. Throws
@@ -107,7 +108,8 @@ MeshEdgeTable mesh_edge_table(const Mesh& mesh);
 // in orientation. With `times`, adds its wall time to stage "cut".
 DiscCut cut_to_disc(const Mesh& part, const CutOptions& options = {}, StageTimes* times = nullptr);
 // The same on the part's edge table built before (mesh_edge_table(part),
-// checked by first_manifold_problem): the manifold check is not repeated.
+// checked by first_manifold_problem): the manifold check is not repeated. The
+// table must be this part's own (a debug build asserts it corner by corner).
 DiscCut cut_to_disc(const Mesh& part, const MeshEdgeTable& table, const CutOptions& options,
                     StageTimes* times = nullptr);
 

@@ -120,6 +120,9 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
   } else {
     parts = split_parts(mesh);
   }
+  // The kept table serves only a mesh that is its own only part (every vertex, index for index).
+  const bool whole = parts.size() == 1 && parts[0].mesh.positions.size() == mesh.positions.size();
+  if (!whole) edges.reset();
   if (parts.empty()) throw InputError("the mesh has no triangles");
   if (options.only_part >= int(parts.size()))
     throw InputError("--part " + std::to_string(options.only_part) + ": the mesh has " +
@@ -157,10 +160,9 @@ PreparedMesh cut_parts(const Mesh& mesh, uint32_t resolution, const MeshPartsOpt
         p.cut.boundary_loops = 1;
         add_time(&cut_times, "cut", disc_watch.ms());
       } else {
-        // One part with every vertex referenced: the mesh itself, index for index.
-        const bool whole = parts.size() == 1 && p.part.mesh.positions.size() == mesh.positions.size();
-        p.cut = edges && whole ? cut_to_disc(p.part.mesh, *edges, cut, &cut_times)
-                               : cut_to_disc(p.part.mesh, cut, &cut_times);
+        p.cut = edges ? cut_to_disc(p.part.mesh, *edges, cut, &cut_times)
+                      : cut_to_disc(p.part.mesh, cut, &cut_times);
+        edges.reset();
       }
       add_time(times, part_stage(k, "cut"), cut_times.ms("cut"));
       p.topology.genus = p.cut.genus;
@@ -289,6 +291,8 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
       options_(options),
       parts_options_(parts_options),
       prepare_times_(std::move(prepare_times)) {
+  if (options_.boundary != wavelet::BoundaryHandling::odd_extension)
+    options_.filter_transform = FilterTransform::decimated;  // as each part's EditSession takes it
   const std::size_t parts = prepared_.parts.size();
   sessions_.resize(parts);
   part_proxy_to_welded_.resize(parts);

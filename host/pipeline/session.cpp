@@ -116,6 +116,8 @@ wavelet::SignalTransformOptions EditSession::transform_options(const std::string
 
 void EditSession::prepare() {
   Stopwatch total;
+  if (options_.boundary != wavelet::BoundaryHandling::odd_extension)
+    options_.filter_transform = FilterTransform::decimated;  // the stationary path reads the odd extension
   edit_backend_ = options_.backend;
   base_wavelet_ = options_.wavelet.empty() ? std::string(synth::kDefaultWavelet) : options_.wavelet;
   transform_options(base_wavelet_);  // reject an unknown family before the long work
@@ -238,7 +240,8 @@ void EditSession::compute_offset() {
     extended_original_.resize(count);
     wavelet::odd_extension_cpu(extended_original_, patch, wavelet::to_planar(grid_.positions), n);
   }
-  std::vector<double> change(count), slot_offset(count), offset(count);
+  // change: the decimated path's coefficients; slot_offset: a separate region's result.
+  std::vector<double> change, slot_offset, offset(count);
   auto slot_change = [&](std::size_t slot, std::vector<double>& out) {
     const synth::SynthesisPlan& plan = slot_plan(slot);
     if (!synth::changes_original(plan)) {
@@ -255,6 +258,7 @@ void EditSession::compute_offset() {
     }
     const Spectra& s = spectra(plan.wavelet);
     const synth::SynthesisPlan change_plan = synth::original_change_plan(plan);
+    change.resize(count);
     const int coarsest = coarsest_changed_level(plan);
     const int shifts = filter_shift_count(plan, coarsest);
     const std::vector<double>& f = s.original.coefficients;  // DWT of the unshifted extension
@@ -298,6 +302,7 @@ void EditSession::compute_offset() {
     for (double& v : out) v *= scale;
   };
   slot_change(0, offset);
+  if (!plan_.separate.empty()) slot_offset.resize(count);
   for (std::size_t k = 0; k < plan_.separate.size(); ++k) {
     slot_change(k + 1, slot_offset);
     synth::blend_signals_cpu<double>(offset, offset, slot_offset, plan_.separate[k].sample_mask,

@@ -95,7 +95,8 @@ struct SessionOptions {
   EditFrames frames = EditFrames::world;  // steps 6-7: details in xyz or in the proxy's local frames
   // Step 6: the transform the filter's change of M itself (g_M) is computed
   // on, once per filter. Stationary needs the odd extension (the default
-  // boundary); with the Coons residual the change is decimated. Region
+  // boundary); with the Coons residual the session takes decimated (and its
+  // options() say so). Region
   // wavelets other than the base family are always decimated. Edits (g_D)
   // always use the base family's DWT.
   FilterTransform filter_transform = FilterTransform::stationary;

@@ -29,6 +29,7 @@ double blended_gain(const SynthesisPlan& plan, uint32_t level, Subband band, uin
 
 void stationary_change_cpu(std::span<double> out, std::span<const double> signal, const SynthesisPlan& plan) {
   const SpectrumLayout& layout = plan.layout;
+  layout.validate();
   const std::size_t side = layout.resolution, plane = side * side, levels = layout.levels;
   if (layout.column_stride != 1 || layout.row_stride != side || layout.channel_stride != plane)
     throw InputError("stationary transform: the layout must be planar (" + std::to_string(side) + " x " +
@@ -40,10 +41,19 @@ void stationary_change_cpu(std::span<double> out, std::span<const double> signal
     throw InputError("stationary transform: expected " + std::to_string(kChannelCount * plane) +
                      " values, got " + std::to_string(signal.size()) + " in and " +
                      std::to_string(out.size()) + " out");
+  if (plan.tables.empty()) throw InputError("stationary transform: the plan has no gain table");
+  for (const BandGains& table : plan.tables)
+    if (table.original.size() < BandGains::size(uint32_t(levels)))
+      throw InputError("stationary transform: a gain table covers fewer than " + std::to_string(levels) +
+                       " levels");
   const uint32_t regions = plan.region_count();
+  if (regions > 0 && (plan.pyramid_size < mask_pyramid_size(layout.resolution, layout.levels) ||
+                      plan.mask_pyramids.size() < std::size_t(regions) * plan.pyramid_size))
+    throw InputError("stationary transform: the plan's region masks do not cover the layout");
   const BandGains& base = plan.tables[0];
-  std::fill(out.begin(), out.end(), 0.0);
+  // The signal is copied before `out` is written, so the two may be the same span.
   std::vector<double> coarse(signal.begin(), signal.end()), along_x(out.size()), both(out.size());
+  std::fill(out.begin(), out.end(), 0.0);
   // Rows of all three channels at once: row r of channel c is index c * side + r.
   const std::size_t rows = kChannelCount * side;
   for (std::size_t level = 1; level <= levels; ++level) {

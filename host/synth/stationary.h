@@ -41,8 +41,9 @@ namespace meshwave::synth {
 // level l that holds the sample (row >> l, column >> l), as the decimated
 // synthesis does (host/synth/region_mask.h); the plan's deformation gains
 // and separate syntheses are not used. Runs on the host threads; the result
-// does not depend on their number. Throws InputError on a non-planar layout
-// or wrong sizes.
+// does not depend on their number. `out` may alias `signal`. Throws
+// InputError on an invalid or non-planar layout, wrong sizes, or gain tables
+// and masks that do not cover the layout's levels.
 void stationary_change_cpu(std::span<double> out, std::span<const double> signal, const SynthesisPlan& plan);
 
 }  // namespace meshwave::synth
