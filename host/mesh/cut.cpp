@@ -345,11 +345,10 @@ DiscCut cut_to_disc(const Mesh& part, const CutOptions& options, StageTimes* tim
   const EdgeTable table = edge_table(part);
   if (!options.manifold_checked)
     if (std::string problem = manifold_problem(part, table); !problem.empty()) throw TopologyError(problem);
-  StageTimes table_time;
-  add_time(&table_time, "cut",
-           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  const double table_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   DiscCut cut = cut_to_disc(part, table, options, times);
-  add_time(times, "cut", table_time.ms("cut"));
+  add_time(times, "cut", table_ms);
   return cut;
 }
 

@@ -291,8 +291,7 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
       options_(options),
       parts_options_(parts_options),
       prepare_times_(std::move(prepare_times)) {
-  if (options_.boundary != wavelet::BoundaryHandling::odd_extension)
-    options_.filter_transform = FilterTransform::decimated;  // as each part's EditSession takes it
+  options_.filter_transform = usable_filter_transform(options_);  // as each part's EditSession takes it
   const std::size_t parts = prepared_.parts.size();
   sessions_.resize(parts);
   part_proxy_to_welded_.resize(parts);

@@ -116,8 +116,7 @@ wavelet::SignalTransformOptions EditSession::transform_options(const std::string
 
 void EditSession::prepare() {
   Stopwatch total;
-  if (options_.boundary != wavelet::BoundaryHandling::odd_extension)
-    options_.filter_transform = FilterTransform::decimated;  // the stationary path reads the odd extension
+  options_.filter_transform = usable_filter_transform(options_);
   edit_backend_ = options_.backend;
   base_wavelet_ = options_.wavelet.empty() ? std::string(synth::kDefaultWavelet) : options_.wavelet;
   transform_options(base_wavelet_);  // reject an unknown family before the long work

@@ -109,6 +109,13 @@ struct SessionOptions {
   std::shared_ptr<const sampling::GridSamples> grid;
 };
 
+// The filter transform a session with `options` uses: decimated where the
+// boundary is not the odd extension (the stationary path reads it).
+inline FilterTransform usable_filter_transform(const SessionOptions& options) {
+  return options.boundary == wavelet::BoundaryHandling::odd_extension ? options.filter_transform
+                                                                      : FilterTransform::decimated;
+}
+
 // Milliseconds of the last edit, per stage. GPU backend: the stages' kernel
 // times from GPU timestamps, `host` the rest of the wall time; CPU backend:
 // host wall time per stage.

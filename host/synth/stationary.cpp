@@ -55,93 +55,70 @@ void stationary_change_cpu(std::span<double> out, std::span<const double> signal
   std::vector<double> coarse(signal.begin(), signal.end()), along_x(out.size()), both(out.size());
   std::fill(out.begin(), out.end(), 0.0);
   // Rows of all three channels at once: row r of channel c is index c * side + r.
-  const std::size_t rows = kChannelCount * side;
+  auto for_each_row = [&](auto&& body) {
+    parallel_for(
+        kChannelCount * side,
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t row_index = begin; row_index < end; ++row_index)
+            body(static_cast<uint32_t>(row_index / side), row_index % side);
+        },
+        16);
+  };
   for (std::size_t level = 1; level <= levels; ++level) {
     const std::size_t step = std::size_t(1) << (level - 1);
+    const auto up_row = [&](const std::vector<double>& a, uint32_t c, std::size_t r) {
+      return a.data() + c * plane + ((r + side - step) % side) * side;
+    };
+    const auto down_row = [&](const std::vector<double>& a, uint32_t c, std::size_t r) {
+      return a.data() + c * plane + ((r + step) % side) * side;
+    };
     // h_x of c_{l-1}, then c_l = k *y h_x (h_y is formed where the bands are).
-    parallel_for(
-        rows,
-        [&](std::size_t begin, std::size_t end) {
-          for (std::size_t row_index = begin; row_index < end; ++row_index) {
-            const std::size_t c = row_index / side, r = row_index % side;
-            const double* here = coarse.data() + c * plane + r * side;
-            double* x_out = along_x.data() + c * plane + r * side;
-            for (std::size_t col = 0; col < side; ++col) {
-              const std::size_t left = (col + side - step) % side, right = (col + step) % side;
-              x_out[col] = 0.25 * (here[left] + here[right]) + 0.5 * here[col];
-            }
-          }
-        },
-        16);
-    parallel_for(
-        rows,
-        [&](std::size_t begin, std::size_t end) {
-          for (std::size_t row_index = begin; row_index < end; ++row_index) {
-            const std::size_t c = row_index / side, r = row_index % side;
-            const double* here = along_x.data() + c * plane + r * side;
-            const double* up = along_x.data() + c * plane + ((r + side - step) % side) * side;
-            const double* down = along_x.data() + c * plane + ((r + step) % side) * side;
-            double* b = both.data() + c * plane + r * side;
-            for (std::size_t col = 0; col < side; ++col)
-              b[col] = 0.25 * (up[col] + down[col]) + 0.5 * here[col];
-          }
-        },
-        16);
-    // The bands and their gains (less one), per sample.
+    for_each_row([&](uint32_t c, std::size_t r) {
+      const double* here = coarse.data() + c * plane + r * side;
+      double* x_out = along_x.data() + c * plane + r * side;
+      for (std::size_t col = 0; col < side; ++col) {
+        const std::size_t left = (col + side - step) % side, right = (col + step) % side;
+        x_out[col] = 0.25 * (here[left] + here[right]) + 0.5 * here[col];
+      }
+    });
+    for_each_row([&](uint32_t c, std::size_t r) {
+      const double *here = along_x.data() + c * plane + r * side, *up = up_row(along_x, c, r),
+                   *down = down_row(along_x, c, r);
+      double* b = both.data() + c * plane + r * side;
+      for (std::size_t col = 0; col < side; ++col) b[col] = 0.25 * (up[col] + down[col]) + 0.5 * here[col];
+    });
+    // The bands and their gains (less one), per sample; at the last level also
+    // c_L with the LL gain.
     const uint32_t l = static_cast<uint32_t>(level);
+    const bool last = level == levels;
     const std::size_t band_side = side >> level;
-    parallel_for(
-        rows,
-        [&](std::size_t begin, std::size_t end) {
-          for (std::size_t row_index = begin; row_index < end; ++row_index) {
-            const uint32_t c = static_cast<uint32_t>(row_index / side);
-            const std::size_t r = row_index % side;
-            const double g_base[3] = {double(base.original[BandGains::index(l, Subband::HL, c)]),
-                                      double(base.original[BandGains::index(l, Subband::LH, c)]),
-                                      double(base.original[BandGains::index(l, Subband::HH, c)])};
-            const std::size_t offset = std::size_t(c) * plane + r * side;
-            const double* up = coarse.data() + std::size_t(c) * plane + ((r + side - step) % side) * side;
-            const double* down = coarse.data() + std::size_t(c) * plane + ((r + step) % side) * side;
-            const std::size_t cells = mask_pyramid_offset(layout.resolution, l) + (r >> level) * band_side;
-            for (std::size_t col = 0; col < side; ++col) {
-              double g[3] = {g_base[0], g_base[1], g_base[2]};
-              if (regions > 0) {
-                const std::size_t cell = cells + (col >> level);
-                g[0] = blended_gain(plan, l, Subband::HL, c, cell);
-                g[1] = blended_gain(plan, l, Subband::LH, c, cell);
-                g[2] = blended_gain(plan, l, Subband::HH, c, cell);
-              }
-              const std::size_t i = offset + col;
-              const double along_y = 0.25 * (up[col] + down[col]) + 0.5 * coarse[i];
-              const double hl = along_y - both[i], lh = along_x[i] - both[i];
-              const double hh = coarse[i] - along_x[i] - along_y + both[i];
-              out[i] += (g[0] - 1.0) * hl + (g[1] - 1.0) * lh + (g[2] - 1.0) * hh;
-            }
-          }
-        },
-        16);
+    for_each_row([&](uint32_t c, std::size_t r) {
+      const double g_base[4] = {double(base.original[BandGains::index(l, Subband::HL, c)]),
+                                double(base.original[BandGains::index(l, Subband::LH, c)]),
+                                double(base.original[BandGains::index(l, Subband::HH, c)]),
+                                last ? double(base.original[BandGains::index(l, Subband::LL, c)]) : 1.0};
+      const std::size_t offset = std::size_t(c) * plane + r * side;
+      const double *up = up_row(coarse, c, r), *down = down_row(coarse, c, r);
+      const std::size_t cells = mask_pyramid_offset(layout.resolution, l) + (r >> level) * band_side;
+      for (std::size_t col = 0; col < side; ++col) {
+        double g[4] = {g_base[0], g_base[1], g_base[2], g_base[3]};
+        if (regions > 0) {
+          const std::size_t cell = cells + (col >> level);
+          g[0] = blended_gain(plan, l, Subband::HL, c, cell);
+          g[1] = blended_gain(plan, l, Subband::LH, c, cell);
+          g[2] = blended_gain(plan, l, Subband::HH, c, cell);
+          if (last) g[3] = blended_gain(plan, l, Subband::LL, c, cell);
+        }
+        const std::size_t i = offset + col;
+        const double along_y = 0.25 * (up[col] + down[col]) + 0.5 * coarse[i];
+        const double hl = along_y - both[i], lh = along_x[i] - both[i];
+        const double hh = coarse[i] - along_x[i] - along_y + both[i];
+        out[i] += (g[0] - 1.0) * hl + (g[1] - 1.0) * lh + (g[2] - 1.0) * hh;
+        if (g[3] != 1.0) out[i] += (g[3] - 1.0) * both[i];  // c_L (g_base[3] is 1 below the last level)
+      }
+    });
     std::swap(coarse, both);
   }
-  // The coarsest lowpass c_L, with the LL gain (and its regions' at level L).
-  const uint32_t last = static_cast<uint32_t>(levels);
-  const std::size_t band_side = side >> levels;
-  parallel_for(
-      rows,
-      [&](std::size_t begin, std::size_t end) {
-        for (std::size_t row_index = begin; row_index < end; ++row_index) {
-          const uint32_t c = static_cast<uint32_t>(row_index / side);
-          const std::size_t r = row_index % side;
-          const double g_base = base.original[BandGains::index(last, Subband::LL, c)];
-          const std::size_t cells = mask_pyramid_offset(layout.resolution, last) + (r >> levels) * band_side;
-          for (std::size_t col = 0; col < side; ++col) {
-            const double g =
-                regions > 0 ? blended_gain(plan, last, Subband::LL, c, cells + (col >> levels)) : g_base;
-            const std::size_t i = std::size_t(c) * plane + r * side + col;
-            if (g != 1.0) out[i] += (g - 1.0) * coarse[i];
-          }
-        }
-      },
-      16);
 }
 
 }  // namespace meshwave::synth
