@@ -91,15 +91,39 @@ TEST(FilterQuality, AlreadySmoothSurfacesBarelyChange) {
       print(c.name, preset, change, diagonal);
       std::printf("  largest move %.3g x diagonal\n", change.max_move / diagonal);
       EXPECT_LT(change.rms_move, 1e-3 * diagonal) << c.name << " " << preset;
-      // The bar, 1e-3 x diagonal for every vertex, holds up to K = 2.
-      // At K = 3 the stationary transform's positive lowpass (which does not
-      // reproduce quadratics, as cdf97 does) slides the cap's vertices at
-      // the square's four corners along the surface: measured 1.66e-3 x
-      // diagonal there, 3.9e-4 RMS (docs/FILTERS.md).
-      EXPECT_LT(change.max_move, (k <= 2 ? 1e-3 : 2e-3) * diagonal) << c.name << " " << preset;
+      EXPECT_LT(change.max_move, 1e-3 * diagonal) << c.name << " " << preset;
       EXPECT_EQ(change.folded, 0u) << c.name << " " << preset;
     }
   }
+}
+
+// The square's corners (SessionOptions::corner_reach): where the cap's smooth
+// border turns a quarter in uv, the positive lowpass slides the vertices
+// along the surface. Keeping only the normal part of the change there is what
+// brings smooth-details=3 under 1e-3 x diagonal; without it the corners move
+// 1.8e-3 x diagonal (measured), mostly tangentially.
+TEST(FilterQuality, TheSquaresCornersKeepACapsVerticesOnItsSurface) {
+  const Mesh cap = generate::spherical_cap(24, 72, 1.2);
+  pipeline::SessionOptions off = options();
+  off.corner_reach = 0;
+  EditSession with(cap, options()), without(cap, off);
+  const double diagonal = pipeline::bounding_box_diagonal(with.mesh().positions);
+  const SurfaceChange kept = filtered(with, "smooth-details=3");
+  std::vector<glm::dvec3> slid;
+  const SurfaceChange plain = filtered(without, "smooth-details=3", &slid);
+  std::printf("cap smooth-details=3: largest move %.3g x diagonal with the corners kept, %.3g without\n",
+              kept.max_move / diagonal, plain.max_move / diagonal);
+  EXPECT_GT(plain.max_move, 1.3e-3 * diagonal);
+  EXPECT_LT(kept.max_move, 0.6 * plain.max_move);
+  // Without it, the largest move is mostly along the surface (the sphere's
+  // normal is the position itself: the cap is on the unit sphere).
+  std::size_t worst = 0;
+  for (std::size_t v = 0; v < slid.size(); ++v)
+    if (glm::length(slid[v] - cap.positions[v]) > glm::length(slid[worst] - cap.positions[worst])) worst = v;
+  const glm::dvec3 move = slid[worst] - cap.positions[worst], normal = glm::normalize(cap.positions[worst]);
+  EXPECT_GT(glm::length(move - glm::dot(move, normal) * normal), 2 * std::abs(glm::dot(move, normal)));
+  // Edits alone are not touched: the identity filter gives the input back.
+  EXPECT_EQ(filtered(with, "identity").max_move, 0.0);
 }
 
 TEST(FilterQuality, SmoothingARippledSaddleGivesItsKnownBase) {

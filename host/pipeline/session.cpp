@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec4.hpp>
@@ -470,6 +471,54 @@ void EditSession::compute_vertex_offset(std::span<const double> extended) {
         }
       },
       1 << 14);
+  keep_corners_on_surface(at, origin);
+}
+
+// At the four corners of the square the map from the grid to the surface is
+// singular where the surface's border is smooth (a quarter turn in uv, half a
+// turn on the surface), and a positive lowpass, which does not reproduce
+// quadratics, slides the samples there along the surface: on a spherical cap
+// (1.2 rad, N = 256) smooth-details=3 moved the vertices at the corners by
+// 1.8e-3 x diagonal, 4.8e-3 tangentially against 5e-4 along the normal, while
+// the rest of the cap moved by 7e-4 (docs/FILTERS.md "The square's corners").
+// Within corner_reach x 2^K grid samples of a corner (K the coarsest level the
+// filter changes) only the normal part of a vertex's change is kept, blended
+// back to the whole change over as far again.
+void EditSession::keep_corners_on_surface(std::span<const glm::dvec2> at, std::size_t origin) {
+  const double factor = options_.corner_reach;
+  if (!(factor > 0)) return;
+  const int coarsest = coarsest_changed_level(plan_);
+  if (coarsest <= 0) return;
+  const double n = double(grid_.resolution), reach = factor * double(1 << std::min(coarsest, 20));
+  const double lo = double(origin), hi = double(origin) + n - 1;
+  const std::size_t vertices = vertex_offset_.size();
+  std::vector<double> weight(vertices, 0.0);
+  bool any = false;
+  for (std::size_t v = 0; v < vertices; ++v) {
+    const double dx = std::min(std::abs(at[v].x - lo), std::abs(at[v].x - hi));
+    const double dy = std::min(std::abs(at[v].y - lo), std::abs(at[v].y - hi));
+    const double r = std::sqrt(dx * dx + dy * dy) / reach;
+    if (r >= 2) continue;
+    const double c = r <= 1 ? 1.0 : std::cos(0.5 * std::numbers::pi * (r - 1));
+    weight[v] = c * c;
+    any = true;
+  }
+  if (!any) return;
+  // Area-weighted vertex normals of M, only where a weight is set.
+  std::vector<glm::dvec3> normal(vertices, glm::dvec3(0.0));
+  for (const glm::uvec3& t : mesh_.triangles) {
+    if (weight[t.x] == 0 && weight[t.y] == 0 && weight[t.z] == 0) continue;
+    const glm::dvec3 a = glm::cross(mesh_.positions[t.y] - mesh_.positions[t.x],
+                                    mesh_.positions[t.z] - mesh_.positions[t.x]);
+    normal[t.x] += a, normal[t.y] += a, normal[t.z] += a;
+  }
+  for (std::size_t v = 0; v < vertices; ++v) {
+    if (weight[v] == 0) continue;
+    const double length = glm::length(normal[v]);
+    if (!(length > 0)) continue;
+    const glm::dvec3 unit = normal[v] / length, d = vertex_offset_[v];
+    vertex_offset_[v] = d - weight[v] * (d - glm::dot(d, unit) * unit);
+  }
 }
 
 std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_positions,

@@ -104,6 +104,12 @@ struct SessionOptions {
   // the filter's change of M is averaged (cycle spinning; 1: none). Costs
   // shifts^2 transforms per filter, once.
   int filter_shifts = 2;
+  // Step 7: within corner_reach x 2^K grid samples of the square's corners
+  // (K the coarsest level a filter changes), the filter's change of a vertex
+  // keeps only its part along the surface normal, blended back to the whole
+  // change over as far again; 0 turns it off (docs/FILTERS.md "The square's
+  // corners"). Edits of the proxy are not affected.
+  double corner_reach = 3.0;
   // Step 4: a grid kept from an earlier relaxation (the prepare cache); used
   // instead of relaxing when its key is grid_key(sampling, backend).
   std::shared_ptr<const sampling::GridSamples> grid;
@@ -197,6 +203,7 @@ class EditSession {
   void compute_offset();
   // vertex_offset_ from offset_: each vertex's footprint average.
   void compute_vertex_offset(std::span<const double> extended);
+  void keep_corners_on_surface(std::span<const glm::dvec2> at, std::size_t origin);
   // EditFrames::local: `positions` (M + d on entry) become B' + R (M - B), B the
   // deformation operator applied to the proxy itself, B' = B + d, R each
   // vertex's rotation from B to B'; rotations_ keeps R for the filter's offset.

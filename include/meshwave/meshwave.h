@@ -101,6 +101,10 @@ struct EditSessionOptions {
   // creases) or "decimated" (the wavelet family's DWT with cycle spinning;
   // docs/FILTERS.md "A lowpass that does not ring").
   std::string filter_transform = "stationary";
+  // Within corner_reach x 2^K grid samples of the square's corners (K the
+  // coarsest level a filter changes) a filter's change of a vertex keeps only
+  // its normal part; 0 turns it off (docs/FILTERS.md "The square's corners").
+  double corner_reach = 3.0;
 };
 
 // The prepared pipeline of one mesh (host/pipeline/mesh_session.h: closed and
