@@ -81,7 +81,7 @@ meshwave::api::EditSessionOptions session_options(std::optional<int> mesh, std::
                                                   const std::string& sampling, const std::string& backend,
                                                   const std::string& wavelet, std::int64_t proxy_vertices,
                                                   const std::string& frames,
-                                                  const std::string& filter_transform, double corner_reach) {
+                                                  const std::string& filter_transform, bool tangent_guard) {
   meshwave::api::EditSessionOptions options;
   options.mesh = mesh ? *mesh : -1;
   if (mesh && *mesh < 0)
@@ -94,7 +94,7 @@ meshwave::api::EditSessionOptions session_options(std::optional<int> mesh, std::
   options.proxy_vertices = proxy_vertices;
   options.frames = frames;
   options.filter_transform = filter_transform;
-  options.corner_reach = corner_reach;
+  options.tangent_guard = tangent_guard;
   return options;
 }
 
@@ -224,23 +224,23 @@ PYBIND11_MODULE(meshwave, m) {
       .def(py::init([](const meshwave::api::Asset& asset, std::optional<int> mesh, std::int64_t resolution,
                        const std::string& sampling, const std::string& backend, const std::string& wavelet,
                        std::int64_t proxy_vertices, const std::string& frames,
-                       const std::string& filter_transform, double corner_reach) {
+                       const std::string& filter_transform, bool tangent_guard) {
              const auto options = session_options(mesh, resolution, sampling, backend, wavelet,
-                                                  proxy_vertices, frames, filter_transform, corner_reach);
+                                                  proxy_vertices, frames, filter_transform, tangent_guard);
              py::gil_scoped_release release;
              return EditSession(asset, options);
            }),
            py::arg("asset"), py::arg("mesh") = py::none(), py::arg("resolution") = 256,
            py::arg("sampling") = "adaptive", py::arg("backend") = "gpu", py::arg("wavelet") = "",
            py::arg("proxy_vertices") = 0, py::arg("frames") = "world",
-           py::arg("filter_transform") = "stationary", py::arg("corner_reach") = 3.0,
+           py::arg("filter_transform") = "stationary", py::arg("tangent_guard") = true,
            "A session for mesh `mesh` of `asset` (None: its only mesh with triangles).")
       .def(py::init([](const py::object& vertices, const py::object& triangles, std::int64_t resolution,
                        const std::string& sampling, const std::string& backend, const std::string& wavelet,
                        std::int64_t proxy_vertices, const std::string& frames,
-                       const std::string& filter_transform, double corner_reach) {
+                       const std::string& filter_transform, bool tangent_guard) {
              const auto options = session_options(std::nullopt, resolution, sampling, backend, wavelet,
-                                                  proxy_vertices, frames, filter_transform, corner_reach);
+                                                  proxy_vertices, frames, filter_transform, tangent_guard);
              const auto v = points_from(vertices, "vertices");
              const auto t = triangles_from(triangles, "triangles");
              py::gil_scoped_release release;
@@ -249,7 +249,7 @@ PYBIND11_MODULE(meshwave, m) {
            py::arg("vertices"), py::arg("triangles"), py::kw_only(), py::arg("resolution") = 256,
            py::arg("sampling") = "adaptive", py::arg("backend") = "gpu", py::arg("wavelet") = "",
            py::arg("proxy_vertices") = 0, py::arg("frames") = "world",
-           py::arg("filter_transform") = "stationary", py::arg("corner_reach") = 3.0,
+           py::arg("filter_transform") = "stationary", py::arg("tangent_guard") = true,
            "A session for a mesh given as arrays: vertices (V, 3) and counter-clockwise triangles (F, 3).")
       .def_property_readonly("mesh", &EditSession::mesh_index, "the mesh's index in its asset")
       .def_property("frames", &EditSession::frames, &EditSession::set_frames,

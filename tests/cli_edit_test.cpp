@@ -235,32 +235,24 @@ TEST(CliEdit, TheFilterTransformIsChosenReportedAndChecked) {
   EXPECT_FALSE(fs::exists(output));
 }
 
-// --corner-reach: reported, changes the output, and checked.
-TEST(CliEdit, TheCornerReachIsReportedAndChecked) {
-  const fs::path dir = test::temp_dir("cli_edit_corner_reach");
+// --no-tangent-guard: reported, and changes the output.
+TEST(CliEdit, TheTangentGuardIsReportedAndCanBeTurnedOff) {
+  const fs::path dir = test::temp_dir("cli_edit_tangent_guard");
   const fs::path input = write_input(dir);
   std::vector<std::string> outputs;
-  for (const char* reach : {"", "0"}) {
-    const fs::path output = dir / (std::string("r") + reach + ".glb");
+  for (const bool off : {false, true}) {
+    const fs::path output = dir / (off ? "off.glb" : "on.glb");
     std::vector<std::string> args = {"filter",       input.string(), "--filter", "smooth-details=3",
                                      "--resolution", "64",           "-o",       output.string(),
                                      "--json",       "--quiet"};
-    if (*reach) args.insert(args.end(), {"--corner-reach", reach});
+    if (off) args.push_back("--no-tangent-guard");
     const auto r = test::run_tool(args);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(nlohmann::json::parse(r.out)["edit"]["corner_reach"].get<double>(), *reach ? 0.0 : 3.0);
+    EXPECT_EQ(nlohmann::json::parse(r.out)["edit"]["tangent_guard"].get<bool>(), !off);
     std::ifstream in(output, std::ios::binary);
     outputs.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  EXPECT_FALSE(outputs[0] == outputs[1]) << "--corner-reach 0 wrote the default's bytes";
-  for (const char* bad : {"-1", "65", "wide"}) {
-    const fs::path output = dir / "bad.glb";
-    const auto r = test::run_tool({"filter", input.string(), "--filter", "smooth-details=2", "--corner-reach",
-                                   bad, "-o", output.string(), "--quiet"});
-    EXPECT_EQ(r.exit_code, 2) << bad;
-    EXPECT_NE(r.err.find("--corner-reach"), std::string::npos) << r.err;
-    EXPECT_FALSE(fs::exists(output));
-  }
+  EXPECT_FALSE(outputs[0] == outputs[1]) << "--no-tangent-guard wrote the default's bytes";
 }
 
 // A mesh that does not fit the memory available is refused before any work,

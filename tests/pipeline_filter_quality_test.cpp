@@ -97,21 +97,21 @@ TEST(FilterQuality, AlreadySmoothSurfacesBarelyChange) {
   }
 }
 
-// The square's corners (SessionOptions::corner_reach): where the cap's smooth
+// The tangent guard at the square's corners (SessionOptions::tangent_guard): where the cap's smooth
 // border turns a quarter in uv, the positive lowpass slides the vertices
 // along the surface. Keeping only the normal part of the change there is what
 // brings smooth-details=3 under 1e-3 x diagonal; without it the corners move
 // 1.8e-3 x diagonal (measured), mostly tangentially.
-TEST(FilterQuality, TheSquaresCornersKeepACapsVerticesOnItsSurface) {
+TEST(FilterQuality, TheTangentGuardKeepsACapsCornersOnItsSurface) {
   const Mesh cap = generate::spherical_cap(24, 72, 1.2);
   pipeline::SessionOptions off = options();
-  off.corner_reach = 0;
+  off.tangent_guard.enabled = false;
   EditSession with(cap, options()), without(cap, off);
   const double diagonal = pipeline::bounding_box_diagonal(with.mesh().positions);
   const SurfaceChange kept = filtered(with, "smooth-details=3");
   std::vector<glm::dvec3> slid;
   const SurfaceChange plain = filtered(without, "smooth-details=3", &slid);
-  std::printf("cap smooth-details=3: largest move %.3g x diagonal with the corners kept, %.3g without\n",
+  std::printf("cap smooth-details=3: largest move %.3g x diagonal with the tangent guard, %.3g without\n",
               kept.max_move / diagonal, plain.max_move / diagonal);
   EXPECT_GT(plain.max_move, 1.3e-3 * diagonal);
   EXPECT_LT(kept.max_move, 0.6 * plain.max_move);
@@ -124,6 +124,45 @@ TEST(FilterQuality, TheSquaresCornersKeepACapsVerticesOnItsSurface) {
   EXPECT_GT(glm::length(move - glm::dot(move, normal) * normal), 2 * std::abs(glm::dot(move, normal)));
   // Edits alone are not touched: the identity filter gives the input back.
   EXPECT_EQ(filtered(with, "identity").max_move, 0.0);
+}
+
+// The tangent guard where the mesh is finer than the grid: mannequin-devil's
+// dense regions (slivers down to 0.03 degrees). Without the guard the
+// smoothing's tangential field, smooth at the grid's scale, shears the small
+// triangles there: measured K = 1..3 folded 0.015 / 0.042 / 0.093 % of the
+// faces and the roughness read x0.911 / x0.892 / x0.937 (K = 3 above K = 2);
+// with it 0.015 / 0.012 / 0.042 % and x0.918 / x0.891 / x0.839.
+TEST(FilterQuality, TheTangentGuardLetsMannequinDevilSmoothMoreAsKGrows) {
+  MESHWAVE_SHARED_DATA_OR_SKIP(path, "mannequin-devil.off");
+  const io::Asset asset = io::load_asset(path);
+  pipeline::SessionOptions off = options();
+  off.tangent_guard.enabled = false;
+  EditSession with(asset.meshes.at(0).mesh, options()), without(asset.meshes.at(0).mesh, off);
+  const double diagonal = pipeline::bounding_box_diagonal(with.mesh().positions);
+  std::vector<double> roughness;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string preset = "smooth-details=" + std::to_string(k);
+    const SurfaceChange change = filtered(with, preset);
+    print("mannequin-devil", preset, change, diagonal);
+    std::printf("  the tangent guard turned %zu of %zu vertices\n", with.tangent_guarded_vertices(),
+                with.mesh().positions.size());
+    EXPECT_GT(with.tangent_guarded_vertices(), 0u) << preset;
+    // Under the Taubin anchor the issue sets for this mesh (0.86 %), and
+    // under half of what the same filter folds without the guard at K = 3.
+    EXPECT_LE(change.folded_share, 6e-4) << preset;
+    EXPECT_LE(change.turned_share, 0.005) << preset;
+    roughness.push_back(change.roughness_ratio);
+    if (k == 3) {
+      const SurfaceChange plain = filtered(without, preset);
+      print("mannequin-devil without the tangent guard", preset, plain, diagonal);
+      EXPECT_EQ(without.tangent_guarded_vertices(), 0u);
+      EXPECT_LT(change.folded_share, 0.6 * plain.folded_share);
+      EXPECT_LT(change.roughness_ratio, plain.roughness_ratio - 0.05);
+    }
+  }
+  EXPECT_LT(roughness[0], 1.0);
+  EXPECT_LT(roughness[1], roughness[0]);
+  EXPECT_LT(roughness[2], roughness[1]);
 }
 
 TEST(FilterQuality, SmoothingARippledSaddleGivesItsKnownBase) {

@@ -28,9 +28,11 @@ namespace {
 using pipeline::MeshSession;
 
 std::unique_ptr<MeshSession> open(const Mesh& mesh, Backend backend, uint32_t resolution = 64,
-                                  const pipeline::MeshPartsOptions& parts = {}, bool fold_repair = true) {
+                                  const pipeline::MeshPartsOptions& parts = {}, bool fold_repair = true,
+                                  bool tangent_guard = true) {
   pipeline::SessionOptions options;
   options.fold_repair.enabled = fold_repair;
+  options.tangent_guard.enabled = tangent_guard;
   options.backend = backend;
   options.sampling.resolution = resolution;
   pipeline::PreparedMesh prepared = pipeline::cut_parts(mesh, resolution, parts);
@@ -186,8 +188,9 @@ TEST_F(MeshSessionTest, IdentityAndTranslationOnEveryKind) {
 
 TEST_F(MeshSessionTest, NoCreaseAlongTheSeamAfterFiltersAndProxyEdits) {
   for (const Kind& kind : kinds()) {
-    // Without the fold guard (not linear), so that the known answer below holds.
-    auto session = open(kind.mesh, Backend::cpu, 128, {}, false);
+    // Without the fold guard and the tangent guard (neither is linear), so
+    // that the known answer below holds.
+    auto session = open(kind.mesh, Backend::cpu, 128, {}, false, false);
     std::vector<glm::dvec3> smoothed;
     for (const char* preset : {"smooth-details=3", "enhance-details=2"}) {
       const std::vector<glm::dvec3> out =

@@ -215,21 +215,18 @@ class CliComparison(Fixture):
             meshwave.EditSession(self.vertices, self.triangles, resolution=64, filter_transform="fourier")
         self.assertIn("stationary, decimated", str(raised.exception))
 
-    def test_corner_reach_matches_cli(self):
-        # corner_reach=0 is `--corner-reach 0`, and differs from the default.
-        out = self.path("cli_corner_reach.glb")
+    def test_tangent_guard_matches_cli(self):
+        # tangent_guard=False is `--no-tangent-guard`, and differs from the default.
+        out = self.path("cli_no_tangent_guard.glb")
         code, _, err = run_tool("filter", self.disc, "--filter", "smooth-details=3", "--resolution", "64",
-                                "--backend", "cpu", "--corner-reach", "0", "-o", out)
+                                "--backend", "cpu", "--no-tangent-guard", "-o", out)
         self.assertEqual(code, 0, err)
         off = meshwave.EditSession(meshwave.load(self.disc), resolution=64, backend="cpu",
-                                   corner_reach=0).filter("smooth-details=3")
-        self.assertClose(off, meshwave.load(out).positions(0), "corner_reach=0")
+                                   tangent_guard=False).filter("smooth-details=3")
+        self.assertClose(off, meshwave.load(out).positions(0), "tangent_guard=False")
         default = meshwave.EditSession(meshwave.load(self.disc), resolution=64,
                                        backend="cpu").filter("smooth-details=3")
         self.assertGreater(float(np.abs(default - off).max()), 100 * TOLERANCE * diagonal(self.vertices))
-        with self.assertRaises(meshwave.UsageError) as raised:
-            meshwave.EditSession(self.vertices, self.triangles, resolution=64, corner_reach=-1)
-        self.assertIn("corner_reach", str(raised.exception))
 
     def test_edit_matches_cli(self):
         session = meshwave.EditSession(meshwave.load(self.disc), resolution=128, backend="cpu")

@@ -52,9 +52,9 @@ inline std::vector<OptionSpec> session_option_specs() {
       {"filter-shifts", "S",
        "decimated filter transform: circular shifts per axis the filter's change of the mesh is averaged "
        "over (cycle spinning; default 2, 1: none; docs/FILTERS.md)"},
-      {"corner-reach", "R",
-       "within R x 2^K grid samples of the square's corners a filter's change of a vertex keeps only "
-       "its normal part (default 3, 0: off; docs/FILTERS.md)"},
+      {"no-tangent-guard", "",
+       "keep the whole of a filter's change of each vertex (default: only its normal part at the "
+       "square's corners and sides and where the mesh is finer than the grid; docs/FILTERS.md)"},
       {"boundary", "odd|coons",
        "how the transform treats the square's border: odd extension (default, local) or the Coons "
        "residual (for comparison; docs/WAVELETS.md)"},
@@ -108,9 +108,7 @@ inline pipeline::SessionOptions session_options_from(const Args& args, const syn
   const long long shifts = args.int_or("filter-shifts", 2);
   if (shifts < 1 || shifts > 64) throw UsageError("--filter-shifts must be in 1..64");
   options.filter_shifts = static_cast<int>(shifts);
-  options.corner_reach = args.double_or("corner-reach", 3.0);
-  if (!(options.corner_reach >= 0 && options.corner_reach <= 64))
-    throw UsageError("--corner-reach must be in 0..64 (0 turns the corners' normal-only change off)");
+  options.tangent_guard.enabled = !args.flag("no-tangent-guard");
   // The stationary transform reads the odd extension; with the Coons residual the change is decimated.
   const bool odd = options.boundary == wavelet::BoundaryHandling::odd_extension;
   options.filter_transform =
@@ -338,7 +336,7 @@ inline nlohmann::json mesh_edit_report(const pipeline::MeshSession& session,
   j["backend"] = to_string(session.options().backend);
   j["frames"] = pipeline::to_string(session.options().frames);
   j["filter_transform"] = pipeline::to_string(session.options().filter_transform);
-  j["corner_reach"] = session.options().corner_reach;
+  j["tangent_guard"] = session.options().tangent_guard.enabled;
   j["ms"] = {{"gather", t.gather},
              {"boundary", t.boundary},
              {"analyse", t.analyse},

@@ -208,9 +208,7 @@ pipeline::SessionOptions session_options(const EditSessionOptions& o) {
   options.proxy.target_vertices = static_cast<std::uint32_t>(o.proxy_vertices);
   options.frames = pipeline::parse_edit_frames(o.frames);
   options.filter_transform = pipeline::parse_filter_transform(o.filter_transform);
-  if (!(o.corner_reach >= 0 && o.corner_reach <= 64))
-    throw UsageError("corner_reach " + std::to_string(o.corner_reach) + " is not in 0..64 (0: off)");
-  options.corner_reach = o.corner_reach;
+  options.tangent_guard.enabled = o.tangent_guard;
   return options;
 }
 

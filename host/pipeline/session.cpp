@@ -230,6 +230,7 @@ int EditSession::filter_shift_count(const synth::SynthesisPlan& plan, int coarse
 void EditSession::compute_offset() {
   offset_.clear();
   vertex_offset_.clear();  // a filter that keeps f_M leaves no offset of the one before
+  tangent_guarded_ = 0;
   bool changes = false;
   for (std::size_t slot = 0; slot < slot_count(); ++slot) changes |= synth::changes_original(slot_plan(slot));
   if (!changes) return;
@@ -471,54 +472,86 @@ void EditSession::compute_vertex_offset(std::span<const double> extended) {
         }
       },
       1 << 14);
-  keep_corners_on_surface(at, origin);
+  apply_tangent_guard(at, origin);
 }
 
-// At the four corners of the square the map from the grid to the surface is
-// singular where the surface's border is smooth (a quarter turn in uv, half a
-// turn on the surface), and a positive lowpass, which does not reproduce
-// quadratics, slides the samples there along the surface: on a spherical cap
-// (1.2 rad, N = 256) smooth-details=3 moved the vertices at the corners by
-// 1.8e-3 x diagonal, 4.8e-3 tangentially against 5e-4 along the normal, while
-// the rest of the cap moved by 7e-4 (docs/FILTERS.md "The square's corners").
-// Within corner_reach x 2^K grid samples of a corner (K the coarsest level the
-// filter changes) only the normal part of a vertex's change is kept, blended
-// back to the whole change over as far again.
-void EditSession::keep_corners_on_surface(std::span<const glm::dvec2> at, std::size_t origin) {
-  const double factor = options_.corner_reach;
-  if (!(factor > 0)) return;
+// The tangent guard. The filter's change d of a vertex has a part along the
+// surface and a part along its normal. Where the mesh resolves what the grid
+// carries, the tangential part belongs to the smoothing (rounding a crease
+// spreads the vertices of its flanks apart: on mushroom.off's rim, keeping
+// only the normal part raised smooth-details=3's roughness x0.971 -> x0.979).
+// Three places where it does not, and only the normal part is kept:
+// - the square's corners: where the surface's border is smooth, the map turns
+//   a quarter in uv and half a turn on the surface, and a positive lowpass,
+//   which does not reproduce quadratics, slides the samples along the
+//   surface (a spherical cap of 1.2 rad, N = 256, smooth-details=3: 4.8e-3
+//   along the surface against 5e-4 along the normal at a corner vertex);
+// - the square's sides, for the same reason, less (a hemisphere: 7e-4);
+// - where the mesh is finer than the grid (its mean edge under a few grid
+//   cells), whose tangential field, smooth at the grid's scale, shears the
+//   small triangles there (mannequin-devil's dense regions: K = 3 folded
+//   0.093 % of its faces, 0.042 % with the guard).
+// The normal is that of the filtered surface M + d at the vertex (the
+// input's normal turns with every wrinkle: on a wrinkled sheet it took part
+// of the smoothing away). Each place's weight falls to the whole change over
+// as far again (docs/FILTERS.md "The tangent guard").
+void EditSession::apply_tangent_guard(std::span<const glm::dvec2> at, std::size_t origin) {
+  tangent_guarded_ = 0;
+  const TangentGuardOptions& guard = options_.tangent_guard;
+  if (!guard.enabled || vertex_offset_.empty()) return;
   const int coarsest = coarsest_changed_level(plan_);
   if (coarsest <= 0) return;
-  const double n = double(grid_.resolution), reach = factor * double(1 << std::min(coarsest, 20));
-  const double lo = double(origin), hi = double(origin) + n - 1;
+  const double block = double(1 << std::min(coarsest, 20));
+  const double n = double(grid_.resolution), lo = double(origin), hi = double(origin) + n - 1;
   const std::size_t vertices = vertex_offset_.size();
-  std::vector<double> weight(vertices, 0.0);
-  bool any = false;
-  for (std::size_t v = 0; v < vertices; ++v) {
-    const double dx = std::min(std::abs(at[v].x - lo), std::abs(at[v].x - hi));
-    const double dy = std::min(std::abs(at[v].y - lo), std::abs(at[v].y - hi));
-    const double r = std::sqrt(dx * dx + dy * dy) / reach;
-    if (r >= 2) continue;
+  // 1 up to `reach`, a cos^2 fall to 0 at twice it.
+  auto falloff = [](double distance, double reach) {
+    if (!(reach > 0)) return 0.0;
+    const double r = distance / reach;
+    if (r >= 2) return 0.0;
     const double c = r <= 1 ? 1.0 : std::cos(0.5 * std::numbers::pi * (r - 1));
-    weight[v] = c * c;
-    any = true;
-  }
-  if (!any) return;
-  // Area-weighted vertex normals of M, only where a weight is set.
+    return c * c;
+  };
+  if (adjacency_.offsets.empty()) adjacency_ = vertex_adjacency(mesh_);
+  std::vector<double> weight(vertices, 0.0);
+  parallel_for(
+      vertices,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v) {
+          const double dx = std::min(std::abs(at[v].x - lo), std::abs(at[v].x - hi));
+          const double dy = std::min(std::abs(at[v].y - lo), std::abs(at[v].y - hi));
+          double w = std::max(falloff(std::sqrt(dx * dx + dy * dy), guard.corner_reach * block),
+                              falloff(std::min(dx, dy), guard.side_reach * block));
+          const uint32_t first = adjacency_.offsets[v], last = adjacency_.offsets[v + 1];
+          if (last > first && guard.fine_edge_cells > 0) {
+            double length = 0;
+            for (uint32_t k = first; k < last; ++k) length += glm::length(at[adjacency_.neighbours[k]] - at[v]);
+            length /= double(last - first);
+            w = std::max(w, falloff(length, guard.fine_edge_cells));
+          }
+          weight[v] = w;
+        }
+      },
+      1 << 14);
+  // Area-weighted normals of M + d, summed in triangle order (the same for
+  // every thread count), only where a weight is set.
   std::vector<glm::dvec3> normal(vertices, glm::dvec3(0.0));
   for (const glm::uvec3& t : mesh_.triangles) {
     if (weight[t.x] == 0 && weight[t.y] == 0 && weight[t.z] == 0) continue;
-    const glm::dvec3 a = glm::cross(mesh_.positions[t.y] - mesh_.positions[t.x],
-                                    mesh_.positions[t.z] - mesh_.positions[t.x]);
+    const glm::dvec3 p0 = mesh_.positions[t.x] + vertex_offset_[t.x];
+    const glm::dvec3 a = glm::cross(mesh_.positions[t.y] + vertex_offset_[t.y] - p0,
+                                    mesh_.positions[t.z] + vertex_offset_[t.z] - p0);
     normal[t.x] += a, normal[t.y] += a, normal[t.z] += a;
   }
+  std::size_t guarded = 0;
   for (std::size_t v = 0; v < vertices; ++v) {
-    if (weight[v] == 0) continue;
     const double length = glm::length(normal[v]);
-    if (!(length > 0)) continue;
+    if (weight[v] == 0 || !(length > 0)) continue;
     const glm::dvec3 unit = normal[v] / length, d = vertex_offset_[v];
     vertex_offset_[v] = d - weight[v] * (d - glm::dot(d, unit) * unit);
+    ++guarded;
   }
+  tangent_guarded_ = guarded;
 }
 
 std::vector<glm::dvec3> EditSession::edit(std::span<const glm::dvec3> proxy_positions,

@@ -81,6 +81,18 @@ inline constexpr EnumName<FilterTransform> kFilterTransformNames[] = {
     {FilterTransform::stationary, "stationary"}, {FilterTransform::decimated, "decimated"}};
 const char* to_string(FilterTransform transform);  // its name in kFilterTransformNames
 
+// Where a filter's change of a vertex (g_M's part, not the proxy's edits)
+// keeps only its part along the normal of the filtered surface (step 7;
+// docs/FILTERS.md "The tangent guard"). K is the coarsest level the filter
+// changes; each reach is the distance where the guard is whole, falling to
+// nothing at twice it.
+struct TangentGuardOptions {
+  bool enabled = true;          // off: the whole change everywhere (as before 2026-12-25)
+  double corner_reach = 3.0;    // x 2^K grid samples from a corner of the square
+  double side_reach = 1.0;      // x 2^K grid samples from a side of the square
+  double fine_edge_cells = 3.0;  // the vertex's mean edge, in grid cells (a mesh finer than the grid)
+};
+
 struct SessionOptions {
   param::ParameterizeOptions param{};            // step 1 (when the session parameterizes itself)
   proxy::Options proxy{};                        // step 2 (when the session builds the proxy itself)
@@ -104,12 +116,9 @@ struct SessionOptions {
   // the filter's change of M is averaged (cycle spinning; 1: none). Costs
   // shifts^2 transforms per filter, once.
   int filter_shifts = 2;
-  // Step 7: within corner_reach x 2^K grid samples of the square's corners
-  // (K the coarsest level a filter changes), the filter's change of a vertex
-  // keeps only its part along the surface normal, blended back to the whole
-  // change over as far again; 0 turns it off (docs/FILTERS.md "The square's
-  // corners"). Edits of the proxy are not affected.
-  double corner_reach = 3.0;
+  // Step 7: where the tangential part of a filter's change of a vertex is
+  // an artefact, only its normal part is kept (TangentGuardOptions).
+  TangentGuardOptions tangent_guard{};
   // Step 4: a grid kept from an earlier relaxation (the prepare cache); used
   // instead of relaxing when its key is grid_key(sampling, backend).
   std::shared_ptr<const sampling::GridSamples> grid;
@@ -183,6 +192,9 @@ class EditSession {
   const EditTimings& last_timings() const { return timings_; }
   // What the fold guard did in the last edit.
   const FoldRepairReport& last_fold_repair() const { return fold_repair_; }
+  // Vertices whose filter change the tangent guard turned (wholly or in part) to its normal part, for
+  // the current filter.
+  std::size_t tangent_guarded_vertices() const { return tangent_guarded_; }
   const PrepareTimings& prepare_timings() const { return prepare_timings_; }
   // True when the grid came from SessionOptions::grid (no relaxation ran).
   bool grid_reused() const { return grid_reused_; }
@@ -203,7 +215,7 @@ class EditSession {
   void compute_offset();
   // vertex_offset_ from offset_: each vertex's footprint average.
   void compute_vertex_offset(std::span<const double> extended);
-  void keep_corners_on_surface(std::span<const glm::dvec2> at, std::size_t origin);
+  void apply_tangent_guard(std::span<const glm::dvec2> at, std::size_t origin);
   // EditFrames::local: `positions` (M + d on entry) become B' + R (M - B), B the
   // deformation operator applied to the proxy itself, B' = B + d, R each
   // vertex's rotation from B to B'; rotations_ keeps R for the filter's offset.
@@ -245,6 +257,7 @@ class EditSession {
   PrepareTimings prepare_timings_;
   VertexAdjacency adjacency_;  // of mesh_, for the fold guard (built on the first edit)
   FoldRepairReport fold_repair_;
+  std::size_t tangent_guarded_ = 0;
   bool grid_reused_ = false;
 };
 

@@ -101,10 +101,11 @@ struct EditSessionOptions {
   // creases) or "decimated" (the wavelet family's DWT with cycle spinning;
   // docs/FILTERS.md "A lowpass that does not ring").
   std::string filter_transform = "stationary";
-  // Within corner_reach x 2^K grid samples of the square's corners (K the
-  // coarsest level a filter changes) a filter's change of a vertex keeps only
-  // its normal part; 0 turns it off (docs/FILTERS.md "The square's corners").
-  double corner_reach = 3.0;
+  // The tangent guard: a filter's change of a vertex keeps only its part
+  // along the normal at the square's corners and sides and where the mesh is
+  // finer than the grid; false keeps the whole change everywhere
+  // (docs/FILTERS.md "The tangent guard").
+  bool tangent_guard = true;
 };
 
 // The prepared pipeline of one mesh (host/pipeline/mesh_session.h: closed and
