@@ -126,18 +126,20 @@ TEST(FilterQuality, TheTangentGuardKeepsACapsCornersOnItsSurface) {
   EXPECT_EQ(filtered(with, "identity").max_move, 0.0);
 }
 
-// The tangent guard where the mesh is finer than the grid: mannequin-devil's
-// dense regions (slivers down to 0.03 degrees). Without the guard the
-// smoothing's tangential field, smooth at the grid's scale, shears the small
-// triangles there: measured K = 1..3 folded 0.015 / 0.042 / 0.093 % of the
-// faces and the roughness read x0.911 / x0.892 / x0.937 (K = 3 above K = 2);
-// with it 0.015 / 0.012 / 0.042 % and x0.918 / x0.891 / x0.839.
-TEST(FilterQuality, TheTangentGuardLetsMannequinDevilSmoothMoreAsKGrows) {
+// The tangent guard where the mesh is finer than the grid (opt-in,
+// TangentGuardOptions::fine_edge_cells = 3): mannequin-devil's dense regions
+// (slivers down to 0.03 degrees). Without it the smoothing's tangential
+// field, smooth at the grid's scale, shears the small triangles there:
+// measured K = 1..3 folded 0.015 / 0.042 / 0.093 % of the faces and the
+// roughness read x0.911 / x0.892 / x0.937 (K = 3 above K = 2); with it
+// 0.015 / 0.012 / 0.042 % and x0.918 / x0.891 / x0.839.
+TEST(FilterQuality, TheFineMeshTangentGuardLetsMannequinDevilSmoothMoreAsKGrows) {
   MESHWAVE_SHARED_DATA_OR_SKIP(path, "mannequin-devil.off");
   const io::Asset asset = io::load_asset(path);
-  pipeline::SessionOptions off = options();
+  pipeline::SessionOptions fine = options(), off = options();
+  fine.tangent_guard.fine_edge_cells = 3;
   off.tangent_guard.enabled = false;
-  EditSession with(asset.meshes.at(0).mesh, options()), without(asset.meshes.at(0).mesh, off);
+  EditSession with(asset.meshes.at(0).mesh, fine), without(asset.meshes.at(0).mesh, off);
   const double diagonal = pipeline::bounding_box_diagonal(with.mesh().positions);
   std::vector<double> roughness;
   for (int k = 1; k <= 3; ++k) {

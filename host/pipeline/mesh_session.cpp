@@ -304,6 +304,12 @@ MeshSession::MeshSession(const Mesh& mesh, PreparedMesh prepared, const SessionO
     if (p.action != PartAction::edited) continue;
     SessionOptions part_options = options_;
     part_options.sampling.resolution = p.resolution;
+    // A part cut to a disc has the cut along the square's sides, inside the
+    // surface, where the seam blend joins the two sides: the tangent guard
+    // there raised the cut bunny's smooth-details=3 roughness x1.023 ->
+    // x1.040 and the Duck's enhance-details=2 seam crease (docs/FILTERS.md
+    // "The tangent guard"), so it acts on uncut parts only.
+    if (p.cut.was_cut) part_options.tangent_guard.enabled = false;
     const std::string key = sampling::grid_key(part_options.sampling, part_options.backend);
     for (const sampling::GridSamples& kept : p.grids)
       if (kept.key == key) part_options.grid = std::make_shared<const sampling::GridSamples>(kept);

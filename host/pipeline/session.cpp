@@ -479,22 +479,23 @@ void EditSession::compute_vertex_offset(std::span<const double> extended) {
 // surface and a part along its normal. Where the mesh resolves what the grid
 // carries, the tangential part belongs to the smoothing (rounding a crease
 // spreads the vertices of its flanks apart: on mushroom.off's rim, keeping
-// only the normal part raised smooth-details=3's roughness x0.971 -> x0.979).
-// Three places where it does not, and only the normal part is kept:
-// - the square's corners: where the surface's border is smooth, the map turns
-//   a quarter in uv and half a turn on the surface, and a positive lowpass,
-//   which does not reproduce quadratics, slides the samples along the
-//   surface (a spherical cap of 1.2 rad, N = 256, smooth-details=3: 4.8e-3
-//   along the surface against 5e-4 along the normal at a corner vertex);
-// - the square's sides, for the same reason, less (a hemisphere: 7e-4);
-// - where the mesh is finer than the grid (its mean edge under a few grid
-//   cells), whose tangential field, smooth at the grid's scale, shears the
-//   small triangles there (mannequin-devil's dense regions: K = 3 folded
-//   0.093 % of its faces, 0.042 % with the guard).
+// only the normal part everywhere raised smooth-details=3's roughness
+// x0.971 -> x0.979). At the square's corners and sides it does not, and only
+// the normal part is kept there: where the surface's border is smooth, the
+// map turns a quarter in uv at a corner and half a turn on the surface, and a
+// positive lowpass, which does not reproduce quadratics, slides the samples
+// along the surface (a spherical cap of 1.2 rad, N = 256, smooth-details=3:
+// 4.8e-3 along the surface against 5e-4 along the normal at a corner
+// vertex); along the sides less (a hemisphere: 7e-4 x diagonal).
+// Opt-in (fine_edge_cells > 0): also where the mesh is finer than the grid,
+// whose tangential field shears the small triangles (mannequin-devil, K = 3:
+// 0.093 % of the faces folded, 0.042 % with it) but where a cut closed mesh
+// is squeezed it kicks single vertices out of their neighbours' plane
+// (bunny00.off, K = 3: roughness x1.04 -> x1.18).
 // The normal is that of the filtered surface M + d at the vertex (the
 // input's normal turns with every wrinkle: on a wrinkled sheet it took part
-// of the smoothing away). Each place's weight falls to the whole change over
-// as far again (docs/FILTERS.md "The tangent guard").
+// of the smoothing away). Each weight falls to the whole change over as far
+// again (docs/FILTERS.md "The tangent guard").
 void EditSession::apply_tangent_guard(std::span<const glm::dvec2> at, std::size_t origin) {
   tangent_guarded_ = 0;
   const TangentGuardOptions& guard = options_.tangent_guard;

@@ -87,10 +87,13 @@ const char* to_string(FilterTransform transform);  // its name in kFilterTransfo
 // changes; each reach is the distance where the guard is whole, falling to
 // nothing at twice it.
 struct TangentGuardOptions {
-  bool enabled = true;          // off: the whole change everywhere (as before 2026-12-25)
-  double corner_reach = 3.0;    // x 2^K grid samples from a corner of the square
-  double side_reach = 1.0;      // x 2^K grid samples from a side of the square
-  double fine_edge_cells = 3.0;  // the vertex's mean edge, in grid cells (a mesh finer than the grid)
+  bool enabled = true;        // off: the whole change everywhere (as before 2026-12-25)
+  double corner_reach = 3.0;  // x 2^K grid samples from a corner of the square
+  double side_reach = 1.0;    // x 2^K grid samples from a side of the square
+  // Also where the vertex's mean edge spans at most this many grid cells (a
+  // mesh finer than the grid); 0: not there (the default: it helps
+  // mannequin-devil and hurts the cut bunny, docs/FILTERS.md).
+  double fine_edge_cells = 0.0;
 };
 
 struct SessionOptions {
