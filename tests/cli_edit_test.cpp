@@ -248,7 +248,12 @@ TEST(CliEdit, TheTangentGuardIsReportedAndCanBeTurnedOff) {
     if (off) args.push_back("--no-tangent-guard");
     const auto r = test::run_tool(args);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(nlohmann::json::parse(r.out)["edit"]["tangent_guard"].get<bool>(), !off);
+    const auto guard = nlohmann::json::parse(r.out)["edit"]["tangent_guard"];
+    EXPECT_EQ(guard["enabled"].get<bool>(), !off);
+    if (off)
+      EXPECT_EQ(guard["vertices"].get<std::size_t>(), 0u);
+    else
+      EXPECT_GT(guard["vertices"].get<std::size_t>(), 0u);
     std::ifstream in(output, std::ios::binary);
     outputs.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }

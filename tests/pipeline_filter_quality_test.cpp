@@ -101,7 +101,7 @@ TEST(FilterQuality, AlreadySmoothSurfacesBarelyChange) {
 // border turns a quarter in uv, the positive lowpass slides the vertices
 // along the surface. Keeping only the normal part of the change there is what
 // brings smooth-details=3 under 1e-3 x diagonal; without it the corners move
-// 1.8e-3 x diagonal (measured), mostly tangentially.
+// 1.66e-3 x diagonal (measured, CPU backend), mostly tangentially.
 TEST(FilterQuality, TheTangentGuardKeepsACapsCornersOnItsSurface) {
   const Mesh cap = generate::spherical_cap(24, 72, 1.2);
   pipeline::SessionOptions off = options();
@@ -122,8 +122,21 @@ TEST(FilterQuality, TheTangentGuardKeepsACapsCornersOnItsSurface) {
     if (glm::length(slid[v] - cap.positions[v]) > glm::length(slid[worst] - cap.positions[worst])) worst = v;
   const glm::dvec3 move = slid[worst] - cap.positions[worst], normal = glm::normalize(cap.positions[worst]);
   EXPECT_GT(glm::length(move - glm::dot(move, normal) * normal), 2 * std::abs(glm::dot(move, normal)));
-  // Edits alone are not touched: the identity filter gives the input back.
-  EXPECT_EQ(filtered(with, "identity").max_move, 0.0);
+  // The proxy's edits are not touched: an edit's share of the result (the
+  // result less the filter's own change) is the same with and without it.
+  std::vector<glm::dvec3> lifted = with.proxy().mesh.positions;
+  for (glm::dvec3& p : lifted) p.z += 0.05 * std::exp(-8 * (p.x * p.x + p.y * p.y));
+  with.set_filter(synth::preset_filter("smooth-details=3"));
+  without.set_filter(synth::preset_filter("smooth-details=3"));
+  const std::vector<glm::dvec3> a = with.edit(lifted), a0 = with.edit(with.proxy().mesh.positions);
+  const std::vector<glm::dvec3> b = without.edit(lifted), b0 = without.edit(without.proxy().mesh.positions);
+  double largest = 0, edit = 0;
+  for (std::size_t v = 0; v < a.size(); ++v) {
+    largest = std::max(largest, glm::length((a[v] - a0[v]) - (b[v] - b0[v])));
+    edit = std::max(edit, glm::length(a[v] - a0[v]));
+  }
+  EXPECT_GT(edit, 1e-2 * diagonal);
+  EXPECT_LT(largest, 1e-9 * diagonal);
 }
 
 // The tangent guard where the mesh is finer than the grid (opt-in,

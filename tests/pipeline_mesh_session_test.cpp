@@ -186,6 +186,20 @@ TEST_F(MeshSessionTest, IdentityAndTranslationOnEveryKind) {
   }
 }
 
+// The tangent guard (docs/FILTERS.md) acts on parts that were not cut: a cut
+// part's square sides are its seam, inside the surface.
+TEST_F(MeshSessionTest, TheTangentGuardActsOnUncutPartsOnly) {
+  const auto closed = open(generate::sharp_cube(16), Backend::cpu, 128);
+  const auto disc = open(generate::spherical_cap(24, 72, 1.2), Backend::cpu, 128);
+  ASSERT_TRUE(closed->prepared().parts.at(0).cut.was_cut);
+  ASSERT_FALSE(disc->prepared().parts.at(0).cut.was_cut);
+  closed->edit(closed->proxy().positions, synth::preset_filter("smooth-details=3"));
+  disc->edit(disc->proxy().positions, synth::preset_filter("smooth-details=3"));
+  EXPECT_EQ(closed->tangent_guarded_vertices(), 0u);
+  EXPECT_GT(disc->tangent_guarded_vertices(), 0u);
+  EXPECT_EQ(disc->tangent_guarded_vertices(), disc->part_session(0)->tangent_guarded_vertices());
+}
+
 TEST_F(MeshSessionTest, NoCreaseAlongTheSeamAfterFiltersAndProxyEdits) {
   for (const Kind& kind : kinds()) {
     // Without the fold guard and the tangent guard (neither is linear), so

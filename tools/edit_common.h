@@ -53,8 +53,8 @@ inline std::vector<OptionSpec> session_option_specs() {
        "decimated filter transform: circular shifts per axis the filter's change of the mesh is averaged "
        "over (cycle spinning; default 2, 1: none; docs/FILTERS.md)"},
       {"no-tangent-guard", "",
-       "keep the whole of a filter's change of each vertex (default: only its normal part at the "
-       "square's corners and sides and where the mesh is finer than the grid; docs/FILTERS.md)"},
+       "keep the whole of a filter's change of each vertex (default: only its normal part near the "
+       "square's corners and sides, on parts not cut to a disc; docs/FILTERS.md)"},
       {"boundary", "odd|coons",
        "how the transform treats the square's border: odd extension (default, local) or the Coons "
        "residual (for comparison; docs/WAVELETS.md)"},
@@ -336,7 +336,9 @@ inline nlohmann::json mesh_edit_report(const pipeline::MeshSession& session,
   j["backend"] = to_string(session.options().backend);
   j["frames"] = pipeline::to_string(session.options().frames);
   j["filter_transform"] = pipeline::to_string(session.options().filter_transform);
-  j["tangent_guard"] = session.options().tangent_guard.enabled;
+  // Enabled as asked; `vertices` counts where it acted (none on parts cut to a disc).
+  j["tangent_guard"] = {{"enabled", session.options().tangent_guard.enabled},
+                        {"vertices", session.tangent_guarded_vertices()}};
   j["ms"] = {{"gather", t.gather},
              {"boundary", t.boundary},
              {"analyse", t.analyse},

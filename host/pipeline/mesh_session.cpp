@@ -659,4 +659,11 @@ Mesh welded_proxy(const PreparedMesh& prepared, std::vector<uint32_t>* mesh_vert
   return proxy;
 }
 
+std::size_t MeshSession::tangent_guarded_vertices() const {
+  std::size_t total = 0;
+  for (const auto& session : sessions_)
+    if (session) total += session->tangent_guarded_vertices();
+  return total;
+}
+
 }  // namespace meshwave::pipeline

@@ -166,6 +166,9 @@ class MeshSession {
   const PreparedMesh& prepared() const { return prepared_; }
   // The session of part k (null when the part is not edited).
   const EditSession* part_session(std::size_t k) const { return sessions_[k].get(); }
+  // Vertices the tangent guard turned for the current filter, over every part
+  // (0 on parts cut to a disc, where it is off).
+  std::size_t tangent_guarded_vertices() const;
   const MeshEditReport& last_report() const { return report_; }
   const SessionOptions& options() const { return options_; }
   // Sum of the parts' prepare timings.

@@ -1,12 +1,13 @@
 #include "host/pipeline/session.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
-#include <numbers>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec4.hpp>
 #include <limits>
+#include <numbers>
 
 #include "host/common/errors.h"
 #include "host/common/parallel.h"
@@ -499,11 +500,20 @@ void EditSession::compute_vertex_offset(std::span<const double> extended) {
 void EditSession::apply_tangent_guard(std::span<const glm::dvec2> at, std::size_t origin) {
   tangent_guarded_ = 0;
   const TangentGuardOptions& guard = options_.tangent_guard;
-  if (!guard.enabled || vertex_offset_.empty()) return;
-  const int coarsest = coarsest_changed_level(plan_);
+  // The decimated transform reproduces quadratics; it keeps the filters as they were.
+  if (!guard.enabled || vertex_offset_.empty() ||
+      usable_filter_transform(options_) != FilterTransform::stationary)
+    return;
+  int coarsest = 0;
+  for (std::size_t slot = 0; slot < slot_count(); ++slot)
+    coarsest = std::max(coarsest, coarsest_changed_level(slot_plan(slot)));
   if (coarsest <= 0) return;
-  const double block = double(1 << std::min(coarsest, 20));
+  // Each reach in grid samples, at most an eighth of the grid (at N = 64 and
+  // K = 3, 3 x 2^K would reach past the square's centre).
   const double n = double(grid_.resolution), lo = double(origin), hi = double(origin) + n - 1;
+  const double block = double(1 << std::min(coarsest, 20)), most = n / 8;
+  const double corner_reach = std::min(guard.corner_reach * block, most);
+  const double side_reach = std::min(guard.side_reach * block, most);
   const std::size_t vertices = vertex_offset_.size();
   // 1 up to `reach`, a cos^2 fall to 0 at twice it.
   auto falloff = [](double distance, double reach) {
@@ -513,7 +523,7 @@ void EditSession::apply_tangent_guard(std::span<const glm::dvec2> at, std::size_
     const double c = r <= 1 ? 1.0 : std::cos(0.5 * std::numbers::pi * (r - 1));
     return c * c;
   };
-  if (adjacency_.offsets.empty()) adjacency_ = vertex_adjacency(mesh_);
+  assert(adjacency_.offsets.size() == vertices + 1);  // built by compute_vertex_offset
   std::vector<double> weight(vertices, 0.0);
   parallel_for(
       vertices,
@@ -521,12 +531,13 @@ void EditSession::apply_tangent_guard(std::span<const glm::dvec2> at, std::size_
         for (std::size_t v = begin; v < end; ++v) {
           const double dx = std::min(std::abs(at[v].x - lo), std::abs(at[v].x - hi));
           const double dy = std::min(std::abs(at[v].y - lo), std::abs(at[v].y - hi));
-          double w = std::max(falloff(std::sqrt(dx * dx + dy * dy), guard.corner_reach * block),
-                              falloff(std::min(dx, dy), guard.side_reach * block));
+          double w = std::max(falloff(std::sqrt(dx * dx + dy * dy), corner_reach),
+                              falloff(std::min(dx, dy), side_reach));
           const uint32_t first = adjacency_.offsets[v], last = adjacency_.offsets[v + 1];
           if (last > first && guard.fine_edge_cells > 0) {
             double length = 0;
-            for (uint32_t k = first; k < last; ++k) length += glm::length(at[adjacency_.neighbours[k]] - at[v]);
+            for (uint32_t k = first; k < last; ++k)
+              length += glm::length(at[adjacency_.neighbours[k]] - at[v]);
             length /= double(last - first);
             w = std::max(w, falloff(length, guard.fine_edge_cells));
           }

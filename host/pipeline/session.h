@@ -19,9 +19,10 @@
 // and interpolates inverse + patch at every original vertex
 // (host/pipeline/inverse_sampling.h: interpolating the displacement, not
 // positions, keeps every detail finer than the grid, so an identity edit is
-// exact); the offset, averaged over each vertex's footprint once per filter,
-// is added on the host and guarded against folds (host/pipeline/
-// fold_repair.h). Working on delta keeps float precision on the small
+// exact); the offset, averaged over each vertex's footprint once per filter
+// and kept to its normal part where the tangent guard says so
+// (TangentGuardOptions), is added on the host and guarded against folds
+// (host/pipeline/fold_repair.h). Working on delta keeps float precision on the small
 // differences, and needs neither f_Mi nor IDWT(f_M) at edit time. A region
 // in another wavelet (paper Fig. 5f-h) adds one transform, synthesis and
 // inverse in that wavelet, blended by its mask; the patch is common to both
@@ -85,7 +86,10 @@ const char* to_string(FilterTransform transform);  // its name in kFilterTransfo
 // keeps only its part along the normal of the filtered surface (step 7;
 // docs/FILTERS.md "The tangent guard"). K is the coarsest level the filter
 // changes; each reach is the distance where the guard is whole, falling to
-// nothing at twice it.
+// nothing at twice it, and is at most N / 8 grid samples. It acts with the
+// stationary filter transform only (the decimated one reproduces
+// quadratics), and MeshSession turns it off on parts cut to a disc (their
+// square's sides are the seam).
 struct TangentGuardOptions {
   bool enabled = true;        // off: the whole change everywhere (as before 2026-12-25)
   double corner_reach = 3.0;  // x 2^K grid samples from a corner of the square
@@ -216,8 +220,12 @@ class EditSession {
   // IDWT((g_M - 1) f_M) of every slot, blended by the regions' masks; empty
   // when the filter keeps f_M (every g_M = 1).
   void compute_offset();
-  // vertex_offset_ from offset_: each vertex's footprint average.
+  // vertex_offset_ from offset_: each vertex's footprint average, then the
+  // tangent guard.
   void compute_vertex_offset(std::span<const double> extended);
+  // The tangent guard on vertex_offset_ (TangentGuardOptions); `at` is each
+  // vertex's place in the extended grid's index space, whose real samples
+  // start at `origin`. Sets tangent_guarded_.
   void apply_tangent_guard(std::span<const glm::dvec2> at, std::size_t origin);
   // EditFrames::local: `positions` (M + d on entry) become B' + R (M - B), B the
   // deformation operator applied to the proxy itself, B' = B + d, R each
@@ -258,7 +266,7 @@ class EditSession {
   std::unique_ptr<CpuState> cpu_;
   EditTimings timings_;
   PrepareTimings prepare_timings_;
-  VertexAdjacency adjacency_;  // of mesh_, for the fold guard (built on the first edit)
+  VertexAdjacency adjacency_;  // of mesh_: vertex offsets, tangent and fold guards (built when first needed)
   FoldRepairReport fold_repair_;
   std::size_t tangent_guarded_ = 0;
   bool grid_reused_ = false;

@@ -102,9 +102,9 @@ struct EditSessionOptions {
   // docs/FILTERS.md "A lowpass that does not ring").
   std::string filter_transform = "stationary";
   // The tangent guard: a filter's change of a vertex keeps only its part
-  // along the normal at the square's corners and sides and where the mesh is
-  // finer than the grid; false keeps the whole change everywhere
-  // (docs/FILTERS.md "The tangent guard").
+  // along the normal near the square's corners and sides (on parts not cut
+  // to a disc, with the stationary filter transform); false keeps the whole
+  // change everywhere (docs/FILTERS.md "The tangent guard").
   bool tangent_guard = true;
 };
 
