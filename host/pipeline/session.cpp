@@ -500,9 +500,9 @@ void EditSession::compute_vertex_offset(std::span<const double> extended) {
 void EditSession::apply_tangent_guard(std::span<const glm::dvec2> at, std::size_t origin) {
   tangent_guarded_ = 0;
   const TangentGuardOptions& guard = options_.tangent_guard;
-  // The decimated transform reproduces quadratics; it keeps the filters as they were.
-  if (!guard.enabled || vertex_offset_.empty() ||
-      usable_filter_transform(options_) != FilterTransform::stationary)
+  // The decimated transform reproduces quadratics; it keeps the filters as they
+  // were (prepare() left the usable transform in options_).
+  if (!guard.enabled || vertex_offset_.empty() || options_.filter_transform != FilterTransform::stationary)
     return;
   int coarsest = 0;
   for (std::size_t slot = 0; slot < slot_count(); ++slot)
@@ -534,7 +534,7 @@ void EditSession::apply_tangent_guard(std::span<const glm::dvec2> at, std::size_
           double w = std::max(falloff(std::sqrt(dx * dx + dy * dy), corner_reach),
                               falloff(std::min(dx, dy), side_reach));
           const uint32_t first = adjacency_.offsets[v], last = adjacency_.offsets[v + 1];
-          if (last > first && guard.fine_edge_cells > 0) {
+          if (guard.fine_edge_cells > 0 && last > first) {
             double length = 0;
             for (uint32_t k = first; k < last; ++k)
               length += glm::length(at[adjacency_.neighbours[k]] - at[v]);
