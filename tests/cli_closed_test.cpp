@@ -327,6 +327,17 @@ TEST(CliClosed, OnePrepareServesEveryPartAndKeepsItsGrid) {
   EXPECT_EQ(j["sampling"]["grids_added_to_cache"], true);
   j = edit({"--resolution", "128"});
   EXPECT_EQ(j["sampling"]["relaxation_iterations"], 0);
+  // --fold-clip changes the grid's key: another clip relaxes once and is kept too.
+  j = edit({"--resolution", "64", "--fold-clip", "0"});
+  EXPECT_EQ(j["sampling"]["grids_added_to_cache"], true);
+  j = edit({"--resolution", "64", "--fold-clip", "0"});
+  EXPECT_EQ(j["sampling"]["relaxation_iterations"], 0);
+  EXPECT_EQ(j["sampling"]["grids_reused"], 2);
+  r = test::run_tool({"edit", input.string(), "--prep", prep.string(), "--edits", shift, "-o",
+                      (dir / "bad.glb").string(), "--fold-clip", "0.5", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--fold-clip must be 0 (off) or > 1"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "bad.glb"));
   // --part 1 reads the same preparation: the same proxy as without --prep.
   const nlohmann::json cached = edit({"--resolution", "64", "--part", "1"});
   r = test::run_tool({"edit", input.string(), "--edits", shift, "-o", (dir / "fresh.glb").string(),

@@ -16,6 +16,7 @@
 #include "host/generate/generate.h"
 #include "host/pipeline/surface_source.h"
 #include "host/sampling/equalize.h"
+#include "host/sampling/fold_guard.h"
 #include "host/sampling/measures.h"
 #include "host/sampling/sample.h"
 #include "tests/support/test_support.h"
@@ -186,10 +187,10 @@ std::pair<double, double> density_ratio_range(const SamplingGrid& grid) {
 TEST(SamplingEqualizeTest, FlowEqualizesASurfaceWhoseDensitySpansDecades) {
   const SampledSurface surface =
       pipeline::parameterized_surface(generate::spherical_cap(48, 96, 0.95 * std::numbers::pi));
-  for (uint32_t n : {128u, 256u}) {
+  for (uint32_t n : {128u, 256u, 512u}) {
     SamplingOptions options;
     options.resolution = n;
-    options.flow_options.fold_clip = 8.0;  // the hard rounds, opt-in
+    options.flow_options.fold_clip = 8.0;  // the hard rounds (the default, kept here)
     SamplingOptions regular_options = options;
     regular_options.mode = SamplingMode::regular;
     const SamplingGrid regular = sample(surface, regular_options, Backend::cpu);
@@ -212,13 +213,92 @@ TEST(SamplingEqualizeTest, FlowEqualizesASurfaceWhoseDensitySpansDecades) {
   }
 }
 
+// An upsampled map that folds is untangled from the map itself (untangle_from_map): a grid
+// packed towards one side as the mean-value map packs a cut scan's ears, x' = (e^{20x} - 1) /
+// (e^20 - 1) (the first columns' cells 1e-11 of the square, below the relaxation guard's floor),
+// with six nodes thrown across a neighbour, comes back fold-free; every node more than the
+// rings' reach from a thrown one keeps its place bit for bit, and a fold-free grid is left as
+// it is. untangle_grid, which starts from the regular grid and keeps its guard's floor, cannot
+// reach the packed columns and leaves many nodes off the map.
+TEST(SamplingEqualizeTest, UntangleFromTheMapMovesOnlyNodesNearItsFolds) {
+  const uint32_t n = 65;
+  std::vector<glm::vec2> packed(std::size_t(n) * n);
+  for (uint32_t y = 0; y < n; ++y)
+    for (uint32_t x = 0; x < n; ++x) {
+      const double s = double(x) / (n - 1), t = double(y) / (n - 1);
+      packed[std::size_t(y) * n + x] =
+          glm::vec2(float(x == n - 1 ? 1.0 : std::expm1(20 * s) / std::expm1(20.0)),
+                    float(t + 0.02 * std::sin(std::numbers::pi * t) * std::sin(2 * std::numbers::pi * s)));
+    }
+  auto fold_count = [&](const std::vector<glm::vec2>& u) {
+    uint32_t count = 0;
+    auto area = [&](std::size_t a, std::size_t b, std::size_t c) {
+      const glm::dvec2 pa(u[a]), pb(u[b]), pc(u[c]);
+      return (pb.x - pa.x) * (pc.y - pa.y) - (pb.y - pa.y) * (pc.x - pa.x);
+    };
+    for (uint32_t y = 0; y + 1 < n; ++y)
+      for (uint32_t x = 0; x + 1 < n; ++x) {
+        const std::size_t a = std::size_t(y) * n + x, b = a + 1, c = a + n + 1, d = a + n;
+        count += !(area(a, b, c) > 0) + !(area(a, c, d) > 0);
+      }
+    return count;
+  };
+  ASSERT_EQ(fold_count(packed), 0u);
+  std::vector<glm::vec2> same = packed;
+  EXPECT_TRUE(untangle_from_map(same, n));
+  EXPECT_EQ(same, packed) << "a fold-free grid was changed";
+
+  std::mt19937 rng(test::seed(7));
+  std::uniform_int_distribution<int> coordinate(6, int(n) - 7);
+  std::vector<glm::ivec2> thrown;
+  std::vector<glm::vec2> tangled = packed;
+  while (thrown.size() < 6) {
+    const glm::ivec2 p(coordinate(rng), coordinate(rng));
+    bool apart = true;
+    for (const glm::ivec2& q : thrown)
+      apart = apart && std::max(std::abs(p.x - q.x), std::abs(p.y - q.y)) > 12;
+    if (!apart) continue;
+    thrown.push_back(p);
+    const std::size_t i = std::size_t(p.y) * n + p.x;
+    // Across its right-hand neighbour, and a little up: its star turns over.
+    tangled[i] = tangled[i + 1] + 0.5f * (tangled[i + 1] - tangled[i]) + glm::vec2(0, 0.3f / float(n - 1));
+  }
+  const uint32_t folds_before = fold_count(tangled);
+  ASSERT_GT(folds_before, 0u);
+  std::vector<glm::vec2> untangled = tangled;
+  ASSERT_TRUE(untangle_from_map(untangled, n));
+  EXPECT_EQ(fold_count(untangled), 0u);
+  const int reach = 5;  // max_rings (4) and the folded triangles' own nodes
+  uint32_t moved = 0;
+  std::size_t first_far_move = SIZE_MAX;
+  for (uint32_t y = 0; y < n; ++y)
+    for (uint32_t x = 0; x < n; ++x) {
+      const std::size_t i = std::size_t(y) * n + x;
+      if (untangled[i] == tangled[i]) continue;
+      ++moved;
+      int nearest = INT32_MAX;
+      for (const glm::ivec2& q : thrown)
+        nearest = std::min(nearest, std::max(std::abs(int(x) - q.x), std::abs(int(y) - q.y)));
+      if (nearest > reach && first_far_move == SIZE_MAX) first_far_move = i;
+    }
+  EXPECT_EQ(first_far_move, SIZE_MAX) << "node " << first_far_move << " moved, far from every fold";
+  EXPECT_GT(moved, 0u);
+  std::vector<glm::vec2> from_regular = tangled;
+  untangle_grid(from_regular, n);
+  uint32_t regular_moved = 0;
+  for (std::size_t i = 0; i < tangled.size(); ++i) regular_moved += from_regular[i] != tangled[i];
+  std::printf("%u folded triangles; untangle_from_map moved %u nodes, untangle_grid %u\n", folds_before,
+              moved, regular_moved);
+  EXPECT_LT(moved, regular_moved);
+}
+
 // The hard rounds (clipped fields, the fold guard) give the same grid for every thread count too.
 TEST(SamplingEqualizeTest, SameGridForEveryThreadCountWhereTheDensitySpansDecades) {
   const SampledSurface surface =
       pipeline::parameterized_surface(generate::spherical_cap(48, 96, 0.95 * std::numbers::pi));
   SamplingOptions options;
   options.resolution = 128;
-  options.flow_options.fold_clip = 8.0;  // the hard rounds, opt-in
+  options.flow_options.fold_clip = 8.0;  // the hard rounds (the default, kept here)
   expect_same_grid_for_1_and_3_threads(surface, options);
 }
 

@@ -90,7 +90,8 @@ TEST_P(SamplingRealDataTest, AdaptiveConvergesAtWorkingResolutions) {
 // Issue #18's bar on a closed scan cut to a disc, as prepare/edit/filter cut it
 // (docs/CLOSED_MESHES.md): the bunny's ears get branches of the cut and its mean-value map
 // squeezes them (g = a / mean(a) spans 0.006..113 at N = 256), so the flow's full rounds fold
-// and only clipped rounds (EqualizeOptions::fold_clip) move it.
+// and only clipped rounds (EqualizeOptions::fold_clip, on by default) move it; at N = 512 the
+// map upsampled from 256 nodes folds and is untangled from itself (untangle_from_map).
 class SamplingCutRealDataTest : public test::GpuTest {};
 
 TEST_F(SamplingCutRealDataTest, CutBunnyConvergesAtWorkingResolutions) {
@@ -101,10 +102,9 @@ TEST_F(SamplingCutRealDataTest, CutBunnyConvergesAtWorkingResolutions) {
   const DiscCut cut = cut_to_disc(parts[0].mesh);
   ASSERT_TRUE(cut.was_cut);
   const SampledSurface surface = pipeline::parameterized_surface(cut.disc);
-  for (uint32_t n : {128u, 256u}) {
+  for (uint32_t n : {128u, 256u, 512u}) {
     SamplingOptions options;
     options.resolution = n;
-    options.flow_options.fold_clip = 8.0;  // the hard rounds, opt-in (EqualizeOptions::fold_clip)
     StageTimes times;
     const SamplingGrid grid = sample(surface, options, Backend::gpu, &times);
     const SamplingMeasures m = measure(surface, grid, false);

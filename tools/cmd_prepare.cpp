@@ -266,6 +266,10 @@ const CommandRegistrar registrar({
       "regular "
       "(nothing to keep)"},
      {"resolution", "N", "grid side of the kept grid (default 256; each part gets its share of the area)"},
+     {"fold-clip", "C",
+      "adaptive sampling: where the density flow does not converge and its full rounds fold (a cut "
+      "closed scan), a second pass with g clipped to [1/C, C] (default 8; 0: off, the relaxation then "
+      "runs; docs/SAMPLING.md \"Hard surfaces\")"},
      {"backend", "gpu|cpu",
       "where the relaxation runs (default gpu; edits on the other backend relax again)"},
      {"proxy-vertices", "N", "proxy vertex count; default 1% of the vertices, at least 64"},

@@ -217,7 +217,7 @@ const CommandRegistrar registrar({
         {"flow-damping", "X", "flow: step of the finest level's rounds after its first (default 0.5)"},
         {"fold-clip", "C",
          "flow: where the flow does not converge and a full round folds with g > 16 (a cut closed scan), a "
-         "second pass moves g clipped to [1/C, C] (default 0: off; 8 converges the cut bunny, "
+         "second pass moves g clipped to [1/C, C] (default 8; 0: off, the relaxation then runs; "
          "docs/SAMPLING.md \"Hard surfaces\")"},
         {"smoothing-step", "X", "flow: step factor of the finest level's area sweeps (default 1.3)"},
         {"smoothing-sweeps", "K", "flow: area sweeps at most on the finest level (default 64)"},

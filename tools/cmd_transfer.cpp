@@ -158,6 +158,9 @@ const CommandRegistrar registrar({
         {"detail-mesh", "I", "glTF mesh index of the detail (default: its only disc)"},
         {"resolution", "N", "sampling grid N x N, a power of two in 64..4096 (default 256)"},
         {"sampling", "MODE", "sampling of the base: regular, zhou, adaptive (default), adaptive-literal"},
+        {"fold-clip", "C",
+         "adaptive sampling: the density flow's second pass with g clipped to [1/C, C] where its full "
+         "rounds fold (default 8; 0: off; as meshwave resample, docs/SAMPLING.md \"Hard surfaces\")"},
         {"wavelet", "W", "wavelet family: haar, db2, db3, db4, cdf97 (default cdf97)"},
         {"levels", "L", "wavelet levels (default: down to an 8x8 LL band)"},
         {"backend", "gpu|cpu", "where sampling, location and transforms run (default gpu)"},

@@ -43,6 +43,10 @@ inline std::vector<OptionSpec> session_option_specs() {
       {"wavelet", "W", "wavelet family: haar, db2, db3, db4, cdf97 (default: the filter's, else cdf97)"},
       {"sampling", "MODE", "sampling: regular, zhou, adaptive (default), adaptive-literal"},
       {"resolution", "N", "sampling grid N x N, a power of two in 64..4096 (default 256)"},
+      {"fold-clip", "C",
+       "adaptive sampling: where the density flow does not converge and its full rounds fold (a cut "
+       "closed scan), a second pass with g clipped to [1/C, C] (default 8; 0: off, the relaxation then "
+       "runs; docs/SAMPLING.md \"Hard surfaces\")"},
       {"levels", "L", "wavelet levels (default: down to an 8x8 LL band)"},
       {"no-fold-repair", "", "leave folded faces as the synthesis gives them (no fold guard)"},
       {"filter-transform", "stationary|decimated",
@@ -84,13 +88,16 @@ inline synth::Filter filter_from(const Args& args) {
   return pipeline::load_filter(args.value_or("filter", synth::kDefaultFilter));
 }
 
-// --sampling (default adaptive) and --resolution (default 256) on top of the
-// sampling defaults.
+// --sampling (default adaptive), --resolution (default 256) and --fold-clip (default 8)
+// on top of the sampling defaults.
 inline sampling::SamplingOptions sampling_options_from(const Args& args) {
   sampling::SamplingOptions options;
   options.mode = pipeline::parse_sampling_mode(args.value_or("sampling", "adaptive"));
   options.resolution = pipeline::checked_resolution(args.int_or("resolution", 256), "--resolution");
   check_resolution_memory(options.resolution, kSessionBytesPerSample);
+  options.flow_options.fold_clip = args.double_or("fold-clip", options.flow_options.fold_clip);
+  if (!(options.flow_options.fold_clip == 0 || options.flow_options.fold_clip > 1))
+    throw UsageError("--fold-clip must be 0 (off) or > 1");
   return options;
 }
 

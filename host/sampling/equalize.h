@@ -64,12 +64,13 @@ struct EqualizeOptions {
   // it does not help. A hard coarse level keeps a round that lowers the log-spread of g (the
   // criterion, on the density, is ruled there by the few smallest cells), and runs up to
   // max_hard_rounds rounds (instead of coarse_rounds, max_rounds) while each one gains
-  // min_gain. fold_clip 0 (the default): no second pass. Opt-in (8 converges the cut bunny at
-  // N = 128 and 256): the equal-area grid it gives has cells far longer than wide where the
-  // map was squeezed, and the filters then roughen the surface there (docs/SAMPLING.md "Hard
-  // surfaces", "Off by default").
+  // min_gain. fold_clip 0: no second pass (the relaxation then runs, and on the cut bunny ends
+  // on its cap: 12 s at N = 256, 63 s at 512). 8 (the default since 2026-12-25) converges the
+  // cut bunny at N = 128, 256 and 512 with untangle_from_map; a surface the first pass
+  // equalizes (every disc of ../shared/data, the Duck, the Fox) gets the same grid either way
+  // (docs/SAMPLING.md "Hard surfaces").
   double hard_g = 16.0;
-  double fold_clip = 0.0;
+  double fold_clip = 8.0;
   double max_fold_clip = 64.0;
   double min_fold_clip = 1.25;
   uint32_t max_hard_rounds = 24;
@@ -161,6 +162,22 @@ double smooth_areas(std::span<glm::vec2> u, std::span<Location> locations, std::
 
 // The criterion of an n x n grid of 3D points (xyz of each vec4): the relaxation's with T = mean D.
 double density_criterion(std::span<const glm::vec4> points, uint32_t n);
+
+// Untangles a map upsampled to the n x n lattice where it folds (a triangle of uv area <= 0),
+// starting from the map itself, where untangle_grid (fold_guard.h) starts from the regular grid
+// and loses the packed parts of the map (the cut bunny at N = 512: 0.0117 on the 256-node level,
+// 0.64 after untangle_grid). Each node on a folded triangle goes into the kernel of its star
+// (the convex region where all of its up to 6 triangles are positive), at the point of the way
+// from the kernel's centroid to its mapped place nearest that place (the whole way, else
+// halves of it). A node so moved has only positive triangles and no other triangle changes, so
+// the folded triangles only decrease. A node whose kernel is empty (its neighbours' ring is
+// tangled) waits; when a round moves none of the folded nodes, their unfolded neighbours, then
+// theirs (up to `max_rings` rings), go to their kernel's centroid, which keeps their own
+// triangles positive and makes room. Corners stay; a side node moves along its side. Nodes
+// farther than the rings used from a folded one keep their place bit for bit. Returns true when
+// `u` is fold-free; false leaves it partly untangled (the flow then calls untangle_grid).
+bool untangle_from_map(std::vector<glm::vec2>& u, uint32_t n, uint32_t max_rings = 4,
+                       uint32_t max_rounds = 64);
 
 // Equalizes the n x n grid: `u` (out, index y*n + x) and `locations` (out: the samples in
 // `surface`). Starts from the regular grid. Host code, the same for both backends;
