@@ -202,25 +202,40 @@ TEST(Proxy, TiledFirstPhaseKeepsTheQualityAndIgnoresTheThreadCount) {
                                    {"tall_bump", generate::bump_disc(60, 380, 2.0, 0.08), 300}};
   for (const Case& c : cases) {
     const param::Parameterization param = param::parameterize(c.mesh);
-    Options tiled, whole;
-    tiled.target_vertices = whole.target_vertices = c.target;
-    tiled.tile_min_vertices = 1000;
-    tiled.tiles = 4;
+    Options one_round, two_rounds, whole;
+    one_round.target_vertices = two_rounds.target_vertices = whole.target_vertices = c.target;
+    one_round.tile_min_vertices = two_rounds.tile_min_vertices = 1000;
+    one_round.tiles = two_rounds.tiles = 4;
+    one_round.tile_keep_second = 0;
+    // A second tiled round runs when the first round's survivors are at least tile_vertices
+    // (65,536 by default; 2000 here, so that these meshes have one, on 2 x 2 tiles).
+    two_rounds.tile_vertices = 2000;
     whole.tiles = 1;
     const std::string what = std::string(c.name) + " (" + std::to_string(c.mesh.positions.size()) + " V)";
-    const Proxy a = build_proxy(c.mesh, param, tiled), b = build_proxy(c.mesh, param, whole);
+    const Proxy a = build_proxy(c.mesh, param, one_round), a2 = build_proxy(c.mesh, param, two_rounds),
+                b = build_proxy(c.mesh, param, whole);
     expect_valid_proxy(c.mesh, param, a, what + " tiled");
+    expect_valid_proxy(c.mesh, param, a2, what + " tiled, two rounds");
     EXPECT_NE(a.mesh.triangles, b.mesh.triangles) << what << ": the tiled phase did not run";
-    const double qa = quadric_error(c.mesh, param, a), qb = quadric_error(c.mesh, param, b);
+    EXPECT_NE(a2.mesh.triangles, a.mesh.triangles) << what << ": the second tiled round did not run";
+    const double qa = quadric_error(c.mesh, param, a), qa2 = quadric_error(c.mesh, param, a2),
+                 qb = quadric_error(c.mesh, param, b);
     EXPECT_LE(qa, 1.1 * qb) << what << ": tiled " << qa << " vs one phase " << qb;
-    std::printf("%s: quadric error tiled %.4g, one phase %.4g; RMS %.4g vs %.4g\n", what.c_str(), qa, qb,
-                rms_distance(c.mesh, a), rms_distance(c.mesh, b));
+    EXPECT_LE(qa2, 1.1 * qb) << what << ": two tiled rounds " << qa2 << " vs one phase " << qb;
+    std::printf("%s: quadric error tiled %.4g, two rounds %.4g, one phase %.4g; RMS %.4g, %.4g vs %.4g\n",
+                what.c_str(), qa, qa2, qb, rms_distance(c.mesh, a), rms_distance(c.mesh, a2),
+                rms_distance(c.mesh, b));
     for (unsigned threads : {1u, 3u}) {
       set_host_threads(threads);
-      const Proxy again = build_proxy(c.mesh, param, tiled);
+      const Proxy again = build_proxy(c.mesh, param, one_round),
+                  again2 = build_proxy(c.mesh, param, two_rounds);
       set_host_threads(0);
       EXPECT_EQ(again.original_vertex, a.original_vertex) << what << ", " << threads << " threads";
       EXPECT_EQ(again.mesh.triangles, a.mesh.triangles) << what << ", " << threads << " threads";
+      EXPECT_EQ(again2.original_vertex, a2.original_vertex)
+          << what << ", two rounds, " << threads << " threads";
+      EXPECT_EQ(again2.mesh.triangles, a2.mesh.triangles)
+          << what << ", two rounds, " << threads << " threads";
     }
   }
 }

@@ -43,6 +43,8 @@ const CommandRegistrar registrar({
         {"iterations", "K", "iteration cap per level of a relaxation (sampling; default 1500)"},
         {"mesh", "I", "glTF mesh index"},
         {"vertices", "N", "size of the generated meshes (param, proxy stages)"},
+        {"proxy-vertices", "N",
+         "proxy stage: the proxy's size (default 2000; 0: prepare's default, 1% of the vertices)"},
         {"solver", "NAMES",
          "param stage: time only these (comma-separated: amg, umfpack, umfpack-amd, umfpack-nd, sparselu)"},
         {"openmesh", "", "proxy stage: run the OpenMesh DecimaterT variants above 300k vertices too"},

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <future>
 #include <glm/geometric.hpp>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <optional>
 #include <queue>
@@ -213,7 +215,8 @@ proxy::Options part_proxy_options(const PreparedMesh& prepared, std::size_t part
 }
 
 void parameterize_parts(PreparedMesh& prepared, const param::ParameterizeOptions& param,
-                        const proxy::Options& proxy, StageTimes* times) {
+                        const proxy::Options& proxy, StageTimes* times,
+                        const std::function<void(std::size_t)>& parameterized) {
   if (proxy.target_vertices != 0 && prepared.editable_vertices > 0 &&
       (proxy.target_vertices < 4 || proxy.target_vertices > prepared.editable_vertices))
     throw InputError("--proxy-vertices " + std::to_string(proxy.target_vertices) +
@@ -257,6 +260,7 @@ void parameterize_parts(PreparedMesh& prepared, const param::ParameterizeOptions
     p.param = param::parameterize(p.cut.disc, part_param, &part_times);
     trace("prepare: parameterized");
     add_time(times, "parameterize", watch.ms());
+    if (parameterized) parameterized(k);
     watch.reset();
     const proxy::Options options = part_proxy_options(prepared, k, proxy);
     p.proxy = proxy::build_proxy(p.cut.disc, p.param, options, &part_times);
@@ -536,38 +540,50 @@ PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
                           const MeshPartsOptions& parts, StageTimes* times) {
   PreparedMesh prepared = cut_mesh(asset, loaded, sampling.resolution, parts, times);
   trace("prepare: cut");
+  // Step 4 at prepare time, for each edited part: the relaxed grid, kept in the cache. It needs
+  // the part's uv and disc only, so it runs on a thread of its own while the part's proxy is
+  // built (issue 22: the proxy's last phase and its bookkeeping leave a core idle). The grid is
+  // the same whichever finishes first: neither reads what the other writes.
+  // The parts' grids share the GPU context (its command pool): one at a time.
+  std::mutex device;
+  const auto sample_part = [&prepared, &sampling, backend, &device](std::size_t k) {
+    const std::lock_guard<std::mutex> lock(device);
+    const PreparedPart& p = prepared.parts[k];
+    sampling::SamplingOptions part_sampling = sampling;
+    part_sampling.resolution = p.resolution;
+    progress("prepare",
+             "part " + std::to_string(k) + ": relaxing the " + std::to_string(p.resolution) + "^2 grid");
+    const sampling::SampledSurface surface{p.param.uv, p.cut.disc.positions, p.cut.disc.triangles};
+    const sampling::SamplingGrid grid = sampling::sample(surface, part_sampling, backend);
+    trace("prepare: relaxed the grid");
+    for (const auto& w : grid.warnings) progress("prepare", "sampling: " + w);
+    sampling::GridSamples kept = sampling::keep_grid(grid, part_sampling, backend);
+    trace("prepare: kept the grid");
+    // The vertices' places in the grid as an edit from the cache would find them: in the grid
+    // rebuilt from the kept (float) samples, on the same backend.
+    const sampling::SamplingGrid rebuilt = sampling::grid_from_samples(surface, kept, part_sampling, backend);
+    trace("prepare: rebuilt the grid from the kept samples");
+    kept.vertices = sampling::locate(p.param.uv, rebuilt.uv, rebuilt.triangles(), backend);
+    trace("prepare: located the vertices in the grid");
+    return kept;
+  };
+  const bool keeps_grid = sampling.mode != sampling::SamplingMode::regular;
+  // Declared after `prepared` and `device`: a future still running when an exception leaves is waited for
+  // (std::async's future joins in its destructor) before `prepared` goes.
+  std::vector<std::pair<std::size_t, std::future<sampling::GridSamples>>> grids;
   try {
-    parameterize_parts(prepared, param, proxy, times);
+    parameterize_parts(prepared, param, proxy, times, [&](std::size_t k) {
+      if (keeps_grid) grids.emplace_back(k, std::async(std::launch::async, sample_part, k));
+    });
     trace("prepare: parameterized and decimated");
-    release_free_memory();
   } catch (const TopologyError& e) {
     throw TopologyError(mesh_name(asset, loaded) + ": " + e.what());
   } catch (const InputError& e) {
     throw InputError(mesh_name(asset, loaded) + ": " + e.what());
   }
-  if (sampling.mode != sampling::SamplingMode::regular)
-    for (std::size_t k = 0; k < prepared.parts.size(); ++k) {
-      PreparedPart& p = prepared.parts[k];
-      if (p.action != PartAction::edited) continue;
-      sampling::SamplingOptions part_sampling = sampling;
-      part_sampling.resolution = p.resolution;
-      progress("prepare",
-               "part " + std::to_string(k) + ": relaxing the " + std::to_string(p.resolution) + "^2 grid");
-      const sampling::SampledSurface surface{p.param.uv, p.cut.disc.positions, p.cut.disc.triangles};
-      const sampling::SamplingGrid grid = sampling::sample(surface, part_sampling, backend);
-      trace("prepare: relaxed the grid");
-      for (const auto& w : grid.warnings) progress("prepare", "sampling: " + w);
-      sampling::GridSamples kept = sampling::keep_grid(grid, part_sampling, backend);
-      trace("prepare: kept the grid");
-      // The vertices' places in the grid as an edit from the cache would find them: in the grid
-      // rebuilt from the kept (float) samples, on the same backend.
-      const sampling::SamplingGrid rebuilt =
-          sampling::grid_from_samples(surface, kept, part_sampling, backend);
-      trace("prepare: rebuilt the grid from the kept samples");
-      kept.vertices = sampling::locate(p.param.uv, rebuilt.uv, rebuilt.triangles(), backend);
-      trace("prepare: located the vertices in the grid");
-      p.grids.push_back(std::move(kept));
-    }
+  for (auto& [k, grid] : grids) prepared.parts[k].grids.push_back(grid.get());
+  trace("prepare: kept the grids");
+  release_free_memory();
   return prepared;
 }
 

@@ -120,9 +120,12 @@ proxy::Options part_proxy_options(const PreparedMesh& prepared, std::size_t part
 
 // Steps 1-2 of every edited part (parameterization and proxy of its disc). With `times`,
 // adds their wall times to stages "parameterize" and "proxy" (all parts) and
-// part_stage(k, "parameterize"), part_stage(k, "proxy") (part k).
+// part_stage(k, "parameterize"), part_stage(k, "proxy") (part k). `parameterized`, when set,
+// is called with k once part k's parameterization is in place and before its proxy is built
+// (prepare_mesh starts the part's grid there, on another thread: the grid needs the uv only).
 void parameterize_parts(PreparedMesh& prepared, const param::ParameterizeOptions& param,
-                        const proxy::Options& proxy, StageTimes* times = nullptr);
+                        const proxy::Options& proxy, StageTimes* times = nullptr,
+                        const std::function<void(std::size_t)>& parameterized = {});
 
 // Milliseconds of the last edit summed over the parts' sessions.
 struct MeshEditReport {

@@ -731,23 +731,30 @@ struct Reduced {
   Quadrics quadrics;               // per survivor: the quadric merged into it
 };
 
-// Options::tiles, or its automatic choice for a mesh of n vertices.
-uint32_t tile_side(const Options& options, uint32_t n) {
-  if (options.tiles != 0) return options.tiles;
+// The automatic tiles per side for a mesh of n vertices: about tile_vertices per tile, 2 .. 64.
+uint32_t automatic_tile_side(const Options& options, uint32_t n) {
   const double side = std::round(std::sqrt(double(n) / double(std::max(1u, options.tile_vertices))));
   return uint32_t(std::clamp(side, 2.0, 64.0));
 }
 
-Reduced decimate_tiles(const Mesh& mesh, const param::Parameterization& param,
-                       const std::vector<char>& locked, const Options& options, uint32_t survivors) {
+// Options::tiles, or the automatic choice.
+uint32_t tile_side(const Options& options, uint32_t n) {
+  return options.tiles != 0 ? options.tiles : automatic_tile_side(options, n);
+}
+
+// `initial` (per vertex; empty: from the triangles) are the quadrics of an earlier round: a
+// vertex on a seam between this round's tiles then keeps its own (nothing collapses into it,
+// its neighbours stay put), the others their tile's.
+Reduced decimate_tiles(const Mesh& mesh, std::span<const glm::dvec2> uv_of,
+                       std::span<const OpenMesh::Geometry::Quadricd> initial, const std::vector<char>& locked,
+                       const Options& options, uint32_t survivors, uint32_t side) {
   const uint32_t n = uint32_t(mesh.positions.size());
-  const uint32_t side = tile_side(options, n);
   const uint32_t tiles = side * side;
   // Each triangle's tile: where its uv centroid falls on a side x side grid over the square.
   std::vector<uint32_t> tile_of_face(mesh.triangles.size());
   for (size_t f = 0; f < mesh.triangles.size(); ++f) {
     const glm::uvec3 t = mesh.triangles[f];
-    const glm::dvec2 c = (param.uv[t.x] + param.uv[t.y] + param.uv[t.z]) / 3.0;
+    const glm::dvec2 c = (uv_of[t.x] + uv_of[t.y] + uv_of[t.z]) / 3.0;
     const uint32_t i = uint32_t(std::clamp(c.x * side, 0.0, double(side - 1)));
     const uint32_t j = uint32_t(std::clamp(c.y * side, 0.0, double(side - 1)));
     tile_of_face[f] = i + side * j;
@@ -780,6 +787,7 @@ Reduced decimate_tiles(const Mesh& mesh, const param::Parameterization& param,
     Quadrics quadrics;
   };
   std::vector<TileResult> results(tiles);
+  trace("proxy: split into tiles");
   const double keep = double(survivors) / double(n);
   ProgressMeter meter("proxy",
                       "decimating " + std::to_string(n) + " vertices in " + std::to_string(tiles) + " tiles",
@@ -800,6 +808,7 @@ Reduced decimate_tiles(const Mesh& mesh, const param::Parameterization& param,
           Mesh tile;
           std::vector<glm::dvec2> uv;
           std::vector<uint32_t> tile_locked;
+          Quadrics tile_initial;
           for (uint32_t f : faces_of[t]) {
             glm::uvec3 tri;
             for (int k = 0; k < 3; ++k) {
@@ -808,7 +817,8 @@ Reduced decimate_tiles(const Mesh& mesh, const param::Parameterization& param,
                 local[v] = uint32_t(r.vertices.size());
                 r.vertices.push_back(v);
                 tile.positions.push_back(mesh.positions[v]);
-                uv.push_back(param.uv[v]);
+                uv.push_back(uv_of[v]);
+                if (!initial.empty()) tile_initial.push_back(initial[v]);
                 if (stays[v]) tile_locked.push_back(local[v]);
               }
               tri[k] = local[v];
@@ -821,7 +831,8 @@ Reduced decimate_tiles(const Mesh& mesh, const param::Parameterization& param,
           const uint32_t count = uint32_t(r.vertices.size()), fixed = uint32_t(tile_locked.size());
           const uint32_t tile_target = std::min(count, fixed + uint32_t(std::ceil(keep * (count - fixed))));
           try {
-            r.decimation = decimate(tile, uv, tile_locked, {}, options, tile_target, {}, &r.quadrics, false);
+            r.decimation =
+                decimate(tile, uv, tile_locked, {}, options, tile_target, tile_initial, &r.quadrics, false);
           } catch (const TopologyError&) {
             refused = true;
           }
@@ -841,8 +852,11 @@ Reduced decimate_tiles(const Mesh& mesh, const param::Parameterization& param,
     for (uint32_t i = 0; i < r.decimation.survivors.size(); ++i) {
       const uint32_t v = r.vertices[r.decimation.survivors[i]];
       survived[v] = 1;
-      merged[v] += r.quadrics[i];
+      if (initial.empty() || vertex_tile[v] != kMixed) merged[v] += r.quadrics[i];
     }
+  if (!initial.empty())
+    for (uint32_t v = 0; v < n; ++v)
+      if (vertex_tile[v] == kMixed) merged[v] = initial[v];
   Reduced out;
   std::vector<uint32_t> new_index(n, UINT32_MAX);
   for (uint32_t v = 0; v < n; ++v)
@@ -850,7 +864,7 @@ Reduced decimate_tiles(const Mesh& mesh, const param::Parameterization& param,
       new_index[v] = uint32_t(out.original.size());
       out.original.push_back(v);
       out.mesh.positions.push_back(mesh.positions[v]);
-      out.uv.push_back(param.uv[v]);
+      out.uv.push_back(uv_of[v]);
       out.quadrics.push_back(merged[v]);
     }
   // The surviving triangles, tile by tile (the second phase numbers its result itself).
@@ -905,7 +919,30 @@ Proxy build_proxy(const Mesh& mesh, const param::Parameterization& param, const 
   std::vector<uint32_t> original;  // decimated vertex -> mesh vertex
   uint32_t first_phase_tiles = 1;
   Reduced reduced;
-  if (tiled) reduced = decimate_tiles(mesh, param, is_locked, options, first_phase);
+  if (tiled) {
+    reduced = decimate_tiles(mesh, param.uv, {}, is_locked, options, first_phase, tile_side(options, n));
+    trace("proxy: decimated the tiles");
+    // The tiles' survivors are still many (8x the target and the seams; at least a tile's worth):
+    // a second tiled round down to tile_keep_second x the target, so the last, whole-mesh phase
+    // (one thread) starts from fewer. Its tiles are the automatic ones of the survivors (at least
+    // 2 x 2); the same rules as the first. At 1M vertices it took that phase from 0.30 s to
+    // 0.18 s with the proxy as close (docs/BENCHMARKS.md "Proxy"); at 250k the survivors are
+    // fewer than a tile and it does not run.
+    const uint32_t second = uint32_t(std::min<uint64_t>(n, uint64_t(options.tile_keep_second) * target));
+    const uint32_t reduced_n = uint32_t(reduced.original.size());
+    if (options.tile_keep_second > 0 && second > target &&
+        reduced_n >= std::max<uint64_t>(2 * uint64_t(second), options.tile_vertices)) {
+      std::vector<char> reduced_locked(reduced_n, 0);
+      for (uint32_t i = 0; i < reduced_n; ++i) reduced_locked[i] = is_locked[reduced.original[i]];
+      Reduced again = decimate_tiles(reduced.mesh, reduced.uv, reduced.quadrics, reduced_locked, options,
+                                     second, automatic_tile_side(options, reduced_n));
+      if (!again.original.empty()) {
+        for (uint32_t& v : again.original) v = reduced.original[v];
+        reduced = std::move(again);
+      }
+      trace("proxy: decimated the second round's tiles");
+    }
+  }
   if (!reduced.original.empty()) {
     std::vector<uint32_t> locked;
     for (uint32_t i = 0; i < reduced.original.size(); ++i)
@@ -913,6 +950,7 @@ Proxy build_proxy(const Mesh& mesh, const param::Parameterization& param, const 
     decimation = decimate(reduced.mesh, reduced.uv, locked, {}, options,
                           std::min<uint32_t>(target, uint32_t(reduced.original.size())), reduced.quadrics);
     original = std::move(reduced.original);
+    trace("proxy: decimated the whole mesh from the tiles' survivors");
     first_phase_tiles = tile_side(options, n) * tile_side(options, n);
   } else {
     std::vector<uint32_t> locked;

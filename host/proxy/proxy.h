@@ -65,6 +65,11 @@ struct Options {
   uint32_t tiles = 0;
   uint32_t tile_vertices = 65536;
   uint32_t tile_keep = 8;
+  // A second tiled round after the first (tiles of about tile_vertices of the first round's
+  // survivors, at least 2 x 2) down to tile_keep_second x the target, when the survivors are at
+  // least twice that and at least tile_vertices: the whole-mesh phase then starts from fewer
+  // vertices. 0: none.
+  uint32_t tile_keep_second = 2;
   uint32_t tile_min_vertices = 200000;
 };
 

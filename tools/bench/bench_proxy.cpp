@@ -1,7 +1,8 @@
-// `meshwave bench --stage proxy [IN] [--vertices N] [--runs K] [--openmesh]`: decimation of
-// generated discs (or of IN) to a 2000-vertex proxy by every driver: the lazy queue and OpenMesh's
-// DecimaterT, each plain and uv-guarded; median wall and thread CPU time over --runs, and the
-// proxy's quality (distance of the original vertices to it, quadric error, uv flips, slivers).
+// `meshwave bench --stage proxy [IN] [--vertices N] [--proxy-vertices N] [--runs K] [--openmesh]`:
+// decimation of generated discs (or of IN) to a 2000-vertex proxy (or --proxy-vertices) by every driver: the
+// lazy queue and OpenMesh's DecimaterT, each plain and uv-guarded; median wall and thread CPU time over
+// --runs, and the proxy's quality (distance of the original vertices to it, quadric error, uv flips,
+// slivers).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -86,13 +87,18 @@ int bench_proxy(const Args& args) {
       bool guard;
       proxy::Driver driver;
       uint32_t tiles = proxy::Options{}.tiles;
+      uint32_t tile_keep_second = proxy::Options{}.tile_keep_second;
     };
     std::vector<Variant> variants = {Variant{"lazy-uvguard", true, proxy::Driver::lazy_queue},
                                      Variant{"lazy-plain", false, proxy::Driver::lazy_queue}};
     // Large discs: the default's tiled first phase beside one phase over the whole mesh.
-    if (bm.mesh.positions.size() >= proxy::Options{}.tile_min_vertices)
+    if (bm.mesh.positions.size() >= proxy::Options{}.tile_min_vertices) {
       variants.insert(variants.begin() + 1,
                       Variant{"lazy-uvguard-1phase", true, proxy::Driver::lazy_queue, 1});
+      // The tiles' first round only (no second tiled round before the whole mesh).
+      variants.insert(variants.begin() + 1, Variant{"lazy-uvguard-1round", true, proxy::Driver::lazy_queue,
+                                                    proxy::Options{}.tiles, 0});
+    }
     // On a flat mesh every quadric cost is 0 and OpenMesh's DecimaterT (which breaks no ties)
     // grows fans around a few vertices: at 100k vertices it did not finish in 120 s here.
     const bool flat = is_flat(bm.mesh);
@@ -113,10 +119,15 @@ int bench_proxy(const Args& args) {
     const std::vector<double> quadrics = vertex_quadrics(bm.mesh);
     for (const Variant& variant : variants) {
       proxy::Options o;
-      o.target_vertices = std::min<uint32_t>(2000, uint32_t(bm.mesh.positions.size()));
+      const long long asked = args.int_or("proxy-vertices", 2000);
+      if (asked < 0 || asked > 0xffffffffll) throw UsageError("--proxy-vertices must be a vertex count >= 0");
+      o.target_vertices = asked == 0
+                              ? proxy::default_proxy_vertices(uint32_t(bm.mesh.positions.size()))
+                              : std::min<uint32_t>(uint32_t(asked), uint32_t(bm.mesh.positions.size()));
       o.guard_uv = variant.guard;
       o.driver = variant.driver;
       o.tiles = variant.tiles;
+      o.tile_keep_second = variant.tile_keep_second;
       std::vector<double> ms, cpu;
       proxy::Proxy proxy;
       for (int r = 0; r < runs; ++r) {
