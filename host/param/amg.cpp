@@ -349,6 +349,12 @@ struct Level {
   // a two-column scratch vector (the scaled residual, then the sweep's old values).
   Csr pt;
   HugeVector<double> scratch;
+  // Block-smoothed levels: the values of a, p and pt in single precision, which the cycle reads
+  // instead of the doubles (a third less memory traffic per entry; the vectors and sums stay
+  // double). The preconditioner is then the V-cycle of a matrix within 6e-8 of A, still a fixed
+  // linear map; GMRES works on A itself. p's and pt's doubles are dropped (nothing else reads
+  // them after the setup).
+  HugeVector<float> a_value, p_value, pt_value;
 };
 
 // Levels of at least 2 kSmoothBlockRows rows are smoothed block by block on the host threads:
@@ -420,6 +426,15 @@ class Hierarchy {
       if (level.a.rows >= 2 * kSmoothBlockRows) {
         level.pt = transpose(ref(level.p));
         level.scratch.resize(size_t(level.a.rows) * 2);
+        auto to_float = [](const double* value, size_t count, HugeVector<float>& out) {
+          out.resize(count);
+          for (size_t e = 0; e < count; ++e) out[e] = float(value[e]);
+        };
+        to_float(level.a.value, level.a.nonzeros(), level.a_value);
+        to_float(level.p.value.data(), level.p.value.size(), level.p_value);
+        to_float(level.pt.value.data(), level.pt.value.size(), level.pt_value);
+        HugeVector<double>().swap(level.p.value);
+        HugeVector<double>().swap(level.pt.value);
       }
       levels_.emplace_back();
       Level& next = levels_.back();
@@ -545,6 +560,9 @@ class Hierarchy {
     const int* diagonal_at = level.diagonal_at.data();
     const double* inv_diag = level.inv_diag.data();
     double* scratch = level.scratch.data();
+    const float* a_value = level.a_value.data();
+    const float* p_value = level.p_value.data();
+    const float* pt_value = level.pt_value.data();
     const size_t blocks = size_t((n + kSmoothBlockRows - 1) / kSmoothBlockRows);
     auto each_block = [&](auto&& body) {
       parallel_for(
@@ -565,7 +583,7 @@ class Hierarchy {
           Pair r = load_pair(b + 2 * size_t(i));
           for (int e = a.start[i]; e < a.start[i + 1]; ++e) {
             const int j = a.column[e];
-            r -= a.value[e] * load_pair((j >= lo && j < hi ? x : scratch) + 2 * size_t(j));
+            r -= double(a_value[e]) * load_pair((j >= lo && j < hi ? x : scratch) + 2 * size_t(j));
           }
           store_pair(x + 2 * size_t(i), load_pair(x + 2 * size_t(i)) + r * inv_diag[i]);
         }
@@ -579,7 +597,7 @@ class Hierarchy {
           Pair r = load_pair(b + 2 * size_t(i));
           int e = a.start[i];
           while (a.column[e] < lo) ++e;
-          for (; e < diagonal_at[i]; ++e) r -= a.value[e] * load_pair(x + 2 * size_t(a.column[e]));
+          for (; e < diagonal_at[i]; ++e) r -= double(a_value[e]) * load_pair(x + 2 * size_t(a.column[e]));
           store_pair(x + 2 * size_t(i), r * inv_diag[i]);
         }
       });
@@ -596,13 +614,13 @@ class Hierarchy {
         if (pre == 1) {
           r = Pair{0.0, 0.0};
           for (int e = a.start[i]; e < a.start[i + 1] && a.column[e] < lo; ++e)
-            r -= a.value[e] * load_pair(x + 2 * size_t(a.column[e]));
+            r -= double(a_value[e]) * load_pair(x + 2 * size_t(a.column[e]));
           for (int e = diagonal_at[i] + 1; e < a.start[i + 1]; ++e)
-            r -= a.value[e] * load_pair(x + 2 * size_t(a.column[e]));
+            r -= double(a_value[e]) * load_pair(x + 2 * size_t(a.column[e]));
         } else {
           r = load_pair(b + 2 * size_t(i));
           for (int e = a.start[i]; e < a.start[i + 1]; ++e)
-            r -= a.value[e] * load_pair(x + 2 * size_t(a.column[e]));
+            r -= double(a_value[e]) * load_pair(x + 2 * size_t(a.column[e]));
         }
         store_pair(scratch + 2 * size_t(i), r * inv_diag[i]);
       }
@@ -613,7 +631,7 @@ class Hierarchy {
     for_rows(size_t(pt.rows), [&](size_t c) {
       Pair sum = {0.0, 0.0};
       for (int f = pt.start[c]; f < pt.start[c + 1]; ++f)
-        sum += pt.value[f] * load_pair(scratch + 2 * size_t(pt.column[f]));
+        sum += double(pt_value[f]) * load_pair(scratch + 2 * size_t(pt.column[f]));
       store_pair(next.b.data() + 2 * c, sum);
     });
     cycle(l + 1, next.b.data(), next.x.data());
@@ -621,7 +639,7 @@ class Hierarchy {
     for_rows(size_t(n), [&](size_t i) {
       Pair correction = {0.0, 0.0};
       for (int f = p.start[i]; f < p.start[i + 1]; ++f)
-        correction += p.value[f] * load_pair(next.x.data() + 2 * size_t(p.column[f]));
+        correction += double(p_value[f]) * load_pair(next.x.data() + 2 * size_t(p.column[f]));
       store_pair(x + 2 * i, load_pair(x + 2 * i) + correction);
     });
     for (int s = 0; s < options_.post_smoothing; ++s) sweep(false);

@@ -13,7 +13,10 @@
 //   D_F^-1 A_F; Galerkin coarse operators A_c = P^T A P (R = P^T also for this non-symmetric
 //   A); a direct LU (Eigen SparseLU) on the coarsest level.
 // - Cycle: a V-cycle with forward Gauss-Seidel pre-smoothing and backward Gauss-Seidel post-
-//   smoothing, used as a fixed linear right preconditioner M^-1.
+//   smoothing, used as a fixed linear right preconditioner M^-1. Levels of at least 65,536
+//   rows are smoothed in blocks on the host threads and read A's, P's and P^T's values in
+//   single precision there (M^-1 is then the V-cycle of a matrix within 6e-8 of A; the sums,
+//   the vectors and GMRES stay double).
 // - Krylov: restarted GMRES(m) (Saad & Schultz 1986) right-preconditioned, on the row-
 //   equilibrated system S^-1 A x = S^-1 b (S = diag of the absolute row sums), minimizing
 //   |S^-1 (b - A M^-1 y)|_2; the two columns run in lockstep (each has its own Arnoldi basis

@@ -583,7 +583,6 @@ PreparedMesh prepare_mesh(const io::Asset& asset, const io::LoadedMesh& loaded,
   }
   for (auto& [k, grid] : grids) prepared.parts[k].grids.push_back(grid.get());
   trace("prepare: kept the grids");
-  release_free_memory();
   return prepared;
 }
 
