@@ -1,7 +1,8 @@
-// Quality the sampling must show (issue 4), on generated surfaces with
+// Quality the sampling must show (issues 4 and 18), on generated surfaces with
 // strongly varying stretch at N = 64: adaptive reaches uniformity <= 0.01,
 // no higher than zhou's or regular's, lower wherever those are above 0.01;
-// every mode has 0 folded cells; the relaxed modes stop on their criterion.
+// every mode has 0 folded cells; the relaxed modes stop on their criterion; and
+// adaptive at N = 128, 256 and 512.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -65,6 +66,31 @@ TEST_P(SamplingQualityTest, AdaptiveIsUniformAndNeverWorse) {
     if (u > 0.01) {
       EXPECT_LT(adaptive, u) << to_string(other);
     }
+  }
+}
+
+// Issue #18's bar at working resolutions on the same generated kinds (a tall narrow bump, a
+// deep cap, a mesh graded towards a corner, an exponentially stretched strip): adaptive stops
+// on its criterion at N = 128, 256 and 512, below regular where regular is above 0.01, with no
+// folded cell (the real discs are in sampling_realdata_test.cpp).
+TEST_P(SamplingQualityTest, AdaptiveConvergesAtWorkingResolutions) {
+  const TestSurface kind = GetParam();
+  const SampledSurface surface = make_test_surface(kind, 81, 7, 0.3);
+  for (uint32_t n : {128u, 256u, 512u}) {
+    SamplingOptions options;
+    options.resolution = n;
+    const SamplingGrid grid = sample(surface, options, Backend::gpu);
+    const SamplingMeasures m = measure(surface, grid, false);
+    SamplingOptions regular_options = options;
+    regular_options.mode = SamplingMode::regular;
+    const SamplingMeasures regular = measure(surface, sample(surface, regular_options, Backend::gpu), false);
+    std::printf("%-15s N = %3u adaptive %.4f (regular %.4f), folded %llu, %u rounds and sweeps\n",
+                to_string(kind), n, m.uniformity, regular.uniformity, (unsigned long long)m.folded_cells,
+                grid.iterations());
+    EXPECT_TRUE(grid.converged) << "N = " << n;
+    EXPECT_LE(m.uniformity, 0.01) << "N = " << n;
+    if (regular.uniformity > 0.01) EXPECT_LT(m.uniformity, regular.uniformity) << "N = " << n;
+    EXPECT_EQ(m.folded_cells, 0u) << "N = " << n;
   }
 }
 

@@ -38,6 +38,9 @@ const CommandRegistrar registrar({
          "edit stage: the transform's border treatment (default odd; docs/WAVELETS.md)"},
         {"frames", "world|local", "edit stage: details in xyz (default) or turned with the proxy's frames"},
         {"sampling", "MODE", "sampling mode (regular, zhou, adaptive, adaptive-literal)"},
+        {"method", "flow|relaxation",
+         "sampling stage: adaptive sampling by the density flow (default) or the relaxation "
+         "(docs/SAMPLING.md)"},
         {"backend", "gpu|cpu", "which implementation to time (default gpu)"},
         {"runs", "K", "timed runs (default 10, at least 10 for reported medians)"},
         {"iterations", "K", "iteration cap per level of a relaxation (sampling; default 1500)"},
