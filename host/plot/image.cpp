@@ -13,15 +13,17 @@
 #include <cstdlib>
 namespace {
 // stb_image_write's built-in deflate is weak; zlib writes PNGs about 30%
-// smaller (same pixels). Level 6, zlib's default: on the pictures of docs/images
-// 3.5 % larger than level 9 in a seventh of the time (0.42 s against 3.0 s for
-// 25 of them), and 0.18 s against 0.72 s for the uv picture of a 1M-vertex disc.
+// smaller (same pixels). Level 3: on the uv picture of a 1M-vertex disc 6 %
+// smaller than level 6 in half its time (1.78 MB in 60 ms against 1.89 MB in
+// 127 ms), on the cut bunny's 2.6 % larger in a third (1.36 MB in 56 ms against
+// 1.33 MB in 163 ms); level 6 was 3.5 % larger than level 9 in a seventh of the
+// time on the pictures of docs/images (docs/BENCHMARKS.md, "Large assets").
 // Returns malloc'ed bytes stb frees.
 unsigned char* meshwave_zlib_compress(unsigned char* data, int data_len, int* out_len, int /*quality*/) {
   uLongf size = compressBound(static_cast<uLong>(data_len));
   auto* out = static_cast<unsigned char*>(std::malloc(size));
   if (!out) return nullptr;
-  if (compress2(out, &size, data, static_cast<uLong>(data_len), 6) != Z_OK) {
+  if (compress2(out, &size, data, static_cast<uLong>(data_len), 3) != Z_OK) {
     std::free(out);
     return nullptr;
   }
