@@ -53,8 +53,8 @@ int main(int argc, char** argv) {
   // the largest threshold glibc accepts (32 MiB), no trimming, and the heap grown by 64 MiB
   // at a time (docs/BENCHMARKS.md, "Large assets"). One arena for every thread: a thread
   // of its own (prepare's grid beside the proxy, the picture beside the cache) then reuses the
-  // memory the main thread freed instead of touching a fresh arena's pages (prepare at 1M:
-  // 1.16 GB peak with glibc's per-thread arenas, 930 MB with one).
+  // memory the main thread freed instead of touching a fresh arena's pages, which also raised
+  // prepare's peak (docs/BENCHMARKS.md, "Large assets", fourth round).
   mallopt(M_ARENA_MAX, 1);
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());

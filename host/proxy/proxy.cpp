@@ -925,9 +925,9 @@ Proxy build_proxy(const Mesh& mesh, const param::Parameterization& param, const 
     // The tiles' survivors are still many (8x the target and the seams; at least a tile's worth):
     // a second tiled round down to tile_keep_second x the target, so the last, whole-mesh phase
     // (one thread) starts from fewer. Its tiles are the automatic ones of the survivors (at least
-    // 2 x 2); the same rules as the first. At 1M vertices it took that phase from 0.30 s to
-    // 0.18 s with the proxy as close (docs/BENCHMARKS.md "Proxy"); at 250k the survivors are
-    // fewer than a tile and it does not run.
+    // 2 x 2); the same rules as the first. Measured in docs/BENCHMARKS.md "Proxy" (at 1M
+    // vertices the proxy as close, the last phase shorter; at 250k the survivors are fewer
+    // than a tile and it does not run).
     const uint32_t second = uint32_t(std::min<uint64_t>(n, uint64_t(options.tile_keep_second) * target));
     const uint32_t reduced_n = uint32_t(reduced.original.size());
     if (options.tile_keep_second > 0 && second > target &&

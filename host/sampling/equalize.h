@@ -65,7 +65,7 @@ struct EqualizeOptions {
   // criterion, on the density, is ruled there by the few smallest cells), and runs up to
   // max_hard_rounds rounds (instead of coarse_rounds, max_rounds) while each one gains
   // min_gain. fold_clip 0: no second pass (the relaxation then runs, and on the cut bunny ends
-  // on its cap: 12 s at N = 256, 63 s at 512). 8 (the default since 2026-12-25) converges the
+  // on its cap, at many times the cost). 8 (the default since 2026-12-25) converges the
   // cut bunny at N = 128, 256 and 512 with untangle_from_map; a surface the first pass
   // equalizes (every disc of ../shared/data, the Duck, the Fox) gets the same grid either way
   // (docs/SAMPLING.md "Hard surfaces").
@@ -165,8 +165,8 @@ double density_criterion(std::span<const glm::vec4> points, uint32_t n);
 
 // Untangles a map upsampled to the n x n lattice where it folds (a triangle of uv area <= 0),
 // starting from the map itself, where untangle_grid (fold_guard.h) starts from the regular grid
-// and loses the packed parts of the map (the cut bunny at N = 512: 0.0117 on the 256-node level,
-// 0.64 after untangle_grid). Each node on a folded triangle goes into the kernel of its star
+// and loses the packed parts of the map (the cut bunny at N = 512; docs/SAMPLING.md "Hard
+// surfaces"). Each node on a folded triangle goes into the kernel of its star
 // (the convex region where all of its up to 6 triangles are positive), at the point of the way
 // from the kernel's centroid to its mapped place nearest that place (the whole way, else
 // halves of it). A node so moved has only positive triangles and no other triangle changes, so
