@@ -227,165 +227,6 @@ bool folds(std::span<const glm::vec2> u, uint32_t n) {
   return false;
 }
 
-}  // namespace
-
-bool untangle_from_map(std::vector<glm::vec2>& u, uint32_t n, uint32_t max_rings, uint32_t max_rounds) {
-  // Around node (x, y): its 6 triangles as (x, y, A, B), positive when the node lies left of
-  // A -> B (the ring order of fold_guard.h).
-  static constexpr int ring[12][2] = {{1, 0},   {1, 1},  {1, 1},  {0, 1},   {0, 1},  {-1, 0},
-                                      {-1, -1}, {0, -1}, {-1, 0}, {-1, -1}, {0, -1}, {1, 0}};
-  const int last = int(n) - 1;
-  struct Edge {
-    glm::dvec2 a, b;
-  };
-  auto star = [&](int x, int y, Edge* edges) {
-    int count = 0;
-    for (int k = 0; k < 6; ++k) {
-      const int ax = x + ring[2 * k][0], ay = y + ring[2 * k][1];
-      const int bx = x + ring[2 * k + 1][0], by = y + ring[2 * k + 1][1];
-      if (ax < 0 || ay < 0 || ax > last || ay > last || bx < 0 || by < 0 || bx > last || by > last) continue;
-      edges[count++] = {glm::dvec2(u[std::size_t(ay) * n + ax]), glm::dvec2(u[std::size_t(by) * n + bx])};
-    }
-    return count;
-  };
-  auto left_of = [](const Edge& e, glm::dvec2 p) {
-    return (e.b.x - e.a.x) * (p.y - e.a.y) - (e.b.y - e.a.y) * (p.x - e.a.x);
-  };
-  auto star_ok = [&](const Edge* edges, int count, glm::vec2 p) {
-    for (int k = 0; k < count; ++k)
-      if (!(left_of(edges[k], glm::dvec2(p)) > 0)) return false;
-    return true;
-  };
-  // The kernel's centroid and the farthest point towards `target` that keeps every triangle
-  // positive (the node's new place), or false when the kernel is empty. Side nodes move along
-  // their side only.
-  auto place = [&](int x, int y, const glm::vec2* target, glm::vec2& out) {
-    Edge edges[6];
-    const int count = star(x, y, edges);
-    const bool x_side = x == 0 || x == last, y_side = y == 0 || y == last;
-    glm::dvec2 centroid;
-    if (x_side || y_side) {
-      // The side's line p(t) = origin + t dir, t in [0, 1]; each triangle bounds t on one side.
-      const glm::dvec2 origin = x_side ? glm::dvec2(x == 0 ? 0 : 1, 0) : glm::dvec2(0, y == 0 ? 0 : 1);
-      const glm::dvec2 dir = x_side ? glm::dvec2(0, 1) : glm::dvec2(1, 0);
-      double lo = 0, hi = 1;
-      for (int k = 0; k < count; ++k) {
-        // left_of(origin + t dir) = c0 + c1 t > 0.
-        const double c0 = left_of(edges[k], origin);
-        const double c1 = left_of(edges[k], origin + dir) - c0;
-        if (c1 > 0)
-          lo = std::max(lo, -c0 / c1);
-        else if (c1 < 0)
-          hi = std::min(hi, -c0 / c1);
-        else if (!(c0 > 0))
-          return false;
-      }
-      if (!(hi > lo)) return false;
-      centroid = origin + 0.5 * (lo + hi) * dir;
-    } else {
-      // The square clipped by each triangle's half-plane (Sutherland-Hodgman).
-      std::vector<glm::dvec2> polygon = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, clipped;
-      for (int k = 0; k < count && !polygon.empty(); ++k) {
-        clipped.clear();
-        for (std::size_t i = 0; i < polygon.size(); ++i) {
-          const glm::dvec2 p = polygon[i], q = polygon[(i + 1) % polygon.size()];
-          const double sp = left_of(edges[k], p), sq = left_of(edges[k], q);
-          if (sp > 0) clipped.push_back(p);
-          if ((sp > 0) != (sq > 0)) clipped.push_back(p + (sp / (sp - sq)) * (q - p));
-        }
-        polygon.swap(clipped);
-      }
-      if (polygon.size() < 3) return false;
-      double area = 0;
-      glm::dvec2 sum(0);
-      for (std::size_t i = 0; i < polygon.size(); ++i) {
-        const glm::dvec2 p = polygon[i], q = polygon[(i + 1) % polygon.size()];
-        const double w = p.x * q.y - q.x * p.y;
-        area += w;
-        sum += w * (p + q);
-      }
-      if (!(area > 0)) return false;
-      centroid = sum / (3 * area);
-    }
-    // From the centroid towards the target: the whole way, else halves of it.
-    if (target) {
-      const glm::dvec2 step = glm::dvec2(*target) - centroid;
-      for (double t = 1; t > 1e-3; t *= 0.5) {
-        const glm::vec2 candidate = on_square(centroid + t * step, uint32_t(x), uint32_t(y), n);
-        if (star_ok(edges, count, candidate)) {
-          out = candidate;
-          return true;
-        }
-      }
-    }
-    const glm::vec2 candidate = on_square(centroid, uint32_t(x), uint32_t(y), n);
-    if (!star_ok(edges, count, candidate)) return false;  // float rounding of a sliver kernel
-    out = candidate;
-    return true;
-  };
-  std::vector<uint8_t> folded(std::size_t(n) * n), chosen(std::size_t(n) * n);
-  uint32_t rings = 0;
-  for (uint32_t round = 0; round < max_rounds; ++round) {
-    // Nodes on a triangle of area <= 0.
-    std::fill(folded.begin(), folded.end(), 0);
-    bool any = false;
-    for (uint32_t y = 0; y + 1 < n; ++y)
-      for (uint32_t x = 0; x + 1 < n; ++x) {
-        const std::size_t a = std::size_t(y) * n + x, b = a + 1, c = a + n + 1, d = a + n;
-        auto area = [&](std::size_t i, std::size_t j, std::size_t k) {
-          const glm::dvec2 pi(u[i]), pj(u[j]), pk(u[k]);
-          return (pj.x - pi.x) * (pk.y - pi.y) - (pj.y - pi.y) * (pk.x - pi.x);
-        };
-        if (!(area(a, b, c) > 0)) folded[a] = folded[b] = folded[c] = 1, any = true;
-        if (!(area(a, c, d) > 0)) folded[a] = folded[c] = folded[d] = 1, any = true;
-      }
-    if (!any) return true;
-    // The nodes to move: the folded ones and `rings` rings around them.
-    chosen = folded;
-    for (uint32_t r = 0; r < rings; ++r) {
-      std::vector<uint8_t> grown = chosen;
-      for (int y = 0; y <= last; ++y)
-        for (int x = 0; x <= last; ++x)
-          if (chosen[std::size_t(y) * n + x])
-            for (int dy = -1; dy <= 1; ++dy)
-              for (int dx = -1; dx <= 1; ++dx)
-                if (dx != -dy || dx == 0) {  // the grid's 6 neighbours (no (1,-1), (-1,1))
-                  const int xx = x + dx, yy = y + dy;
-                  if (xx >= 0 && yy >= 0 && xx <= last && yy <= last) grown[std::size_t(yy) * n + xx] = 1;
-                }
-      chosen.swap(grown);
-    }
-    bool moved_folded = false;
-    for (uint32_t colour = 0; colour < 3; ++colour)
-      for (int y = 0; y <= last; ++y)
-        for (int x = 0; x <= last; ++x) {
-          const std::size_t i = std::size_t(y) * n + x;
-          if (!chosen[i] || uint32_t(x + y) % 3u != colour ||
-              ((x == 0 || x == last) && (y == 0 || y == last)))
-            continue;
-          Edge edges[6];
-          const int count = star(x, y, edges);
-          const bool ok = star_ok(edges, count, u[i]);
-          if (ok && folded[i]) continue;  // an earlier move of this round unfolded its triangles
-          glm::vec2 p;
-          // A folded node goes to its kernel near its mapped place; an unfolded one of the rings
-          // to its kernel's centroid (it makes room for its folded neighbours).
-          const glm::vec2 mapped = u[i];
-          if (!place(x, y, ok ? nullptr : &mapped, p)) continue;
-          if (p != u[i]) {
-            u[i] = p;
-            if (folded[i]) moved_folded = true;
-          }
-        }
-    if (!moved_folded) {
-      if (++rings > max_rings) return false;
-    }
-  }
-  return !folds(u, n);
-}
-
-namespace {
-
 // Signed uv areas (x2) of the grid's triangles: cell (x, y) holds (a, b, c) at 2 (y (n-1) + x)
 // and (a, c, d) after it, a = (x, y), b = a + 1, c = a + n + 1, d = a + n.
 std::vector<double> triangle_areas(std::span<const glm::vec2> u, uint32_t n) {
@@ -944,6 +785,156 @@ EqualizeResult equalize_pass(std::span<glm::vec2> u, std::span<Location> locatio
 }
 
 }  // namespace
+
+bool untangle_from_map(std::vector<glm::vec2>& u, uint32_t n, uint32_t max_rings, uint32_t max_rounds) {
+  const auto& ring = kGridStarRing;  // node (x, y)'s 6 triangles (x, y, A, B)
+  const int last = int(n) - 1;
+  struct Edge {
+    glm::dvec2 a, b;
+  };
+  auto star = [&](int x, int y, Edge* edges) {
+    int count = 0;
+    for (int k = 0; k < 6; ++k) {
+      const int ax = x + ring[2 * k][0], ay = y + ring[2 * k][1];
+      const int bx = x + ring[2 * k + 1][0], by = y + ring[2 * k + 1][1];
+      if (ax < 0 || ay < 0 || ax > last || ay > last || bx < 0 || by < 0 || bx > last || by > last) continue;
+      edges[count++] = {glm::dvec2(u[std::size_t(ay) * n + ax]), glm::dvec2(u[std::size_t(by) * n + bx])};
+    }
+    return count;
+  };
+  auto left_of = [](const Edge& e, glm::dvec2 p) {
+    return (e.b.x - e.a.x) * (p.y - e.a.y) - (e.b.y - e.a.y) * (p.x - e.a.x);
+  };
+  auto star_ok = [&](const Edge* edges, int count, glm::vec2 p) {
+    for (int k = 0; k < count; ++k)
+      if (!(left_of(edges[k], glm::dvec2(p)) > 0)) return false;
+    return true;
+  };
+  // The kernel's centroid and the farthest point towards `target` that keeps every triangle
+  // positive (the node's new place), or false when the kernel is empty. Side nodes move along
+  // their side only.
+  auto place = [&](int x, int y, const glm::vec2* target, glm::vec2& out) {
+    Edge edges[6];
+    const int count = star(x, y, edges);
+    const bool x_side = x == 0 || x == last, y_side = y == 0 || y == last;
+    glm::dvec2 centroid;
+    if (x_side || y_side) {
+      // The side's line p(t) = origin + t dir, t in [0, 1]; each triangle bounds t on one side.
+      const glm::dvec2 origin = x_side ? glm::dvec2(x == 0 ? 0 : 1, 0) : glm::dvec2(0, y == 0 ? 0 : 1);
+      const glm::dvec2 dir = x_side ? glm::dvec2(0, 1) : glm::dvec2(1, 0);
+      double lo = 0, hi = 1;
+      for (int k = 0; k < count; ++k) {
+        // left_of(origin + t dir) = c0 + c1 t > 0.
+        const double c0 = left_of(edges[k], origin);
+        const double c1 = left_of(edges[k], origin + dir) - c0;
+        if (c1 > 0)
+          lo = std::max(lo, -c0 / c1);
+        else if (c1 < 0)
+          hi = std::min(hi, -c0 / c1);
+        else if (!(c0 > 0))
+          return false;
+      }
+      if (!(hi > lo)) return false;
+      centroid = origin + 0.5 * (lo + hi) * dir;
+    } else {
+      // The square clipped by each triangle's half-plane (Sutherland-Hodgman).
+      std::vector<glm::dvec2> polygon = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, clipped;
+      for (int k = 0; k < count && !polygon.empty(); ++k) {
+        clipped.clear();
+        for (std::size_t i = 0; i < polygon.size(); ++i) {
+          const glm::dvec2 p = polygon[i], q = polygon[(i + 1) % polygon.size()];
+          const double sp = left_of(edges[k], p), sq = left_of(edges[k], q);
+          if (sp > 0) clipped.push_back(p);
+          if ((sp > 0) != (sq > 0)) clipped.push_back(p + (sp / (sp - sq)) * (q - p));
+        }
+        polygon.swap(clipped);
+      }
+      if (polygon.size() < 3) return false;
+      double area = 0;
+      glm::dvec2 sum(0);
+      for (std::size_t i = 0; i < polygon.size(); ++i) {
+        const glm::dvec2 p = polygon[i], q = polygon[(i + 1) % polygon.size()];
+        const double w = p.x * q.y - q.x * p.y;
+        area += w;
+        sum += w * (p + q);
+      }
+      if (!(area > 0)) return false;
+      centroid = sum / (3 * area);
+    }
+    // From the centroid towards the target: the whole way, else halves of it.
+    if (target) {
+      const glm::dvec2 step = glm::dvec2(*target) - centroid;
+      for (double t = 1; t > 1e-3; t *= 0.5) {
+        const glm::vec2 candidate = on_square(centroid + t * step, uint32_t(x), uint32_t(y), n);
+        if (star_ok(edges, count, candidate)) {
+          out = candidate;
+          return true;
+        }
+      }
+    }
+    const glm::vec2 candidate = on_square(centroid, uint32_t(x), uint32_t(y), n);
+    if (!star_ok(edges, count, candidate)) return false;  // float rounding of a sliver kernel
+    out = candidate;
+    return true;
+  };
+  std::vector<uint8_t> folded(std::size_t(n) * n), chosen(std::size_t(n) * n);
+  uint32_t rings = 0;
+  for (uint32_t round = 0; round < max_rounds; ++round) {
+    // Nodes on a triangle of area <= 0.
+    std::fill(folded.begin(), folded.end(), 0);
+    bool any = false;
+    const std::vector<double> area = triangle_areas(u, n);
+    for (uint32_t y = 0; y + 1 < n; ++y)
+      for (uint32_t x = 0; x + 1 < n; ++x) {
+        const std::size_t a = std::size_t(y) * n + x, b = a + 1, c = a + n + 1, d = a + n;
+        const std::size_t t = 2 * (std::size_t(y) * (n - 1) + x);
+        if (!(area[t] > 0)) folded[a] = folded[b] = folded[c] = 1, any = true;
+        if (!(area[t + 1] > 0)) folded[a] = folded[c] = folded[d] = 1, any = true;
+      }
+    if (!any) return true;
+    // The nodes to move: the folded ones and `rings` rings around them.
+    chosen = folded;
+    for (uint32_t r = 0; r < rings; ++r) {
+      std::vector<uint8_t> grown = chosen;
+      for (int y = 0; y <= last; ++y)
+        for (int x = 0; x <= last; ++x)
+          if (chosen[std::size_t(y) * n + x])
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dx = -1; dx <= 1; ++dx)
+                if (dx != -dy || dx == 0) {  // the grid's 6 neighbours (no (1,-1), (-1,1))
+                  const int xx = x + dx, yy = y + dy;
+                  if (xx >= 0 && yy >= 0 && xx <= last && yy <= last) grown[std::size_t(yy) * n + xx] = 1;
+                }
+      chosen.swap(grown);
+    }
+    bool moved_folded = false;
+    for (uint32_t colour = 0; colour < 3; ++colour)
+      for (int y = 0; y <= last; ++y)
+        for (int x = 0; x <= last; ++x) {
+          const std::size_t i = std::size_t(y) * n + x;
+          if (!chosen[i] || uint32_t(x + y) % 3u != colour ||
+              ((x == 0 || x == last) && (y == 0 || y == last)))
+            continue;
+          Edge edges[6];
+          const int count = star(x, y, edges);
+          const bool ok = star_ok(edges, count, u[i]);
+          if (ok && folded[i]) continue;  // an earlier move of this round unfolded its triangles
+          glm::vec2 p;
+          // A folded node goes to its kernel near its mapped place; an unfolded one of the rings
+          // to its kernel's centroid (it makes room for its folded neighbours).
+          const glm::vec2 mapped = u[i];
+          if (!place(x, y, ok ? nullptr : &mapped, p)) continue;
+          if (p != u[i]) {
+            u[i] = p;
+            if (folded[i]) moved_folded = true;
+          }
+        }
+    if (!moved_folded) {
+      if (++rings > max_rings) return false;
+    }
+  }
+  return !folds(u, n);
+}
 
 EqualizeResult equalize_density(std::span<glm::vec2> u, std::span<Location> locations,
                                 const SurfaceData& surface, uint32_t n, const EqualizeOptions& options,

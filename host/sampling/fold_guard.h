@@ -17,12 +17,17 @@ inline float fold_guard_min_area(uint32_t n) {
   return 1e-6f / float((n - 1u) * (n - 1u));
 }
 
-// True when every one of sample i's 6 grid triangles (the grid's cells split along
-// (x,y)-(x+1,y+1)) has uv area > min_area with sample i at `p` and its neighbours in `u`.
+// A grid node's 6 triangles (the grid's cells split along (x,y)-(x+1,y+1)), each as the offsets
+// of its other two nodes (A, B) in counter-clockwise order: the triangle is positive when the
+// node lies left of A -> B.
+inline constexpr int kGridStarRing[12][2] = {{1, 0},   {1, 1},  {1, 1},  {0, 1},   {0, 1},  {-1, 0},
+                                             {-1, -1}, {0, -1}, {-1, 0}, {-1, -1}, {0, -1}, {1, 0}};
+
+// True when every one of sample i's 6 grid triangles (kGridStarRing) has uv area > min_area
+// with sample i at `p` and its neighbours in `u`.
 inline bool grid_triangles_ok(std::span<const glm::vec2> u, uint32_t n, uint32_t i, glm::vec2 p,
                               float min_area) {
-  static constexpr int ring[12][2] = {{1, 0},   {1, 1},  {1, 1},  {0, 1},   {0, 1},  {-1, 0},
-                                      {-1, -1}, {0, -1}, {-1, 0}, {-1, -1}, {0, -1}, {1, 0}};
+  const auto& ring = kGridStarRing;
   const int x = int(i % n), y = int(i / n), last = int(n) - 1;
   for (int k = 0; k < 6; ++k) {
     const int ax = x + ring[2 * k][0], ay = y + ring[2 * k][1];
