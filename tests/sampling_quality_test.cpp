@@ -88,6 +88,9 @@ TEST_P(SamplingQualityTest, AdaptiveConvergesAtWorkingResolutions) {
                 to_string(kind), n, m.uniformity, regular.uniformity, (unsigned long long)m.folded_cells,
                 grid.iterations());
     EXPECT_TRUE(grid.converged) << "N = " << n;
+    ASSERT_FALSE(grid.levels.empty()) << "N = " << n;
+    EXPECT_EQ(grid.levels.back().method, LevelMethod::flow)
+        << "N = " << n << ": the relaxation's grid was kept";
     EXPECT_LE(m.uniformity, 0.01) << "N = " << n;
     if (regular.uniformity > 0.01) EXPECT_LT(m.uniformity, regular.uniformity) << "N = " << n;
     EXPECT_EQ(m.folded_cells, 0u) << "N = " << n;
